@@ -1,0 +1,97 @@
+//! `speculum`: render, trace, plan and diagram mirror scenes.
+
+mod demo;
+mod diagram_cmd;
+mod error;
+mod plan_cmd;
+mod trace_cmd;
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::error::CliError;
+
+#[derive(Parser)]
+#[command(
+    name = "speculum",
+    version,
+    about = "Real-time planar mirrors: render, ray trace, plan and diagram mirror scenes",
+    long_about = "Real-time planar mirrors: render a JSON scene on the GPU with the stencil, \
+projected-texture or background-fill technique, ray trace the reference image on the CPU, \
+print the plan of reflection passes, or draw a bird's-eye diagram. Without a scene file \
+each command uses the built-in demo scene.",
+    after_help = "Examples:\n  speculum render -o demo.png\n  speculum trace scenes/corridor.json -o ref.png --samples 2\n  \
+speculum plan scenes/corridor.json --json\n  speculum diagram -o diagram.png"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Print the plan of reflection passes.
+    #[command(after_help = "Examples:\n  speculum plan\n  speculum plan scenes/mirror-room.json --json --depth-range reverse-z")]
+    Plan(plan_cmd::PlanArgs),
+    /// Render the reference image with the CPU ray tracer.
+    #[command(after_help = "Example:\n  speculum trace scenes/floor-mirror.json -o reference.png --samples 3")]
+    Trace(trace_cmd::TraceArgs),
+    /// Draw a bird's-eye diagram of the eye, mirrors, virtual eyes and passes.
+    #[command(after_help = "Examples:\n  speculum diagram -o plan.png --rays 12\n  speculum diagram scenes/corridor.json -o eyes.png --mode viewpoint --depth 3")]
+    Diagram(diagram_cmd::DiagramArgs),
+}
+
+/// The depth convention, as the CLI spells it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum DepthRangeArg {
+    /// 0..1 (WebGPU, Vulkan, Direct3D, Metal).
+    ZeroToOne,
+    /// -1..1 (OpenGL).
+    NegativeOneToOne,
+    /// 1..0 (reversed 0..1 depth).
+    ReverseZ,
+}
+
+impl DepthRangeArg {
+    pub(crate) fn to_core(self) -> speculum::DepthRange {
+        match self {
+            DepthRangeArg::ZeroToOne => speculum::DepthRange::ZeroToOne,
+            DepthRangeArg::NegativeOneToOne => speculum::DepthRange::NegOneToOne,
+            DepthRangeArg::ReverseZ => speculum::DepthRange::ReverseZ,
+        }
+    }
+
+    pub(crate) fn name(self) -> &'static str {
+        match self {
+            DepthRangeArg::ZeroToOne => "zero-to-one",
+            DepthRangeArg::NegativeOneToOne => "negative-one-to-one",
+            DepthRangeArg::ReverseZ => "reverse-z",
+        }
+    }
+}
+
+/// The scene named on the command line, or the demo scene.
+pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene, CliError> {
+    match path {
+        Some(p) => speculum_scene::Scene::load(p).map_err(CliError::from),
+        None => demo::scene(),
+    }
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Plan(args) => plan_cmd::run(args),
+        Command::Trace(args) => trace_cmd::run(args),
+        Command::Diagram(args) => diagram_cmd::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,184 @@
+//! `speculum plan`: the reflection passes as a tree, or as the JSON object
+//! of DESIGN.md.
+
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+use clap::Args;
+use serde_json::{Value, json};
+use speculum::glam::{Mat4, Vec3};
+use speculum::plan::{Budgets, Plan};
+use speculum_scene::PlanOptions;
+
+use crate::error::CliError;
+use crate::{DepthRangeArg, load_scene};
+
+/// Arguments of `speculum plan`.
+#[derive(Args)]
+pub(crate) struct PlanArgs {
+    /// Scene file (JSON); the built-in demo scene without one.
+    scene: Option<PathBuf>,
+    /// Print one JSON object instead of the tree.
+    #[arg(long)]
+    json: bool,
+    /// Depth convention of the projection matrices.
+    #[arg(long, value_enum, default_value = "zero-to-one")]
+    depth_range: DepthRangeArg,
+    /// Put the far plane at infinity.
+    #[arg(long)]
+    infinite_far: bool,
+    /// Override the scene's max_bounces.
+    #[arg(long)]
+    max_bounces: Option<u32>,
+    /// The most passes, the camera's own included.
+    #[arg(long, default_value_t = Budgets::default().max_passes)]
+    max_passes: usize,
+    /// The fewest pixel centres a pass must cover.
+    #[arg(long, default_value_t = Budgets::default().min_pixels)]
+    min_pixels: u64,
+}
+
+pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
+    if args.max_passes == 0 {
+        return Err(CliError("--max-passes must be at least 1".into()));
+    }
+    let scene = load_scene(args.scene.as_ref())?;
+    let options = PlanOptions {
+        depth_range: args.depth_range.to_core(),
+        infinite_far: args.infinite_far,
+        max_bounces: args.max_bounces,
+        budgets: Budgets {
+            max_passes: args.max_passes,
+            min_pixels: args.min_pixels,
+            ..Budgets::default()
+        },
+    };
+    let plan = scene.plan(&options)?;
+    if args.json {
+        let text = serde_json::to_string_pretty(&plan_json(&plan, args.depth_range))
+            .map_err(|e| CliError(format!("cannot format the plan: {e}")))?;
+        println!("{text}");
+    } else {
+        print!("{}", plan_tree(&plan, args.depth_range));
+    }
+    Ok(())
+}
+
+/// Mirror `i` as the diagrams name it: A, B, ..., Z, AA, AB, ...
+pub(crate) fn mirror_name(mut i: usize) -> String {
+    let mut name = String::new();
+    loop {
+        name.insert(0, (b'A' + (i % 26) as u8) as char);
+        if i < 26 {
+            return name;
+        }
+        i = i / 26 - 1;
+    }
+}
+
+/// An `f32` as the shortest decimal that reads back as the same `f32`
+/// (`1.6`, not `1.6000001430511475`).
+fn num(x: f32) -> Value {
+    x.to_string()
+        .parse::<f64>()
+        .ok()
+        .and_then(serde_json::Number::from_f64)
+        .map_or(Value::Null, Value::Number)
+}
+
+fn vec3(v: Vec3) -> Value {
+    Value::Array(v.to_array().into_iter().map(num).collect())
+}
+
+fn mat4(m: &Mat4) -> Value {
+    Value::Array(m.to_cols_array().into_iter().map(num).collect())
+}
+
+/// The `plan --json` object of DESIGN.md.
+pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
+    let camera = plan.camera();
+    let passes: Vec<Value> = plan
+        .passes()
+        .iter()
+        .map(|p| {
+            json!({
+                "id": p.id,
+                "parent": p.parent,
+                "mirror_path": p.mirror_path,
+                "eye": vec3(p.eye),
+                "view": mat4(&p.view),
+                "projection": mat4(&p.projection),
+                "flips_winding": p.flips_winding,
+                "scissor": {
+                    "x": p.scissor.x, "y": p.scissor.y,
+                    "width": p.scissor.width, "height": p.scissor.height
+                },
+                "stencil_ref": p.stencil_ref,
+                "weight": vec3(p.weight),
+            })
+        })
+        .collect();
+    let pruned = plan.pruned();
+    json!({
+        "depth_range": depth.name(),
+        "viewport": [camera.viewport.x, camera.viewport.y],
+        "stencil_bits": plan.stencil_bits(),
+        "passes": passes,
+        "pruned": {
+            "back_facing": pruned.back_facing,
+            "outside_parent": pruned.outside_parent,
+            "too_small": pruned.too_small,
+            "too_dim": pruned.too_dim,
+            "budget": pruned.budget,
+        },
+    })
+}
+
+/// The readable tree.
+fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
+    let camera = plan.camera();
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "{} passes, deepest {}, {} stencil bits, {}x{} pixels, depth range {}",
+        plan.passes().len(),
+        plan.max_depth(),
+        plan.stencil_bits(),
+        camera.viewport.x,
+        camera.viewport.y,
+        depth.name()
+    );
+    for p in plan.passes() {
+        let indent = "  ".repeat(p.depth());
+        let label = if p.mirror_path.is_empty() {
+            "camera".to_string()
+        } else {
+            p.mirror_path.iter().map(|&m| mirror_name(m)).collect::<Vec<_>>().join(" > ")
+        };
+        let _ = writeln!(
+            out,
+            "{indent}#{id} {label}  eye ({:.2}, {:.2}, {:.2})  scissor {}x{} at ({}, {})  {} px  stencil {}  weight ({:.3}, {:.3}, {:.3}){}",
+            p.eye.x,
+            p.eye.y,
+            p.eye.z,
+            p.scissor.width,
+            p.scissor.height,
+            p.scissor.x,
+            p.scissor.y,
+            p.pixels,
+            p.stencil_ref,
+            p.weight.x,
+            p.weight.y,
+            p.weight.z,
+            if p.flips_winding { "  flipped winding" } else { "" },
+            id = p.id,
+        );
+    }
+    let pr = plan.pruned();
+    let _ = writeln!(
+        out,
+        "pruned: {} back-facing, {} outside parent, {} too small, {} too dim, {} over budget",
+        pr.back_facing, pr.outside_parent, pr.too_small, pr.too_dim, pr.budget
+    );
+    out
+}

@@ -1,0 +1,44 @@
+//! `speculum trace`: the CPU reference image.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use speculum_scene::{MAX_SAMPLES, RenderOptions, Tracer};
+
+use crate::error::CliError;
+use crate::load_scene;
+
+/// Arguments of `speculum trace`.
+#[derive(Args)]
+pub(crate) struct TraceArgs {
+    /// Scene file (JSON); the built-in demo scene without one.
+    scene: Option<PathBuf>,
+    /// Output PNG (8-bit RGB).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// Supersampling: N x N rays per pixel, averaged (anti-aliased reference).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=MAX_SAMPLES as i64))]
+    samples: u32,
+}
+
+pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
+    let scene = load_scene(args.scene.as_ref())?;
+    let tracer = Tracer::new(&scene);
+    let rows = u64::from(scene.camera.height);
+    // indicatif draws nothing when stderr is not a terminal.
+    let bar = ProgressBar::new(rows).with_style(
+        ProgressStyle::with_template("tracing {bar:40} {pos}/{len} rows, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let options = RenderOptions {
+        samples: args.samples,
+        parallel: true,
+    };
+    let image = tracer.render_with_progress(&options, &|_, _| bar.inc(1));
+    bar.finish_and_clear();
+    image
+        .write_png(&args.output)
+        .map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
+    Ok(())
+}

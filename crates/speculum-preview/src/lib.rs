@@ -1,0 +1,94 @@
+//! # speculum-preview
+//!
+//! Bird's-eye diagrams of mirror scenes, drawn with tiny-skia: the eye and
+//! its view wedge, the mirrors (with a tick on the reflecting side), the
+//! objects' footprints, the virtual eyes of a reflection [`Plan`](speculum::plan::Plan) with the
+//! wedge each sees through its mirror, the candidates the plan pruned, and
+//! sample rays followed through their bounces. It is the lecture's "trick
+//! (bird's eye view)", made from any scene and any plan.
+//!
+//! - [`Diagram::build`] lays out everything as geometry (ground coordinates
+//!   in world units), so that it can be checked without pixels;
+//!   [`Diagram::draw`] draws it into a [`Pixmap`];
+//!   [`render_diagram`] does both; [`write_png`] writes the file atomically.
+//! - [`Mode`]: [`Mode::Plan`] (the whole pass tree), [`Mode::Viewpoint`]
+//!   (the lecture's Figure 54: the eye mirrored behind each first-level
+//!   mirror) and [`Mode::Scene`] (Figure 55: the scene mirrored through
+//!   each first-level mirror, drawn faintly).
+//!
+//! ## Conventions
+//!
+//! ```text
+//! projection   orthographic onto a ground plane (ViewAxis); default Top:
+//!              looking down -y, world x to the right, world -z up the page
+//! ground       (u, v) in world units, u right, v up the page
+//! page         pixels, origin top-left, y down; the view rectangle (fitted to
+//!              everything drawn plus a 6% margin, or given) is scaled
+//!              uniformly into the area left of the legend panel
+//! mirrors      named A, B, ..., Z, AA, AB, ... by index in the scene's `mirrors`
+//! virtual eyes E', E'', E''', E⁴, ... by depth, with their mirror path (E''AB)
+//!              and coloured by depth
+//! ```
+//!
+//! The virtual eyes are the plan's (the core's planner); the reflection of
+//! rays and of the scene uses the core's [`speculum::reflect_vector`] and
+//! [`speculum::reflect_point`]; nothing here re-derives them.
+//!
+//! Text is DejaVu Sans (the `dejavu` crate), rasterised by ab_glyph and
+//! blended with integer arithmetic, so a diagram is the same to the pixel on
+//! every machine (the golden-image tests rely on it).
+//!
+//! ## Example
+//!
+//! ```
+//! use speculum_preview::{Diagram, DiagramOptions, Mode};
+//! use speculum_scene::{PlanOptions, Scene};
+//!
+//! let scene = Scene::from_json_str(r#"{
+//!   "camera": {"eye": [0, 1, 4], "target": [0, 1, 0], "up": [0, 1, 0],
+//!              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 64, "height": 48},
+//!   "background": [0, 0, 0], "max_bounces": 2,
+//!   "mirrors": [{"center": [0, 1, -2], "normal": [0, 0, 1], "up": [0, 1, 0],
+//!                "half_size": [2, 1], "reflectance": [0.9, 0.9, 0.9]}] }"#, "doc.json")?;
+//! let plan = scene.plan(&PlanOptions::default()).unwrap();
+//! let options = DiagramOptions { mode: Mode::Plan, rays: 5, ..DiagramOptions::default() };
+//! let diagram = Diagram::build(&scene, &plan, &options).unwrap();
+//! // The eye at z = 4 mirrored in the wall at z = -2 sits at z = -8:
+//! // ground (x, -z) = (0, 8) in the top view.
+//! assert_eq!(diagram.passes[0].label, "E'");
+//! assert_eq!(diagram.passes[0].ground, speculum_preview::glam::Vec2::new(0.0, 8.0));
+//! let pixmap = diagram.draw().unwrap();
+//! assert_eq!((pixmap.width(), pixmap.height()), (800, 600));
+//! # Ok::<(), speculum_scene::SceneError>(())
+//! ```
+//!
+//! ## Feature flags
+//!
+//! None.
+
+pub use speculum_scene::glam;
+pub use tiny_skia;
+pub use tiny_skia::Pixmap;
+
+mod diagram;
+mod draw;
+mod error;
+mod footprint;
+mod label;
+mod options;
+mod output;
+mod projection;
+mod rays;
+mod text;
+mod wedge;
+
+pub use diagram::{Diagram, EyeMark, MirrorMark, MirroredScene, ObjectMark, PassMark, PrunedMark};
+pub use draw::{depth_color, mirror_color};
+pub use error::DiagramError;
+pub use footprint::{Footprint, convex_hull};
+pub use label::{eye_label, mirror_label, path_label};
+pub use options::{DiagramOptions, MAX_RAYS, MAX_SIZE, MIN_SIZE, Mode, ViewRect};
+pub use output::{encode_png, render_diagram, write_png};
+pub use projection::{PageTransform, ViewAxis};
+pub use rays::{RayStop, SampleRay};
+pub use wedge::Wedge;

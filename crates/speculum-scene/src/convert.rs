@@ -1,0 +1,105 @@
+//! From a scene to the core's types: the camera's view and projection in a
+//! chosen depth convention, and the mirrors as the planner takes them.
+//!
+//! ```text
+//! view        speculum::look_at(eye, target, up)            (right-handed, -z forward)
+//! projection  speculum::perspective(fov_y, width / height, near, far, depth_range)
+//!             or perspective_infinite(..) with `infinite_far`
+//! mirrors     plan::Mirror::new(vertices, reflectance)       (index = position in `mirrors`)
+//! ```
+
+use speculum::glam::{Mat4, UVec2};
+use speculum::plan::{self, Budgets, Plan, PlanError};
+use speculum::{DepthRange, look_at, perspective, perspective_infinite};
+
+use crate::Scene;
+
+/// How to plan a scene's reflection passes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanOptions {
+    /// The depth convention of the projections.
+    pub depth_range: DepthRange,
+    /// Put the far plane at infinity.
+    pub infinite_far: bool,
+    /// Override the scene's `max_bounces`.
+    pub max_bounces: Option<u32>,
+    /// Pruning budgets.
+    pub budgets: Budgets,
+}
+
+impl Default for PlanOptions {
+    fn default() -> PlanOptions {
+        PlanOptions {
+            depth_range: DepthRange::ZeroToOne,
+            infinite_far: false,
+            max_bounces: None,
+            budgets: Budgets::default(),
+        }
+    }
+}
+
+impl Scene {
+    /// The camera's view matrix. A validated scene always has one (its
+    /// `up` is not parallel to the view direction); the identity is
+    /// returned only for a hand-built scene that breaks that rule.
+    pub fn view(&self) -> Mat4 {
+        let c = &self.camera;
+        look_at(c.eye, c.target, c.up).unwrap_or(Mat4::IDENTITY)
+    }
+
+    /// The camera's projection in `depth_range`, with the far plane at
+    /// infinity when `infinite_far`.
+    pub fn projection(&self, depth_range: DepthRange, infinite_far: bool) -> Mat4 {
+        let c = &self.camera;
+        let p = if infinite_far {
+            perspective_infinite(c.fov_y(), c.aspect(), c.near, depth_range)
+        } else {
+            perspective(c.fov_y(), c.aspect(), c.near, c.far, depth_range)
+        };
+        p.unwrap_or(Mat4::IDENTITY)
+    }
+
+    /// The planner's camera.
+    pub fn plan_camera(&self, depth_range: DepthRange, infinite_far: bool) -> Option<plan::Camera> {
+        plan::Camera::new(
+            self.view(),
+            self.projection(depth_range, infinite_far),
+            UVec2::new(self.camera.width, self.camera.height),
+            depth_range,
+        )
+    }
+
+    /// The mirrors as the planner takes them, in file order. Validation
+    /// checks the same polygon rules, so this keeps every mirror.
+    pub fn plan_mirrors(&self) -> Vec<plan::Mirror> {
+        self.mirrors
+            .iter()
+            .filter_map(|m| plan::Mirror::new(m.vertices.clone(), m.reflectance).ok())
+            .collect()
+    }
+
+    /// The reflection plan of this scene.
+    ///
+    /// # Errors
+    ///
+    /// The planner's [`PlanError`].
+    ///
+    /// ```
+    /// # use speculum_scene::{PlanOptions, Scene};
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 64, "height": 48},
+    ///   "background": [0, 0, 0], "max_bounces": 2,
+    ///   "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
+    ///                "half_size": [2, 2], "reflectance": [0.8, 0.8, 0.8]}] }"#, "doc.json").unwrap();
+    /// let plan = scene.plan(&PlanOptions::default()).unwrap();
+    /// assert_eq!(plan.passes().len(), 2); // the camera and the floor's reflection
+    /// ```
+    pub fn plan(&self, options: &PlanOptions) -> Result<Plan, PlanError> {
+        let camera = self
+            .plan_camera(options.depth_range, options.infinite_far)
+            .ok_or(PlanError::InvalidBudget)?;
+        let bounces = options.max_bounces.unwrap_or(self.max_bounces) as usize;
+        plan::plan(&camera, &self.plan_mirrors(), bounces, &options.budgets)
+    }
+}

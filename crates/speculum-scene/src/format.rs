@@ -1,0 +1,199 @@
+//! The serde types of the JSON scene format, version 1, exactly as written in
+//! a file (see `shared/scene-format.md`).
+//!
+//! These types only describe the *syntax*: every number is still as written
+//! and nothing is checked beyond JSON types. [`SceneDesc::resolve`] validates
+//! a description and turns it into a [`Scene`](crate::Scene), the resolved
+//! geometry every backend shares.
+//!
+//! Every struct has `#[serde(deny_unknown_fields)]`. Objects and mirrors are
+//! flat structs with optional fields rather than serde enums, so that a wrong
+//! or missing field inside them is reported with its full path
+//! (`objects[2].radius`, `mirrors[1].half_size`): serde's tagged and untagged
+//! enums buffer their content and lose the path.
+//!
+//! # Extension: meshes
+//!
+//! Besides `box` and `sphere`, an object may be a triangle mesh loaded from a
+//! Wavefront OBJ file:
+//!
+//! ```json
+//! { "kind": "mesh", "path": "model.obj", "color": [0.8, 0.8, 0.8],
+//!   "transform": { "translation": [0, 1, 0], "rotation_deg": [0, 90, 0], "scale": 0.5 } }
+//! ```
+//!
+//! - `path` is resolved relative to the folder of the scene file (absolute
+//!   paths are used as they are).
+//! - `transform` is optional, and so is each of its fields:
+//!   `translation` (default `[0, 0, 0]`), `rotation_deg` (default
+//!   `[0, 0, 0]`), `scale` (a positive number or a positive `[sx, sy, sz]`,
+//!   default `1`). A model-space point `p` goes to the world as
+//!
+//!   ```text
+//!   world = translation + Rz(rz) * Ry(ry) * Rx(rx) * (scale * p)
+//!   ```
+//!
+//!   i.e. scale first, then rotate about the world x axis, then y, then z
+//!   (right-handed, counter-clockwise looking down the axis), then translate.
+//! - Faces are triangulated (fans); the front of a face is the side from
+//!   which its vertices run counter-clockwise, and its outward normal is the
+//!   flat face normal `normalize((b - a) x (c - a))`. Normals, texture
+//!   coordinates and materials in the file are ignored; triangles of zero
+//!   area are dropped.
+
+use serde::{Deserialize, Serialize};
+
+/// A whole scene file, format version 1.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SceneDesc {
+    /// The camera.
+    pub camera: CameraDesc,
+    /// Linear RGB colour of a ray that hits nothing.
+    pub background: [f32; 3],
+    /// How many mirror reflections a ray may make (0: mirrors show black).
+    pub max_bounces: u32,
+    /// How objects are shaded; `"unlit"` when left out.
+    #[serde(default)]
+    pub shading: ShadingDesc,
+    /// The directional light; required with `"lambert"` shading only.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub light: Option<LightDesc>,
+    /// Opaque objects; empty when left out.
+    #[serde(default)]
+    pub objects: Vec<ObjectDesc>,
+    /// One-sided planar mirrors; empty when left out.
+    #[serde(default)]
+    pub mirrors: Vec<MirrorDesc>,
+}
+
+/// The camera of a scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CameraDesc {
+    /// Position of the eye.
+    pub eye: [f32; 3],
+    /// The point the camera looks at.
+    pub target: [f32; 3],
+    /// Up hint: need not be orthogonal to the view direction, must not be parallel to it.
+    pub up: [f32; 3],
+    /// Vertical field of view in degrees, `0 < fov_y_deg < 180`.
+    pub fov_y_deg: f32,
+    /// View-space depth of the near clip plane, `0 < near < far`.
+    pub near: f32,
+    /// View-space depth of the far clip plane.
+    pub far: f32,
+    /// Image width in pixels, at least 1.
+    pub width: u32,
+    /// Image height in pixels, at least 1.
+    pub height: u32,
+}
+
+/// `"unlit"` or `"lambert"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ShadingDesc {
+    /// An object shows its colour.
+    #[default]
+    Unlit,
+    /// `color * (ambient + (1 - ambient) * max(0, dot(N, L)))`.
+    Lambert,
+}
+
+/// The directional light of a scene file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LightDesc {
+    /// Direction from a surface towards the light (any non-zero length).
+    pub direction_to_light: [f32; 3],
+    /// Ambient term in `[0, 1]`.
+    pub ambient: f32,
+}
+
+/// The kind of an object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObjectKind {
+    /// Axis-aligned box: `center`, `half_extents`.
+    Box,
+    /// Sphere: `center`, `radius`.
+    Sphere,
+    /// Triangle mesh from an OBJ file: `path`, optional `transform`.
+    Mesh,
+}
+
+/// An opaque object as written: which fields are required depends on
+/// [`kind`](Self::kind); a field that does not belong to the kind is an error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectDesc {
+    /// `"box"`, `"sphere"` or `"mesh"`.
+    pub kind: ObjectKind,
+    /// Linear RGB colour in `[0, 1]`.
+    pub color: [f32; 3],
+    /// Box and sphere: the centre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f32; 3]>,
+    /// Box: half the size along x, y and z, each positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_extents: Option<[f32; 3]>,
+    /// Sphere: the radius, positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f32>,
+    /// Mesh: the OBJ file, relative to the scene file's folder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub path: Option<String>,
+    /// Mesh: model-to-world transform; identity when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transform: Option<TransformDesc>,
+}
+
+/// A mesh's model-to-world transform (see the [module docs](self)).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TransformDesc {
+    /// Translation, applied last; `[0, 0, 0]` when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub translation: Option<[f32; 3]>,
+    /// Rotations in degrees about x, then y, then z; `[0, 0, 0]` when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotation_deg: Option<[f32; 3]>,
+    /// Scale, applied first: one number or `[sx, sy, sz]`, positive; 1 when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scale: Option<ScaleDesc>,
+}
+
+/// A uniform or per-axis scale.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ScaleDesc {
+    /// The same factor on every axis.
+    Uniform(f32),
+    /// One factor per axis.
+    PerAxis([f32; 3]),
+}
+
+/// A mirror as written: either the rectangle form (`center`, `normal`, `up`,
+/// `half_size`) or the polygon form (`vertices`), never both.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MirrorDesc {
+    /// Rectangle: the centre.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub center: Option<[f32; 3]>,
+    /// Rectangle: the normal of the reflecting side (any non-zero length).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<[f32; 3]>,
+    /// Rectangle: the up direction, made orthogonal to the normal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub up: Option<[f32; 3]>,
+    /// Rectangle: half the width (along `right`) and half the height (along `up`), positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_size: Option<[f32; 2]>,
+    /// Polygon: at least 3 vertices of a planar, strictly convex polygon,
+    /// counter-clockwise seen from the reflecting side.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<Vec<[f32; 3]>>,
+    /// Linear RGB reflectance in `[0, 1]`.
+    pub reflectance: [f32; 3],
+}

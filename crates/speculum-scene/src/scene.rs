@@ -1,0 +1,335 @@
+//! [`Scene`]: a validated scene with its geometry resolved, shared by every
+//! backend so that none of them re-derives it.
+//!
+//! ```text
+//! world space: right-handed; the camera looks from `eye` towards `target`.
+//! camera basis (CameraBasis):
+//!     forward = normalize(target - eye)
+//!     right   = normalize(cross(forward, up))
+//!     up      = cross(right, forward)           // cross(right, up) = -forward
+//! mirrors: vertices in world space, counter-clockwise seen from the front
+//!     (the side `normal` points to); `normal` is unit length.
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use crate::error::{SceneError, SceneErrorKind};
+use crate::format::SceneDesc;
+use crate::glam::Vec3;
+
+/// A validated scene, ready to render.
+///
+/// Built by [`Scene::load`], [`Scene::from_json_str`] or
+/// [`SceneDesc::resolve`]; every value in it satisfies the rules of the scene
+/// format (finite numbers, positive sizes, convex planar mirrors, ...).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// Where the scene came from (file name or other source name), for messages.
+    pub source: String,
+    /// The camera.
+    pub camera: Camera,
+    /// Linear RGB colour of a ray that hits nothing.
+    pub background: Vec3,
+    /// How many mirror reflections a ray may make.
+    pub max_bounces: u32,
+    /// How objects are shaded.
+    pub shading: Shading,
+    /// Opaque objects, in file order.
+    pub objects: Vec<Object>,
+    /// Mirrors, in file order: a mirror's index is its position in the file's `mirrors` array.
+    pub mirrors: Vec<Mirror>,
+}
+
+/// The camera, as given in the file (validated).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Camera {
+    /// Position of the eye.
+    pub eye: Vec3,
+    /// The point looked at; differs from `eye`.
+    pub target: Vec3,
+    /// The up hint as written (not orthogonalised); not parallel to `target - eye`.
+    pub up: Vec3,
+    /// Vertical field of view in degrees, in `(0, 180)`.
+    pub fov_y_deg: f32,
+    /// View depth of the near plane, `0 < near < far`.
+    pub near: f32,
+    /// View depth of the far plane.
+    pub far: f32,
+    /// Image width in pixels, `1..=MAX_IMAGE_SIZE`.
+    pub width: u32,
+    /// Image height in pixels, `1..=MAX_IMAGE_SIZE`.
+    pub height: u32,
+}
+
+/// The orthonormal camera frame (see the [module docs](self) for the formulas).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraBasis {
+    /// Screen right (+x in view space).
+    pub right: Vec3,
+    /// Screen up (+y in view space).
+    pub up: Vec3,
+    /// The view direction (-z in view space).
+    pub forward: Vec3,
+}
+
+impl Camera {
+    /// The vertical field of view in radians.
+    pub fn fov_y(&self) -> f32 {
+        self.fov_y_deg.to_radians()
+    }
+
+    /// `width / height`.
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+
+    /// The orthonormal frame: `forward = normalize(target - eye)`,
+    /// `right = normalize(cross(forward, up))`, `up = cross(right, forward)`.
+    ///
+    /// ```
+    /// # use speculum_scene::{Scene, glam::Vec3};
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 4, "height": 3},
+    ///   "background": [0, 0, 0], "max_bounces": 1 }"#, "doc.json").unwrap();
+    /// let b = scene.camera.basis();
+    /// assert_eq!(b.forward, Vec3::new(0.0, 0.0, -1.0));
+    /// assert_eq!(b.right, Vec3::X);
+    /// assert_eq!(b.up, Vec3::Y);
+    /// ```
+    pub fn basis(&self) -> CameraBasis {
+        let forward = (self.target - self.eye).normalize();
+        let right = forward.cross(self.up).normalize();
+        let up = right.cross(forward);
+        CameraBasis { right, up, forward }
+    }
+}
+
+/// How objects are shaded.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Shading {
+    /// An object shows its colour.
+    Unlit,
+    /// `color * (ambient + (1 - ambient) * max(0, dot(N, L)))`.
+    Lambert(Light),
+}
+
+/// A directional light without shadows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Light {
+    /// Unit vector from a surface towards the light: `L` in the Lambert formula.
+    pub direction_to_light: Vec3,
+    /// Ambient term in `[0, 1]`.
+    pub ambient: f32,
+}
+
+impl Shading {
+    /// The shaded colour of a surface of colour `color` with outward unit normal `normal`.
+    ///
+    /// ```text
+    /// unlit:   color
+    /// lambert: color * (ambient + (1 - ambient) * max(0, dot(normal, L)))
+    /// ```
+    pub fn shade(&self, color: Vec3, normal: Vec3) -> Vec3 {
+        match self {
+            Shading::Unlit => color,
+            Shading::Lambert(light) => {
+                let diffuse = normal.dot(light.direction_to_light).max(0.0);
+                color * (light.ambient + (1.0 - light.ambient) * diffuse)
+            }
+        }
+    }
+}
+
+/// An opaque object.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Object {
+    /// Linear RGB colour in `[0, 1]`.
+    pub color: Vec3,
+    /// Its geometry.
+    pub shape: Shape,
+}
+
+/// The geometry of an object, in world space.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// An axis-aligned box.
+    Box {
+        /// The centre.
+        center: Vec3,
+        /// Half the size along each axis, each positive.
+        half_extents: Vec3,
+    },
+    /// A sphere.
+    Sphere {
+        /// The centre.
+        center: Vec3,
+        /// The radius, positive.
+        radius: f32,
+    },
+    /// A triangle mesh.
+    Mesh(Mesh),
+}
+
+impl Shape {
+    /// The world-space axis-aligned bounds `(min, max)`.
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        match self {
+            Shape::Box {
+                center,
+                half_extents,
+            } => (*center - *half_extents, *center + *half_extents),
+            Shape::Sphere { center, radius } => (
+                *center - Vec3::splat(*radius),
+                *center + Vec3::splat(*radius),
+            ),
+            Shape::Mesh(mesh) => (mesh.bounds_min, mesh.bounds_max),
+        }
+    }
+}
+
+/// A triangle mesh loaded from a file, in world space.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mesh {
+    /// The file it was loaded from (resolved path).
+    pub file: PathBuf,
+    /// The triangles, at least one; none has zero area.
+    pub triangles: Vec<Triangle>,
+    /// Componentwise minimum of all vertices.
+    pub bounds_min: Vec3,
+    /// Componentwise maximum of all vertices.
+    pub bounds_max: Vec3,
+}
+
+/// One world-space triangle of a mesh, with its flat outward normal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Triangle {
+    /// Vertices, counter-clockwise seen from the front (outside).
+    pub vertices: [Vec3; 3],
+    /// `normalize((b - a) x (c - a))`: the outward unit normal.
+    pub normal: Vec3,
+}
+
+/// A one-sided planar mirror with its geometry resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mirror {
+    /// World-space vertices of a strictly convex planar polygon (3 or more),
+    /// counter-clockwise seen from the front (the side `normal` points to).
+    /// A rectangle's corners come in the order
+    /// `center - r*hx - u*hy, center + r*hx - u*hy, center + r*hx + u*hy, center - r*hx + u*hy`.
+    pub vertices: Vec<Vec3>,
+    /// Unit normal of the reflecting side.
+    pub normal: Vec3,
+    /// Linear RGB reflectance in `[0, 1]`.
+    pub reflectance: Vec3,
+}
+
+impl Mirror {
+    /// The average of the vertices (a point inside a convex polygon).
+    pub fn centroid(&self) -> Vec3 {
+        let sum: Vec3 = self.vertices.iter().copied().sum();
+        sum / self.vertices.len().max(1) as f32
+    }
+
+    /// `d` of the mirror's plane `dot(normal, x) + d = 0`, through the centroid.
+    pub fn plane_d(&self) -> f32 {
+        -self.normal.dot(self.centroid())
+    }
+
+    /// The corners of the rectangle form, per the scene format:
+    ///
+    /// ```text
+    /// n = normalize(normal)
+    /// u = normalize(up - n * dot(up, n))
+    /// r = cross(u, n)                       // cross(r, u) = n
+    /// corners = [c - r*hx - u*hy, c + r*hx - u*hy, c + r*hx + u*hy, c - r*hx + u*hy]
+    /// ```
+    ///
+    /// counter-clockwise seen from the side `n` points to. `None` if `normal`
+    /// is zero or `up` is parallel to it (or anything is non-finite).
+    ///
+    /// ```
+    /// # use speculum_scene::{Mirror, glam::{Vec2, Vec3}};
+    /// // A floor mirror facing +y, "up" towards -z: right = cross(-z, +y) = +x.
+    /// let c = Mirror::rectangle_corners(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::new(2.0, 1.0)).unwrap();
+    /// assert_eq!(c[0], Vec3::new(-2.0, 0.0, 1.0));
+    /// assert_eq!(c[2], Vec3::new(2.0, 0.0, -1.0));
+    /// ```
+    pub fn rectangle_corners(
+        center: Vec3,
+        normal: Vec3,
+        up: Vec3,
+        half_size: crate::glam::Vec2,
+    ) -> Option<[Vec3; 4]> {
+        let n = normal.try_normalize()?;
+        let u = (up - n * up.dot(n)).try_normalize()?;
+        let r = u.cross(n);
+        let (hx, hy) = (r * half_size.x, u * half_size.y);
+        let corners = [
+            center - hx - hy,
+            center + hx - hy,
+            center + hx + hy,
+            center - hx + hy,
+        ];
+        corners.iter().all(|c| c.is_finite()).then_some(corners)
+    }
+}
+
+impl Scene {
+    /// Parses and validates a scene from JSON text.
+    ///
+    /// `source` names the text in error messages; mesh paths are resolved
+    /// relative to its parent folder (the current folder if it has none).
+    ///
+    /// ```
+    /// # use speculum_scene::Scene;
+    /// let err = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 4, "height": 3},
+    ///   "background": [0, 0, 0], "max_bounces": 1,
+    ///   "mirrors": [{"center": [0, 0, 0], "normal": [0, 0, 1], "up": [0, 1, 0],
+    ///                "half_size": [0, 2], "reflectance": [1, 1, 1]}] }"#, "scenes/x.json").unwrap_err();
+    /// assert_eq!(err.to_string(), "scenes/x.json: mirrors[0].half_size: must be positive, got [0, 2]");
+    /// ```
+    pub fn from_json_str(text: &str, source: &str) -> Result<Scene, SceneError> {
+        let base = Path::new(source).parent().unwrap_or(Path::new(""));
+        Scene::from_json_str_in(text, source, base)
+    }
+
+    /// Like [`from_json_str`](Self::from_json_str) but with mesh paths resolved
+    /// relative to `base_dir`.
+    pub fn from_json_str_in(
+        text: &str,
+        source: &str,
+        base_dir: &Path,
+    ) -> Result<Scene, SceneError> {
+        SceneDesc::from_json_str(text, source)?.resolve(source, base_dir)
+    }
+
+    /// Reads, parses and validates a scene file. Mesh paths are relative to the file's folder.
+    pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        let path = path.as_ref();
+        let source = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+            source: source.clone(),
+            kind: SceneErrorKind::Io {
+                message: e.to_string(),
+            },
+        })?;
+        Scene::from_json_str(&text, &source)
+    }
+}
+
+impl SceneDesc {
+    /// Parses JSON text into a description, without validating values.
+    ///
+    /// Errors carry the field path and, for syntax errors, line and column.
+    pub fn from_json_str(text: &str, source: &str) -> Result<SceneDesc, SceneError> {
+        let mut de = serde_json::Deserializer::from_str(text);
+        let desc: SceneDesc = serde_path_to_error::deserialize(&mut de)
+            .map_err(|e| SceneError::from_json(source, e.path().to_string(), e.into_inner()))?;
+        de.end()
+            .map_err(|e| SceneError::from_json(source, String::new(), e))?;
+        Ok(desc)
+    }
+}

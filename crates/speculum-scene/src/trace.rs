@@ -1,0 +1,618 @@
+//! The CPU reference ray tracer: the definition of a correct image.
+//!
+//! It follows "What a pixel shows" in `shared/scene-format.md` literally, in
+//! `f64`, with no acceleration beyond a bounding-box test per mesh. It is
+//! deliberately independent of the core crate's reflection math.
+//!
+//! ```text
+//! pixel (px, py): (0, 0) top-left, x right, y down; its centre is (px + 0.5, py + 0.5)
+//! image-plane point (x, y) in pixels -> ray from eye along
+//!     normalize(forward + right * sx * tan(fov_y / 2) * aspect + up * sy * tan(fov_y / 2))
+//!     sx = 2x / width - 1,  sy = 1 - 2y / height,  aspect = width / height
+//! primary ray: only hits at view depth t * dot(dir, forward) in [near, far] count
+//! nearest hit:
+//!     object         -> shade(color, outward normal) (unlit: color; lambert: see Shading)
+//!     nothing        -> background
+//!     mirror, back   -> black     (dot(dir, n) > 0: the ray comes from behind)
+//!     mirror, front  -> black if the ray already reflected max_bounces times, else
+//!                       reflectance * trace(p, dir - 2 dot(dir, n) n)   (no near/far)
+//! ```
+//!
+//! A secondary ray ignores the mirror it leaves (a plane cannot be hit again
+//! by its own reflection) and every hit closer than [`Tracer::epsilon`]:
+//! [`SECONDARY_RAY_EPSILON`] times the scene's scale, the largest absolute
+//! coordinate of the eye, target, mirror vertices and object bounds (at
+//! least 1).
+//!
+//! Boxes, spheres and meshes are surfaces: a primary ray whose near plane cuts
+//! into a box sees the inside of its far wall, shaded with that wall's
+//! outward normal. Mesh triangles are two-sided, with their flat CCW normal.
+
+use std::sync::atomic::{AtomicU32, Ordering};
+
+use rayon::prelude::*;
+
+use crate::glam::{DVec3, Vec3};
+use crate::image::Image;
+use crate::scene::{Scene, Shape};
+
+/// The start offset of secondary rays, relative to the scene's scale.
+pub const SECONDARY_RAY_EPSILON: f64 = 1e-7;
+
+/// The largest supersampling grid [`RenderOptions::samples`] may ask for.
+pub const MAX_SAMPLES: u32 = 64;
+
+/// A ray: an origin and a unit direction.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Ray {
+    /// Where it starts.
+    pub origin: Vec3,
+    /// Unit direction.
+    pub direction: Vec3,
+}
+
+/// How a traced ray ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RayEnd {
+    /// It hit nothing: background.
+    Background,
+    /// It hit the object with this index.
+    Object(usize),
+    /// It hit the back of the mirror with this index: black.
+    MirrorBack(usize),
+    /// It hit the front of the mirror with this index after `max_bounces`
+    /// reflections: black. The mirror is not part of the path.
+    BounceLimit(usize),
+}
+
+/// The result of tracing one ray.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Traced {
+    /// Linear RGB colour the ray returns.
+    pub color: Vec3,
+    /// Indices of the mirrors the ray reflected from, in order.
+    pub mirror_path: Vec<usize>,
+    /// What ended the ray.
+    pub end: RayEnd,
+}
+
+/// Options of [`Tracer::render`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// Supersampling: `samples x samples` stratified rays per pixel (grid cell
+    /// centres), averaged in linear RGB (a box filter). 1 traces pixel
+    /// centres only. Clamped to `1..=MAX_SAMPLES`.
+    pub samples: u32,
+    /// Trace rows on all cores (rayon) rather than on the calling thread.
+    pub parallel: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            samples: 1,
+            parallel: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone)]
+enum Prim {
+    Box {
+        min: DVec3,
+        max: DVec3,
+    },
+    Sphere {
+        center: DVec3,
+        radius: f64,
+    },
+    Mesh {
+        min: DVec3,
+        max: DVec3,
+        triangles: Vec<Tri>,
+    },
+}
+
+#[derive(Debug, Clone, Copy)]
+struct Tri {
+    a: DVec3,
+    e1: DVec3,
+    e2: DVec3,
+    normal: DVec3,
+}
+
+#[derive(Debug, Clone)]
+struct PMirror {
+    vertices: Vec<DVec3>,
+    normal: DVec3,
+}
+
+#[derive(Debug, Clone, Copy)]
+enum HitWhat {
+    Object { index: usize, normal: DVec3 },
+    Mirror { index: usize },
+}
+
+/// A scene prepared for tracing (converted to `f64`). Build once, trace many rays.
+#[derive(Debug, Clone)]
+pub struct Tracer<'a> {
+    scene: &'a Scene,
+    prims: Vec<Prim>,
+    mirrors: Vec<PMirror>,
+    eye: DVec3,
+    right: DVec3,
+    up: DVec3,
+    forward: DVec3,
+    tan_half_fov: f64,
+    epsilon: f64,
+}
+
+impl<'a> Tracer<'a> {
+    /// Prepares `scene` for tracing.
+    pub fn new(scene: &'a Scene) -> Tracer<'a> {
+        let cam = &scene.camera;
+        let eye = cam.eye.as_dvec3();
+        let forward = (cam.target.as_dvec3() - eye).normalize();
+        let right = forward.cross(cam.up.as_dvec3()).normalize();
+        let up = right.cross(forward);
+        let mut scale = 1.0f64
+            .max(eye.abs().max_element())
+            .max(cam.target.as_dvec3().abs().max_element());
+        let prims = scene
+            .objects
+            .iter()
+            .map(|o| {
+                let (lo, hi) = o.shape.bounds();
+                scale = scale
+                    .max(lo.as_dvec3().abs().max_element())
+                    .max(hi.as_dvec3().abs().max_element());
+                match &o.shape {
+                    Shape::Box {
+                        center,
+                        half_extents,
+                    } => Prim::Box {
+                        min: (*center - *half_extents).as_dvec3(),
+                        max: (*center + *half_extents).as_dvec3(),
+                    },
+                    Shape::Sphere { center, radius } => Prim::Sphere {
+                        center: center.as_dvec3(),
+                        radius: f64::from(*radius),
+                    },
+                    Shape::Mesh(mesh) => Prim::Mesh {
+                        min: mesh.bounds_min.as_dvec3(),
+                        max: mesh.bounds_max.as_dvec3(),
+                        triangles: mesh
+                            .triangles
+                            .iter()
+                            .map(|t| {
+                                let [a, b, c] = t.vertices.map(|v| v.as_dvec3());
+                                Tri {
+                                    a,
+                                    e1: b - a,
+                                    e2: c - a,
+                                    normal: t.normal.as_dvec3(),
+                                }
+                            })
+                            .collect(),
+                    },
+                }
+            })
+            .collect();
+        let mirrors = scene
+            .mirrors
+            .iter()
+            .map(|m| {
+                let vertices: Vec<DVec3> = m.vertices.iter().map(|v| v.as_dvec3()).collect();
+                for v in &vertices {
+                    scale = scale.max(v.abs().max_element());
+                }
+                PMirror {
+                    vertices,
+                    normal: m.normal.as_dvec3().normalize(),
+                }
+            })
+            .collect();
+        Tracer {
+            scene,
+            prims,
+            mirrors,
+            eye,
+            right,
+            up,
+            forward,
+            tan_half_fov: (f64::from(cam.fov_y_deg).to_radians() * 0.5).tan(),
+            epsilon: SECONDARY_RAY_EPSILON * scale,
+        }
+    }
+
+    /// The scene being traced.
+    pub fn scene(&self) -> &'a Scene {
+        self.scene
+    }
+
+    /// The distance below which a secondary ray ignores hits.
+    pub fn epsilon(&self) -> f64 {
+        self.epsilon
+    }
+
+    fn primary_dir(&self, x: f64, y: f64) -> DVec3 {
+        let cam = &self.scene.camera;
+        let (w, h) = (f64::from(cam.width), f64::from(cam.height));
+        let sx = 2.0 * x / w - 1.0;
+        let sy = 1.0 - 2.0 * y / h;
+        (self.forward
+            + self.right * (sx * self.tan_half_fov * (w / h))
+            + self.up * (sy * self.tan_half_fov))
+            .normalize()
+    }
+
+    /// The primary ray through the centre of pixel `(px, py)` (top-left origin).
+    pub fn primary_ray(&self, px: u32, py: u32) -> Ray {
+        self.primary_ray_at(f64::from(px) + 0.5, f64::from(py) + 0.5)
+    }
+
+    /// The primary ray through image-plane point `(x, y)` in pixels, `(0, 0)`
+    /// being the top-left corner of the image (pixel centres are at `+0.5`).
+    pub fn primary_ray_at(&self, x: f64, y: f64) -> Ray {
+        Ray {
+            origin: self.eye.as_vec3(),
+            direction: self.primary_dir(x, y).as_vec3(),
+        }
+    }
+
+    /// Traces the primary ray through the centre of pixel `(px, py)`.
+    pub fn trace_pixel(&self, px: u32, py: u32) -> Traced {
+        self.trace_primary_at(f64::from(px) + 0.5, f64::from(py) + 0.5)
+    }
+
+    /// Traces the primary ray through image-plane point `(x, y)` (see
+    /// [`primary_ray_at`](Self::primary_ray_at)), with near/far clipping.
+    pub fn trace_primary_at(&self, x: f64, y: f64) -> Traced {
+        let mut path = Vec::new();
+        let (color, end) = self.trace_from(self.eye, self.primary_dir(x, y), true, Some(&mut path));
+        Traced {
+            color,
+            mirror_path: path,
+            end,
+        }
+    }
+
+    /// Traces a ray from `origin` along `direction` (any non-zero length)
+    /// as a secondary ray: no near/far clipping, hits at `t > 0` count.
+    /// A zero or non-finite direction returns the background.
+    pub fn trace_ray(&self, origin: Vec3, direction: Vec3) -> Traced {
+        let mut path = Vec::new();
+        let (color, end) = match direction.as_dvec3().try_normalize() {
+            Some(d) if origin.is_finite() => {
+                self.trace_from(origin.as_dvec3(), d, false, Some(&mut path))
+            }
+            _ => (self.scene.background, RayEnd::Background),
+        };
+        Traced {
+            color,
+            mirror_path: path,
+            end,
+        }
+    }
+
+    /// The colour of a primary ray through `(x, y)`, without recording the path.
+    fn sample(&self, x: f64, y: f64) -> Vec3 {
+        self.trace_from(self.eye, self.primary_dir(x, y), true, None)
+            .0
+    }
+
+    fn trace_from(
+        &self,
+        mut origin: DVec3,
+        mut dir: DVec3,
+        primary: bool,
+        mut path: Option<&mut Vec<usize>>,
+    ) -> (Vec3, RayEnd) {
+        let scene = self.scene;
+        let (mut t_min, mut t_max) = if primary {
+            // View depth = t * dot(dir, forward); dot > 0 for every ray inside a fov < 180.
+            let df = dir.dot(self.forward);
+            (
+                f64::from(scene.camera.near) / df,
+                f64::from(scene.camera.far) / df,
+            )
+        } else {
+            // `t > 0`: the smallest positive t_min.
+            (f64::MIN_POSITIVE, f64::INFINITY)
+        };
+        let mut weight = Vec3::ONE;
+        let mut bounces = 0u32;
+        let mut skip_mirror = None;
+        loop {
+            let Some((t, what)) = self.nearest(origin, dir, t_min, t_max, skip_mirror) else {
+                return (weight * scene.background, RayEnd::Background);
+            };
+            match what {
+                HitWhat::Object { index, normal } => {
+                    let color = scene.objects[index].color;
+                    return (
+                        weight * scene.shading.shade(color, normal.as_vec3()),
+                        RayEnd::Object(index),
+                    );
+                }
+                HitWhat::Mirror { index } => {
+                    let n = self.mirrors[index].normal;
+                    let dn = dir.dot(n);
+                    if dn > 0.0 {
+                        return (Vec3::ZERO, RayEnd::MirrorBack(index));
+                    }
+                    if bounces >= scene.max_bounces {
+                        return (Vec3::ZERO, RayEnd::BounceLimit(index));
+                    }
+                    bounces += 1;
+                    weight *= scene.mirrors[index].reflectance;
+                    if let Some(p) = path.as_deref_mut() {
+                        p.push(index);
+                    }
+                    origin += dir * t;
+                    dir = (dir - 2.0 * dn * n).normalize();
+                    t_min = self.epsilon;
+                    t_max = f64::INFINITY;
+                    skip_mirror = Some(index);
+                }
+            }
+        }
+    }
+
+    /// The nearest hit with `t_min <= t <= t_max`.
+    fn nearest(
+        &self,
+        o: DVec3,
+        d: DVec3,
+        t_min: f64,
+        t_max: f64,
+        skip_mirror: Option<usize>,
+    ) -> Option<(f64, HitWhat)> {
+        let mut best: Option<(f64, HitWhat)> = None;
+        let mut limit = t_max;
+        for (index, prim) in self.prims.iter().enumerate() {
+            let hit = match prim {
+                Prim::Box { min, max } => hit_box(o, d, *min, *max, t_min, limit),
+                Prim::Sphere { center, radius } => hit_sphere(o, d, *center, *radius, t_min, limit),
+                Prim::Mesh {
+                    min,
+                    max,
+                    triangles,
+                } => hit_mesh(o, d, *min, *max, triangles, t_min, limit),
+            };
+            if let Some((t, normal)) = hit {
+                limit = t;
+                best = Some((t, HitWhat::Object { index, normal }));
+            }
+        }
+        for (index, mirror) in self.mirrors.iter().enumerate() {
+            if skip_mirror == Some(index) {
+                continue;
+            }
+            if let Some(t) = hit_polygon(o, d, mirror, t_min, limit) {
+                limit = t;
+                best = Some((t, HitWhat::Mirror { index }));
+            }
+        }
+        best
+    }
+
+    /// Renders the scene's camera image.
+    pub fn render(&self, options: &RenderOptions) -> Image {
+        self.render_with_progress(options, &|_, _| {})
+    }
+
+    /// Renders the image, calling `progress(rows_done, rows_total)` each time a
+    /// row is finished (from worker threads when `parallel`).
+    pub fn render_with_progress(
+        &self,
+        options: &RenderOptions,
+        progress: &(dyn Fn(u32, u32) + Sync),
+    ) -> Image {
+        let cam = &self.scene.camera;
+        let (w, h) = (cam.width, cam.height);
+        let n = options.samples.clamp(1, MAX_SAMPLES);
+        let inv = 1.0 / f64::from(n);
+        let norm = 1.0 / (n * n) as f32;
+        let done = AtomicU32::new(0);
+        let mut pixels = vec![Vec3::ZERO; w as usize * h as usize];
+        let do_row = |y: usize, row: &mut [Vec3]| {
+            for (x, out) in row.iter_mut().enumerate() {
+                let mut sum = Vec3::ZERO;
+                for j in 0..n {
+                    for i in 0..n {
+                        let sx = x as f64 + (f64::from(i) + 0.5) * inv;
+                        let sy = y as f64 + (f64::from(j) + 0.5) * inv;
+                        sum += self.sample(sx, sy);
+                    }
+                }
+                *out = sum * norm;
+            }
+            let finished = done.fetch_add(1, Ordering::Relaxed) + 1;
+            progress(finished, h);
+        };
+        if w > 0 {
+            if options.parallel {
+                pixels
+                    .par_chunks_mut(w as usize)
+                    .enumerate()
+                    .for_each(|(y, row)| do_row(y, row));
+            } else {
+                pixels
+                    .chunks_mut(w as usize)
+                    .enumerate()
+                    .for_each(|(y, row)| do_row(y, row));
+            }
+        }
+        Image::from_pixels(w, h, pixels).unwrap_or_else(|| Image::new(w, h))
+    }
+}
+
+/// Slab test; the smallest of the entry and exit distances in `[t_min, t_max]`,
+/// with the outward normal of the face hit.
+fn hit_box(
+    o: DVec3,
+    d: DVec3,
+    min: DVec3,
+    max: DVec3,
+    t_min: f64,
+    t_max: f64,
+) -> Option<(f64, DVec3)> {
+    let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+    let (mut axis0, mut axis1) = (0, 0);
+    for a in 0..3 {
+        if d[a] == 0.0 {
+            if o[a] < min[a] || o[a] > max[a] {
+                return None;
+            }
+            continue;
+        }
+        let (mut ta, mut tb) = ((min[a] - o[a]) / d[a], (max[a] - o[a]) / d[a]);
+        if ta > tb {
+            core::mem::swap(&mut ta, &mut tb);
+        }
+        if ta > t0 {
+            t0 = ta;
+            axis0 = a;
+        }
+        if tb < t1 {
+            t1 = tb;
+            axis1 = a;
+        }
+    }
+    if t0 > t1 {
+        return None;
+    }
+    let face = |axis: usize, sign: f64| {
+        let mut n = DVec3::ZERO;
+        n[axis] = sign;
+        n
+    };
+    if (t_min..=t_max).contains(&t0) {
+        // Entering: the face looks against the ray.
+        Some((t0, face(axis0, -d[axis0].signum())))
+    } else if (t_min..=t_max).contains(&t1) {
+        // Leaving: the face looks along the ray.
+        Some((t1, face(axis1, d[axis1].signum())))
+    } else {
+        None
+    }
+}
+
+/// `|o + t d - c| = r` for unit `d`: `t = -b -+ sqrt(b^2 - (|o - c|^2 - r^2))`, `b = d.(o - c)`.
+fn hit_sphere(
+    o: DVec3,
+    d: DVec3,
+    c: DVec3,
+    r: f64,
+    t_min: f64,
+    t_max: f64,
+) -> Option<(f64, DVec3)> {
+    let oc = o - c;
+    let b = d.dot(oc);
+    let disc = b * b - (oc.length_squared() - r * r);
+    if disc < 0.0 {
+        return None;
+    }
+    let s = disc.sqrt();
+    let t = [-b - s, -b + s]
+        .into_iter()
+        .find(|t| (t_min..=t_max).contains(t))?;
+    Some((t, (o + d * t - c) / r))
+}
+
+/// Moller-Trumbore, two-sided, after a bounding-box test.
+fn hit_mesh(
+    o: DVec3,
+    d: DVec3,
+    min: DVec3,
+    max: DVec3,
+    triangles: &[Tri],
+    t_min: f64,
+    t_max: f64,
+) -> Option<(f64, DVec3)> {
+    hit_box(o, d, min, max, f64::NEG_INFINITY, f64::INFINITY)?;
+    let mut best: Option<(f64, DVec3)> = None;
+    let mut limit = t_max;
+    for tri in triangles {
+        let p = d.cross(tri.e2);
+        let det = tri.e1.dot(p);
+        if det == 0.0 {
+            continue;
+        }
+        let inv = 1.0 / det;
+        let s = o - tri.a;
+        let u = s.dot(p) * inv;
+        if !(0.0..=1.0).contains(&u) {
+            continue;
+        }
+        let q = s.cross(tri.e1);
+        let v = d.dot(q) * inv;
+        if v < 0.0 || u + v > 1.0 {
+            continue;
+        }
+        let t = tri.e2.dot(q) * inv;
+        if (t_min..=limit).contains(&t) {
+            limit = t;
+            best = Some((t, tri.normal));
+        }
+    }
+    best
+}
+
+/// Ray against a convex polygon (edges inclusive); either side.
+fn hit_polygon(o: DVec3, d: DVec3, m: &PMirror, t_min: f64, t_max: f64) -> Option<f64> {
+    let n = m.normal;
+    let denom = d.dot(n);
+    if denom == 0.0 {
+        return None;
+    }
+    let first = *m.vertices.first()?;
+    let t = (first - o).dot(n) / denom;
+    if !(t_min..=t_max).contains(&t) {
+        return None;
+    }
+    let p = o + d * t;
+    let k = m.vertices.len();
+    for i in 0..k {
+        let a = m.vertices[i];
+        let b = m.vertices[(i + 1) % k];
+        if (b - a).cross(p - a).dot(n) < 0.0 {
+            return None;
+        }
+    }
+    Some(t)
+}
+
+/// Traces one ray from `origin` along `direction` in `scene` (see
+/// [`Tracer::trace_ray`]). Builds a [`Tracer`] per call: for many rays, build one.
+///
+/// ```
+/// # use speculum_scene::{Scene, trace, glam::Vec3};
+/// // A floor mirror at y = 0 facing up, a red box standing on it, x in [1.5, 2.5], y in [0, 2].
+/// let scene = Scene::from_json_str(r#"{
+///   "camera": {"eye": [0, 1, 0], "target": [1, 1, 0], "up": [0, 1, 0],
+///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 4, "height": 4},
+///   "background": [0, 0, 1], "max_bounces": 2,
+///   "objects": [{"kind": "box", "center": [2, 1, 0], "half_extents": [0.5, 1, 0.5], "color": [1, 0, 0]}],
+///   "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [1, 0, 0],
+///                "half_size": [10, 10], "reflectance": [0.5, 0.5, 0.5]}] }"#, "doc.json").unwrap();
+/// // From (0, 1, 0) down-right at 45 degrees: the ray hits the floor at (1, 0, 0), goes up
+/// // along (1, 1, 0) and meets the box's face x = 1.5 at height 0.5: red, halved by the mirror.
+/// let hit = trace::trace_ray(&scene, Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.0, -1.0, 0.0));
+/// assert_eq!(hit.mirror_path, vec![0]);
+/// assert!((hit.color - Vec3::new(0.5, 0.0, 0.0)).length() < 1e-6);
+/// ```
+pub fn trace_ray(scene: &Scene, origin: Vec3, direction: Vec3) -> Traced {
+    Tracer::new(scene).trace_ray(origin, direction)
+}
+
+/// The primary ray through the centre of pixel `(px, py)` (see [`Tracer::primary_ray`]).
+pub fn primary_ray(scene: &Scene, px: u32, py: u32) -> Ray {
+    Tracer::new(scene).primary_ray(px, py)
+}
+
+/// Renders `scene` (see [`Tracer::render`]).
+pub fn render(scene: &Scene, options: &RenderOptions) -> Image {
+    Tracer::new(scene).render(options)
+}

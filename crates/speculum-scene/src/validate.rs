@@ -1,0 +1,459 @@
+//! Validation: [`SceneDesc::resolve`] checks every rule of the scene format
+//! and builds the resolved [`Scene`].
+//!
+//! Rules (each failure names the field's path):
+//!
+//! - every number finite (`1e39` overflows `f32` to infinity and is rejected);
+//! - `camera`: `target != eye`; `up` non-zero and not parallel to
+//!   `target - eye`; `0 < fov_y_deg < 180`; `0 < near < far`;
+//!   `1 <= width, height <= MAX_IMAGE_SIZE`;
+//! - colours (`background`, `color`, `reflectance`) in `[0, 1]`;
+//! - `max_bounces <= MAX_BOUNCES`;
+//! - `light` required with `"lambert"`; `direction_to_light` non-zero;
+//!   `ambient` in `[0, 1]`;
+//! - objects: the fields of their kind and no others; sizes, radii and
+//!   scales positive; mesh files that exist and parse;
+//! - mirrors: exactly one of the two forms; rectangle normal non-zero, `up`
+//!   not parallel to it, `half_size` positive; polygon planar and strictly
+//!   convex (see [`PLANARITY_TOLERANCE`](crate::PLANARITY_TOLERANCE),
+//!   [`CONVEXITY_TOLERANCE`](crate::CONVEXITY_TOLERANCE)), and accepted by
+//!   the core's `speculum::convex_polygon_plane` (so at most
+//!   `speculum::MAX_POLYGON_VERTICES` vertices) so that the planner keeps
+//!   every mirror.
+//!
+//! "Parallel" means the sine of the angle between the two vectors is at most
+//! [`PARALLEL_TOLERANCE`].
+
+use std::path::Path;
+
+use crate::error::{SceneError, fmt_num, fmt_vec};
+use crate::format::{
+    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, ScaleDesc, SceneDesc, ShadingDesc,
+};
+use crate::glam::{Vec2, Vec3};
+use crate::mesh::{Transform, load_obj};
+use crate::polygon::check_convex_polygon;
+use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape};
+
+/// The largest image width or height a scene may ask for (the largest 2D
+/// texture every wgpu adapter supports with default limits).
+pub const MAX_IMAGE_SIZE: u32 = 8192;
+
+/// The largest `max_bounces` a scene may ask for: the planner's work grows
+/// exponentially with it, and the tracer's linearly.
+pub const MAX_BOUNCES: u32 = 1024;
+
+/// Two directions count as parallel when the sine of their angle is at most this.
+pub const PARALLEL_TOLERANCE: f32 = 1e-6;
+
+type R<T> = Result<T, SceneError>;
+
+struct Ctx<'a> {
+    source: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err<T>(&self, path: impl Into<String>, message: impl Into<String>) -> R<T> {
+        Err(SceneError::invalid(self.source, path, message))
+    }
+
+    fn finite3(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
+        if v.iter().all(|c| c.is_finite()) {
+            Ok(Vec3::from_array(v))
+        } else {
+            self.err(path, format!("must be finite numbers, got {}", fmt_vec(&v)))
+        }
+    }
+
+    fn finite(&self, path: &str, v: f32) -> R<f32> {
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            self.err(path, format!("must be a finite number, got {}", fmt_num(v)))
+        }
+    }
+
+    fn color(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
+        let c = self.finite3(path, v)?;
+        if v.iter().all(|c| (0.0..=1.0).contains(c)) {
+            Ok(c)
+        } else {
+            self.err(
+                path,
+                format!("colour components must be in [0, 1], got {}", fmt_vec(&v)),
+            )
+        }
+    }
+
+    fn unit_fraction(&self, path: &str, v: f32) -> R<f32> {
+        self.finite(path, v)?;
+        if (0.0..=1.0).contains(&v) {
+            Ok(v)
+        } else {
+            self.err(path, format!("must be in [0, 1], got {}", fmt_num(v)))
+        }
+    }
+
+    fn positive3(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
+        let p = self.finite3(path, v)?;
+        if v.iter().all(|c| *c > 0.0) {
+            Ok(p)
+        } else {
+            self.err(path, format!("must be positive, got {}", fmt_vec(&v)))
+        }
+    }
+
+    fn nonzero(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
+        let p = self.finite3(path, v)?;
+        match p.try_normalize() {
+            Some(n) => Ok(n),
+            None => self.err(path, format!("must not be zero, got {}", fmt_vec(&v))),
+        }
+    }
+}
+
+/// Sine of the angle between two unit vectors.
+fn sin_angle(a: Vec3, b: Vec3) -> f32 {
+    a.cross(b).length()
+}
+
+impl SceneDesc {
+    /// Validates the description and resolves its geometry. Mesh paths are
+    /// resolved relative to `base_dir`; `source` names the scene in errors.
+    pub fn resolve(&self, source: &str, base_dir: &Path) -> Result<Scene, SceneError> {
+        let cx = Ctx { source };
+        let camera = resolve_camera(&cx, &self.camera)?;
+        let background = cx.color("background", self.background)?;
+        if self.max_bounces > MAX_BOUNCES {
+            return cx.err(
+                "max_bounces",
+                format!("must be at most {MAX_BOUNCES}, got {}", self.max_bounces),
+            );
+        }
+        let light = self
+            .light
+            .as_ref()
+            .map(|l| resolve_light(&cx, l))
+            .transpose()?;
+        let shading = match (self.shading, light) {
+            (ShadingDesc::Unlit, _) => Shading::Unlit,
+            (ShadingDesc::Lambert, Some(light)) => Shading::Lambert(light),
+            (ShadingDesc::Lambert, None) => {
+                return cx.err("light", "is required with \"lambert\" shading");
+            }
+        };
+        let objects = self
+            .objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| resolve_object(&cx, &format!("objects[{i}]"), o, base_dir))
+            .collect::<R<Vec<_>>>()?;
+        let mirrors = self
+            .mirrors
+            .iter()
+            .enumerate()
+            .map(|(i, m)| resolve_mirror(&cx, &format!("mirrors[{i}]"), m))
+            .collect::<R<Vec<_>>>()?;
+        Ok(Scene {
+            source: source.to_owned(),
+            camera,
+            background,
+            max_bounces: self.max_bounces,
+            shading,
+            objects,
+            mirrors,
+        })
+    }
+}
+
+fn resolve_camera(cx: &Ctx, c: &CameraDesc) -> R<Camera> {
+    let eye = cx.finite3("camera.eye", c.eye)?;
+    let target = cx.finite3("camera.target", c.target)?;
+    let up_unit = cx.nonzero("camera.up", c.up)?;
+    let Some(forward) = (target - eye).try_normalize() else {
+        return cx.err(
+            "camera.target",
+            format!("must differ from camera.eye, both are {}", fmt_vec(&c.eye)),
+        );
+    };
+    if sin_angle(forward, up_unit) <= PARALLEL_TOLERANCE {
+        return cx.err(
+            "camera.up",
+            format!(
+                "must not be parallel to the view direction (target - eye), got up {} and direction {}",
+                fmt_vec(&c.up),
+                fmt_vec(&forward.to_array())
+            ),
+        );
+    }
+    let fov = cx.finite("camera.fov_y_deg", c.fov_y_deg)?;
+    if !(fov > 0.0 && fov < 180.0) {
+        return cx.err(
+            "camera.fov_y_deg",
+            format!(
+                "must be between 0 and 180 degrees (exclusive), got {}",
+                fmt_num(fov)
+            ),
+        );
+    }
+    let near = cx.finite("camera.near", c.near)?;
+    let far = cx.finite("camera.far", c.far)?;
+    if near <= 0.0 {
+        return cx.err(
+            "camera.near",
+            format!("must be positive, got {}", fmt_num(near)),
+        );
+    }
+    if far <= near {
+        return cx.err(
+            "camera.far",
+            format!(
+                "must be greater than camera.near = {}, got {}",
+                fmt_num(near),
+                fmt_num(far)
+            ),
+        );
+    }
+    for (name, v) in [("camera.width", c.width), ("camera.height", c.height)] {
+        if !(1..=MAX_IMAGE_SIZE).contains(&v) {
+            return cx.err(
+                name,
+                format!("must be between 1 and {MAX_IMAGE_SIZE} pixels, got {v}"),
+            );
+        }
+    }
+    Ok(Camera {
+        eye,
+        target,
+        up: Vec3::from_array(c.up),
+        fov_y_deg: fov,
+        near,
+        far,
+        width: c.width,
+        height: c.height,
+    })
+}
+
+fn resolve_light(cx: &Ctx, l: &LightDesc) -> R<Light> {
+    Ok(Light {
+        direction_to_light: cx.nonzero("light.direction_to_light", l.direction_to_light)?,
+        ambient: cx.unit_fraction("light.ambient", l.ambient)?,
+    })
+}
+
+fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Object> {
+    let (kind_name, allowed): (&str, &[&str]) = match o.kind {
+        ObjectKind::Box => ("box", &["center", "half_extents"]),
+        ObjectKind::Sphere => ("sphere", &["center", "radius"]),
+        ObjectKind::Mesh => ("mesh", &["path", "transform"]),
+    };
+    let present = [
+        ("center", o.center.is_some()),
+        ("half_extents", o.half_extents.is_some()),
+        ("radius", o.radius.is_some()),
+        ("path", o.path.is_some()),
+        ("transform", o.transform.is_some()),
+    ];
+    for (field, is_present) in present {
+        if is_present && !allowed.contains(&field) {
+            return cx.err(
+                format!("{path}.{field}"),
+                format!(
+                    "is not a field of a {kind_name} (a {kind_name} has kind, color, {})",
+                    allowed.join(", ")
+                ),
+            );
+        }
+    }
+    let missing = |field: &str| {
+        SceneError::invalid(
+            cx.source,
+            path,
+            format!("a {kind_name} needs the field `{field}`"),
+        )
+    };
+    let color = cx.color(&format!("{path}.color"), o.color)?;
+    let shape = match o.kind {
+        ObjectKind::Box => {
+            let center = cx.finite3(
+                &format!("{path}.center"),
+                o.center.ok_or_else(|| missing("center"))?,
+            )?;
+            let half = o.half_extents.ok_or_else(|| missing("half_extents"))?;
+            let half_extents = cx.positive3(&format!("{path}.half_extents"), half)?;
+            Shape::Box {
+                center,
+                half_extents,
+            }
+        }
+        ObjectKind::Sphere => {
+            let center = cx.finite3(
+                &format!("{path}.center"),
+                o.center.ok_or_else(|| missing("center"))?,
+            )?;
+            let radius_path = format!("{path}.radius");
+            let radius = cx.finite(&radius_path, o.radius.ok_or_else(|| missing("radius"))?)?;
+            if radius <= 0.0 {
+                return cx.err(
+                    radius_path,
+                    format!("must be positive, got {}", fmt_num(radius)),
+                );
+            }
+            Shape::Sphere { center, radius }
+        }
+        ObjectKind::Mesh => {
+            let file = o.path.as_deref().ok_or_else(|| missing("path"))?;
+            let transform = resolve_transform(cx, path, o)?;
+            let resolved = base_dir.join(file);
+            let mesh = load_obj(&resolved, &transform)
+                .map_err(|m| SceneError::invalid(cx.source, format!("{path}.path"), m))?;
+            Shape::Mesh(mesh)
+        }
+    };
+    Ok(Object { color, shape })
+}
+
+fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
+    let t = o.transform.clone().unwrap_or_default();
+    let translation = match t.translation {
+        Some(v) => cx.finite3(&format!("{path}.transform.translation"), v)?,
+        None => Vec3::ZERO,
+    };
+    let rotation_deg = match t.rotation_deg {
+        Some(v) => cx.finite3(&format!("{path}.transform.rotation_deg"), v)?,
+        None => Vec3::ZERO,
+    };
+    let scale_path = format!("{path}.transform.scale");
+    let scale = match t.scale {
+        None => Vec3::ONE,
+        Some(ScaleDesc::Uniform(s)) => {
+            cx.finite(&scale_path, s)?;
+            if s <= 0.0 {
+                return cx.err(scale_path, format!("must be positive, got {}", fmt_num(s)));
+            }
+            Vec3::splat(s)
+        }
+        Some(ScaleDesc::PerAxis(v)) => cx.positive3(&scale_path, v)?,
+    };
+    Ok(Transform {
+        translation,
+        rotation_deg,
+        scale,
+    })
+}
+
+/// Every mirror of a valid scene must also pass the core's polygon check
+/// (`speculum::convex_polygon_plane`, at most `MAX_POLYGON_VERTICES`
+/// vertices), so that the planner takes every mirror and mirror indices stay
+/// the file's. Our own check is stricter on convexity, so this mostly
+/// catches too many vertices and f32 borderline cases.
+fn core_accepts(cx: &Ctx, path: &str, vertices: &[Vec3]) -> R<()> {
+    match speculum::convex_polygon_plane(vertices) {
+        Ok(_) => Ok(()),
+        Err(e) => cx.err(path, format!("{e} (the planner's polygon check)")),
+    }
+}
+
+fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
+    let reflectance = cx.color(&format!("{path}.reflectance"), m.reflectance)?;
+    let rect_fields = [
+        ("center", m.center.is_some()),
+        ("normal", m.normal.is_some()),
+        ("up", m.up.is_some()),
+        ("half_size", m.half_size.is_some()),
+    ];
+    let any_rect = rect_fields.iter().any(|(_, p)| *p);
+    match (&m.vertices, any_rect) {
+        (Some(_), true) => {
+            let field = rect_fields
+                .iter()
+                .find(|(_, p)| *p)
+                .map_or("center", |(f, _)| *f);
+            cx.err(
+                format!("{path}.{field}"),
+                "a mirror is either a rectangle (center, normal, up, half_size) or a polygon (vertices), \
+                 not both",
+            )
+        }
+        (Some(vertices), false) => {
+            let vpath = format!("{path}.vertices");
+            let mut points = Vec::with_capacity(vertices.len());
+            for (i, v) in vertices.iter().enumerate() {
+                points.push(cx.finite3(&format!("{vpath}[{i}]"), *v)?);
+            }
+            match check_convex_polygon(&points) {
+                Ok(normal) => {
+                    core_accepts(cx, &vpath, &points)?;
+                    Ok(Mirror {
+                        vertices: points,
+                        normal,
+                        reflectance,
+                    })
+                }
+                Err(problem) => {
+                    let (index, message) = problem.describe();
+                    let at = match index {
+                        Some(i) => format!("{vpath}[{i}]"),
+                        None => vpath,
+                    };
+                    cx.err(at, message)
+                }
+            }
+        }
+        (None, _) => {
+            if let Some((field, _)) = rect_fields.iter().find(|(_, p)| !*p) {
+                return cx.err(
+                    path,
+                    format!(
+                        "a rectangle mirror needs the field `{field}` (or give `vertices` for a polygon mirror)"
+                    ),
+                );
+            }
+            // All four are present here.
+            let (Some(c), Some(nrm), Some(up), Some(hs)) = (m.center, m.normal, m.up, m.half_size)
+            else {
+                return cx.err(
+                    path,
+                    "a rectangle mirror needs center, normal, up and half_size",
+                );
+            };
+            let center = cx.finite3(&format!("{path}.center"), c)?;
+            let normal = cx.nonzero(&format!("{path}.normal"), nrm)?;
+            let up_unit = cx.nonzero(&format!("{path}.up"), up)?;
+            if sin_angle(normal, up_unit) <= PARALLEL_TOLERANCE {
+                return cx.err(
+                    format!("{path}.up"),
+                    format!(
+                        "must not be parallel to the normal, got up {} and normal {}",
+                        fmt_vec(&up),
+                        fmt_vec(&nrm)
+                    ),
+                );
+            }
+            let hpath = format!("{path}.half_size");
+            if !hs.iter().all(|c| c.is_finite()) {
+                return cx.err(
+                    hpath,
+                    format!("must be finite numbers, got {}", fmt_vec(&hs)),
+                );
+            }
+            if !hs.iter().all(|c| *c > 0.0) {
+                return cx.err(hpath, format!("must be positive, got {}", fmt_vec(&hs)));
+            }
+            let Some(corners) = Mirror::rectangle_corners(
+                center,
+                normal,
+                Vec3::from_array(up),
+                Vec2::from_array(hs),
+            ) else {
+                return cx.err(path, "the rectangle's corners are not finite numbers");
+            };
+            core_accepts(cx, path, &corners)?;
+            Ok(Mirror {
+                vertices: corners.to_vec(),
+                normal,
+                reflectance,
+            })
+        }
+    }
+}

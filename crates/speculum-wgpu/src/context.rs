@@ -1,0 +1,406 @@
+//! The GPU context: instance, adapter, device and queue, created headless.
+//!
+//! ```text
+//! backend choice      Backend::Vulkan | Backend::Gl | Backend::Auto (primary native API, then GL)
+//!                     WGPU_BACKEND=vulkan|vk|gl|gles|opengl|auto overrides the default
+//! optional features   CLIP_DISTANCES, TIMESTAMP_QUERY: requested when the adapter has them
+//! errors              no adapter / no device / wgpu validation errors are GpuError values;
+//!                     nothing panics
+//! ```
+//!
+//! A context can also wrap a device that the caller already has
+//! ([`GpuContext::from_existing`]), so an engine can render mirrors with its
+//! own device.
+
+use std::sync::{Arc, Mutex};
+
+use crate::error::GpuError;
+use crate::target::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT};
+
+/// Which graphics API to run on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Backend {
+    /// The platform's primary API (Vulkan, Metal or DX12), falling back to GL.
+    #[default]
+    Auto,
+    /// Vulkan only (Mesa's lavapipe works without a GPU).
+    Vulkan,
+    /// OpenGL / GLES through EGL only (Mesa's llvmpipe works without a GPU).
+    Gl,
+}
+
+impl Backend {
+    /// The environment variable read by [`Backend::from_env`].
+    pub const ENV_VAR: &'static str = "WGPU_BACKEND";
+
+    /// Parses a backend name: `vulkan`/`vk`, `gl`/`gles`/`opengl`, or
+    /// `auto` (also the empty string). Case and surrounding spaces are
+    /// ignored.
+    ///
+    /// ```
+    /// use speculum_wgpu::Backend;
+    /// assert_eq!(Backend::parse("Vulkan").unwrap(), Backend::Vulkan);
+    /// assert_eq!(Backend::parse(" gl ").unwrap(), Backend::Gl);
+    /// assert!(Backend::parse("dx9").is_err());
+    /// ```
+    pub fn parse(name: &str) -> Result<Backend, GpuError> {
+        match name.trim().to_ascii_lowercase().as_str() {
+            "" | "auto" => Ok(Backend::Auto),
+            "vulkan" | "vk" => Ok(Backend::Vulkan),
+            "gl" | "gles" | "opengl" => Ok(Backend::Gl),
+            _ => Err(GpuError::UnknownBackend {
+                value: name.to_owned(),
+            }),
+        }
+    }
+
+    /// The backend named by `WGPU_BACKEND`, or [`Backend::Auto`] when it is
+    /// unset.
+    pub fn from_env() -> Result<Backend, GpuError> {
+        match std::env::var(Self::ENV_VAR) {
+            Ok(value) => Backend::parse(&value),
+            Err(std::env::VarError::NotPresent) => Ok(Backend::Auto),
+            Err(std::env::VarError::NotUnicode(v)) => Err(GpuError::UnknownBackend {
+                value: v.to_string_lossy().into_owned(),
+            }),
+        }
+    }
+
+    /// The name used in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Backend::Auto => "auto",
+            Backend::Vulkan => "vulkan",
+            Backend::Gl => "gl",
+        }
+    }
+
+    /// The wgpu backend sets to try, in order.
+    fn attempts(self) -> &'static [wgpu::Backends] {
+        const AUTO: [wgpu::Backends; 2] = [wgpu::Backends::PRIMARY, wgpu::Backends::GL];
+        const VULKAN: [wgpu::Backends; 1] = [wgpu::Backends::VULKAN];
+        const GL: [wgpu::Backends; 1] = [wgpu::Backends::GL];
+        match self {
+            Backend::Auto => &AUTO,
+            Backend::Vulkan => &VULKAN,
+            Backend::Gl => &GL,
+        }
+    }
+}
+
+/// How to create a [`GpuContext`].
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ContextOptions {
+    /// Which API to use.
+    pub backend: Backend,
+    /// Request `Features::CLIP_DISTANCES` when the adapter has it.
+    pub clip_distances: bool,
+    /// Request `Features::TIMESTAMP_QUERY` when the adapter has it.
+    pub timestamps: bool,
+}
+
+impl Default for ContextOptions {
+    fn default() -> Self {
+        ContextOptions {
+            backend: Backend::Auto,
+            clip_distances: true,
+            timestamps: true,
+        }
+    }
+}
+
+impl ContextOptions {
+    /// The defaults, with the backend taken from `WGPU_BACKEND`.
+    pub fn from_env() -> Result<ContextOptions, GpuError> {
+        Ok(ContextOptions {
+            backend: Backend::from_env()?,
+            ..ContextOptions::default()
+        })
+    }
+}
+
+/// What the device can do, as far as this crate cares.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Capabilities {
+    /// `Features::CLIP_DISTANCES` is enabled: passes can clip by a world
+    /// plane in the vertex shader instead of an oblique near plane.
+    pub clip_distances: bool,
+    /// `Features::TIMESTAMP_QUERY` is enabled: [`crate::GpuProfiler`] works.
+    pub timestamps: bool,
+    /// 4x multisampling of [`COLOR_FORMAT`] and [`DEPTH_STENCIL_FORMAT`].
+    pub msaa4: bool,
+    /// Largest 2D texture side.
+    pub max_texture_side: u32,
+    /// Alignment of dynamic uniform-buffer offsets.
+    pub uniform_offset_alignment: u32,
+}
+
+impl Capabilities {
+    fn of_device(device: &wgpu::Device, msaa4: bool) -> Capabilities {
+        let features = device.features();
+        let limits = device.limits();
+        Capabilities {
+            clip_distances: features.contains(wgpu::Features::CLIP_DISTANCES),
+            timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
+            msaa4,
+            max_texture_side: limits.max_texture_dimension_2d,
+            uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
+        }
+    }
+}
+
+/// A device and queue, with what they can do.
+///
+/// Cloning is cheap (wgpu handles are reference counted).
+#[derive(Debug, Clone)]
+pub struct GpuContext {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    adapter_info: Option<wgpu::AdapterInfo>,
+    capabilities: Capabilities,
+    /// Errors that reached the device's uncaptured-error handler (only for
+    /// devices this crate created; [`GpuContext::scoped`] drains it).
+    uncaptured: Arc<Mutex<Vec<String>>>,
+}
+
+impl GpuContext {
+    /// Creates a headless context, blocking until the device is ready.
+    pub fn new(options: &ContextOptions) -> Result<GpuContext, GpuError> {
+        pollster::block_on(Self::new_async(options))
+    }
+
+    /// Creates a headless context with [`ContextOptions::from_env`].
+    pub fn from_env() -> Result<GpuContext, GpuError> {
+        Self::new(&ContextOptions::from_env()?)
+    }
+
+    /// Creates a headless context.
+    pub async fn new_async(options: &ContextOptions) -> Result<GpuContext, GpuError> {
+        let mut failures = Vec::new();
+        let mut found = None;
+        for &backends in options.backend.attempts() {
+            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+            desc.backends = backends;
+            desc.flags = wgpu::InstanceFlags::from_build_config().with_env();
+            desc.backend_options = wgpu::BackendOptions::from_env_or_default();
+            let instance = wgpu::Instance::new(desc);
+            let request = wgpu::RequestAdapterOptions {
+                power_preference: wgpu::PowerPreference::HighPerformance,
+                force_fallback_adapter: false,
+                compatible_surface: None,
+                apply_limit_buckets: false,
+            };
+            match instance.request_adapter(&request).await {
+                Ok(adapter) => {
+                    found = Some(adapter);
+                    break;
+                }
+                Err(e) => failures.push(format!("{backends:?}: {e}")),
+            }
+        }
+        let Some(adapter) = found else {
+            return Err(GpuError::NoAdapter {
+                backend: options.backend.name().to_owned(),
+                details: failures.join("; "),
+            });
+        };
+
+        let available = adapter.features();
+        let mut wanted = wgpu::Features::empty();
+        if options.clip_distances {
+            wanted |= wgpu::Features::CLIP_DISTANCES;
+        }
+        if options.timestamps {
+            wanted |= wgpu::Features::TIMESTAMP_QUERY;
+        }
+        let required_features = wanted & available;
+        let device_desc = wgpu::DeviceDescriptor {
+            label: Some("speculum device"),
+            required_features,
+            required_limits: adapter.limits(),
+            experimental_features: wgpu::ExperimentalFeatures::disabled(),
+            memory_hints: wgpu::MemoryHints::Performance,
+            trace: wgpu::Trace::Off,
+        };
+        let (device, queue) =
+            adapter
+                .request_device(&device_desc)
+                .await
+                .map_err(|e| GpuError::RequestDevice {
+                    details: e.to_string(),
+                })?;
+
+        let uncaptured = Arc::new(Mutex::new(Vec::new()));
+        let sink = Arc::clone(&uncaptured);
+        // wgpu's default handler panics; this one records the error so that
+        // the next `scoped` call returns it.
+        device.on_uncaptured_error(Arc::new(move |error: wgpu::Error| {
+            if let Ok(mut list) = sink.lock() {
+                list.push(error.to_string());
+            }
+        }));
+
+        let msaa4 = adapter_supports_msaa4(&adapter);
+        Ok(GpuContext {
+            capabilities: Capabilities::of_device(&device, msaa4),
+            adapter_info: Some(adapter.get_info()),
+            device,
+            queue,
+            uncaptured,
+        })
+    }
+
+    /// Wraps a device the caller already has.
+    ///
+    /// The crate uses whatever of `CLIP_DISTANCES` and `TIMESTAMP_QUERY` the
+    /// device was created with. With `adapter`, 4x multisampling is checked
+    /// against the adapter's format features; without, it is assumed, as
+    /// WebGPU guarantees 4x for `rgba8unorm` and `depth24plus-stencil8`.
+    /// The device's uncaptured-error handler is left alone; errors of this
+    /// crate's operations are caught with error scopes.
+    pub fn from_existing(
+        device: wgpu::Device,
+        queue: wgpu::Queue,
+        adapter: Option<&wgpu::Adapter>,
+    ) -> GpuContext {
+        let msaa4 = adapter.is_none_or(adapter_supports_msaa4);
+        GpuContext {
+            capabilities: Capabilities::of_device(&device, msaa4),
+            adapter_info: adapter.map(wgpu::Adapter::get_info),
+            device,
+            queue,
+            uncaptured: Arc::new(Mutex::new(Vec::new())),
+        }
+    }
+
+    /// The device.
+    pub fn device(&self) -> &wgpu::Device {
+        &self.device
+    }
+
+    /// The queue.
+    pub fn queue(&self) -> &wgpu::Queue {
+        &self.queue
+    }
+
+    /// The adapter's description, when known.
+    pub fn adapter_info(&self) -> Option<&wgpu::AdapterInfo> {
+        self.adapter_info.as_ref()
+    }
+
+    /// One line naming the adapter and its API, for logs and reports.
+    pub fn describe(&self) -> String {
+        match &self.adapter_info {
+            Some(info) => format!(
+                "{} ({:?}, {}, driver {} {})",
+                info.name,
+                info.backend,
+                info.device_type_name(),
+                info.driver,
+                info.driver_info
+            ),
+            None => "caller-provided device".to_owned(),
+        }
+    }
+
+    /// What the device can do.
+    pub fn capabilities(&self) -> Capabilities {
+        self.capabilities
+    }
+
+    /// Runs `f` inside wgpu error scopes and returns the first error that
+    /// wgpu reported for it (validation, out of memory or internal), or one
+    /// that reached the uncaptured-error handler meanwhile.
+    pub fn scoped<T>(
+        &self,
+        operation: &'static str,
+        f: impl FnOnce(&wgpu::Device) -> T,
+    ) -> Result<T, GpuError> {
+        let oom = self.device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        let internal = self.device.push_error_scope(wgpu::ErrorFilter::Internal);
+        let validation = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let value = f(&self.device);
+        let errors = [
+            pollster::block_on(validation.pop()),
+            pollster::block_on(internal.pop()),
+            pollster::block_on(oom.pop()),
+        ];
+        if let Some(error) = errors.into_iter().flatten().next() {
+            return Err(GpuError::Wgpu {
+                operation,
+                details: error.to_string(),
+            });
+        }
+        self.take_uncaptured(operation)?;
+        Ok(value)
+    }
+
+    /// Blocks until all submitted work has finished.
+    pub fn wait_idle(&self) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map(|_| ())
+            .map_err(|e| GpuError::Readback {
+                details: e.to_string(),
+            })
+    }
+
+    fn take_uncaptured(&self, operation: &'static str) -> Result<(), GpuError> {
+        let mut list = match self.uncaptured.lock() {
+            Ok(list) => list,
+            Err(poisoned) => poisoned.into_inner(),
+        };
+        if list.is_empty() {
+            return Ok(());
+        }
+        let details = list.join("; ");
+        list.clear();
+        Err(GpuError::Wgpu { operation, details })
+    }
+}
+
+trait DeviceTypeName {
+    fn device_type_name(&self) -> &'static str;
+}
+
+impl DeviceTypeName for wgpu::AdapterInfo {
+    fn device_type_name(&self) -> &'static str {
+        match self.device_type {
+            wgpu::DeviceType::Other => "other",
+            wgpu::DeviceType::IntegratedGpu => "integrated GPU",
+            wgpu::DeviceType::DiscreteGpu => "discrete GPU",
+            wgpu::DeviceType::VirtualGpu => "virtual GPU",
+            wgpu::DeviceType::Cpu => "CPU",
+        }
+    }
+}
+
+fn adapter_supports_msaa4(adapter: &wgpu::Adapter) -> bool {
+    [COLOR_FORMAT, DEPTH_STENCIL_FORMAT].iter().all(|&format| {
+        adapter
+            .get_texture_format_features(format)
+            .flags
+            .sample_count_supported(4)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn backend_names_parse_and_unknown_names_are_errors() {
+        for (text, want) in [
+            ("auto", Backend::Auto),
+            ("", Backend::Auto),
+            ("VK", Backend::Vulkan),
+            ("vulkan", Backend::Vulkan),
+            ("gles", Backend::Gl),
+            ("OpenGL", Backend::Gl),
+        ] {
+            assert_eq!(Backend::parse(text), Ok(want), "{text:?}");
+        }
+        let err = Backend::parse("metalx").unwrap_err();
+        assert!(err.to_string().contains("\"metalx\""), "{err}");
+    }
+}

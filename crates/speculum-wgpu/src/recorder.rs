@@ -1,0 +1,215 @@
+//! Recording draws into one render pass: the primitive operations that a plan
+//! executor strings together.
+//!
+//! ```text
+//! use_pass(i)            bind pass block i (camera, projection, clip plane, shading)
+//! set_scissor(r)         restrict to a pixel rectangle (top-left origin)
+//! set_stencil_reference  the reference the stencil tests and REPLACE use
+//! draw_object(k, s)      object k with the Scene shader and draw state s
+//! draw_mirror(m, s)      mirror polygon m with the Mirror shader
+//! reset_depth(order, s)  full-screen far depth where the stencil state s passes
+//! fill_background(o, s)  the same, also writing the pass block's background colour
+//! ```
+//!
+//! Errors (a pipeline that fails to build, an index out of range) are returned
+//! from the call; wgpu validation errors of the recorded commands are reported
+//! when the frame is submitted (see [`crate::Renderer::record_frame`]).
+
+use crate::depth_order::DepthOrder;
+use crate::error::GpuError;
+use crate::gpu_scene::GpuScene;
+use crate::pipeline::{DrawState, PipelineCache, PipelineKey, ShaderKind, StencilMode};
+use crate::uniforms::UniformArray;
+
+/// A pixel rectangle, top-left origin.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PixelRect {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+}
+
+/// Draws into an open render pass.
+#[derive(Debug)]
+pub struct Recorder<'r> {
+    pub(crate) pass: wgpu::RenderPass<'r>,
+    pub(crate) pipelines: &'r mut PipelineCache,
+    pub(crate) scene: &'r GpuScene,
+    pub(crate) pass_uniforms: &'r UniformArray,
+    pub(crate) pass_bind_group: &'r wgpu::BindGroup,
+    pub(crate) samples: u32,
+    pub(crate) size: (u32, u32),
+    pub(crate) current_pass: Option<usize>,
+}
+
+impl Recorder<'_> {
+    /// Binds pass block `index` for the following draws.
+    pub fn use_pass(&mut self, index: usize) -> Result<(), GpuError> {
+        let offset = self
+            .pass_uniforms
+            .offset(index)
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: format!("pass {index}"),
+                reason: format!(
+                    "only {} pass blocks were uploaded",
+                    self.pass_uniforms.len()
+                ),
+            })?;
+        self.pass.set_bind_group(0, self.pass_bind_group, &[offset]);
+        self.current_pass = Some(index);
+        Ok(())
+    }
+
+    /// Restricts the following draws to `rect`, clamped to the target, and
+    /// returns `true`. When the clamped rectangle is empty, the scissor is
+    /// left as it was and `false` tells the caller to skip the draws meant
+    /// for it (wgpu has no empty scissor).
+    pub fn set_scissor(&mut self, rect: PixelRect) -> bool {
+        let (w, h) = self.size;
+        let x0 = rect.x.min(w);
+        let y0 = rect.y.min(h);
+        let x1 = rect.x.saturating_add(rect.width).min(w);
+        let y1 = rect.y.saturating_add(rect.height).min(h);
+        if x1 <= x0 || y1 <= y0 {
+            return false;
+        }
+        self.pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+        true
+    }
+
+    /// Resets the scissor to the whole target.
+    pub fn clear_scissor(&mut self) {
+        self.pass.set_scissor_rect(0, 0, self.size.0, self.size.1);
+    }
+
+    /// The stencil reference for the following draws.
+    pub fn set_stencil_reference(&mut self, reference: u32) {
+        self.pass.set_stencil_reference(reference);
+    }
+
+    /// The blend constant used by [`crate::BlendMode::ModulateConstant`].
+    pub fn set_blend_constant(&mut self, rgb: [f32; 3]) {
+        self.pass.set_blend_constant(wgpu::Color {
+            r: f64::from(rgb[0]),
+            g: f64::from(rgb[1]),
+            b: f64::from(rgb[2]),
+            a: 1.0,
+        });
+    }
+
+    /// Draws object `index` with the Scene shader.
+    pub fn draw_object(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {
+        if index >= self.scene.object_count() {
+            return Err(GpuError::InvalidInput {
+                what: format!("object {index}"),
+                reason: format!("the scene has {} objects", self.scene.object_count()),
+            });
+        }
+        self.draw_drawable(index, ShaderKind::Scene, state)
+    }
+
+    /// Draws mirror polygon `index` with the Mirror shader (front: its
+    /// colour, back: black).
+    pub fn draw_mirror(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {
+        if index >= self.scene.mirror_count() {
+            return Err(GpuError::InvalidInput {
+                what: format!("mirror {index}"),
+                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
+            });
+        }
+        self.draw_drawable(self.scene.object_count() + index, ShaderKind::Mirror, state)
+    }
+
+    /// Writes the far depth of `order` over the scissor rectangle where
+    /// `stencil` passes (with the current stencil reference).
+    pub fn reset_depth(
+        &mut self,
+        order: DepthOrder,
+        stencil: Option<StencilMode>,
+    ) -> Result<(), GpuError> {
+        self.full_screen(order, DrawState::depth_reset(stencil))
+    }
+
+    /// Like [`Recorder::reset_depth`], and also writes the current pass
+    /// block's background colour: a reflection pass starts from its
+    /// background inside its mirror.
+    pub fn fill_background(
+        &mut self,
+        order: DepthOrder,
+        stencil: Option<StencilMode>,
+    ) -> Result<(), GpuError> {
+        let state = DrawState {
+            color_write: true,
+            ..DrawState::depth_reset(stencil)
+        };
+        self.full_screen(order, state)
+    }
+
+    fn full_screen(&mut self, order: DepthOrder, state: DrawState) -> Result<(), GpuError> {
+        let key = PipelineKey {
+            shader: ShaderKind::DepthReset(order),
+            state,
+            samples: self.samples,
+        };
+        let pipeline = self.pipelines.get(&key)?;
+        self.require_pass()?;
+        self.pass.set_pipeline(&pipeline);
+        // The object group is part of the layout; any block will do.
+        self.pass
+            .set_bind_group(1, &self.scene.color_bind_group, &[0]);
+        self.pass.draw(0..3, 0..1);
+        Ok(())
+    }
+
+    fn require_pass(&self) -> Result<(), GpuError> {
+        self.current_pass.map(|_| ()).ok_or(GpuError::InvalidInput {
+            what: "recorder".into(),
+            reason: "use_pass must be called before drawing".into(),
+        })
+    }
+
+    fn draw_drawable(
+        &mut self,
+        drawable: usize,
+        shader: ShaderKind,
+        state: &DrawState,
+    ) -> Result<(), GpuError> {
+        self.require_pass()?;
+        let key = PipelineKey {
+            shader,
+            state: *state,
+            samples: self.samples,
+        };
+        let pipeline = self.pipelines.get(&key)?;
+        let (Some(range), Some(offset)) = (
+            self.scene.range(drawable),
+            self.scene.colors.offset(drawable),
+        ) else {
+            return Err(GpuError::InvalidInput {
+                what: format!("drawable {drawable}"),
+                reason: "not in the uploaded scene".into(),
+            });
+        };
+        if range.index_count == 0 {
+            return Ok(());
+        }
+        self.pass.set_pipeline(&pipeline);
+        self.pass
+            .set_bind_group(1, &self.scene.color_bind_group, &[offset]);
+        self.pass
+            .set_vertex_buffer(0, self.scene.vertices.slice(..));
+        self.pass
+            .set_index_buffer(self.scene.indices.slice(..), wgpu::IndexFormat::Uint32);
+        self.pass.draw_indexed(
+            range.first_index..range.first_index + range.index_count,
+            range.base_vertex,
+            0..1,
+        );
+        Ok(())
+    }
+}

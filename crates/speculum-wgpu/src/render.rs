@@ -1,0 +1,268 @@
+//! Rendering a scene file's scene: plan, upload, execute a technique, read
+//! back. The entry point of `speculum render`.
+//!
+//! ```text
+//! 1 scene (width/height overridden, fov kept) -> plan (ZeroToOne, scene near/far,
+//!   max_bounces overridden, default budgets)
+//! 2 one pass block per plan pass: the pass's view; its oblique projection
+//!   (ClipMethod::ObliqueNearPlane) or the camera's projection with the mirror plane
+//!   as a hardware clip distance (ClipMethod::ClipDistances); pass 0 is the camera
+//! 3 objects and mirror polygons uploaded once
+//! 4 the technique draws the plan (see `stencil`, `texture`, `background`)
+//! 5 the RGBA8 image is read back: round(clamp(c) * 255), no sRGB
+//! ```
+
+use speculum::DepthRange;
+use speculum::glam::Vec4;
+use speculum::plan::Plan;
+use speculum_scene::{PlanOptions, Scene};
+
+use crate::context::GpuContext;
+use crate::depth_order::DepthOrder;
+use crate::error::GpuError;
+use crate::profiler::PassTiming;
+use crate::renderer::{LoadMode, Renderer};
+use crate::scene_adapter::SceneDrawables;
+use crate::target::{Image, RenderTarget};
+use crate::uniforms::PassUniforms;
+
+/// How mirrors are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Technique {
+    /// Recursive stencil masking (depth-count scheme), one render target.
+    #[default]
+    Stencil,
+    /// Each reflection rendered into its own texture and projected onto its
+    /// mirror, children first.
+    Texture,
+    /// The lecture's background-fill technique: only for one level of
+    /// non-overlapping mirrors.
+    Background,
+}
+
+impl Technique {
+    /// The name used in messages and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Technique::Stencil => "stencil",
+            Technique::Texture => "texture",
+            Technique::Background => "background",
+        }
+    }
+}
+
+/// How reflected geometry is clipped at the mirror plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ClipMethod {
+    /// Lengyel's oblique near plane (the plan's projections): works everywhere.
+    #[default]
+    ObliqueNearPlane,
+    /// A hardware clip distance with the camera's projection; needs
+    /// `Features::CLIP_DISTANCES`.
+    ClipDistances,
+}
+
+/// What [`render_scene`] does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// The technique.
+    pub technique: Technique,
+    /// Image width, overriding the scene's (the vertical fov is kept).
+    pub width: Option<u32>,
+    /// Image height, overriding the scene's.
+    pub height: Option<u32>,
+    /// Overrides the scene's `max_bounces`.
+    pub max_bounces: Option<u32>,
+    /// Samples per pixel: 1 or 4.
+    pub msaa: u32,
+    /// Clipping at the mirror plane.
+    pub clip: ClipMethod,
+    /// Cull each pass's objects to its portal frustum.
+    pub cull: bool,
+    /// Restrict each pass to its scissor rectangle.
+    pub scissor: bool,
+    /// Collect GPU timings (where the adapter has timestamp queries).
+    pub profile: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            technique: Technique::Stencil,
+            width: None,
+            height: None,
+            max_bounces: None,
+            msaa: 1,
+            clip: ClipMethod::ObliqueNearPlane,
+            cull: true,
+            scissor: true,
+            profile: false,
+        }
+    }
+}
+
+/// A rendered image and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderOutput {
+    /// RGBA8, rows top to bottom.
+    pub image: Image,
+    /// GPU times (empty unless profiling on an adapter with timestamps).
+    pub timings: Vec<PassTiming>,
+    /// Passes in the plan, the camera's included.
+    pub passes: usize,
+}
+
+/// Everything a technique needs to draw one frame.
+pub(crate) struct Frame<'a> {
+    pub(crate) plan: &'a Plan,
+    pub(crate) drawables: &'a SceneDrawables,
+    pub(crate) depth: DepthOrder,
+    pub(crate) clip_distances: bool,
+    pub(crate) cull: bool,
+    pub(crate) scissor: bool,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+}
+
+/// Renders `scene` with `options` on `ctx`.
+///
+/// # Errors
+///
+/// Every failure is a [`GpuError`]: a bad size or sample count, clip
+/// distances on an adapter without them, a technique that does not apply to
+/// the scene, a planner error, or a wgpu error.
+///
+/// ```
+/// use speculum_scene::Scene;
+/// use speculum_wgpu::{GpuContext, RenderOptions, render_scene};
+/// let Ok(ctx) = GpuContext::from_env() else { return };
+/// let scene = Scene::from_json_str(r#"{
+///   "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 16, "height": 16},
+///   "background": [0, 0, 1], "max_bounces": 1,
+///   "objects": [{"kind": "box", "center": [0, 0, 0], "half_extents": [0.5, 0.5, 0.5],
+///                "color": [1, 0, 0]}] }"#, "doc.json").unwrap();
+/// let out = render_scene(&ctx, &scene, &RenderOptions::default()).unwrap();
+/// assert_eq!(out.image.pixel(8, 8), Some([255, 0, 0, 255]));
+/// assert_eq!(out.image.pixel(0, 0), Some([0, 0, 255, 255]));
+/// assert_eq!(out.passes, 1);
+/// ```
+pub fn render_scene(
+    ctx: &GpuContext,
+    scene: &Scene,
+    options: &RenderOptions,
+) -> Result<RenderOutput, GpuError> {
+    let mut renderer = Renderer::new(ctx)?;
+    render_scene_with(&mut renderer, scene, options)
+}
+
+/// [`render_scene`] with a renderer that keeps its pipelines between frames
+/// (for repeated frames, as in benchmarks).
+pub fn render_scene_with(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    options: &RenderOptions,
+) -> Result<RenderOutput, GpuError> {
+    let ctx = renderer.context().clone();
+    if options.msaa != 1 && options.msaa != 4 {
+        return Err(GpuError::UnsupportedMsaa {
+            samples: options.msaa,
+        });
+    }
+    let clip_distances = options.clip == ClipMethod::ClipDistances;
+    if clip_distances && !ctx.capabilities().clip_distances {
+        return Err(GpuError::MissingFeature {
+            feature: "CLIP_DISTANCES",
+            adapter: ctx.describe(),
+            alternative: "use the oblique near plane (ClipMethod::ObliqueNearPlane) instead",
+        });
+    }
+    let mut scene = scene.clone();
+    if let Some(w) = options.width {
+        scene.camera.width = w;
+    }
+    if let Some(h) = options.height {
+        scene.camera.height = h;
+    }
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let max = ctx.capabilities().max_texture_side;
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(GpuError::InvalidSize { width, height, max });
+    }
+    let plan = scene
+        .plan(&PlanOptions {
+            depth_range: DepthRange::ZeroToOne,
+            infinite_far: false,
+            max_bounces: options.max_bounces,
+            ..PlanOptions::default()
+        })
+        .map_err(|e| GpuError::Plan {
+            details: e.to_string(),
+        })?;
+    let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
+    let drawables = SceneDrawables::new(&scene, &eyes, height)?;
+    let camera_projection = plan.camera().projection;
+    let passes: Vec<PassUniforms> = plan
+        .passes()
+        .iter()
+        .map(|pass| {
+            let clip_plane: Option<Vec4> = pass.clip_plane.map(|p| p.to_vec4());
+            let projection = if clip_distances && pass.parent.is_some() {
+                camera_projection
+            } else {
+                pass.projection
+            };
+            PassUniforms::new(pass.view, projection, clip_plane, &drawables.shading)
+                .with_background(drawables.background)
+        })
+        .collect();
+    let frame = Frame {
+        plan: &plan,
+        drawables: &drawables,
+        depth: DepthOrder::Standard,
+        clip_distances,
+        cull: options.cull,
+        scissor: options.scissor,
+        width,
+        height,
+    };
+    renderer.clear_timings();
+    let image = match options.technique {
+        Technique::Stencil => {
+            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
+            let mirrors: Vec<_> = drawables
+                .mirrors
+                .iter()
+                .cloned()
+                .chain(drawables.mirrors.iter().map(|m| crate::DrawObject {
+                    mesh: m.mesh.clone(),
+                    color: [0.0; 3],
+                }))
+                .collect();
+            let gpu_scene = renderer.upload_scene(&drawables.objects, &mirrors)?;
+            renderer.record_frame(
+                &target,
+                &gpu_scene,
+                &passes,
+                LoadMode::Clear {
+                    background: drawables.background,
+                    depth: frame.depth,
+                },
+                options.profile.then_some("stencil frame"),
+                |rec| crate::stencil::record(&frame, rec),
+            )?;
+            target.read_image(&ctx)?
+        }
+        Technique::Texture | Technique::Background => {
+            return Err(GpuError::TechniqueNotApplicable {
+                technique: options.technique.name(),
+                reason: "not built in this version of speculum-wgpu; use `stencil`".into(),
+            });
+        }
+    };
+    Ok(RenderOutput {
+        image,
+        timings: renderer.last_timings().to_vec(),
+        passes: plan.passes().len(),
+    })
+}

@@ -1,0 +1,360 @@
+//! Offscreen render targets and reading them back.
+//!
+//! ```text
+//! colour          Rgba8Unorm, linear: a component c is stored as round(clamp(c, 0, 1) * 255),
+//!                 no sRGB encoding
+//! MSAA            1 or 4 samples; with 4, a single-sample resolve texture receives the
+//!                 average at the end of each render pass and is what is read back
+//! depth-stencil   Depth24PlusStencil8, same sample count as the colour
+//! readback        rows padded to wgpu::COPY_BYTES_PER_ROW_ALIGNMENT (256) bytes in the
+//!                 buffer, unpadded in the Image; row 0 is the top of the image
+//! ```
+
+use std::sync::mpsc;
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::uniforms::align_up;
+
+/// The colour format of every target.
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
+/// The depth-stencil format of every target (8 stencil bits).
+pub const DEPTH_STENCIL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
+
+/// An RGBA8 image, rows top to bottom, 4 bytes per pixel.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Image {
+    width: u32,
+    height: u32,
+    rgba: Vec<u8>,
+}
+
+impl Image {
+    /// An image from tightly packed RGBA bytes; `None` when the length is not
+    /// `width * height * 4`.
+    ///
+    /// ```
+    /// use speculum_wgpu::Image;
+    /// let img = Image::from_rgba(2, 1, vec![255, 0, 0, 255, 0, 0, 255, 255]).unwrap();
+    /// assert_eq!(img.pixel(1, 0), Some([0, 0, 255, 255]));
+    /// assert_eq!(img.to_rgb(), vec![255, 0, 0, 0, 0, 255]);
+    /// assert!(Image::from_rgba(2, 2, vec![0; 4]).is_none());
+    /// ```
+    pub fn from_rgba(width: u32, height: u32, rgba: Vec<u8>) -> Option<Image> {
+        let expected = (width as usize)
+            .checked_mul(height as usize)?
+            .checked_mul(4)?;
+        (rgba.len() == expected).then_some(Image {
+            width,
+            height,
+            rgba,
+        })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// The RGBA bytes.
+    pub fn rgba(&self) -> &[u8] {
+        &self.rgba
+    }
+
+    /// The RGBA bytes, owned.
+    pub fn into_rgba(self) -> Vec<u8> {
+        self.rgba
+    }
+
+    /// Pixel `(x, y)`, `(0, 0)` the top-left; `None` outside the image.
+    pub fn pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
+        if x >= self.width || y >= self.height {
+            return None;
+        }
+        let at = (y as usize * self.width as usize + x as usize) * 4;
+        self.rgba.get(at..at + 4).map(|p| [p[0], p[1], p[2], p[3]])
+    }
+
+    /// The RGB bytes (alpha dropped), as written to an 8-bit RGB PNG.
+    pub fn to_rgb(&self) -> Vec<u8> {
+        self.rgba
+            .chunks_exact(4)
+            .flat_map(|p| [p[0], p[1], p[2]])
+            .collect()
+    }
+}
+
+/// Bytes per row in a readback buffer: `width * 4` rounded up to 256.
+pub fn padded_bytes_per_row(width: u32) -> u32 {
+    align_up(
+        u64::from(width) * 4,
+        u64::from(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT),
+    ) as u32
+}
+
+/// Drops the padding at the end of each row.
+fn unpad_rows(padded: &[u8], width: u32, height: u32) -> Vec<u8> {
+    let row = width as usize * 4;
+    let stride = padded_bytes_per_row(width) as usize;
+    let mut out = Vec::with_capacity(row * height as usize);
+    for r in 0..height as usize {
+        out.extend_from_slice(&padded[r * stride..r * stride + row]);
+    }
+    out
+}
+
+/// A colour target (with its resolve texture when multisampled) and a
+/// depth-stencil target of the same size.
+#[derive(Debug)]
+pub struct RenderTarget {
+    width: u32,
+    height: u32,
+    samples: u32,
+    color: wgpu::Texture,
+    color_view: wgpu::TextureView,
+    resolve: Option<(wgpu::Texture, wgpu::TextureView)>,
+    depth_stencil_view: wgpu::TextureView,
+}
+
+impl RenderTarget {
+    /// Creates the textures. `samples` is 1 or 4.
+    pub fn new(
+        ctx: &GpuContext,
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> Result<RenderTarget, GpuError> {
+        let caps = ctx.capabilities();
+        let max = caps.max_texture_side;
+        if width == 0 || height == 0 || width > max || height > max {
+            return Err(GpuError::InvalidSize { width, height, max });
+        }
+        if !(samples == 1 || samples == 4 && caps.msaa4) {
+            return Err(GpuError::UnsupportedMsaa { samples });
+        }
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        ctx.scoped("create render target", |device| {
+            let texture = |label, format, samples, usage| {
+                let t = device.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size,
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                });
+                let v = t.create_view(&wgpu::TextureViewDescriptor {
+                    label: Some(label),
+                    ..Default::default()
+                });
+                (t, v)
+            };
+            let readable = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+            let (color, color_view) = if samples == 1 {
+                texture("speculum colour target", COLOR_FORMAT, 1, readable)
+            } else {
+                texture(
+                    "speculum multisampled colour target",
+                    COLOR_FORMAT,
+                    samples,
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                )
+            };
+            let resolve = (samples > 1)
+                .then(|| texture("speculum resolved colour target", COLOR_FORMAT, 1, readable));
+            let (_depth, depth_stencil_view) = texture(
+                "speculum depth-stencil target",
+                DEPTH_STENCIL_FORMAT,
+                samples,
+                wgpu::TextureUsages::RENDER_ATTACHMENT,
+            );
+            RenderTarget {
+                width,
+                height,
+                samples,
+                color,
+                color_view,
+                resolve,
+                depth_stencil_view,
+            }
+        })
+    }
+
+    /// Width in pixels.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+
+    /// Height in pixels.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+
+    /// Samples per pixel.
+    pub fn samples(&self) -> u32 {
+        self.samples
+    }
+
+    /// The colour attachment for a render pass: the multisampled view with
+    /// its resolve target, or the single-sample view.
+    pub fn color_attachment(
+        &self,
+        load: wgpu::LoadOp<wgpu::Color>,
+    ) -> wgpu::RenderPassColorAttachment<'_> {
+        wgpu::RenderPassColorAttachment {
+            view: &self.color_view,
+            depth_slice: None,
+            resolve_target: self.resolve.as_ref().map(|(_, v)| v),
+            ops: wgpu::Operations {
+                load,
+                // The multisampled texture must keep its samples between the
+                // passes of one frame; the resolve target gets the average.
+                store: wgpu::StoreOp::Store,
+            },
+        }
+    }
+
+    /// The depth-stencil attachment for a render pass.
+    pub fn depth_stencil_attachment(
+        &self,
+        depth_load: wgpu::LoadOp<f32>,
+        stencil_load: wgpu::LoadOp<u32>,
+    ) -> wgpu::RenderPassDepthStencilAttachment<'_> {
+        wgpu::RenderPassDepthStencilAttachment {
+            view: &self.depth_stencil_view,
+            depth_ops: Some(wgpu::Operations {
+                load: depth_load,
+                store: wgpu::StoreOp::Store,
+            }),
+            stencil_ops: Some(wgpu::Operations {
+                load: stencil_load,
+                store: wgpu::StoreOp::Store,
+            }),
+        }
+    }
+
+    /// The single-sample texture holding the final colour.
+    pub fn resolved_texture(&self) -> &wgpu::Texture {
+        self.resolve.as_ref().map_or(&self.color, |(t, _)| t)
+    }
+
+    /// Copies the colour back to the CPU, waiting for the GPU.
+    pub fn read_image(&self, ctx: &GpuContext) -> Result<Image, GpuError> {
+        let stride = padded_bytes_per_row(self.width);
+        let size = u64::from(stride) * u64::from(self.height);
+        let buffer = ctx.scoped("copy image to readback buffer", |device| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("speculum readback buffer"),
+                size,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            });
+            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("speculum readback encoder"),
+            });
+            encoder.copy_texture_to_buffer(
+                wgpu::TexelCopyTextureInfo {
+                    texture: self.resolved_texture(),
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                wgpu::TexelCopyBufferInfo {
+                    buffer: &buffer,
+                    layout: wgpu::TexelCopyBufferLayout {
+                        offset: 0,
+                        bytes_per_row: Some(stride),
+                        rows_per_image: Some(self.height),
+                    },
+                },
+                wgpu::Extent3d {
+                    width: self.width,
+                    height: self.height,
+                    depth_or_array_layers: 1,
+                },
+            );
+            ctx.queue().submit([encoder.finish()]);
+            buffer
+        })?;
+        let padded = read_buffer(ctx, &buffer)?;
+        Image::from_rgba(
+            self.width,
+            self.height,
+            unpad_rows(&padded, self.width, self.height),
+        )
+        .ok_or_else(|| GpuError::Readback {
+            details: "readback buffer has the wrong size".into(),
+        })
+    }
+}
+
+/// Maps a `MAP_READ` buffer, waits for it and copies its bytes out.
+pub(crate) fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
+    let (sender, receiver) = mpsc::channel();
+    buffer.map_async(wgpu::MapMode::Read, .., move |result| {
+        // The receiver outlives the poll below; a failed send only means it
+        // was dropped early, and the recv below reports that.
+        let _ = sender.send(result);
+    });
+    ctx.wait_idle()?;
+    receiver
+        .recv()
+        .map_err(|_| GpuError::Readback {
+            details: "the map callback never ran".into(),
+        })?
+        .map_err(|e| GpuError::Readback {
+            details: e.to_string(),
+        })?;
+    let bytes = {
+        let view = buffer
+            .get_mapped_range(..)
+            .map_err(|e| GpuError::Readback {
+                details: e.to_string(),
+            })?;
+        view.to_vec()
+    };
+    buffer.unmap();
+    Ok(bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rows_are_padded_to_256_bytes() {
+        assert_eq!(padded_bytes_per_row(1), 256);
+        assert_eq!(padded_bytes_per_row(64), 256);
+        assert_eq!(padded_bytes_per_row(65), 512);
+        assert_eq!(padded_bytes_per_row(256), 1024);
+    }
+
+    #[test]
+    fn unpadding_keeps_each_row_and_drops_the_tail() {
+        // 3x2 image: 12 bytes of pixels per row, 256 per padded row. Pixel
+        // bytes hold (row * 100 + byte index), padding holds 0xEE.
+        let (w, h) = (3u32, 2u32);
+        let mut padded = vec![0xEEu8; 512];
+        for r in 0..2usize {
+            for b in 0..12usize {
+                padded[r * 256 + b] = (r * 100 + b) as u8;
+            }
+        }
+        let out = unpad_rows(&padded, w, h);
+        let want: Vec<u8> = (0..2usize)
+            .flat_map(|r| (0..12usize).map(move |b| (r * 100 + b) as u8))
+            .collect();
+        assert_eq!(out, want);
+    }
+}

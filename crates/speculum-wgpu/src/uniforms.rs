@@ -1,0 +1,197 @@
+//! Uniform data: one block per pass (camera, clip plane, shading) and one per
+//! drawable (colours), packed at the device's dynamic-offset alignment.
+//!
+//! ```text
+//! group 0 binding 0   PassUniforms    dynamic offset = pass index * stride
+//! group 1 binding 0   ObjectUniforms  dynamic offset = drawable index * stride
+//! stride = round_up(size_of block, min_uniform_buffer_offset_alignment)
+//! ```
+
+use speculum::glam::{Mat4, Vec4};
+
+use crate::context::GpuContext;
+use crate::error::GpuError;
+use crate::shading::Shading;
+
+/// The per-pass block, laid out as `PassUniforms` in `scene.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct PassUniforms {
+    /// World to view, column-major.
+    pub view: [[f32; 4]; 4],
+    /// View to clip (z / w in [0, 1]), column-major.
+    pub projection: [[f32; 4]; 4],
+    /// World-space clip plane `(n, d)`, kept side positive.
+    pub clip_plane: [f32; 4],
+    /// Direction to the light in xyz, ambient in w.
+    pub light: [f32; 4],
+    /// x: 0 unlit, 1 lambert.
+    pub mode: [u32; 4],
+    /// Linear RGB of pixels that show nothing, in xyz; written by the
+    /// region fill ([`crate::Recorder::fill_background`]).
+    pub background: [f32; 4],
+}
+
+impl PassUniforms {
+    /// The clip plane that keeps everything: `dot((0,0,0,1), (p, 1)) = 1 > 0`.
+    pub const NO_CLIP: Vec4 = Vec4::new(0.0, 0.0, 0.0, 1.0);
+
+    /// The block for one pass. `clip_plane` is the world-space plane
+    /// `(n, d)` whose positive side is kept; it takes effect only in
+    /// pipelines built with clip distances.
+    pub fn new(view: Mat4, projection: Mat4, clip_plane: Option<Vec4>, shading: &Shading) -> Self {
+        let (light, mode) = match *shading {
+            Shading::Unlit => ([0.0, 1.0, 0.0, 1.0], 0),
+            Shading::Lambert {
+                direction_to_light,
+                ambient,
+            } => (direction_to_light.extend(ambient).to_array(), 1),
+        };
+        PassUniforms {
+            view: view.to_cols_array_2d(),
+            projection: projection.to_cols_array_2d(),
+            clip_plane: clip_plane.unwrap_or(Self::NO_CLIP).to_array(),
+            light,
+            mode: [mode, 0, 0, 0],
+            background: [0.0, 0.0, 0.0, 1.0],
+        }
+    }
+
+    /// The same block with `background` as the colour of the region fill.
+    pub fn with_background(mut self, background: [f32; 3]) -> Self {
+        self.background = [background[0], background[1], background[2], 1.0];
+        self
+    }
+}
+
+/// The per-drawable block, laid out as `ObjectUniforms` in `scene.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
+pub struct ObjectUniforms {
+    /// Front colour, linear RGB in xyz.
+    pub color: [f32; 4],
+    /// Back-face colour (mirror shader only).
+    pub back_color: [f32; 4],
+}
+
+impl ObjectUniforms {
+    /// A drawable with `color` in front and black behind.
+    pub fn new(color: [f32; 3]) -> Self {
+        ObjectUniforms {
+            color: [color[0], color[1], color[2], 1.0],
+            back_color: [0.0, 0.0, 0.0, 1.0],
+        }
+    }
+}
+
+/// `value` rounded up to a multiple of `alignment` (a power of two, as wgpu
+/// guarantees for its alignments).
+pub(crate) fn align_up(value: u64, alignment: u64) -> u64 {
+    value.div_ceil(alignment) * alignment
+}
+
+/// An array of uniform blocks in one buffer, each at an aligned offset.
+#[derive(Debug)]
+pub struct UniformArray {
+    buffer: wgpu::Buffer,
+    stride: u64,
+    count: usize,
+    block_size: u64,
+}
+
+impl UniformArray {
+    /// Uploads `blocks`, one per stride.
+    pub fn new<T: bytemuck::Pod>(
+        ctx: &GpuContext,
+        label: &'static str,
+        blocks: &[T],
+    ) -> Result<UniformArray, GpuError> {
+        let block_size = core::mem::size_of::<T>() as u64;
+        let stride = align_up(
+            block_size,
+            u64::from(ctx.capabilities().uniform_offset_alignment.max(1)),
+        );
+        // A buffer of at least one stride, so an empty array still binds.
+        let count = blocks.len();
+        let mut bytes = vec![0u8; (stride * count.max(1) as u64) as usize];
+        for (i, block) in blocks.iter().enumerate() {
+            let at = i * stride as usize;
+            bytes[at..at + block_size as usize].copy_from_slice(bytemuck::bytes_of(block));
+        }
+        let buffer = ctx.scoped("create uniform buffer", |device| {
+            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: bytes.len() as u64,
+                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            ctx.queue().write_buffer(&buffer, 0, &bytes);
+            buffer
+        })?;
+        Ok(UniformArray {
+            buffer,
+            stride,
+            count,
+            block_size,
+        })
+    }
+
+    /// Number of blocks.
+    pub fn len(&self) -> usize {
+        self.count
+    }
+
+    /// Whether there are no blocks.
+    pub fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The dynamic offset of block `index`, or `None` past the end.
+    pub fn offset(&self, index: usize) -> Option<u32> {
+        (index < self.count)
+            .then(|| u32::try_from(index as u64 * self.stride).ok())
+            .flatten()
+    }
+
+    /// A bind group exposing one block at a time (dynamic offset).
+    pub(crate) fn bind_group(
+        &self,
+        device: &wgpu::Device,
+        layout: &wgpu::BindGroupLayout,
+        label: &'static str,
+    ) -> wgpu::BindGroup {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
+                    buffer: &self.buffer,
+                    offset: 0,
+                    size: wgpu::BufferSize::new(self.block_size),
+                }),
+            }],
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn blocks_match_the_wgsl_layout_sizes() {
+        // WGSL uniform layout: two mat4x4<f32> (64 bytes each) then four
+        // 16-byte vectors = 192 bytes; ObjectUniforms is two vec4 = 32 bytes.
+        assert_eq!(core::mem::size_of::<PassUniforms>(), 192);
+        assert_eq!(core::mem::size_of::<ObjectUniforms>(), 32);
+    }
+
+    #[test]
+    fn align_up_rounds_to_the_next_multiple() {
+        assert_eq!(align_up(176, 256), 256);
+        assert_eq!(align_up(256, 256), 256);
+        assert_eq!(align_up(257, 256), 512);
+        assert_eq!(align_up(0, 256), 0);
+    }
+}

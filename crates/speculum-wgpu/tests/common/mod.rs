@@ -1,0 +1,138 @@
+//! Shared helpers of the GPU image tests: hand-written camera matrices (kept
+//! independent of the library and of the core) and failure images.
+
+#![allow(dead_code)]
+
+pub mod reference;
+
+use speculum::glam::{Mat4, Vec3};
+use speculum_wgpu::Image;
+
+/// Vertical field of view of every test camera: 60 degrees, so
+/// f = 1 / tan(30 deg) = sqrt(3).
+pub const F: f32 = 1.732_050_8;
+
+/// A view that looks down -z from `eye` (no rotation): view = translate(-eye).
+pub fn view_from(eye: Vec3) -> Mat4 {
+    Mat4::from_translation(-eye)
+}
+
+/// Perspective, right-handed, z / w in [0, 1] (near -> 0, far -> 1):
+///
+/// ```text
+/// [ f/a 0  0            0             ]
+/// [ 0   f  0            0             ]
+/// [ 0   0  far/(n-far)  n*far/(n-far) ]
+/// [ 0   0  -1           0             ]
+/// ```
+pub fn perspective_zero_to_one(aspect: f32, near: f32, far: f32) -> Mat4 {
+    Mat4::from_cols_array(&[
+        F / aspect,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        F,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        far / (near - far),
+        -1.0,
+        0.0,
+        0.0,
+        near * far / (near - far),
+        0.0,
+    ])
+}
+
+/// Perspective with reversed depth (near -> 1, far -> 0): the depth row is
+/// (0, 0, n/(far-n), far*n/(far-n)); at z = -n it gives n / n = 1, at
+/// z = -far it gives 0.
+pub fn perspective_reversed(aspect: f32, near: f32, far: f32) -> Mat4 {
+    Mat4::from_cols_array(&[
+        F / aspect,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        F,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        near / (far - near),
+        -1.0,
+        0.0,
+        0.0,
+        far * near / (far - near),
+        0.0,
+    ])
+}
+
+/// round(clamp(c) * 255), as the scene format writes a component.
+pub fn level(c: f32) -> u8 {
+    (c.clamp(0.0, 1.0) * 255.0).round() as u8
+}
+
+/// RGB levels of a linear colour.
+pub fn levels(c: [f32; 3]) -> [u8; 3] {
+    c.map(level)
+}
+
+/// Whether each component of `got` is within `tolerance` levels of `want`.
+pub fn close(got: [u8; 4], want: [u8; 3], tolerance: u8) -> bool {
+    (0..3).all(|i| got[i].abs_diff(want[i]) <= tolerance)
+}
+
+/// Writes `image` to target/test-output/NAME-actual.png (for a failing test).
+pub fn save_actual(name: &str, image: &Image) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/test-output");
+    if std::fs::create_dir_all(&dir).is_err() {
+        return;
+    }
+    let path = dir.join(format!("{name}-actual.png"));
+    let Ok(file) = std::fs::File::create(&path) else {
+        return;
+    };
+    let mut encoder =
+        png::Encoder::new(std::io::BufWriter::new(file), image.width(), image.height());
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    if let Ok(mut writer) = encoder.write_header() {
+        let _ = writer.write_image_data(&image.to_rgb());
+    }
+    eprintln!("wrote {}", path.display());
+}
+
+/// Checks every pixel with `expect(x, y) -> Some((rgb, tolerance))` (None:
+/// not checked); on failure saves the image and panics listing the first
+/// mismatches.
+pub fn check_pixels(
+    name: &str,
+    image: &Image,
+    expect: impl Fn(u32, u32) -> Option<([u8; 3], u8)>,
+) -> usize {
+    let mut checked = 0;
+    let mut bad = Vec::new();
+    for y in 0..image.height() {
+        for x in 0..image.width() {
+            if let Some((want, tol)) = expect(x, y) {
+                checked += 1;
+                let got = image.pixel(x, y).unwrap();
+                if !close(got, want, tol) {
+                    bad.push(format!("({x},{y}) got {:?} want {want:?}", &got[..3]));
+                }
+            }
+        }
+    }
+    if !bad.is_empty() {
+        save_actual(name, image);
+        panic!(
+            "{name}: {} of {checked} pixels differ, first: {:?}",
+            bad.len(),
+            &bad[..bad.len().min(8)]
+        );
+    }
+    checked
+}

@@ -1,0 +1,168 @@
+//! Depth conventions, view matrices and perspective projections.
+//!
+//! Right-handed view space: the camera looks down `-z`, `+y` is up, `+x` is
+//! right. Clip space `(x, y, z, w)` with `w = -z_view`; after the divide,
+//! `x, y` run from -1 (left, bottom) to +1 (right, top) and depth runs as the
+//! [`DepthRange`] says:
+//!
+//! ```text
+//! DepthRange      near -> far      APIs
+//! NegOneToOne     -1  ->  1        OpenGL (default), WebGL
+//! ZeroToOne        0  ->  1        WebGPU, Vulkan, Direct3D, Metal
+//! ReverseZ         1  ->  0        any 0..1 API with reversed depth (test GREATER)
+//! ```
+//!
+//! The perspective matrix, rows, with `f = 1 / tan(fov_y / 2)`, `a = aspect`,
+//! `n`, `F` the near and far distances:
+//!
+//! ```text
+//! | f/a  0   0   0 |      NegOneToOne: A = (F + n)/(n - F)   B = 2 F n/(n - F)   (infinite: A = -1, B = -2n)
+//! | 0    f   0   0 |      ZeroToOne:   A = F/(n - F)         B = F n/(n - F)     (infinite: A = -1, B = -n)
+//! | 0    0   A   B |      ReverseZ:    A = n/(F - n)         B = F n/(F - n)     (infinite: A =  0, B =  n)
+//! | 0    0  -1   0 |
+//! ```
+
+use glam::{Mat4, Vec3, Vec4};
+
+use crate::math::tan;
+
+/// The range clip-space depth maps to after the perspective divide.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub enum DepthRange {
+    /// OpenGL: near -> -1, far -> +1.
+    NegOneToOne,
+    /// WebGPU, Vulkan, Direct3D, Metal: near -> 0, far -> 1.
+    #[default]
+    ZeroToOne,
+    /// Reversed 0..1 depth: near -> 1, far -> 0.
+    ReverseZ,
+}
+
+impl DepthRange {
+    /// Normalised device depth of the near plane.
+    ///
+    /// ```
+    /// use speculum::DepthRange;
+    /// assert_eq!(DepthRange::NegOneToOne.near_ndc(), -1.0);
+    /// assert_eq!(DepthRange::ReverseZ.near_ndc(), 1.0);
+    /// ```
+    pub fn near_ndc(self) -> f32 {
+        match self {
+            DepthRange::NegOneToOne => -1.0,
+            DepthRange::ZeroToOne => 0.0,
+            DepthRange::ReverseZ => 1.0,
+        }
+    }
+
+    /// Normalised device depth of the far plane.
+    ///
+    /// ```
+    /// use speculum::DepthRange;
+    /// assert_eq!(DepthRange::ZeroToOne.far_ndc(), 1.0);
+    /// assert_eq!(DepthRange::ReverseZ.far_ndc(), 0.0);
+    /// ```
+    pub fn far_ndc(self) -> f32 {
+        match self {
+            DepthRange::NegOneToOne | DepthRange::ZeroToOne => 1.0,
+            DepthRange::ReverseZ => 0.0,
+        }
+    }
+}
+
+/// The right-handed view matrix of a camera at `eye` looking at `target`.
+///
+/// ```text
+/// f = normalize(target - eye),  s = normalize(f x up),  u = s x f
+/// rows: (s, -s.eye), (u, -u.eye), (-f, f.eye), (0, 0, 0, 1)
+/// ```
+///
+/// `None` when `eye == target`, `up` is parallel to the view direction, or
+/// anything is non-finite. `up` need not be orthogonal to the view direction.
+///
+/// ```
+/// use speculum::{look_at, glam::Vec3};
+/// let view = look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
+/// // The target lies 5 units down -z in view space.
+/// assert_eq!(view.transform_point3(Vec3::ZERO), Vec3::new(0.0, 0.0, -5.0));
+/// assert!(look_at(Vec3::ZERO, Vec3::Y, Vec3::Y).is_none());
+/// ```
+pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
+    if !(eye.is_finite() && target.is_finite() && up.is_finite()) {
+        return None;
+    }
+    let f = (target - eye).try_normalize()?;
+    let s = f.cross(up.try_normalize()?);
+    if !(s.length_squared() > 1e-10) {
+        return None;
+    }
+    let s = s.try_normalize()?;
+    let u = s.cross(f);
+    Some(Mat4::from_cols(
+        Vec4::new(s.x, u.x, -f.x, 0.0),
+        Vec4::new(s.y, u.y, -f.y, 0.0),
+        Vec4::new(s.z, u.z, -f.z, 0.0),
+        Vec4::new(-s.dot(eye), -u.dot(eye), f.dot(eye), 1.0),
+    ))
+}
+
+/// A right-handed perspective projection with a finite far plane for the
+/// given depth convention (see the module table). `None` unless
+/// `0 < fov_y < pi`, `aspect > 0` and `0 < near < far`, all finite.
+///
+/// ```
+/// use speculum::{perspective, DepthRange, glam::Vec3};
+/// let p = perspective(1.0, 1.5, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+/// let near = p.project_point3(Vec3::new(0.0, 0.0, -0.1));
+/// let far = p.project_point3(Vec3::new(0.0, 0.0, -100.0));
+/// assert!(near.z.abs() < 1e-6 && (far.z - 1.0).abs() < 1e-6);
+/// ```
+pub fn perspective(fov_y: f32, aspect: f32, near: f32, far: f32, depth: DepthRange) -> Option<Mat4> {
+    if !(far.is_finite() && far > near) {
+        return None;
+    }
+    let (a, b) = match depth {
+        DepthRange::NegOneToOne => ((far + near) / (near - far), 2.0 * far * near / (near - far)),
+        DepthRange::ZeroToOne => (far / (near - far), far * near / (near - far)),
+        DepthRange::ReverseZ => (near / (far - near), far * near / (far - near)),
+    };
+    build(fov_y, aspect, near, a, b)
+}
+
+/// A right-handed perspective projection with the far plane at infinity.
+/// `None` unless `0 < fov_y < pi`, `aspect > 0` and `near > 0`, all finite.
+///
+/// ```
+/// use speculum::{perspective_infinite, DepthRange, glam::Vec3};
+/// let p = perspective_infinite(1.0, 1.0, 0.5, DepthRange::ReverseZ).unwrap();
+/// assert!((p.project_point3(Vec3::new(0.0, 0.0, -0.5)).z - 1.0).abs() < 1e-6);
+/// assert!(p.project_point3(Vec3::new(0.0, 0.0, -1e6)).z < 1e-6);
+/// ```
+pub fn perspective_infinite(fov_y: f32, aspect: f32, near: f32, depth: DepthRange) -> Option<Mat4> {
+    let (a, b) = match depth {
+        DepthRange::NegOneToOne => (-1.0, -2.0 * near),
+        DepthRange::ZeroToOne => (-1.0, -near),
+        DepthRange::ReverseZ => (0.0, near),
+    };
+    build(fov_y, aspect, near, a, b)
+}
+
+fn build(fov_y: f32, aspect: f32, near: f32, a: f32, b: f32) -> Option<Mat4> {
+    let valid = fov_y.is_finite()
+        && fov_y > 0.0
+        && fov_y < core::f32::consts::PI
+        && aspect.is_finite()
+        && aspect > 0.0
+        && near.is_finite()
+        && near > 0.0;
+    if !valid {
+        return None;
+    }
+    let f = 1.0 / tan(0.5 * fov_y);
+    let m = Mat4::from_cols(
+        Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, f, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, a, -1.0),
+        Vec4::new(0.0, 0.0, b, 0.0),
+    );
+    m.is_finite().then_some(m)
+}

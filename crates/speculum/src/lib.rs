@@ -1,0 +1,109 @@
+//! # speculum
+//!
+//! The math of real-time planar mirrors, as renderers draw them: by
+//! rendering the scene again from a reflected viewpoint, masked to the
+//! mirror, clipped at its plane, recursively.
+//!
+//! - [`Plane`], [`reflection_matrix`], [`reflected_view`]: the mirrored camera.
+//! - [`oblique_near_plane`]: Lengyel's oblique near plane for each
+//!   [`DepthRange`]; [`clip_distance_plane`] for hardware clip distances.
+//! - [`PortalFrustum`]: culling to what is visible through a mirror.
+//! - [`scissor_rect`], [`screen_polygon`]: a mirror's pixels, clipped in
+//!   homogeneous space.
+//! - [`projective_texture_matrix`]: the projected-texture technique.
+//! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
+//!   reflection passes up to n bounces.
+//!
+//! ## Conventions
+//!
+//! ```text
+//! handedness    right-handed world and view space; the camera looks down -z, +y up
+//! vectors       column vectors, x' = M x; matrices column-major (glam)
+//! angles        radians
+//! planes        dot(n, x) + d = 0, unit n, front (reflecting) side where n points
+//! pixels        origin top-left, x right, y down
+//! ```
+//!
+//! Depth conventions, which every function that depends on one takes
+//! explicitly:
+//!
+//! | [`DepthRange`] | near -> far (NDC) | APIs |
+//! |---|---|---|
+//! | `NegOneToOne` | -1 -> 1 | OpenGL, WebGL |
+//! | `ZeroToOne` | 0 -> 1 | WebGPU, Vulkan, Direct3D, Metal |
+//! | `ReverseZ` | 1 -> 0 | reversed 0..1 depth (compare GREATER) |
+//!
+//! ## Quick example
+//!
+//! ```
+//! use speculum::{DepthRange, Plane, look_at, mirror_clip_plane, oblique_near_plane,
+//!                perspective, reflected_view, glam::Vec3};
+//!
+//! let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::new(0.0, 0.3, 0.0), Vec3::Y).unwrap();
+//! let proj = perspective(60f32.to_radians(), 4.0 / 3.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+//! let floor = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+//!
+//! // The camera that sees what the floor mirror shows, clipped at the floor.
+//! let mirrored = reflected_view(view, &floor);
+//! let clip = mirror_clip_plane(mirrored, &floor).unwrap();
+//! let proj_clipped = oblique_near_plane(proj, clip, DepthRange::ZeroToOne).unwrap();
+//! // Draw the scene with proj_clipped * mirrored, front faces flipped,
+//! // masked to the floor's pixels.
+//! # let _ = proj_clipped;
+//! ```
+//!
+//! ## Feature flags
+//!
+//! - `std` (default): use the standard library's float functions; implies `alloc`.
+//! - `libm`: use `libm` for float functions, for `no_std` targets
+//!   (`default-features = false, features = ["libm"]`).
+//! - `alloc`: the [`plan`] module, which allocates its pass tree.
+//!
+//! One of `std` and `libm` must be enabled.
+//!
+//! ## Errors
+//!
+//! Nothing here panics on input. Constructors return `Option` (degenerate or
+//! non-finite input has no answer); operations that can fail for several
+//! reasons return a `Result` with a small error enum.
+
+#![no_std]
+#![deny(missing_docs)]
+
+#[cfg(not(any(feature = "std", feature = "libm")))]
+compile_error!("speculum needs one of the features `std` or `libm` for its float functions");
+
+#[cfg(feature = "alloc")]
+extern crate alloc;
+#[cfg(feature = "std")]
+extern crate std;
+
+pub use glam;
+
+mod camera;
+mod magnify;
+mod math;
+mod oblique;
+mod plane;
+mod polygon;
+mod portal_frustum;
+mod projective_texture;
+mod reflection;
+mod scissor;
+mod view;
+
+#[cfg(feature = "alloc")]
+pub mod plan;
+
+pub use camera::{DepthRange, look_at, perspective, perspective_infinite};
+pub use magnify::magnified_reflected_view;
+pub use oblique::{ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane};
+pub use plane::Plane;
+pub use polygon::{
+    CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError, convex_polygon_plane,
+};
+pub use portal_frustum::{Containment, MAX_FRUSTUM_PLANES, PortalFrustum};
+pub use projective_texture::{TextureOrigin, projective_texture_matrix, projective_texture_matrix_rect};
+pub use reflection::{reflect_plane, reflect_point, reflect_vector, reflection_affine, reflection_chain, reflection_matrix};
+pub use scissor::{MAX_CLIPPED_VERTICES, ScissorRect, ScreenPolygon, rect_of_points, scissor_rect, screen_polygon};
+pub use view::{flips_winding, reflected_eye, reflected_view, reflected_view_proper};

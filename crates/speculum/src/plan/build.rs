@@ -1,0 +1,275 @@
+//! Best-first construction of the pass tree.
+
+use alloc::collections::BinaryHeap;
+use alloc::vec;
+use alloc::vec::Vec;
+use core::cmp::Ordering;
+
+use glam::{Vec2, Vec3};
+
+use super::region::{clip_convex, pixel_centers_covered};
+use super::{Budgets, Camera, Mirror, Pass, Plan, PlanError, Pruned};
+use crate::scissor::screen_polygon_clipped;
+use crate::{
+    PortalFrustum, ScissorRect, flips_winding, mirror_clip_plane, oblique_near_plane, rect_of_points,
+    reflect_point, reflection_matrix,
+};
+
+/// A pass before its final id is known.
+struct Node {
+    pass: Pass,
+    /// Index of the parent in the emitted list.
+    parent: Option<usize>,
+    /// Planes a child inherits (reflected through its mirror).
+    inherit: PortalFrustum,
+}
+
+struct Candidate {
+    value: f32,
+    seq: usize,
+    node: Node,
+}
+
+impl PartialEq for Candidate {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Candidate {}
+impl PartialOrd for Candidate {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Candidate {
+    fn cmp(&self, other: &Self) -> Ordering {
+        // Larger value first; among equals, the earlier generated first.
+        self.value
+            .total_cmp(&other.value)
+            .then_with(|| other.seq.cmp(&self.seq))
+    }
+}
+
+/// Plans the reflection passes for `camera` and `mirrors` up to
+/// `max_bounces` reflections (see the [module docs](super)).
+///
+/// # Errors
+///
+/// [`PlanError::StencilBits`] when the plan is deeper than
+/// `budgets.stencil_bits` can count, [`PlanError::InvalidBudget`] for a
+/// zero pass budget or a non-finite weight budget.
+pub fn plan(camera: &Camera, mirrors: &[Mirror], max_bounces: usize, budgets: &Budgets) -> Result<Plan, PlanError> {
+    if budgets.max_passes == 0 || !budgets.min_weight.is_finite() {
+        return Err(PlanError::InvalidBudget);
+    }
+    let vp = camera.viewport;
+    let size = vp.as_vec2();
+    let view_proj = camera.projection * camera.view;
+    let full = PortalFrustum::from_view_projection(view_proj, camera.depth_range, true);
+    let sides = PortalFrustum::from_view_projection(view_proj, camera.depth_range, false);
+    let (Some(full), Some(sides)) = (full, sides) else {
+        // A projection with no view volume: only the camera pass, drawing nothing.
+        return Err(PlanError::InvalidBudget);
+    };
+    let root = Node {
+        pass: Pass {
+            id: 0,
+            parent: None,
+            children: Vec::new(),
+            mirror_path: Vec::new(),
+            eye: camera.eye(),
+            view: camera.view,
+            projection: camera.projection,
+            clip_plane: None,
+            flips_winding: false,
+            region: vec![Vec2::ZERO, Vec2::new(size.x, 0.0), size, Vec2::new(0.0, size.y)],
+            pixels: vp.x as u64 * vp.y as u64,
+            scissor: ScissorRect::full(vp),
+            stencil_ref: 0,
+            weight: Vec3::ONE,
+            frustum: full,
+        },
+        parent: None,
+        inherit: sides,
+    };
+
+    let mut pruned = Pruned::default();
+    let mut heap = BinaryHeap::new();
+    let mut seq = 0;
+    heap.push(Candidate {
+        value: f32::INFINITY,
+        seq,
+        node: root,
+    });
+    let mut emitted: Vec<Node> = Vec::new();
+    while let Some(Candidate { node, .. }) = heap.pop() {
+        if emitted.len() >= budgets.max_passes {
+            pruned.budget += 1 + heap.len();
+            break;
+        }
+        let index = emitted.len();
+        if node.pass.depth() < max_bounces {
+            for (mi, mirror) in mirrors.iter().enumerate() {
+                if node.pass.mirror() == Some(mi) {
+                    continue;
+                }
+                match child(camera, &node, index, mi, mirror, budgets) {
+                    Ok((value, child)) => {
+                        seq += 1;
+                        heap.push(Candidate {
+                            value,
+                            seq,
+                            node: child,
+                        });
+                    }
+                    Err(reason) => reason.count(&mut pruned),
+                }
+            }
+        }
+        emitted.push(node);
+    }
+
+    let passes = depth_first(emitted);
+    let max_depth = passes.iter().map(Pass::depth).max().unwrap_or(0) as u32;
+    let stencil_bits = u32::BITS - max_depth.leading_zeros();
+    if stencil_bits > budgets.stencil_bits {
+        return Err(PlanError::StencilBits {
+            needed: stencil_bits,
+            available: budgets.stencil_bits,
+        });
+    }
+    Ok(Plan {
+        passes,
+        pruned,
+        stencil_bits,
+        camera: *camera,
+    })
+}
+
+enum Reason {
+    BackFacing,
+    TooDim,
+    OutsideParent,
+    TooSmall,
+}
+
+impl Reason {
+    fn count(self, pruned: &mut Pruned) {
+        match self {
+            Reason::BackFacing => pruned.back_facing += 1,
+            Reason::TooDim => pruned.too_dim += 1,
+            Reason::OutsideParent => pruned.outside_parent += 1,
+            Reason::TooSmall => pruned.too_small += 1,
+        }
+    }
+}
+
+/// The child of `parent` through mirror `mi`, or why there is none.
+fn child(
+    camera: &Camera,
+    parent: &Node,
+    parent_index: usize,
+    mi: usize,
+    mirror: &Mirror,
+    budgets: &Budgets,
+) -> Result<(f32, Node), Reason> {
+    let p = &parent.pass;
+    let plane = mirror.plane();
+    let facing = plane.signed_distance(p.eye);
+    if !(facing > 1e-6 * (1.0 + p.eye.length())) {
+        return Err(Reason::BackFacing);
+    }
+    let weight = p.weight * mirror.reflectance();
+    if !(weight.max_element() >= budgets.min_weight) {
+        return Err(Reason::TooDim);
+    }
+    // Mirror `mi` as drawn in the parent's pass: clipped to the front of the
+    // parent's mirror, projected with the parent's camera, inside its region.
+    let screen = screen_polygon_clipped(
+        mirror.vertices(),
+        camera.projection * p.view,
+        camera.viewport,
+        p.clip_plane.map(|c| c.to_vec4()),
+    )
+    .ok_or(Reason::OutsideParent)?;
+    let region = clip_convex(screen.points(), &p.region);
+    if region.is_empty() {
+        return Err(Reason::OutsideParent);
+    }
+    let pixels = pixel_centers_covered(&region, u64::MAX);
+    if pixels < budgets.min_pixels {
+        return Err(Reason::TooSmall);
+    }
+    let scissor = rect_of_points(&region, camera.viewport).ok_or(Reason::OutsideParent)?;
+    let view = p.view * reflection_matrix(plane);
+    let eye = reflect_point(plane, p.eye);
+    let projection = mirror_clip_plane(view, plane)
+        .and_then(|c| oblique_near_plane(camera.projection, c, camera.depth_range).ok())
+        .ok_or(Reason::BackFacing)?;
+    let portal = PortalFrustum::new(eye, mirror.vertices()).ok_or(Reason::BackFacing)?;
+    let frustum = portal.intersect(&parent.inherit.reflected(plane));
+    let mut mirror_path = p.mirror_path.clone();
+    mirror_path.push(mi);
+    let depth = mirror_path.len();
+    let value = weight.max_element() * pixels as f32;
+    Ok((
+        value,
+        Node {
+            pass: Pass {
+                id: 0,
+                parent: None,
+                children: Vec::new(),
+                mirror_path,
+                eye,
+                view,
+                projection,
+                clip_plane: Some(*plane),
+                flips_winding: flips_winding(depth),
+                region,
+                pixels,
+                scissor,
+                stencil_ref: depth as u32,
+                weight,
+                frustum,
+            },
+            parent: Some(parent_index),
+            inherit: frustum,
+        },
+    ))
+}
+
+/// Orders the emitted nodes depth-first (children by mirror index) and
+/// fills in ids, parents and children.
+fn depth_first(emitted: Vec<Node>) -> Vec<Pass> {
+    let n = emitted.len();
+    let mut kids: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (i, node) in emitted.iter().enumerate() {
+        if let Some(p) = node.parent {
+            kids[p].push(i);
+        }
+    }
+    for k in &mut kids {
+        k.sort_by_key(|&i| emitted[i].pass.mirror());
+    }
+    let mut order = Vec::with_capacity(n);
+    let mut stack = vec![0usize];
+    while let Some(i) = stack.pop() {
+        order.push(i);
+        stack.extend(kids[i].iter().rev());
+    }
+    let mut new_id = vec![0usize; n];
+    for (new, &old) in order.iter().enumerate() {
+        new_id[old] = new;
+    }
+    let mut slots: Vec<Option<Node>> = emitted.into_iter().map(Some).collect();
+    let mut passes = Vec::with_capacity(n);
+    for &old in &order {
+        let Some(node) = slots[old].take() else { continue };
+        let mut pass = node.pass;
+        pass.id = new_id[old];
+        pass.parent = node.parent.map(|p| new_id[p]);
+        pass.children = kids[old].iter().map(|&k| new_id[k]).collect();
+        passes.push(pass);
+    }
+    passes
+}

@@ -1,0 +1,337 @@
+//! The interreflection planner: which reflection passes a renderer must draw.
+//!
+//! The lecture's recursion, made explicit: render the scene reflected in
+//! `A`; inside it, the scene reflected in `B` as seen in `A`, clipped to the
+//! intersection of `A` and `B` on screen; and so on up to `n` bounces. The
+//! planner walks that tree once, on the CPU, and returns only the passes
+//! that can change a pixel, so that a renderer executes a flat list.
+//!
+//! ```text
+//! path [a, b]       seen in mirror a, then in mirror b as it appears in a
+//! view              V R_a R_b                   virtual eye  R_b (R_a e)
+//! projection        P with its near plane on b (oblique, per DepthRange)
+//! winding           flipped when the depth (path length) is odd
+//! region            b's polygon, clipped to a's front side, projected with P V R_a
+//!                   (clipped in homogeneous space), intersected with a's region
+//! weight            reflectance_a * reflectance_b (per channel)
+//! stencil_ref       the depth (the depth-count stencil scheme), needing
+//!                   ceil(log2(max depth + 1)) bits
+//! ```
+//!
+//! A candidate child is pruned, and counted under the first reason that
+//! applies, when
+//!
+//! 1. `back_facing`: its mirror does not face the parent's virtual eye (or is
+//!    seen edge-on, so no oblique projection exists);
+//! 2. `too_dim`: the largest channel of its weight is below
+//!    [`Budgets::min_weight`];
+//! 3. `outside_parent`: its region is empty;
+//! 4. `too_small`: its region covers fewer than [`Budgets::min_pixels`] pixel
+//!    centres;
+//! 5. `budget`: it did not make the [`Budgets::max_passes`] most valuable
+//!    passes (value = largest weight channel x pixel centres covered; value
+//!    never grows down a path, so the kept passes form a tree). Only the
+//!    candidates that were generated are counted, not their descendants.
+//!
+//! A mirror is never its own child: a planar mirror seen in itself always
+//! faces away, and these are not counted.
+//!
+//! The defaults prune nothing that changes a pixel of an 8-bit image: a
+//! pass dimmer than half a level (0.5 / 255) rounds to the black the
+//! renderer draws in its place, a pass that covers no pixel centre colours
+//! no pixel. Only the pass budget (255, which also keeps the depth within 8
+//! stencil bits) can drop visible passes, and the plan says how many.
+//!
+//! Planning is best-first: the cost grows with the passes emitted (each
+//! one generates at most `k - 1` candidates), not with the `k (k-1)^(n-1)`
+//! paths it could have explored.
+//!
+//! ```
+//! use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
+//! use speculum::plan::{plan, Budgets, Camera, Mirror};
+//!
+//! let view = look_at(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), Vec3::Y).unwrap();
+//! let proj = perspective(1.2, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+//! let camera = Camera::new(view, proj, UVec2::new(64, 64), DepthRange::ZeroToOne).unwrap();
+//! // Two facing mirrors, at z = -2 (facing +z) and z = 2 (facing -z).
+//! let front = Mirror::new(vec![Vec3::new(-2.0, -1.0, -2.0), Vec3::new(2.0, -1.0, -2.0),
+//!                              Vec3::new(2.0, 3.0, -2.0), Vec3::new(-2.0, 3.0, -2.0)],
+//!                         Vec3::splat(0.9)).unwrap();
+//! let back = Mirror::new(vec![Vec3::new(2.0, -1.0, 2.0), Vec3::new(-2.0, -1.0, 2.0),
+//!                             Vec3::new(-2.0, 3.0, 2.0), Vec3::new(2.0, 3.0, 2.0)],
+//!                        Vec3::splat(0.9)).unwrap();
+//! let p = plan(&camera, &[front, back], 3, &Budgets::default()).unwrap();
+//! // The camera sees only the front mirror: paths [0], [0, 1], [0, 1, 0].
+//! let paths: Vec<_> = p.passes().iter().map(|pass| pass.mirror_path.clone()).collect();
+//! assert_eq!(paths, vec![vec![], vec![0], vec![0, 1], vec![0, 1, 0]]);
+//! assert_eq!(p.stencil_bits(), 2);
+//! ```
+
+mod build;
+mod region;
+
+use alloc::vec::Vec;
+use core::fmt;
+
+use glam::{Mat4, UVec2, Vec2, Vec3};
+
+use crate::{DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane};
+
+pub use build::plan;
+pub use region::{clip_convex, pixel_centers_covered, polygon_area};
+
+/// The main camera of a plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Camera {
+    /// World to view (right-handed, looking down -z).
+    pub view: Mat4,
+    /// The camera's perspective projection (not oblique), in `depth_range`.
+    pub projection: Mat4,
+    /// Image size in pixels.
+    pub viewport: UVec2,
+    /// The depth convention of `projection` and of the passes' projections.
+    pub depth_range: DepthRange,
+    eye: Vec3,
+}
+
+impl Camera {
+    /// A camera; `None` when `view` is singular or non-finite, `projection`
+    /// is non-finite, or the viewport is empty.
+    pub fn new(view: Mat4, projection: Mat4, viewport: UVec2, depth_range: DepthRange) -> Option<Camera> {
+        let det = view.determinant();
+        if !(det.is_finite() && det != 0.0 && projection.is_finite() && viewport.x > 0 && viewport.y > 0) {
+            return None;
+        }
+        let eye = view.inverse().transform_point3(Vec3::ZERO);
+        eye.is_finite().then_some(Camera {
+            view,
+            projection,
+            viewport,
+            depth_range,
+            eye,
+        })
+    }
+
+    /// The eye position in world space.
+    pub fn eye(&self) -> Vec3 {
+        self.eye
+    }
+}
+
+/// A one-sided planar mirror: a convex polygon, reflecting on the side from
+/// which its vertices run counter-clockwise.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Mirror {
+    vertices: Vec<Vec3>,
+    plane: Plane,
+    reflectance: Vec3,
+}
+
+impl Mirror {
+    /// A mirror from its vertices (checked by
+    /// [`convex_polygon_plane`](crate::convex_polygon_plane)) and its
+    /// reflectance per channel.
+    ///
+    /// # Errors
+    ///
+    /// The polygon's [`PolygonError`].
+    pub fn new(vertices: Vec<Vec3>, reflectance: Vec3) -> Result<Mirror, PolygonError> {
+        let plane = convex_polygon_plane(&vertices)?;
+        Ok(Mirror {
+            vertices,
+            plane,
+            reflectance,
+        })
+    }
+
+    /// The vertices, counter-clockwise seen from the front.
+    pub fn vertices(&self) -> &[Vec3] {
+        &self.vertices
+    }
+
+    /// The plane, front side reflecting.
+    pub fn plane(&self) -> &Plane {
+        &self.plane
+    }
+
+    /// Reflectance per channel.
+    pub fn reflectance(&self) -> Vec3 {
+        self.reflectance
+    }
+}
+
+/// Limits on the plan.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Budgets {
+    /// The most passes, the camera's own included (default 256: 255
+    /// reflection passes, at most 255 deep, which fits 8 stencil bits).
+    pub max_passes: usize,
+    /// The fewest pixel centres a pass's region must cover (default 1).
+    pub min_pixels: u64,
+    /// The smallest largest-channel weight a pass may have (default 0.5 / 255).
+    pub min_weight: f32,
+    /// Stencil bits available (default 8).
+    pub stencil_bits: u32,
+}
+
+impl Default for Budgets {
+    fn default() -> Budgets {
+        Budgets {
+            max_passes: 256,
+            min_pixels: 1,
+            min_weight: 0.5 / 255.0,
+            stencil_bits: 8,
+        }
+    }
+}
+
+/// One pass of a plan: the scene drawn through a mirror path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pass {
+    /// Index in [`Plan::passes`]; passes are in depth-first order, parents first.
+    pub id: usize,
+    /// The pass this one is seen in; `None` for pass 0, the camera itself.
+    pub parent: Option<usize>,
+    /// The passes seen in this one, by mirror index.
+    pub children: Vec<usize>,
+    /// Mirror indices from the camera outwards.
+    pub mirror_path: Vec<usize>,
+    /// The virtual eye in world space.
+    pub eye: Vec3,
+    /// `V R_a R_b ...`: world to the pass's view space.
+    pub view: Mat4,
+    /// The camera's projection with its near plane on the last mirror
+    /// (oblique); the camera's projection for pass 0.
+    pub projection: Mat4,
+    /// The last mirror's world plane, kept side positive (for clip distances).
+    pub clip_plane: Option<Plane>,
+    /// Whether front faces wind the other way (odd depth).
+    pub flips_winding: bool,
+    /// The pixels this pass may colour: a convex polygon in pixel coordinates.
+    pub region: Vec<Vec2>,
+    /// Pixel centres inside `region`.
+    pub pixels: u64,
+    /// The conservative pixel rectangle around `region`.
+    pub scissor: ScissorRect,
+    /// Stencil value of the pass's pixels in the depth-count scheme (its depth).
+    pub stencil_ref: u32,
+    /// Product of the reflectances along the path.
+    pub weight: Vec3,
+    /// World-space volume whose objects can appear in this pass (conservative).
+    pub frustum: PortalFrustum,
+}
+
+impl Pass {
+    /// The number of reflections (`mirror_path.len()`).
+    pub fn depth(&self) -> usize {
+        self.mirror_path.len()
+    }
+
+    /// The last mirror of the path.
+    pub fn mirror(&self) -> Option<usize> {
+        self.mirror_path.last().copied()
+    }
+}
+
+/// How many candidate passes were pruned, by reason (see the module docs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Pruned {
+    /// Mirror faces away from (or is edge-on to) the parent's virtual eye.
+    pub back_facing: usize,
+    /// Region empty after clipping to the parent's.
+    pub outside_parent: usize,
+    /// Fewer pixel centres than the budget.
+    pub too_small: usize,
+    /// Weight below the budget.
+    pub too_dim: usize,
+    /// Past the pass budget.
+    pub budget: usize,
+}
+
+impl Pruned {
+    /// The total.
+    pub fn total(&self) -> usize {
+        self.back_facing + self.outside_parent + self.too_small + self.too_dim + self.budget
+    }
+}
+
+/// A plan: the passes, what was pruned, and the stencil bits needed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    passes: Vec<Pass>,
+    pruned: Pruned,
+    stencil_bits: u32,
+    camera: Camera,
+}
+
+impl Plan {
+    /// The passes, depth-first, pass 0 the camera.
+    pub fn passes(&self) -> &[Pass] {
+        &self.passes
+    }
+
+    /// Pruned candidates by reason.
+    pub fn pruned(&self) -> Pruned {
+        self.pruned
+    }
+
+    /// Stencil bits the depth-count scheme needs: `ceil(log2(max depth + 1))`.
+    pub fn stencil_bits(&self) -> u32 {
+        self.stencil_bits
+    }
+
+    /// The deepest pass's depth.
+    pub fn max_depth(&self) -> usize {
+        self.passes.iter().map(Pass::depth).max().unwrap_or(0)
+    }
+
+    /// The camera planned for.
+    pub fn camera(&self) -> &Camera {
+        &self.camera
+    }
+
+    /// The deepest pass whose region contains the pixel-space point `p`
+    /// (following the tree from the camera), i.e. the pass whose image shows
+    /// at that point.
+    pub fn deepest_pass_at(&self, p: Vec2) -> &Pass {
+        let mut pass = &self.passes[0];
+        'descend: loop {
+            for &c in &pass.children {
+                if region::contains(&self.passes[c].region, p) {
+                    pass = &self.passes[c];
+                    continue 'descend;
+                }
+            }
+            return pass;
+        }
+    }
+}
+
+/// Why no plan could be made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlanError {
+    /// The plan needs more stencil bits than [`Budgets::stencil_bits`].
+    StencilBits {
+        /// Bits the plan needs.
+        needed: u32,
+        /// Bits available.
+        available: u32,
+    },
+    /// A budget is out of range (`max_passes` 0, or `min_weight` not finite).
+    InvalidBudget,
+}
+
+impl fmt::Display for PlanError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            PlanError::StencilBits { needed, available } => write!(
+                f,
+                "the plan needs {needed} stencil bits but {available} are available; \
+                 lower max_bounces or max_passes"
+            ),
+            PlanError::InvalidBudget => write!(f, "max_passes must be at least 1 and min_weight finite"),
+        }
+    }
+}
+
+impl core::error::Error for PlanError {}

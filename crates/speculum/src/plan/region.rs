@@ -1,0 +1,151 @@
+//! Convex pixel-space regions: intersection, area, and pixel-centre counts.
+//!
+//! ```text
+//! polygons are convex, in pixel coordinates (top-left origin, y down), either winding
+//! clip_convex(a, b)       Sutherland-Hodgman: a clipped by each edge of b
+//! pixel centres           (x + 0.5, y + 0.5) for integer x, y, counted row by row
+//! ```
+
+use alloc::vec::Vec;
+
+use glam::Vec2;
+
+use crate::math::{ceil, floor};
+
+/// Twice the signed area (positive for counter-clockwise in a y-up frame,
+/// i.e. clockwise on screen).
+fn signed_area2(poly: &[Vec2]) -> f32 {
+    let mut a = 0.0;
+    for (i, p) in poly.iter().enumerate() {
+        let q = poly[(i + 1) % poly.len()];
+        a += p.x * q.y - q.x * p.y;
+    }
+    a
+}
+
+/// The area of a polygon in square pixels.
+///
+/// ```
+/// use speculum::plan::polygon_area;
+/// use speculum::glam::Vec2;
+/// let square = [Vec2::ZERO, Vec2::new(2.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(0.0, 2.0)];
+/// assert_eq!(polygon_area(&square), 4.0);
+/// ```
+pub fn polygon_area(poly: &[Vec2]) -> f32 {
+    if poly.len() < 3 {
+        return 0.0;
+    }
+    0.5 * signed_area2(poly).abs()
+}
+
+/// The intersection of two convex polygons (either winding); empty when
+/// they do not overlap (or either has fewer than 3 vertices).
+///
+/// ```
+/// use speculum::plan::{clip_convex, polygon_area};
+/// use speculum::glam::Vec2;
+/// let a = [Vec2::ZERO, Vec2::new(2.0, 0.0), Vec2::new(2.0, 2.0), Vec2::new(0.0, 2.0)];
+/// let b = [Vec2::new(1.0, 1.0), Vec2::new(3.0, 1.0), Vec2::new(3.0, 3.0), Vec2::new(1.0, 3.0)];
+/// assert_eq!(polygon_area(&clip_convex(&a, &b)), 1.0);
+/// ```
+pub fn clip_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
+    if subject.len() < 3 || clip.len() < 3 {
+        return Vec::new();
+    }
+    let orientation = if signed_area2(clip) >= 0.0 { 1.0 } else { -1.0 };
+    let mut out: Vec<Vec2> = subject.to_vec();
+    let mut next = Vec::with_capacity(subject.len() + clip.len());
+    for (i, a) in clip.iter().enumerate() {
+        let b = clip[(i + 1) % clip.len()];
+        let e = b - *a;
+        let side = |p: Vec2| orientation * e.perp_dot(p - *a);
+        next.clear();
+        for (j, &cur) in out.iter().enumerate() {
+            let nxt = out[(j + 1) % out.len()];
+            let (dc, dn) = (side(cur), side(nxt));
+            if dc >= 0.0 {
+                next.push(cur);
+            }
+            if (dc >= 0.0) != (dn >= 0.0) {
+                let t = dc / (dc - dn);
+                next.push(cur + (nxt - cur) * t);
+            }
+        }
+        core::mem::swap(&mut out, &mut next);
+        if out.len() < 3 {
+            return Vec::new();
+        }
+    }
+    if polygon_area(&out) > 0.0 { out } else { Vec::new() }
+}
+
+/// Whether the convex polygon contains `p` (boundary included).
+pub(crate) fn contains(poly: &[Vec2], p: Vec2) -> bool {
+    if poly.len() < 3 {
+        return false;
+    }
+    let orientation = if signed_area2(poly) >= 0.0 { 1.0 } else { -1.0 };
+    poly.iter().enumerate().all(|(i, a)| {
+        let b = poly[(i + 1) % poly.len()];
+        orientation * (b - *a).perp_dot(p - *a) >= 0.0
+    })
+}
+
+/// The number of pixel centres `(x + 0.5, y + 0.5)` inside the convex
+/// polygon (boundary included), stopping early once `limit` is reached.
+///
+/// ```
+/// use speculum::plan::pixel_centers_covered;
+/// use speculum::glam::Vec2;
+/// // A 2 x 3 rectangle on the pixel grid covers 6 centres; a sliver between
+/// // two centre rows covers none.
+/// let rect = [Vec2::ZERO, Vec2::new(2.0, 0.0), Vec2::new(2.0, 3.0), Vec2::new(0.0, 3.0)];
+/// assert_eq!(pixel_centers_covered(&rect, u64::MAX), 6);
+/// let sliver = [Vec2::new(0.0, 0.6), Vec2::new(9.0, 0.6), Vec2::new(9.0, 1.4), Vec2::new(0.0, 1.4)];
+/// assert_eq!(pixel_centers_covered(&sliver, u64::MAX), 0);
+/// ```
+pub fn pixel_centers_covered(poly: &[Vec2], limit: u64) -> u64 {
+    if poly.len() < 3 || poly.iter().any(|p| !p.is_finite()) {
+        return 0;
+    }
+    let (mut lo, mut hi) = (f32::INFINITY, f32::NEG_INFINITY);
+    for p in poly {
+        lo = lo.min(p.y);
+        hi = hi.max(p.y);
+    }
+    // Rows whose centre y = row + 0.5 lies in [lo, hi].
+    let first = ceil(lo - 0.5).max(-1.0e7);
+    let last = floor(hi - 0.5).min(1.0e7);
+    let mut count = 0u64;
+    let mut row = first;
+    while row <= last {
+        let y = row + 0.5;
+        let (mut x0, mut x1) = (f32::INFINITY, f32::NEG_INFINITY);
+        for (i, a) in poly.iter().enumerate() {
+            let b = poly[(i + 1) % poly.len()];
+            let (ya, yb) = (a.y, b.y);
+            if (ya <= y && y <= yb) || (yb <= y && y <= ya) {
+                if ya == yb {
+                    x0 = x0.min(a.x.min(b.x));
+                    x1 = x1.max(a.x.max(b.x));
+                } else {
+                    let x = a.x + (b.x - a.x) * (y - ya) / (yb - ya);
+                    x0 = x0.min(x);
+                    x1 = x1.max(x);
+                }
+            }
+        }
+        if x1 >= x0 {
+            let c0 = ceil(x0 - 0.5);
+            let c1 = floor(x1 - 0.5);
+            if c1 >= c0 {
+                count += (c1 - c0) as u64 + 1;
+                if count >= limit {
+                    return count;
+                }
+            }
+        }
+        row += 1.0;
+    }
+    count
+}

@@ -1,0 +1,130 @@
+//! Convex planar polygons: the shape of a mirror.
+//!
+//! ```text
+//! vertices v_0 .. v_{k-1}, 3 <= k <= MAX_POLYGON_VERTICES
+//! plane     Newell's normal, front side the one the vertices run counter-clockwise from
+//! planar    |s(v_i)| <= PLANARITY_TOLERANCE * extent      for every vertex
+//! convex    dot((v_{i+1} - v_i) x (v_j - v_i), n) >= -CONVEXITY_TOLERANCE * extent^2
+//!           for every edge i and vertex j (every vertex on the inner side of every edge;
+//!           this also rejects star polygons, whose turns all have one sign)
+//! extent    the largest distance of a vertex from the centroid
+//! ```
+
+use core::fmt;
+
+use glam::Vec3;
+
+use crate::Plane;
+
+/// The most vertices a mirror polygon may have. It bounds the fixed-size
+/// storage of [`PortalFrustum`](crate::PortalFrustum) and
+/// [`scissor_rect`](crate::scissor_rect), which never allocate.
+pub const MAX_POLYGON_VERTICES: usize = 16;
+
+/// Relative planarity tolerance of [`convex_polygon_plane`].
+pub const PLANARITY_TOLERANCE: f32 = 1e-4;
+
+/// Relative convexity tolerance of [`convex_polygon_plane`] (collinear
+/// vertices are accepted, inward dents are not).
+pub const CONVEXITY_TOLERANCE: f32 = 1e-5;
+
+/// Why a vertex list is not a mirror polygon.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PolygonError {
+    /// Fewer than three vertices.
+    TooFewVertices,
+    /// More than [`MAX_POLYGON_VERTICES`].
+    TooManyVertices,
+    /// The vertex at this index has a non-finite coordinate.
+    NonFinite {
+        /// Index of the offending vertex.
+        index: usize,
+    },
+    /// The polygon has (nearly) zero area.
+    Degenerate,
+    /// The vertex at this index lies off the polygon's plane.
+    NonPlanar {
+        /// Index of the offending vertex.
+        index: usize,
+    },
+    /// The polygon is not convex: the vertex at this index lies outside the
+    /// edge that starts at `edge`.
+    NonConvex {
+        /// Index of the first vertex of the edge.
+        edge: usize,
+        /// Index of the vertex on the wrong side.
+        index: usize,
+    },
+}
+
+impl fmt::Display for PolygonError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match *self {
+            PolygonError::TooFewVertices => write!(f, "a polygon needs at least 3 vertices"),
+            PolygonError::TooManyVertices => {
+                write!(f, "a polygon may have at most {MAX_POLYGON_VERTICES} vertices")
+            }
+            PolygonError::NonFinite { index } => write!(f, "vertex {index} is not finite"),
+            PolygonError::Degenerate => write!(f, "the polygon has no area"),
+            PolygonError::NonPlanar { index } => write!(f, "vertex {index} is not in the polygon's plane"),
+            PolygonError::NonConvex { edge, index } => write!(
+                f,
+                "the polygon is not convex: vertex {index} lies outside the edge from vertex {edge}"
+            ),
+        }
+    }
+}
+
+impl core::error::Error for PolygonError {}
+
+/// Checks that `vertices` form a convex planar polygon (see the module docs
+/// for the tolerances) and returns its plane, front side the one from which
+/// the vertices run counter-clockwise.
+///
+/// ```
+/// use speculum::{convex_polygon_plane, PolygonError, glam::Vec3};
+/// let wall = [Vec3::new(-2.0, 0.0, -3.0), Vec3::new(2.0, 0.0, -3.0),
+///             Vec3::new(2.0, 2.5, -3.0), Vec3::new(-2.0, 2.5, -3.0)];
+/// assert_eq!(convex_polygon_plane(&wall).unwrap().normal, Vec3::Z);
+/// let dented = [Vec3::ZERO, Vec3::new(2.0, 0.0, 0.0), Vec3::new(1.0, 0.2, 0.0),
+///               Vec3::new(2.0, 2.0, 0.0), Vec3::new(0.0, 2.0, 0.0)];
+/// assert!(matches!(convex_polygon_plane(&dented), Err(PolygonError::NonConvex { .. })));
+/// ```
+pub fn convex_polygon_plane(vertices: &[Vec3]) -> Result<Plane, PolygonError> {
+    if vertices.len() < 3 {
+        return Err(PolygonError::TooFewVertices);
+    }
+    if vertices.len() > MAX_POLYGON_VERTICES {
+        return Err(PolygonError::TooManyVertices);
+    }
+    if let Some(index) = vertices.iter().position(|v| !v.is_finite()) {
+        return Err(PolygonError::NonFinite { index });
+    }
+    let plane = Plane::from_polygon(vertices).ok_or(PolygonError::Degenerate)?;
+    let centroid = vertices.iter().fold(Vec3::ZERO, |a, v| a + *v) / vertices.len() as f32;
+    let extent = vertices
+        .iter()
+        .map(|v| (*v - centroid).length())
+        .fold(0.0f32, f32::max);
+    if !(extent > 0.0) || !extent.is_finite() {
+        return Err(PolygonError::Degenerate);
+    }
+    if let Some(index) = vertices
+        .iter()
+        .position(|v| !(plane.signed_distance(*v).abs() <= PLANARITY_TOLERANCE * extent))
+    {
+        return Err(PolygonError::NonPlanar { index });
+    }
+    let k = vertices.len();
+    for edge in 0..k {
+        let a = vertices[edge];
+        let e = vertices[(edge + 1) % k] - a;
+        for (index, v) in vertices.iter().enumerate() {
+            let turn = e.cross(*v - a).dot(plane.normal);
+            if turn < -CONVEXITY_TOLERANCE * extent * extent {
+                return Err(PolygonError::NonConvex { edge, index });
+            }
+        }
+    }
+    Ok(plane)
+}

@@ -1,0 +1,241 @@
+//! Screen-space footprints of polygons: clipping in homogeneous clip space,
+//! pixel polygons and conservative scissor rectangles.
+//!
+//! ```text
+//! clip   c = M (x, 1) = (X, Y, Z, W)       M = projection * view
+//! keep   -W <= X <= W,  -W <= Y <= W,  W >= W_MIN      (Sutherland-Hodgman, in clip space)
+//! pixel  px = (X/W + 1) / 2 * width,   py = (1 - Y/W) / 2 * height      (top-left origin, y down)
+//! rect   x = floor(min px), y = floor(min py), right = ceil(max px), bottom = ceil(max py), clamped
+//! ```
+//!
+//! Clipping before the divide is what makes a polygon that crosses the
+//! eye plane (a floor running under the camera) come out right: dividing
+//! its vertices behind the eye by their negative `w` would fling them to
+//! the opposite side of the screen. Depth is not clipped: the footprint
+//! includes parts nearer than the near plane, which only makes it larger.
+
+use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
+
+use crate::math::{ceil, floor};
+use crate::MAX_POLYGON_VERTICES;
+
+/// `w` below which a clip-space point counts as at the eye.
+const W_MIN: f32 = 1e-6;
+
+/// Most vertices of a polygon after clipping: the input's plus one per clip
+/// plane (five here, and one more for the planner's parent plane).
+pub const MAX_CLIPPED_VERTICES: usize = MAX_POLYGON_VERTICES + 6;
+
+/// A pixel rectangle, top-left origin, `x` right and `y` down.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct ScissorRect {
+    /// Left column.
+    pub x: u32,
+    /// Top row.
+    pub y: u32,
+    /// Width in pixels (at least 1).
+    pub width: u32,
+    /// Height in pixels (at least 1).
+    pub height: u32,
+}
+
+impl ScissorRect {
+    /// The whole viewport.
+    pub fn full(viewport: UVec2) -> ScissorRect {
+        ScissorRect {
+            x: 0,
+            y: 0,
+            width: viewport.x,
+            height: viewport.y,
+        }
+    }
+
+    /// Number of pixels covered.
+    pub fn area(&self) -> u64 {
+        self.width as u64 * self.height as u64
+    }
+}
+
+/// A convex polygon in pixel coordinates (top-left origin), fixed capacity.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScreenPolygon {
+    points: [Vec2; MAX_CLIPPED_VERTICES],
+    len: usize,
+}
+
+impl ScreenPolygon {
+    /// The vertices, in order.
+    pub fn points(&self) -> &[Vec2] {
+        &self.points[..self.len]
+    }
+}
+
+/// The part of the world-space polygon `points` that is on screen, in pixel
+/// coordinates: clipped in homogeneous space against the four side planes of
+/// the view volume (and `w > 0`), then divided and mapped to pixels (see the
+/// module docs). `None` when nothing is left, the polygon has more than
+/// [`MAX_POLYGON_VERTICES`] vertices, or anything is non-finite.
+///
+/// ```
+/// use speculum::{screen_polygon, look_at, perspective, DepthRange, glam::{UVec2, Vec3}};
+/// let view = look_at(Vec3::new(0.0, 0.0, 2.0), Vec3::ZERO, Vec3::Y).unwrap();
+/// let proj = perspective(core::f32::consts::FRAC_PI_2, 1.0, 0.1, 10.0, DepthRange::ZeroToOne).unwrap();
+/// // At distance 2 a 90-degree view is 4 units wide: a 2 x 2 square covers
+/// // the middle half, pixels 25..75 (y down: its bottom edge is row 75).
+/// let quad = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0),
+///             Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+/// let poly = screen_polygon(&quad, proj * view, UVec2::new(100, 100)).unwrap();
+/// assert!(poly.points()[0].abs_diff_eq(speculum::glam::Vec2::new(25.0, 75.0), 1e-3));
+/// ```
+pub fn screen_polygon(points: &[Vec3], view_proj: Mat4, viewport: UVec2) -> Option<ScreenPolygon> {
+    if points.len() > MAX_POLYGON_VERTICES {
+        return None;
+    }
+    screen_polygon_clipped(points, view_proj, viewport, None)
+}
+
+/// [`screen_polygon`], also clipped to `dot(world_plane, (x, 1)) >= 0` when
+/// given; accepts one vertex more than `MAX_POLYGON_VERTICES`.
+pub(crate) fn screen_polygon_clipped(
+    points: &[Vec3],
+    view_proj: Mat4,
+    viewport: UVec2,
+    world_plane: Option<Vec4>,
+) -> Option<ScreenPolygon> {
+    if points.len() < 3 || points.len() > MAX_POLYGON_VERTICES + 1 || !view_proj.is_finite() {
+        return None;
+    }
+    let mut a = [Vec4::ZERO; MAX_CLIPPED_VERTICES];
+    let mut b = [Vec4::ZERO; MAX_CLIPPED_VERTICES];
+    for (slot, p) in a.iter_mut().zip(points) {
+        if !p.is_finite() {
+            return None;
+        }
+        *slot = view_proj * p.extend(1.0);
+    }
+    let mut len = points.len();
+    // Each plane as the coefficients of (X, Y, Z, W) and an offset: inside
+    // where dot(plane, c) >= offset.
+    let planes = [
+        (Vec4::new(0.0, 0.0, 0.0, 1.0), W_MIN),
+        (Vec4::new(1.0, 0.0, 0.0, 1.0), 0.0),
+        (Vec4::new(-1.0, 0.0, 0.0, 1.0), 0.0),
+        (Vec4::new(0.0, 1.0, 0.0, 1.0), 0.0),
+        (Vec4::new(0.0, -1.0, 0.0, 1.0), 0.0),
+    ];
+    if let Some(wp) = world_plane {
+        // The plane in clip space: c = M x, so dot(p, x) = dot(M^-T p, c).
+        let cp = view_proj.inverse().transpose() * wp;
+        if !cp.is_finite() {
+            return None;
+        }
+        len = clip_against(&a[..len], &mut b, |c| cp.dot(c));
+        if len < 3 {
+            return None;
+        }
+        core::mem::swap(&mut a, &mut b);
+    }
+    for (plane, offset) in planes {
+        len = clip_against(&a[..len], &mut b, |c| plane.dot(c) - offset);
+        if len < 3 {
+            return None;
+        }
+        core::mem::swap(&mut a, &mut b);
+    }
+    let size = viewport.as_vec2();
+    let mut out = ScreenPolygon {
+        points: [Vec2::ZERO; MAX_CLIPPED_VERTICES],
+        len,
+    };
+    for (o, c) in out.points.iter_mut().zip(&a[..len]) {
+        // The clip keeps the exact polygon inside [-1, 1]^2; the clamp only
+        // removes rounding, which the divide amplifies for vertices made
+        // where an edge crosses w = W_MIN (NDC off by a few percent there).
+        let ndc = Vec2::new(c.x / c.w, c.y / c.w).clamp(Vec2::splat(-1.0), Vec2::ONE);
+        *o = Vec2::new((ndc.x + 1.0) * 0.5 * size.x, (1.0 - ndc.y) * 0.5 * size.y);
+        if !o.is_finite() {
+            return None;
+        }
+    }
+    Some(out)
+}
+
+/// One Sutherland-Hodgman step: the part of `input` where `dist >= 0`.
+fn clip_against(input: &[Vec4], out: &mut [Vec4; MAX_CLIPPED_VERTICES], dist: impl Fn(Vec4) -> f32) -> usize {
+    let mut len = 0;
+    let mut push = |p: Vec4, len: &mut usize| {
+        if *len < MAX_CLIPPED_VERTICES {
+            out[*len] = p;
+            *len += 1;
+        }
+    };
+    for (i, &cur) in input.iter().enumerate() {
+        let next = input[(i + 1) % input.len()];
+        let (dc, dn) = (dist(cur), dist(next));
+        if dc >= 0.0 {
+            push(cur, &mut len);
+        }
+        if (dc >= 0.0) != (dn >= 0.0) {
+            let t = dc / (dc - dn);
+            push(cur + (next - cur) * t, &mut len);
+        }
+    }
+    len
+}
+
+/// The smallest pixel rectangle (top-left origin) that contains every pixel
+/// the polygon covers on screen; conservative (see the module docs). `None`
+/// when the polygon is entirely off screen or degenerate.
+///
+/// ```
+/// use speculum::{scissor_rect, ScissorRect, look_at, perspective, DepthRange, glam::{UVec2, Vec3}};
+/// let view = look_at(Vec3::new(0.0, 0.0, 2.0), Vec3::ZERO, Vec3::Y).unwrap();
+/// let proj = perspective(core::f32::consts::FRAC_PI_2, 1.0, 0.1, 10.0, DepthRange::ZeroToOne).unwrap();
+/// // At distance 2 a 90-degree view is 4 units wide: x in [0, 1] is NDC [0, 0.5],
+/// // pixels [50, 75]; y in [-1, 1] is NDC [-0.5, 0.5], rows [25, 75].
+/// let quad = [Vec3::new(0.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0),
+///             Vec3::new(1.0, 1.0, 0.0), Vec3::new(0.0, 1.0, 0.0)];
+/// let r = scissor_rect(&quad, proj * view, UVec2::new(100, 100)).unwrap();
+/// assert_eq!(r, ScissorRect { x: 50, y: 25, width: 25, height: 50 });
+/// ```
+pub fn scissor_rect(points: &[Vec3], view_proj: Mat4, viewport: UVec2) -> Option<ScissorRect> {
+    let poly = screen_polygon(points, view_proj, viewport)?;
+    rect_of_points(poly.points(), viewport)
+}
+
+/// The conservative pixel rectangle around pixel-space points, clamped to
+/// the viewport; `None` when it is empty.
+///
+/// ```
+/// use speculum::{rect_of_points, ScissorRect, glam::{UVec2, Vec2}};
+/// let r = rect_of_points(&[Vec2::new(1.5, 2.2), Vec2::new(4.1, 3.0)], UVec2::new(10, 10)).unwrap();
+/// assert_eq!(r, ScissorRect { x: 1, y: 2, width: 4, height: 1 });
+/// ```
+pub fn rect_of_points(points: &[Vec2], viewport: UVec2) -> Option<ScissorRect> {
+    if points.is_empty() {
+        return None;
+    }
+    let (mut lo, mut hi) = (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY));
+    for p in points {
+        if !p.is_finite() {
+            return None;
+        }
+        lo = lo.min(*p);
+        hi = hi.max(*p);
+    }
+    // Clamp in integers: a viewport side above 2^24 does not round-trip
+    // through f32 (`as u32` saturates and maps NaN to 0).
+    let x0 = (floor(lo.x).max(0.0) as u32).min(viewport.x);
+    let y0 = (floor(lo.y).max(0.0) as u32).min(viewport.y);
+    let x1 = (ceil(hi.x).max(0.0) as u32).min(viewport.x);
+    let y1 = (ceil(hi.y).max(0.0) as u32).min(viewport.y);
+    if !(x1 > x0 && y1 > y0) {
+        return None;
+    }
+    Some(ScissorRect {
+        x: x0,
+        y: y0,
+        width: x1 - x0,
+        height: y1 - y0,
+    })
+}

@@ -1,0 +1,173 @@
+//! Scissor rectangles and screen polygons, clipped in homogeneous space.
+
+mod common;
+
+use common::*;
+use proptest::prelude::*;
+use speculum::glam::{Mat4, UVec2, Vec2, Vec3};
+use speculum::{DepthRange, ScissorRect, look_at, perspective, rect_of_points, scissor_rect, screen_polygon};
+
+fn camera() -> impl Strategy<Value = Mat4> {
+    (point(10.0), point(10.0), 0.3f32..2.5, 0.5f32..2.0).prop_filter_map("degenerate camera", |(eye, target, fov, aspect)| {
+        let view = look_at(eye, target, Vec3::new(0.02, 1.0, -0.03))?;
+        Some(perspective(fov, aspect, 0.05, 100.0, DepthRange::ZeroToOne)? * view)
+    })
+}
+
+/// The pixel of a world point, if it is visible (in front, inside NDC x, y).
+fn visible_pixel(vp: Mat4, p: Vec3, size: Vec2) -> Option<Vec2> {
+    let c = vp * p.extend(1.0);
+    if !(c.w > 1e-3) {
+        return None;
+    }
+    let (x, y) = (c.x / c.w, c.y / c.w);
+    if x.abs() > 1.0 || y.abs() > 1.0 {
+        return None;
+    }
+    Some(Vec2::new((x + 1.0) * 0.5 * size.x, (1.0 - y) * 0.5 * size.y))
+}
+
+/// Points of a convex polygon: its vertices, points along its edges and
+/// fan interpolations (barycentric weights from `w`).
+fn samples(poly: &[Vec3], w: &[(f32, f32)]) -> Vec<Vec3> {
+    let mut out = poly.to_vec();
+    for (i, (a, b)) in w.iter().enumerate() {
+        let k = i % (poly.len() - 2) + 1;
+        let (p0, p1, p2) = (poly[0], poly[k], poly[k + 1]);
+        let (a, b) = if a + b > 1.0 { (1.0 - a, 1.0 - b) } else { (*a, *b) };
+        out.push(p0 + (p1 - p0) * a + (p2 - p0) * b);
+        let e = poly[i % poly.len()];
+        out.push(e + (poly[(i + 1) % poly.len()] - e) * a);
+    }
+    out
+}
+
+fn rect_contains(r: ScissorRect, p: Vec2, tol: f32) -> bool {
+    p.x >= r.x as f32 - tol && p.x <= (r.x + r.width) as f32 + tol && p.y >= r.y as f32 - tol && p.y <= (r.y + r.height) as f32 + tol
+}
+
+/// Whether the convex pixel polygon contains `p` (tolerance in pixels).
+fn poly_contains(poly: &[Vec2], p: Vec2, tol: f32) -> bool {
+    let mut area = 0.0;
+    for i in 0..poly.len() {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        area += a.perp_dot(b);
+    }
+    let s = area.signum();
+    (0..poly.len()).all(|i| {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let e = b - a;
+        s * e.perp_dot(p - a) >= -tol * e.length()
+    })
+}
+
+/// The floor under a camera, worked by hand.
+///
+/// ```text
+/// camera at (0, 1, 0) looking down -z (horizontally), fov_y 90 (f = 1),
+/// aspect 1, viewport 100 x 100; floor y = 0 from x = -1000..1000,
+/// z = -1000..+1000, so it runs under and behind the camera (w < 0 there).
+///
+/// a floor point (x, 0, z) with z < 0: NDC y = -1 / -z = 1/z, NDC x = x / -z.
+/// far edge z = -1000: NDC y = -0.001, pixel row (1 + 0.001)/2 * 100 = 50.05 -> row 50.
+/// rows below: NDC y -> -1 at z = -1 (the bottom edge of the view, at any x
+/// with |x| <= 1 the point is on screen), so the rectangle runs to row 100.
+/// sideways: at z = -1000, x = +-1000 is NDC x = +-1: the full width.
+/// expected: x 0, width 100, y 50, height 50.
+///
+/// dividing the vertices by their w without clipping instead puts the near
+/// corners (z = +1000, w = -1000) at NDC y = -1/-1000... = +0.001, above the
+/// horizon, and NDC x flipped: a wrong, flipped rectangle.
+/// ```
+#[test]
+fn floor_under_the_camera() {
+    let view = look_at(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), Vec3::Y).unwrap();
+    let proj = perspective(core::f32::consts::FRAC_PI_2, 1.0, 0.1, 5000.0, DepthRange::ZeroToOne).unwrap();
+    let floor = [
+        Vec3::new(-1000.0, 0.0, 1000.0),
+        Vec3::new(1000.0, 0.0, 1000.0),
+        Vec3::new(1000.0, 0.0, -1000.0),
+        Vec3::new(-1000.0, 0.0, -1000.0),
+    ];
+    let r = scissor_rect(&floor, proj * view, UVec2::new(100, 100)).unwrap();
+    assert_eq!(r, ScissorRect { x: 0, y: 50, width: 100, height: 50 });
+    // Only the part in front, under the horizon: the ceiling version is the top half.
+    let ceiling: Vec<Vec3> = floor.iter().rev().map(|v| Vec3::new(v.x, 2.0, v.z)).collect();
+    let r = scissor_rect(&ceiling, proj * view, UVec2::new(100, 100)).unwrap();
+    assert_eq!(r, ScissorRect { x: 0, y: 0, width: 100, height: 50 });
+    // Entirely behind the camera: nothing.
+    let behind = [Vec3::new(-1.0, 0.0, 5.0), Vec3::new(1.0, 0.0, 5.0), Vec3::new(1.0, 2.0, 5.0), Vec3::new(-1.0, 2.0, 5.0)];
+    assert!(scissor_rect(&behind, proj * view, UVec2::new(100, 100)).is_none());
+}
+
+/// Known answer: a 90-degree view is 2 d wide at distance d, so a 2 x 2
+/// square 1 unit ahead fills it: the vertex (-1, -1) is NDC (-1, -1), pixel
+/// (0, 100) (y down).
+#[test]
+fn square_fills_the_view() {
+    let view = look_at(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, Vec3::Y).unwrap();
+    let proj = perspective(core::f32::consts::FRAC_PI_2, 1.0, 0.1, 10.0, DepthRange::ZeroToOne).unwrap();
+    let quad = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+    let poly = screen_polygon(&quad, proj * view, UVec2::new(100, 100)).unwrap();
+    for corner in [Vec2::new(0.0, 100.0), Vec2::new(100.0, 100.0), Vec2::new(100.0, 0.0), Vec2::ZERO] {
+        assert!(poly.points().iter().any(|p| p.abs_diff_eq(corner, 1e-3)), "{:?}", poly.points());
+    }
+    assert_eq!(scissor_rect(&quad, proj * view, UVec2::new(100, 100)), Some(ScissorRect::full(UVec2::new(100, 100))));
+    // rect_of_points: floor of the minimum, ceiling of the maximum, clamped.
+    let r = rect_of_points(&[Vec2::new(-5.0, 2.5), Vec2::new(3.2, 120.0)], UVec2::new(100, 100)).unwrap();
+    assert_eq!(r, ScissorRect { x: 0, y: 2, width: 4, height: 98 });
+    assert!(rect_of_points(&[Vec2::new(-5.0, -5.0), Vec2::new(-1.0, -1.0)], UVec2::new(10, 10)).is_none());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Every visible point of the polygon projects into its screen polygon
+    /// and its rectangle.
+    #[test]
+    fn rect_contains_every_visible_point(vp in camera(), poly in convex_polygon(16),
+                                         w in proptest::collection::vec((0.0f32..1.0, 0.0f32..1.0), 64),
+                                         size in (1u32..400, 1u32..400)) {
+        let viewport = UVec2::new(size.0, size.1);
+        let s = viewport.as_vec2();
+        let rect = scissor_rect(&poly, vp, viewport);
+        let screen = screen_polygon(&poly, vp, viewport);
+        for p in samples(&poly, &w) {
+            let Some(px) = visible_pixel(vp, p, s) else { continue };
+            let tol = 1e-2 * (1.0 + s.max_element() / 100.0);
+            let r = rect.ok_or_else(|| TestCaseError::fail(format!("None, but {p:?} shows at {px:?}")))?;
+            prop_assert!(rect_contains(r, px, tol), "{:?} not in {:?}", px, r);
+            let sp = screen.ok_or_else(|| TestCaseError::fail("no screen polygon"))?;
+            prop_assert!(poly_contains(sp.points(), px, tol), "{:?} not in {:?}", px, sp.points());
+        }
+        if let Some(r) = rect {
+            prop_assert!(r.width >= 1 && r.height >= 1);
+            prop_assert!(r.x + r.width <= viewport.x && r.y + r.height <= viewport.y);
+        }
+    }
+
+    /// The screen polygon's vertices all lie on screen (the clip did its job).
+    #[test]
+    fn screen_polygon_stays_on_screen(vp in camera(), poly in convex_polygon(16), size in (1u32..400, 1u32..400)) {
+        let viewport = UVec2::new(size.0, size.1);
+        if let Some(sp) = screen_polygon(&poly, vp, viewport) {
+            for p in sp.points() {
+                prop_assert!(p.x >= -1e-2 && p.y >= -1e-2 && p.x <= size.0 as f32 + 1e-2 && p.y <= size.1 as f32 + 1e-2, "{:?}", p);
+            }
+        }
+    }
+
+    #[test]
+    fn no_panic_any_bits(poly in proptest::collection::vec(any_vec3(), 0..20), m in any_mat4(), size in (any::<u32>(), any::<u32>()),
+                         pts in proptest::collection::vec((any_f32(), any_f32()), 0..8)) {
+        let viewport = UVec2::new(size.0, size.1);
+        if let Some(r) = scissor_rect(&poly, m, viewport) {
+            prop_assert!(r.x as u64 + r.width as u64 <= viewport.x as u64 && r.y as u64 + r.height as u64 <= viewport.y as u64);
+        }
+        if let Some(sp) = screen_polygon(&poly, m, viewport) {
+            prop_assert!(sp.points().iter().all(|p| p.is_finite()));
+        }
+        let pts: Vec<Vec2> = pts.into_iter().map(|(x, y)| Vec2::new(x, y)).collect();
+        let _ = rect_of_points(&pts, viewport);
+    }
+}

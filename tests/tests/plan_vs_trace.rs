@@ -1,0 +1,198 @@
+//! The planner agrees with ray tracing (DESIGN.md, "The interreflection
+//! planner"): for a pixel away from region edges, the mirrors that the
+//! reference tracer's ray reflects from form the mirror path of a pass whose
+//! region contains the pixel (nothing is missed); and where the ray ends on
+//! the background, no child of that pass contains the pixel (nothing is
+//! drawn that no ray sees).
+//!
+//! The scenes are random (a seeded generator, so failures reproduce): two to
+//! four rectangular mirrors of random size and orientation around the
+//! origin, no objects, a camera looking at the origin from a random place.
+
+use serde_json::json;
+use speculum::glam::Vec2;
+use speculum::plan::{Budgets, Plan};
+use speculum_scene::{PlanOptions, RayEnd, Scene, Tracer};
+use speculum_tests::{Rng, convex_contains, distance_to_boundary};
+
+/// Pixels closer than this to a region's boundary are not checked: the
+/// planner and the tracer compute the same edges in different precisions
+/// (f32 projection and clipping against f64 ray casting), and a pixel centre
+/// within rounding of an edge may fall either way.
+const EDGE_MARGIN: f32 = 0.75;
+
+fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
+    // Half the scenes are "rooms": the eye inside, mirrors around it facing
+    // roughly inwards, so that they see each other and rays bounce often.
+    let room = rng.unit() < 0.5;
+    let k = 2 + (rng.unit() * 3.0) as usize;
+    let mut mirrors = Vec::new();
+    for _ in 0..k {
+        let (center, normal) = if room {
+            let c = rng.direction() * rng.range(2.0, 3.0);
+            (c, (-c.normalize() + rng.direction() * 0.4).normalize())
+        } else {
+            (rng.in_cube(2.5), rng.direction())
+        };
+        let up = rng.direction();
+        mirrors.push(json!({
+            "center": center.to_array(), "normal": normal.to_array(), "up": up.to_array(),
+            "half_size": if room {
+                [rng.range(1.0, 2.5), rng.range(1.0, 2.5)]
+            } else {
+                [rng.range(0.4, 2.0), rng.range(0.4, 2.0)]
+            },
+            "reflectance": [rng.range(0.5, 1.0), rng.range(0.5, 1.0), rng.range(0.5, 1.0)],
+        }));
+    }
+    let mut object_list = Vec::new();
+    if objects {
+        for _ in 0..2 {
+            let center = rng.in_cube(2.0);
+            if !room || center.length() > 1.6 {
+                object_list.push(json!({"kind": "sphere", "center": center.to_array(),
+                                        "radius": rng.range(0.2, 0.5), "color": [0.5, 0.5, 0.5]}));
+            }
+        }
+    }
+    let eye = if room { rng.in_cube(0.8) } else { rng.direction() * rng.range(4.0, 7.0) };
+    let target = rng.in_cube(0.5);
+    let text = json!({
+        "camera": {"eye": eye.to_array(), "target": target.to_array(), "up": [0, 1, 0],
+                   "fov_y_deg": rng.range(40.0, 90.0), "near": 0.01, "far": 1000,
+                   "width": 64, "height": 48},
+        "background": [0.2, 0.3, 0.4],
+        "max_bounces": 1 + (rng.unit() * 4.0) as u32,
+        "objects": object_list,
+        "mirrors": mirrors,
+    })
+    .to_string();
+    // Random up vectors can be parallel to a normal, or the eye can sit
+    // inside a mirror's plane: such scenes are rejected and skipped.
+    let scene = Scene::from_json_str(&text, "random.json").ok()?;
+    // Keep the near plane out of the picture: a mirror closer than `near`
+    // is invisible to the tracer but part of a conservative region.
+    let eye = scene.camera.eye;
+    let near_ok = scene.mirrors.iter().all(|m| {
+        let d = m.normal.dot(eye) + m.plane_d();
+        d.abs() > 0.1
+    });
+    near_ok.then_some(scene)
+}
+
+fn lenient_plan(scene: &Scene) -> Plan {
+    let options = PlanOptions {
+        budgets: Budgets {
+            max_passes: 100_000,
+            min_pixels: 1,
+            min_weight: 0.0,
+            stencil_bits: 16,
+        },
+        ..PlanOptions::default()
+    };
+    scene.plan(&options).expect("plan")
+}
+
+struct Tally {
+    scenes: usize,
+    checked: usize,
+    reflected: usize,
+    deep: usize,
+}
+
+fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
+    let plan = lenient_plan(scene);
+    let tracer = Tracer::new(scene);
+    tally.scenes += 1;
+    // Child regions lie inside their parent's (to rounding).
+    for pass in plan.passes().iter().skip(1) {
+        let parent = &plan.passes()[pass.parent.expect("a parent")];
+        for v in &pass.region {
+            assert!(
+                convex_contains(&parent.region, *v) || distance_to_boundary(&parent.region, *v) < 1e-2,
+                "seed {seed}: pass {} ({:?}) has vertex {v} outside its parent's region",
+                pass.id,
+                pass.mirror_path
+            );
+        }
+    }
+    for py in 0..scene.camera.height {
+        for px in 0..scene.camera.width {
+            let p = Vec2::new(px as f32 + 0.5, py as f32 + 0.5);
+            let near_edge = plan
+                .passes()
+                .iter()
+                .skip(1)
+                .any(|pass| distance_to_boundary(&pass.region, p) < EDGE_MARGIN);
+            if near_edge {
+                continue;
+            }
+            let traced = tracer.trace_pixel(px, py);
+            tally.checked += 1;
+            if !traced.mirror_path.is_empty() {
+                tally.reflected += 1;
+            }
+            if traced.mirror_path.len() >= 2 {
+                tally.deep += 1;
+            }
+            let pass = plan.passes().iter().find(|pass| pass.mirror_path == traced.mirror_path);
+            let Some(pass) = pass else {
+                panic!(
+                    "seed {seed}: pixel ({px}, {py}) reflects along {:?} but the plan has no such pass",
+                    traced.mirror_path
+                );
+            };
+            assert!(
+                convex_contains(&pass.region, p),
+                "seed {seed}: pixel ({px}, {py}) reflects along {:?} but lies outside pass {}'s region",
+                traced.mirror_path,
+                pass.id
+            );
+            if traced.end == RayEnd::Background {
+                for &c in &pass.children {
+                    assert!(
+                        !convex_contains(&plan.passes()[c].region, p),
+                        "seed {seed}: pixel ({px}, {py}) sees the background after {:?}, \
+                         but pass {} ({:?}) claims it",
+                        traced.mirror_path,
+                        c,
+                        plan.passes()[c].mirror_path
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn plan_misses_nothing_and_draws_nothing_extra() {
+    let mut tally = Tally { scenes: 0, checked: 0, reflected: 0, deep: 0 };
+    let mut seed = 1u64;
+    while tally.scenes < 400 {
+        let mut rng = Rng::new(seed);
+        if let Some(scene) = random_scene(&mut rng, false) {
+            check_scene(&scene, &mut tally, seed);
+        }
+        seed += 1;
+    }
+    eprintln!("{} scenes, {} pixels checked, {} reflected, {} two or more deep", tally.scenes, tally.checked, tally.reflected, tally.deep);
+    // The check must have had something to check: many reflected pixels,
+    // and a good number seen through two or more mirrors.
+    assert!(tally.checked > 400 * 64 * 48 / 2, "checked only {} pixels", tally.checked);
+    assert!(tally.reflected > 20_000, "only {} reflected pixels", tally.reflected);
+    assert!(tally.deep > 1_000, "only {} pixels two or more bounces deep", tally.deep);
+}
+
+#[test]
+fn plan_misses_nothing_with_objects() {
+    let mut tally = Tally { scenes: 0, checked: 0, reflected: 0, deep: 0 };
+    let mut seed = 10_001u64;
+    while tally.scenes < 60 {
+        let mut rng = Rng::new(seed);
+        if let Some(scene) = random_scene(&mut rng, true) {
+            check_scene(&scene, &mut tally, seed);
+        }
+        seed += 1;
+    }
+    assert!(tally.reflected > 5_000, "only {} reflected pixels", tally.reflected);
+}
