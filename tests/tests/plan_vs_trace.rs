@@ -55,7 +55,11 @@ fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
             }
         }
     }
-    let eye = if room { rng.in_cube(0.8) } else { rng.direction() * rng.range(4.0, 7.0) };
+    let eye = if room {
+        rng.in_cube(0.8)
+    } else {
+        rng.direction() * rng.range(4.0, 7.0)
+    };
     let target = rng.in_cube(0.5);
     let text = json!({
         "camera": {"eye": eye.to_array(), "target": target.to_array(), "up": [0, 1, 0],
@@ -109,7 +113,8 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
         let parent = &plan.passes()[pass.parent.expect("a parent")];
         for v in &pass.region {
             assert!(
-                convex_contains(&parent.region, *v) || distance_to_boundary(&parent.region, *v) < 1e-2,
+                convex_contains(&parent.region, *v)
+                    || distance_to_boundary(&parent.region, *v) < 1e-2,
                 "seed {seed}: pass {} ({:?}) has vertex {v} outside its parent's region",
                 pass.id,
                 pass.mirror_path
@@ -135,7 +140,10 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
             if traced.mirror_path.len() >= 2 {
                 tally.deep += 1;
             }
-            let pass = plan.passes().iter().find(|pass| pass.mirror_path == traced.mirror_path);
+            let pass = plan
+                .passes()
+                .iter()
+                .find(|pass| pass.mirror_path == traced.mirror_path);
             let Some(pass) = pass else {
                 panic!(
                     "seed {seed}: pixel ({px}, {py}) reflects along {:?} but the plan has no such pass",
@@ -166,7 +174,12 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
 
 #[test]
 fn plan_misses_nothing_and_draws_nothing_extra() {
-    let mut tally = Tally { scenes: 0, checked: 0, reflected: 0, deep: 0 };
+    let mut tally = Tally {
+        scenes: 0,
+        checked: 0,
+        reflected: 0,
+        deep: 0,
+    };
     let mut seed = 1u64;
     while tally.scenes < 400 {
         let mut rng = Rng::new(seed);
@@ -175,17 +188,37 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
         }
         seed += 1;
     }
-    eprintln!("{} scenes, {} pixels checked, {} reflected, {} two or more deep", tally.scenes, tally.checked, tally.reflected, tally.deep);
+    eprintln!(
+        "{} scenes, {} pixels checked, {} reflected, {} two or more deep",
+        tally.scenes, tally.checked, tally.reflected, tally.deep
+    );
     // The check must have had something to check: many reflected pixels,
     // and a good number seen through two or more mirrors.
-    assert!(tally.checked > 400 * 64 * 48 / 2, "checked only {} pixels", tally.checked);
-    assert!(tally.reflected > 20_000, "only {} reflected pixels", tally.reflected);
-    assert!(tally.deep > 1_000, "only {} pixels two or more bounces deep", tally.deep);
+    assert!(
+        tally.checked > 400 * 64 * 48 / 2,
+        "checked only {} pixels",
+        tally.checked
+    );
+    assert!(
+        tally.reflected > 20_000,
+        "only {} reflected pixels",
+        tally.reflected
+    );
+    assert!(
+        tally.deep > 1_000,
+        "only {} pixels two or more bounces deep",
+        tally.deep
+    );
 }
 
 #[test]
 fn plan_misses_nothing_with_objects() {
-    let mut tally = Tally { scenes: 0, checked: 0, reflected: 0, deep: 0 };
+    let mut tally = Tally {
+        scenes: 0,
+        checked: 0,
+        reflected: 0,
+        deep: 0,
+    };
     let mut seed = 10_001u64;
     while tally.scenes < 60 {
         let mut rng = Rng::new(seed);
@@ -194,5 +227,9 @@ fn plan_misses_nothing_with_objects() {
         }
         seed += 1;
     }
-    assert!(tally.reflected > 5_000, "only {} reflected pixels", tally.reflected);
+    assert!(
+        tally.reflected > 5_000,
+        "only {} reflected pixels",
+        tally.reflected
+    );
 }

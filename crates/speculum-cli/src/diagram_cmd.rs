@@ -54,6 +54,7 @@ pub(crate) fn run(args: &DiagramArgs) -> Result<(), CliError> {
     let scene = load_scene(args.scene.as_ref())?;
     let plan = scene.plan(&PlanOptions::default())?;
     let pixmap = render_diagram(&scene, &plan, &options).map_err(|e| CliError(e.to_string()))?;
-    write_png(&pixmap, &args.output).map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
+    write_png(&pixmap, &args.output)
+        .map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
     Ok(())
 }

@@ -4,6 +4,7 @@ mod demo;
 mod diagram_cmd;
 mod error;
 mod plan_cmd;
+mod render_cmd;
 mod trace_cmd;
 
 use std::path::PathBuf;
@@ -32,14 +33,26 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Render the scene on the GPU (the stencil, texture or background technique).
+    #[command(
+        after_help = "Examples:\n  speculum render -o demo.png\n  speculum render scenes/corridor.json -o corridor.png --technique texture --msaa 4\n  \
+speculum render scenes/mirror-room.json -o room.png --backend gl --profile"
+    )]
+    Render(render_cmd::RenderArgs),
     /// Print the plan of reflection passes.
-    #[command(after_help = "Examples:\n  speculum plan\n  speculum plan scenes/mirror-room.json --json --depth-range reverse-z")]
+    #[command(
+        after_help = "Examples:\n  speculum plan\n  speculum plan scenes/mirror-room.json --json --depth-range reverse-z"
+    )]
     Plan(plan_cmd::PlanArgs),
     /// Render the reference image with the CPU ray tracer.
-    #[command(after_help = "Example:\n  speculum trace scenes/floor-mirror.json -o reference.png --samples 3")]
+    #[command(
+        after_help = "Example:\n  speculum trace scenes/floor-mirror.json -o reference.png --samples 3"
+    )]
     Trace(trace_cmd::TraceArgs),
     /// Draw a bird's-eye diagram of the eye, mirrors, virtual eyes and passes.
-    #[command(after_help = "Examples:\n  speculum diagram -o plan.png --rays 12\n  speculum diagram scenes/corridor.json -o eyes.png --mode viewpoint --depth 3")]
+    #[command(
+        after_help = "Examples:\n  speculum diagram -o plan.png --rays 12\n  speculum diagram scenes/corridor.json -o eyes.png --mode viewpoint --depth 3"
+    )]
     Diagram(diagram_cmd::DiagramArgs),
 }
 
@@ -83,6 +96,7 @@ pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
+        Command::Render(args) => render_cmd::run(args),
         Command::Plan(args) => plan_cmd::run(args),
         Command::Trace(args) => trace_cmd::run(args),
         Command::Diagram(args) => diagram_cmd::run(args),

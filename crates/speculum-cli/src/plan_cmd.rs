@@ -153,7 +153,11 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
         let label = if p.mirror_path.is_empty() {
             "camera".to_string()
         } else {
-            p.mirror_path.iter().map(|&m| mirror_name(m)).collect::<Vec<_>>().join(" > ")
+            p.mirror_path
+                .iter()
+                .map(|&m| mirror_name(m))
+                .collect::<Vec<_>>()
+                .join(" > ")
         };
         let _ = writeln!(
             out,
@@ -170,7 +174,11 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
             p.weight.x,
             p.weight.y,
             p.weight.z,
-            if p.flips_winding { "  flipped winding" } else { "" },
+            if p.flips_winding {
+                "  flipped winding"
+            } else {
+                ""
+            },
             id = p.id,
         );
     }

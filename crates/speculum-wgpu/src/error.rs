@@ -131,9 +131,14 @@ impl fmt::Display for GpuError {
                 "the GPU adapter {adapter} lacks Features::{feature}; {alternative}"
             ),
             GpuError::TechniqueNotApplicable { technique, reason } => {
-                write!(f, "the `{technique}` technique cannot render this scene: {reason}")
+                write!(
+                    f,
+                    "the `{technique}` technique cannot render this scene: {reason}"
+                )
             }
-            GpuError::Plan { details } => write!(f, "planning the reflection passes failed: {details}"),
+            GpuError::Plan { details } => {
+                write!(f, "planning the reflection passes failed: {details}")
+            }
             GpuError::InvalidInput { what, reason } => write!(f, "{what}: {reason}"),
         }
     }

@@ -520,7 +520,9 @@ mod tests {
         assert!((b - a).perp_dot(c - a) > 0.0);
         // Every corner of clip space is inside or on the triangle: all three
         // edge functions are >= 0 for a counter-clockwise triangle.
-        let edge = |p: speculum::glam::Vec2, q: speculum::glam::Vec2, x: speculum::glam::Vec2| (q - p).perp_dot(x - p);
+        let edge = |p: speculum::glam::Vec2, q: speculum::glam::Vec2, x: speculum::glam::Vec2| {
+            (q - p).perp_dot(x - p)
+        };
         for corner in [[-1.0f32, -1.0], [1.0, -1.0], [-1.0, 1.0], [1.0, 1.0]] {
             let x = speculum::glam::Vec2::from_array(corner);
             assert!(edge(a, b, x) >= 0.0 && edge(b, c, x) >= 0.0 && edge(c, a, x) >= 0.0);

@@ -30,6 +30,8 @@
 //! | [`scene_adapter`] | [`SceneDrawables`]: a `speculum_scene::Scene` as meshes, bounds and shading |
 //! | [`render`] | [`render_scene`]: plan a scene and draw it with a [`Technique`] |
 //! | `stencil` | the stencil technique's recursion |
+//! | [`texture`] | the projected-texture technique |
+//! | `background` | the background-fill technique (one level, mirrors apart on screen) |
 //! | [`profiler`] | [`GpuProfiler`]: per-pass GPU times from timestamp queries |
 //! | [`testing`] | GPU tests that skip loudly, or fail under `SPECULUM_REQUIRE_GPU=1` |
 //!
@@ -61,54 +63,36 @@
 //! assert_eq!(image.pixel(0, 0), Some([0, 0, 0, 255]));
 //! ```
 //!
-//! # How a plan is executed (phase 2)
+//! # How a plan is executed
 //!
-//! The core's planner gives a tree of passes: pass 0 is the camera, each other
-//! pass a mirror path with its view `V * R_a * R_b ...`, oblique projection,
-//! winding parity, world clip plane, scissor, stencil reference and weight.
-//! All passes' blocks are uploaded at once ([`uniforms::PassUniforms`], one per
-//! plan pass); the drawables (objects, then mirror polygons coloured by
-//! reflectance) once ([`GpuScene`]); then one render pass on one target
-//! records the whole tree with [`Recorder`] operations.
+//! [`render_scene`] plans the scene with the core's planner (pass 0 is the
+//! camera, each other pass a mirror path with its view `V * R_a * R_b ...`,
+//! oblique projection, winding parity, world clip plane, scissor, stencil
+//! reference and portal frustum), uploads one [`uniforms::PassUniforms`]
+//! block per pass and the drawables once ([`GpuScene`]: objects, mirror
+//! polygons in their reflectance, and the same polygons in black), then runs
+//! the chosen [`Technique`]:
 //!
-//! **Stencil technique** (the depth-count scheme of Valve's `PortalRender`,
-//! McReynolds & Blythe 11.1.5; `reference/notes.md`). Depth first, with a
-//! pass at level `L` (its stencil reference) and `D = DepthOrder`:
+//! - **stencil** (module `stencil`): one target, the tree drawn depth first
+//!   with the depth-count stencil scheme (Valve's `PortalRender`, McReynolds
+//!   & Blythe 11.1.5): mark the mirror (INCR), fill its pixels with the
+//!   background and far depth, draw the child, reset depth, draw the mirror
+//!   again modulating the child's colours by its reflectance (DECR, writing
+//!   its depth). Depth `n` needs `n + 1` stencil values (8 bits).
+//! - **texture** ([`texture`]): each pass rendered into a texture of its
+//!   scissor's size, children first; the parent draws the mirror sampling
+//!   it through [`speculum::projective_texture_matrix_rect`].
+//! - **background** (module `background`): one level, mirrors apart on
+//!   screen: reflection, depth clear, mirror modulated, a background that
+//!   fills the rest, the scene; other plans are refused.
 //!
-//! ```text
-//! draw(pass at level L):
-//!   draw objects                       stencil EQUAL L, depth D.nearer, write
-//!   for each child mirror m (level L + 1):
-//!     1 mark    draw_mirror(m)         stencil EQUAL_INCREMENT ref L, colour off,
-//!                                      depth D.nearer_or_equal, no depth write
-//!     2 open    reset_depth            stencil EQUAL ref L + 1 (far depth inside the mark)
-//!     3 inside  use_pass(child); draw(child at level L + 1)
-//!               flip_winding = child.flips_winding; clip_distance where the device has
-//!               it (the block's clip plane), else the oblique projection clips;
-//!               scissor = child.scissor
-//!     4 close   use_pass(pass); reset_depth stencil EQUAL ref L + 1;
-//!               draw_mirror(m) stencil EQUAL_DECREMENT ref L + 1, depth
-//!               D.nearer_or_equal + write, blend Modulate (colour = reflectance):
-//!               dst * reflectance, and the mirror's depth is back for the
-//!               siblings and the rest of level L
-//! ```
-//!
-//! Depth `n` needs `n + 1` stencil values (8 bits: up to 255 bounces). A
-//! mirror seen from behind is drawn opaque black by `fs_mirror`'s back face;
-//! past `max_bounces` a mirror is drawn black (colour 0, Replace) instead of
-//! being opened. With MSAA every sample carries its own stencil and depth, so
-//! the same sequence works at 4 samples.
-//!
-//! **Texture technique**: each pass is rendered into its own [`RenderTarget`]
-//! (children first), then the parent draws the mirror polygon sampling that
-//! texture with the core's projective texture matrix; this needs a textured
-//! mirror shader added to `pipeline.rs` (a third bind group).
-//!
-//! **Background technique**: reflected scene first (stencil off, clip by the
-//! mirror plane), then the mirror polygon with blend Modulate, then a
-//! "background" polygon that fills the rest (stencil REPLACE marks the mirror,
-//! `reset_depth` where stencil is 0), then the scene.
+//! In every technique a mirror without a child pass (past `max_bounces`,
+//! pruned, or seen from behind) is drawn opaque black, and a pass does not
+//! draw its own mirror (it lies on the pass's near plane). With MSAA every
+//! sample carries its own stencil and depth, so the same sequences work at
+//! 4 samples.
 
+mod background;
 pub mod context;
 pub mod depth_order;
 pub mod error;
@@ -125,6 +109,7 @@ mod stencil;
 pub mod target;
 #[doc(hidden)]
 pub mod testing;
+pub mod texture;
 pub mod uniforms;
 
 pub use context::{Backend, Capabilities, ContextOptions, GpuContext};

@@ -34,9 +34,13 @@ pub enum ShaderKind {
     Scene,
     /// Mirror polygons in a flat colour (front: `color`, back: `back_color`).
     Mirror,
-    /// A full-screen triangle at the far depth of the given order; draws no
-    /// colour and no vertex buffer.
+    /// A full-screen triangle at the far depth of the given order, no vertex
+    /// buffer; writes the pass block's background colour where the draw
+    /// state writes colour.
     DepthReset(DepthOrder),
+    /// Mirror polygons showing a reflection texture (group 2), modulated by
+    /// the drawable's colour (its reflectance).
+    TexturedMirror,
 }
 
 /// Which faces are discarded.
@@ -198,7 +202,11 @@ pub struct Layouts {
     pub pass: wgpu::BindGroupLayout,
     /// Group 1: the drawable block (dynamic offset).
     pub object: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::TexturedMirror`]: the reflection texture
+    /// and its projective texture matrix.
+    pub texture: wgpu::BindGroupLayout,
     pipeline: wgpu::PipelineLayout,
+    textured_pipeline: wgpu::PipelineLayout,
 }
 
 impl Layouts {
@@ -233,10 +241,42 @@ impl Layouts {
             bind_group_layouts: &[Some(&pass), Some(&object)],
             immediate_size: 0,
         });
+        let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("speculum reflection texture layout"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::VERTEX,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(64),
+                    },
+                    count: None,
+                },
+            ],
+        });
+        let textured_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum textured mirror pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object), Some(&texture)],
+            immediate_size: 0,
+        });
         Layouts {
             pass,
             object,
+            texture,
             pipeline,
+            textured_pipeline,
         }
     }
 }
@@ -346,6 +386,11 @@ impl PipelineCache {
             ShaderKind::Scene => ("vs_scene", "fs_scene"),
             ShaderKind::Mirror => ("vs_scene", "fs_mirror"),
             ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
+            ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
+        };
+        let layout = match key.shader {
+            ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
+            _ => &self.layouts.pipeline,
         };
         let far_constant;
         let constants: &[(&str, f64)] = match key.shader {
@@ -372,7 +417,7 @@ impl PipelineCache {
         self.ctx.scoped("create render pipeline", |device| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(&label),
-                layout: Some(&self.layouts.pipeline),
+                layout: Some(layout),
                 vertex: wgpu::VertexState {
                     module,
                     entry_point: Some(vs),
@@ -468,6 +513,8 @@ mod tests {
                 "fs_mirror",
                 "vs_fullscreen",
                 "fs_depth_reset",
+                "vs_textured",
+                "fs_textured",
             ] {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),

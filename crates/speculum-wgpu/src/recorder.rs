@@ -125,6 +125,40 @@ impl Recorder<'_> {
         self.draw_drawable(self.scene.object_count() + index, ShaderKind::Mirror, state)
     }
 
+    /// Draws mirror polygon `index` showing the reflection texture bound by
+    /// `texture` (a bind group of [`crate::pipeline::Layouts::texture`], see
+    /// [`crate::Renderer::reflection_binding`]), modulated by the mirror's
+    /// colour.
+    pub fn draw_textured_mirror(
+        &mut self,
+        index: usize,
+        state: &DrawState,
+        texture: &wgpu::BindGroup,
+    ) -> Result<(), GpuError> {
+        if index >= self.scene.mirror_count() {
+            return Err(GpuError::InvalidInput {
+                what: format!("mirror {index}"),
+                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
+            });
+        }
+        self.pass.set_bind_group(2, texture, &[]);
+        self.draw_drawable(
+            self.scene.object_count() + index,
+            ShaderKind::TexturedMirror,
+            state,
+        )
+    }
+
+    /// A full-screen triangle at the far depth of `order` with `state`
+    /// (colour: the pass block's background), over the scissor rectangle.
+    pub fn draw_full_screen(
+        &mut self,
+        order: DepthOrder,
+        state: &DrawState,
+    ) -> Result<(), GpuError> {
+        self.full_screen(order, *state)
+    }
+
     /// Writes the far depth of `order` over the scissor rectangle where
     /// `stencil` passes (with the current stencil reference).
     pub fn reset_depth(

@@ -227,19 +227,20 @@ pub fn render_scene_with(
         height,
     };
     renderer.clear_timings();
+    // Mirror drawables: m in its reflectance, mirror_count + m black.
+    let mirrors: Vec<_> = drawables
+        .mirrors
+        .iter()
+        .cloned()
+        .chain(drawables.mirrors.iter().map(|m| crate::DrawObject {
+            mesh: m.mesh.clone(),
+            color: [0.0; 3],
+        }))
+        .collect();
+    let gpu_scene = renderer.upload_scene(&drawables.objects, &mirrors)?;
     let image = match options.technique {
         Technique::Stencil => {
             let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
-            let mirrors: Vec<_> = drawables
-                .mirrors
-                .iter()
-                .cloned()
-                .chain(drawables.mirrors.iter().map(|m| crate::DrawObject {
-                    mesh: m.mesh.clone(),
-                    color: [0.0; 3],
-                }))
-                .collect();
-            let gpu_scene = renderer.upload_scene(&drawables.objects, &mirrors)?;
             renderer.record_frame(
                 &target,
                 &gpu_scene,
@@ -253,11 +254,30 @@ pub fn render_scene_with(
             )?;
             target.read_image(&ctx)?
         }
-        Technique::Texture | Technique::Background => {
-            return Err(GpuError::TechniqueNotApplicable {
-                technique: options.technique.name(),
-                reason: "not built in this version of speculum-wgpu; use `stencil`".into(),
-            });
+        Technique::Texture => crate::texture::render(
+            renderer,
+            &frame,
+            &gpu_scene,
+            &passes,
+            options.msaa,
+            options.profile,
+        )?
+        .read_image(&ctx)?,
+        Technique::Background => {
+            crate::background::check(&plan)?;
+            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
+            renderer.record_frame(
+                &target,
+                &gpu_scene,
+                &passes,
+                LoadMode::Clear {
+                    background: drawables.background,
+                    depth: frame.depth,
+                },
+                options.profile.then_some("background frame"),
+                |rec| crate::background::record(&frame, rec),
+            )?;
+            target.read_image(&ctx)?
         }
     };
     Ok(RenderOutput {

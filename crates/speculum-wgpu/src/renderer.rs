@@ -156,6 +156,54 @@ impl Renderer {
         GpuScene::upload(&self.ctx, self.pipelines.layouts(), objects, mirrors)
     }
 
+    /// The group-2 bind group of [`crate::ShaderKind::TexturedMirror`]:
+    /// `target`'s resolved colour and the projective texture matrix that maps
+    /// world points to its texture coordinates.
+    pub fn reflection_binding(
+        &self,
+        target: &RenderTarget,
+        texture_matrix: Mat4,
+    ) -> Result<wgpu::BindGroup, GpuError> {
+        if !texture_matrix.is_finite() {
+            return Err(GpuError::InvalidInput {
+                what: "texture matrix".into(),
+                reason: "non-finite entry".into(),
+            });
+        }
+        let layouts = self.pipelines.layouts();
+        self.ctx
+            .scoped("create reflection texture binding", |device| {
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("speculum texture matrix"),
+                    size: 64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                self.ctx.queue().write_buffer(
+                    &buffer,
+                    0,
+                    bytemuck::cast_slice(&texture_matrix.to_cols_array()),
+                );
+                let view = target
+                    .resolved_texture()
+                    .create_view(&wgpu::TextureViewDescriptor::default());
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("speculum reflection texture bind group"),
+                    layout: &layouts.texture,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: wgpu::BindingResource::TextureView(&view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: buffer.as_entire_binding(),
+                        },
+                    ],
+                })
+            })
+    }
+
     /// Renders `objects` from `camera`, without mirrors, and reads the image
     /// back.
     pub fn render_direct(

@@ -117,12 +117,17 @@ impl SceneDrawables {
         } else {
             eyes.to_vec()
         };
-        let named = |what: String| move |e: GpuError| match e {
-            GpuError::InvalidInput { what: inner, reason } => GpuError::InvalidInput {
-                what: format!("{what}.{inner}"),
-                reason,
-            },
-            other => other,
+        let named = |what: String| {
+            move |e: GpuError| match e {
+                GpuError::InvalidInput {
+                    what: inner,
+                    reason,
+                } => GpuError::InvalidInput {
+                    what: format!("{what}.{inner}"),
+                    reason,
+                },
+                other => other,
+            }
         };
         let mut objects = Vec::with_capacity(scene.objects.len());
         let mut object_bounds = Vec::with_capacity(scene.objects.len());
@@ -145,8 +150,10 @@ impl SceneDrawables {
                         .map(|e| e.distance(*center))
                         .fold(f32::INFINITY, f32::min)
                         .max(1.05 * radius);
-                    let radius_px = focal_px * radius / (nearest * nearest - radius * radius).sqrt();
-                    let mut t = SphereTessellation::for_screen_radius(radius_px, SPHERE_TOLERANCE_PX);
+                    let radius_px =
+                        focal_px * radius / (nearest * nearest - radius * radius).sqrt();
+                    let mut t =
+                        SphereTessellation::for_screen_radius(radius_px, SPHERE_TOLERANCE_PX);
                     if t.rings > MAX_SPHERE_RINGS {
                         t = SphereTessellation {
                             segments: 2 * MAX_SPHERE_RINGS,
@@ -195,10 +202,11 @@ impl SceneDrawables {
         let mut mirror_planes = Vec::with_capacity(scene.mirrors.len());
         for (i, mirror) in scene.mirrors.iter().enumerate() {
             let what = format!("mirrors[{i}]");
-            let plane = Plane::from_polygon(&mirror.vertices).ok_or_else(|| GpuError::InvalidInput {
-                what: what.clone(),
-                reason: "degenerate polygon".into(),
-            })?;
+            let plane =
+                Plane::from_polygon(&mirror.vertices).ok_or_else(|| GpuError::InvalidInput {
+                    what: what.clone(),
+                    reason: "degenerate polygon".into(),
+                })?;
             mirrors.push(DrawObject {
                 mesh: Mesh::polygon(&mirror.vertices, plane.normal).map_err(named(what))?,
                 color: mirror.reflectance.to_array(),
@@ -275,6 +283,9 @@ mod tests {
         assert!(count(&near) > count(&far));
         let rings_for = |px: f32| SphereTessellation::for_screen_radius(px, SPHERE_TOLERANCE_PX);
         let t = rings_for(50.0 / 3f32.sqrt());
-        assert_eq!(count(&near), (2 * t.segments * t.rings - 2 * t.segments) as usize);
+        assert_eq!(
+            count(&near),
+            (2 * t.segments * t.rings - 2 * t.segments) as usize
+        );
     }
 }

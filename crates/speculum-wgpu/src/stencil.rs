@@ -72,15 +72,14 @@ pub(crate) fn black_mirrors<'f>(
     let passes = frame.plan.passes();
     let d = frame.drawables;
     (0..d.mirrors.len()).filter(move |&m| {
-        if pass.mirror() == Some(m) || pass.children.iter().any(|&c| passes[c].mirror() == Some(m)) {
+        if pass.mirror() == Some(m) || pass.children.iter().any(|&c| passes[c].mirror() == Some(m))
+        {
             return false;
         }
         if let Some(plane) = pass.clip_plane {
-            let scale = d.mirrors[m]
-                .mesh
-                .vertices()
-                .iter()
-                .fold(1.0f32, |s, v| s.max(v.position.iter().fold(0.0f32, |a, c| a.max(c.abs()))));
+            let scale = d.mirrors[m].mesh.vertices().iter().fold(1.0f32, |s, v| {
+                s.max(v.position.iter().fold(0.0f32, |a, c| a.max(c.abs())))
+            });
             let coplanar = d.mirrors[m].mesh.vertices().iter().all(|v| {
                 plane
                     .signed_distance(speculum::glam::Vec3::from_array(v.position))

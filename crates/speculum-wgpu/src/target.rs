@@ -160,7 +160,10 @@ impl RenderTarget {
                 });
                 (t, v)
             };
-            let readable = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+            // Resolved colour is read back, or sampled by the texture technique.
+            let readable = wgpu::TextureUsages::RENDER_ATTACHMENT
+                | wgpu::TextureUsages::COPY_SRC
+                | wgpu::TextureUsages::TEXTURE_BINDING;
             let (color, color_view) = if samples == 1 {
                 texture("speculum colour target", COLOR_FORMAT, 1, readable)
             } else {

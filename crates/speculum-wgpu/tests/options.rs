@@ -44,16 +44,23 @@ fn save_pair(name: &str, a: &Image, b: &Image) {
 #[test]
 fn culling_and_scissor_do_not_change_the_image() {
     for (backend, ctx) in backends("culling_and_scissor") {
-        for name in SCENES {
+        for (name, technique) in SCENES
+            .iter()
+            .flat_map(|&n| [(n, Technique::Stencil), (n, Technique::Texture)])
+        {
             let scene = load_scene(name, 160, 120);
-            let on = render_scene(&ctx, &scene, &RenderOptions::default()).unwrap();
+            let with = RenderOptions {
+                technique,
+                ..RenderOptions::default()
+            };
+            let on = render_scene(&ctx, &scene, &with).unwrap();
             let off = render_scene(
                 &ctx,
                 &scene,
                 &RenderOptions {
                     cull: false,
                     scissor: false,
-                    ..RenderOptions::default()
+                    ..with
                 },
             )
             .unwrap();
@@ -62,9 +69,13 @@ fn culling_and_scissor_do_not_change_the_image() {
             // every visible pixel, so the images are identical.
             let n = differing(&on.image, &off.image, None, 0);
             if n != 0 {
-                save_pair(&format!("cull-{name}-{backend}"), &on.image, &off.image);
+                save_pair(
+                    &format!("cull-{name}-{backend}-{}", technique.name()),
+                    &on.image,
+                    &off.image,
+                );
             }
-            assert_eq!(n, 0, "{name} on {backend}: {n} pixels differ");
+            assert_eq!(n, 0, "{name} {technique:?} on {backend}: {n} pixels differ");
         }
     }
 }
@@ -80,16 +91,23 @@ fn clip_distances_and_the_oblique_near_plane_give_the_same_image() {
             eprintln!("SKIPPED: {backend} lacks CLIP_DISTANCES");
             continue;
         }
-        for name in SCENES {
+        for (name, technique) in SCENES
+            .iter()
+            .flat_map(|&n| [(n, Technique::Stencil), (n, Technique::Texture)])
+        {
             let scene = load_scene(name, 160, 120);
             let reference = Reference::trace(&scene);
-            let oblique = render_scene(&ctx, &scene, &RenderOptions::default()).unwrap();
+            let with = RenderOptions {
+                technique,
+                ..RenderOptions::default()
+            };
+            let oblique = render_scene(&ctx, &scene, &with).unwrap();
             let hardware = render_scene(
                 &ctx,
                 &scene,
                 &RenderOptions {
                     clip: ClipMethod::ClipDistances,
-                    ..RenderOptions::default()
+                    ..with
                 },
             )
             .unwrap();
@@ -98,10 +116,20 @@ fn clip_distances_and_the_oblique_near_plane_give_the_same_image() {
             // equally deep could resolve differently: edges by definition.
             let n = differing(&oblique.image, &hardware.image, Some(&reference), 0);
             if n != 0 {
-                save_pair(&format!("clip-{name}-{backend}"), &oblique.image, &hardware.image);
+                save_pair(
+                    &format!("clip-{name}-{backend}-{}", technique.name()),
+                    &oblique.image,
+                    &hardware.image,
+                );
             }
-            assert_eq!(n, 0, "{name} on {backend}: {n} non-edge pixels differ");
-            reference.check(&format!("{name}-{backend}-clip-distances"), &hardware.image);
+            assert_eq!(
+                n, 0,
+                "{name} {technique:?} on {backend}: {n} non-edge pixels differ"
+            );
+            reference.check(
+                &format!("{name}-{backend}-{}-clip-distances", technique.name()),
+                &hardware.image,
+            );
         }
     }
 }
@@ -153,7 +181,10 @@ fn bad_options_are_errors_naming_the_problem() {
             },
         )
         .unwrap_err();
-        assert!(matches!(err, GpuError::InvalidSize { width: 0, .. }), "{backend}: {err}");
+        assert!(
+            matches!(err, GpuError::InvalidSize { width: 0, .. }),
+            "{backend}: {err}"
+        );
         // A device created without CLIP_DISTANCES refuses the hardware clip
         // plane and names the alternative.
         let backend_kind = Backend::parse(backend).unwrap();
@@ -173,7 +204,54 @@ fn bad_options_are_errors_naming_the_problem() {
         )
         .unwrap_err();
         let text = err.to_string();
-        assert!(text.contains("CLIP_DISTANCES") && text.contains("oblique"), "{text}");
-        let _ = Technique::Stencil;
+        assert!(
+            text.contains("CLIP_DISTANCES") && text.contains("oblique"),
+            "{text}"
+        );
+    }
+}
+
+#[test]
+fn background_refuses_deep_plans_and_overlapping_mirrors_by_name() {
+    for (backend, ctx) in backends("background_refuses") {
+        for (name, bounces, wanted) in [
+            ("corridor", None, "2 reflections deep"),
+            ("overlapping-mirrors", None, "mirrors 0 and 1 overlap"),
+        ] {
+            let scene = load_scene(name, 64, 48);
+            let err = render_scene(
+                &ctx,
+                &scene,
+                &RenderOptions {
+                    technique: Technique::Background,
+                    max_bounces: bounces,
+                    ..RenderOptions::default()
+                },
+            )
+            .unwrap_err();
+            let text = err.to_string();
+            assert!(
+                matches!(
+                    err,
+                    GpuError::TechniqueNotApplicable {
+                        technique: "background",
+                        ..
+                    }
+                ) && text.contains(wanted),
+                "{name} on {backend}: {text}"
+            );
+        }
+        // One bounce makes the corridor a one-level plan with one mirror in view.
+        let scene = load_scene("corridor", 64, 48);
+        let out = render_scene(
+            &ctx,
+            &scene,
+            &RenderOptions {
+                technique: Technique::Background,
+                max_bounces: Some(1),
+                ..RenderOptions::default()
+            },
+        );
+        assert!(out.is_ok(), "{backend}: {:?}", out.err());
     }
 }

@@ -4,30 +4,83 @@
 
 mod common;
 
-use common::reference::{Reference, backends, load_scene};
-use speculum_wgpu::{RenderOptions, Technique, render_scene};
+use common::reference::{Reference, TOLERANCE, backends, load_scene};
+use speculum_wgpu::{GpuError, RenderOptions, Technique, render_scene};
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 120;
 
-fn techniques_for(scene: &str) -> Vec<Technique> {
-    let _ = scene;
-    vec![Technique::Stencil]
-}
+/// The scenes whose plans the background technique handles: one level of
+/// reflections, first-level mirrors apart on screen. The others must be
+/// refused with `TechniqueNotApplicable`.
+const BACKGROUND_APPLIES: [&str; 8] = [
+    "orientation",
+    "behind-mirror",
+    "bounce-limit",
+    "floor-mirror",
+    "crossing-plane",
+    "grazing-camera",
+    "floor-under-camera",
+    "tilted-mirror",
+];
 
 fn compare(scene_name: &str) {
     let scene = load_scene(scene_name, WIDTH, HEIGHT);
     let reference = Reference::trace(&scene);
     for (backend, ctx) in backends(scene_name) {
-        for technique in techniques_for(scene_name) {
+        let mut images = Vec::new();
+        for technique in [
+            Technique::Stencil,
+            Technique::Texture,
+            Technique::Background,
+        ] {
             let options = RenderOptions {
                 technique,
                 ..RenderOptions::default()
             };
-            let out = render_scene(&ctx, &scene, &options)
-                .unwrap_or_else(|e| panic!("{scene_name} {backend} {technique:?}: {e}"));
+            let result = render_scene(&ctx, &scene, &options);
+            if technique == Technique::Background && !BACKGROUND_APPLIES.contains(&scene_name) {
+                match result {
+                    Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
+                        eprintln!("{scene_name}: background refused: {reason}");
+                        continue;
+                    }
+                    Err(other) => panic!("{scene_name} {backend}: background failed: {other}"),
+                    Ok(out) => panic!(
+                        "{scene_name} {backend}: background should refuse, rendered {} passes",
+                        out.passes
+                    ),
+                }
+            }
+            let out =
+                result.unwrap_or_else(|e| panic!("{scene_name} {backend} {technique:?}: {e}"));
             let name = format!("{scene_name}-{backend}-{}", technique.name());
             reference.check(&name, &out.image);
+            images.push((technique, out.image));
+        }
+        // The techniques agree with each other away from edges: every
+        // non-edge pixel within the tolerance of the stencil image's.
+        let (stencil, rest) = images.split_first().expect("stencil rendered");
+        for (technique, image) in rest {
+            let mut differ = 0;
+            for y in 0..HEIGHT {
+                for x in 0..WIDTH {
+                    if reference.edge[(y * WIDTH + x) as usize] {
+                        continue;
+                    }
+                    let (a, b) = (stencil.1.pixel(x, y).unwrap(), image.pixel(x, y).unwrap());
+                    if (0..3).any(|c| a[c].abs_diff(b[c]) > TOLERANCE) {
+                        differ += 1;
+                    }
+                }
+            }
+            eprintln!(
+                "{scene_name}-{backend}: {technique:?} vs stencil: {differ} non-edge pixels differ"
+            );
+            assert_eq!(
+                differ, 0,
+                "{scene_name} {backend}: {technique:?} disagrees with stencil"
+            );
         }
     }
 }
@@ -56,4 +109,5 @@ scene_tests! {
     coloured_mirrors_two_bounces_deep_match_the_tracer => "coloured-two-bounces",
     floor_mirror_under_the_camera_matches_the_tracer => "floor-under-camera",
     bounce_limit_shows_black_like_the_tracer => "bounce-limit",
+    overlapping_mirrors_match_the_tracer => "overlapping-mirrors",
 }

@@ -116,7 +116,13 @@ pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
 /// let far = p.project_point3(Vec3::new(0.0, 0.0, -100.0));
 /// assert!(near.z.abs() < 1e-6 && (far.z - 1.0).abs() < 1e-6);
 /// ```
-pub fn perspective(fov_y: f32, aspect: f32, near: f32, far: f32, depth: DepthRange) -> Option<Mat4> {
+pub fn perspective(
+    fov_y: f32,
+    aspect: f32,
+    near: f32,
+    far: f32,
+    depth: DepthRange,
+) -> Option<Mat4> {
     if !(far.is_finite() && far > near) {
         return None;
     }

@@ -69,6 +69,9 @@
 
 #![no_std]
 #![deny(missing_docs)]
+// `!(x > limit)` is the crate's idiom for "reject unless provably fine": it
+// is true for NaN, where `x <= limit` would be false and let NaN through.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("speculum needs one of the features `std` or `libm` for its float functions");
@@ -97,13 +100,23 @@ pub mod plan;
 
 pub use camera::{DepthRange, look_at, perspective, perspective_infinite};
 pub use magnify::magnified_reflected_view;
-pub use oblique::{ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane};
+pub use oblique::{
+    ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane,
+};
 pub use plane::Plane;
 pub use polygon::{
-    CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError, convex_polygon_plane,
+    CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError,
+    convex_polygon_plane,
 };
 pub use portal_frustum::{Containment, MAX_FRUSTUM_PLANES, PortalFrustum};
-pub use projective_texture::{TextureOrigin, projective_texture_matrix, projective_texture_matrix_rect};
-pub use reflection::{reflect_plane, reflect_point, reflect_vector, reflection_affine, reflection_chain, reflection_matrix};
-pub use scissor::{MAX_CLIPPED_VERTICES, ScissorRect, ScreenPolygon, rect_of_points, scissor_rect, screen_polygon};
+pub use projective_texture::{
+    TextureOrigin, projective_texture_matrix, projective_texture_matrix_rect,
+};
+pub use reflection::{
+    reflect_plane, reflect_point, reflect_vector, reflection_affine, reflection_chain,
+    reflection_matrix,
+};
+pub use scissor::{
+    MAX_CLIPPED_VERTICES, ScissorRect, ScreenPolygon, rect_of_points, scissor_rect, screen_polygon,
+};
 pub use view::{flips_winding, reflected_eye, reflected_view, reflected_view_proper};

@@ -28,5 +28,8 @@ use crate::{Plane, reflected_view};
 /// assert_eq!(magnified_reflected_view(Mat4::IDENTITY, &floor, 0.0), reflected_view(Mat4::IDENTITY, &floor));
 /// ```
 pub fn magnified_reflected_view(view: Mat4, mirror: &Plane, offset: f32) -> Mat4 {
-    reflected_view(view * Mat4::from_translation(mirror.normal * offset), mirror)
+    reflected_view(
+        view * Mat4::from_translation(mirror.normal * offset),
+        mirror,
+    )
 }

@@ -109,7 +109,9 @@ pub fn oblique_near_plane(
     let (b, e) = (p.y_axis.y, p.z_axis.y);
     let (depth_a, depth_b) = (p.z_axis.z, p.w_axis.z);
     let w_row = Vec4::new(p.x_axis.w, p.y_axis.w, p.z_axis.w, p.w_axis.w);
-    let structural_zeros = [p.y_axis.x, p.w_axis.x, p.x_axis.y, p.w_axis.y, p.x_axis.z, p.y_axis.z];
+    let structural_zeros = [
+        p.y_axis.x, p.w_axis.x, p.x_axis.y, p.w_axis.y, p.x_axis.z, p.y_axis.z,
+    ];
     if w_row != Vec4::new(0.0, 0.0, -1.0, 0.0)
         || structural_zeros.iter().any(|&z| z != 0.0)
         || a == 0.0
@@ -119,11 +121,11 @@ pub fn oblique_near_plane(
         return Err(ObliqueError::NotPerspective);
     }
     let cp = clip_plane_view;
-    if !cp.is_finite() || cp.truncate().length_squared() == 0.0 {
+    if !cp.is_finite() || cp.truncate() == glam::Vec3::ZERO {
         return Err(ObliqueError::InvalidPlane);
     }
-    // Normalise so that the thresholds below do not depend on C's scale.
-    let cp = cp / cp.truncate().length();
+    // No normalisation: both tests below are sign tests and the new row
+    // C / (C.q) does not depend on C's scale.
     if !(cp.w < 0.0) {
         return Err(ObliqueError::CameraNotBehindPlane);
     }
@@ -147,14 +149,15 @@ pub fn oblique_near_plane(
         DepthRange::ZeroToOne => scaled,
         DepthRange::ReverseZ => w_row - scaled,
     };
+    // The rest of the matrix was checked finite on entry.
+    if !row.is_finite() || abs(row.w) > f32::MAX / 4.0 {
+        return Err(ObliqueError::PlaneOutsideFrustum);
+    }
     let mut out = p;
     out.x_axis.z = row.x;
     out.y_axis.z = row.y;
     out.z_axis.z = row.z;
     out.w_axis.z = row.w;
-    if !out.is_finite() || abs(row.w) > f32::MAX / 4.0 {
-        return Err(ObliqueError::PlaneOutsideFrustum);
-    }
     Ok(out)
 }
 

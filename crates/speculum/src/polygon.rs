@@ -3,11 +3,12 @@
 //! ```text
 //! vertices v_0 .. v_{k-1}, 3 <= k <= MAX_POLYGON_VERTICES
 //! plane     Newell's normal, front side the one the vertices run counter-clockwise from
-//! planar    |s(v_i)| <= PLANARITY_TOLERANCE * extent      for every vertex
-//! convex    dot((v_{i+1} - v_i) x (v_j - v_i), n) >= -CONVEXITY_TOLERANCE * extent^2
+//! planar    |s(v_i)| <= max(PLANARITY_TOLERANCE * extent, noise)      for every vertex
+//! convex    dot((v_{i+1} - v_i) x (v_j - v_i), n) >= -max(CONVEXITY_TOLERANCE * extent, noise) * extent
 //!           for every edge i and vertex j (every vertex on the inner side of every edge;
 //!           this also rejects star polygons, whose turns all have one sign)
 //! extent    the largest distance of a vertex from the centroid
+//! noise     16 eps max|coordinate|: the rounding of the coordinates to f32
 //! ```
 
 use core::fmt;
@@ -62,11 +63,16 @@ impl fmt::Display for PolygonError {
         match *self {
             PolygonError::TooFewVertices => write!(f, "a polygon needs at least 3 vertices"),
             PolygonError::TooManyVertices => {
-                write!(f, "a polygon may have at most {MAX_POLYGON_VERTICES} vertices")
+                write!(
+                    f,
+                    "a polygon may have at most {MAX_POLYGON_VERTICES} vertices"
+                )
             }
             PolygonError::NonFinite { index } => write!(f, "vertex {index} is not finite"),
             PolygonError::Degenerate => write!(f, "the polygon has no area"),
-            PolygonError::NonPlanar { index } => write!(f, "vertex {index} is not in the polygon's plane"),
+            PolygonError::NonPlanar { index } => {
+                write!(f, "vertex {index} is not in the polygon's plane")
+            }
             PolygonError::NonConvex { edge, index } => write!(
                 f,
                 "the polygon is not convex: vertex {index} lies outside the edge from vertex {edge}"
@@ -109,19 +115,29 @@ pub fn convex_polygon_plane(vertices: &[Vec3]) -> Result<Plane, PolygonError> {
     if !(extent > 0.0) || !extent.is_finite() {
         return Err(PolygonError::Degenerate);
     }
+    // Both tolerances also allow for the rounding of the coordinates to f32
+    // (half an ulp of their magnitude), which dominates for a small mirror
+    // far from the origin.
+    let magnitude = vertices
+        .iter()
+        .map(|v| v.abs().max_element())
+        .fold(0.0f32, f32::max);
+    let noise = 16.0 * f32::EPSILON * magnitude;
+    let planarity = (PLANARITY_TOLERANCE * extent).max(noise);
     if let Some(index) = vertices
         .iter()
-        .position(|v| !(plane.signed_distance(*v).abs() <= PLANARITY_TOLERANCE * extent))
+        .position(|v| !(plane.signed_distance(*v).abs() <= planarity))
     {
         return Err(PolygonError::NonPlanar { index });
     }
+    let convexity = (CONVEXITY_TOLERANCE * extent).max(noise) * extent;
     let k = vertices.len();
     for edge in 0..k {
         let a = vertices[edge];
         let e = vertices[(edge + 1) % k] - a;
         for (index, v) in vertices.iter().enumerate() {
             let turn = e.cross(*v - a).dot(plane.normal);
-            if turn < -CONVEXITY_TOLERANCE * extent * extent {
+            if turn < -convexity {
                 return Err(PolygonError::NonConvex { edge, index });
             }
         }

@@ -75,7 +75,10 @@ impl PortalFrustum {
         }
         let mut near = Plane::from_polygon(polygon)?;
         let eye_side = near.signed_distance(eye);
-        let extent = polygon.iter().map(|v| (*v - eye).length()).fold(0.0f32, f32::max);
+        let extent = polygon
+            .iter()
+            .map(|v| (*v - eye).length())
+            .fold(0.0f32, f32::max);
         if !(eye_side.abs() > 1e-6 * extent) {
             return None;
         }
@@ -117,7 +120,11 @@ impl PortalFrustum {
     /// assert!(f.contains_point(Vec3::ZERO));
     /// assert!(!f.contains_point(Vec3::new(0.0, 0.0, 6.0))); // behind the camera
     /// ```
-    pub fn from_view_projection(m: Mat4, depth: DepthRange, include_far: bool) -> Option<PortalFrustum> {
+    pub fn from_view_projection(
+        m: Mat4,
+        depth: DepthRange,
+        include_far: bool,
+    ) -> Option<PortalFrustum> {
         if !m.is_finite() {
             return None;
         }
@@ -129,7 +136,10 @@ impl PortalFrustum {
             DepthRange::ReverseZ => (r4 - r3, r3),
         };
         let mut f = PortalFrustum::empty();
-        for (i, p) in [r4 + r1, r4 - r1, r4 + r2, r4 - r2, near, far].into_iter().enumerate() {
+        for (i, p) in [r4 + r1, r4 - r1, r4 + r2, r4 - r2, near, far]
+            .into_iter()
+            .enumerate()
+        {
             if i == 5 && !include_far {
                 break;
             }
@@ -218,7 +228,11 @@ impl PortalFrustum {
             }
             inside &= s >= radius;
         }
-        if inside { Containment::Inside } else { Containment::Intersecting }
+        if inside {
+            Containment::Inside
+        } else {
+            Containment::Intersecting
+        }
     }
 
     /// Where the axis-aligned box `[min, max]` lies.
@@ -236,7 +250,11 @@ impl PortalFrustum {
             }
             inside &= n.dot(near) + q.w >= 0.0;
         }
-        if inside { Containment::Inside } else { Containment::Intersecting }
+        if inside {
+            Containment::Inside
+        } else {
+            Containment::Intersecting
+        }
     }
 
     /// Batched sphere culling, structure-of-arrays: `visible[i]` becomes
@@ -264,7 +282,12 @@ impl PortalFrustum {
         visible: &mut [bool],
     ) -> usize {
         const LANES: usize = 16;
-        let n = x.len().min(y.len()).min(z.len()).min(r.len()).min(visible.len());
+        let n = x
+            .len()
+            .min(y.len())
+            .min(z.len())
+            .min(r.len())
+            .min(visible.len());
         let planes = self.planes();
         let mut count = 0;
         let mut start = 0;

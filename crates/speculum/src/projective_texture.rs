@@ -72,7 +72,12 @@ pub fn projective_texture_matrix_rect(
         return None;
     }
     let (w, h) = (viewport.x as f32, viewport.y as f32);
-    let (rx, ry, rw, rh) = (rect.x as f32, rect.y as f32, rect.width as f32, rect.height as f32);
+    let (rx, ry, rw, rh) = (
+        rect.x as f32,
+        rect.y as f32,
+        rect.width as f32,
+        rect.height as f32,
+    );
     // Full-texture (u, v) -> rectangle (u, v): u' = (u w - rx) / rw, and for v
     // down v' = (v h - ry) / rh; for v up the rectangle's bottom row is h - ry - rh.
     let v_offset = match origin {

@@ -33,9 +33,24 @@ pub fn reflection_matrix(plane: &Plane) -> Mat4 {
     let n = plane.normal;
     let t = -2.0 * plane.d * n;
     Mat4::from_cols(
-        Vec4::new(1.0 - 2.0 * n.x * n.x, -2.0 * n.x * n.y, -2.0 * n.x * n.z, 0.0),
-        Vec4::new(-2.0 * n.x * n.y, 1.0 - 2.0 * n.y * n.y, -2.0 * n.y * n.z, 0.0),
-        Vec4::new(-2.0 * n.x * n.z, -2.0 * n.y * n.z, 1.0 - 2.0 * n.z * n.z, 0.0),
+        Vec4::new(
+            1.0 - 2.0 * n.x * n.x,
+            -2.0 * n.x * n.y,
+            -2.0 * n.x * n.z,
+            0.0,
+        ),
+        Vec4::new(
+            -2.0 * n.x * n.y,
+            1.0 - 2.0 * n.y * n.y,
+            -2.0 * n.y * n.z,
+            0.0,
+        ),
+        Vec4::new(
+            -2.0 * n.x * n.z,
+            -2.0 * n.y * n.z,
+            1.0 - 2.0 * n.z * n.z,
+            0.0,
+        ),
         t.extend(1.0),
     )
 }

@@ -16,8 +16,8 @@
 
 use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
 
-use crate::math::{ceil, floor};
 use crate::MAX_POLYGON_VERTICES;
+use crate::math::{ceil, floor};
 
 /// `w` below which a clip-space point counts as at the eye.
 const W_MIN: f32 = 1e-6;
@@ -161,7 +161,11 @@ pub(crate) fn screen_polygon_clipped(
 }
 
 /// One Sutherland-Hodgman step: the part of `input` where `dist >= 0`.
-fn clip_against(input: &[Vec4], out: &mut [Vec4; MAX_CLIPPED_VERTICES], dist: impl Fn(Vec4) -> f32) -> usize {
+fn clip_against(
+    input: &[Vec4],
+    out: &mut [Vec4; MAX_CLIPPED_VERTICES],
+    dist: impl Fn(Vec4) -> f32,
+) -> usize {
     let mut len = 0;
     let mut push = |p: Vec4, len: &mut usize| {
         if *len < MAX_CLIPPED_VERTICES {

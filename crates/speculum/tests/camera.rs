@@ -8,7 +8,11 @@ use speculum::glam::{Mat3, Vec3, Vec4};
 use speculum::{DepthRange, look_at, perspective, perspective_infinite};
 
 fn depth() -> impl Strategy<Value = DepthRange> {
-    prop_oneof![Just(DepthRange::NegOneToOne), Just(DepthRange::ZeroToOne), Just(DepthRange::ReverseZ)]
+    prop_oneof![
+        Just(DepthRange::NegOneToOne),
+        Just(DepthRange::ZeroToOne),
+        Just(DepthRange::ReverseZ)
+    ]
 }
 
 /// Known answer: fov_y = 90 degrees (f = 1/tan 45 = 1), aspect 2, near 1, far 3.
@@ -29,7 +33,10 @@ fn known_answer_perspective() {
     ] {
         let p = perspective(fov, 2.0, 1.0, 3.0, depth).unwrap();
         assert!(close(p.x_axis.x, 0.5, 1e-6) && close(p.y_axis.y, 1.0, 1e-6));
-        assert!(close(p.z_axis.z, a, 1e-6) && close(p.w_axis.z, b, 1e-6), "{depth:?}");
+        assert!(
+            close(p.z_axis.z, a, 1e-6) && close(p.w_axis.z, b, 1e-6),
+            "{depth:?}"
+        );
         assert_eq!(p.z_axis.w, -1.0);
         assert_eq!(p.w_axis.w, 0.0);
     }
@@ -40,7 +47,10 @@ fn known_answer_perspective() {
         (DepthRange::ReverseZ, 0.0, 0.5),
     ] {
         let p = perspective_infinite(fov, 1.0, 0.5, depth).unwrap();
-        assert!(close(p.z_axis.z, a, 1e-6) && close(p.w_axis.z, b, 1e-6), "{depth:?}");
+        assert!(
+            close(p.z_axis.z, a, 1e-6) && close(p.w_axis.z, b, 1e-6),
+            "{depth:?}"
+        );
     }
 }
 
@@ -49,7 +59,11 @@ fn known_answer_perspective() {
 #[test]
 fn known_answer_look_at() {
     let v = look_at(Vec3::new(0.0, 0.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
-    assert!(close_mat(v, speculum::glam::Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)), 1e-6));
+    assert!(close_mat(
+        v,
+        speculum::glam::Mat4::from_translation(Vec3::new(0.0, 0.0, -5.0)),
+        1e-6
+    ));
     // Looking down -x from the origin (a quarter turn left of -z about +y):
     // world -x is view -z, and the right, s = f x up = (-1, 0, 0) x (0, 1, 0) = (0, 0, -1).
     let v = look_at(Vec3::ZERO, -Vec3::X, Vec3::Y).unwrap();

@@ -7,8 +7,8 @@ use common::*;
 use proptest::prelude::*;
 use speculum::glam::{DVec4, Mat4, Vec3, Vec4};
 use speculum::{
-    DepthRange, ObliqueError, Plane, clip_distance_plane, look_at, mirror_clip_plane, oblique_near_plane,
-    offset_plane, perspective, perspective_infinite, reflected_view,
+    DepthRange, ObliqueError, Plane, clip_distance_plane, look_at, mirror_clip_plane,
+    oblique_near_plane, offset_plane, perspective, perspective_infinite, reflected_view,
 };
 
 /// A perspective projection as a renderer may hand it over: any of the
@@ -47,12 +47,20 @@ impl Proj {
     fn ray(&self, depth: DepthRange, x: f32, y: f32) -> Vec3 {
         let p = self.matrix(depth);
         // x_ndc = (a X + c Z) / -Z with Z = -1: X = (x + c) / a.
-        Vec3::new((x + p.z_axis.x) / p.x_axis.x, (y + p.z_axis.y) / p.y_axis.y, -1.0)
+        Vec3::new(
+            (x + p.z_axis.x) / p.x_axis.x,
+            (y + p.z_axis.y) / p.y_axis.y,
+            -1.0,
+        )
     }
 }
 
 fn depth() -> impl Strategy<Value = DepthRange> {
-    prop_oneof![Just(DepthRange::NegOneToOne), Just(DepthRange::ZeroToOne), Just(DepthRange::ReverseZ)]
+    prop_oneof![
+        Just(DepthRange::NegOneToOne),
+        Just(DepthRange::ZeroToOne),
+        Just(DepthRange::ReverseZ)
+    ]
 }
 
 fn proj() -> impl Strategy<Value = Proj> {
@@ -140,12 +148,27 @@ fn errors_not_garbage() {
     let p = perspective(1.0, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
     let d = DepthRange::ZeroToOne;
     // Camera on the plane, and in front of it.
-    assert_eq!(oblique_near_plane(p, Vec4::new(0.0, 0.0, -1.0, 0.0), d), Err(ObliqueError::CameraNotBehindPlane));
-    assert_eq!(oblique_near_plane(p, Vec4::new(0.0, 0.0, -1.0, 2.0), d), Err(ObliqueError::CameraNotBehindPlane));
+    assert_eq!(
+        oblique_near_plane(p, Vec4::new(0.0, 0.0, -1.0, 0.0), d),
+        Err(ObliqueError::CameraNotBehindPlane)
+    );
+    assert_eq!(
+        oblique_near_plane(p, Vec4::new(0.0, 0.0, -1.0, 2.0), d),
+        Err(ObliqueError::CameraNotBehindPlane)
+    );
     // Kept side facing the camera, behind it: nothing of the frustum is kept.
-    assert_eq!(oblique_near_plane(p, Vec4::new(0.0, 0.0, 1.0, -2.0), d), Err(ObliqueError::PlaneOutsideFrustum));
-    assert_eq!(oblique_near_plane(p, Vec4::ZERO, d), Err(ObliqueError::InvalidPlane));
-    assert_eq!(oblique_near_plane(p, Vec4::new(f32::NAN, 0.0, -1.0, -1.0), d), Err(ObliqueError::InvalidPlane));
+    assert_eq!(
+        oblique_near_plane(p, Vec4::new(0.0, 0.0, 1.0, -2.0), d),
+        Err(ObliqueError::PlaneOutsideFrustum)
+    );
+    assert_eq!(
+        oblique_near_plane(p, Vec4::ZERO, d),
+        Err(ObliqueError::InvalidPlane)
+    );
+    assert_eq!(
+        oblique_near_plane(p, Vec4::new(f32::NAN, 0.0, -1.0, -1.0), d),
+        Err(ObliqueError::InvalidPlane)
+    );
     // Orthographic: w row (0, 0, 0, 1).
     let ortho = Mat4::from_cols(
         Vec4::new(1.0, 0.0, 0.0, 0.0),
@@ -153,11 +176,20 @@ fn errors_not_garbage() {
         Vec4::new(0.0, 0.0, -0.01, 0.0),
         Vec4::new(0.0, 0.0, 0.0, 1.0),
     );
-    assert_eq!(oblique_near_plane(ortho, Vec4::new(0.0, 0.0, -1.0, -2.0), d), Err(ObliqueError::NotPerspective));
-    assert_eq!(oblique_near_plane(Mat4::IDENTITY, Vec4::new(0.0, 0.0, -1.0, -2.0), d), Err(ObliqueError::NotPerspective));
+    assert_eq!(
+        oblique_near_plane(ortho, Vec4::new(0.0, 0.0, -1.0, -2.0), d),
+        Err(ObliqueError::NotPerspective)
+    );
+    assert_eq!(
+        oblique_near_plane(Mat4::IDENTITY, Vec4::new(0.0, 0.0, -1.0, -2.0), d),
+        Err(ObliqueError::NotPerspective)
+    );
     let mut nan = p;
     nan.x_axis.x = f32::NAN;
-    assert_eq!(oblique_near_plane(nan, Vec4::new(0.0, 0.0, -1.0, -2.0), d), Err(ObliqueError::NotPerspective));
+    assert_eq!(
+        oblique_near_plane(nan, Vec4::new(0.0, 0.0, -1.0, -2.0), d),
+        Err(ObliqueError::NotPerspective)
+    );
 }
 
 /// Regression: a y-flipped projection (row 1 negated, as Vulkan renderers
@@ -242,7 +274,7 @@ proptest! {
             let denom = cd.truncate().dot(d);
             if denom.abs() < 1e-3 { continue; }
             let t = -cd.w / denom;
-            if !(t > 0.0) || pr.far.is_some_and(|f| t > f as f64) { continue; }
+            if t <= 0.0 || t.is_nan() || pr.far.is_some_and(|f| t > f as f64) { continue; }
             let z = depth_of((d * t).extend(1.0));
             prop_assert!(close(z, depth.near_ndc(), 1e-3), "on-plane depth {} at t = {}", z, t);
         }

@@ -31,7 +31,12 @@ fn rect(c: Vec3, n: Vec3, up: Vec3, half_w: f32, half_h: f32, reflectance: f32) 
 
 /// Prunes nothing that has a non-empty region.
 fn everything() -> Budgets {
-    Budgets { max_passes: 100_000, min_pixels: 0, min_weight: 0.0, stencil_bits: 16 }
+    Budgets {
+        max_passes: 100_000,
+        min_pixels: 0,
+        min_weight: 0.0,
+        stencil_bits: 16,
+    }
 }
 
 /// A corridor: mirror 0 the wall x = 0 facing +x, mirror 1 the wall x = L
@@ -47,7 +52,13 @@ fn corridor(l: f32, e: f32) -> (Camera, Vec<Mirror>) {
     let (zc, hz) = (0.5 * (z0 + z1), 0.5 * (z0 - z1));
     let left = rect(Vec3::new(0.0, 1.0, zc), Vec3::X, Vec3::Y, hz, 2.0, 0.9);
     let right = rect(Vec3::new(l, 1.0, zc), -Vec3::X, Vec3::Y, hz, 2.0, 0.9);
-    let cam = camera(Vec3::new(e, 1.0, 0.0), Vec3::new(e, 1.0, -1.0), 1.2, 1.5, UVec2::new(320, 200));
+    let cam = camera(
+        Vec3::new(e, 1.0, 0.0),
+        Vec3::new(e, 1.0, -1.0),
+        1.2,
+        1.5,
+        UVec2::new(320, 200),
+    );
     (cam, vec![left, right])
 }
 
@@ -62,7 +73,9 @@ fn bits_for(depth: usize) -> u32 {
 
 /// Whether the convex pixel polygon contains `p`, within `tol` pixels.
 fn poly_contains(poly: &[Vec2], p: Vec2, tol: f32) -> bool {
-    let area: f32 = (0..poly.len()).map(|i| poly[i].perp_dot(poly[(i + 1) % poly.len()])).sum();
+    let area: f32 = (0..poly.len())
+        .map(|i| poly[i].perp_dot(poly[(i + 1) % poly.len()]))
+        .sum();
     (0..poly.len()).all(|i| {
         let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
         area.signum() * (b - a).perp_dot(p - a) >= -tol * (b - a).length()
@@ -74,7 +87,10 @@ fn check_tree(p: &Plan, reflectances: &[f32]) {
     let passes = p.passes();
     assert!(passes[0].mirror_path.is_empty() && passes[0].parent.is_none());
     for pass in passes {
-        assert_eq!(pass.id, passes.iter().position(|q| std::ptr::eq(q, pass)).unwrap());
+        assert_eq!(
+            pass.id,
+            passes.iter().position(|q| std::ptr::eq(q, pass)).unwrap()
+        );
         assert_eq!(pass.stencil_ref as usize, pass.depth());
         assert_eq!(pass.flips_winding, pass.depth() % 2 == 1);
         let w: f32 = pass.mirror_path.iter().map(|&m| reflectances[m]).product();
@@ -84,10 +100,17 @@ fn check_tree(p: &Plan, reflectances: &[f32]) {
             assert_eq!(child.parent, Some(pass.id));
             assert!(c > pass.id, "depth-first: parents first");
             assert_eq!(child.mirror_path[..pass.depth()], pass.mirror_path[..]);
-            assert_ne!(child.mirror(), pass.mirror(), "a mirror is never its own child");
+            assert_ne!(
+                child.mirror(),
+                pass.mirror(),
+                "a mirror is never its own child"
+            );
             // The child's region lies inside its parent's.
             for v in &child.region {
-                assert!(poly_contains(&pass.region, *v, 1e-2), "{v:?} outside the parent's region");
+                assert!(
+                    poly_contains(&pass.region, *v, 1e-2),
+                    "{v:?} outside the parent's region"
+                );
             }
             // The scissor contains the region.
             for v in &child.region {
@@ -118,9 +141,19 @@ fn corridor_pass_count_and_virtual_eyes() {
         for pass in &p.passes()[1..] {
             let m = pass.depth() as i32;
             let sign = if m % 2 == 0 { 1.0 } else { -1.0 };
-            let j = if pass.mirror_path[0] == 0 { sign as i32 * (m / 2) } else { -(sign as i32) * ((m + 1) / 2) };
+            let j = if pass.mirror_path[0] == 0 {
+                sign as i32 * (m / 2)
+            } else {
+                -(sign as i32) * ((m + 1) / 2)
+            };
             let expected_x = 2.0 * j as f32 * l + sign * e;
-            assert!(close(pass.eye.x, expected_x, 1e-4), "{:?}: {} vs {}", pass.mirror_path, pass.eye.x, expected_x);
+            assert!(
+                close(pass.eye.x, expected_x, 1e-4),
+                "{:?}: {} vs {}",
+                pass.mirror_path,
+                pass.eye.x,
+                expected_x
+            );
             assert!(close(pass.eye.y, 1.0, 1e-5) && close(pass.eye.z, 0.0, 1e-4));
             // Paths alternate.
             assert!(pass.mirror_path.windows(2).all(|w| w[0] != w[1]));
@@ -133,7 +166,13 @@ fn corridor_pass_count_and_virtual_eyes() {
 /// Pruned: the camera's own candidate 1 (off screen, `outside_parent`).
 #[test]
 fn facing_pair_seen_once_gives_n_passes() {
-    let cam = camera(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), 1.2, 1.0, UVec2::new(64, 64));
+    let cam = camera(
+        Vec3::new(0.0, 1.0, 0.0),
+        Vec3::new(0.0, 1.0, -1.0),
+        1.2,
+        1.0,
+        UVec2::new(64, 64),
+    );
     let front = rect(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, Vec3::Y, 2.0, 2.0, 0.5);
     let back = rect(Vec3::new(0.0, 1.0, 2.0), -Vec3::Z, Vec3::Y, 2.0, 2.0, 0.5);
     let mirrors = [front, back];
@@ -152,21 +191,33 @@ fn facing_pair_seen_once_gives_n_passes() {
         let m = n as i32;
         let sign = if m % 2 == 0 { 1.0 } else { -1.0 };
         let j = sign as i32 * (m / 2);
-        assert!(close(z, 2.0 * j as f32 * 4.0 + sign * 2.0, 1e-4), "n = {n}: {z}");
+        assert!(
+            close(z, 2.0 * j as f32 * 4.0 + sign * 2.0, 1e-4),
+            "n = {n}: {z}"
+        );
     }
     // Pruning reasons. Dim: weight 0.5^m, min_weight 0.2: depths 1 and 2
     // kept (0.5, 0.25), the depth-3 candidate too dim.
-    let budgets = Budgets { min_weight: 0.2, ..everything() };
+    let budgets = Budgets {
+        min_weight: 0.2,
+        ..everything()
+    };
     let p = plan(&cam, &mirrors, 10, &budgets).unwrap();
     assert_eq!(p.passes().len(), 3);
     assert_eq!(p.pruned().too_dim, 1);
     // Too small: no region covers 64 * 64 + 1 pixel centres.
-    let budgets = Budgets { min_pixels: 64 * 64 + 1, ..everything() };
+    let budgets = Budgets {
+        min_pixels: 64 * 64 + 1,
+        ..everything()
+    };
     let p = plan(&cam, &mirrors, 10, &budgets).unwrap();
     assert_eq!(p.passes().len(), 1);
     assert_eq!((p.pruned().too_small, p.pruned().outside_parent), (1, 1));
     // Budget: 3 passes (camera included); the next candidate is cut.
-    let budgets = Budgets { max_passes: 3, ..everything() };
+    let budgets = Budgets {
+        max_passes: 3,
+        ..everything()
+    };
     let p = plan(&cam, &mirrors, 10, &budgets).unwrap();
     assert_eq!(p.passes().len(), 3);
     assert_eq!(p.pruned().budget, 1);
@@ -181,14 +232,34 @@ fn facing_pair_seen_once_gives_n_passes() {
 #[test]
 fn stencil_bits_budget() {
     let (cam, mirrors) = corridor(2.0, 0.6);
-    let b = Budgets { stencil_bits: 2, ..everything() };
+    let b = Budgets {
+        stencil_bits: 2,
+        ..everything()
+    };
     assert_eq!(plan(&cam, &mirrors, 3, &b).unwrap().stencil_bits(), 2);
-    assert_eq!(plan(&cam, &mirrors, 4, &b), Err(PlanError::StencilBits { needed: 3, available: 2 }));
+    assert_eq!(
+        plan(&cam, &mirrors, 4, &b),
+        Err(PlanError::StencilBits {
+            needed: 3,
+            available: 2
+        })
+    );
     for n in 0..20 {
         let p = plan(&cam, &mirrors, n, &everything()).unwrap();
         assert_eq!(p.stencil_bits(), bits_for(n), "n = {n}");
     }
-    assert_eq!(plan(&cam, &mirrors, 3, &Budgets { max_passes: 0, ..everything() }), Err(PlanError::InvalidBudget));
+    assert_eq!(
+        plan(
+            &cam,
+            &mirrors,
+            3,
+            &Budgets {
+                max_passes: 0,
+                ..everything()
+            }
+        ),
+        Err(PlanError::InvalidBudget)
+    );
 }
 
 /// Three mirrors: the walls of a tube with an equilateral cross-section,
@@ -205,7 +276,9 @@ fn stencil_bits_budget() {
 /// unless it runs parallel to the third family of lines. The number of
 /// realisable words grows polynomially in the depth (polygonal billiards
 /// have zero entropy), so sum k (k-1)^(m-1) cannot hold for k >= 3 at all
-/// depths. This test finds how far it holds here, n = 3, and checks it.
+/// depths. This test finds how far it holds here, n = 3, and checks it
+/// (at n = 4 the planner finds 18 depth-4 passes, not 24: the six words
+/// [a, b, a, b] are back-facing, correctly).
 #[test]
 fn triangular_tube_all_words() {
     let r = 1.0; // inradius: walls at distance 1 from the axis
@@ -214,7 +287,14 @@ fn triangular_tube_all_words() {
         let a = i as f32 * core::f32::consts::TAU / 3.0;
         let out = Vec3::new(a.cos(), a.sin(), 0.0);
         let half = r * 3f32.sqrt(); // half the side of the triangle
-        mirrors.push(rect(out * r + Vec3::new(0.0, 0.0, -1000.0), -out, Vec3::Z, half, 1005.0, 0.9));
+        mirrors.push(rect(
+            out * r + Vec3::new(0.0, 0.0, -1000.0),
+            -out,
+            Vec3::Z,
+            half,
+            1005.0,
+            0.9,
+        ));
     }
     let cam = camera(Vec3::ZERO, -Vec3::Z, 1.6, 1.0, UVec2::new(256, 256));
     let refl = [0.9; 3];
@@ -228,7 +308,10 @@ fn triangular_tube_all_words() {
 }
 
 /// 1000 mirrors and 1000 bounces with the default budgets: the plan stays
-/// within the pass budget (and so within 8 stencil bits).
+/// within the pass budget (and so within 8 stencil bits). A ring of 1000
+/// narrow mirrors around the eye gives more depth-1 candidates than the 255
+/// reflection passes the budget allows, so it stops at depth 1 and says so
+/// in `pruned().budget`.
 #[test]
 fn thousand_mirrors_thousand_bounces() {
     let mut mirrors = Vec::new();
@@ -237,7 +320,13 @@ fn thousand_mirrors_thousand_bounces() {
         let out = Vec3::new(a.cos(), 0.0, a.sin());
         mirrors.push(rect(out * 10.0 + Vec3::Y, -out, Vec3::Y, 0.03, 1.0, 0.95));
     }
-    let cam = camera(Vec3::new(0.3, 1.0, 0.2), Vec3::new(0.0, 1.0, -5.0), 1.3, 1.5, UVec2::new(320, 200));
+    let cam = camera(
+        Vec3::new(0.3, 1.0, 0.2),
+        Vec3::new(0.0, 1.0, -5.0),
+        1.3,
+        1.5,
+        UVec2::new(320, 200),
+    );
     let b = Budgets::default();
     let p = plan(&cam, &mirrors, 1000, &b).unwrap();
     assert!(p.passes().len() <= b.max_passes);
@@ -245,12 +334,33 @@ fn thousand_mirrors_thousand_bounces() {
     assert!(p.stencil_bits() <= 8);
     assert!(p.pruned().total() > 0);
     check_tree(&p, &[0.95; 1000]);
+    // Depth, not breadth: the corridor at 1000 bounces with perfect mirrors
+    // fills the budget with two chains, 255 reflection passes, so its depth
+    // is between 128 (the chains level) and 255.
+    let (cam, mut mirrors) = corridor(2.0, 0.6);
+    for m in &mut mirrors {
+        *m = Mirror::new(m.vertices().to_vec(), Vec3::ONE).unwrap();
+    }
+    let p = plan(&cam, &mirrors, 1000, &b).unwrap();
+    assert_eq!(p.passes().len(), b.max_passes);
+    assert!((128..=255).contains(&p.max_depth()), "{}", p.max_depth());
+    assert_eq!(p.stencil_bits(), 8);
+    assert!(p.pruned().budget > 0);
+    check_tree(&p, &[1.0, 1.0]);
 }
 
 fn any_mirror() -> impl Strategy<Value = Option<Mirror>> {
     prop_oneof![
-        (point(20.0), unit(), 0.01f32..5.0, 0.01f32..5.0, 0.0f32..1.0)
-            .prop_map(|(c, n, w, h, r)| Some(rect(c, n, if n.y.abs() > 0.9 { Vec3::X } else { Vec3::Y }, w, h, r))),
+        (point(20.0), unit(), 0.01f32..5.0, 0.01f32..5.0, 0.0f32..1.0).prop_map(
+            |(c, n, w, h, r)| Some(rect(
+                c,
+                n,
+                if n.y.abs() > 0.9 { Vec3::X } else { Vec3::Y },
+                w,
+                h,
+                r
+            ))
+        ),
         proptest::collection::vec(any_vec3(), 0..6).prop_map(|v| Mirror::new(v, Vec3::ONE).ok()),
     ]
 }

@@ -5,7 +5,7 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::Plane;
-use speculum::glam::{Mat4, Quat, Vec3, Vec4};
+use speculum::glam::{Mat4, Quat, Vec3};
 
 /// Known answer: the plane x + y = sqrt(2), written (1, 1, 0) . x - sqrt(2) = 0.
 /// Dividing by |(1, 1, 0)| = sqrt(2): normal (1/sqrt2, 1/sqrt2, 0), d = -1, so
@@ -17,9 +17,17 @@ fn known_answer_x_plus_y() {
     assert!(close3(p.normal, Vec3::new(h, h, 0.0), 1e-6));
     assert!(close(p.d, -1.0, 1e-6));
     assert!(close(p.signed_distance(Vec3::ZERO), -1.0, 1e-6));
-    assert!(close(p.signed_distance(Vec3::new(1.0, 1.0, 0.0)), core::f32::consts::SQRT_2 - 1.0, 1e-6));
+    assert!(close(
+        p.signed_distance(Vec3::new(1.0, 1.0, 0.0)),
+        core::f32::consts::SQRT_2 - 1.0,
+        1e-6
+    ));
     // Closest point of the origin: one unit along the normal.
-    assert!(close3(p.project_point(Vec3::ZERO), Vec3::new(h, h, 0.0), 1e-6));
+    assert!(close3(
+        p.project_point(Vec3::ZERO),
+        Vec3::new(h, h, 0.0),
+        1e-6
+    ));
 }
 
 #[test]
@@ -32,7 +40,12 @@ fn degenerate_input_gives_none() {
     assert!(Plane::from_polygon(&[Vec3::ZERO, Vec3::X]).is_none());
     assert!(Plane::from_polygon(&[Vec3::ZERO, Vec3::X, 2.0 * Vec3::X, 3.0 * Vec3::X]).is_none());
     let singular = Mat4::from_scale(Vec3::new(1.0, 0.0, 1.0));
-    assert!(Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap().transform(singular).is_none());
+    assert!(
+        Plane::from_point_normal(Vec3::ZERO, Vec3::Y)
+            .unwrap()
+            .transform(singular)
+            .is_none()
+    );
     // Tiny and huge normals are rescaled, not rejected.
     let tiny = Plane::new(Vec3::new(0.0, 1e-30, 0.0), 1e-30).unwrap();
     assert!(close3(tiny.normal, Vec3::Y, 1e-6) && close(tiny.d, 1.0, 1e-6));
@@ -73,12 +86,11 @@ proptest! {
 
     #[test]
     fn from_polygon_matches_construction(poly in convex_polygon(16)) {
-        // convex_polygon puts the vertices counter-clockwise around its normal;
-        // recover that normal from the first three vertices independently.
-        let expected = (poly[1] - poly[0]).cross(poly[2] - poly[0]);
-        prop_assume!(expected.length() > 1e-6);
+        // convex_polygon puts the vertices counter-clockwise around its
+        // normal; recover that normal independently (f64, largest cross product).
+        let (expected, tol) = reference_normal(&poly);
         let plane = Plane::from_polygon(&poly).unwrap();
-        prop_assert!(close3(plane.normal, expected.normalize(), 2e-3));
+        prop_assert!(close3(plane.normal, expected, tol), "{:?} vs {:?}", plane.normal, expected);
         for v in &poly {
             prop_assert!(plane.signed_distance(*v).abs() <= 1e-3 * (1.0 + v.length()));
         }

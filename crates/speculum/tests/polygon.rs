@@ -11,26 +11,55 @@ use speculum::{MAX_POLYGON_VERTICES, PolygonError, convex_polygon_plane};
 fn known_errors() {
     let sq = [Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
     assert_eq!(convex_polygon_plane(&sq).unwrap().normal, Vec3::Z);
-    assert_eq!(convex_polygon_plane(&sq[..2]), Err(PolygonError::TooFewVertices));
-    assert_eq!(convex_polygon_plane(&[Vec3::ZERO; 17]), Err(PolygonError::TooManyVertices));
+    assert_eq!(
+        convex_polygon_plane(&sq[..2]),
+        Err(PolygonError::TooFewVertices)
+    );
+    assert_eq!(
+        convex_polygon_plane(&[Vec3::ZERO; 17]),
+        Err(PolygonError::TooManyVertices)
+    );
     let mut nan = sq;
     nan[2].y = f32::NAN;
-    assert_eq!(convex_polygon_plane(&nan), Err(PolygonError::NonFinite { index: 2 }));
-    assert_eq!(convex_polygon_plane(&[Vec3::ZERO, Vec3::X, 2.0 * Vec3::X]), Err(PolygonError::Degenerate));
+    assert_eq!(
+        convex_polygon_plane(&nan),
+        Err(PolygonError::NonFinite { index: 2 })
+    );
+    assert_eq!(
+        convex_polygon_plane(&[Vec3::ZERO, Vec3::X, 2.0 * Vec3::X]),
+        Err(PolygonError::Degenerate)
+    );
     // Vertex 2 lifted 0.1 off the plane of a unit square: non-planar.
     let mut bent = sq;
     bent[2].z = 0.1;
-    assert!(matches!(convex_polygon_plane(&bent), Err(PolygonError::NonPlanar { .. })));
+    assert!(matches!(
+        convex_polygon_plane(&bent),
+        Err(PolygonError::NonPlanar { .. })
+    ));
     // A bow tie (self-intersecting) and a star are not convex.
     let bow = [Vec3::ZERO, Vec3::new(1.0, 1.0, 0.0), Vec3::X, Vec3::Y];
-    assert!(matches!(convex_polygon_plane(&bow), Err(PolygonError::NonConvex { .. }) | Err(PolygonError::Degenerate)));
-    let star: Vec<Vec3> = (0..5).map(|i| {
-        let a = i as f32 * 2.0 * core::f32::consts::TAU / 5.0;
-        Vec3::new(a.cos(), a.sin(), 0.0)
-    }).collect();
-    assert!(matches!(convex_polygon_plane(&star), Err(PolygonError::NonConvex { .. })));
+    assert!(matches!(
+        convex_polygon_plane(&bow),
+        Err(PolygonError::NonConvex { .. }) | Err(PolygonError::Degenerate)
+    ));
+    let star: Vec<Vec3> = (0..5)
+        .map(|i| {
+            let a = i as f32 * 2.0 * core::f32::consts::TAU / 5.0;
+            Vec3::new(a.cos(), a.sin(), 0.0)
+        })
+        .collect();
+    assert!(matches!(
+        convex_polygon_plane(&star),
+        Err(PolygonError::NonConvex { .. })
+    ));
     // Collinear extra vertex on an edge: accepted.
-    let with_mid = [Vec3::ZERO, Vec3::new(0.5, 0.0, 0.0), Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+    let with_mid = [
+        Vec3::ZERO,
+        Vec3::new(0.5, 0.0, 0.0),
+        Vec3::X,
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::Y,
+    ];
     assert!(convex_polygon_plane(&with_mid).is_ok());
     assert_eq!(MAX_POLYGON_VERTICES, 16);
 }
@@ -41,11 +70,11 @@ proptest! {
     #[test]
     fn convex_polygons_accepted_reversed_flip(poly in convex_polygon(16)) {
         let p = convex_polygon_plane(&poly).unwrap();
-        let expected = (poly[1] - poly[0]).cross(poly[2] - poly[0]).normalize();
-        prop_assert!(close3(p.normal, expected, 2e-3));
+        let (expected, tol) = reference_normal(&poly);
+        prop_assert!(close3(p.normal, expected, tol));
         let rev: Vec<Vec3> = poly.iter().rev().copied().collect();
         let q = convex_polygon_plane(&rev).unwrap();
-        prop_assert!(close3(q.normal, -expected, 2e-3));
+        prop_assert!(close3(q.normal, -expected, tol));
     }
 
     /// Pushing one vertex past the chord of its neighbours (into the
@@ -60,9 +89,19 @@ proptest! {
         let mid = 0.5 * (a + b);
         // The vertex sits outside the chord (convexity); mirror it 30% inwards.
         prop_assume!((poly[i] - mid).length() > 0.05 * size && (b - a).length() > 0.05 * size);
+        // Not so small for its coordinates that rounding decides (Degenerate).
+        let magnitude = poly.iter().map(|v| v.abs().max_element()).fold(0.0, f32::max);
+        prop_assume!(size > 1e-3 * magnitude && fatness(&poly) > 0.05);
         let mut dented = poly.clone();
         dented[i] = mid + (mid - poly[i]) * 0.3;
-        prop_assert!(matches!(convex_polygon_plane(&dented), Err(PolygonError::NonConvex { .. })), "{:?}", convex_polygon_plane(&dented));
+        let result = convex_polygon_plane(&dented);
+        prop_assert!(result.is_err());
+        // The dent may cross the opposite edge of a thin polygon: a bow tie
+        // whose areas cancel, rejected as degenerate or (its Newell normal
+        // then being noise) non-planar. Otherwise: non-convex.
+        if fatness(&dented) > 0.05 {
+            prop_assert!(matches!(result, Err(PolygonError::NonConvex { .. })), "{:?}", result);
+        }
     }
 
     #[test]

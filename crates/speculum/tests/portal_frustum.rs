@@ -7,7 +7,9 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat4, Vec3};
-use speculum::{Containment, DepthRange, Plane, PortalFrustum, look_at, perspective, reflect_point};
+use speculum::{
+    Containment, DepthRange, Plane, PortalFrustum, look_at, perspective, reflect_point,
+};
 
 /// Brute force, independent of the frustum's planes: `p` is seen from `eye`
 /// through the polygon iff it lies beyond the polygon's plane (the other
@@ -17,7 +19,10 @@ use speculum::{Containment, DepthRange, Plane, PortalFrustum, look_at, perspecti
 /// answer is sensitive to rounding.
 fn seen_through(eye: Vec3, poly: &[Vec3], p: Vec3) -> (bool, f32) {
     let n = (poly[1] - poly[0]).cross(poly[2] - poly[0]).normalize();
-    let size = poly.iter().map(|v| (*v - poly[0]).length()).fold(0.0, f32::max);
+    let size = poly
+        .iter()
+        .map(|v| (*v - poly[0]).length())
+        .fold(0.0, f32::max);
     let se = n.dot(eye - poly[0]);
     let sp = n.dot(p - poly[0]);
     let beyond = se * sp < 0.0;
@@ -45,14 +50,22 @@ fn seen_through(eye: Vec3, poly: &[Vec3], p: Vec3) -> (bool, f32) {
 
 /// A polygon and an eye clearly off its plane, on either side.
 fn portal() -> impl Strategy<Value = (Vec<Vec3>, Vec3)> {
-    (convex_polygon(16), -1.0f32..1.0, -1.0f32..1.0, 0.05f32..20.0, prop::bool::ANY).prop_map(|(poly, u, v, h, flip)| {
-        let n = (poly[1] - poly[0]).cross(poly[2] - poly[0]).normalize();
-        let c = poly.iter().fold(Vec3::ZERO, |a, b| a + *b) / poly.len() as f32;
-        let size = poly.iter().map(|p| (*p - c).length()).fold(0.0, f32::max);
-        let (e1, e2) = basis(n);
-        let eye = c + size * (2.0 * u * e1 + 2.0 * v * e2) + if flip { -h } else { h } * size * n;
-        (poly, eye)
-    })
+    (
+        convex_polygon(16),
+        -1.0f32..1.0,
+        -1.0f32..1.0,
+        0.05f32..20.0,
+        prop::bool::ANY,
+    )
+        .prop_map(|(poly, u, v, h, flip)| {
+            let n = (poly[1] - poly[0]).cross(poly[2] - poly[0]).normalize();
+            let c = poly.iter().fold(Vec3::ZERO, |a, b| a + *b) / poly.len() as f32;
+            let size = poly.iter().map(|p| (*p - c).length()).fold(0.0, f32::max);
+            let (e1, e2) = basis(n);
+            let eye =
+                c + size * (2.0 * u * e1 + 2.0 * v * e2) + if flip { -h } else { h } * size * n;
+            (poly, eye)
+        })
 }
 
 #[test]
@@ -60,7 +73,12 @@ fn known_answer_unit_window() {
     // Window [-1, 1]^2 in z = 0, eye at (0, 0, 2): the frustum is the pyramid
     // |x|, |y| <= (2 - z)/2 beyond z = 0 (similar triangles: at z = -2 the
     // half-width is 2). Five planes: four sides and the near plane.
-    let w = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+    let w = [
+        Vec3::new(-1.0, -1.0, 0.0),
+        Vec3::new(1.0, -1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(-1.0, 1.0, 0.0),
+    ];
     let f = PortalFrustum::new(Vec3::new(0.0, 0.0, 2.0), &w).unwrap();
     assert_eq!(f.planes().len(), 5);
     assert!(f.contains_point(Vec3::new(1.9, 0.0, -2.0)));
@@ -68,11 +86,26 @@ fn known_answer_unit_window() {
     assert!(!f.contains_point(Vec3::new(0.0, 0.0, 0.1)));
     // Sphere at (0, 0, -2) radius 0.5: inside (distance to a side plane is
     // 2 * 2/sqrt(5) = 1.79 > 0.5, to the near plane 2 > 0.5).
-    assert_eq!(f.test_sphere(Vec3::new(0.0, 0.0, -2.0), 0.5), Containment::Inside);
-    assert_eq!(f.test_sphere(Vec3::new(0.0, 0.0, 0.2), 0.5), Containment::Intersecting);
-    assert_eq!(f.test_sphere(Vec3::new(0.0, 0.0, 3.0), 0.5), Containment::Outside);
-    assert_eq!(f.test_aabb(Vec3::new(-0.5, -0.5, -3.0), Vec3::new(0.5, 0.5, -2.0)), Containment::Inside);
-    assert_eq!(f.test_aabb(Vec3::new(5.0, 5.0, -3.0), Vec3::new(6.0, 6.0, -2.0)), Containment::Outside);
+    assert_eq!(
+        f.test_sphere(Vec3::new(0.0, 0.0, -2.0), 0.5),
+        Containment::Inside
+    );
+    assert_eq!(
+        f.test_sphere(Vec3::new(0.0, 0.0, 0.2), 0.5),
+        Containment::Intersecting
+    );
+    assert_eq!(
+        f.test_sphere(Vec3::new(0.0, 0.0, 3.0), 0.5),
+        Containment::Outside
+    );
+    assert_eq!(
+        f.test_aabb(Vec3::new(-0.5, -0.5, -3.0), Vec3::new(0.5, 0.5, -2.0)),
+        Containment::Inside
+    );
+    assert_eq!(
+        f.test_aabb(Vec3::new(5.0, 5.0, -3.0), Vec3::new(6.0, 6.0, -2.0)),
+        Containment::Outside
+    );
     // The eye in the polygon's plane has no frustum.
     assert!(PortalFrustum::new(Vec3::new(3.0, 0.0, 0.0), &w).is_none());
     assert!(PortalFrustum::new(Vec3::ONE, &w[..2]).is_none());
@@ -256,13 +289,26 @@ proptest! {
 /// the transformed frustum (a rigid motion changes nothing).
 #[test]
 fn rigid_motion_invariance() {
-    let w = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
-    let m = Mat4::from_rotation_translation(speculum::glam::Quat::from_rotation_y(0.7), Vec3::new(3.0, -2.0, 1.0));
+    let w = [
+        Vec3::new(-1.0, -1.0, 0.0),
+        Vec3::new(1.0, -1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(-1.0, 1.0, 0.0),
+    ];
+    let m = Mat4::from_rotation_translation(
+        speculum::glam::Quat::from_rotation_y(0.7),
+        Vec3::new(3.0, -2.0, 1.0),
+    );
     let wm: Vec<Vec3> = w.iter().map(|v| m.transform_point3(*v)).collect();
     let eye = Vec3::new(0.2, 0.1, 2.0);
     let f = PortalFrustum::new(eye, &w).unwrap();
     let g = PortalFrustum::new(m.transform_point3(eye), &wm).unwrap();
-    for p in [Vec3::new(0.0, 0.0, -3.0), Vec3::new(3.0, 0.0, -3.0), Vec3::new(0.5, 0.5, -0.5), Vec3::new(0.0, 0.0, 1.0)] {
+    for p in [
+        Vec3::new(0.0, 0.0, -3.0),
+        Vec3::new(3.0, 0.0, -3.0),
+        Vec3::new(0.5, 0.5, -0.5),
+        Vec3::new(0.0, 0.0, 1.0),
+    ] {
         assert_eq!(f.contains_point(p), g.contains_point(m.transform_point3(p)));
     }
 }

@@ -6,8 +6,8 @@ use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
 use speculum::{
-    DepthRange, Plane, ScissorRect, TextureOrigin, look_at, mirror_clip_plane, oblique_near_plane, perspective,
-    projective_texture_matrix, projective_texture_matrix_rect, reflected_view,
+    DepthRange, Plane, ScissorRect, TextureOrigin, look_at, mirror_clip_plane, oblique_near_plane,
+    perspective, projective_texture_matrix, projective_texture_matrix_rect, reflected_view,
 };
 
 fn uv(t: Mat4, x: Vec3) -> Vec2 {
@@ -24,17 +24,52 @@ fn uv(t: Mat4, x: Vec3) -> Vec2 {
 #[test]
 fn known_answer_bias() {
     let p = Vec3::new(0.5, -0.5, 0.0);
-    assert!(uv(projective_texture_matrix(Mat4::IDENTITY, TextureOrigin::TopLeft), p).abs_diff_eq(Vec2::new(0.75, 0.75), 1e-6));
-    assert!(uv(projective_texture_matrix(Mat4::IDENTITY, TextureOrigin::BottomLeft), p).abs_diff_eq(Vec2::new(0.75, 0.25), 1e-6));
-    let rect = ScissorRect { x: 50, y: 50, width: 50, height: 50 };
+    assert!(
+        uv(
+            projective_texture_matrix(Mat4::IDENTITY, TextureOrigin::TopLeft),
+            p
+        )
+        .abs_diff_eq(Vec2::new(0.75, 0.75), 1e-6)
+    );
+    assert!(
+        uv(
+            projective_texture_matrix(Mat4::IDENTITY, TextureOrigin::BottomLeft),
+            p
+        )
+        .abs_diff_eq(Vec2::new(0.75, 0.25), 1e-6)
+    );
+    let rect = ScissorRect {
+        x: 50,
+        y: 50,
+        width: 50,
+        height: 50,
+    };
     for origin in [TextureOrigin::TopLeft, TextureOrigin::BottomLeft] {
-        let t = projective_texture_matrix_rect(Mat4::IDENTITY, UVec2::new(100, 100), rect, origin).unwrap();
-        assert!(uv(t, p).abs_diff_eq(Vec2::new(0.5, 0.5), 1e-6), "{origin:?}");
+        let t = projective_texture_matrix_rect(Mat4::IDENTITY, UVec2::new(100, 100), rect, origin)
+            .unwrap();
+        assert!(
+            uv(t, p).abs_diff_eq(Vec2::new(0.5, 0.5), 1e-6),
+            "{origin:?}"
+        );
     }
     // The rectangle's top-left pixel corner (50, 50) is NDC (0, 0): (0, 0) v down, (0, 1) v up.
-    let t = projective_texture_matrix_rect(Mat4::IDENTITY, UVec2::new(100, 100), rect, TextureOrigin::BottomLeft).unwrap();
+    let t = projective_texture_matrix_rect(
+        Mat4::IDENTITY,
+        UVec2::new(100, 100),
+        rect,
+        TextureOrigin::BottomLeft,
+    )
+    .unwrap();
     assert!(uv(t, Vec3::ZERO).abs_diff_eq(Vec2::new(0.0, 1.0), 1e-6));
-    assert!(projective_texture_matrix_rect(Mat4::IDENTITY, UVec2::new(100, 100), ScissorRect::default(), TextureOrigin::TopLeft).is_none());
+    assert!(
+        projective_texture_matrix_rect(
+            Mat4::IDENTITY,
+            UVec2::new(100, 100),
+            ScissorRect::default(),
+            TextureOrigin::TopLeft
+        )
+        .is_none()
+    );
 }
 
 proptest! {

@@ -5,7 +5,10 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat3, Mat4, Vec3, Vec4};
-use speculum::{Plane, reflect_plane, reflect_point, reflect_vector, reflection_affine, reflection_chain, reflection_matrix};
+use speculum::{
+    Plane, reflect_plane, reflect_point, reflect_vector, reflection_affine, reflection_chain,
+    reflection_matrix,
+};
 
 fn plane() -> impl Strategy<Value = Plane> {
     (unit(), coord(100.0)).prop_map(|(n, d)| Plane::new(n, d).unwrap())
@@ -33,9 +36,21 @@ fn known_answer_x_plus_y() {
         Vec4::new(s, s, 0.0, 1.0),
     );
     assert!(close_mat(r, expected, 1e-6), "{r:?}");
-    assert!(close3(r.transform_point3(Vec3::ZERO), Vec3::new(s, s, 0.0), 1e-6));
-    assert!(close3(r.transform_point3(Vec3::new(s, 0.0, 0.0)), Vec3::new(s, 0.0, 0.0), 1e-6));
-    assert!(close3(r.transform_point3(Vec3::new(1.0, 2.0, 3.0)), Vec3::new(s - 2.0, s - 1.0, 3.0), 1e-6));
+    assert!(close3(
+        r.transform_point3(Vec3::ZERO),
+        Vec3::new(s, s, 0.0),
+        1e-6
+    ));
+    assert!(close3(
+        r.transform_point3(Vec3::new(s, 0.0, 0.0)),
+        Vec3::new(s, 0.0, 0.0),
+        1e-6
+    ));
+    assert!(close3(
+        r.transform_point3(Vec3::new(1.0, 2.0, 3.0)),
+        Vec3::new(s - 2.0, s - 1.0, 3.0),
+        1e-6
+    ));
 }
 
 /// Known answer for composition: mirrors x = 0 (normal +x) then y = 0
@@ -46,7 +61,11 @@ fn known_answer_perpendicular_pair() {
     let a = Plane::from_point_normal(Vec3::ZERO, Vec3::X).unwrap();
     let b = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
     let m = reflection_chain(&[a, b]);
-    assert!(close3(m.transform_point3(Vec3::new(1.0, 2.0, 3.0)), Vec3::new(-1.0, -2.0, 3.0), 1e-6));
+    assert!(close3(
+        m.transform_point3(Vec3::new(1.0, 2.0, 3.0)),
+        Vec3::new(-1.0, -2.0, 3.0),
+        1e-6
+    ));
     assert!(close(m.determinant(), 1.0, 1e-6));
 }
 

@@ -5,26 +5,34 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat4, UVec2, Vec2, Vec3};
-use speculum::{DepthRange, ScissorRect, look_at, perspective, rect_of_points, scissor_rect, screen_polygon};
+use speculum::{
+    DepthRange, ScissorRect, look_at, perspective, rect_of_points, scissor_rect, screen_polygon,
+};
 
 fn camera() -> impl Strategy<Value = Mat4> {
-    (point(10.0), point(10.0), 0.3f32..2.5, 0.5f32..2.0).prop_filter_map("degenerate camera", |(eye, target, fov, aspect)| {
-        let view = look_at(eye, target, Vec3::new(0.02, 1.0, -0.03))?;
-        Some(perspective(fov, aspect, 0.05, 100.0, DepthRange::ZeroToOne)? * view)
-    })
+    (point(10.0), point(10.0), 0.3f32..2.5, 0.5f32..2.0).prop_filter_map(
+        "degenerate camera",
+        |(eye, target, fov, aspect)| {
+            let view = look_at(eye, target, Vec3::new(0.02, 1.0, -0.03))?;
+            Some(perspective(fov, aspect, 0.05, 100.0, DepthRange::ZeroToOne)? * view)
+        },
+    )
 }
 
 /// The pixel of a world point, if it is visible (in front, inside NDC x, y).
 fn visible_pixel(vp: Mat4, p: Vec3, size: Vec2) -> Option<Vec2> {
     let c = vp * p.extend(1.0);
-    if !(c.w > 1e-3) {
+    if c.w <= 1e-3 || c.w.is_nan() {
         return None;
     }
     let (x, y) = (c.x / c.w, c.y / c.w);
     if x.abs() > 1.0 || y.abs() > 1.0 {
         return None;
     }
-    Some(Vec2::new((x + 1.0) * 0.5 * size.x, (1.0 - y) * 0.5 * size.y))
+    Some(Vec2::new(
+        (x + 1.0) * 0.5 * size.x,
+        (1.0 - y) * 0.5 * size.y,
+    ))
 }
 
 /// Points of a convex polygon: its vertices, points along its edges and
@@ -34,7 +42,11 @@ fn samples(poly: &[Vec3], w: &[(f32, f32)]) -> Vec<Vec3> {
     for (i, (a, b)) in w.iter().enumerate() {
         let k = i % (poly.len() - 2) + 1;
         let (p0, p1, p2) = (poly[0], poly[k], poly[k + 1]);
-        let (a, b) = if a + b > 1.0 { (1.0 - a, 1.0 - b) } else { (*a, *b) };
+        let (a, b) = if a + b > 1.0 {
+            (1.0 - a, 1.0 - b)
+        } else {
+            (*a, *b)
+        };
         out.push(p0 + (p1 - p0) * a + (p2 - p0) * b);
         let e = poly[i % poly.len()];
         out.push(e + (poly[(i + 1) % poly.len()] - e) * a);
@@ -43,22 +55,35 @@ fn samples(poly: &[Vec3], w: &[(f32, f32)]) -> Vec<Vec3> {
 }
 
 fn rect_contains(r: ScissorRect, p: Vec2, tol: f32) -> bool {
-    p.x >= r.x as f32 - tol && p.x <= (r.x + r.width) as f32 + tol && p.y >= r.y as f32 - tol && p.y <= (r.y + r.height) as f32 + tol
+    p.x >= r.x as f32 - tol
+        && p.x <= (r.x + r.width) as f32 + tol
+        && p.y >= r.y as f32 - tol
+        && p.y <= (r.y + r.height) as f32 + tol
 }
 
 /// Whether the convex pixel polygon contains `p` (tolerance in pixels).
 fn poly_contains(poly: &[Vec2], p: Vec2, tol: f32) -> bool {
+    // Twice the signed area, about the first vertex: summing a.perp_dot(b)
+    // over absolute pixel coordinates cancels badly for slivers, and the
+    // orientation of a sliver is then a coin toss. A sliver (area within
+    // rounding) is accepted in either orientation.
+    let o = poly[0];
     let mut area = 0.0;
-    for i in 0..poly.len() {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        area += a.perp_dot(b);
+    for i in 1..poly.len().saturating_sub(1) {
+        area += (poly[i] - o).perp_dot(poly[i + 1] - o);
     }
-    let s = area.signum();
-    (0..poly.len()).all(|i| {
-        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
-        let e = b - a;
-        s * e.perp_dot(p - a) >= -tol * e.length()
-    })
+    let inside = |s: f32| {
+        (0..poly.len()).all(|i| {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            let e = b - a;
+            s * e.perp_dot(p - a) >= -tol * e.length()
+        })
+    };
+    if area.abs() < 1e-3 {
+        inside(1.0) || inside(-1.0)
+    } else {
+        inside(area.signum())
+    }
 }
 
 /// The floor under a camera, worked by hand.
@@ -82,7 +107,14 @@ fn poly_contains(poly: &[Vec2], p: Vec2, tol: f32) -> bool {
 #[test]
 fn floor_under_the_camera() {
     let view = look_at(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), Vec3::Y).unwrap();
-    let proj = perspective(core::f32::consts::FRAC_PI_2, 1.0, 0.1, 5000.0, DepthRange::ZeroToOne).unwrap();
+    let proj = perspective(
+        core::f32::consts::FRAC_PI_2,
+        1.0,
+        0.1,
+        5000.0,
+        DepthRange::ZeroToOne,
+    )
+    .unwrap();
     let floor = [
         Vec3::new(-1000.0, 0.0, 1000.0),
         Vec3::new(1000.0, 0.0, 1000.0),
@@ -90,13 +122,38 @@ fn floor_under_the_camera() {
         Vec3::new(-1000.0, 0.0, -1000.0),
     ];
     let r = scissor_rect(&floor, proj * view, UVec2::new(100, 100)).unwrap();
-    assert_eq!(r, ScissorRect { x: 0, y: 50, width: 100, height: 50 });
+    assert_eq!(
+        r,
+        ScissorRect {
+            x: 0,
+            y: 50,
+            width: 100,
+            height: 50
+        }
+    );
     // Only the part in front, under the horizon: the ceiling version is the top half.
-    let ceiling: Vec<Vec3> = floor.iter().rev().map(|v| Vec3::new(v.x, 2.0, v.z)).collect();
+    let ceiling: Vec<Vec3> = floor
+        .iter()
+        .rev()
+        .map(|v| Vec3::new(v.x, 2.0, v.z))
+        .collect();
     let r = scissor_rect(&ceiling, proj * view, UVec2::new(100, 100)).unwrap();
-    assert_eq!(r, ScissorRect { x: 0, y: 0, width: 100, height: 50 });
+    assert_eq!(
+        r,
+        ScissorRect {
+            x: 0,
+            y: 0,
+            width: 100,
+            height: 50
+        }
+    );
     // Entirely behind the camera: nothing.
-    let behind = [Vec3::new(-1.0, 0.0, 5.0), Vec3::new(1.0, 0.0, 5.0), Vec3::new(1.0, 2.0, 5.0), Vec3::new(-1.0, 2.0, 5.0)];
+    let behind = [
+        Vec3::new(-1.0, 0.0, 5.0),
+        Vec3::new(1.0, 0.0, 5.0),
+        Vec3::new(1.0, 2.0, 5.0),
+        Vec3::new(-1.0, 2.0, 5.0),
+    ];
     assert!(scissor_rect(&behind, proj * view, UVec2::new(100, 100)).is_none());
 }
 
@@ -106,17 +163,59 @@ fn floor_under_the_camera() {
 #[test]
 fn square_fills_the_view() {
     let view = look_at(Vec3::new(0.0, 0.0, 1.0), Vec3::ZERO, Vec3::Y).unwrap();
-    let proj = perspective(core::f32::consts::FRAC_PI_2, 1.0, 0.1, 10.0, DepthRange::ZeroToOne).unwrap();
-    let quad = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0), Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
+    let proj = perspective(
+        core::f32::consts::FRAC_PI_2,
+        1.0,
+        0.1,
+        10.0,
+        DepthRange::ZeroToOne,
+    )
+    .unwrap();
+    let quad = [
+        Vec3::new(-1.0, -1.0, 0.0),
+        Vec3::new(1.0, -1.0, 0.0),
+        Vec3::new(1.0, 1.0, 0.0),
+        Vec3::new(-1.0, 1.0, 0.0),
+    ];
     let poly = screen_polygon(&quad, proj * view, UVec2::new(100, 100)).unwrap();
-    for corner in [Vec2::new(0.0, 100.0), Vec2::new(100.0, 100.0), Vec2::new(100.0, 0.0), Vec2::ZERO] {
-        assert!(poly.points().iter().any(|p| p.abs_diff_eq(corner, 1e-3)), "{:?}", poly.points());
+    for corner in [
+        Vec2::new(0.0, 100.0),
+        Vec2::new(100.0, 100.0),
+        Vec2::new(100.0, 0.0),
+        Vec2::ZERO,
+    ] {
+        assert!(
+            poly.points().iter().any(|p| p.abs_diff_eq(corner, 1e-3)),
+            "{:?}",
+            poly.points()
+        );
     }
-    assert_eq!(scissor_rect(&quad, proj * view, UVec2::new(100, 100)), Some(ScissorRect::full(UVec2::new(100, 100))));
+    assert_eq!(
+        scissor_rect(&quad, proj * view, UVec2::new(100, 100)),
+        Some(ScissorRect::full(UVec2::new(100, 100)))
+    );
     // rect_of_points: floor of the minimum, ceiling of the maximum, clamped.
-    let r = rect_of_points(&[Vec2::new(-5.0, 2.5), Vec2::new(3.2, 120.0)], UVec2::new(100, 100)).unwrap();
-    assert_eq!(r, ScissorRect { x: 0, y: 2, width: 4, height: 98 });
-    assert!(rect_of_points(&[Vec2::new(-5.0, -5.0), Vec2::new(-1.0, -1.0)], UVec2::new(10, 10)).is_none());
+    let r = rect_of_points(
+        &[Vec2::new(-5.0, 2.5), Vec2::new(3.2, 120.0)],
+        UVec2::new(100, 100),
+    )
+    .unwrap();
+    assert_eq!(
+        r,
+        ScissorRect {
+            x: 0,
+            y: 2,
+            width: 4,
+            height: 98
+        }
+    );
+    assert!(
+        rect_of_points(
+            &[Vec2::new(-5.0, -5.0), Vec2::new(-1.0, -1.0)],
+            UVec2::new(10, 10)
+        )
+        .is_none()
+    );
 }
 
 proptest! {

@@ -7,8 +7,8 @@ use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat3, Mat4, Vec3, Vec4};
 use speculum::{
-    Plane, flips_winding, look_at, magnified_reflected_view, reflect_point, reflect_vector, reflected_eye,
-    reflected_view, reflected_view_proper, reflection_chain,
+    Plane, flips_winding, look_at, magnified_reflected_view, reflect_point, reflect_vector,
+    reflected_eye, reflected_view, reflected_view_proper, reflection_chain,
 };
 
 fn camera() -> impl Strategy<Value = (Vec3, Mat4)> {
@@ -38,8 +38,15 @@ fn known_answer_floor() {
     let view = look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y).unwrap();
     let floor = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
     let m = reflected_view(view, &floor);
-    assert!(close3(m.inverse().transform_point3(Vec3::ZERO), Vec3::new(0.0, -1.0, 4.0), 1e-5));
-    assert_eq!(reflected_eye(Vec3::new(0.0, 1.0, 4.0), &floor), Vec3::new(0.0, -1.0, 4.0));
+    assert!(close3(
+        m.inverse().transform_point3(Vec3::ZERO),
+        Vec3::new(0.0, -1.0, 4.0),
+        1e-5
+    ));
+    assert_eq!(
+        reflected_eye(Vec3::new(0.0, 1.0, 4.0), &floor),
+        Vec3::new(0.0, -1.0, 4.0)
+    );
     assert!(!flips_winding(0) && flips_winding(1) && !flips_winding(2) && flips_winding(7));
 }
 

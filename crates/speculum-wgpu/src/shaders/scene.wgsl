@@ -96,3 +96,42 @@ fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f
 fn fs_depth_reset() -> @location(0) vec4<f32> {
     return vec4<f32>(pass_u.background.rgb, 1.0);
 }
+
+// Projected-texture mirrors: the mirror polygon drawn with the reflection
+// rendered into `reflection` (which holds only the reflection pass's
+// scissor rectangle). `texture_u.matrix` maps a world point to projective
+// texture coordinates (u, v, _, q) of that rectangle (the core's
+// projective_texture_matrix_rect); u / q, v / q in [0, 1], v down. The
+// texel is fetched without filtering: on the mirror, (u, v) is the screen
+// position of the fragment, so pixel centres land on texel centres.
+struct TextureUniforms {
+    matrix: mat4x4<f32>,
+};
+
+@group(2) @binding(0) var reflection: texture_2d<f32>;
+@group(2) @binding(1) var<uniform> texture_u: TextureUniforms;
+
+struct TexturedOut {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) tex: vec4<f32>,
+    //!CLIP_MEMBER
+};
+
+@vertex
+fn vs_textured(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> TexturedOut {
+    var out: TexturedOut;
+    let world = vec4<f32>(position, 1.0);
+    out.clip_position = pass_u.projection * (pass_u.view * world);
+    out.tex = texture_u.matrix * world;
+    //!CLIP_WRITE
+    return out;
+}
+
+@fragment
+fn fs_textured(@location(0) tex: vec4<f32>) -> @location(0) vec4<f32> {
+    let size = vec2<i32>(textureDimensions(reflection));
+    let uv = tex.xy / tex.w;
+    let texel = clamp(vec2<i32>(floor(uv * vec2<f32>(size))), vec2<i32>(0, 0), size - vec2<i32>(1, 1));
+    let c = textureLoad(reflection, texel, 0);
+    return vec4<f32>(c.rgb * object_u.color.rgb, 1.0);
+}

@@ -105,7 +105,8 @@ impl Reference {
                     if inside(x - dx, y - dy) && inside(x + dx, y + dy) {
                         let (a, b) = (rgb[at(x - dx, y - dy)], rgb[at(x + dx, y + dy)]);
                         for c in 0..3 {
-                            let second = i32::from(a[c]) + i32::from(b[c]) - 2 * i32::from(rgb[i][c]);
+                            let second =
+                                i32::from(a[c]) + i32::from(b[c]) - 2 * i32::from(rgb[i][c]);
                             if second.abs() > i32::from(TOLERANCE) {
                                 edge = true;
                             }
@@ -162,9 +163,21 @@ impl Reference {
     pub fn check(&self, name: &str, image: &Image) -> f64 {
         assert_eq!((image.width(), image.height()), (self.width, self.height));
         let (fraction, total) = self.fraction_within(image);
+        let all = (0..self.height)
+            .flat_map(|y| (0..self.width).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let (got, want) = (
+                    image.pixel(x, y).unwrap_or([0; 4]),
+                    self.rgb[(y * self.width + x) as usize],
+                );
+                (0..3).all(|c| got[c].abs_diff(want[c]) <= TOLERANCE)
+            })
+            .count();
         eprintln!(
-            "{name}: {:.4}% of {total} non-edge pixels within {TOLERANCE}/255",
-            fraction * 100.0
+            "{name}: {:.4}% of {total} non-edge pixels within {TOLERANCE}/255 ({:.2}% of all {} pixels)",
+            fraction * 100.0,
+            100.0 * all as f64 / self.rgb.len() as f64,
+            self.rgb.len()
         );
         if fraction < REQUIRED_FRACTION {
             self.save(name, image);
@@ -189,12 +202,17 @@ impl Reference {
                 }
                 let mut d = [0u8; 3];
                 for c in 0..3 {
-                    d[c] = (actual[3 * i + c].abs_diff(expected[3 * i + c]) as u32 * 8).min(255) as u8;
+                    d[c] =
+                        (actual[3 * i + c].abs_diff(expected[3 * i + c]) as u32 * 8).min(255) as u8;
                 }
                 d
             })
             .collect();
-        for (suffix, data) in [("actual", &actual), ("expected", &expected), ("difference", &diff)] {
+        for (suffix, data) in [
+            ("actual", &actual),
+            ("expected", &expected),
+            ("difference", &diff),
+        ] {
             write_png(&format!("{name}-{suffix}"), self.width, self.height, data);
         }
     }
@@ -231,7 +249,10 @@ pub fn backends(test: &str) -> Vec<(&'static str, GpuContext)> {
         match GpuContext::new(&options) {
             Ok(ctx) => out.push((backend.name(), ctx)),
             Err(e) if gpu_required() => {
-                panic!("{test}: SPECULUM_REQUIRE_GPU=1 but no {} context: {e}", backend.name())
+                panic!(
+                    "{test}: SPECULUM_REQUIRE_GPU=1 but no {} context: {e}",
+                    backend.name()
+                )
             }
             Err(e) => eprintln!("SKIPPED: {test} on {}: {e}", backend.name()),
         }

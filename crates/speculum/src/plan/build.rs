@@ -11,8 +11,8 @@ use super::region::{clip_convex, pixel_centers_covered};
 use super::{Budgets, Camera, Mirror, Pass, Plan, PlanError, Pruned};
 use crate::scissor::screen_polygon_clipped;
 use crate::{
-    PortalFrustum, ScissorRect, flips_winding, mirror_clip_plane, oblique_near_plane, rect_of_points,
-    reflect_point, reflection_matrix,
+    PortalFrustum, ScissorRect, flips_winding, mirror_clip_plane, oblique_near_plane,
+    rect_of_points, reflect_point, reflection_matrix,
 };
 
 /// A pass before its final id is known.
@@ -58,7 +58,12 @@ impl Ord for Candidate {
 /// [`PlanError::StencilBits`] when the plan is deeper than
 /// `budgets.stencil_bits` can count, [`PlanError::InvalidBudget`] for a
 /// zero pass budget or a non-finite weight budget.
-pub fn plan(camera: &Camera, mirrors: &[Mirror], max_bounces: usize, budgets: &Budgets) -> Result<Plan, PlanError> {
+pub fn plan(
+    camera: &Camera,
+    mirrors: &[Mirror],
+    max_bounces: usize,
+    budgets: &Budgets,
+) -> Result<Plan, PlanError> {
     if budgets.max_passes == 0 || !budgets.min_weight.is_finite() {
         return Err(PlanError::InvalidBudget);
     }
@@ -82,7 +87,12 @@ pub fn plan(camera: &Camera, mirrors: &[Mirror], max_bounces: usize, budgets: &B
             projection: camera.projection,
             clip_plane: None,
             flips_winding: false,
-            region: vec![Vec2::ZERO, Vec2::new(size.x, 0.0), size, Vec2::new(0.0, size.y)],
+            region: vec![
+                Vec2::ZERO,
+                Vec2::new(size.x, 0.0),
+                size,
+                Vec2::new(0.0, size.y),
+            ],
             pixels: vp.x as u64 * vp.y as u64,
             scissor: ScissorRect::full(vp),
             stencil_ref: 0,
@@ -264,7 +274,9 @@ fn depth_first(emitted: Vec<Node>) -> Vec<Pass> {
     let mut slots: Vec<Option<Node>> = emitted.into_iter().map(Some).collect();
     let mut passes = Vec::with_capacity(n);
     for &old in &order {
-        let Some(node) = slots[old].take() else { continue };
+        let Some(node) = slots[old].take() else {
+            continue;
+        };
         let mut pass = node.pass;
         pass.id = new_id[old];
         pass.parent = node.parent.map(|p| new_id[p]);

@@ -97,9 +97,19 @@ pub struct Camera {
 impl Camera {
     /// A camera; `None` when `view` is singular or non-finite, `projection`
     /// is non-finite, or the viewport is empty.
-    pub fn new(view: Mat4, projection: Mat4, viewport: UVec2, depth_range: DepthRange) -> Option<Camera> {
+    pub fn new(
+        view: Mat4,
+        projection: Mat4,
+        viewport: UVec2,
+        depth_range: DepthRange,
+    ) -> Option<Camera> {
         let det = view.determinant();
-        if !(det.is_finite() && det != 0.0 && projection.is_finite() && viewport.x > 0 && viewport.y > 0) {
+        if !(det.is_finite()
+            && det != 0.0
+            && projection.is_finite()
+            && viewport.x > 0
+            && viewport.y > 0)
+        {
             return None;
         }
         let eye = view.inverse().transform_point3(Vec3::ZERO);
@@ -129,7 +139,7 @@ pub struct Mirror {
 
 impl Mirror {
     /// A mirror from its vertices (checked by
-    /// [`convex_polygon_plane`](crate::convex_polygon_plane)) and its
+    /// [`convex_polygon_plane`]) and its
     /// reflectance per channel.
     ///
     /// # Errors
@@ -329,7 +339,9 @@ impl fmt::Display for PlanError {
                 "the plan needs {needed} stencil bits but {available} are available; \
                  lower max_bounces or max_passes"
             ),
-            PlanError::InvalidBudget => write!(f, "max_passes must be at least 1 and min_weight finite"),
+            PlanError::InvalidBudget => {
+                write!(f, "max_passes must be at least 1 and min_weight finite")
+            }
         }
     }
 }

@@ -76,7 +76,11 @@ pub fn clip_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
             return Vec::new();
         }
     }
-    if polygon_area(&out) > 0.0 { out } else { Vec::new() }
+    if polygon_area(&out) > 0.0 {
+        out
+    } else {
+        Vec::new()
+    }
 }
 
 /// Whether the convex polygon contains `p` (boundary included).

@@ -120,7 +120,11 @@ pub fn spread_angles(raw: &[f32], min_gap: f32) -> Option<Vec<f32>> {
     a.sort_by(f32::total_cmp);
     let k = a.len();
     for i in 0..k {
-        let next = if i + 1 < k { a[i + 1] } else { a[0] + core::f32::consts::TAU };
+        let next = if i + 1 < k {
+            a[i + 1]
+        } else {
+            a[0] + core::f32::consts::TAU
+        };
         if next - a[i] < min_gap {
             return None;
         }
@@ -141,4 +145,48 @@ pub fn convex_polygon(max: usize) -> impl Strategy<Value = Vec<Vec3>> {
             let a = spread_angles(&raw, 0.05)?;
             Some(circle_polygon(c, n, r, &a))
         })
+}
+
+/// A polygon's normal computed independently of Newell's method, in f64:
+/// the normalised largest cross product `(v_i - v_0) x (v_j - v_0)`, and the
+/// tolerance its f32 coordinates allow (they are off by half an ulp of their
+/// magnitude, which tilts the normal by about eps * magnitude / size).
+pub fn reference_normal(poly: &[Vec3]) -> (Vec3, f32) {
+    let d: Vec<_> = poly.iter().map(|v| v.as_dvec3()).collect();
+    let mut best = speculum::glam::DVec3::ZERO;
+    for i in 1..d.len() {
+        for j in i + 1..d.len() {
+            let c = (d[i] - d[0]).cross(d[j] - d[0]);
+            if c.length() > best.length() {
+                best = c;
+            }
+        }
+    }
+    let size = poly
+        .iter()
+        .map(|v| (*v - poly[0]).length())
+        .fold(0.0, f32::max);
+    let magnitude = poly
+        .iter()
+        .map(|v| v.abs().max_element())
+        .fold(0.0, f32::max);
+    (
+        best.normalize().as_vec3(),
+        1e-3 + 100.0 * f32::EPSILON * magnitude / size,
+    )
+}
+
+/// Twice the area of a planar polygon (f64 Newell sum), relative to its
+/// size squared: small for slivers.
+pub fn fatness(poly: &[Vec3]) -> f32 {
+    let d: Vec<_> = poly.iter().map(|v| v.as_dvec3()).collect();
+    let mut n = speculum::glam::DVec3::ZERO;
+    for i in 0..d.len() {
+        n += (d[i] - d[0]).cross(d[(i + 1) % d.len()] - d[0]);
+    }
+    let size = poly
+        .iter()
+        .map(|v| (*v - poly[0]).length())
+        .fold(0.0, f32::max) as f64;
+    (n.length() / (size * size)) as f32
 }

@@ -1,0 +1,135 @@
+//! `speculum render`: the scene on the GPU, by executing its plan.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+use speculum_wgpu::{
+    Backend, ClipMethod, ContextOptions, GpuContext, RenderOptions, Technique, render_scene,
+};
+
+use crate::error::CliError;
+use crate::load_scene;
+
+/// Arguments of `speculum render`.
+#[derive(Args)]
+pub(crate) struct RenderArgs {
+    /// Scene file (JSON); the built-in demo scene without one.
+    scene: Option<PathBuf>,
+    /// Output PNG (8-bit RGB).
+    #[arg(short, long)]
+    output: PathBuf,
+    /// How mirrors are drawn.
+    #[arg(long, value_enum, default_value = "stencil")]
+    technique: TechniqueArg,
+    /// Image width (the vertical field of view is kept).
+    #[arg(long)]
+    width: Option<u32>,
+    /// Image height.
+    #[arg(long)]
+    height: Option<u32>,
+    /// Override the scene's max_bounces.
+    #[arg(long)]
+    max_bounces: Option<u32>,
+    /// Samples per pixel.
+    #[arg(long, default_value_t = 1)]
+    msaa: u32,
+    /// GPU API (WGPU_BACKEND also selects it).
+    #[arg(long, value_enum, default_value = "auto")]
+    backend: BackendArg,
+    /// Clip at the mirror plane with an oblique near plane or hardware clip distances.
+    #[arg(long, value_enum, default_value = "oblique")]
+    clip: ClipArg,
+    /// Draw every object in every pass (no culling to the mirror's frustum).
+    #[arg(long)]
+    no_cull: bool,
+    /// Do not restrict passes to their scissor rectangles.
+    #[arg(long)]
+    no_scissor: bool,
+    /// Print GPU time per pass (where the adapter has timestamp queries).
+    #[arg(long)]
+    profile: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum TechniqueArg {
+    /// Recursive stencil masking.
+    Stencil,
+    /// Each reflection rendered to a texture and projected onto its mirror.
+    Texture,
+    /// Reflected scene, mirror, background fill, scene (one level).
+    Background,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum BackendArg {
+    /// Vulkan, or GL when there is no Vulkan adapter (or WGPU_BACKEND's choice).
+    Auto,
+    /// Vulkan.
+    Vulkan,
+    /// OpenGL (EGL).
+    Gl,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum ClipArg {
+    /// Lengyel's oblique near plane.
+    Oblique,
+    /// Hardware clip distances (CLIP_DISTANCES).
+    ClipDistances,
+}
+
+pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
+    if args.msaa != 1 && args.msaa != 4 {
+        return Err(CliError(format!(
+            "--msaa must be 1 or 4, got {}",
+            args.msaa
+        )));
+    }
+    let scene = load_scene(args.scene.as_ref())?;
+    let backend = match args.backend {
+        BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string()))?,
+        BackendArg::Vulkan => Backend::Vulkan,
+        BackendArg::Gl => Backend::Gl,
+    };
+    let ctx = GpuContext::new(&ContextOptions {
+        backend,
+        ..ContextOptions::default()
+    })
+    .map_err(|e| CliError(e.to_string()))?;
+    let options = RenderOptions {
+        technique: match args.technique {
+            TechniqueArg::Stencil => Technique::Stencil,
+            TechniqueArg::Texture => Technique::Texture,
+            TechniqueArg::Background => Technique::Background,
+        },
+        width: args.width,
+        height: args.height,
+        max_bounces: args.max_bounces,
+        msaa: args.msaa,
+        clip: match args.clip {
+            ClipArg::Oblique => ClipMethod::ObliqueNearPlane,
+            ClipArg::ClipDistances => ClipMethod::ClipDistances,
+        },
+        cull: !args.no_cull,
+        scissor: !args.no_scissor,
+        profile: args.profile,
+    };
+    let out = render_scene(&ctx, &scene, &options).map_err(|e| CliError(e.to_string()))?;
+    let image = &out.image;
+    speculum_scene::write_rgb8_png(&args.output, image.width(), image.height(), &image.to_rgb())
+        .map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
+    if args.profile {
+        if out.timings.is_empty() {
+            eprintln!("no GPU timings: the adapter has no timestamp queries");
+        } else {
+            println!("{:<40} {:>12}", "pass", "GPU time");
+            let mut total = 0.0f64;
+            for t in &out.timings {
+                total += t.nanoseconds;
+                println!("{:<40} {:>9.3} ms", t.label, t.nanoseconds / 1e6);
+            }
+            println!("{:<40} {:>9.3} ms", "total", total / 1e6);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,282 @@
+//! The `speculum` binary end to end: what a user types, what they get.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn speculum(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_speculum"))
+        .args(args)
+        .output()
+        .expect("run speculum")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn scene_path(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../scenes")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn png_size(path: &Path) -> (u32, u32) {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let reader = decoder.read_info().unwrap();
+    let info = reader.info();
+    assert_eq!(
+        info.color_type,
+        png::ColorType::Rgb,
+        "8-bit RGB as scene-format.md says"
+    );
+    assert_eq!(info.bit_depth, png::BitDepth::Eight);
+    (info.width, info.height)
+}
+
+const FLOOR: &str = r#"{
+ "camera": {"eye":[0.0,1.6,4.5], "target":[0.0,0.4,0.0], "up":[0,1,0], "fov_y_deg":55, "near":0.1, "far":100, "width":32, "height":24},
+ "background": [0.1,0.12,0.2],
+ "max_bounces": 1,
+ "objects": [ {"kind":"box","center":[-0.8,0.5,0.0],"half_extents":[0.4,0.5,0.4],"color":[0.9,0.3,0.2]} ],
+ "mirrors": [ {"center":[0,0,0],"normal":[0,1,0],"up":[0,0,-1],"half_size":[2.5,2.0],"reflectance":[0.7,0.7,0.75]} ]
+}"#;
+
+#[test]
+fn plan_json_has_the_design_contract() {
+    let out = speculum(&["plan", &scene_path("corridor.json"), "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    assert_eq!(v["depth_range"], "zero-to-one");
+    assert_eq!(v["viewport"], serde_json::json!([320, 240]));
+    let passes = v["passes"].as_array().unwrap();
+    let p0 = &passes[0];
+    assert_eq!(p0["id"], 0);
+    assert!(p0["parent"].is_null());
+    assert_eq!(p0["mirror_path"], serde_json::json!([]));
+    assert_eq!(p0["eye"].as_array().unwrap().len(), 3);
+    assert_eq!(p0["view"].as_array().unwrap().len(), 16);
+    assert_eq!(p0["projection"].as_array().unwrap().len(), 16);
+    assert_eq!(p0["flips_winding"], false);
+    assert_eq!(
+        p0["scissor"],
+        serde_json::json!({"x": 0, "y": 0, "width": 320, "height": 240})
+    );
+    assert_eq!(p0["stencil_ref"], 0);
+    assert_eq!(p0["weight"], serde_json::json!([1.0, 1.0, 1.0]));
+    // The corridor's camera sees the far mirror (index 0) and, 6 bounces
+    // deep, alternates between the two facing mirrors: paths [0], [0,1], ...
+    // Its eye at z = 1.6 between mirrors at z = -1.8 and z = 1.8 (L = 3.6):
+    // virtual eyes at -5.2, 8.8, -12.4, 16.0, -19.6, 23.2 (2jL +- e, worked
+    // in tests of the planner).
+    let depths: Vec<usize> = passes
+        .iter()
+        .map(|p| p["mirror_path"].as_array().unwrap().len())
+        .collect();
+    assert_eq!(depths, vec![0, 1, 2, 3, 4, 5, 6]);
+    for (i, p) in passes.iter().enumerate().skip(1) {
+        assert_eq!(p["parent"], i - 1);
+        assert_eq!(p["stencil_ref"], i);
+        assert_eq!(p["flips_winding"], i % 2 == 1);
+    }
+    let expected_z = [-5.2, 8.8, -12.4, 16.0, -19.6, 23.2];
+    for (p, z) in passes.iter().skip(1).zip(expected_z) {
+        assert!(
+            (p["eye"][2].as_f64().unwrap() - z).abs() < 1e-4,
+            "{} vs {z}",
+            p["eye"][2]
+        );
+    }
+    assert_eq!(v["stencil_bits"], 3); // ceil(log2(6 + 1))
+    for key in [
+        "back_facing",
+        "outside_parent",
+        "too_small",
+        "too_dim",
+        "budget",
+    ] {
+        assert!(v["pruned"][key].is_u64(), "pruned.{key}");
+    }
+}
+
+#[test]
+fn plan_depth_ranges_and_tree() {
+    for range in ["zero-to-one", "negative-one-to-one", "reverse-z"] {
+        let out = speculum(&[
+            "plan",
+            &scene_path("demo.json"),
+            "--json",
+            "--depth-range",
+            range,
+            "--infinite-far",
+        ]);
+        assert!(out.status.success(), "{range}: {}", stderr(&out));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["depth_range"], range);
+    }
+    let out = speculum(&["plan"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("#0 camera"), "{text}");
+    assert!(text.contains("pruned:"), "{text}");
+}
+
+#[test]
+fn plan_budgets_are_reported() {
+    let out = speculum(&[
+        "plan",
+        &scene_path("corridor.json"),
+        "--json",
+        "--max-passes",
+        "3",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["passes"].as_array().unwrap().len(), 3);
+    assert!(v["pruned"]["budget"].as_u64().unwrap() >= 1);
+    let out = speculum(&["plan", "--max-passes", "0"]);
+    assert!(!out.status.success());
+}
+
+#[test]
+fn trace_writes_an_rgb_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(dir.path(), "floor.json", FLOOR);
+    let png = dir.path().join("out.png");
+    let out = speculum(&[
+        "trace",
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--samples",
+        "2",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(png_size(&png), (32, 24));
+}
+
+#[test]
+fn diagram_writes_a_png() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("d.png");
+    let out = speculum(&[
+        "diagram",
+        "-o",
+        png.to_str().unwrap(),
+        "--size",
+        "300",
+        "200",
+        "--rays",
+        "4",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(std::fs::metadata(&png).unwrap().len() > 0);
+}
+
+#[test]
+fn bad_scenes_fail_cleanly_with_the_path_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let cases = [
+        (
+            "syntax.json",
+            "{\n \"camera\": {\n  \"eye\": [0, 0 5]\n }\n}",
+            "line 3",
+        ),
+        (
+            "unknown.json",
+            &FLOOR.replace("\"background\"", "\"backgrund\""),
+            "backgrund",
+        ),
+        (
+            "half.json",
+            &FLOOR.replace("[2.5,2.0]", "[0,2.0]"),
+            "mirrors[0].half_size",
+        ),
+        (
+            "near.json",
+            &FLOOR.replace("\"near\":0.1", "\"near\":200"),
+            "camera",
+        ),
+    ];
+    for (name, text, needle) in cases {
+        let scene = write(dir.path(), name, text);
+        for cmd in ["trace", "plan", "diagram"] {
+            let png = dir.path().join(format!("{name}-{cmd}.png"));
+            let mut args = vec![cmd, scene.to_str().unwrap()];
+            if cmd != "plan" {
+                args.extend(["-o", png.to_str().unwrap()]);
+            }
+            let out = speculum(&args);
+            assert_eq!(out.status.code(), Some(1), "{cmd} {name}");
+            let err = stderr(&out);
+            assert!(
+                err.contains(name),
+                "{cmd} {name}: the message names the file: {err}"
+            );
+            assert!(
+                err.contains(needle),
+                "{cmd} {name}: the message names {needle}: {err}"
+            );
+            assert!(!png.exists(), "{cmd} {name}: no output file");
+        }
+    }
+    let out = speculum(&["trace", "/nonexistent/scene.json", "-o", "/tmp/never.png"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("/nonexistent/scene.json"));
+}
+
+#[test]
+fn unwritable_output_fails_cleanly() {
+    let out = speculum(&["trace", "-o", "/nonexistent-dir/out.png"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("/nonexistent-dir/out.png"),
+        "{}",
+        stderr(&out)
+    );
+}
+
+#[test]
+fn huge_mirror_counts_and_bounces_finish_within_the_budget() {
+    // 1000 small mirrors on a ring facing the centre, 1000 bounces: the plan
+    // must stop at the pass budget and say what it pruned.
+    let mut mirrors = Vec::new();
+    for i in 0..1000 {
+        let a = i as f32 * std::f32::consts::TAU / 1000.0;
+        let (s, c) = a.sin_cos();
+        mirrors.push(format!(
+            r#"{{"center":[{},1,{}],"normal":[{},0,{}],"up":[0,1,0],"half_size":[0.01,0.5],"reflectance":[0.99,0.99,0.99]}}"#,
+            5.0 * c, 5.0 * s, -c, -s
+        ));
+    }
+    let text = format!(
+        r#"{{"camera":{{"eye":[0,1,0],"target":[1,1,0],"up":[0,1,0],"fov_y_deg":90,"near":0.05,"far":100,"width":200,"height":100}},
+        "background":[0,0,0],"max_bounces":1000,"mirrors":[{}]}}"#,
+        mirrors.join(",")
+    );
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write(dir.path(), "ring.json", &text);
+    let out = speculum(&["plan", scene.to_str().unwrap(), "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let passes = v["passes"].as_array().unwrap().len();
+    assert!(passes <= 256, "{passes} passes");
+    let pruned: u64 = [
+        "back_facing",
+        "outside_parent",
+        "too_small",
+        "too_dim",
+        "budget",
+    ]
+    .iter()
+    .map(|k| v["pruned"][k].as_u64().unwrap())
+    .sum();
+    assert!(pruned > 0);
+}

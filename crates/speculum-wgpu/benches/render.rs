@@ -1,0 +1,125 @@
+//! Frame times of the wgpu renderer, side by side in one run (see
+//! docs/performance.md for the ratios):
+//!
+//! ```text
+//! mirrors        mirror-room with its mirrors vs the same scene without them
+//! technique      stencil vs texture vs background on floor-mirror (all three apply)
+//! cull_scissor   per-pass culling and scissor on vs off (corridor, 6 bounces)
+//! gpu_vs_tracer  the stencil renderer vs the CPU reference tracer, same scene and size
+//! ```
+//!
+//! Each iteration renders a whole frame and reads it back (the renderer
+//! keeps its pipelines between frames). The backend comes from
+//! `WGPU_BACKEND`; without an adapter only the tracer is measured.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use speculum_scene::trace::RenderOptions as TraceOptions;
+use speculum_scene::{Scene, Tracer};
+use speculum_wgpu::{GpuContext, RenderOptions, Renderer, Technique, render_scene_with};
+
+const WIDTH: u32 = 320;
+const HEIGHT: u32 = 240;
+
+fn scene(name: &str) -> Scene {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/scenes")
+        .join(format!("{name}.json"));
+    let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    scene.camera.width = WIDTH;
+    scene.camera.height = HEIGHT;
+    scene
+}
+
+fn bench(c: &mut Criterion) {
+    let renderer = match GpuContext::from_env().and_then(|ctx| Renderer::new(&ctx)) {
+        Ok(r) => Some(r),
+        Err(e) => {
+            eprintln!("SKIPPED GPU benches: {e}");
+            None
+        }
+    };
+    let floor = scene("floor-mirror");
+    if let Some(mut renderer) = renderer {
+        eprintln!("adapter: {}", renderer.context().describe());
+        let frame = |renderer: &mut Renderer, scene: &Scene, options: &RenderOptions| {
+            render_scene_with(renderer, scene, options).expect("frame renders")
+        };
+        let room = scene("mirror-room");
+        let mut bare = room.clone();
+        bare.mirrors.clear();
+        let mut g = c.benchmark_group("mirrors");
+        for (label, s) in [
+            ("mirror-room", &room),
+            ("mirror-room without mirrors", &bare),
+        ] {
+            g.bench_function(label, |b| {
+                b.iter(|| frame(&mut renderer, s, &RenderOptions::default()))
+            });
+        }
+        g.finish();
+
+        let mut g = c.benchmark_group("technique");
+        for technique in [
+            Technique::Stencil,
+            Technique::Texture,
+            Technique::Background,
+        ] {
+            let options = RenderOptions {
+                technique,
+                ..RenderOptions::default()
+            };
+            g.bench_function(technique.name(), |b| {
+                b.iter(|| frame(&mut renderer, &floor, &options))
+            });
+        }
+        g.finish();
+
+        let corridor = scene("corridor");
+        let mut g = c.benchmark_group("cull_scissor");
+        for (label, on) in [("on", true), ("off", false)] {
+            let options = RenderOptions {
+                cull: on,
+                scissor: on,
+                ..RenderOptions::default()
+            };
+            g.bench_function(label, |b| {
+                b.iter(|| frame(&mut renderer, &corridor, &options))
+            });
+        }
+        g.finish();
+
+        let mut g = c.benchmark_group("gpu_vs_tracer");
+        g.bench_function("gpu stencil", |b| {
+            b.iter(|| frame(&mut renderer, &floor, &RenderOptions::default()))
+        });
+        let tracer = Tracer::new(&floor);
+        g.bench_function("cpu tracer", |b| {
+            b.iter(|| tracer.render(&TraceOptions::default()))
+        });
+        g.finish();
+    } else {
+        let tracer = Tracer::new(&floor);
+        let mut g = c.benchmark_group("gpu_vs_tracer");
+        g.bench_function("cpu tracer", |b| {
+            b.iter(|| tracer.render(&TraceOptions::default()))
+        });
+        g.finish();
+    }
+}
+
+fn short() -> Criterion {
+    Criterion::default()
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+}
+
+criterion_group! {
+    name = benches;
+    config = short();
+    targets = bench
+}
+criterion_main!(benches);

@@ -1,0 +1,142 @@
+//! The lecture's background-fill technique, for one level of reflections
+//! whose mirrors do not overlap on screen.
+//!
+//! ```text
+//! for each first-level pass C (mirror m), inside C.scissor:
+//!   1 background colour and far depth; the reflected scene with C's block
+//!     (oblique near plane or clip distance, flipped winding), no stencil
+//!   2 clear depth; draw m with the camera, colour dst * reflectance, writing its depth
+//! 3 the background: a full-screen triangle at the far depth, depth test nearer-or-equal,
+//!   so it fills every pixel except the mirrors (which hold nearer depths)
+//! 4 the unreflected scene: objects, and mirrors without a pass in black
+//! ```
+//!
+//! Without a stencil, step 1 of one mirror would overwrite another's result
+//! where their rectangles overlap, and a reflection inside a reflection
+//! would need the stencil again: such plans are refused with
+//! [`GpuError::TechniqueNotApplicable`]. The reflections are always drawn
+//! in their scissor rectangles (the technique needs them), whatever
+//! [`crate::RenderOptions::scissor`] says.
+
+use speculum::plan::Plan;
+
+use crate::error::GpuError;
+use crate::pipeline::{BlendMode, CullMode, DrawState};
+use crate::recorder::{PixelRect, Recorder};
+use crate::render::Frame;
+use crate::stencil::{black_mirrors, opaque_state, visible_objects};
+
+/// Whether the technique applies to `plan`: `Err` with the reason when it
+/// does not.
+pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
+    let refuse = |reason: String| GpuError::TechniqueNotApplicable {
+        technique: "background",
+        reason,
+    };
+    let passes = plan.passes();
+    if let Some(deep) = passes.iter().find(|p| p.depth() > 1) {
+        return Err(refuse(format!(
+            "the plan has a pass {} reflections deep (mirror path {:?}) and background-fill draws \
+             one level; use the stencil or texture technique, or max_bounces 1",
+            deep.depth(),
+            deep.mirror_path
+        )));
+    }
+    let first = &passes[0].children;
+    for (i, &a) in first.iter().enumerate() {
+        for &b in &first[i + 1..] {
+            let (ra, rb) = (passes[a].scissor, passes[b].scissor);
+            let apart = ra.x + ra.width <= rb.x
+                || rb.x + rb.width <= ra.x
+                || ra.y + ra.height <= rb.y
+                || rb.y + rb.height <= ra.y;
+            if !apart {
+                return Err(refuse(format!(
+                    "mirrors {} and {} overlap on screen (rectangles {ra:?} and {rb:?}); \
+                     use the stencil or texture technique",
+                    passes[a].mirror().unwrap_or(0),
+                    passes[b].mirror().unwrap_or(0)
+                )));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Records the frame (after [`check`] passed).
+pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
+    let passes = frame.plan.passes();
+    let camera = &passes[0];
+    let mirror_count = frame.drawables.mirrors.len();
+    let camera_state = DrawState {
+        stencil: None,
+        ..opaque_state(frame, camera)
+    };
+    for &c in &camera.children {
+        let child = &passes[c];
+        let Some(m) = child.mirror() else {
+            continue;
+        };
+        let s = child.scissor;
+        let rect = PixelRect {
+            x: s.x,
+            y: s.y,
+            width: s.width,
+            height: s.height,
+        };
+        if !rec.set_scissor(rect) {
+            continue;
+        }
+        // 1 the reflected scene
+        rec.use_pass(c)?;
+        rec.fill_background(frame.depth, None)?;
+        let reflected = DrawState {
+            stencil: None,
+            ..opaque_state(frame, child)
+        };
+        for k in visible_objects(frame, child) {
+            rec.draw_object(k, &reflected)?;
+        }
+        let black = DrawState {
+            cull: CullMode::None,
+            ..reflected
+        };
+        for b in black_mirrors(frame, child) {
+            rec.draw_mirror(mirror_count + b, &black)?;
+        }
+        // 2 the mirror, modulating the reflection
+        rec.use_pass(0)?;
+        rec.reset_depth(frame.depth, None)?;
+        rec.draw_mirror(
+            m,
+            &DrawState {
+                blend: BlendMode::Modulate,
+                ..camera_state
+            },
+        )?;
+    }
+    rec.use_pass(0)?;
+    rec.clear_scissor();
+    // 3 the background, wherever no mirror wrote a depth
+    rec.draw_full_screen(
+        frame.depth,
+        &DrawState {
+            cull: CullMode::None,
+            depth_compare: frame.depth.nearer_or_equal(),
+            depth_write: false,
+            ..camera_state
+        },
+    )?;
+    // 4 the unreflected scene
+    for k in visible_objects(frame, camera) {
+        rec.draw_object(k, &camera_state)?;
+    }
+    let black = DrawState {
+        cull: CullMode::None,
+        ..camera_state
+    };
+    for b in black_mirrors(frame, camera) {
+        rec.draw_mirror(mirror_count + b, &black)?;
+    }
+    Ok(())
+}

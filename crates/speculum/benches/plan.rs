@@ -1,0 +1,116 @@
+//! The planner: two facing mirrors at 64 bounces, 16 mirrors around a room
+//! at 6 bounces, and the time per emitted pass at depths 4, 8 and 16.
+
+use std::hint::black_box;
+use std::time::Duration;
+
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use speculum::glam::{UVec2, Vec3};
+use speculum::plan::{Budgets, Camera, Mirror, plan};
+use speculum::{DepthRange, look_at, perspective};
+
+fn rect(c: Vec3, n: Vec3, half_w: f32, half_h: f32, reflectance: f32) -> Mirror {
+    let right = Vec3::Y.cross(n).normalize();
+    let up = n.cross(right);
+    let v = vec![
+        c - right * half_w - up * half_h,
+        c + right * half_w - up * half_h,
+        c + right * half_w + up * half_h,
+        c - right * half_w + up * half_h,
+    ];
+    Mirror::new(v, Vec3::splat(reflectance)).unwrap()
+}
+
+fn camera(eye: Vec3, target: Vec3) -> Camera {
+    let view = look_at(eye, target, Vec3::Y).unwrap();
+    let proj = perspective(1.2, 16.0 / 9.0, 0.05, 500.0, DepthRange::ZeroToOne).unwrap();
+    Camera::new(view, proj, UVec2::new(1280, 720), DepthRange::ZeroToOne).unwrap()
+}
+
+fn planner(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plan");
+    g.measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500))
+        .sample_size(20);
+
+    // Two facing mirrors, the eye sees one: a chain of 64 passes.
+    let pair = [
+        rect(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, 2.0, 2.0, 0.99),
+        rect(Vec3::new(0.0, 1.0, 2.0), -Vec3::Z, 2.0, 2.0, 0.99),
+    ];
+    let cam = camera(Vec3::new(0.3, 1.2, 0.5), Vec3::new(0.0, 1.0, -2.0));
+    let b = Budgets {
+        min_weight: 0.0,
+        ..Budgets::default()
+    };
+    let p = plan(&cam, &pair, 64, &b).unwrap();
+    eprintln!("facing pair, 64 bounces: {} passes", p.passes().len());
+    g.bench_function("facing_pair_64_bounces", |bn| {
+        bn.iter(|| plan(black_box(&cam), black_box(&pair), 64, &b))
+    });
+
+    // 16 mirrors on the walls of an octagonal room (two per wall), 6 bounces, default budgets.
+    let mut room = Vec::new();
+    for i in 0..8 {
+        let a = i as f32 * core::f32::consts::TAU / 8.0;
+        let out = Vec3::new(a.cos(), 0.0, a.sin());
+        let side = Vec3::Y.cross(out).normalize();
+        for s in [-1.0, 1.0] {
+            room.push(rect(
+                out * 5.0 + side * s * 1.0 + Vec3::Y * 1.5,
+                -out,
+                0.9,
+                1.2,
+                0.8,
+            ));
+        }
+    }
+    let cam_room = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
+    let p = plan(&cam_room, &room, 6, &Budgets::default()).unwrap();
+    eprintln!(
+        "room, 16 mirrors, 6 bounces: {} passes, max depth {}, pruned {:?}",
+        p.passes().len(),
+        p.max_depth(),
+        p.pruned()
+    );
+    g.bench_function("room_16_mirrors_6_bounces", |bn| {
+        bn.iter(|| {
+            plan(
+                black_box(&cam_room),
+                black_box(&room),
+                6,
+                &Budgets::default(),
+            )
+        })
+    });
+    g.finish();
+
+    // Per emitted pass, at depth 4, 8, 16: the room with nothing pruned but
+    // the pass budget, so each plan emits the same number of passes.
+    let mut g = c.benchmark_group("plan_per_pass");
+    g.measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500))
+        .sample_size(20);
+    for depth in [4usize, 8, 16] {
+        let b = Budgets {
+            max_passes: 256,
+            min_pixels: 1,
+            min_weight: 0.0,
+            stencil_bits: 8,
+        };
+        let p = plan(&cam_room, &room, depth, &b).unwrap();
+        let n = p.passes().len() as u64;
+        eprintln!(
+            "room at depth {depth}: {n} passes, max depth {}",
+            p.max_depth()
+        );
+        g.throughput(Throughput::Elements(n));
+        g.bench_with_input(BenchmarkId::from_parameter(depth), &depth, |bn, &d| {
+            bn.iter(|| plan(black_box(&cam_room), black_box(&room), d, &b))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, planner);
+criterion_main!(benches);
