@@ -58,6 +58,10 @@ enum TechniqueArg {
     Texture,
     /// Reflected scene, mirror, background fill, scene (one level).
     Background,
+    /// No stencil: hardware clip planes per pass, deepest passes first.
+    ClipPlanes,
+    /// Every first-level mirror marked in the stencil before any reflection.
+    StencilFirst,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -101,6 +105,8 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
             TechniqueArg::Stencil => Technique::Stencil,
             TechniqueArg::Texture => Technique::Texture,
             TechniqueArg::Background => Technique::Background,
+            TechniqueArg::ClipPlanes => Technique::ClipPlanes,
+            TechniqueArg::StencilFirst => Technique::StencilFirst,
         },
         width: args.width,
         height: args.height,

@@ -190,10 +190,35 @@ pub struct MirrorDesc {
     /// Rectangle: half the width (along `right`) and half the height (along `up`), positive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub half_size: Option<[f32; 2]>,
-    /// Polygon: at least 3 vertices of a planar, strictly convex polygon,
+    /// Polygon: 3 to 16 vertices of a planar, convex polygon,
     /// counter-clockwise seen from the reflecting side.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vertices: Option<Vec<[f32; 3]>>,
     /// Linear RGB reflectance in `[0, 1]`.
     pub reflectance: [f32; 3],
+    /// A shiny mirror's own surface (colour or texture, and the mix between
+    /// it and the reflection); a perfect mirror when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surface: Option<SurfaceDesc>,
+}
+
+/// The surface of a shiny mirror as written: exactly one of `color` and
+/// `texture`, and `mix`.
+///
+/// ```text
+/// pixel (front) = mix * reflectance * reflected + (1 - mix) * shade(surface colour, mirror normal)
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SurfaceDesc {
+    /// A uniform linear RGB base colour in `[0, 1]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f32; 3]>,
+    /// An 8-bit RGB or RGBA PNG, relative to the scene file's folder; its
+    /// values are linear colours (no gamma).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub texture: Option<String>,
+    /// The weight of the reflection, in `[0, 1]` (1: a plain mirror, 0: an
+    /// opaque surface).
+    pub mix: f32,
 }

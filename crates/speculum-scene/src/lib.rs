@@ -63,8 +63,8 @@ pub mod error;
 pub mod format;
 pub mod image;
 mod mesh;
-mod polygon;
 pub mod scene;
+pub mod surface;
 pub mod trace;
 mod validate;
 
@@ -72,12 +72,12 @@ pub use convert::PlanOptions;
 pub use error::{SceneError, SceneErrorKind};
 pub use format::{
     CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, ScaleDesc, SceneDesc, ShadingDesc,
-    TransformDesc,
+    SurfaceDesc, TransformDesc,
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
-pub use polygon::{CONVEXITY_TOLERANCE, PLANARITY_TOLERANCE};
 pub use scene::{
     Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, Triangle,
 };
+pub use surface::{Surface, SurfaceBase, Texture};
 pub use trace::{MAX_SAMPLES, Ray, RayEnd, RenderOptions, SECONDARY_RAY_EPSILON, Traced, Tracer};
 pub use validate::{MAX_BOUNCES, MAX_IMAGE_SIZE, PARALLEL_TOLERANCE};

@@ -213,7 +213,7 @@ pub struct Triangle {
 /// A one-sided planar mirror with its geometry resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mirror {
-    /// World-space vertices of a strictly convex planar polygon (3 or more),
+    /// World-space vertices of a convex planar polygon (3 to 16),
     /// counter-clockwise seen from the front (the side `normal` points to).
     /// A rectangle's corners come in the order
     /// `center - r*hx - u*hy, center + r*hx - u*hy, center + r*hx + u*hy, center - r*hx + u*hy`.
@@ -222,6 +222,8 @@ pub struct Mirror {
     pub normal: Vec3,
     /// Linear RGB reflectance in `[0, 1]`.
     pub reflectance: Vec3,
+    /// The surface of a shiny mirror; `None` for a perfect mirror.
+    pub surface: Option<crate::surface::Surface>,
 }
 
 impl Mirror {

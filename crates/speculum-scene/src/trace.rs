@@ -15,7 +15,9 @@
 //!     nothing        -> background
 //!     mirror, back   -> black     (dot(dir, n) > 0: the ray comes from behind)
 //!     mirror, front  -> black if the ray already reflected max_bounces times, else
-//!                       reflectance * trace(p, dir - 2 dot(dir, n) n)   (no near/far)
+//!                       reflectance * trace(p, dir - 2 dot(dir, n) n)   (no near/far);
+//!                       a shiny mirror (with a surface) adds (1 - mix) * shade(base(p), n)
+//!                       and weighs the reflection by mix (see `surface`)
 //! ```
 //!
 //! A secondary ray ignores the mirror it leaves (a plane cannot be hit again
@@ -320,18 +322,21 @@ impl<'a> Tracer<'a> {
             // `t > 0`: the smallest positive t_min.
             (f64::MIN_POSITIVE, f64::INFINITY)
         };
+        // Colour gathered from shiny mirrors' own surfaces on the way, and
+        // the weight of what the ray finds next (all in f32, as before).
+        let mut gathered = Vec3::ZERO;
         let mut weight = Vec3::ONE;
         let mut bounces = 0u32;
         let mut skip_mirror = None;
         loop {
             let Some((t, what)) = self.nearest(origin, dir, t_min, t_max, skip_mirror) else {
-                return (weight * scene.background, RayEnd::Background);
+                return (gathered + weight * scene.background, RayEnd::Background);
             };
             match what {
                 HitWhat::Object { index, normal } => {
                     let color = scene.objects[index].color;
                     return (
-                        weight * scene.shading.shade(color, normal.as_vec3()),
+                        gathered + weight * scene.shading.shade(color, normal.as_vec3()),
                         RayEnd::Object(index),
                     );
                 }
@@ -339,17 +344,27 @@ impl<'a> Tracer<'a> {
                     let n = self.mirrors[index].normal;
                     let dn = dir.dot(n);
                     if dn > 0.0 {
-                        return (Vec3::ZERO, RayEnd::MirrorBack(index));
+                        return (gathered, RayEnd::MirrorBack(index));
+                    }
+                    let mirror = &scene.mirrors[index];
+                    let hit = origin + dir * t;
+                    // A shiny mirror: (1 - mix) * shaded surface now, and
+                    // mix * reflectance times what the reflected ray returns.
+                    let mut mix = 1.0f32;
+                    if let Some(surface) = &mirror.surface {
+                        let base = surface.base_at(hit).as_vec3();
+                        mix = surface.mix;
+                        gathered += weight * (1.0 - mix) * scene.shading.shade(base, mirror.normal);
                     }
                     if bounces >= scene.max_bounces {
-                        return (Vec3::ZERO, RayEnd::BounceLimit(index));
+                        return (gathered, RayEnd::BounceLimit(index));
                     }
                     bounces += 1;
-                    weight *= scene.mirrors[index].reflectance;
+                    weight *= mix * mirror.reflectance;
                     if let Some(p) = path.as_deref_mut() {
                         p.push(index);
                     }
-                    origin += dir * t;
+                    origin = hit;
                     dir = (dir - 2.0 * dn * n).normalize();
                     t_min = self.epsilon;
                     t_max = f64::INFINITY;

@@ -14,26 +14,30 @@
 //! - objects: the fields of their kind and no others; sizes, radii and
 //!   scales positive; mesh files that exist and parse;
 //! - mirrors: exactly one of the two forms; rectangle normal non-zero, `up`
-//!   not parallel to it, `half_size` positive; polygon planar and strictly
-//!   convex (see [`PLANARITY_TOLERANCE`](crate::PLANARITY_TOLERANCE),
-//!   [`CONVEXITY_TOLERANCE`](crate::CONVEXITY_TOLERANCE)), and accepted by
-//!   the core's `speculum::convex_polygon_plane` (so at most
-//!   `speculum::MAX_POLYGON_VERTICES` vertices) so that the planner keeps
-//!   every mirror.
+//!   not parallel to it, `half_size` positive; polygon planar and convex,
+//!   as the core's `speculum::convex_polygon_plane` checks it (at most
+//!   `speculum::MAX_POLYGON_VERTICES` vertices, tolerances
+//!   `speculum::PLANARITY_TOLERANCE` and `speculum::CONVEXITY_TOLERANCE`),
+//!   so that the planner keeps every mirror;
+//! - mirror `surface`: exactly one of `color` (in `[0, 1]`) and `texture`
+//!   (an 8-bit RGB or RGBA PNG that exists, relative to the scene file's
+//!   folder), `mix` in `[0, 1]`.
 //!
 //! "Parallel" means the sine of the angle between the two vectors is at most
 //! [`PARALLEL_TOLERANCE`].
 
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::error::{SceneError, fmt_num, fmt_vec};
 use crate::format::{
     CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, ScaleDesc, SceneDesc, ShadingDesc,
+    SurfaceDesc,
 };
 use crate::glam::{Vec2, Vec3};
 use crate::mesh::{Transform, load_obj};
-use crate::polygon::check_convex_polygon;
 use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape};
+use crate::surface::{Surface, SurfaceBase, Texture};
 
 /// The largest image width or height a scene may ask for (the largest 2D
 /// texture every wgpu adapter supports with default limits).
@@ -152,7 +156,7 @@ impl SceneDesc {
             .mirrors
             .iter()
             .enumerate()
-            .map(|(i, m)| resolve_mirror(&cx, &format!("mirrors[{i}]"), m))
+            .map(|(i, m)| resolve_mirror(&cx, &format!("mirrors[{i}]"), m, base_dir))
             .collect::<R<Vec<_>>>()?;
         Ok(Scene {
             source: source.to_owned(),
@@ -342,19 +346,110 @@ fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
     })
 }
 
-/// Every mirror of a valid scene must also pass the core's polygon check
-/// (`speculum::convex_polygon_plane`, at most `MAX_POLYGON_VERTICES`
-/// vertices), so that the planner takes every mirror and mirror indices stay
-/// the file's. Our own check is stricter on convexity, so this mostly
-/// catches too many vertices and f32 borderline cases.
-fn core_accepts(cx: &Ctx, path: &str, vertices: &[Vec3]) -> R<()> {
-    match speculum::convex_polygon_plane(vertices) {
-        Ok(_) => Ok(()),
-        Err(e) => cx.err(path, format!("{e} (the planner's polygon check)")),
+/// A mirror polygon, checked by the core's `speculum::convex_polygon_plane`
+/// (the planner's own check, so that it takes every mirror and mirror
+/// indices stay the file's): its unit normal, or an error at the vertex to
+/// blame.
+fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<Vec3> {
+    use speculum::PolygonError as E;
+    let n = points.len();
+    let (at, message) = match speculum::convex_polygon_plane(points) {
+        Ok(plane) => return Ok(plane.normal),
+        Err(E::TooFewVertices) => (
+            None,
+            format!("a polygon needs at least 3 vertices, got {n}"),
+        ),
+        Err(E::TooManyVertices) => (
+            None,
+            format!(
+                "a polygon may have at most {} vertices, got {n}",
+                speculum::MAX_POLYGON_VERTICES
+            ),
+        ),
+        Err(E::NonFinite { index }) => (Some(index), "must be finite numbers".to_owned()),
+        Err(E::Degenerate) => (
+            None,
+            "the polygon has (almost) no area: its vertices coincide or lie on one line".to_owned(),
+        ),
+        Err(E::NonPlanar { index }) => (
+            Some(index),
+            format!(
+                "the polygon is not planar: this vertex is off the plane of the others by more than \
+                 {:e} x the polygon's size",
+                speculum::PLANARITY_TOLERANCE
+            ),
+        ),
+        Err(E::NonConvex { edge, index }) => {
+            let corner = (edge + 1) % n;
+            let message = if index == (edge + 2) % n {
+                "the polygon is not convex: the corner at this vertex turns the wrong way (the \
+                 vertices must run counter-clockwise around a convex polygon, seen from its \
+                 reflecting side)"
+                    .to_owned()
+            } else {
+                format!(
+                    "the polygon is not convex: it winds around more than once (vertex {index} \
+                     lies outside the edge from this vertex to vertex {})",
+                    (edge + 1) % n
+                )
+            };
+            (
+                Some(if index == (edge + 2) % n {
+                    corner
+                } else {
+                    edge
+                }),
+                message,
+            )
+        }
+    };
+    match at {
+        Some(i) => cx.err(format!("{vpath}[{i}]"), message),
+        None => cx.err(vpath, message),
     }
 }
 
-fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
+fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc, base_dir: &Path) -> R<Mirror> {
+    let mut mirror = resolve_mirror_shape(cx, path, m)?;
+    if let Some(desc) = &m.surface {
+        mirror.surface = Some(resolve_surface(cx, path, desc, &mirror, base_dir)?);
+    }
+    Ok(mirror)
+}
+
+fn resolve_surface(
+    cx: &Ctx,
+    path: &str,
+    s: &SurfaceDesc,
+    mirror: &Mirror,
+    base_dir: &Path,
+) -> R<Surface> {
+    let spath = format!("{path}.surface");
+    let mix = cx.unit_fraction(&format!("{spath}.mix"), s.mix)?;
+    let base = match (&s.color, &s.texture) {
+        (Some(_), Some(_)) => {
+            return cx.err(
+                format!("{spath}.texture"),
+                "a surface has either a `color` or a `texture`, not both",
+            );
+        }
+        (None, None) => {
+            return cx.err(&spath, "a surface needs a `color` or a `texture`");
+        }
+        (Some(c), None) => SurfaceBase::Color(cx.color(&format!("{spath}.color"), *c)?),
+        (None, Some(file)) => {
+            let texture = Texture::load(&base_dir.join(file))
+                .map_err(|m| SceneError::invalid(cx.source, format!("{spath}.texture"), m))?;
+            SurfaceBase::Texture(Arc::new(texture))
+        }
+    };
+    match Surface::new(base, mix, &mirror.vertices, mirror.normal) {
+        Some(surface) => Ok(surface),
+        None => cx.err(spath, "the mirror's texture frame is degenerate"),
+    }
+}
+
+fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
     let reflectance = cx.color(&format!("{path}.reflectance"), m.reflectance)?;
     let rect_fields = [
         ("center", m.center.is_some()),
@@ -381,24 +476,13 @@ fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
             for (i, v) in vertices.iter().enumerate() {
                 points.push(cx.finite3(&format!("{vpath}[{i}]"), *v)?);
             }
-            match check_convex_polygon(&points) {
-                Ok(normal) => {
-                    core_accepts(cx, &vpath, &points)?;
-                    Ok(Mirror {
-                        vertices: points,
-                        normal,
-                        reflectance,
-                    })
-                }
-                Err(problem) => {
-                    let (index, message) = problem.describe();
-                    let at = match index {
-                        Some(i) => format!("{vpath}[{i}]"),
-                        None => vpath,
-                    };
-                    cx.err(at, message)
-                }
-            }
+            let normal = check_polygon(cx, &vpath, &points)?;
+            Ok(Mirror {
+                vertices: points,
+                normal,
+                reflectance,
+                surface: None,
+            })
         }
         (None, _) => {
             if let Some((field, _)) = rect_fields.iter().find(|(_, p)| !*p) {
@@ -448,11 +532,12 @@ fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
             ) else {
                 return cx.err(path, "the rectangle's corners are not finite numbers");
             };
-            core_accepts(cx, path, &corners)?;
+            check_polygon(cx, path, &corners)?;
             Ok(Mirror {
                 vertices: corners.to_vec(),
                 normal,
                 reflectance,
+                surface: None,
             })
         }
     }

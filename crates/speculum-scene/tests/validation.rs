@@ -401,9 +401,10 @@ fn polygon_mirror_rules() {
         ),
         "mirrors[1].vertices",
     );
-    // A vertex on the straight line between its neighbours is not strictly convex.
-    rejects_at(
-        with(
+    // A vertex on the straight line between its neighbours changes nothing:
+    // accepted (the core's check, docs/scene-format.md "Limits and tolerances").
+    let s = Scene::from_json_str(
+        &with(
             valid(),
             "/mirrors/1/vertices",
             json!([
@@ -413,8 +414,26 @@ fn polygon_mirror_rules() {
                 [2, 2.5, -3],
                 [-2, 2.5, -3]
             ]),
+        )
+        .to_string(),
+        "x.json",
+    )
+    .unwrap();
+    assert_eq!(s.mirrors[1].normal, speculum_scene::glam::Vec3::Z);
+    // A dent: vertex 2 pushed inside the edge from vertex 1 to vertex 3.
+    rejects_at(
+        with(
+            valid(),
+            "/mirrors/1/vertices",
+            json!([
+                [-2, 0, -3],
+                [2, 0, -3],
+                [1, 1.2, -3],
+                [2, 2.5, -3],
+                [-2, 2.5, -3]
+            ]),
         ),
-        "mirrors[1].vertices[1]",
+        "mirrors[1].vertices[2]",
     );
     // More vertices than the planner takes (a 17-gon, otherwise fine).
     let many: Vec<Value> = (0..17)

@@ -6,6 +6,8 @@
 //! technique      stencil vs texture vs background on floor-mirror (all three apply)
 //! cull_scissor   per-pass culling and scissor on vs off (corridor, 6 bounces)
 //! gpu_vs_tracer  the stencil renderer vs the CPU reference tracer, same scene and size
+//! stencil_first  the default stencil order vs stencil-first vs clip-planes (mirror-room and
+//!                three-mirrors; the images are asserted equal away from edges first)
 //! ```
 //!
 //! Each iteration renders a whole frame and reads it back (the renderer
@@ -88,6 +90,51 @@ fn bench(c: &mut Criterion) {
             g.bench_function(label, |b| {
                 b.iter(|| frame(&mut renderer, &corridor, &options))
             });
+        }
+        g.finish();
+
+        let mut g = c.benchmark_group("stencil_first");
+        for name in ["mirror-room", "three-mirrors"] {
+            let s = scene(name);
+            let default = frame(&mut renderer, &s, &RenderOptions::default());
+            for technique in [Technique::StencilFirst, Technique::ClipPlanes] {
+                let options = RenderOptions {
+                    technique,
+                    ..RenderOptions::default()
+                };
+                let Ok(other) = render_scene_with(&mut renderer, &s, &options) else {
+                    eprintln!("{name}: {} does not apply here", technique.name());
+                    continue;
+                };
+                // Same image: at most 1% of pixels (edges) differ by more than 3 levels.
+                let (a, b) = (default.image.to_rgb(), other.image.to_rgb());
+                let differ = a
+                    .chunks_exact(3)
+                    .zip(b.chunks_exact(3))
+                    .filter(|(p, q)| (0..3).any(|i| p[i].abs_diff(q[i]) > 3))
+                    .count();
+                assert!(
+                    differ * 100 <= a.len() / 3,
+                    "{name}: {} differs from stencil in {differ} pixels",
+                    technique.name()
+                );
+            }
+            for technique in [
+                Technique::Stencil,
+                Technique::StencilFirst,
+                Technique::ClipPlanes,
+            ] {
+                let options = RenderOptions {
+                    technique,
+                    ..RenderOptions::default()
+                };
+                if render_scene_with(&mut renderer, &s, &options).is_err() {
+                    continue;
+                }
+                g.bench_function(format!("{name} {}", technique.name()), |b| {
+                    b.iter(|| frame(&mut renderer, &s, &options))
+                });
+            }
         }
         g.finish();
 

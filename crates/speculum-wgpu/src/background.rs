@@ -6,9 +6,11 @@
 //!   1 background colour and far depth; the reflected scene with C's block
 //!     (oblique near plane or clip distance, flipped winding), no stencil
 //!   2 clear depth; draw m with the camera, colour dst * reflectance, writing its depth
+//!     (a shiny mirror: dst * mix * reflectance + (1 - mix) * S)
 //! 3 the background: a full-screen triangle at the far depth, depth test nearer-or-equal,
 //!   so it fills every pixel except the mirrors (which hold nearer depths)
 //! 4 the unreflected scene: objects, and mirrors without a pass in black
+//!   ((1 - mix) * S in front for a shiny one)
 //! ```
 //!
 //! Without a stencil, step 1 of one mirror would overwrite another's result
@@ -21,10 +23,12 @@
 use speculum::plan::Plan;
 
 use crate::error::GpuError;
-use crate::pipeline::{BlendMode, CullMode, DrawState};
+use crate::pipeline::{CullMode, DrawState};
 use crate::recorder::{PixelRect, Recorder};
 use crate::render::Frame;
-use crate::stencil::{black_mirrors, opaque_state, visible_objects};
+use crate::stencil::{
+    black_mirrors, draw_childless_mirror, draw_closing_mirror, opaque_state, visible_objects,
+};
 
 /// Whether the technique applies to `plan`: `Err` with the reason when it
 /// does not.
@@ -67,7 +71,6 @@ pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
 pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
     let passes = frame.plan.passes();
     let camera = &passes[0];
-    let mirror_count = frame.drawables.mirrors.len();
     let camera_state = DrawState {
         stencil: None,
         ..opaque_state(frame, camera)
@@ -95,25 +98,19 @@ pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), Gp
             ..opaque_state(frame, child)
         };
         for k in visible_objects(frame, child) {
-            rec.draw_object(k, &reflected)?;
+            rec.draw_object(k, &reflected.two_sided())?;
         }
         let black = DrawState {
             cull: CullMode::None,
             ..reflected
         };
         for b in black_mirrors(frame, child) {
-            rec.draw_mirror(mirror_count + b, &black)?;
+            draw_childless_mirror(frame, rec, b, &black)?;
         }
         // 2 the mirror, modulating the reflection
         rec.use_pass(0)?;
         rec.reset_depth(frame.depth, None)?;
-        rec.draw_mirror(
-            m,
-            &DrawState {
-                blend: BlendMode::Modulate,
-                ..camera_state
-            },
-        )?;
+        draw_closing_mirror(frame, rec, m, &camera_state)?;
     }
     rec.use_pass(0)?;
     rec.clear_scissor();
@@ -129,14 +126,14 @@ pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), Gp
     )?;
     // 4 the unreflected scene
     for k in visible_objects(frame, camera) {
-        rec.draw_object(k, &camera_state)?;
+        rec.draw_object(k, &camera_state.two_sided())?;
     }
     let black = DrawState {
         cull: CullMode::None,
         ..camera_state
     };
     for b in black_mirrors(frame, camera) {
-        rec.draw_mirror(mirror_count + b, &black)?;
+        draw_childless_mirror(frame, rec, b, &black)?;
     }
     Ok(())
 }

@@ -4,10 +4,15 @@
 //! ```text
 //! drawable k < object_count      object k           (drawn with the Scene shader)
 //! drawable object_count + m      mirror polygon m   (drawn with the Mirror shader)
+//! surface of mirror drawable m    its shiny surface (speculum_scene::Surface) in the
+//!                                 drawable's block; its texture as an Rgba8Unorm texture
+//!                                 (texel = byte / 255, alpha 1), or a 1 x 1 black stand-in
 //! ```
 //!
 //! A plan executor uploads once per frame and draws the same buffers in every
 //! pass; only the pass block (camera, clip plane) changes between passes.
+
+use speculum_scene::{Surface, SurfaceBase};
 
 use crate::context::GpuContext;
 use crate::error::GpuError;
@@ -44,17 +49,51 @@ pub struct GpuScene {
     pub(crate) ranges: Vec<MeshRange>,
     pub(crate) colors: UniformArray,
     pub(crate) color_bind_group: wgpu::BindGroup,
+    /// Per mirror drawable: its surface texture (or the stand-in).
+    pub(crate) surface_views: Vec<wgpu::TextureView>,
+    /// Per mirror drawable: group 2 of [`crate::ShaderKind::Surface`].
+    pub(crate) surface_bind_groups: Vec<wgpu::BindGroup>,
     object_count: usize,
 }
 
 impl GpuScene {
-    /// Uploads `objects` then `mirrors`.
+    /// Uploads `objects` then `mirrors`, none of them shiny.
     pub fn upload(
         ctx: &GpuContext,
         layouts: &Layouts,
         objects: &[DrawObject],
         mirrors: &[DrawObject],
     ) -> Result<GpuScene, GpuError> {
+        Self::upload_with_surfaces(ctx, layouts, objects, mirrors, &[])
+    }
+
+    /// Uploads `objects` then `mirrors`; `surfaces[m]` (where present) is
+    /// the shiny surface of mirror drawable `m`, drawn by
+    /// [`crate::Recorder::draw_mirror_surface`] and
+    /// [`crate::Recorder::draw_textured_mirror`].
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::InvalidInput`] naming `mirrors[m].surface` for a texture
+    /// larger than the device allows or a non-finite uv map, and the errors
+    /// of [`GpuScene::upload`].
+    pub fn upload_with_surfaces(
+        ctx: &GpuContext,
+        layouts: &Layouts,
+        objects: &[DrawObject],
+        mirrors: &[DrawObject],
+        surfaces: &[Option<Surface>],
+    ) -> Result<GpuScene, GpuError> {
+        if surfaces.len() > mirrors.len() {
+            return Err(GpuError::InvalidInput {
+                what: "surfaces".into(),
+                reason: format!(
+                    "{} surfaces for {} mirror drawables",
+                    surfaces.len(),
+                    mirrors.len()
+                ),
+            });
+        }
         let mut vertices: Vec<Vertex> = Vec::new();
         let mut indices: Vec<u32> = Vec::new();
         let mut ranges = Vec::with_capacity(objects.len() + mirrors.len());
@@ -84,6 +123,20 @@ impl GpuScene {
             indices.extend_from_slice(object.mesh.indices());
             colors.push(ObjectUniforms::new(object.color));
         }
+        for (m, surface) in surfaces.iter().enumerate() {
+            if let Some(surface) = surface {
+                if !(surface.uv_u.is_finite() && surface.uv_v.is_finite()) {
+                    return Err(GpuError::InvalidInput {
+                        what: format!("mirrors[{m}].surface"),
+                        reason: "non-finite uv map".into(),
+                    });
+                }
+                let block = &mut colors[objects.len() + m];
+                *block = block.with_surface(surface);
+            }
+        }
+        let (surface_views, surface_bind_groups) =
+            upload_surface_textures(ctx, layouts, mirrors.len(), surfaces)?;
         // Keep buffers non-empty (an empty scene still binds them).
         if vertices.is_empty() {
             vertices.push(Vertex {
@@ -124,6 +177,8 @@ impl GpuScene {
                 ),
                 colors,
                 ranges,
+                surface_views,
+                surface_bind_groups,
                 object_count: objects.len(),
             }
         })
@@ -143,4 +198,102 @@ impl GpuScene {
     pub fn range(&self, index: usize) -> Option<MeshRange> {
         self.ranges.get(index).copied()
     }
+}
+
+/// The surface texture of each of `count` mirror drawables (the 1 x 1
+/// stand-in where there is none) and its [`Layouts::surface`] bind group.
+fn upload_surface_textures(
+    ctx: &GpuContext,
+    layouts: &Layouts,
+    count: usize,
+    surfaces: &[Option<Surface>],
+) -> Result<(Vec<wgpu::TextureView>, Vec<wgpu::BindGroup>), GpuError> {
+    let max = ctx.capabilities().max_texture_side;
+    for (m, surface) in surfaces.iter().enumerate() {
+        if let Some(Surface {
+            base: SurfaceBase::Texture(t),
+            ..
+        }) = surface
+            && (t.width == 0
+                || t.height == 0
+                || t.width > max
+                || t.height > max
+                || t.rgb.len() != t.width as usize * t.height as usize)
+        {
+            return Err(GpuError::InvalidInput {
+                what: format!("mirrors[{m}].surface.texture"),
+                reason: format!(
+                    "{} is {} x {} texels ({} given) and this device takes textures of 1 to \
+                     {max} texels a side",
+                    t.file.display(),
+                    t.width,
+                    t.height,
+                    t.rgb.len()
+                ),
+            });
+        }
+    }
+    ctx.scoped("upload surface textures", |device| {
+        let texture = |width: u32, height: u32, rgba: &[u8]| {
+            let size = wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            };
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("speculum surface texture"),
+                size,
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format: wgpu::TextureFormat::Rgba8Unorm,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            ctx.queue().write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                rgba,
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(4 * width),
+                    rows_per_image: Some(height),
+                },
+                size,
+            );
+            texture.create_view(&wgpu::TextureViewDescriptor::default())
+        };
+        let stand_in = texture(1, 1, &[0, 0, 0, 255]);
+        let views: Vec<wgpu::TextureView> = (0..count)
+            .map(|m| match surfaces.get(m) {
+                Some(Some(Surface {
+                    base: SurfaceBase::Texture(t),
+                    ..
+                })) => {
+                    let rgba: Vec<u8> =
+                        t.rgb.iter().flat_map(|c| [c[0], c[1], c[2], 255]).collect();
+                    texture(t.width, t.height, &rgba)
+                }
+                _ => stand_in.clone(),
+            })
+            .collect();
+        let groups = views
+            .iter()
+            .map(|view| {
+                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("speculum surface texture bind group"),
+                    layout: &layouts.surface,
+                    entries: &[wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::TextureView(view),
+                    }],
+                })
+            })
+            .collect();
+        (views, groups)
+    })
 }

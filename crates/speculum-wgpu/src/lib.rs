@@ -32,6 +32,7 @@
 //! | `stencil` | the stencil technique's recursion |
 //! | [`texture`] | the projected-texture technique |
 //! | `background` | the background-fill technique (one level, mirrors apart on screen) |
+//! | `clip_planes` | the clip-plane technique: no stencil, hardware clip distances, deepest passes first |
 //! | [`profiler`] | [`GpuProfiler`]: per-pass GPU times from timestamp queries |
 //! | [`testing`] | GPU tests that skip loudly, or fail under `SPECULUM_REQUIRE_GPU=1` |
 //!
@@ -85,14 +86,33 @@
 //! - **background** (module `background`): one level, mirrors apart on
 //!   screen: reflection, depth clear, mirror modulated, a background that
 //!   fills the rest, the scene; other plans are refused.
+//! - **stencil-first** (module `stencil`): pass 0 drawn first, then every
+//!   first-level mirror marked in the stencil with its own reference, then
+//!   each first-level reflection with the stencil test on for the whole
+//!   pass (the depth count below it, in its own range of references).
+//! - **clip-planes** (module `clip_planes`): no stencil; each pass clipped
+//!   by up to 8 hardware clip distances to its mirror's cone
+//!   ([`speculum::plan_clip_planes`]), composed deepest first: window
+//!   filled with the background, the child drawn, depth reset, the mirror
+//!   modulating it, the parent's scene.
 //!
 //! In every technique a mirror without a child pass (past `max_bounces`,
 //! pruned, or seen from behind) is drawn opaque black, and a pass does not
-//! draw its own mirror (it lies on the pass's near plane). With MSAA every
+//! draw its own mirror (it lies on the pass's near plane).
+//!
+//! Shiny mirrors (a `surface` in the scene: colour or texture, `mix`) work
+//! in every technique: where a plain mirror modulates its reflection by its
+//! reflectance, a shiny one blends `dst * (mix * reflectance) + (1 - mix) * S`
+//! ([`BlendMode::ModulateConstantAdd`], [`ShaderKind::Surface`]); the
+//! texture technique computes the same in one draw from both textures.
+//! `S` is the surface shaded like an object with the mirror's normal, its
+//! texture sampled bilinearly by hand exactly as the reference tracer does.
+//! Without a child pass a shiny mirror shows `(1 - mix) * S` in front. With MSAA every
 //! sample carries its own stencil and depth, so the same sequences work at
 //! 4 samples.
 
 mod background;
+mod clip_planes;
 pub mod context;
 pub mod depth_order;
 pub mod error;

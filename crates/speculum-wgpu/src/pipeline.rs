@@ -2,6 +2,7 @@
 //!
 //! ```text
 //! shader      Scene (lit objects) | Mirror (flat polygon colour) | DepthReset (full screen, far depth)
+//!             | TexturedMirror (reflection texture + surface) | Surface (a shiny mirror's own surface)
 //! raster      cull none/back; front face Ccw, or Cw when the pass's view mirrors the world
 //!             (odd number of reflections: det(view) < 0)
 //! depth       compare + write; format Depth24PlusStencil8
@@ -9,12 +10,17 @@
 //!             read and write masks 0xff
 //! colour      Rgba8Unorm, write all or nothing, blend Replace | Modulate (dst * src)
 //!             | ModulateConstant (dst * blend constant) | Add (dst + src)
+//!             | ModulateConstantAdd (dst * blend constant + src)
 //! samples     1 or 4
-//! clipping    with clip distances: clip_distances[0] = dot(plane, (p, 1)) in the vertex shader
+//! clipping    with clip distances: clip_distances[0] = dot(clip_plane, (p, 1)) and
+//!             clip_distances[1..8] = dot(extra_clip[i], (p, 1)) in the vertex shader
 //! ```
 //!
 //! Every pipeline shares one layout: group 0 is the pass block and group 1 the
-//! drawable block, both with dynamic offsets (see [`crate::uniforms`]).
+//! drawable block, both with dynamic offsets (see [`crate::uniforms`]);
+//! group 2 holds textures: for [`ShaderKind::TexturedMirror`] the
+//! reflection (binding 0), its matrix (1) and the mirror's surface texture
+//! (2), for [`ShaderKind::Surface`] the surface texture (binding 2) alone.
 
 use std::collections::HashMap;
 
@@ -39,8 +45,14 @@ pub enum ShaderKind {
     /// state writes colour.
     DepthReset(DepthOrder),
     /// Mirror polygons showing a reflection texture (group 2), modulated by
-    /// the drawable's colour (its reflectance).
+    /// the drawable's colour (its reflectance), plus the mirror's weighted
+    /// surface `(1 - mix) * S` (zero for a plain mirror).
     TexturedMirror,
+    /// A shiny mirror's own surface: `(1 - mix) * S` in front (`S` its base
+    /// colour or bilinear texture sample, shaded like an object with the
+    /// mirror's normal), `back_color` behind. The texture is group 2,
+    /// binding 2 ([`Layouts::surface`]).
+    Surface,
 }
 
 /// Which faces are discarded.
@@ -98,6 +110,10 @@ pub enum BlendMode {
     ModulateConstant,
     /// `dst + src`, for accumulating weighted contributions.
     Add,
+    /// `dst * constant + src`: a shiny mirror's close step, the reflection
+    /// weighted by `mix * reflectance` (the constant) plus the weighted
+    /// surface the shader outputs.
+    ModulateConstantAdd,
 }
 
 impl BlendMode {
@@ -122,6 +138,10 @@ impl BlendMode {
             }),
             BlendMode::Add => Some(wgpu::BlendState {
                 color: component(F::One, F::One),
+                alpha: keep_alpha,
+            }),
+            BlendMode::ModulateConstantAdd => Some(wgpu::BlendState {
+                color: component(F::One, F::Constant),
                 alpha: keep_alpha,
             }),
         }
@@ -168,6 +188,17 @@ impl DrawState {
         }
     }
 
+    /// The same state without face culling. Scene objects are drawn so:
+    /// they are surfaces, and where the near plane cuts into one the
+    /// reference tracer sees the inside of its far wall (docs/scene-format.md,
+    /// "Surfaces seen from inside").
+    pub fn two_sided(self) -> DrawState {
+        DrawState {
+            cull: CullMode::None,
+            ..self
+        }
+    }
+
     /// The depth reset: depth ALWAYS and written (to the far value), no
     /// colour, no culling, where `stencil` passes.
     pub fn depth_reset(stencil: Option<StencilMode>) -> DrawState {
@@ -202,11 +233,14 @@ pub struct Layouts {
     pub pass: wgpu::BindGroupLayout,
     /// Group 1: the drawable block (dynamic offset).
     pub object: wgpu::BindGroupLayout,
-    /// Group 2 of [`ShaderKind::TexturedMirror`]: the reflection texture
-    /// and its projective texture matrix.
+    /// Group 2 of [`ShaderKind::TexturedMirror`]: the reflection texture,
+    /// its projective texture matrix and the mirror's surface texture.
     pub texture: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::Surface`]: the surface texture at binding 2.
+    pub surface: wgpu::BindGroupLayout,
     pipeline: wgpu::PipelineLayout,
     textured_pipeline: wgpu::PipelineLayout,
+    surface_pipeline: wgpu::PipelineLayout,
 }
 
 impl Layouts {
@@ -241,19 +275,20 @@ impl Layouts {
             bind_group_layouts: &[Some(&pass), Some(&object)],
             immediate_size: 0,
         });
+        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
         let texture = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("speculum reflection texture layout"),
             entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: false },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
-                },
+                texture_entry(0),
                 wgpu::BindGroupLayoutEntry {
                     binding: 1,
                     visibility: wgpu::ShaderStages::VERTEX,
@@ -264,7 +299,17 @@ impl Layouts {
                     },
                     count: None,
                 },
+                texture_entry(2),
             ],
+        });
+        let surface = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("speculum surface texture layout"),
+            entries: &[texture_entry(2)],
+        });
+        let surface_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum surface pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object), Some(&surface)],
+            immediate_size: 0,
         });
         let textured_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("speculum textured mirror pipeline layout"),
@@ -275,8 +320,10 @@ impl Layouts {
             pass,
             object,
             texture,
+            surface,
             pipeline,
             textured_pipeline,
+            surface_pipeline,
         }
     }
 }
@@ -286,8 +333,9 @@ pub fn scene_shader_source(clip_distances: bool) -> String {
     let (enable, member, write) = if clip_distances {
         (
             "enable clip_distances;",
-            "@builtin(clip_distances) clip: array<f32, 1>,",
-            "out.clip[0] = dot(pass_u.clip_plane, world);",
+            "@builtin(clip_distances) clip: array<f32, 8>,",
+            "out.clip[0] = dot(pass_u.clip_plane, world); \
+             for (var i = 0u; i < 7u; i++) { out.clip[i + 1u] = dot(pass_u.extra_clip[i], world); }",
         )
     } else {
         ("", "", "")
@@ -387,9 +435,11 @@ impl PipelineCache {
             ShaderKind::Mirror => ("vs_scene", "fs_mirror"),
             ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
             ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
+            ShaderKind::Surface => ("vs_surface", "fs_surface"),
         };
         let layout = match key.shader {
             ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
+            ShaderKind::Surface => &self.layouts.surface_pipeline,
             _ => &self.layouts.pipeline,
         };
         let far_constant;
@@ -515,6 +565,8 @@ mod tests {
                 "fs_depth_reset",
                 "vs_textured",
                 "fs_textured",
+                "vs_surface",
+                "fs_surface",
             ] {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),

@@ -7,6 +7,7 @@
 //! set_stencil_reference  the reference the stencil tests and REPLACE use
 //! draw_object(k, s)      object k with the Scene shader and draw state s
 //! draw_mirror(m, s)      mirror polygon m with the Mirror shader
+//! draw_mirror_surface    mirror polygon m's shiny surface with the Surface shader
 //! reset_depth(order, s)  full-screen far depth where the stencil state s passes
 //! fill_background(o, s)  the same, also writing the pass block's background colour
 //! ```
@@ -145,6 +146,27 @@ impl Recorder<'_> {
         self.draw_drawable(
             self.scene.object_count() + index,
             ShaderKind::TexturedMirror,
+            state,
+        )
+    }
+
+    /// Draws mirror polygon `index` with the Surface shader: in front
+    /// `(1 - mix) * S`, its shiny surface (uploaded with
+    /// [`crate::GpuScene::upload_with_surfaces`]; zero for a mirror without
+    /// one) shaded with the pass's shading, behind its back colour (black).
+    /// With [`crate::BlendMode::ModulateConstantAdd`] and the blend constant
+    /// `mix * reflectance` this is a shiny mirror's close step.
+    pub fn draw_mirror_surface(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {
+        let Some(group) = self.scene.surface_bind_groups.get(index) else {
+            return Err(GpuError::InvalidInput {
+                what: format!("mirror {index}"),
+                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
+            });
+        };
+        self.pass.set_bind_group(2, group, &[]);
+        self.draw_drawable(
+            self.scene.object_count() + index,
+            ShaderKind::Surface,
             state,
         )
     }

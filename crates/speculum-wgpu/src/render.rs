@@ -7,8 +7,11 @@
 //! 2 one pass block per plan pass: the pass's view; its oblique projection
 //!   (ClipMethod::ObliqueNearPlane) or the camera's projection with the mirror plane
 //!   as a hardware clip distance (ClipMethod::ClipDistances); pass 0 is the camera
-//! 3 objects and mirror polygons uploaded once
-//! 4 the technique draws the plan (see `stencil`, `texture`, `background`)
+//! 3 objects and mirror polygons uploaded once, shiny mirrors with their surfaces
+//!   (colour or texture, uv map, weight 1 - mix)
+//! 4 the technique draws the plan (see `stencil`, `texture`, `background`,
+//!   `clip_planes`); the clip-plane technique replaces every mirror pass's
+//!   projection by the camera's and clips by the core's plan_clip_planes
 //! 5 the RGBA8 image is read back: round(clamp(c) * 255), no sRGB
 //! ```
 
@@ -38,6 +41,15 @@ pub enum Technique {
     /// The lecture's background-fill technique: only for one level of
     /// non-overlapping mirrors.
     Background,
+    /// No stencil: each reflection clipped by hardware clip distances to
+    /// its mirror's portal cone, passes composed deepest first. Needs
+    /// `Features::CLIP_DISTANCES`, windows of at most 7 edges and children
+    /// of one pass apart on screen (see module `clip_planes`).
+    ClipPlanes,
+    /// The stencil technique with every first-level mirror drawn into the
+    /// stencil (its own reference) before any reflected scene, the stencil
+    /// test on for each whole reflected scene.
+    StencilFirst,
 }
 
 impl Technique {
@@ -47,6 +59,8 @@ impl Technique {
             Technique::Stencil => "stencil",
             Technique::Texture => "texture",
             Technique::Background => "background",
+            Technique::ClipPlanes => "clip-planes",
+            Technique::StencilFirst => "stencil-first",
         }
     }
 }
@@ -202,7 +216,25 @@ pub fn render_scene_with(
     let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
     let drawables = SceneDrawables::new(&scene, &eyes, height)?;
     let camera_projection = plan.camera().projection;
-    let passes: Vec<PassUniforms> = plan
+    let clip_sets = if options.technique == Technique::ClipPlanes {
+        if !ctx.capabilities().clip_distances {
+            return Err(GpuError::MissingFeature {
+                feature: "CLIP_DISTANCES",
+                adapter: ctx.describe(),
+                alternative: "the clip-planes technique clips by hardware clip distances; use \
+                              the stencil technique (--technique stencil) instead",
+            });
+        }
+        let polygons: Vec<&[speculum::glam::Vec3]> = scene
+            .mirrors
+            .iter()
+            .map(|m| m.vertices.as_slice())
+            .collect();
+        Some(crate::clip_planes::plane_sets(&plan, &polygons)?)
+    } else {
+        None
+    };
+    let mut passes: Vec<PassUniforms> = plan
         .passes()
         .iter()
         .map(|pass| {
@@ -216,6 +248,21 @@ pub fn render_scene_with(
                 .with_background(drawables.background)
         })
         .collect();
+    if let Some(sets) = &clip_sets {
+        for ((block, pass), set) in passes.iter_mut().zip(plan.passes()).zip(sets) {
+            let planes = set.as_deref().unwrap_or(&[]);
+            let clipped = PassUniforms {
+                projection: camera_projection.to_cols_array_2d(),
+                ..*block
+            }
+            .with_clip_planes(planes)
+            .ok_or_else(|| GpuError::TechniqueNotApplicable {
+                technique: "clip-planes",
+                reason: format!("pass {} needs {} clip planes", pass.id, planes.len()),
+            })?;
+            *block = clipped;
+        }
+    }
     let frame = Frame {
         plan: &plan,
         drawables: &drawables,
@@ -227,7 +274,9 @@ pub fn render_scene_with(
         height,
     };
     renderer.clear_timings();
-    // Mirror drawables: m in its reflectance, mirror_count + m black.
+    // Mirror drawables: m in the weight of its reflection (with its shiny
+    // surface, if any), mirror_count + m black, 2 * mirror_count + m in the
+    // background colour (the clip-plane technique's window fill).
     let mirrors: Vec<_> = drawables
         .mirrors
         .iter()
@@ -236,8 +285,16 @@ pub fn render_scene_with(
             mesh: m.mesh.clone(),
             color: [0.0; 3],
         }))
+        .chain(drawables.mirrors.iter().map(|m| crate::DrawObject {
+            mesh: m.mesh.clone(),
+            color: drawables.background,
+        }))
         .collect();
-    let gpu_scene = renderer.upload_scene(&drawables.objects, &mirrors)?;
+    let gpu_scene = renderer.upload_scene_with_surfaces(
+        &drawables.objects,
+        &mirrors,
+        &drawables.mirror_surfaces,
+    )?;
     let image = match options.technique {
         Technique::Stencil => {
             let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
@@ -276,6 +333,38 @@ pub fn render_scene_with(
                 },
                 options.profile.then_some("background frame"),
                 |rec| crate::background::record(&frame, rec),
+            )?;
+            target.read_image(&ctx)?
+        }
+        Technique::StencilFirst => {
+            let bases = crate::stencil::first_bases(&frame)?;
+            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
+            renderer.record_frame(
+                &target,
+                &gpu_scene,
+                &passes,
+                LoadMode::Clear {
+                    background: drawables.background,
+                    depth: frame.depth,
+                },
+                options.profile.then_some("stencil-first frame"),
+                |rec| crate::stencil::record_first(&frame, rec, &bases),
+            )?;
+            target.read_image(&ctx)?
+        }
+        Technique::ClipPlanes => {
+            let sets = clip_sets.as_deref().unwrap_or(&[]);
+            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
+            renderer.record_frame(
+                &target,
+                &gpu_scene,
+                &passes,
+                LoadMode::Clear {
+                    background: drawables.background,
+                    depth: frame.depth,
+                },
+                options.profile.then_some("clip-planes frame"),
+                |rec| crate::clip_planes::record(&frame, rec, sets),
             )?;
             target.read_image(&ctx)?
         }

@@ -156,14 +156,42 @@ impl Renderer {
         GpuScene::upload(&self.ctx, self.pipelines.layouts(), objects, mirrors)
     }
 
+    /// Uploads drawables with shiny mirror surfaces (see
+    /// [`GpuScene::upload_with_surfaces`]).
+    pub fn upload_scene_with_surfaces(
+        &self,
+        objects: &[DrawObject],
+        mirrors: &[DrawObject],
+        surfaces: &[Option<speculum_scene::Surface>],
+    ) -> Result<GpuScene, GpuError> {
+        GpuScene::upload_with_surfaces(
+            &self.ctx,
+            self.pipelines.layouts(),
+            objects,
+            mirrors,
+            surfaces,
+        )
+    }
+
     /// The group-2 bind group of [`crate::ShaderKind::TexturedMirror`]:
-    /// `target`'s resolved colour and the projective texture matrix that maps
-    /// world points to its texture coordinates.
+    /// `target`'s resolved colour, the projective texture matrix that maps
+    /// world points to its texture coordinates, and the surface texture of
+    /// mirror drawable `mirror` of `scene` (its 1 x 1 stand-in for a plain
+    /// mirror).
     pub fn reflection_binding(
         &self,
         target: &RenderTarget,
         texture_matrix: Mat4,
+        scene: &GpuScene,
+        mirror: usize,
     ) -> Result<wgpu::BindGroup, GpuError> {
+        let surface = scene
+            .surface_views
+            .get(mirror)
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: format!("mirror {mirror}"),
+                reason: format!("the scene has {} mirrors", scene.mirror_count()),
+            })?;
         if !texture_matrix.is_finite() {
             return Err(GpuError::InvalidInput {
                 what: "texture matrix".into(),
@@ -198,6 +226,10 @@ impl Renderer {
                         wgpu::BindGroupEntry {
                             binding: 1,
                             resource: buffer.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::TextureView(surface),
                         },
                     ],
                 })

@@ -6,7 +6,9 @@
 //! sphere    Mesh::uv_sphere, tessellated for its largest on-screen radius over the
 //!           eyes it is seen from (silhouette within 0.25 px)  bounds: its sphere
 //! mesh      one flat-shaded triangle per scene triangle    bounds: its AABB
-//! mirror    Mesh::polygon(vertices, normal), colour = reflectance
+//! mirror    Mesh::polygon(vertices, normal), colour = the weight of its reflection:
+//!           reflectance, or mix * reflectance for a shiny mirror (whose surface is kept
+//!           in mirror_surfaces: (1 - mix) * S is drawn by the Surface shader)
 //! shading   unlit | lambert (direction_to_light, ambient): the scene's light
 //! ```
 //!
@@ -89,8 +91,11 @@ pub struct SceneDrawables {
     pub objects: Vec<DrawObject>,
     /// The culling volume of each object.
     pub object_bounds: Vec<Bounds>,
-    /// One per scene mirror, coloured by its reflectance.
+    /// One per scene mirror, coloured by the weight of its reflection
+    /// (`reflectance`, times `mix` for a shiny mirror).
     pub mirrors: Vec<DrawObject>,
+    /// One per scene mirror: its shiny surface, if it has one.
+    pub mirror_surfaces: Vec<Option<speculum_scene::Surface>>,
     /// The bounds of each mirror polygon.
     pub mirror_bounds: Vec<Bounds>,
     /// The plane of each mirror (front side positive).
@@ -207,9 +212,10 @@ impl SceneDrawables {
                     what: what.clone(),
                     reason: "degenerate polygon".into(),
                 })?;
+            let weight = mirror.surface.as_ref().map_or(1.0, |s| s.mix);
             mirrors.push(DrawObject {
                 mesh: Mesh::polygon(&mirror.vertices, plane.normal).map_err(named(what))?,
-                color: mirror.reflectance.to_array(),
+                color: (weight * mirror.reflectance).to_array(),
             });
             mirror_bounds.push(Bounds::of_points(&mirror.vertices));
             mirror_planes.push(plane);
@@ -226,6 +232,7 @@ impl SceneDrawables {
             objects,
             object_bounds,
             mirrors,
+            mirror_surfaces: scene.mirrors.iter().map(|m| m.surface.clone()).collect(),
             mirror_bounds,
             mirror_planes,
             shading,

@@ -5,21 +5,27 @@
 //! draw(pass P, level L = P.stencil_ref), scissor = P.scissor, stencil EQUAL L:
 //!   objects not Outside P.frustum           depth nearer + write, winding flipped by parity
 //!   mirrors without a child pass in P       opaque black, both sides (past max_bounces,
-//!                                           pruned, or seen from behind); P's own mirror
-//!                                           and mirrors in its plane are skipped (they lie
-//!                                           on P's near plane)
+//!                                           pruned, or seen from behind); a shiny one
+//!                                           shows (1 - mix) * S in front (its reflection
+//!                                           is black). P's own mirror and mirrors in its
+//!                                           plane are skipped (they lie on P's near plane)
 //!   for each child C (mirror m, level L+1), scissor = C.scissor:
 //!     mark     m, front faces, stencil EQUAL L -> INCR, depth nearer, no colour or depth write
 //!     open     full screen where stencil = L+1: far depth and the background colour
 //!     inside   draw(C)
 //!     close    far depth where stencil = L+1; m again where stencil = L+1 -> DECR,
-//!              depth nearer-or-equal + write, colour dst * reflectance
+//!              depth nearer-or-equal + write, colour dst * reflectance; a shiny
+//!              mirror: dst * (mix * reflectance) + (1 - mix) * S (blend constant
+//!              mix * reflectance, the Surface shader's output added)
 //! ```
 //!
-//! A pixel of the mirror therefore ends as `reflectance * (what C drew)`,
-//! and the mirror's own depth is back for what P draws later. The mirror
-//! drawables are uploaded twice: `m` in its reflectance (front) and black
-//! (back), `mirror_count + m` black on both sides.
+//! A pixel of the mirror therefore ends as `reflectance * (what C drew)`
+//! (`mix * reflectance * (what C drew) + (1 - mix) * S` when shiny), and the
+//! mirror's own depth is back for what P draws later. The mirror drawables
+//! are uploaded twice: `m` in the weight of its reflection (front) and black
+//! (back), `mirror_count + m` black on both sides. `S` is the shiny surface
+//! shaded like an object with the mirror's normal: its colour, or its
+//! texture sampled bilinearly as the tracer does (see `scene.wgsl`).
 
 use speculum::Containment;
 use speculum::plan::Pass;
@@ -94,6 +100,51 @@ pub(crate) fn black_mirrors<'f>(
     })
 }
 
+/// Draws mirror `m`, which has no child pass, with `state`: black, or for
+/// a shiny mirror `(1 - mix) * S` in front and black behind (the tracer's
+/// pixel past `max_bounces`, where the reflection is black).
+pub(crate) fn draw_childless_mirror(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    m: usize,
+    state: &DrawState,
+) -> Result<(), GpuError> {
+    if frame.drawables.mirror_surfaces[m].is_some() {
+        rec.draw_mirror_surface(m, state)
+    } else {
+        rec.draw_mirror(frame.drawables.mirrors.len() + m, state)
+    }
+}
+
+/// Draws mirror `m` over its reflection (the target's colour) with `state`
+/// (its blend replaced): `dst * reflectance`, or for a shiny mirror
+/// `dst * (mix * reflectance) + (1 - mix) * S`.
+pub(crate) fn draw_closing_mirror(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    m: usize,
+    state: &DrawState,
+) -> Result<(), GpuError> {
+    if frame.drawables.mirror_surfaces[m].is_some() {
+        rec.set_blend_constant(frame.drawables.mirrors[m].color);
+        rec.draw_mirror_surface(
+            m,
+            &DrawState {
+                blend: BlendMode::ModulateConstantAdd,
+                ..*state
+            },
+        )
+    } else {
+        rec.draw_mirror(
+            m,
+            &DrawState {
+                blend: BlendMode::Modulate,
+                ..*state
+            },
+        )
+    }
+}
+
 /// The fixed-function state of pass `pass`'s opaque draws.
 pub(crate) fn opaque_state(frame: &Frame<'_>, pass: &Pass) -> DrawState {
     DrawState {
@@ -110,14 +161,128 @@ pub(crate) fn opaque_state(frame: &Frame<'_>, pass: &Pass) -> DrawState {
 
 /// Records the whole plan (pass 0 and, recursively, its children).
 pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
-    draw_pass(frame, rec, 0)
+    draw_pass(frame, rec, 0, 0)
 }
 
-fn draw_pass(frame: &Frame<'_>, rec: &mut Recorder<'_>, id: usize) -> Result<(), GpuError> {
+/// The stencil-first variant's reference bases: first-level pass `k` (in
+/// pass 0's child order) and its subtree use the values
+/// `base_k ..= base_k + max_depth - 1`, `base_k = 1 + k * max_depth`, so
+/// every first-level mirror has its own reference and the depth count
+/// below it never reaches another's. `Err` when 8 bits do not hold them.
+pub(crate) fn first_bases(frame: &Frame<'_>) -> Result<Vec<u32>, GpuError> {
+    let plan = frame.plan;
+    let first = &plan.passes()[0].children;
+    let depth = plan.max_depth().max(1) as u64;
+    let needed = first.len() as u64 * depth;
+    if needed > 255 {
+        return Err(GpuError::TechniqueNotApplicable {
+            technique: "stencil-first",
+            reason: format!(
+                "{} first-level mirrors with passes {} reflections deep need {} stencil values \
+                 (one range of {} per first-level mirror) and the stencil has 255; use the \
+                 stencil technique or fewer bounces",
+                first.len(),
+                depth,
+                needed,
+                depth
+            ),
+        });
+    }
+    Ok((0..first.len() as u32)
+        .map(|k| 1 + k * depth as u32)
+        .collect())
+}
+
+/// Records the stencil-first variant (after [`first_bases`] passed):
+///
+/// ```text
+/// pass 0, no stencil test:  objects, black mirrors
+/// mark:   each first-level mirror m_k: stencil REPLACE base_k, depth nearer + write,
+///         no colour (nearer mirrors win where they overlap)
+/// each first-level pass C_k, stencil test on for the whole pass, scissor C_k.scissor:
+///   open    full screen where stencil = base_k: far depth, background
+///   inside  draw(C_k) with the depth-count scheme offset by base_k - 1
+///   close   m_k where stencil = base_k, depth always: colour dst * reflectance
+///           (dst * mix * reflectance + (1 - mix) * S when shiny)
+/// ```
+pub(crate) fn record_first(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    bases: &[u32],
+) -> Result<(), GpuError> {
+    let passes = frame.plan.passes();
+    let camera = &passes[0];
+    rec.use_pass(0)?;
+    rec.clear_scissor();
+    let free = DrawState {
+        stencil: None,
+        ..opaque_state(frame, camera)
+    };
+    for k in visible_objects(frame, camera) {
+        rec.draw_object(k, &free.two_sided())?;
+    }
+    let black = DrawState {
+        cull: CullMode::None,
+        ..free
+    };
+    for m in black_mirrors(frame, camera) {
+        draw_childless_mirror(frame, rec, m, &black)?;
+    }
+    for (&c, &base) in camera.children.iter().zip(bases) {
+        let Some(m) = passes[c].mirror() else {
+            continue;
+        };
+        rec.set_stencil_reference(base);
+        rec.draw_mirror(
+            m,
+            &DrawState {
+                stencil: Some(StencilMode::REPLACE),
+                color_write: false,
+                ..free
+            },
+        )?;
+    }
+    for (&c, &base) in camera.children.iter().zip(bases) {
+        let child = &passes[c];
+        let Some(m) = child.mirror() else {
+            continue;
+        };
+        let rect = pass_rect(frame, child);
+        if !rec.set_scissor(rect) {
+            continue;
+        }
+        rec.set_stencil_reference(base);
+        rec.use_pass(c)?;
+        rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
+        draw_pass(frame, rec, c, base - child.stencil_ref)?;
+        rec.use_pass(0)?;
+        rec.set_scissor(rect);
+        rec.set_stencil_reference(base);
+        draw_closing_mirror(
+            frame,
+            rec,
+            m,
+            &DrawState {
+                depth_compare: wgpu::CompareFunction::Always,
+                depth_write: false,
+                stencil: Some(StencilMode::EQUAL),
+                ..free
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// Draws pass `id` and its subtree with stencil levels `stencil_ref + offset`.
+fn draw_pass(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    id: usize,
+    offset: u32,
+) -> Result<(), GpuError> {
     let passes = frame.plan.passes();
     let pass = &passes[id];
-    let level = pass.stencil_ref;
-    let mirror_count = frame.drawables.mirrors.len();
+    let level = pass.stencil_ref + offset;
     rec.use_pass(id)?;
     if !rec.set_scissor(pass_rect(frame, pass)) {
         return Ok(());
@@ -125,14 +290,14 @@ fn draw_pass(frame: &Frame<'_>, rec: &mut Recorder<'_>, id: usize) -> Result<(),
     rec.set_stencil_reference(level);
     let opaque = opaque_state(frame, pass);
     for k in visible_objects(frame, pass) {
-        rec.draw_object(k, &opaque)?;
+        rec.draw_object(k, &opaque.two_sided())?;
     }
     let black = DrawState {
         cull: CullMode::None,
         ..opaque
     };
     for m in black_mirrors(frame, pass) {
-        rec.draw_mirror(mirror_count + m, &black)?;
+        draw_childless_mirror(frame, rec, m, &black)?;
     }
     for &c in &pass.children {
         let child = &passes[c];
@@ -153,20 +318,21 @@ fn draw_pass(frame: &Frame<'_>, rec: &mut Recorder<'_>, id: usize) -> Result<(),
                 ..opaque
             },
         )?;
-        rec.set_stencil_reference(child.stencil_ref);
+        rec.set_stencil_reference(child.stencil_ref + offset);
         rec.use_pass(c)?;
         rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
-        draw_pass(frame, rec, c)?;
+        draw_pass(frame, rec, c, offset)?;
         rec.use_pass(id)?;
         rec.set_scissor(rect);
-        rec.set_stencil_reference(child.stencil_ref);
+        rec.set_stencil_reference(child.stencil_ref + offset);
         rec.reset_depth(frame.depth, Some(StencilMode::EQUAL))?;
-        rec.draw_mirror(
+        draw_closing_mirror(
+            frame,
+            rec,
             m,
             &DrawState {
                 depth_compare: frame.depth.nearer_or_equal(),
                 stencil: Some(StencilMode::EQUAL_DECREMENT),
-                blend: BlendMode::Modulate,
                 ..opaque
             },
         )?;

@@ -8,8 +8,11 @@
 //!   for each child C: render(C)                  its texture, C.scissor-sized
 //!   target P.scissor-sized, cleared to the background, far depth
 //!   projection: crop(P.scissor) * P's projection  (the rectangle fills the target)
-//!   objects not Outside P.frustum, mirrors without a child black (as in `stencil`)
-//!   each child's mirror m: colour = reflectance * texel(T_C * x),
+//!   objects not Outside P.frustum, mirrors without a child black (as in `stencil`;
+//!   (1 - mix) * S in front for a shiny one)
+//!   each child's mirror m, one draw with two textures (multitexture):
+//!     colour = weight * texel(T_C * x) + (1 - mix) * S(x),
+//!     weight = reflectance (mix * reflectance for a shiny mirror, else the surface term is 0),
 //!     T_C = projective_texture_matrix_rect(C.projection * C.view, viewport, C.scissor)
 //! ```
 //!
@@ -23,10 +26,10 @@
 //! `w`-wide target is `2 (px - x) / w - 1 = (W / w) ndc_x + (W - 2x) / w - 1`.
 //! With y down in pixels (`py = (1 - ndc_y) H / 2`) the same steps give
 //! `ndc_y' = (H / h) ndc_y + 1 - (H - 2y) / h`. In clip space (times `w_clip`)
-//! that is the matrix of [`crop_to_rect`].
+//! that is the core's [`speculum::crop_to_rect`].
 
-use speculum::glam::{Mat4, UVec2, Vec4};
-use speculum::{ScissorRect, TextureOrigin, projective_texture_matrix_rect};
+use speculum::glam::{Mat4, UVec2};
+use speculum::{ScissorRect, TextureOrigin, crop_to_rect, projective_texture_matrix_rect};
 
 use crate::error::GpuError;
 use crate::gpu_scene::GpuScene;
@@ -34,36 +37,11 @@ use crate::pipeline::DrawState;
 use crate::recorder::PixelRect;
 use crate::render::Frame;
 use crate::renderer::{LoadMode, Renderer};
-use crate::stencil::{black_mirrors, opaque_state, pass_rect, visible_objects};
+use crate::stencil::{
+    black_mirrors, draw_childless_mirror, opaque_state, pass_rect, visible_objects,
+};
 use crate::target::RenderTarget;
 use crate::uniforms::PassUniforms;
-
-/// The clip-space map that makes pixel rectangle `rect` of a `viewport`
-/// fill a target of the rectangle's size (see the module docs).
-///
-/// ```
-/// use speculum::{ScissorRect, glam::{UVec2, Vec4}};
-/// use speculum_wgpu::texture::crop_to_rect;
-/// // The right half of a 100 x 50 viewport: NDC x = 0 is its left edge.
-/// let m = crop_to_rect(UVec2::new(100, 50), ScissorRect { x: 50, y: 0, width: 50, height: 50 });
-/// assert_eq!(m * Vec4::new(0.0, 1.0, 0.5, 1.0), Vec4::new(-1.0, 1.0, 0.5, 1.0));
-/// assert_eq!(m * Vec4::new(1.0, -1.0, 0.5, 1.0), Vec4::new(1.0, -1.0, 0.5, 1.0));
-/// ```
-pub fn crop_to_rect(viewport: UVec2, rect: ScissorRect) -> Mat4 {
-    let (vw, vh) = (viewport.x as f32, viewport.y as f32);
-    let (x, y, w, h) = (
-        rect.x as f32,
-        rect.y as f32,
-        rect.width.max(1) as f32,
-        rect.height.max(1) as f32,
-    );
-    Mat4::from_cols(
-        Vec4::new(vw / w, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, vh / h, 0.0, 0.0),
-        Vec4::new(0.0, 0.0, 1.0, 0.0),
-        Vec4::new((vw - 2.0 * x) / w - 1.0, 1.0 - (vh - 2.0 * y) / h, 0.0, 1.0),
-    )
-}
 
 /// `rect` clamped to the viewport, or `None` when nothing is left.
 fn clamped(rect: PixelRect, width: u32, height: u32) -> Option<ScissorRect> {
@@ -145,7 +123,7 @@ fn render_pass(
             what: format!("pass {c} texture matrix"),
             reason: "empty rectangle".into(),
         })?;
-        let binding = renderer.reflection_binding(&target, matrix)?;
+        let binding = renderer.reflection_binding(&target, matrix, scene, m)?;
         children.push((m, binding, target));
     }
     let ctx = renderer.context().clone();
@@ -170,15 +148,14 @@ fn render_pass(
                 ..opaque_state(frame, pass)
             };
             for k in visible_objects(frame, pass) {
-                rec.draw_object(k, &opaque)?;
+                rec.draw_object(k, &opaque.two_sided())?;
             }
             let black = DrawState {
                 cull: crate::pipeline::CullMode::None,
                 ..opaque
             };
-            let mirror_count = frame.drawables.mirrors.len();
             for m in black_mirrors(frame, pass) {
-                rec.draw_mirror(mirror_count + m, &black)?;
+                draw_childless_mirror(frame, rec, m, &black)?;
             }
             for (m, binding, _) in &children {
                 rec.draw_textured_mirror(*m, &opaque, binding)?;
@@ -187,36 +164,4 @@ fn render_pass(
         },
     )?;
     Ok(Some(target))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn crop_maps_the_rectangle_corners_to_the_target_corners() {
-        // Viewport 200 x 100, rectangle x 40..120, y 10..60. Its corners in
-        // viewport NDC: x = 2 px / 200 - 1 -> -0.6 and 0.2; y = 1 - 2 py / 100
-        // -> 0.8 and -0.2. They must land on the target's NDC corners.
-        let m = crop_to_rect(
-            UVec2::new(200, 100),
-            ScissorRect {
-                x: 40,
-                y: 10,
-                width: 80,
-                height: 50,
-            },
-        );
-        for (ndc, want) in [
-            ((-0.6, 0.8), (-1.0, 1.0)),
-            ((0.2, -0.2), (1.0, -1.0)),
-            ((-0.2, 0.3), (0.0, 0.0)),
-        ] {
-            // With w = 2 to check that the map is homogeneous.
-            let c = m * Vec4::new(2.0 * ndc.0, 2.0 * ndc.1, 0.7, 2.0);
-            assert!((c.x / c.w - want.0).abs() < 1e-6, "{ndc:?}: {c}");
-            assert!((c.y / c.w - want.1).abs() < 1e-6, "{ndc:?}: {c}");
-            assert_eq!((c.z, c.w), (0.7, 2.0));
-        }
-    }
 }

@@ -30,11 +30,19 @@ pub struct PassUniforms {
     /// Linear RGB of pixels that show nothing, in xyz; written by the
     /// region fill ([`crate::Recorder::fill_background`]).
     pub background: [f32; 4],
+    /// Further world-space clip planes `(n, d)` (kept side positive), clip
+    /// distances 1 to 7 after [`PassUniforms::clip_plane`]; unused ones are
+    /// [`PassUniforms::NO_CLIP`]. Set by the clip-plane technique.
+    pub extra_clip: [[f32; 4]; PassUniforms::EXTRA_CLIP_PLANES],
 }
 
 impl PassUniforms {
     /// The clip plane that keeps everything: `dot((0,0,0,1), (p, 1)) = 1 > 0`.
     pub const NO_CLIP: Vec4 = Vec4::new(0.0, 0.0, 0.0, 1.0);
+
+    /// How many planes [`PassUniforms::extra_clip`] holds: with
+    /// `clip_plane`, [`speculum::MAX_CLIP_DISTANCES`] in all.
+    pub const EXTRA_CLIP_PLANES: usize = speculum::MAX_CLIP_DISTANCES - 1;
 
     /// The block for one pass. `clip_plane` is the world-space plane
     /// `(n, d)` whose positive side is kept; it takes effect only in
@@ -54,7 +62,25 @@ impl PassUniforms {
             light,
             mode: [mode, 0, 0, 0],
             background: [0.0, 0.0, 0.0, 1.0],
+            extra_clip: [Self::NO_CLIP.to_array(); Self::EXTRA_CLIP_PLANES],
         }
+    }
+
+    /// The same block clipped by `planes` (at most
+    /// [`speculum::MAX_CLIP_DISTANCES`], kept side positive): the first
+    /// becomes `clip_plane`, the rest `extra_clip`; missing ones keep
+    /// everything. `None` when there are too many.
+    pub fn with_clip_planes(mut self, planes: &[Vec4]) -> Option<Self> {
+        if planes.len() > speculum::MAX_CLIP_DISTANCES {
+            return None;
+        }
+        let mut all = [Self::NO_CLIP.to_array(); speculum::MAX_CLIP_DISTANCES];
+        for (slot, p) in all.iter_mut().zip(planes) {
+            *slot = p.to_array();
+        }
+        self.clip_plane = all[0];
+        self.extra_clip.copy_from_slice(&all[1..]);
+        Some(self)
     }
 
     /// The same block with `background` as the colour of the region fill.
@@ -65,22 +91,59 @@ impl PassUniforms {
 }
 
 /// The per-drawable block, laid out as `ObjectUniforms` in `scene.wgsl`.
+///
+/// ```text
+/// color           front colour; for a mirror the weight of its reflection
+///                 (reflectance, or mix * reflectance for a shiny mirror)
+/// back_color      back-face colour of the mirror shaders (black)
+/// surface         a shiny mirror's surface: rgb its base colour (colour surfaces),
+///                 w its weight 1 - mix (0: no surface)
+/// uv_u, uv_v      u = dot(uv_u.xyz, p) + uv_u.w, v likewise (speculum_scene::Surface)
+/// flags           x: 1 when the base is the surface texture (group 2 binding 2)
+/// ```
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
 pub struct ObjectUniforms {
     /// Front colour, linear RGB in xyz.
     pub color: [f32; 4],
-    /// Back-face colour (mirror shader only).
+    /// Back-face colour (mirror shaders only).
     pub back_color: [f32; 4],
+    /// A shiny mirror's base colour in xyz and its surface weight
+    /// `1 - mix` in w; all zero without a surface.
+    pub surface: [f32; 4],
+    /// The surface's `u` as an affine form of the world point.
+    pub uv_u: [f32; 4],
+    /// The surface's `v` as an affine form of the world point.
+    pub uv_v: [f32; 4],
+    /// x: 1 when the surface's base is its texture, 0 otherwise.
+    pub flags: [u32; 4],
 }
 
 impl ObjectUniforms {
-    /// A drawable with `color` in front and black behind.
+    /// A drawable with `color` in front and black behind, without a surface.
     pub fn new(color: [f32; 3]) -> Self {
         ObjectUniforms {
             color: [color[0], color[1], color[2], 1.0],
             back_color: [0.0, 0.0, 0.0, 1.0],
+            surface: [0.0; 4],
+            uv_u: [0.0; 4],
+            uv_v: [0.0; 4],
+            flags: [0; 4],
         }
+    }
+
+    /// The same block with a shiny mirror's `surface`: its weight
+    /// `1 - mix`, its uv map and its base (colour, or the texture flag).
+    pub fn with_surface(mut self, surface: &speculum_scene::Surface) -> Self {
+        let (rgb, textured) = match &surface.base {
+            speculum_scene::SurfaceBase::Color(c) => (c.to_array(), 0),
+            speculum_scene::SurfaceBase::Texture(_) => ([0.0; 3], 1),
+        };
+        self.surface = [rgb[0], rgb[1], rgb[2], 1.0 - surface.mix];
+        self.uv_u = surface.uv_u.to_array();
+        self.uv_v = surface.uv_v.to_array();
+        self.flags = [textured, 0, 0, 0];
+        self
     }
 }
 
@@ -181,10 +244,11 @@ mod tests {
 
     #[test]
     fn blocks_match_the_wgsl_layout_sizes() {
-        // WGSL uniform layout: two mat4x4<f32> (64 bytes each) then four
-        // 16-byte vectors = 192 bytes; ObjectUniforms is two vec4 = 32 bytes.
-        assert_eq!(core::mem::size_of::<PassUniforms>(), 192);
-        assert_eq!(core::mem::size_of::<ObjectUniforms>(), 32);
+        // WGSL uniform layout: two mat4x4<f32> (64 bytes each), four
+        // 16-byte vectors, then array<vec4<f32>, 7> (112 bytes) = 304 bytes;
+        // ObjectUniforms is five vec4<f32> and one vec4<u32> = 96 bytes.
+        assert_eq!(core::mem::size_of::<PassUniforms>(), 304);
+        assert_eq!(core::mem::size_of::<ObjectUniforms>(), 96);
     }
 
     #[test]

@@ -13,7 +13,7 @@ const HEIGHT: u32 = 120;
 /// The scenes whose plans the background technique handles: one level of
 /// reflections, first-level mirrors apart on screen. The others must be
 /// refused with `TechniqueNotApplicable`.
-const BACKGROUND_APPLIES: [&str; 8] = [
+const BACKGROUND_APPLIES: [&str; 12] = [
     "orientation",
     "behind-mirror",
     "bounce-limit",
@@ -22,7 +22,16 @@ const BACKGROUND_APPLIES: [&str; 8] = [
     "grazing-camera",
     "floor-under-camera",
     "tilted-mirror",
+    "shiny-colour",
+    "shiny-lambert",
+    "shiny-texture",
+    "shiny-bounce-limit",
 ];
+
+/// The scenes whose plans the clip-plane technique refuses (with
+/// `TechniqueNotApplicable`): sibling windows that overlap on screen, or a
+/// window cut by its parent into more than 7 edges.
+const CLIP_PLANES_REFUSED: [&str; 1] = ["overlapping-mirrors"];
 
 fn compare(scene_name: &str) {
     let scene = load_scene(scene_name, WIDTH, HEIGHT);
@@ -33,12 +42,34 @@ fn compare(scene_name: &str) {
             Technique::Stencil,
             Technique::Texture,
             Technique::Background,
+            Technique::StencilFirst,
+            Technique::ClipPlanes,
         ] {
             let options = RenderOptions {
                 technique,
                 ..RenderOptions::default()
             };
             let result = render_scene(&ctx, &scene, &options);
+            if technique == Technique::ClipPlanes {
+                if !ctx.capabilities().clip_distances {
+                    assert!(
+                        matches!(result, Err(GpuError::MissingFeature { .. })),
+                        "{scene_name} {backend}: clip-planes without CLIP_DISTANCES must refuse"
+                    );
+                    eprintln!("SKIPPED: {scene_name} {backend}: no CLIP_DISTANCES");
+                    continue;
+                }
+                if CLIP_PLANES_REFUSED.contains(&scene_name) {
+                    match result {
+                        Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
+                            eprintln!("{scene_name}: clip-planes refused: {reason}");
+                            continue;
+                        }
+                        Err(other) => panic!("{scene_name} {backend}: clip-planes failed: {other}"),
+                        Ok(_) => panic!("{scene_name} {backend}: clip-planes should refuse"),
+                    }
+                }
+            }
             if technique == Technique::Background && !BACKGROUND_APPLIES.contains(&scene_name) {
                 match result {
                     Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
@@ -110,4 +141,18 @@ scene_tests! {
     floor_mirror_under_the_camera_matches_the_tracer => "floor-under-camera",
     bounce_limit_shows_black_like_the_tracer => "bounce-limit",
     overlapping_mirrors_match_the_tracer => "overlapping-mirrors",
+    // The camera inside a box (a room made of one box): its walls are seen
+    // from inside, as back faces, which the renderer must not cull; the
+    // magenta background must show nowhere.
+    camera_inside_a_box_matches_the_tracer => "inside-box",
+    // Shiny mirrors: mix * reflectance * reflected + (1 - mix) * S. A colour
+    // surface unlit; colour surfaces under lambert on a tilted mirror (plus
+    // one seen from behind: black); the marble floor (a 64 x 64 texture);
+    // a 4 x 3 texture and a colour surface two bounces deep; and a shiny
+    // mirror seen past max_bounces, where only (1 - mix) * S remains.
+    shiny_colour_mirror_matches_the_tracer => "shiny-colour",
+    shiny_lambert_mirrors_match_the_tracer => "shiny-lambert",
+    textured_marble_floor_matches_the_tracer => "shiny-texture",
+    shiny_mirrors_two_bounces_deep_match_the_tracer => "shiny-two-bounces",
+    shiny_mirror_past_the_bounce_limit_matches_the_tracer => "shiny-bounce-limit",
 }

@@ -11,6 +11,9 @@
 //! - [`scissor_rect`], [`screen_polygon`]: a mirror's pixels, clipped in
 //!   homogeneous space.
 //! - [`projective_texture_matrix`]: the projected-texture technique.
+//! - [`sphere_reflection_point`], [`refraction_virtual_vertex`],
+//!   [`paraxial_refraction_matrix`]: virtual vertices for spherical mirrors
+//!   and flat refracting interfaces (water).
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
 //!   reflection passes up to n bounces.
 //!
@@ -92,11 +95,20 @@ mod polygon;
 mod portal_frustum;
 mod projective_texture;
 mod reflection;
+mod refraction;
 mod scissor;
+mod sphere_mirror;
 mod view;
 
 #[cfg(feature = "alloc")]
+mod clip_planes;
+#[cfg(feature = "alloc")]
 pub mod plan;
+#[cfg(feature = "alloc")]
+pub use clip_planes::{
+    MAX_CLIP_DISTANCES, child_clip_planes, clip_polygon_to_planes, plan_clip_planes,
+    portal_clip_planes,
+};
 
 pub use camera::{DepthRange, look_at, perspective, perspective_infinite};
 pub use magnify::magnified_reflected_view;
@@ -116,7 +128,13 @@ pub use reflection::{
     reflect_plane, reflect_point, reflect_vector, reflection_affine, reflection_chain,
     reflection_matrix,
 };
-pub use scissor::{
-    MAX_CLIPPED_VERTICES, ScissorRect, ScreenPolygon, rect_of_points, scissor_rect, screen_polygon,
+pub use refraction::{
+    Refraction, RefractionError, critical_angle, paraxial_depth_error, paraxial_refraction_matrix,
+    refract_direction, refraction_virtual_vertex,
 };
+pub use scissor::{
+    MAX_CLIPPED_VERTICES, ScissorRect, ScreenPolygon, crop_to_rect, rect_of_points, scissor_rect,
+    screen_polygon,
+};
+pub use sphere_mirror::{SphereError, SphereReflection, SphereSide, sphere_reflection_point};
 pub use view::{flips_winding, reflected_eye, reflected_view, reflected_view_proper};

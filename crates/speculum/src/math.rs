@@ -14,6 +14,18 @@ mod imp {
     pub fn ceil(x: f32) -> f32 {
         x.ceil()
     }
+    pub fn sin(x: f32) -> f32 {
+        x.sin()
+    }
+    pub fn cos(x: f32) -> f32 {
+        x.cos()
+    }
+    pub fn asin(x: f32) -> f32 {
+        x.asin()
+    }
+    pub fn sqrt64(x: f64) -> f64 {
+        x.sqrt()
+    }
 }
 
 #[cfg(all(not(feature = "std"), feature = "libm"))]
@@ -30,11 +42,97 @@ mod imp {
     pub fn ceil(x: f32) -> f32 {
         libm::ceilf(x)
     }
+    pub fn sin(x: f32) -> f32 {
+        libm::sinf(x)
+    }
+    pub fn cos(x: f32) -> f32 {
+        libm::cosf(x)
+    }
+    pub fn asin(x: f32) -> f32 {
+        libm::asinf(x)
+    }
+    pub fn sqrt64(x: f64) -> f64 {
+        libm::sqrt(x)
+    }
 }
 
-pub(crate) use imp::{ceil, floor, sqrt, tan};
+pub(crate) use imp::{asin, ceil, cos, floor, sin, sqrt, sqrt64, tan};
 
 /// `|x|` without `std`.
 pub(crate) fn abs(x: f32) -> f32 {
     f32::from_bits(x.to_bits() & 0x7fff_ffff)
+}
+
+/// `|x|` for `f64` without `std`.
+pub(crate) fn abs64(x: f64) -> f64 {
+    f64::from_bits(x.to_bits() & 0x7fff_ffff_ffff_ffff)
+}
+
+/// A 3-vector of `f64`, for the few solvers that need more than `f32`
+/// precision (glam's `f64` types are not enabled for this crate).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct D3 {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+impl D3 {
+    pub const fn new(x: f64, y: f64, z: f64) -> D3 {
+        D3 { x, y, z }
+    }
+    pub fn from_vec3(v: glam::Vec3) -> D3 {
+        D3::new(v.x as f64, v.y as f64, v.z as f64)
+    }
+    pub fn to_vec3(self) -> glam::Vec3 {
+        glam::Vec3::new(self.x as f32, self.y as f32, self.z as f32)
+    }
+    pub fn dot(self, o: D3) -> f64 {
+        self.x * o.x + self.y * o.y + self.z * o.z
+    }
+    pub fn length(self) -> f64 {
+        sqrt64(self.dot(self))
+    }
+    /// A unit vector orthogonal to `self` (which must be non-zero): the
+    /// cross product with the axis least aligned with it, normalised.
+    pub fn any_orthogonal(self) -> D3 {
+        let (ax, ay, az) = (abs64(self.x), abs64(self.y), abs64(self.z));
+        let helper = if ax <= ay && ax <= az {
+            D3::new(1.0, 0.0, 0.0)
+        } else if ay <= az {
+            D3::new(0.0, 1.0, 0.0)
+        } else {
+            D3::new(0.0, 0.0, 1.0)
+        };
+        let c = self.cross(helper);
+        c * (1.0 / c.length())
+    }
+    pub fn cross(self, o: D3) -> D3 {
+        D3::new(
+            self.y * o.z - self.z * o.y,
+            self.z * o.x - self.x * o.z,
+            self.x * o.y - self.y * o.x,
+        )
+    }
+}
+
+impl core::ops::Add for D3 {
+    type Output = D3;
+    fn add(self, o: D3) -> D3 {
+        D3::new(self.x + o.x, self.y + o.y, self.z + o.z)
+    }
+}
+
+impl core::ops::Sub for D3 {
+    type Output = D3;
+    fn sub(self, o: D3) -> D3 {
+        D3::new(self.x - o.x, self.y - o.y, self.z - o.z)
+    }
+}
+
+impl core::ops::Mul<f64> for D3 {
+    type Output = D3;
+    fn mul(self, k: f64) -> D3 {
+        D3::new(self.x * k, self.y * k, self.z * k)
+    }
 }

@@ -4,8 +4,8 @@
 //! vertices v_0 .. v_{k-1}, 3 <= k <= MAX_POLYGON_VERTICES
 //! plane     Newell's normal, front side the one the vertices run counter-clockwise from
 //! planar    |s(v_i)| <= max(PLANARITY_TOLERANCE * extent, noise)      for every vertex
-//! convex    dot((v_{i+1} - v_i) x (v_j - v_i), n) >= -max(CONVEXITY_TOLERANCE * extent, noise) * extent
-//!           for every edge i and vertex j (every vertex on the inner side of every edge;
+//! convex    dot((v_{i+1} - v_i) x (v_j - v_i), n) / |v_{i+1} - v_i| >= -max(CONVEXITY_TOLERANCE * extent, noise)
+//!           for every edge i and vertex j (every vertex on the inner side of every edge's line;
 //!           this also rejects star polygons, whose turns all have one sign)
 //! extent    the largest distance of a vertex from the centroid
 //! noise     16 eps max|coordinate|: the rounding of the coordinates to f32
@@ -48,8 +48,10 @@ pub enum PolygonError {
         /// Index of the offending vertex.
         index: usize,
     },
-    /// The polygon is not convex: the vertex at this index lies outside the
-    /// edge that starts at `edge`.
+    /// The polygon is not convex: the vertex at `index` lies outside the
+    /// edge from vertex `edge` to vertex `edge + 1`. Corners are checked
+    /// first, so for a dent the corner that turns the wrong way is vertex
+    /// `edge + 1` (and `index = edge + 2`).
     NonConvex {
         /// Index of the first vertex of the edge.
         edge: usize,
@@ -130,16 +132,31 @@ pub fn convex_polygon_plane(vertices: &[Vec3]) -> Result<Plane, PolygonError> {
     {
         return Err(PolygonError::NonPlanar { index });
     }
-    let convexity = (CONVEXITY_TOLERANCE * extent).max(noise) * extent;
+    // Distances from each edge's line, so that a short edge is held to the
+    // same standard as a long one.
+    let convexity = (CONVEXITY_TOLERANCE * extent).max(noise);
     let k = vertices.len();
-    for edge in 0..k {
+    let outside = |edge: usize, index: usize| {
         let a = vertices[edge];
         let e = vertices[(edge + 1) % k] - a;
-        for (index, v) in vertices.iter().enumerate() {
-            let turn = e.cross(*v - a).dot(plane.normal);
-            if turn < -convexity {
-                return Err(PolygonError::NonConvex { edge, index });
-            }
+        let length = e.length();
+        // A repeated vertex makes no edge to be on the inner side of.
+        length > noise && e.cross(vertices[index] - a).dot(plane.normal) / length < -convexity
+    };
+    // Corners first, so that a dent is reported where it is: the corner at
+    // vertex `edge + 1` turns the wrong way when the next vertex lies
+    // outside the edge leading into it.
+    for edge in 0..k {
+        let index = (edge + 2) % k;
+        if outside(edge, index) {
+            return Err(PolygonError::NonConvex { edge, index });
+        }
+    }
+    // Then every vertex against every edge: a star winds around more than
+    // once with every corner turning the right way.
+    for edge in 0..k {
+        if let Some(index) = (0..k).find(|&index| outside(edge, index)) {
+            return Err(PolygonError::NonConvex { edge, index });
         }
     }
     Ok(plane)

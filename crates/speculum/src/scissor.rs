@@ -243,3 +243,41 @@ pub fn rect_of_points(points: &[Vec2], viewport: UVec2) -> Option<ScissorRect> {
         height: y1 - y0,
     })
 }
+
+/// The clip-space map that makes the pixel rectangle `rect` (top-left
+/// origin) of a `viewport` fill a target of the rectangle's size: render a
+/// pass into a texture that holds only its scissor rectangle with
+/// `crop_to_rect(viewport, rect) * projection`.
+///
+/// ```text
+/// rect (x, y, w, h) of a W x H viewport; pixel px = (ndc_x + 1) W / 2 is texel px - x,
+/// whose NDC in the w-wide target is 2 (px - x) / w - 1 = (W / w) ndc_x + (W - 2x) / w - 1;
+/// with y down (py = (1 - ndc_y) H / 2): ndc_y' = (H / h) ndc_y + 1 - (H - 2y) / h.
+/// In clip space (times w): x' = (W/w) x + ((W - 2x)/w - 1) w, y' = (H/h) y + (1 - (H - 2y)/h) w.
+/// ```
+///
+/// An empty rectangle is treated as 1 x 1 pixels.
+///
+/// ```
+/// use speculum::{ScissorRect, glam::{UVec2, Vec4}};
+/// use speculum::crop_to_rect;
+/// // The right half of a 100 x 50 viewport: NDC x = 0 is its left edge.
+/// let m = crop_to_rect(UVec2::new(100, 50), ScissorRect { x: 50, y: 0, width: 50, height: 50 });
+/// assert_eq!(m * Vec4::new(0.0, 1.0, 0.5, 1.0), Vec4::new(-1.0, 1.0, 0.5, 1.0));
+/// assert_eq!(m * Vec4::new(1.0, -1.0, 0.5, 1.0), Vec4::new(1.0, -1.0, 0.5, 1.0));
+/// ```
+pub fn crop_to_rect(viewport: UVec2, rect: ScissorRect) -> Mat4 {
+    let (vw, vh) = (viewport.x as f32, viewport.y as f32);
+    let (x, y, w, h) = (
+        rect.x as f32,
+        rect.y as f32,
+        rect.width.max(1) as f32,
+        rect.height.max(1) as f32,
+    );
+    Mat4::from_cols(
+        Vec4::new(vw / w, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, vh / h, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, 1.0, 0.0),
+        Vec4::new((vw - 2.0 * x) / w - 1.0, 1.0 - (vh - 2.0 * y) / h, 0.0, 1.0),
+    )
+}

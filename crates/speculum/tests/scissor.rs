@@ -270,3 +270,31 @@ proptest! {
         let _ = rect_of_points(&pts, viewport);
     }
 }
+
+/// `crop_to_rect`: viewport 200 x 100, rectangle x 40..120, y 10..60. Its
+/// corners in viewport NDC: x = 2 px / 200 - 1 -> -0.6 and 0.2; y = 1 - 2 py
+/// / 100 -> 0.8 and -0.2. They must land on the target's NDC corners, and
+/// the rectangle's centre (80, 35) -> NDC (-0.2, 0.3) on the target's centre.
+#[test]
+fn crop_maps_the_rectangle_corners_to_the_target_corners() {
+    let m = speculum::crop_to_rect(
+        UVec2::new(200, 100),
+        ScissorRect {
+            x: 40,
+            y: 10,
+            width: 80,
+            height: 50,
+        },
+    );
+    for (ndc, want) in [
+        ((-0.6, 0.8), (-1.0, 1.0)),
+        ((0.2, -0.2), (1.0, -1.0)),
+        ((-0.2, 0.3), (0.0, 0.0)),
+    ] {
+        // With w = 2 to check that the map is homogeneous.
+        let c = m * speculum::glam::Vec4::new(2.0 * ndc.0, 2.0 * ndc.1, 0.7, 2.0);
+        assert!((c.x / c.w - want.0).abs() < 1e-6, "{ndc:?}: {c}");
+        assert!((c.y / c.w - want.1).abs() < 1e-6, "{ndc:?}: {c}");
+        assert_eq!((c.z, c.w), (0.7, 2.0));
+    }
+}

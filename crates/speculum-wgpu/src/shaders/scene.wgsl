@@ -20,14 +20,26 @@ struct PassUniforms {
     mode: vec4<u32>,
     // rgb: the background colour written by the region fill.
     background: vec4<f32>,
+    // Clip distances 1..7 (the clip-plane technique); (0, 0, 0, 1) keeps all.
+    extra_clip: array<vec4<f32>, 7>,
 };
 
 struct ObjectUniforms {
-    // Front colour (object colour, or a mirror's reflectance when modulating).
+    // Front colour (object colour, or the weight of a mirror's reflection:
+    // reflectance, or mix * reflectance for a shiny mirror).
     color: vec4<f32>,
-    // Colour of back faces; used by the mirror shader (black: a mirror is
+    // Colour of back faces; used by the mirror shaders (black: a mirror is
     // opaque from behind).
     back_color: vec4<f32>,
+    // A shiny mirror's surface: rgb its base colour (colour surfaces), w its
+    // weight 1 - mix (0 without a surface).
+    surface: vec4<f32>,
+    // u = dot(uv_u.xyz, p) + uv_u.w, v = dot(uv_v.xyz, p) + uv_v.w for a
+    // world point p of the mirror.
+    uv_u: vec4<f32>,
+    uv_v: vec4<f32>,
+    // x: 1 when the base is `surface_texture`.
+    flags: vec4<u32>,
 };
 
 @group(0) @binding(0) var<uniform> pass_u: PassUniforms;
@@ -59,17 +71,22 @@ fn vs_scene(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) ->
     return out;
 }
 
-@fragment
-fn fs_scene(in: SceneIn) -> @location(0) vec4<f32> {
+// The shading factor of a surface with world normal `normal`: 1 unlit,
+// ambient + (1 - ambient) * max(0, dot(N, L)) under lambert.
+fn shade_factor(normal: vec3<f32>) -> f32 {
     var shade = 1.0;
     if pass_u.mode.x == 1u {
-        // color * (ambient + (1 - ambient) * max(0, dot(N, L)))
-        let n = normalize(in.normal);
+        let n = normalize(normal);
         let l = normalize(pass_u.light.xyz);
         let ambient = pass_u.light.w;
         shade = ambient + (1.0 - ambient) * max(0.0, dot(n, l));
     }
-    return vec4<f32>(object_u.color.rgb * shade, 1.0);
+    return shade;
+}
+
+@fragment
+fn fs_scene(in: SceneIn) -> @location(0) vec4<f32> {
+    return vec4<f32>(object_u.color.rgb * shade_factor(in.normal), 1.0);
 }
 
 // Mirror polygons: a flat colour, `color` on the front (counter-clockwise
@@ -114,6 +131,8 @@ struct TextureUniforms {
 struct TexturedOut {
     @builtin(position) clip_position: vec4<f32>,
     @location(0) tex: vec4<f32>,
+    @location(1) world: vec3<f32>,
+    @location(2) normal: vec3<f32>,
     //!CLIP_MEMBER
 };
 
@@ -123,15 +142,99 @@ fn vs_textured(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>)
     let world = vec4<f32>(position, 1.0);
     out.clip_position = pass_u.projection * (pass_u.view * world);
     out.tex = texture_u.matrix * world;
+    out.world = position;
+    out.normal = normal;
     //!CLIP_WRITE
     return out;
 }
 
+// One draw, two textures: color * reflection + (1 - mix) * S. For a plain
+// mirror `color` is its reflectance and the surface weight is 0.
 @fragment
-fn fs_textured(@location(0) tex: vec4<f32>) -> @location(0) vec4<f32> {
+fn fs_textured(
+    @location(0) tex: vec4<f32>,
+    @location(1) world: vec3<f32>,
+    @location(2) normal: vec3<f32>,
+) -> @location(0) vec4<f32> {
     let size = vec2<i32>(textureDimensions(reflection));
     let uv = tex.xy / tex.w;
     let texel = clamp(vec2<i32>(floor(uv * vec2<f32>(size))), vec2<i32>(0, 0), size - vec2<i32>(1, 1));
     let c = textureLoad(reflection, texel, 0);
-    return vec4<f32>(c.rgb * object_u.color.rgb, 1.0);
+    return vec4<f32>(c.rgb * object_u.color.rgb + weighted_surface(world, normal), 1.0);
+}
+
+// Shiny mirrors: the mirror's own surface, shaded like an object with the
+// mirror's world normal. Its texture (8-bit RGB(A), texel = byte / 255) is
+// sampled by hand exactly as the reference tracer does, with no sampler:
+//
+//   x = u W - 0.5, y = v H - 0.5; x0 = floor(x), fx = x - x0 (same for y)
+//   indices clamped to [0, W-1] x [0, H-1], row 0 the PNG's top row
+//   c = lerp(lerp(t[x0,y0], t[x0+1,y0], fx), lerp(t[x0,y1], t[x0+1,y1], fx), fy)
+//
+// x and y are first clamped to [-1, W] and [-1, H]: beyond those every
+// index clamps to the same border texel, and floor stays exactly
+// representable as an i32.
+@group(2) @binding(2) var surface_texture: texture_2d<f32>;
+
+fn surface_texel(size: vec2<i32>, x: i32, y: i32) -> vec3<f32> {
+    let at = clamp(vec2<i32>(x, y), vec2<i32>(0, 0), size - vec2<i32>(1, 1));
+    return textureLoad(surface_texture, at, 0).rgb;
+}
+
+// The unlit base colour at world point `p`.
+fn surface_base(p: vec3<f32>) -> vec3<f32> {
+    if object_u.flags.x != 1u {
+        return object_u.surface.rgb;
+    }
+    let size = vec2<i32>(textureDimensions(surface_texture));
+    let u = dot(object_u.uv_u.xyz, p) + object_u.uv_u.w;
+    let v = dot(object_u.uv_v.xyz, p) + object_u.uv_v.w;
+    let x = clamp(u * f32(size.x) - 0.5, -1.0, f32(size.x));
+    let y = clamp(v * f32(size.y) - 0.5, -1.0, f32(size.y));
+    let x0 = floor(x);
+    let y0 = floor(y);
+    let fx = x - x0;
+    let fy = y - y0;
+    let i = i32(x0);
+    let j = i32(y0);
+    let top = mix(surface_texel(size, i, j), surface_texel(size, i + 1, j), fx);
+    let bottom = mix(surface_texel(size, i, j + 1), surface_texel(size, i + 1, j + 1), fx);
+    return mix(top, bottom, fy);
+}
+
+// (1 - mix) * S: the surface's share of a shiny mirror's front.
+fn weighted_surface(p: vec3<f32>, normal: vec3<f32>) -> vec3<f32> {
+    return object_u.surface.w * surface_base(p) * shade_factor(normal);
+}
+
+struct SurfaceOut {
+    @builtin(position) clip_position: vec4<f32>,
+    @location(0) normal: vec3<f32>,
+    @location(1) world: vec3<f32>,
+    //!CLIP_MEMBER
+};
+
+@vertex
+fn vs_surface(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> SurfaceOut {
+    var out: SurfaceOut;
+    let world = vec4<f32>(position, 1.0);
+    out.clip_position = pass_u.projection * (pass_u.view * world);
+    out.normal = normal;
+    out.world = position;
+    //!CLIP_WRITE
+    return out;
+}
+
+// A shiny mirror's front: (1 - mix) * S (the reflection's share is added
+// by the blend, dst * mix * reflectance); its back: `back_color`.
+@fragment
+fn fs_surface(
+    @builtin(front_facing) front: bool,
+    @location(0) normal: vec3<f32>,
+    @location(1) world: vec3<f32>,
+) -> @location(0) vec4<f32> {
+    if front {
+        return vec4<f32>(weighted_surface(world, normal), 1.0);
+    }
+    return vec4<f32>(object_u.back_color.rgb, 1.0);
 }
