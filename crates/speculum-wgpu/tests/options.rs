@@ -10,12 +10,13 @@ use speculum_wgpu::{
     render_scene,
 };
 
-const SCENES: [&str; 5] = [
+const SCENES: [&str; 6] = [
     "mirror-room",
     "corridor",
     "three-mirrors",
     "crossing-plane",
     "floor-under-camera",
+    "shiny-two-bounces",
 ];
 
 /// Pixels where the two images differ by more than `tolerance` levels in a
@@ -141,7 +142,12 @@ fn msaa4_matches_the_tracer_away_from_edges() {
             eprintln!("SKIPPED: {backend} cannot multisample 4x");
             continue;
         }
-        for name in ["corridor", "coloured-two-bounces"] {
+        for name in [
+            "corridor",
+            "coloured-two-bounces",
+            "shiny-texture",
+            "shiny-two-bounces",
+        ] {
             let scene = load_scene(name, 160, 120);
             let reference = Reference::trace(&scene);
             let out = render_scene(
