@@ -21,6 +21,7 @@ use speculum::reflect_point;
 use speculum_scene::Scene;
 use speculum_scene::glam::{Vec2, Vec3};
 
+use crate::curved::{SphereMirrorMark, WaterMark, sphere_mirror_marks, water_marks};
 use crate::footprint::{Footprint, convex_hull, farthest_pair, twice_area};
 use crate::label::{eye_label, mirror_label, path_label};
 use crate::projection::{PageTransform, fit_points};
@@ -179,6 +180,10 @@ pub struct Diagram {
     pub unfolded: Vec<Vec<Vec3>>,
     /// The mirrored scenes ([`Mode::Scene`] only).
     pub mirrored: Vec<MirroredScene>,
+    /// Every sphere mirror, with the reflections of the objects in it.
+    pub sphere_mirrors: Vec<SphereMirrorMark>,
+    /// Every water surface.
+    pub water: Vec<WaterMark>,
 }
 
 impl Diagram {
@@ -234,6 +239,8 @@ impl Diagram {
             .collect();
 
         let (pruned_facing, pruned_back_facing) = pruned_candidates(scene, all, max_depth);
+        let sphere_mirrors = sphere_mirror_marks(scene, axis);
+        let water = water_marks(scene, axis);
 
         let mirrored: Vec<MirroredScene> = if options.mode == Mode::Scene {
             passes
@@ -250,6 +257,8 @@ impl Diagram {
             vec![axis.ground(eye_pos), axis.ground(scene.camera.target)];
         scene_points.extend(mirrors.iter().flat_map(|m| m.outline.iter().copied()));
         scene_points.extend(objects.iter().flat_map(|o| o.footprint.extent_points()));
+        scene_points.extend(sphere_mirrors.iter().flat_map(|s| s.extent_points(axis)));
+        scene_points.extend(water.iter().flat_map(|w| w.outline.iter().copied()));
         let scene_rect = fit_points(scene_points.iter().copied(), 0.0, 0.5).unwrap_or(ViewRect {
             min: Vec2::splat(-1.0),
             max: Vec2::splat(1.0),
@@ -300,6 +309,8 @@ impl Diagram {
             rays,
             unfolded,
             mirrored,
+            sphere_mirrors,
+            water,
         })
     }
 

@@ -23,6 +23,12 @@ const BACKGROUND: Rgba = [250, 250, 246, 255];
 const INK: Rgba = [30, 30, 30, 255];
 const RAY: Rgba = [0, 118, 122, 235];
 const PRUNED: Rgba = [150, 150, 150, 170];
+/// Water surfaces.
+const WATER: [u8; 3] = [30, 150, 190];
+/// Reflection points P on sphere mirrors.
+const REFLECTION_POINT: [u8; 3] = [20, 50, 110];
+/// Virtual vertices V and the light paths to them.
+const VIRTUAL: [u8; 3] = [200, 30, 140];
 
 /// The colour of virtual eyes `depth` reflections deep (depth 0: the eye).
 pub fn depth_color(depth: usize) -> [u8; 3] {
@@ -416,6 +422,28 @@ impl Diagram {
             }
         }
 
+        // Water surfaces and sphere mirrors, then the reflections in the spheres.
+        for w in &self.water {
+            draw_water(&mut cv, w, pg);
+        }
+        for sm in &self.sphere_mirrors {
+            draw_sphere_mirror(&mut cv, sm, pg(sm.center), sm.radius * self.page.scale);
+        }
+        for sm in &self.sphere_mirrors {
+            for r in &sm.reflections {
+                let (e, p, x, v) = (
+                    world(self.eye.position),
+                    world(r.reflection_point),
+                    world(r.point),
+                    world(r.virtual_vertex),
+                );
+                cv.stroke(&[e, p, x], with_alpha(VIRTUAL, 150), 1.0, None, false);
+                cv.line(p, v, with_alpha(VIRTUAL, 150), 1.0, Some([3.0, 3.0]));
+                cv.circle(p, 2.8, Some(with_alpha(REFLECTION_POINT, 255)), None);
+                cv.circle(v, 3.2, None, Some((with_alpha(VIRTUAL, 255), 1.4, None)));
+            }
+        }
+
         // How each virtual eye relates to its parent.
         for p in &self.passes {
             let c = depth_color(p.depth());
@@ -475,7 +503,10 @@ impl Diagram {
             }
             if let (
                 Some(&end),
-                RayStop::Object(_) | RayStop::MirrorBack(_) | RayStop::BounceLimit(_),
+                RayStop::Object(_)
+                | RayStop::MirrorBack(_)
+                | RayStop::BounceLimit(_)
+                | RayStop::Surface(_),
             ) = (pts.last(), ray.stop)
             {
                 let d = 3.0;
@@ -585,6 +616,69 @@ fn draw_object(
                 Some((with_alpha(dark, line_a), 1.5, dash)),
             );
         }
+    }
+}
+
+/// A sphere mirror: its circle (page centre `c`, page radius `r`), eight
+/// ticks on the reflecting side (outside for convex, inside for concave)
+/// and its label.
+fn draw_sphere_mirror(cv: &mut Canvas<'_>, sm: &crate::SphereMirrorMark, c: Vec2, r: f32) {
+    let col = with_alpha(mirror_color(sm.reflectance), 255);
+    cv.circle(
+        c,
+        r,
+        Some(with_alpha(mirror_color(sm.reflectance), 40)),
+        Some((col, 3.5, None)),
+    );
+    let sign = if sm.concave { -1.0 } else { 1.0 };
+    let tick = (r * 0.5).min(9.0);
+    for k in 0..8 {
+        let a = k as f32 * std::f32::consts::FRAC_PI_4;
+        let dir = Vec2::new(a.cos(), a.sin());
+        cv.line(c + dir * r, c + dir * (r + sign * tick), col, 2.0, None);
+    }
+    cv.label(
+        &sm.label,
+        c + Vec2::new(0.0, 5.0),
+        13.0,
+        Align::Center,
+        [20, 50, 110, 255],
+    );
+}
+
+/// A water surface: its outline (or segment) and a tick towards index 1.
+fn draw_water(cv: &mut Canvas<'_>, w: &crate::WaterMark, pg: impl Fn(Vec2) -> Vec2) {
+    let col = with_alpha(WATER, 255);
+    match w.segment {
+        Some([a, b]) => cv.line(pg(a), pg(b), col, 4.0, Some([8.0, 3.0])),
+        None => {
+            let pts: Vec<Vec2> = w.outline.iter().map(|g| pg(*g)).collect();
+            cv.fill(&pts, with_alpha(WATER, 45));
+            cv.stroke(&pts, col, 2.5, Some([8.0, 3.0]), true);
+        }
+    }
+    let center = pg(w.center);
+    let n_page = Vec2::new(w.normal.x, -w.normal.y);
+    if n_page.length() > 0.2 {
+        let t = n_page.normalize();
+        cv.line(center, center + t * 11.0, col, 2.5, None);
+        cv.label(
+            &w.label,
+            center - t * 14.0 + Vec2::new(0.0, 5.0),
+            13.0,
+            Align::Center,
+            [10, 80, 110, 255],
+        );
+    } else {
+        // The normal along the view axis: the index-1 side faces the viewer
+        // or away; the label says which.
+        cv.label(
+            &w.label,
+            center + Vec2::new(0.0, 5.0),
+            13.0,
+            Align::Center,
+            [10, 80, 110, 255],
+        );
     }
 }
 
@@ -714,6 +808,50 @@ fn draw_legend(cv: &mut Canvas<'_>, d: &Diagram, width: u32, height: u32) {
         );
     }
     row(cv, &mut y, "mirror, tick: front", 12.0);
+    if !d.sphere_mirrors.is_empty() {
+        let col = with_alpha(mirror_color(Vec3::splat(0.9)), 255);
+        if y < bottom {
+            cv.circle(Vec2::new(sx, y - 4.0), 5.5, None, Some((col, 2.5, None)));
+        }
+        row(cv, &mut y, "sphere mirror, ticks: front", 12.0);
+        if y < bottom {
+            cv.circle(
+                Vec2::new(sx - 5.0, y - 4.0),
+                2.8,
+                Some(with_alpha(REFLECTION_POINT, 255)),
+                None,
+            );
+            cv.circle(
+                Vec2::new(sx + 5.0, y - 4.0),
+                3.2,
+                None,
+                Some((with_alpha(VIRTUAL, 255), 1.4, None)),
+            );
+        }
+        row(cv, &mut y, "P reflection point, V virtual", 12.0);
+        if y < bottom {
+            cv.line(
+                Vec2::new(sx - 8.0, y - 4.0),
+                Vec2::new(sx + 8.0, y - 4.0),
+                with_alpha(VIRTUAL, 150),
+                1.0,
+                None,
+            );
+        }
+        row(cv, &mut y, "path E-P-X, dashed P-V", 12.0);
+    }
+    if !d.water.is_empty() {
+        if y < bottom {
+            cv.line(
+                Vec2::new(sx - 8.0, y - 4.0),
+                Vec2::new(sx + 8.0, y - 4.0),
+                with_alpha(WATER, 255),
+                4.0,
+                Some([8.0, 3.0]),
+            );
+        }
+        row(cv, &mut y, "water, tick: index 1 side", 12.0);
+    }
     if !d.rays.is_empty() {
         if y < bottom {
             cv.line(

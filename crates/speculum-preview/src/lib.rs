@@ -11,6 +11,10 @@
 //!   in world units), so that it can be checked without pixels;
 //!   [`Diagram::draw`] draws it into a [`Pixmap`];
 //!   [`render_diagram`] does both; [`write_png`] writes the file atomically.
+//! - Sphere mirrors and water surfaces are drawn too ([`SphereMirrorMark`],
+//!   [`WaterMark`]), with the reflection point P and the virtual vertex V
+//!   (from the core's [`speculum::sphere_reflection_point`]) of each
+//!   object's reference point in each sphere mirror.
 //! - [`Mode`]: [`Mode::Plan`] (the whole pass tree), [`Mode::Viewpoint`]
 //!   (the lecture's Figure 54: the eye mirrored behind each first-level
 //!   mirror) and [`Mode::Scene`] (Figure 55: the scene mirrored through
@@ -70,6 +74,7 @@ pub use speculum_scene::glam;
 pub use tiny_skia;
 pub use tiny_skia::Pixmap;
 
+mod curved;
 mod diagram;
 mod draw;
 mod error;
@@ -82,6 +87,9 @@ mod rays;
 mod text;
 mod wedge;
 
+pub use curved::{
+    MAX_SPHERE_REFLECTIONS, SphereMirrorMark, SphereReflectionMark, WaterMark, reference_point,
+};
 pub use diagram::{Diagram, EyeMark, MirrorMark, MirroredScene, ObjectMark, PassMark, PrunedMark};
 pub use draw::{depth_color, mirror_color};
 pub use error::DiagramError;

@@ -8,6 +8,10 @@
 //!               (the mirror just left is skipped; hits closer than epsilon ignored)
 //! mirror front  dot(d, n) < 0: bounce with speculum::reflect_vector(plane, d)
 //! mirror back   the ray stops (the mirror is opaque from behind)
+//! sphere mirror, water
+//!               the ray stops there (RayStop::Surface): sample rays follow planar
+//!               mirrors only; the diagram shows a sphere mirror's reflections as
+//!               the core's reflection points and virtual vertices instead
 //! ```
 //!
 //! The bounce rule comes from the core crate; the scene crate's reference
@@ -30,6 +34,8 @@ pub enum RayStop {
     MirrorBack(usize),
     /// It reached the front of the mirror with this index with no bounce left.
     BounceLimit(usize),
+    /// It reached a sphere mirror or a water surface, where sample rays stop.
+    Surface(speculum_scene::SurfaceId),
 }
 
 /// One sample ray: its image-plane point and the polyline it follows.
@@ -110,6 +116,10 @@ pub(crate) fn trace_samples(
                         points.push(o + d * t);
                         break RayStop::Object(i);
                     }
+                    Some((t, Hit::Surface(s))) => {
+                        points.push(o + d * t);
+                        break RayStop::Surface(s);
+                    }
                     Some((t, Hit::Mirror(m))) => {
                         let p = o + d * t;
                         points.push(p);
@@ -144,6 +154,7 @@ pub(crate) fn trace_samples(
 enum Hit {
     Object(usize),
     Mirror(usize),
+    Surface(speculum_scene::SurfaceId),
 }
 
 fn nearest(
@@ -179,6 +190,27 @@ fn nearest(
         if inside_polygon(&m.vertices, plane.normal, o + d * t) {
             limit = t;
             best = Some((t, Hit::Mirror(i)));
+        }
+    }
+    for (i, s) in scene.sphere_mirrors.iter().enumerate() {
+        let sphere = Shape::Sphere {
+            center: s.center,
+            radius: s.radius,
+        };
+        if let Some(t) = hit_shape(&sphere, o, d, t_min, limit) {
+            limit = t;
+            best = Some((t, Hit::Surface(speculum_scene::SurfaceId::SphereMirror(i))));
+        }
+    }
+    for (i, w) in scene.water.iter().enumerate() {
+        let denom = w.normal.dot(d);
+        if denom == 0.0 {
+            continue;
+        }
+        let t = (w.center - o).dot(w.normal) / denom;
+        if t >= t_min && t <= limit && inside_polygon(&w.vertices, w.normal, o + d * t) {
+            limit = t;
+            best = Some((t, Hit::Surface(speculum_scene::SurfaceId::Water(i))));
         }
     }
     best

@@ -53,6 +53,11 @@ fn difference(expected: &Pixmap, actual: &Pixmap) -> Pixmap {
 
 /// Renders `scene_file` in every mode and compares with (or, blessing, writes) the goldens.
 fn check_scene(scene_file: &str) {
+    check_scene_modes(scene_file, &MODES);
+}
+
+/// Renders `scene_file` in `modes` and compares with (or, blessing, writes) the goldens.
+fn check_scene_modes(scene_file: &str, modes: &[Mode]) {
     let bless = std::env::var_os("SPECULUM_BLESS").is_some_and(|v| v != "0");
     let scene =
         Scene::load(manifest().join("tests/scenes").join(scene_file)).expect("example scene loads");
@@ -62,7 +67,7 @@ fn check_scene(scene_file: &str) {
     let stem = scene_file.trim_end_matches(".json");
     let out_dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("speculum-preview-golden");
     let mut failures = Vec::new();
-    for mode in MODES {
+    for &mode in modes {
         let name = format!("{stem}-{mode}");
         let actual = render_diagram(&scene, &plan, &golden_options(mode)).expect("diagram renders");
         let golden_path = manifest().join("tests/images").join(format!("{name}.png"));
@@ -122,6 +127,14 @@ fn check_scene(scene_file: &str) {
         "golden image mismatches:\n{}",
         failures.join("\n")
     );
+}
+
+/// A convex sphere mirror among objects (no planar mirror, so the three
+/// modes would draw the same): the ball, the reflection point P and the
+/// virtual vertex V of each object's centre, and a water puddle.
+#[test]
+fn sphere_mirror() {
+    check_scene_modes("sphere-mirror.json", &[Mode::Plan]);
 }
 
 #[test]

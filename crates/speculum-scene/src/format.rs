@@ -40,6 +40,21 @@
 //!   flat face normal `normalize((b - a) x (c - a))`. Normals, texture
 //!   coordinates and materials in the file are ignored; triangles of zero
 //!   area are dropped.
+//!
+//! # Extension: sphere mirrors and water
+//!
+//! Two more kinds in `objects` are not opaque objects but reflect or
+//! refract (see `docs/scene-format.md` for their meaning); they have no
+//! `color`:
+//!
+//! ```json
+//! { "kind": "sphere_mirror", "center": [0, 1, 0], "radius": 1, "reflectance": [0.9, 0.9, 0.9],
+//!   "concave": false }
+//! { "kind": "water", "center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
+//!   "half_size": [3, 3], "ior": 1.333, "transmittance": [0.8, 0.9, 1] }
+//! ```
+//!
+//! `concave` is optional (default `false`); every other field is required.
 
 use serde::{Deserialize, Serialize};
 
@@ -112,7 +127,7 @@ pub struct LightDesc {
 
 /// The kind of an object.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "snake_case")]
 pub enum ObjectKind {
     /// Axis-aligned box: `center`, `half_extents`.
     Box,
@@ -120,6 +135,14 @@ pub enum ObjectKind {
     Sphere,
     /// Triangle mesh from an OBJ file: `path`, optional `transform`.
     Mesh,
+    /// Spherical mirror (`"sphere_mirror"`): `center`, `radius`,
+    /// `reflectance`, optional `concave`. Not an opaque object: resolved
+    /// into [`Scene::sphere_mirrors`](crate::Scene::sphere_mirrors).
+    SphereMirror,
+    /// Flat refracting rectangle (`"water"`): `center`, `normal`, `up`,
+    /// `half_size`, `ior`, `transmittance`. Resolved into
+    /// [`Scene::water`](crate::Scene::water).
+    Water,
 }
 
 /// An opaque object as written: which fields are required depends on
@@ -127,17 +150,18 @@ pub enum ObjectKind {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ObjectDesc {
-    /// `"box"`, `"sphere"` or `"mesh"`.
+    /// `"box"`, `"sphere"`, `"mesh"`, `"sphere_mirror"` or `"water"`.
     pub kind: ObjectKind,
-    /// Linear RGB colour in `[0, 1]`.
-    pub color: [f32; 3],
-    /// Box and sphere: the centre.
+    /// Box, sphere and mesh (required): linear RGB colour in `[0, 1]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub color: Option<[f32; 3]>,
+    /// Box, sphere, sphere mirror and water: the centre.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub center: Option<[f32; 3]>,
     /// Box: half the size along x, y and z, each positive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub half_extents: Option<[f32; 3]>,
-    /// Sphere: the radius, positive.
+    /// Sphere and sphere mirror: the radius, positive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f32>,
     /// Mesh: the OBJ file, relative to the scene file's folder.
@@ -146,6 +170,29 @@ pub struct ObjectDesc {
     /// Mesh: model-to-world transform; identity when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub transform: Option<TransformDesc>,
+    /// Sphere mirror: linear RGB reflectance in `[0, 1]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reflectance: Option<[f32; 3]>,
+    /// Sphere mirror: `true` when it reflects from inside (the inside of
+    /// the sphere is the mirror); `false` (a silvered ball) when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub concave: Option<bool>,
+    /// Water: the normal of the side with index 1 (any non-zero length).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub normal: Option<[f32; 3]>,
+    /// Water: the rectangle's up direction, made orthogonal to the normal.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub up: Option<[f32; 3]>,
+    /// Water: half the width and half the height of the rectangle, positive.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub half_size: Option<[f32; 2]>,
+    /// Water: the index of refraction on the side opposite the normal,
+    /// finite and positive (the side the normal points to has index 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ior: Option<f32>,
+    /// Water: linear RGB factor in `[0, 1]` applied to what a refracted ray returns.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transmittance: Option<[f32; 3]>,
 }
 
 /// A mesh's model-to-world transform (see the [module docs](self)).

@@ -76,8 +76,12 @@ pub use format::{
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
 pub use scene::{
-    Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, Triangle,
+    Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
+    Triangle, Water,
 };
 pub use surface::{Surface, SurfaceBase, Texture};
-pub use trace::{MAX_SAMPLES, Ray, RayEnd, RenderOptions, SECONDARY_RAY_EPSILON, Traced, Tracer};
+pub use trace::{
+    Bounce, MAX_SAMPLES, Ray, RayEnd, RayStop, RenderOptions, SECONDARY_RAY_EPSILON, SurfaceId,
+    Traced, Tracer,
+};
 pub use validate::{MAX_BOUNCES, MAX_IMAGE_SIZE, PARALLEL_TOLERANCE};

@@ -9,7 +9,15 @@
 //!     up      = cross(right, forward)           // cross(right, up) = -forward
 //! mirrors: vertices in world space, counter-clockwise seen from the front
 //!     (the side `normal` points to); `normal` is unit length.
+//! sphere mirrors: the `sphere_mirror` entries of the file's `objects`, in file order;
+//!     convex: the outside reflects; concave: the inside reflects.
+//! water: the `water` entries of the file's `objects`, in file order; a rectangle
+//!     (mirror corner rule) with index 1 on the side `normal` points to, `ior` on the other.
 //! ```
+//!
+//! `objects` holds the opaque objects only (box, sphere, mesh): an object's
+//! index is its position among those, which is its position in the file's
+//! `objects` array when the file has no sphere mirror or water before it.
 
 use std::path::{Path, PathBuf};
 
@@ -34,10 +42,100 @@ pub struct Scene {
     pub max_bounces: u32,
     /// How objects are shaded.
     pub shading: Shading,
-    /// Opaque objects, in file order.
+    /// Opaque objects (box, sphere, mesh), in file order; the file's
+    /// `sphere_mirror` and `water` entries are not among them.
     pub objects: Vec<Object>,
     /// Mirrors, in file order: a mirror's index is its position in the file's `mirrors` array.
     pub mirrors: Vec<Mirror>,
+    /// Spherical mirrors (the file's `sphere_mirror` objects), in file order.
+    pub sphere_mirrors: Vec<SphereMirror>,
+    /// Refracting rectangles (the file's `water` objects), in file order.
+    pub water: Vec<Water>,
+}
+
+/// A spherical mirror.
+///
+/// Convex (`concave == false`): the outside of the sphere reflects, a ray
+/// hitting it from inside sees black. Concave: the inside reflects, a ray
+/// hitting it from outside sees black.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SphereMirror {
+    /// The centre.
+    pub center: Vec3,
+    /// The radius, positive.
+    pub radius: f32,
+    /// Linear RGB reflectance in `[0, 1]`.
+    pub reflectance: Vec3,
+    /// `true`: the inside reflects; `false`: the outside.
+    pub concave: bool,
+}
+
+impl SphereMirror {
+    /// The reflecting side as the core's solver takes it
+    /// ([`speculum::sphere_reflection_point`]).
+    ///
+    /// ```
+    /// # use speculum_scene::{SphereMirror, glam::Vec3};
+    /// let ball = SphereMirror { center: Vec3::ZERO, radius: 1.0, reflectance: Vec3::ONE, concave: false };
+    /// assert_eq!(ball.side(), speculum::SphereSide::Convex);
+    /// ```
+    pub fn side(&self) -> speculum::SphereSide {
+        if self.concave {
+            speculum::SphereSide::Concave
+        } else {
+            speculum::SphereSide::Convex
+        }
+    }
+}
+
+/// A flat refracting rectangle (a water surface), two-sided.
+///
+/// Index 1 on the side `normal` points to, `ior` on the other; a ray
+/// crossing it from either side continues as the refracted ray (Snell's
+/// law), its result times `transmittance`; total internal reflection is
+/// black.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Water {
+    /// The centre of the rectangle.
+    pub center: Vec3,
+    /// Corners, in the mirror rectangle's order
+    /// (`c - r*hx - u*hy, c + r*hx - u*hy, c + r*hx + u*hy, c - r*hx + u*hy`),
+    /// counter-clockwise seen from the side `normal` points to.
+    pub vertices: [Vec3; 4],
+    /// Unit normal, pointing to the side with index 1.
+    pub normal: Vec3,
+    /// The index of refraction on the side opposite `normal`, finite and positive.
+    pub ior: f32,
+    /// Linear RGB factor in `[0, 1]` on what a refracted ray returns.
+    pub transmittance: Vec3,
+}
+
+impl Water {
+    /// The plane of the rectangle, its normal the unit `normal`. `None`
+    /// only for a hand-built value with a zero or non-finite normal.
+    pub fn plane(&self) -> Option<speculum::Plane> {
+        speculum::Plane::from_point_normal(self.center, self.normal)
+    }
+
+    /// `(n1, n2)`: the index on the side of `eye` and the index on the
+    /// other side, as [`speculum::refraction_virtual_vertex`] takes them.
+    /// An eye on the plane counts as on the normal's side.
+    ///
+    /// ```
+    /// # use speculum_scene::{Water, glam::Vec3};
+    /// let water = Water { center: Vec3::ZERO, normal: Vec3::Y, ior: 1.333, transmittance: Vec3::ONE,
+    ///     vertices: [Vec3::new(-1.0, 0.0, 1.0), Vec3::new(1.0, 0.0, 1.0),
+    ///                Vec3::new(1.0, 0.0, -1.0), Vec3::new(-1.0, 0.0, -1.0)] };
+    /// assert_eq!(water.indices(Vec3::new(0.0, 2.0, 0.0)), (1.0, 1.333));
+    /// assert_eq!(water.indices(Vec3::new(0.0, -2.0, 0.0)), (1.333, 1.0));
+    /// ```
+    pub fn indices(&self, eye: Vec3) -> (f32, f32) {
+        if (eye - self.center).dot(self.normal) >= 0.0 {
+            (1.0, self.ior)
+        } else {
+            (self.ior, 1.0)
+        }
+    }
 }
 
 /// The camera, as given in the file (validated).

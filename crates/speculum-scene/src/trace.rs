@@ -18,13 +18,33 @@
 //!                       reflectance * trace(p, dir - 2 dot(dir, n) n)   (no near/far);
 //!                       a shiny mirror (with a surface) adds (1 - mix) * shade(base(p), n)
 //!                       and weighs the reflection by mix (see `surface`)
+//!     sphere mirror  -> n = (p - c) / r (outward); the reflecting side is the outside
+//!                       (convex: dot(dir, n) < 0) or the inside (concave: dot(dir, n) > 0);
+//!                       the other side: black; else as a mirror:
+//!                       reflectance * trace(p, dir - 2 dot(dir, n) n)
+//!     water          -> from the normal's side (dot(dir, n) < 0): n1 = 1, n2 = ior, else
+//!                       n1 = ior, n2 = 1; with f the normal facing the ray, cos_i = -dot(dir, f),
+//!                       eta = n1 / n2, k = 1 - eta^2 (1 - cos_i^2):
+//!                       k < 0 (total internal reflection): black, else
+//!                       transmittance * trace(p, eta dir + (eta cos_i - sqrt(k)) f)
 //! ```
 //!
-//! A secondary ray ignores the mirror it leaves (a plane cannot be hit again
-//! by its own reflection) and every hit closer than [`Tracer::epsilon`]:
+//! Every reflection (planar or sphere mirror) and every refraction (water)
+//! counts one bounce: a ray at a reflecting or refracting surface after
+//! `max_bounces` of them returns black ([`RayStop::BounceLimit`]); the back
+//! of a mirror and total internal reflection are black whatever the count.
+//! The sphere and the refraction formulas here are the tracer's own (ray
+//! against sphere, the vector form of Snell's law), independent of the core
+//! crate's solvers, so that they can check them.
+//!
+//! A secondary ray ignores the mirror or water surface it leaves (a plane
+//! cannot be hit again by a ray leaving it); leaving a sphere mirror it
+//! can only meet that sphere at the chord's other end, `t = -2 dot(dir, p - c)`
+//! (a concave mirror's rays cross the sphere), and that root is taken as
+//! computed rather than re-solved. It ignores every hit closer than [`Tracer::epsilon`]:
 //! [`SECONDARY_RAY_EPSILON`] times the scene's scale, the largest absolute
-//! coordinate of the eye, target, mirror vertices and object bounds (at
-//! least 1).
+//! coordinate of the eye, target, mirror vertices, object bounds, sphere
+//! mirror bounds and water corners (at least 1).
 //!
 //! Boxes, spheres and meshes are surfaces: a primary ray whose near plane cuts
 //! into a box sees the inside of its far wall, shaded with that wall's
@@ -53,7 +73,12 @@ pub struct Ray {
     pub direction: Vec3,
 }
 
-/// How a traced ray ended.
+/// How a traced ray ended, in terms of objects and planar mirrors only (the
+/// view kept for existing users; [`Traced::stop`] covers every kind).
+///
+/// A ray that stops at a sphere mirror or a water surface (its back, total
+/// internal reflection, the bounce limit there) has `RayEnd::Background`
+/// here; its [`Traced::stop`] says what happened.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum RayEnd {
     /// It hit nothing: background.
@@ -67,15 +92,93 @@ pub enum RayEnd {
     BounceLimit(usize),
 }
 
+/// A reflecting or refracting surface of a scene, by kind and index.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum SurfaceId {
+    /// `Scene::mirrors[i]`: a planar mirror.
+    Mirror(usize),
+    /// `Scene::sphere_mirrors[i]`.
+    SphereMirror(usize),
+    /// `Scene::water[i]`.
+    Water(usize),
+}
+
+/// What ended a traced ray, for every kind of surface.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum RayStop {
+    /// It hit nothing: background.
+    Background,
+    /// It hit the object `Scene::objects[i]`.
+    Object(usize),
+    /// It hit the non-reflecting side of a planar or sphere mirror: black.
+    Back(SurfaceId),
+    /// It met the water surface `Scene::water[i]` from the denser side beyond
+    /// the critical angle: black.
+    TotalInternalReflection(usize),
+    /// It met a reflecting or refracting surface after `max_bounces`
+    /// reflections and refractions: black. The surface is not part of the path.
+    BounceLimit(SurfaceId),
+}
+
+/// One reflection or refraction of a traced ray.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Bounce {
+    /// The surface.
+    pub surface: SurfaceId,
+    /// Where the ray met it.
+    pub point: Vec3,
+    /// The unit direction of the ray leaving it (reflected or refracted).
+    pub direction: Vec3,
+}
+
 /// The result of tracing one ray.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Traced {
     /// Linear RGB colour the ray returns.
     pub color: Vec3,
-    /// Indices of the mirrors the ray reflected from, in order.
+    /// Indices of the planar mirrors the ray reflected from, in order (sphere
+    /// mirrors and water are in [`bounces`](Self::bounces) only).
     pub mirror_path: Vec<usize>,
-    /// What ended the ray.
+    /// What ended the ray, for objects and planar mirrors (see [`RayEnd`]).
     pub end: RayEnd,
+    /// Every reflection and refraction, of every kind, in order.
+    pub bounces: Vec<Bounce>,
+    /// What ended the ray, for every kind of surface.
+    pub stop: RayStop,
+}
+
+impl RayStop {
+    /// The planar-only view of this stop ([`Traced::end`]).
+    pub fn ray_end(self) -> RayEnd {
+        match self {
+            RayStop::Background => RayEnd::Background,
+            RayStop::Object(i) => RayEnd::Object(i),
+            RayStop::Back(SurfaceId::Mirror(i)) => RayEnd::MirrorBack(i),
+            RayStop::BounceLimit(SurfaceId::Mirror(i)) => RayEnd::BounceLimit(i),
+            RayStop::Back(_) | RayStop::BounceLimit(_) | RayStop::TotalInternalReflection(_) => {
+                RayEnd::Background
+            }
+        }
+    }
+}
+
+impl Traced {
+    fn new(color: Vec3, stop: RayStop, bounces: Vec<Bounce>) -> Traced {
+        let mirror_path = bounces
+            .iter()
+            .filter_map(|b| match b.surface {
+                SurfaceId::Mirror(i) => Some(i),
+                _ => None,
+            })
+            .collect();
+        Traced {
+            color,
+            mirror_path,
+            end: stop.ray_end(),
+            bounces,
+            stop,
+        }
+    }
 }
 
 /// Options of [`Tracer::render`].
@@ -130,9 +233,24 @@ struct PMirror {
 }
 
 #[derive(Debug, Clone, Copy)]
+struct PSphere {
+    center: DVec3,
+    radius: f64,
+    concave: bool,
+}
+
+#[derive(Debug, Clone)]
+struct PWater {
+    polygon: PMirror,
+    ior: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
 enum HitWhat {
     Object { index: usize, normal: DVec3 },
     Mirror { index: usize },
+    SphereMirror { index: usize },
+    Water { index: usize },
 }
 
 /// A scene prepared for tracing (converted to `f64`). Build once, trace many rays.
@@ -141,6 +259,8 @@ pub struct Tracer<'a> {
     scene: &'a Scene,
     prims: Vec<Prim>,
     mirrors: Vec<PMirror>,
+    spheres: Vec<PSphere>,
+    waters: Vec<PWater>,
     eye: DVec3,
     right: DVec3,
     up: DVec3,
@@ -214,10 +334,43 @@ impl<'a> Tracer<'a> {
                 }
             })
             .collect();
+        let spheres = scene
+            .sphere_mirrors
+            .iter()
+            .map(|m| {
+                let center = m.center.as_dvec3();
+                let radius = f64::from(m.radius);
+                scale = scale.max(center.abs().max_element() + radius);
+                PSphere {
+                    center,
+                    radius,
+                    concave: m.concave,
+                }
+            })
+            .collect();
+        let waters = scene
+            .water
+            .iter()
+            .map(|w| {
+                let vertices: Vec<DVec3> = w.vertices.iter().map(|v| v.as_dvec3()).collect();
+                for v in &vertices {
+                    scale = scale.max(v.abs().max_element());
+                }
+                PWater {
+                    polygon: PMirror {
+                        vertices,
+                        normal: w.normal.as_dvec3().normalize(),
+                    },
+                    ior: f64::from(w.ior),
+                }
+            })
+            .collect();
         Tracer {
             scene,
             prims,
             mirrors,
+            spheres,
+            waters,
             eye,
             right,
             up,
@@ -270,31 +423,24 @@ impl<'a> Tracer<'a> {
     /// Traces the primary ray through image-plane point `(x, y)` (see
     /// [`primary_ray_at`](Self::primary_ray_at)), with near/far clipping.
     pub fn trace_primary_at(&self, x: f64, y: f64) -> Traced {
-        let mut path = Vec::new();
-        let (color, end) = self.trace_from(self.eye, self.primary_dir(x, y), true, Some(&mut path));
-        Traced {
-            color,
-            mirror_path: path,
-            end,
-        }
+        let mut bounces = Vec::new();
+        let (color, stop) =
+            self.trace_from(self.eye, self.primary_dir(x, y), true, Some(&mut bounces));
+        Traced::new(color, stop, bounces)
     }
 
     /// Traces a ray from `origin` along `direction` (any non-zero length)
     /// as a secondary ray: no near/far clipping, hits at `t > 0` count.
     /// A zero or non-finite direction returns the background.
     pub fn trace_ray(&self, origin: Vec3, direction: Vec3) -> Traced {
-        let mut path = Vec::new();
-        let (color, end) = match direction.as_dvec3().try_normalize() {
+        let mut bounces = Vec::new();
+        let (color, stop) = match direction.as_dvec3().try_normalize() {
             Some(d) if origin.is_finite() => {
-                self.trace_from(origin.as_dvec3(), d, false, Some(&mut path))
+                self.trace_from(origin.as_dvec3(), d, false, Some(&mut bounces))
             }
-            _ => (self.scene.background, RayEnd::Background),
+            _ => (self.scene.background, RayStop::Background),
         };
-        Traced {
-            color,
-            mirror_path: path,
-            end,
-        }
+        Traced::new(color, stop, bounces)
     }
 
     /// The colour of a primary ray through `(x, y)`, without recording the path.
@@ -308,8 +454,8 @@ impl<'a> Tracer<'a> {
         mut origin: DVec3,
         mut dir: DVec3,
         primary: bool,
-        mut path: Option<&mut Vec<usize>>,
-    ) -> (Vec3, RayEnd) {
+        mut path: Option<&mut Vec<Bounce>>,
+    ) -> (Vec3, RayStop) {
         let scene = self.scene;
         let (mut t_min, mut t_max) = if primary {
             // View depth = t * dot(dir, forward); dot > 0 for every ray inside a fov < 180.
@@ -327,27 +473,30 @@ impl<'a> Tracer<'a> {
         let mut gathered = Vec3::ZERO;
         let mut weight = Vec3::ONE;
         let mut bounces = 0u32;
-        let mut skip_mirror = None;
+        let mut leaving = None;
         loop {
-            let Some((t, what)) = self.nearest(origin, dir, t_min, t_max, skip_mirror) else {
-                return (gathered + weight * scene.background, RayEnd::Background);
+            let Some((t, what)) = self.nearest(origin, dir, t_min, t_max, leaving) else {
+                return (gathered + weight * scene.background, RayStop::Background);
             };
-            match what {
+            let hit = origin + dir * t;
+            // The surface met, the factor on what the continued ray returns,
+            // and the continued direction.
+            let (surface, factor, next) = match what {
                 HitWhat::Object { index, normal } => {
                     let color = scene.objects[index].color;
                     return (
                         gathered + weight * scene.shading.shade(color, normal.as_vec3()),
-                        RayEnd::Object(index),
+                        RayStop::Object(index),
                     );
                 }
                 HitWhat::Mirror { index } => {
+                    let surface = SurfaceId::Mirror(index);
                     let n = self.mirrors[index].normal;
                     let dn = dir.dot(n);
                     if dn > 0.0 {
-                        return (gathered, RayEnd::MirrorBack(index));
+                        return (gathered, RayStop::Back(surface));
                     }
                     let mirror = &scene.mirrors[index];
-                    let hit = origin + dir * t;
                     // A shiny mirror: (1 - mix) * shaded surface now, and
                     // mix * reflectance times what the reflected ray returns.
                     let mut mix = 1.0f32;
@@ -356,32 +505,66 @@ impl<'a> Tracer<'a> {
                         mix = surface.mix;
                         gathered += weight * (1.0 - mix) * scene.shading.shade(base, mirror.normal);
                     }
-                    if bounces >= scene.max_bounces {
-                        return (gathered, RayEnd::BounceLimit(index));
-                    }
-                    bounces += 1;
-                    weight *= mix * mirror.reflectance;
-                    if let Some(p) = path.as_deref_mut() {
-                        p.push(index);
-                    }
-                    origin = hit;
-                    dir = (dir - 2.0 * dn * n).normalize();
-                    t_min = self.epsilon;
-                    t_max = f64::INFINITY;
-                    skip_mirror = Some(index);
+                    (surface, mix * mirror.reflectance, reflect(dir, n))
                 }
+                HitWhat::SphereMirror { index } => {
+                    let surface = SurfaceId::SphereMirror(index);
+                    let sphere = &self.spheres[index];
+                    let outward = (hit - sphere.center) / sphere.radius;
+                    let dn = dir.dot(outward);
+                    // Convex: only rays coming from outside (dn < 0) reflect;
+                    // concave: only rays from inside (dn > 0).
+                    let front = if sphere.concave { dn > 0.0 } else { dn < 0.0 };
+                    if !front {
+                        return (gathered, RayStop::Back(surface));
+                    }
+                    let reflectance = scene.sphere_mirrors[index].reflectance;
+                    (surface, reflectance, reflect(dir, outward))
+                }
+                HitWhat::Water { index } => {
+                    let water = &self.waters[index];
+                    let n = water.polygon.normal;
+                    let (n1, n2, facing) = if dir.dot(n) < 0.0 {
+                        (1.0, water.ior, n)
+                    } else {
+                        (water.ior, 1.0, -n)
+                    };
+                    let Some(refracted) = refract(dir, facing, n1 / n2) else {
+                        return (gathered, RayStop::TotalInternalReflection(index));
+                    };
+                    let transmittance = scene.water[index].transmittance;
+                    (SurfaceId::Water(index), transmittance, refracted)
+                }
+            };
+            if bounces >= scene.max_bounces {
+                return (gathered, RayStop::BounceLimit(surface));
             }
+            bounces += 1;
+            weight *= factor;
+            if let Some(p) = path.as_deref_mut() {
+                p.push(Bounce {
+                    surface,
+                    point: hit.as_vec3(),
+                    direction: next.as_vec3(),
+                });
+            }
+            origin = hit;
+            dir = next;
+            t_min = self.epsilon;
+            t_max = f64::INFINITY;
+            leaving = Some(surface);
         }
     }
 
-    /// The nearest hit with `t_min <= t <= t_max`.
+    /// The nearest hit with `t_min <= t <= t_max`, for a ray leaving the
+    /// surface `leaving` (if any).
     fn nearest(
         &self,
         o: DVec3,
         d: DVec3,
         t_min: f64,
         t_max: f64,
-        skip_mirror: Option<usize>,
+        leaving: Option<SurfaceId>,
     ) -> Option<(f64, HitWhat)> {
         let mut best: Option<(f64, HitWhat)> = None;
         let mut limit = t_max;
@@ -401,12 +584,33 @@ impl<'a> Tracer<'a> {
             }
         }
         for (index, mirror) in self.mirrors.iter().enumerate() {
-            if skip_mirror == Some(index) {
+            if leaving == Some(SurfaceId::Mirror(index)) {
                 continue;
             }
             if let Some(t) = hit_polygon(o, d, mirror, t_min, limit) {
                 limit = t;
                 best = Some((t, HitWhat::Mirror { index }));
+            }
+        }
+        for (index, sphere) in self.spheres.iter().enumerate() {
+            let t = if leaving == Some(SurfaceId::SphereMirror(index)) {
+                // The ray starts on this sphere: the chord's other end.
+                Some(-2.0 * d.dot(o - sphere.center)).filter(|t| (t_min..=limit).contains(t))
+            } else {
+                hit_sphere(o, d, sphere.center, sphere.radius, t_min, limit).map(|(t, _)| t)
+            };
+            if let Some(t) = t {
+                limit = t;
+                best = Some((t, HitWhat::SphereMirror { index }));
+            }
+        }
+        for (index, water) in self.waters.iter().enumerate() {
+            if leaving == Some(SurfaceId::Water(index)) {
+                continue;
+            }
+            if let Some(t) = hit_polygon(o, d, &water.polygon, t_min, limit) {
+                limit = t;
+                best = Some((t, HitWhat::Water { index }));
             }
         }
         best
@@ -461,6 +665,30 @@ impl<'a> Tracer<'a> {
         }
         Image::from_pixels(w, h, pixels).unwrap_or_else(|| Image::new(w, h))
     }
+}
+
+/// The mirror image of direction `d` in a plane of unit normal `n` (either sign).
+fn reflect(d: DVec3, n: DVec3) -> DVec3 {
+    (d - 2.0 * d.dot(n) * n).normalize()
+}
+
+/// Snell's law in vector form, for a unit direction `d` meeting a surface
+/// whose unit normal `f` faces it (`dot(d, f) < 0`), with `eta = n1 / n2`:
+///
+/// ```text
+/// cos_i = -dot(d, f), k = 1 - eta^2 (1 - cos_i^2) = cos_t^2
+/// t = eta d + (eta cos_i - sqrt(k)) f
+/// ```
+///
+/// (the tangential part `eta (d + cos_i f)` has length `eta sin_i = sin_t`,
+/// the normal part is `-cos_t f`). `None` when `k < 0`: total internal reflection.
+fn refract(d: DVec3, f: DVec3, eta: f64) -> Option<DVec3> {
+    let cos_i = -d.dot(f);
+    let k = 1.0 - eta * eta * (1.0 - cos_i * cos_i);
+    if k < 0.0 {
+        return None;
+    }
+    Some((eta * d + (eta * cos_i - k.sqrt()) * f).normalize())
 }
 
 /// Slab test; the smallest of the entry and exit distances in `[t_min, t_max]`,

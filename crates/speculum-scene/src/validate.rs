@@ -12,7 +12,12 @@
 //! - `light` required with `"lambert"`; `direction_to_light` non-zero;
 //!   `ambient` in `[0, 1]`;
 //! - objects: the fields of their kind and no others; sizes, radii and
-//!   scales positive; mesh files that exist and parse;
+//!   scales positive; mesh files that exist and parse; `color` required
+//!   for box, sphere and mesh;
+//! - sphere mirrors: `radius` positive, `reflectance` in `[0, 1]`;
+//! - water: the rectangle rules of mirrors (normal non-zero, `up` not
+//!   parallel to it, `half_size` positive), `ior` finite and positive,
+//!   `transmittance` in `[0, 1]`;
 //! - mirrors: exactly one of the two forms; rectangle normal non-zero, `up`
 //!   not parallel to it, `half_size` positive; polygon planar and convex,
 //!   as the core's `speculum::convex_polygon_plane` checks it (at most
@@ -36,7 +41,7 @@ use crate::format::{
 };
 use crate::glam::{Vec2, Vec3};
 use crate::mesh::{Transform, load_obj};
-use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape};
+use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape, SphereMirror, Water};
 use crate::surface::{Surface, SurfaceBase, Texture};
 
 /// The largest image width or height a scene may ask for (the largest 2D
@@ -146,12 +151,16 @@ impl SceneDesc {
                 return cx.err("light", "is required with \"lambert\" shading");
             }
         };
-        let objects = self
-            .objects
-            .iter()
-            .enumerate()
-            .map(|(i, o)| resolve_object(&cx, &format!("objects[{i}]"), o, base_dir))
-            .collect::<R<Vec<_>>>()?;
+        let mut objects = Vec::new();
+        let mut sphere_mirrors = Vec::new();
+        let mut water = Vec::new();
+        for (i, o) in self.objects.iter().enumerate() {
+            match resolve_object(&cx, &format!("objects[{i}]"), o, base_dir)? {
+                Resolved::Object(object) => objects.push(object),
+                Resolved::SphereMirror(sphere) => sphere_mirrors.push(sphere),
+                Resolved::Water(w) => water.push(w),
+            }
+        }
         let mirrors = self
             .mirrors
             .iter()
@@ -166,6 +175,8 @@ impl SceneDesc {
             shading,
             objects,
             mirrors,
+            sphere_mirrors,
+            water,
         })
     }
 }
@@ -245,25 +256,55 @@ fn resolve_light(cx: &Ctx, l: &LightDesc) -> R<Light> {
     })
 }
 
-fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Object> {
+/// One entry of the file's `objects`, resolved.
+enum Resolved {
+    Object(Object),
+    SphereMirror(SphereMirror),
+    Water(Water),
+}
+
+fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Resolved> {
     let (kind_name, allowed): (&str, &[&str]) = match o.kind {
-        ObjectKind::Box => ("box", &["center", "half_extents"]),
-        ObjectKind::Sphere => ("sphere", &["center", "radius"]),
-        ObjectKind::Mesh => ("mesh", &["path", "transform"]),
+        ObjectKind::Box => ("box", &["color", "center", "half_extents"]),
+        ObjectKind::Sphere => ("sphere", &["color", "center", "radius"]),
+        ObjectKind::Mesh => ("mesh", &["color", "path", "transform"]),
+        ObjectKind::SphereMirror => (
+            "sphere mirror",
+            &["center", "radius", "reflectance", "concave"],
+        ),
+        ObjectKind::Water => (
+            "water surface",
+            &[
+                "center",
+                "normal",
+                "up",
+                "half_size",
+                "ior",
+                "transmittance",
+            ],
+        ),
     };
     let present = [
+        ("color", o.color.is_some()),
         ("center", o.center.is_some()),
         ("half_extents", o.half_extents.is_some()),
         ("radius", o.radius.is_some()),
         ("path", o.path.is_some()),
         ("transform", o.transform.is_some()),
+        ("reflectance", o.reflectance.is_some()),
+        ("concave", o.concave.is_some()),
+        ("normal", o.normal.is_some()),
+        ("up", o.up.is_some()),
+        ("half_size", o.half_size.is_some()),
+        ("ior", o.ior.is_some()),
+        ("transmittance", o.transmittance.is_some()),
     ];
     for (field, is_present) in present {
         if is_present && !allowed.contains(&field) {
             return cx.err(
                 format!("{path}.{field}"),
                 format!(
-                    "is not a field of a {kind_name} (a {kind_name} has kind, color, {})",
+                    "is not a field of a {kind_name} (a {kind_name} has kind, {})",
                     allowed.join(", ")
                 ),
             );
@@ -276,45 +317,100 @@ fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Ob
             format!("a {kind_name} needs the field `{field}`"),
         )
     };
-    let color = cx.color(&format!("{path}.color"), o.color)?;
+    let center = || -> R<Vec3> {
+        cx.finite3(
+            &format!("{path}.center"),
+            o.center.ok_or_else(|| missing("center"))?,
+        )
+    };
+    let radius = || -> R<f32> {
+        let radius_path = format!("{path}.radius");
+        let radius = cx.finite(&radius_path, o.radius.ok_or_else(|| missing("radius"))?)?;
+        if radius <= 0.0 {
+            return cx.err(
+                radius_path,
+                format!("must be positive, got {}", fmt_num(radius)),
+            );
+        }
+        Ok(radius)
+    };
+    let color = || -> R<Vec3> {
+        cx.color(
+            &format!("{path}.color"),
+            o.color.ok_or_else(|| missing("color"))?,
+        )
+    };
     let shape = match o.kind {
         ObjectKind::Box => {
-            let center = cx.finite3(
-                &format!("{path}.center"),
-                o.center.ok_or_else(|| missing("center"))?,
-            )?;
+            let color = color()?;
+            let center = center()?;
             let half = o.half_extents.ok_or_else(|| missing("half_extents"))?;
             let half_extents = cx.positive3(&format!("{path}.half_extents"), half)?;
-            Shape::Box {
-                center,
-                half_extents,
-            }
+            (
+                color,
+                Shape::Box {
+                    center,
+                    half_extents,
+                },
+            )
         }
         ObjectKind::Sphere => {
-            let center = cx.finite3(
-                &format!("{path}.center"),
-                o.center.ok_or_else(|| missing("center"))?,
-            )?;
-            let radius_path = format!("{path}.radius");
-            let radius = cx.finite(&radius_path, o.radius.ok_or_else(|| missing("radius"))?)?;
-            if radius <= 0.0 {
-                return cx.err(
-                    radius_path,
-                    format!("must be positive, got {}", fmt_num(radius)),
-                );
-            }
-            Shape::Sphere { center, radius }
+            let color = color()?;
+            let center = center()?;
+            let radius = radius()?;
+            (color, Shape::Sphere { center, radius })
         }
         ObjectKind::Mesh => {
+            let color = color()?;
             let file = o.path.as_deref().ok_or_else(|| missing("path"))?;
             let transform = resolve_transform(cx, path, o)?;
             let resolved = base_dir.join(file);
             let mesh = load_obj(&resolved, &transform)
                 .map_err(|m| SceneError::invalid(cx.source, format!("{path}.path"), m))?;
-            Shape::Mesh(mesh)
+            (color, Shape::Mesh(mesh))
+        }
+        ObjectKind::SphereMirror => {
+            let center = center()?;
+            let radius = radius()?;
+            let reflectance = cx.color(
+                &format!("{path}.reflectance"),
+                o.reflectance.ok_or_else(|| missing("reflectance"))?,
+            )?;
+            return Ok(Resolved::SphereMirror(SphereMirror {
+                center,
+                radius,
+                reflectance,
+                concave: o.concave.unwrap_or(false),
+            }));
+        }
+        ObjectKind::Water => {
+            let center = center()?;
+            let normal = o.normal.ok_or_else(|| missing("normal"))?;
+            let up = o.up.ok_or_else(|| missing("up"))?;
+            let half_size = o.half_size.ok_or_else(|| missing("half_size"))?;
+            let ior_path = format!("{path}.ior");
+            let ior = cx.finite(&ior_path, o.ior.ok_or_else(|| missing("ior"))?)?;
+            if ior <= 0.0 {
+                return cx.err(ior_path, format!("must be positive, got {}", fmt_num(ior)));
+            }
+            let transmittance = cx.color(
+                &format!("{path}.transmittance"),
+                o.transmittance.ok_or_else(|| missing("transmittance"))?,
+            )?;
+            let (corners, normal) = resolve_rectangle(cx, path, center, normal, up, half_size)?;
+            return Ok(Resolved::Water(Water {
+                center,
+                vertices: corners,
+                normal,
+                ior,
+                transmittance,
+            }));
         }
     };
-    Ok(Object { color, shape })
+    Ok(Resolved::Object(Object {
+        color: shape.0,
+        shape: shape.1,
+    }))
 }
 
 fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
@@ -502,37 +598,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
                 );
             };
             let center = cx.finite3(&format!("{path}.center"), c)?;
-            let normal = cx.nonzero(&format!("{path}.normal"), nrm)?;
-            let up_unit = cx.nonzero(&format!("{path}.up"), up)?;
-            if sin_angle(normal, up_unit) <= PARALLEL_TOLERANCE {
-                return cx.err(
-                    format!("{path}.up"),
-                    format!(
-                        "must not be parallel to the normal, got up {} and normal {}",
-                        fmt_vec(&up),
-                        fmt_vec(&nrm)
-                    ),
-                );
-            }
-            let hpath = format!("{path}.half_size");
-            if !hs.iter().all(|c| c.is_finite()) {
-                return cx.err(
-                    hpath,
-                    format!("must be finite numbers, got {}", fmt_vec(&hs)),
-                );
-            }
-            if !hs.iter().all(|c| *c > 0.0) {
-                return cx.err(hpath, format!("must be positive, got {}", fmt_vec(&hs)));
-            }
-            let Some(corners) = Mirror::rectangle_corners(
-                center,
-                normal,
-                Vec3::from_array(up),
-                Vec2::from_array(hs),
-            ) else {
-                return cx.err(path, "the rectangle's corners are not finite numbers");
-            };
-            check_polygon(cx, path, &corners)?;
+            let (corners, normal) = resolve_rectangle(cx, path, center, nrm, up, hs)?;
             Ok(Mirror {
                 vertices: corners.to_vec(),
                 normal,
@@ -541,4 +607,45 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
             })
         }
     }
+}
+
+/// The rectangle form shared by mirrors and water: its corners (the mirror
+/// rule) and unit normal, or an error naming the field.
+fn resolve_rectangle(
+    cx: &Ctx,
+    path: &str,
+    center: Vec3,
+    nrm: [f32; 3],
+    up: [f32; 3],
+    hs: [f32; 2],
+) -> R<([Vec3; 4], Vec3)> {
+    let normal = cx.nonzero(&format!("{path}.normal"), nrm)?;
+    let up_unit = cx.nonzero(&format!("{path}.up"), up)?;
+    if sin_angle(normal, up_unit) <= PARALLEL_TOLERANCE {
+        return cx.err(
+            format!("{path}.up"),
+            format!(
+                "must not be parallel to the normal, got up {} and normal {}",
+                fmt_vec(&up),
+                fmt_vec(&nrm)
+            ),
+        );
+    }
+    let hpath = format!("{path}.half_size");
+    if !hs.iter().all(|c| c.is_finite()) {
+        return cx.err(
+            hpath,
+            format!("must be finite numbers, got {}", fmt_vec(&hs)),
+        );
+    }
+    if !hs.iter().all(|c| *c > 0.0) {
+        return cx.err(hpath, format!("must be positive, got {}", fmt_vec(&hs)));
+    }
+    let Some(corners) =
+        Mirror::rectangle_corners(center, normal, Vec3::from_array(up), Vec2::from_array(hs))
+    else {
+        return cx.err(path, "the rectangle's corners are not finite numbers");
+    };
+    check_polygon(cx, path, &corners)?;
+    Ok((corners, normal))
 }
