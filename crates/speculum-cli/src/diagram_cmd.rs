@@ -7,7 +7,7 @@ use speculum_preview::{DiagramOptions, Mode, ViewAxis, render_diagram, write_png
 use speculum_scene::PlanOptions;
 
 use crate::error::CliError;
-use crate::load_scene;
+use crate::{check_output, load_scene};
 
 /// Arguments of `speculum diagram`.
 #[derive(Args)]
@@ -51,10 +51,10 @@ pub(crate) fn run(args: &DiagramArgs) -> Result<(), CliError> {
         ..DiagramOptions::default()
     };
     options.validate().map_err(|e| CliError(e.to_string()))?;
+    check_output(&args.output)?;
     let scene = load_scene(args.scene.as_ref())?;
     let plan = scene.plan(&PlanOptions::default())?;
     let pixmap = render_diagram(&scene, &plan, &options).map_err(|e| CliError(e.to_string()))?;
-    write_png(&pixmap, &args.output)
-        .map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
+    write_png(&pixmap, &args.output).map_err(|e| CliError(e.to_string()))?;
     Ok(())
 }

@@ -85,6 +85,28 @@ impl DepthRangeArg {
     }
 }
 
+/// Fails early, before any work, when `path` cannot be an output file: its
+/// folder does not exist, or it is itself a folder.
+pub(crate) fn check_output(path: &std::path::Path) -> Result<(), CliError> {
+    let shown = path.display();
+    if path.is_dir() || path.as_os_str().to_string_lossy().ends_with('/') {
+        return Err(CliError(format!(
+            "cannot write {shown}: it is a folder; give a file name such as {shown}/out.png"
+        )));
+    }
+    let folder = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => std::path::Path::new("."),
+    };
+    if !folder.is_dir() {
+        return Err(CliError(format!(
+            "cannot write {shown}: the folder {} does not exist",
+            folder.display()
+        )));
+    }
+    Ok(())
+}
+
 /// The scene named on the command line, or the demo scene.
 pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene, CliError> {
     match path {
@@ -94,7 +116,20 @@ pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene
 }
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    // Usage errors exit with 1 like every other error (clap's default is 2);
+    // --help and --version print and exit with 0.
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let code = if e.use_stderr() {
+                ExitCode::FAILURE
+            } else {
+                ExitCode::SUCCESS
+            };
+            let _ = e.print();
+            return code;
+        }
+    };
     let result = match &cli.command {
         Command::Render(args) => render_cmd::run(args),
         Command::Plan(args) => plan_cmd::run(args),

@@ -8,7 +8,7 @@ use speculum_wgpu::{
 };
 
 use crate::error::CliError;
-use crate::load_scene;
+use crate::{check_output, load_scene};
 
 /// Arguments of `speculum render`.
 #[derive(Args)]
@@ -89,6 +89,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
             args.msaa
         )));
     }
+    check_output(&args.output)?;
     let scene = load_scene(args.scene.as_ref())?;
     let backend = match args.backend {
         BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string()))?,
@@ -123,7 +124,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
     let out = render_scene(&ctx, &scene, &options).map_err(|e| CliError(e.to_string()))?;
     let image = &out.image;
     speculum_scene::write_rgb8_png(&args.output, image.width(), image.height(), &image.to_rgb())
-        .map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
+        .map_err(|e| CliError(e.to_string()))?;
     if args.profile {
         if out.timings.is_empty() {
             eprintln!("no GPU timings: the adapter has no timestamp queries");

@@ -7,7 +7,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use speculum_scene::{MAX_SAMPLES, RenderOptions, Tracer};
 
 use crate::error::CliError;
-use crate::load_scene;
+use crate::{check_output, load_scene};
 
 /// Arguments of `speculum trace`.
 #[derive(Args)]
@@ -23,6 +23,7 @@ pub(crate) struct TraceArgs {
 }
 
 pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
+    check_output(&args.output)?;
     let scene = load_scene(args.scene.as_ref())?;
     let tracer = Tracer::new(&scene);
     let rows = u64::from(scene.camera.height);
@@ -39,6 +40,6 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     bar.finish_and_clear();
     image
         .write_png(&args.output)
-        .map_err(|e| CliError(format!("cannot write {}: {e}", args.output.display())))?;
+        .map_err(|e| CliError(e.to_string()))?;
     Ok(())
 }

@@ -71,6 +71,29 @@ fn plan_json_has_the_design_contract() {
     );
     assert_eq!(p0["stencil_ref"], 0);
     assert_eq!(p0["weight"], serde_json::json!([1.0, 1.0, 1.0]));
+    // Column-major: the perspective matrix's w row (0, 0, -1, 0) sits at
+    // indices 3, 7, 11, 15 (the last entry of each column).
+    let proj: Vec<f64> = p0["projection"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    assert_eq!(
+        (proj[3], proj[7], proj[11], proj[15]),
+        (0.0, 0.0, -1.0, 0.0)
+    );
+    // The view's translation column (indices 12..15) holds -R eye: for the
+    // corridor's eye (0.6, 0.3, 1.6) its length is |eye|.
+    let view: Vec<f64> = p0["view"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let t = (view[12].powi(2) + view[13].powi(2) + view[14].powi(2)).sqrt();
+    assert!((t - (0.36f64 + 0.09 + 2.56).sqrt()).abs() < 1e-4, "{t}");
+    assert_eq!(view[15], 1.0);
     // The corridor's camera sees the far mirror (index 0) and, 6 bounces
     // deep, alternates between the two facing mirrors: paths [0], [0,1], ...
     // Its eye at z = 1.6 between mirrors at z = -1.8 and z = 1.8 (L = 3.6):
@@ -85,6 +108,15 @@ fn plan_json_has_the_design_contract() {
         assert_eq!(p["parent"], i - 1);
         assert_eq!(p["stencil_ref"], i);
         assert_eq!(p["flips_winding"], i % 2 == 1);
+    }
+    // Each reflection's scissor lies inside its parent's, top-left origin.
+    for w in passes.windows(2) {
+        let (a, b) = (&w[0]["scissor"], &w[1]["scissor"]);
+        let g = |v: &serde_json::Value, k: &str| v[k].as_u64().unwrap();
+        assert!(g(b, "x") >= g(a, "x") && g(b, "y") >= g(a, "y"));
+        assert!(g(b, "x") + g(b, "width") <= g(a, "x") + g(a, "width"));
+        assert!(g(b, "y") + g(b, "height") <= g(a, "y") + g(a, "height"));
+        assert!(g(b, "width") < g(a, "width"));
     }
     let expected_z = [-5.2, 8.8, -12.4, 16.0, -19.6, 23.2];
     for (p, z) in passes.iter().skip(1).zip(expected_z) {
@@ -142,7 +174,8 @@ fn plan_budgets_are_reported() {
     assert_eq!(v["passes"].as_array().unwrap().len(), 3);
     assert!(v["pruned"]["budget"].as_u64().unwrap() >= 1);
     let out = speculum(&["plan", "--max-passes", "0"]);
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("--max-passes"), "{}", stderr(&out));
 }
 
 #[test]
@@ -177,7 +210,96 @@ fn diagram_writes_a_png() {
         "4",
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(std::fs::metadata(&png).unwrap().len() > 0);
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
+    let info = decoder.read_info().unwrap().info().clone();
+    assert_eq!((info.width, info.height), (300, 200));
+}
+
+#[test]
+fn usage_errors_exit_with_one_and_help_with_zero() {
+    for args in [
+        &["render", "-o", "x.png", "--technique", "mirrors"][..],
+        &["trace", "-o", "x.png", "--samples", "0"],
+        &["diagram", "-o", "x.png", "--size", "5"],
+        &["frobnicate"],
+    ] {
+        let out = speculum(args);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {}", stderr(&out));
+        assert!(!stderr(&out).is_empty());
+    }
+    let out = speculum(&["--help"]);
+    assert_eq!(out.status.code(), Some(0));
+    let help = String::from_utf8_lossy(&out.stdout);
+    for cmd in ["render", "trace", "plan", "diagram"] {
+        assert!(help.contains(cmd), "{help}");
+    }
+}
+
+#[test]
+fn output_folders_are_checked_before_any_work() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap().to_string();
+    for cmd in ["trace", "render", "diagram"] {
+        let out = speculum(&[cmd, "-o", &d]);
+        assert_eq!(out.status.code(), Some(1), "{cmd}");
+        assert!(
+            stderr(&out).contains("is a folder"),
+            "{cmd}: {}",
+            stderr(&out)
+        );
+        let missing = format!("{d}/no/such/folder/out.png");
+        let out = speculum(&[cmd, "-o", &missing]);
+        assert_eq!(out.status.code(), Some(1), "{cmd}");
+        assert!(
+            stderr(&out).contains("does not exist"),
+            "{cmd}: {}",
+            stderr(&out)
+        );
+    }
+}
+
+/// `speculum render` end to end, on whatever adapter this machine has (CI:
+/// Mesa's lavapipe); skipped loudly without one unless SPECULUM_REQUIRE_GPU=1.
+#[test]
+fn render_writes_the_demo_and_refuses_bad_options() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("demo.png");
+    let out = speculum(&[
+        "render",
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "160",
+        "--height",
+        "100",
+    ]);
+    if !out.status.success() && stderr(&out).contains("no GPU adapter") {
+        assert!(
+            std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
+            "SPECULUM_REQUIRE_GPU=1 but: {}",
+            stderr(&out)
+        );
+        eprintln!(
+            "SKIPPED render_writes_the_demo_and_refuses_bad_options: {}",
+            stderr(&out)
+        );
+        return;
+    }
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(png_size(&png), (160, 100));
+    for (args, needle) in [
+        (&["--msaa", "3"][..], "--msaa"),
+        (&["--technique", "background"], "background"),
+        (&["--width", "0"], "image size"),
+    ] {
+        let bad = dir.path().join("bad.png");
+        let mut all = vec!["render", "-o", bad.to_str().unwrap()];
+        all.extend_from_slice(args);
+        let out = speculum(&all);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+        assert!(!bad.exists(), "{args:?}: no output file");
+    }
 }
 
 #[test]

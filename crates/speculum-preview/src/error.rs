@@ -28,6 +28,8 @@ pub enum DiagramError {
         /// The rectangle's maximum corner, as given.
         max: Vec2,
     },
+    /// A plot's axis range or tick spacing is empty or not finite.
+    PlotAxis,
     /// The plan names a mirror the scene does not have: it was made for another scene.
     PlanMismatch {
         /// The pass naming the mirror.
@@ -57,6 +59,12 @@ pub enum DiagramError {
 impl fmt::Display for DiagramError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
+            DiagramError::PlotAxis => {
+                write!(
+                    f,
+                    "a plot axis has an empty or non-finite range or tick spacing"
+                )
+            }
             DiagramError::Size { width, height } => write!(
                 f,
                 "diagram size {width}x{height} is out of range: each side must be in {}..={} pixels",

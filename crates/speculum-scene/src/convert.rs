@@ -98,7 +98,7 @@ impl Scene {
     pub fn plan(&self, options: &PlanOptions) -> Result<Plan, PlanError> {
         let camera = self
             .plan_camera(options.depth_range, options.infinite_far)
-            .ok_or(PlanError::InvalidBudget)?;
+            .ok_or(PlanError::InvalidCamera)?;
         let bounces = options.max_bounces.unwrap_or(self.max_bounces) as usize;
         plan::plan(&camera, &self.plan_mirrors(), bounces, &options.budgets)
     }

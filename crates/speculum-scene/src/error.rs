@@ -91,7 +91,9 @@ impl SceneError {
         let line = inner.line();
         let column = inner.column();
         let message = strip_position(&inner.to_string(), line, column);
-        // serde_path_to_error writes the document root as ".".
+        // serde_path_to_error writes the document root as ".", and a field
+        // whose name was never read (the text ended first) as "?".
+        let path = path.trim_end_matches(".?").trim_end_matches('?').to_owned();
         let path = if path == "." { String::new() } else { path };
         let kind = match inner.classify() {
             serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {

@@ -152,6 +152,61 @@ pub fn perspective_infinite(fov_y: f32, aspect: f32, near: f32, depth: DepthRang
     build(fov_y, aspect, near, a, b)
 }
 
+/// The same perspective projection with its far plane moved to infinity:
+/// the depth row's `(A, B)` replaced by its limit for `F -> infinity`, the
+/// near distance recovered from `(A, B)` (see the module table):
+///
+/// ```text
+/// NegOneToOne  n = B / (A - 1)   ->  A = -1, B = -2n
+/// ZeroToOne    n = B / A         ->  A = -1, B = -n
+/// ReverseZ     n = B / (A + 1)   ->  A =  0, B =  n
+/// ```
+///
+/// Reflection passes use it: only primary rays stop at the far plane, and
+/// what a mirror shows can lie farther from its virtual eye than `far`.
+/// An already infinite projection comes back unchanged. `None` unless
+/// `projection` has the form of the module table (w row `(0, 0, -1, 0)`,
+/// depth row `(0, 0, A, B)`) with a positive near distance.
+///
+/// ```
+/// use speculum::{infinite_far, perspective, perspective_infinite, DepthRange};
+/// for depth in [DepthRange::NegOneToOne, DepthRange::ZeroToOne, DepthRange::ReverseZ] {
+///     let finite = perspective(1.0, 1.5, 0.25, 40.0, depth).unwrap();
+///     let expected = perspective_infinite(1.0, 1.5, 0.25, depth).unwrap();
+///     assert!(infinite_far(finite, depth).unwrap().abs_diff_eq(expected, 1e-5));
+///     assert!(infinite_far(expected, depth).unwrap().abs_diff_eq(expected, 1e-6));
+/// }
+/// ```
+pub fn infinite_far(projection: Mat4, depth: DepthRange) -> Option<Mat4> {
+    let p = projection;
+    let w_row = Vec4::new(p.x_axis.w, p.y_axis.w, p.z_axis.w, p.w_axis.w);
+    if !p.is_finite()
+        || w_row != Vec4::new(0.0, 0.0, -1.0, 0.0)
+        || p.x_axis.z != 0.0
+        || p.y_axis.z != 0.0
+    {
+        return None;
+    }
+    let (a, b) = (p.z_axis.z, p.w_axis.z);
+    let near = match depth {
+        DepthRange::NegOneToOne => b / (a - 1.0),
+        DepthRange::ZeroToOne => b / a,
+        DepthRange::ReverseZ => b / (a + 1.0),
+    };
+    if !(near.is_finite() && near > 0.0) {
+        return None;
+    }
+    let (a, b) = match depth {
+        DepthRange::NegOneToOne => (-1.0, -2.0 * near),
+        DepthRange::ZeroToOne => (-1.0, -near),
+        DepthRange::ReverseZ => (0.0, near),
+    };
+    let mut out = p;
+    out.z_axis.z = a;
+    out.w_axis.z = b;
+    Some(out)
+}
+
 fn build(fov_y: f32, aspect: f32, near: f32, a: f32, b: f32) -> Option<Mat4> {
     let valid = fov_y.is_finite()
         && fov_y > 0.0

@@ -110,7 +110,7 @@ pub use clip_planes::{
     portal_clip_planes,
 };
 
-pub use camera::{DepthRange, look_at, perspective, perspective_infinite};
+pub use camera::{DepthRange, infinite_far, look_at, perspective, perspective_infinite};
 pub use magnify::magnified_reflected_view;
 pub use oblique::{
     ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane,

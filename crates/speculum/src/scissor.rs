@@ -22,9 +22,10 @@ use crate::math::{ceil, floor};
 /// `w` below which a clip-space point counts as at the eye.
 const W_MIN: f32 = 1e-6;
 
-/// Most vertices of a polygon after clipping: the input's plus one per clip
-/// plane (five here, and one more for the planner's parent plane).
-pub const MAX_CLIPPED_VERTICES: usize = MAX_POLYGON_VERTICES + 6;
+/// Most vertices of a convex polygon after clipping: the input's (one more
+/// for the planner's clipped mirrors) plus one per clip plane (five, and
+/// one more for the planner's parent plane).
+pub const MAX_CLIPPED_VERTICES: usize = MAX_POLYGON_VERTICES + 7;
 
 /// A pixel rectangle, top-left origin, `x` right and `y` down.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
@@ -70,11 +71,13 @@ impl ScreenPolygon {
     }
 }
 
-/// The part of the world-space polygon `points` that is on screen, in pixel
-/// coordinates: clipped in homogeneous space against the four side planes of
-/// the view volume (and `w > 0`), then divided and mapped to pixels (see the
-/// module docs). `None` when nothing is left, the polygon has more than
-/// [`MAX_POLYGON_VERTICES`] vertices, or anything is non-finite.
+/// The part of the world-space convex polygon `points` that is on screen,
+/// in pixel coordinates: clipped in homogeneous space against the four side
+/// planes of the view volume (and `w > 0`), then divided and mapped to
+/// pixels (see the module docs). `None` when nothing is left, the polygon
+/// has more than [`MAX_POLYGON_VERTICES`] vertices, anything is
+/// non-finite, or (for a non-convex input, which this does not accept)
+/// the clipped outline outgrows [`MAX_CLIPPED_VERTICES`].
 ///
 /// ```
 /// use speculum::{screen_polygon, look_at, perspective, DepthRange, glam::{UVec2, Vec3}};
@@ -129,14 +132,14 @@ pub(crate) fn screen_polygon_clipped(
         if !cp.is_finite() {
             return None;
         }
-        len = clip_against(&a[..len], &mut b, |c| cp.dot(c));
+        len = clip_against(&a[..len], &mut b, |c| cp.dot(c))?;
         if len < 3 {
             return None;
         }
         core::mem::swap(&mut a, &mut b);
     }
     for (plane, offset) in planes {
-        len = clip_against(&a[..len], &mut b, |c| plane.dot(c) - offset);
+        len = clip_against(&a[..len], &mut b, |c| plane.dot(c) - offset)?;
         if len < 3 {
             return None;
         }
@@ -161,30 +164,38 @@ pub(crate) fn screen_polygon_clipped(
 }
 
 /// One Sutherland-Hodgman step: the part of `input` where `dist >= 0`.
+/// A convex polygon gains at most one vertex per step; a non-convex one
+/// can gain more, and if that overflows the capacity the result is `None`
+/// rather than a polygon with vertices silently missing.
 fn clip_against(
     input: &[Vec4],
     out: &mut [Vec4; MAX_CLIPPED_VERTICES],
     dist: impl Fn(Vec4) -> f32,
-) -> usize {
+) -> Option<usize> {
     let mut len = 0;
     let mut push = |p: Vec4, len: &mut usize| {
         if *len < MAX_CLIPPED_VERTICES {
             out[*len] = p;
             *len += 1;
+            true
+        } else {
+            false
         }
     };
     for (i, &cur) in input.iter().enumerate() {
         let next = input[(i + 1) % input.len()];
         let (dc, dn) = (dist(cur), dist(next));
-        if dc >= 0.0 {
-            push(cur, &mut len);
+        if dc >= 0.0 && !push(cur, &mut len) {
+            return None;
         }
         if (dc >= 0.0) != (dn >= 0.0) {
             let t = dc / (dc - dn);
-            push(cur + (next - cur) * t, &mut len);
+            if !push(cur + (next - cur) * t, &mut len) {
+                return None;
+            }
         }
     }
-    len
+    Some(len)
 }
 
 /// The smallest pixel rectangle (top-left origin) that contains every pixel

@@ -94,7 +94,11 @@ fn check_tree(p: &Plan, reflectances: &[f32]) {
         assert_eq!(pass.stencil_ref as usize, pass.depth());
         assert_eq!(pass.flips_winding, pass.depth() % 2 == 1);
         let w: f32 = pass.mirror_path.iter().map(|&m| reflectances[m]).product();
-        assert!(close(pass.weight.x, w, 1e-5));
+        assert!(
+            close(pass.weight.x, w, 1e-5)
+                && close(pass.weight.y, w, 1e-5)
+                && close(pass.weight.z, w, 1e-5)
+        );
         for &c in &pass.children {
             let child = &passes[c];
             assert_eq!(child.parent, Some(pass.id));
@@ -332,7 +336,8 @@ fn thousand_mirrors_thousand_bounces() {
     assert!(p.passes().len() <= b.max_passes);
     assert!(p.passes().len() > 100, "{}", p.passes().len());
     assert!(p.stencil_bits() <= 8);
-    assert!(p.pruned().total() > 0);
+    assert!(p.pruned().budget > 0, "{:?}", p.pruned());
+    assert_eq!(p.max_depth(), 1);
     check_tree(&p, &[0.95; 1000]);
     // Depth, not breadth: the corridor at 1000 bounces with perfect mirrors
     // fills the budget with two chains, 255 reflection passes, so its depth
@@ -395,7 +400,13 @@ proptest! {
     fn no_panic_any_bits(view in any_mat4(), proj in any_mat4(), size in (any::<u32>(), any::<u32>()),
                          mirrors in proptest::collection::vec(proptest::collection::vec(any_vec3(), 3..5), 0..4),
                          n in 0usize..5, w in any_f32(), max_passes in 0usize..50) {
-        let Some(cam) = Camera::new(view, proj, UVec2::new(size.0 % 4096, size.1 % 4096), DepthRange::ZeroToOne) else { return Ok(()) };
+        // Arbitrary bits rarely make a perspective projection, which Camera
+        // requires; fall back to a real one so the planner still runs on the
+        // arbitrary view and mirrors.
+        let viewport = UVec2::new(size.0 % 4096, size.1 % 4096);
+        let fallback = perspective(1.0, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+        let Some(cam) = Camera::new(view, proj, viewport, DepthRange::ZeroToOne)
+            .or_else(|| Camera::new(view, fallback, viewport, DepthRange::ZeroToOne)) else { return Ok(()) };
         let mirrors: Vec<Mirror> = mirrors.into_iter().filter_map(|v| Mirror::new(v, Vec3::ONE).ok()).collect();
         let b = Budgets { max_passes, min_pixels: 0, min_weight: w, stencil_bits: 8 };
         if let Ok(p) = plan(&cam, &mirrors, n, &b) {
@@ -404,6 +415,77 @@ proptest! {
             }
             let _: &Pass = p.deepest_pass_at(Vec2::new(1.0, 1.0));
         }
-        let _ = Mat4::IDENTITY;
     }
+}
+
+/// Reflection passes do not stop at the camera's far plane: only primary
+/// rays do (scene-format.md). Camera at (0, 1, 0) looking down -z with
+/// far = 3; mirror A at z = -2 facing +z. Pass [A] has its virtual eye at
+/// z = -4 and shows world points in front of A, such as (0, 1, 1): 5 units
+/// from the virtual eye, beyond `far`, yet inside the pass's depth range.
+/// Also a mirror that faces the eye from behind the camera is off screen
+/// (`outside_parent`), and a camera without a perspective projection is
+/// refused.
+#[test]
+fn reflection_passes_see_beyond_the_far_plane() {
+    for depth in [
+        DepthRange::NegOneToOne,
+        DepthRange::ZeroToOne,
+        DepthRange::ReverseZ,
+    ] {
+        let view = look_at(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), Vec3::Y).unwrap();
+        let proj = perspective(1.2, 1.0, 0.05, 3.0, depth).unwrap();
+        let cam = Camera::new(view, proj, UVec2::new(64, 64), depth).unwrap();
+        let a = rect(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, Vec3::Y, 2.0, 2.0, 0.9);
+        let p = plan(&cam, &[a], 1, &Budgets::default()).unwrap();
+        let pass = &p.passes()[1];
+        assert!(close(pass.eye.z, -4.0, 1e-5));
+        let c = pass.projection * pass.view * Vec3::new(0.0, 1.0, 1.0).extend(1.0);
+        let z = c.z / c.w;
+        let (lo, hi) = match depth {
+            DepthRange::NegOneToOne => (-1.0, 1.0),
+            _ => (0.0, 1.0),
+        };
+        assert!(
+            c.w > 0.0 && z > lo && z < hi,
+            "{depth:?}: depth {z} outside [{lo}, {hi}]"
+        );
+        // The same point seen directly is beyond the camera's far plane.
+        let direct = proj * view * Vec3::new(0.0, 1.0, -3.5).extend(1.0);
+        let far_side = match depth {
+            DepthRange::ReverseZ => direct.z / direct.w < 0.0,
+            _ => direct.z / direct.w > 1.0,
+        };
+        assert!(far_side, "{depth:?}");
+    }
+    let view = look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y).unwrap();
+    assert!(
+        Camera::new(
+            view,
+            Mat4::IDENTITY,
+            UVec2::new(8, 8),
+            DepthRange::ZeroToOne
+        )
+        .is_none()
+    );
+}
+
+/// Reflectances outside [0, 1] (or NaN) are refused: the planner's claim
+/// that value never grows down a path rests on them.
+#[test]
+fn mirror_reflectance_is_checked() {
+    use speculum::plan::MirrorError;
+    let v = vec![Vec3::ZERO, Vec3::X, Vec3::new(1.0, 1.0, 0.0), Vec3::Y];
+    assert!(Mirror::new(v.clone(), Vec3::new(1.0, 0.0, 0.5)).is_ok());
+    for bad in [
+        Vec3::new(1.5, 0.5, 0.5),
+        Vec3::new(-0.1, 0.5, 0.5),
+        Vec3::new(f32::NAN, 0.5, 0.5),
+    ] {
+        assert_eq!(Mirror::new(v.clone(), bad), Err(MirrorError::Reflectance));
+    }
+    assert!(matches!(
+        Mirror::new(v[..2].to_vec(), Vec3::ONE),
+        Err(MirrorError::Polygon(_))
+    ));
 }

@@ -73,8 +73,7 @@ pub fn plan(
     let full = PortalFrustum::from_view_projection(view_proj, camera.depth_range, true);
     let sides = PortalFrustum::from_view_projection(view_proj, camera.depth_range, false);
     let (Some(full), Some(sides)) = (full, sides) else {
-        // A projection with no view volume: only the camera pass, drawing nothing.
-        return Err(PlanError::InvalidBudget);
+        return Err(PlanError::InvalidCamera);
     };
     let root = Node {
         pass: Pass {
@@ -211,10 +210,15 @@ fn child(
         return Err(Reason::TooSmall);
     }
     let scissor = rect_of_points(&region, camera.viewport).ok_or(Reason::OutsideParent)?;
+    // The pass's camera. With the mirror facing the eye and on screen, the
+    // oblique projection and the portal exist unless the virtual eye is
+    // numerically in the mirror's plane: seen edge-on, counted as facing away.
     let view = p.view * reflection_matrix(plane);
     let eye = reflect_point(plane, p.eye);
     let projection = mirror_clip_plane(view, plane)
-        .and_then(|c| oblique_near_plane(camera.projection, c, camera.depth_range).ok())
+        .and_then(|c| {
+            oblique_near_plane(camera.reflection_projection(), c, camera.depth_range).ok()
+        })
         .ok_or(Reason::BackFacing)?;
     let portal = PortalFrustum::new(eye, mirror.vertices()).ok_or(Reason::BackFacing)?;
     let frustum = portal.intersect(&parent.inherit.reflected(plane));

@@ -9,7 +9,8 @@
 //! ```text
 //! path [a, b]       seen in mirror a, then in mirror b as it appears in a
 //! view              V R_a R_b                   virtual eye  R_b (R_a e)
-//! projection        P with its near plane on b (oblique, per DepthRange)
+//! projection        P with its far plane at infinity and its near plane on b
+//!                   (oblique, per DepthRange): only primary rays stop at `far`
 //! winding           flipped when the depth (path length) is odd
 //! region            b's polygon, clipped to a's front side, projected with P V R_a
 //!                   (clipped in homogeneous space), intersected with a's region
@@ -21,8 +22,9 @@
 //! A candidate child is pruned, and counted under the first reason that
 //! applies, when
 //!
-//! 1. `back_facing`: its mirror does not face the parent's virtual eye (or is
-//!    seen edge-on, so no oblique projection exists);
+//! 1. `back_facing`: its mirror does not face the parent's virtual eye (or,
+//!    checked last, is so nearly edge-on that no oblique projection
+//!    exists);
 //! 2. `too_dim`: the largest channel of its weight is below
 //!    [`Budgets::min_weight`];
 //! 3. `outside_parent`: its region is empty;
@@ -39,8 +41,9 @@
 //! The defaults prune nothing that changes a pixel of an 8-bit image: a
 //! pass dimmer than half a level (0.5 / 255) rounds to the black the
 //! renderer draws in its place, a pass that covers no pixel centre colours
-//! no pixel. Only the pass budget (255, which also keeps the depth within 8
-//! stencil bits) can drop visible passes, and the plan says how many.
+//! no pixel. Only the pass budget (256 passes, the camera's included, so at
+//! most 255 reflections deep, which fits 8 stencil bits) can drop visible
+//! passes, and the plan says how many.
 //!
 //! Planning is best-first: the cost grows with the passes emitted (each
 //! one generates at most `k - 1` candidates), not with the `k (k-1)^(n-1)`
@@ -75,7 +78,9 @@ use core::fmt;
 
 use glam::{Mat4, UVec2, Vec2, Vec3};
 
-use crate::{DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane};
+use crate::{
+    DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane, infinite_far,
+};
 
 pub use build::plan;
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
@@ -92,11 +97,14 @@ pub struct Camera {
     /// The depth convention of `projection` and of the passes' projections.
     pub depth_range: DepthRange,
     eye: Vec3,
+    reflection_projection: Mat4,
 }
 
 impl Camera {
     /// A camera; `None` when `view` is singular or non-finite, `projection`
-    /// is non-finite, or the viewport is empty.
+    /// is not a perspective projection of the form
+    /// [`perspective`](crate::perspective) makes (finite or infinite far),
+    /// or the viewport is empty.
     pub fn new(
         view: Mat4,
         projection: Mat4,
@@ -104,14 +112,10 @@ impl Camera {
         depth_range: DepthRange,
     ) -> Option<Camera> {
         let det = view.determinant();
-        if !(det.is_finite()
-            && det != 0.0
-            && projection.is_finite()
-            && viewport.x > 0
-            && viewport.y > 0)
-        {
+        if !(det.is_finite() && det != 0.0 && viewport.x > 0 && viewport.y > 0) {
             return None;
         }
+        let reflection_projection = infinite_far(projection, depth_range)?;
         let eye = view.inverse().transform_point3(Vec3::ZERO);
         eye.is_finite().then_some(Camera {
             view,
@@ -119,12 +123,23 @@ impl Camera {
             viewport,
             depth_range,
             eye,
+            reflection_projection,
         })
     }
 
     /// The eye position in world space.
     pub fn eye(&self) -> Vec3 {
         self.eye
+    }
+
+    /// The projection reflection passes start from: `projection` with its
+    /// far plane at infinity ([`infinite_far`]), since
+    /// only primary rays stop at the far plane. Each pass's oblique
+    /// projection is this one with its near plane on the pass's mirror; a
+    /// renderer that clips with hardware clip distances instead draws
+    /// reflection passes with this matrix.
+    pub fn reflection_projection(&self) -> Mat4 {
+        self.reflection_projection
     }
 }
 
@@ -140,13 +155,21 @@ pub struct Mirror {
 impl Mirror {
     /// A mirror from its vertices (checked by
     /// [`convex_polygon_plane`]) and its
-    /// reflectance per channel.
+    /// reflectance per channel, each in `[0, 1]`.
     ///
     /// # Errors
     ///
-    /// The polygon's [`PolygonError`].
-    pub fn new(vertices: Vec<Vec3>, reflectance: Vec3) -> Result<Mirror, PolygonError> {
-        let plane = convex_polygon_plane(&vertices)?;
+    /// [`MirrorError::Polygon`] with the polygon's [`PolygonError`], or
+    /// [`MirrorError::Reflectance`] for a channel outside `[0, 1]` (or NaN).
+    pub fn new(vertices: Vec<Vec3>, reflectance: Vec3) -> Result<Mirror, MirrorError> {
+        let plane = convex_polygon_plane(&vertices).map_err(MirrorError::Polygon)?;
+        if !reflectance
+            .to_array()
+            .iter()
+            .all(|c| (0.0..=1.0).contains(c))
+        {
+            return Err(MirrorError::Reflectance);
+        }
         Ok(Mirror {
             vertices,
             plane,
@@ -169,6 +192,26 @@ impl Mirror {
         self.reflectance
     }
 }
+
+/// Why a [`Mirror`] could not be made.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MirrorError {
+    /// The vertices are not a convex planar polygon.
+    Polygon(PolygonError),
+    /// A reflectance channel is outside `[0, 1]` or NaN.
+    Reflectance,
+}
+
+impl fmt::Display for MirrorError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MirrorError::Polygon(e) => e.fmt(f),
+            MirrorError::Reflectance => f.write_str("a reflectance must lie in [0, 1]"),
+        }
+    }
+}
+
+impl core::error::Error for MirrorError {}
 
 /// Limits on the plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -329,6 +372,9 @@ pub enum PlanError {
     },
     /// A budget is out of range (`max_passes` 0, or `min_weight` not finite).
     InvalidBudget,
+    /// The camera has no view volume (its view-projection matrix has no
+    /// finite frustum planes).
+    InvalidCamera,
 }
 
 impl fmt::Display for PlanError {
@@ -342,6 +388,7 @@ impl fmt::Display for PlanError {
             PlanError::InvalidBudget => {
                 write!(f, "max_passes must be at least 1 and min_weight finite")
             }
+            PlanError::InvalidCamera => write!(f, "the camera has no view volume"),
         }
     }
 }

@@ -143,7 +143,9 @@ pub fn pixel_centers_covered(poly: &[Vec2], limit: u64) -> u64 {
             let c0 = ceil(x0 - 0.5);
             let c1 = floor(x1 - 0.5);
             if c1 >= c0 {
-                count += (c1 - c0) as u64 + 1;
+                // Saturating: a polygon far beyond any viewport can span more
+                // centres than a u64 counts.
+                count = count.saturating_add(((c1 - c0) as u64).saturating_add(1));
                 if count >= limit {
                     return count;
                 }
