@@ -6,6 +6,9 @@
 //! technique      stencil vs texture vs background on floor-mirror (all three apply)
 //! cull_scissor   per-pass culling and scissor on vs off (corridor, 6 bounces)
 //! gpu_vs_tracer  the stencil renderer vs the CPU reference tracer, same scene and size
+//! sphere_mirror  sphere-mirror (objects in front of a convex sphere mirror, drawn again
+//!                refined through the virtual-vertex shader) at the default max_edge
+//!                and at 1.0, vs the same scene without the sphere mirror
 //! stencil_first  the default stencil order vs stencil-first vs clip-planes (mirror-room and
 //!                three-mirrors; the images are asserted equal away from edges first)
 //! ```
@@ -20,7 +23,10 @@ use std::time::Duration;
 use criterion::{Criterion, criterion_group, criterion_main};
 use speculum_scene::trace::RenderOptions as TraceOptions;
 use speculum_scene::{Scene, Tracer};
-use speculum_wgpu::{GpuContext, RenderOptions, Renderer, Technique, render_scene_with};
+use speculum_wgpu::{
+    CurvedOptions, GpuContext, RenderOptions, Renderer, Technique, render_scene_curved,
+    render_scene_with,
+};
 
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 240;
@@ -59,6 +65,29 @@ fn bench(c: &mut Criterion) {
         ] {
             g.bench_function(label, |b| {
                 b.iter(|| frame(&mut renderer, s, &RenderOptions::default()))
+            });
+        }
+        g.finish();
+
+        let ball = scene("sphere-mirror");
+        let mut no_ball = ball.clone();
+        no_ball.sphere_mirrors.clear();
+        let mut g = c.benchmark_group("sphere_mirror");
+        for (label, s, max_edge) in [
+            (
+                "with sphere mirror, default max_edge",
+                &ball,
+                CurvedOptions::default().max_edge,
+            ),
+            ("with sphere mirror, max_edge 1.0", &ball, 1.0),
+            ("without sphere mirror", &no_ball, 1.0),
+        ] {
+            let curved = CurvedOptions { max_edge };
+            g.bench_function(label, |b| {
+                b.iter(|| {
+                    render_scene_curved(&mut renderer, s, &RenderOptions::default(), &curved)
+                        .expect("frame renders")
+                })
             });
         }
         g.finish();

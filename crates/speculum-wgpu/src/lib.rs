@@ -33,6 +33,7 @@
 //! | [`texture`] | the projected-texture technique |
 //! | `background` | the background-fill technique (one level, mirrors apart on screen) |
 //! | `clip_planes` | the clip-plane technique: no stencil, hardware clip distances, deepest passes first |
+//! | [`curved`] | convex sphere mirrors and water in the stencil technique: virtual vertices in the vertex shader, [`CurvedOptions`], [`curved::subdivide`] |
 //! | [`profiler`] | [`GpuProfiler`]: per-pass GPU times from timestamp queries |
 //! | [`testing`] | GPU tests that skip loudly, or fail under `SPECULUM_REQUIRE_GPU=1` |
 //!
@@ -96,6 +97,15 @@
 //!   filled with the background, the child drawn, depth reset, the mirror
 //!   modulating it, the parent's scene.
 //!
+//! Sphere mirrors and water surfaces (the scene's `sphere_mirrors` and
+//! `water`) are drawn by the stencil technique only ([`curved`]): the
+//! surface marked in the stencil, then the scene's objects, refined, with
+//! every vertex moved to its virtual vertex in the vertex shader (an f32
+//! port of the core's solvers), the result modulated by the reflectance or
+//! transmittance. Scenes this cannot draw exactly (a concave sphere mirror,
+//! one together with planar mirrors or with another sphere mirror or water,
+//! other techniques, no `CLIP_DISTANCES`) are refused with a [`GpuError`].
+//!
 //! In every technique a mirror without a child pass (past `max_bounces`,
 //! pruned, or seen from behind) is drawn opaque black, and a pass does not
 //! draw its own mirror (it lies on the pass's near plane).
@@ -114,6 +124,7 @@
 mod background;
 mod clip_planes;
 pub mod context;
+pub mod curved;
 pub mod depth_order;
 pub mod error;
 pub mod geometry;
@@ -133,6 +144,7 @@ pub mod texture;
 pub mod uniforms;
 
 pub use context::{Backend, Capabilities, ContextOptions, GpuContext};
+pub use curved::CurvedOptions;
 pub use depth_order::DepthOrder;
 pub use error::{GpuError, INSTALL_HINT};
 pub use geometry::{FULLSCREEN_TRIANGLE, Mesh, SphereTessellation, Vertex};
@@ -143,7 +155,8 @@ pub use pipeline::{
 pub use profiler::{GpuProfiler, PassTiming};
 pub use recorder::{PixelRect, Recorder};
 pub use render::{
-    ClipMethod, RenderOptions, RenderOutput, Technique, render_scene, render_scene_with,
+    ClipMethod, RenderOptions, RenderOutput, Technique, render_scene, render_scene_curved,
+    render_scene_with,
 };
 pub use renderer::{CameraMatrices, FrameSettings, LoadMode, Renderer};
 pub use scene_adapter::{Bounds, SceneDrawables};

@@ -32,6 +32,7 @@ use crate::target::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT};
 use crate::uniforms::{ObjectUniforms, PassUniforms};
 
 const SCENE_WGSL: &str = include_str!("shaders/scene.wgsl");
+const CURVED_WGSL: &str = include_str!("shaders/curved.wgsl");
 
 /// Which shader a pipeline runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -53,6 +54,27 @@ pub enum ShaderKind {
     /// mirror's normal), `back_color` behind. The texture is group 2,
     /// binding 2 ([`Layouts::surface`]).
     Surface,
+    /// Objects seen in a convex sphere mirror: each vertex moved to its
+    /// virtual vertex (`curved.wgsl`), shaded as [`ShaderKind::Scene`].
+    /// Needs the clip-distance shader variant.
+    SphereReflected,
+    /// Objects seen through a water surface: the part beyond it, each
+    /// vertex moved to its refraction virtual vertex. Needs the
+    /// clip-distance shader variant.
+    WaterRefracted,
+    /// A water rectangle's mask: discards pixels whose eye ray is totally
+    /// internally reflected. Needs the clip-distance shader variant.
+    WaterMask,
+}
+
+impl ShaderKind {
+    /// Whether the kind exists only in the clip-distance shader variant.
+    pub fn needs_clip_distances(self) -> bool {
+        matches!(
+            self,
+            ShaderKind::SphereReflected | ShaderKind::WaterRefracted | ShaderKind::WaterMask
+        )
+    }
 }
 
 /// Which faces are discarded.
@@ -328,7 +350,8 @@ impl Layouts {
     }
 }
 
-/// The WGSL source, with or without hardware clip distances.
+/// The WGSL source, with or without hardware clip distances (the curved
+/// draws' entry points, `curved.wgsl`, only with them).
 pub fn scene_shader_source(clip_distances: bool) -> String {
     let (enable, member, write) = if clip_distances {
         (
@@ -340,10 +363,14 @@ pub fn scene_shader_source(clip_distances: bool) -> String {
     } else {
         ("", "", "")
     };
-    SCENE_WGSL
+    let mut source = SCENE_WGSL
         .replace("//!CLIP_ENABLE", enable)
         .replace("//!CLIP_MEMBER", member)
-        .replace("//!CLIP_WRITE", write)
+        .replace("//!CLIP_WRITE", write);
+    if clip_distances {
+        source.push_str(CURVED_WGSL);
+    }
+    source
 }
 
 /// Pipelines by key, built on first use.
@@ -419,7 +446,8 @@ impl PipelineCache {
         if key.samples == 4 && !self.ctx.capabilities().msaa4 {
             return Err(GpuError::UnsupportedMsaa { samples: 4 });
         }
-        let clip = key.state.clip_distance && !matches!(key.shader, ShaderKind::DepthReset(_));
+        let clip = (key.state.clip_distance && !matches!(key.shader, ShaderKind::DepthReset(_)))
+            || key.shader.needs_clip_distances();
         let module = match (clip, &self.clipped) {
             (false, _) => &self.plain,
             (true, Some(m)) => m,
@@ -436,6 +464,9 @@ impl PipelineCache {
             ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
             ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
             ShaderKind::Surface => ("vs_surface", "fs_surface"),
+            ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),
+            ShaderKind::WaterRefracted => ("vs_water_refracted", "fs_scene"),
+            ShaderKind::WaterMask => ("vs_surface", "fs_water_mask"),
         };
         let layout = match key.shader {
             ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
@@ -570,6 +601,13 @@ mod tests {
             ] {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),
+                    "{entry}"
+                );
+            }
+            for entry in ["vs_sphere_reflected", "vs_water_refracted", "fs_water_mask"] {
+                assert_eq!(
+                    module.entry_points.iter().any(|e| e.name == entry),
+                    clip,
                     "{entry}"
                 );
             }

@@ -114,6 +114,41 @@ impl Recorder<'_> {
         self.draw_drawable(index, ShaderKind::Scene, state)
     }
 
+    /// Draws object `index` with `shader` (one that takes the object
+    /// vertex layout: [`ShaderKind::Scene`], [`ShaderKind::SphereReflected`],
+    /// [`ShaderKind::WaterRefracted`]).
+    pub fn draw_object_as(
+        &mut self,
+        index: usize,
+        shader: ShaderKind,
+        state: &DrawState,
+    ) -> Result<(), GpuError> {
+        if index >= self.scene.object_count() {
+            return Err(GpuError::InvalidInput {
+                what: format!("object {index}"),
+                reason: format!("the scene has {} objects", self.scene.object_count()),
+            });
+        }
+        self.draw_drawable(index, shader, state)
+    }
+
+    /// Draws mirror drawable `index` with `shader` (one that needs no
+    /// group 2: [`ShaderKind::Mirror`], [`ShaderKind::WaterMask`]).
+    pub fn draw_mirror_as(
+        &mut self,
+        index: usize,
+        shader: ShaderKind,
+        state: &DrawState,
+    ) -> Result<(), GpuError> {
+        if index >= self.scene.mirror_count() {
+            return Err(GpuError::InvalidInput {
+                what: format!("mirror {index}"),
+                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
+            });
+        }
+        self.draw_drawable(self.scene.object_count() + index, shader, state)
+    }
+
     /// Draws mirror polygon `index` with the Mirror shader (front: its
     /// colour, back: black).
     pub fn draw_mirror(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {

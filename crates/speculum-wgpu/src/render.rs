@@ -21,6 +21,7 @@ use speculum::plan::Plan;
 use speculum_scene::{PlanOptions, Scene};
 
 use crate::context::GpuContext;
+use crate::curved::CurvedOptions;
 use crate::depth_order::DepthOrder;
 use crate::error::GpuError;
 use crate::profiler::PassTiming;
@@ -177,7 +178,28 @@ pub fn render_scene_with(
     scene: &Scene,
     options: &RenderOptions,
 ) -> Result<RenderOutput, GpuError> {
+    render_scene_curved(renderer, scene, options, &CurvedOptions::default())
+}
+
+/// [`render_scene_with`] with the tessellation of geometry seen in a sphere
+/// mirror or through water set by `curved` (see [`crate::curved`]).
+///
+/// # Errors
+///
+/// Those of [`render_scene`], and for a scene with a sphere mirror or a
+/// water surface: [`GpuError::TechniqueNotApplicable`] for a technique
+/// other than the stencil technique, a concave sphere mirror, or one
+/// together with planar mirrors or another sphere mirror or water surface;
+/// [`GpuError::MissingFeature`] without `CLIP_DISTANCES`;
+/// [`GpuError::InvalidInput`] for a `max_edge` that is not positive.
+pub fn render_scene_curved(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    options: &RenderOptions,
+    curved: &CurvedOptions,
+) -> Result<RenderOutput, GpuError> {
     let ctx = renderer.context().clone();
+    let curved_surface = crate::curved::check(&ctx, scene, options.technique)?;
     if options.msaa != 1 && options.msaa != 4 {
         return Err(GpuError::UnsupportedMsaa {
             samples: options.msaa,
@@ -216,6 +238,10 @@ pub fn render_scene_with(
     let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
     let drawables = SceneDrawables::new(&scene, &eyes, height)?;
     let camera_projection = plan.camera().projection;
+    // Reflection passes clipped by clip distances start from the camera's
+    // projection with its far plane at infinity: only primary rays stop at
+    // `far` (the plan's oblique projections are built from the same matrix).
+    let reflection_projection = plan.camera().reflection_projection();
     let clip_sets = if options.technique == Technique::ClipPlanes {
         if !ctx.capabilities().clip_distances {
             return Err(GpuError::MissingFeature {
@@ -240,7 +266,7 @@ pub fn render_scene_with(
         .map(|pass| {
             let clip_plane: Option<Vec4> = pass.clip_plane.map(|p| p.to_vec4());
             let projection = if clip_distances && pass.parent.is_some() {
-                camera_projection
+                reflection_projection
             } else {
                 pass.projection
             };
@@ -251,8 +277,13 @@ pub fn render_scene_with(
     if let Some(sets) = &clip_sets {
         for ((block, pass), set) in passes.iter_mut().zip(plan.passes()).zip(sets) {
             let planes = set.as_deref().unwrap_or(&[]);
+            let projection = if pass.parent.is_some() {
+                reflection_projection
+            } else {
+                camera_projection
+            };
             let clipped = PassUniforms {
-                projection: camera_projection.to_cols_array_2d(),
+                projection: projection.to_cols_array_2d(),
                 ..*block
             }
             .with_clip_planes(planes)
@@ -263,6 +294,26 @@ pub fn render_scene_with(
             *block = clipped;
         }
     }
+    let max_bounces = options.max_bounces.unwrap_or(scene.max_bounces);
+    let curved_draws = curved_surface
+        .map(|s| crate::curved::prepare(&scene, s, curved, height, max_bounces))
+        .transpose()?;
+    let curved_slots = curved_draws.as_ref().map(|d| {
+        let block = |projection| {
+            PassUniforms::new(plan.camera().view, projection, None, &drawables.shading)
+                .with_background(drawables.background)
+                .with_curved(d.params)
+        };
+        passes.push(block(camera_projection));
+        passes.push(block(reflection_projection));
+        crate::curved::CurvedSlots {
+            block: passes.len() - 2,
+            inside_block: passes.len() - 1,
+            first_object: drawables.objects.len(),
+            object_count: d.objects.len(),
+            surface: 3 * drawables.mirrors.len(),
+        }
+    });
     let frame = Frame {
         plan: &plan,
         drawables: &drawables,
@@ -289,12 +340,16 @@ pub fn render_scene_with(
             mesh: m.mesh.clone(),
             color: drawables.background,
         }))
+        .chain(curved_draws.iter().map(|d| d.mesh.clone()))
         .collect();
-    let gpu_scene = renderer.upload_scene_with_surfaces(
-        &drawables.objects,
-        &mirrors,
-        &drawables.mirror_surfaces,
-    )?;
+    let objects: Vec<_> = drawables
+        .objects
+        .iter()
+        .chain(curved_draws.iter().flat_map(|d| d.objects.iter()))
+        .cloned()
+        .collect();
+    let gpu_scene =
+        renderer.upload_scene_with_surfaces(&objects, &mirrors, &drawables.mirror_surfaces)?;
     let image = match options.technique {
         Technique::Stencil => {
             let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
@@ -307,7 +362,10 @@ pub fn render_scene_with(
                     depth: frame.depth,
                 },
                 options.profile.then_some("stencil frame"),
-                |rec| crate::stencil::record(&frame, rec),
+                |rec| match (&curved_draws, curved_slots) {
+                    (Some(draws), Some(slots)) => crate::curved::record(&frame, rec, draws, slots),
+                    _ => crate::stencil::record(&frame, rec),
+                },
             )?;
             target.read_image(&ctx)?
         }

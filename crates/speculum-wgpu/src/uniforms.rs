@@ -34,6 +34,15 @@ pub struct PassUniforms {
     /// distances 1 to 7 after [`PassUniforms::clip_plane`]; unused ones are
     /// [`PassUniforms::NO_CLIP`]. Set by the clip-plane technique.
     pub extra_clip: [[f32; 4]; PassUniforms::EXTRA_CLIP_PLANES],
+    /// The curved surface of a sphere-mirror or water draw (module
+    /// `curved`), unused by other draws:
+    ///
+    /// ```text
+    /// sphere mirror   [0] = (centre, radius), [1] = (eye, 0), [2] unused
+    /// water           [0] = (unit normal, d) of the interface plane,
+    ///                 [1] = (eye, 0), [2] = (n1 on the eye's side, n2 on the other, 0, 0)
+    /// ```
+    pub curved: [[f32; 4]; 3],
 }
 
 impl PassUniforms {
@@ -63,7 +72,15 @@ impl PassUniforms {
             mode: [mode, 0, 0, 0],
             background: [0.0, 0.0, 0.0, 1.0],
             extra_clip: [Self::NO_CLIP.to_array(); Self::EXTRA_CLIP_PLANES],
+            curved: [[0.0; 4]; 3],
         }
+    }
+
+    /// The same block with the curved-surface parameters `curved` (see
+    /// [`PassUniforms::curved`]).
+    pub fn with_curved(mut self, curved: [[f32; 4]; 3]) -> Self {
+        self.curved = curved;
+        self
     }
 
     /// The same block clipped by `planes` (at most
@@ -245,9 +262,10 @@ mod tests {
     #[test]
     fn blocks_match_the_wgsl_layout_sizes() {
         // WGSL uniform layout: two mat4x4<f32> (64 bytes each), four
-        // 16-byte vectors, then array<vec4<f32>, 7> (112 bytes) = 304 bytes;
+        // 16-byte vectors, array<vec4<f32>, 7> (112 bytes), then
+        // array<vec4<f32>, 3> (48 bytes) = 352 bytes;
         // ObjectUniforms is five vec4<f32> and one vec4<u32> = 96 bytes.
-        assert_eq!(core::mem::size_of::<PassUniforms>(), 304);
+        assert_eq!(core::mem::size_of::<PassUniforms>(), 352);
         assert_eq!(core::mem::size_of::<ObjectUniforms>(), 96);
     }
 

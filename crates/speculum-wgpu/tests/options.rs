@@ -10,13 +10,14 @@ use speculum_wgpu::{
     render_scene,
 };
 
-const SCENES: [&str; 6] = [
+const SCENES: [&str; 7] = [
     "mirror-room",
     "corridor",
     "three-mirrors",
     "crossing-plane",
     "floor-under-camera",
     "shiny-two-bounces",
+    "short-far",
 ];
 
 /// Pixels where the two images differ by more than `tolerance` levels in a

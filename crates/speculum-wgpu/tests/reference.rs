@@ -145,6 +145,9 @@ scene_tests! {
     // from inside, as back faces, which the renderer must not cull; the
     // magenta background must show nowhere.
     camera_inside_a_box_matches_the_tracer => "inside-box",
+    // The corridor with far = 5: only primary rays stop at the far plane, so
+    // the reflections (virtual eyes up to 23 units away) must not be cut off.
+    reflections_reach_past_the_far_plane => "short-far",
     // Shiny mirrors: mix * reflectance * reflected + (1 - mix) * S. A colour
     // surface unlit; colour surfaces under lambert on a tilted mirror (plus
     // one seen from behind: black); the marble floor (a 64 x 64 texture);

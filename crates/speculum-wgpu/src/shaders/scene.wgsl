@@ -22,6 +22,8 @@ struct PassUniforms {
     background: vec4<f32>,
     // Clip distances 1..7 (the clip-plane technique); (0, 0, 0, 1) keeps all.
     extra_clip: array<vec4<f32>, 7>,
+    // The curved surface of a sphere-mirror or water draw (curved.wgsl).
+    curved: array<vec4<f32>, 3>,
 };
 
 struct ObjectUniforms {

@@ -5,7 +5,8 @@
 //!
 //! ```text
 //! key(x, y)   what the tracer's ray through the pixel centre ends on (object id,
-//!             mirror back, bounce limit or background) and its mirror path
+//!             a surface's back, total internal reflection, bounce limit or background)
+//!             and the surfaces on its path (planar mirrors, sphere mirrors, water)
 //! edge        key differs from any of the 8 neighbours' keys, or the reference colour
 //!             has a crease there: a second difference (x-1, x, x+1 along any of the 4
 //!             directions) above 3 levels in some channel (two faces of one box, a
@@ -27,7 +28,7 @@
 
 use std::path::PathBuf;
 
-use speculum_scene::trace::{RayEnd, RenderOptions as TraceOptions};
+use speculum_scene::trace::{RayStop, RenderOptions as TraceOptions, SurfaceId};
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::testing::gpu_required;
 use speculum_wgpu::{Backend, ContextOptions, GpuContext, Image};
@@ -74,17 +75,14 @@ impl Reference {
             .chunks_exact(3)
             .map(|c| [c[0], c[1], c[2]])
             .collect();
-        let keys: Vec<(i64, Vec<usize>)> = (0..h)
+        // The stop (object, background, a surface's back, total internal
+        // reflection, bounce limit) and every surface on the path, of every
+        // kind (planar mirrors, sphere mirrors, water).
+        let keys: Vec<(RayStop, Vec<SurfaceId>)> = (0..h)
             .flat_map(|y| (0..w).map(move |x| (x, y)))
             .map(|(x, y)| {
                 let t = tracer.trace_pixel(x, y);
-                let id = match t.end {
-                    RayEnd::Background => -1,
-                    RayEnd::Object(i) => i as i64,
-                    RayEnd::MirrorBack(i) => 1_000_000 + i as i64,
-                    RayEnd::BounceLimit(i) => 2_000_000 + i as i64,
-                };
-                (id, t.mirror_path)
+                (t.stop, t.bounces.iter().map(|b| b.surface).collect())
             })
             .collect();
         let at = |x: i64, y: i64| (y as usize) * w as usize + x as usize;
@@ -258,4 +256,32 @@ pub fn backends(test: &str) -> Vec<(&'static str, GpuContext)> {
         }
     }
     out
+}
+
+impl Reference {
+    /// Over the non-edge pixels of `image`: the fraction within `tolerance`
+    /// levels of the reference, how many there are, and the largest
+    /// difference in any channel.
+    pub fn stats(&self, image: &Image, tolerance: u8) -> (f64, usize, u8) {
+        let (mut good, mut total, mut worst) = (0usize, 0usize, 0u8);
+        for y in 0..self.height {
+            for x in 0..self.width {
+                let i = (y * self.width + x) as usize;
+                if self.edge[i] {
+                    continue;
+                }
+                total += 1;
+                let got = image.pixel(x, y).unwrap_or([0; 4]);
+                let d = (0..3)
+                    .map(|c| got[c].abs_diff(self.rgb[i][c]))
+                    .max()
+                    .unwrap_or(0);
+                worst = worst.max(d);
+                if d <= tolerance {
+                    good += 1;
+                }
+            }
+        }
+        (good as f64 / total.max(1) as f64, total, worst)
+    }
 }
