@@ -25,6 +25,7 @@ use crate::curved::CurvedOptions;
 use crate::depth_order::DepthOrder;
 use crate::error::GpuError;
 use crate::profiler::PassTiming;
+use crate::recorder::Recorder;
 use crate::renderer::{LoadMode, Renderer};
 use crate::scene_adapter::SceneDrawables;
 use crate::target::{Image, RenderTarget};
@@ -350,24 +351,49 @@ pub fn render_scene_curved(
         .collect();
     let gpu_scene =
         renderer.upload_scene_with_surfaces(&objects, &mirrors, &drawables.mirror_surfaces)?;
+    // Every technique but `texture` draws the whole frame into one target.
+    let mut one_target = |label: &str,
+                          body: &mut dyn FnMut(&mut Recorder<'_>) -> Result<(), GpuError>|
+     -> Result<Image, GpuError> {
+        let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
+        renderer.record_frame(
+            &target,
+            &gpu_scene,
+            &passes,
+            LoadMode::Clear {
+                background: drawables.background,
+                depth: frame.depth,
+            },
+            options.profile.then_some(label),
+            |rec| body(rec),
+        )?;
+        target.read_image(&ctx)
+    };
     let image = match options.technique {
-        Technique::Stencil => {
-            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
-            renderer.record_frame(
-                &target,
-                &gpu_scene,
-                &passes,
-                LoadMode::Clear {
-                    background: drawables.background,
-                    depth: frame.depth,
-                },
-                options.profile.then_some("stencil frame"),
-                |rec| match (&curved_draws, curved_slots) {
-                    (Some(draws), Some(slots)) => crate::curved::record(&frame, rec, draws, slots),
-                    _ => crate::stencil::record(&frame, rec),
-                },
-            )?;
-            target.read_image(&ctx)?
+        Technique::Stencil => one_target("stencil frame", &mut |rec| match (
+            &curved_draws,
+            curved_slots,
+        ) {
+            (Some(draws), Some(slots)) => crate::curved::record(&frame, rec, draws, slots),
+            _ => crate::stencil::record(&frame, rec),
+        })?,
+        Technique::Background => {
+            crate::background::check(&plan)?;
+            one_target("background frame", &mut |rec| {
+                crate::background::record(&frame, rec)
+            })?
+        }
+        Technique::StencilFirst => {
+            let bases = crate::stencil::first_bases(&frame)?;
+            one_target("stencil-first frame", &mut |rec| {
+                crate::stencil::record_first(&frame, rec, &bases)
+            })?
+        }
+        Technique::ClipPlanes => {
+            let sets = clip_sets.as_deref().unwrap_or(&[]);
+            one_target("clip-planes frame", &mut |rec| {
+                crate::clip_planes::record(&frame, rec, sets)
+            })?
         }
         Technique::Texture => crate::texture::render(
             renderer,
@@ -378,54 +404,6 @@ pub fn render_scene_curved(
             options.profile,
         )?
         .read_image(&ctx)?,
-        Technique::Background => {
-            crate::background::check(&plan)?;
-            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
-            renderer.record_frame(
-                &target,
-                &gpu_scene,
-                &passes,
-                LoadMode::Clear {
-                    background: drawables.background,
-                    depth: frame.depth,
-                },
-                options.profile.then_some("background frame"),
-                |rec| crate::background::record(&frame, rec),
-            )?;
-            target.read_image(&ctx)?
-        }
-        Technique::StencilFirst => {
-            let bases = crate::stencil::first_bases(&frame)?;
-            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
-            renderer.record_frame(
-                &target,
-                &gpu_scene,
-                &passes,
-                LoadMode::Clear {
-                    background: drawables.background,
-                    depth: frame.depth,
-                },
-                options.profile.then_some("stencil-first frame"),
-                |rec| crate::stencil::record_first(&frame, rec, &bases),
-            )?;
-            target.read_image(&ctx)?
-        }
-        Technique::ClipPlanes => {
-            let sets = clip_sets.as_deref().unwrap_or(&[]);
-            let target = RenderTarget::new(&ctx, width, height, options.msaa)?;
-            renderer.record_frame(
-                &target,
-                &gpu_scene,
-                &passes,
-                LoadMode::Clear {
-                    background: drawables.background,
-                    depth: frame.depth,
-                },
-                options.profile.then_some("clip-planes frame"),
-                |rec| crate::clip_planes::record(&frame, rec, sets),
-            )?;
-            target.read_image(&ctx)?
-        }
     };
     Ok(RenderOutput {
         image,
