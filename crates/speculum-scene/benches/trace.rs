@@ -1,4 +1,4 @@
-//! Rays per second of the reference tracer on `shared/scenes/mirror-room.json`
+//! Rays per second of the reference tracer on `scenes/mirror-room.json`
 //! (320 x 240, 8 boxes and spheres, 2 mirrors, 3 bounces): all cores (rayon)
 //! against one thread, in the same run. The ratio of the two throughputs is
 //! the parallel speed-up.
@@ -14,8 +14,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use speculum_scene::{RenderOptions, Scene, Tracer};
 
 fn bench_trace(c: &mut Criterion) {
-    let path =
-        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes/mirror-room.json");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/mirror-room.json");
     let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let tracer = Tracer::new(&scene);
     let rays = u64::from(scene.camera.width) * u64::from(scene.camera.height);

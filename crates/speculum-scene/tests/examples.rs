@@ -1,17 +1,17 @@
-//! The shared example scenes load, and trace.
+//! The example scenes (the repository's scenes/, a superset of ../shared/scenes) load, and trace.
 
 use std::path::PathBuf;
 
 use speculum_scene::{RenderOptions, Scene, Tracer};
 
 fn scenes_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/scenes")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
 }
 
 #[test]
-fn every_shared_scene_loads_and_traces() {
+fn every_example_scene_loads_and_traces() {
     let mut count = 0;
-    for entry in std::fs::read_dir(scenes_dir()).expect("shared/scenes") {
+    for entry in std::fs::read_dir(scenes_dir()).expect("the repository's scenes/ folder") {
         let path = entry.unwrap().path();
         if path.extension().is_none_or(|e| e != "json") {
             continue;

@@ -7,10 +7,10 @@ use serde_json::Value;
 use speculum_scene::{Scene, Tracer};
 
 const BASES: [&str; 4] = [
-    include_str!("../../../../shared/scenes/mirror-room.json"),
-    include_str!("../../../../shared/scenes/corridor.json"),
-    include_str!("../../../../shared/scenes/floor-mirror.json"),
-    include_str!("../../../../shared/scenes/orientation.json"),
+    include_str!("../../../scenes/mirror-room.json"),
+    include_str!("../../../scenes/corridor.json"),
+    include_str!("../../../scenes/floor-mirror.json"),
+    include_str!("../../../scenes/orientation.json"),
 ];
 
 /// Every JSON pointer into `v`.
