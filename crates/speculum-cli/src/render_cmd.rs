@@ -122,6 +122,22 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
         profile: args.profile,
     };
     let out = render_scene(&ctx, &scene, &options).map_err(|e| CliError(e.to_string()))?;
+    // The renderer plans with the default budgets; say so when the pass
+    // budget, the one budget that can drop visible reflections, did.
+    let plan_options = speculum_scene::PlanOptions {
+        max_bounces: args.max_bounces,
+        ..speculum_scene::PlanOptions::default()
+    };
+    if let Ok(plan) = scene.plan(&plan_options) {
+        let dropped = plan.pruned().budget;
+        if dropped > 0 {
+            eprintln!(
+                "warning: the pass budget ({} passes) left out {dropped} candidate reflection \
+                 passes; deep reflections may show black (see `speculum plan` for the tree)",
+                plan_options.budgets.max_passes
+            );
+        }
+    }
     let image = &out.image;
     speculum_scene::write_rgb8_png(&args.output, image.width(), image.height(), &image.to_rgb())
         .map_err(|e| CliError(e.to_string()))?;

@@ -41,10 +41,11 @@
 //! cannot be hit again by a ray leaving it); leaving a sphere mirror it
 //! can only meet that sphere at the chord's other end, `t = -2 dot(dir, p - c)`
 //! (a concave mirror's rays cross the sphere), and that root is taken as
-//! computed rather than re-solved. It ignores every hit closer than [`Tracer::epsilon`]:
-//! [`SECONDARY_RAY_EPSILON`] times the scene's scale, the largest absolute
-//! coordinate of the eye, target, mirror vertices, object bounds, sphere
-//! mirror bounds and water corners (at least 1).
+//! computed rather than re-solved. It ignores every hit closer than
+//! [`SECONDARY_RAY_EPSILON`] times `max(1, |p|)` (the largest absolute
+//! coordinate of the point `p` it leaves): a bound local to the point, so
+//! that one huge object elsewhere in the scene does not make rays skip
+//! nearby surfaces (in f64 it is still a million times the rounding error).
 //!
 //! Boxes, spheres and meshes are surfaces: a primary ray whose near plane cuts
 //! into a box sees the inside of its far wall, shaded with that wall's
@@ -58,7 +59,8 @@ use crate::glam::{DVec3, Vec3};
 use crate::image::Image;
 use crate::scene::{Scene, Shape};
 
-/// The start offset of secondary rays, relative to the scene's scale.
+/// The start offset of secondary rays, relative to the largest coordinate
+/// of the point they leave (at least 1).
 pub const SECONDARY_RAY_EPSILON: f64 = 1e-7;
 
 /// The largest supersampling grid [`RenderOptions::samples`] may ask for.
@@ -385,7 +387,11 @@ impl<'a> Tracer<'a> {
         self.scene
     }
 
-    /// The distance below which a secondary ray ignores hits.
+    /// A scene-wide bound on the distance below which a secondary ray
+    /// ignores hits: [`SECONDARY_RAY_EPSILON`] times the scene's scale (its
+    /// largest absolute coordinate, at least 1). The tracer uses the
+    /// smaller local bound `SECONDARY_RAY_EPSILON * max(1, |p|)` at each
+    /// point `p`; this one suits approximate (f32) users such as diagrams.
     pub fn epsilon(&self) -> f64 {
         self.epsilon
     }
@@ -550,7 +556,7 @@ impl<'a> Tracer<'a> {
             }
             origin = hit;
             dir = next;
-            t_min = self.epsilon;
+            t_min = SECONDARY_RAY_EPSILON * hit.abs().max_element().max(1.0);
             t_max = f64::INFINITY;
             leaving = Some(surface);
         }

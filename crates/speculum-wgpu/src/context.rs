@@ -129,6 +129,12 @@ pub struct Capabilities {
     pub timestamps: bool,
     /// 4x multisampling of [`COLOR_FORMAT`] and [`DEPTH_STENCIL_FORMAT`].
     pub msaa4: bool,
+    /// `Features::DEPTH32FLOAT_STENCIL8` is enabled: targets use a float
+    /// depth buffer with reversed Z (near -> 1), whose relative precision
+    /// is about the same at any distance, so very small `near` or very
+    /// distant objects still sort right. Without it, `Depth24PlusStencil8`
+    /// with standard depth.
+    pub float_depth: bool,
     /// Largest 2D texture side.
     pub max_texture_side: u32,
     /// Alignment of dynamic uniform-buffer offsets.
@@ -136,13 +142,32 @@ pub struct Capabilities {
 }
 
 impl Capabilities {
-    fn of_device(device: &wgpu::Device, msaa4: bool) -> Capabilities {
+    /// The depth-stencil format of this device's targets:
+    /// `Depth32FloatStencil8` with [`float_depth`](Self::float_depth), else
+    /// [`DEPTH_STENCIL_FORMAT`].
+    pub fn depth_stencil_format(&self) -> wgpu::TextureFormat {
+        depth_stencil_format(self.float_depth)
+    }
+
+    fn of_device(device: &wgpu::Device, adapter: Option<&wgpu::Adapter>) -> Capabilities {
         let features = device.features();
         let limits = device.limits();
+        let float_depth = features.contains(wgpu::Features::DEPTH32FLOAT_STENCIL8);
+        let depth_format = depth_stencil_format(float_depth);
+        // Without an adapter to ask, 4x is assumed: WebGPU guarantees it for
+        // rgba8unorm and both depth-stencil formats.
+        let msaa4 = adapter.is_none_or(|a| {
+            [COLOR_FORMAT, depth_format].iter().all(|&format| {
+                a.get_texture_format_features(format)
+                    .flags
+                    .sample_count_supported(4)
+            })
+        });
         Capabilities {
             clip_distances: features.contains(wgpu::Features::CLIP_DISTANCES),
             timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
             msaa4,
+            float_depth,
             max_texture_side: limits.max_texture_dimension_2d,
             uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         }
@@ -213,6 +238,7 @@ impl GpuContext {
         if options.timestamps {
             wanted |= wgpu::Features::TIMESTAMP_QUERY;
         }
+        wanted |= wgpu::Features::DEPTH32FLOAT_STENCIL8;
         let required_features = wanted & available;
         let device_desc = wgpu::DeviceDescriptor {
             label: Some("speculum device"),
@@ -240,9 +266,8 @@ impl GpuContext {
             }
         }));
 
-        let msaa4 = adapter_supports_msaa4(&adapter);
         Ok(GpuContext {
-            capabilities: Capabilities::of_device(&device, msaa4),
+            capabilities: Capabilities::of_device(&device, Some(&adapter)),
             adapter_info: Some(adapter.get_info()),
             device,
             queue,
@@ -252,8 +277,8 @@ impl GpuContext {
 
     /// Wraps a device the caller already has.
     ///
-    /// The crate uses whatever of `CLIP_DISTANCES` and `TIMESTAMP_QUERY` the
-    /// device was created with. With `adapter`, 4x multisampling is checked
+    /// The crate uses whatever of `CLIP_DISTANCES`, `TIMESTAMP_QUERY` and
+    /// `DEPTH32FLOAT_STENCIL8` the device was created with. With `adapter`, 4x multisampling is checked
     /// against the adapter's format features; without, it is assumed, as
     /// WebGPU guarantees 4x for `rgba8unorm` and `depth24plus-stencil8`.
     /// The device's uncaptured-error handler is left alone; errors of this
@@ -263,9 +288,8 @@ impl GpuContext {
         queue: wgpu::Queue,
         adapter: Option<&wgpu::Adapter>,
     ) -> GpuContext {
-        let msaa4 = adapter.is_none_or(adapter_supports_msaa4);
         GpuContext {
-            capabilities: Capabilities::of_device(&device, msaa4),
+            capabilities: Capabilities::of_device(&device, adapter),
             adapter_info: adapter.map(wgpu::Adapter::get_info),
             device,
             queue,
@@ -375,13 +399,12 @@ impl DeviceTypeName for wgpu::AdapterInfo {
     }
 }
 
-fn adapter_supports_msaa4(adapter: &wgpu::Adapter) -> bool {
-    [COLOR_FORMAT, DEPTH_STENCIL_FORMAT].iter().all(|&format| {
-        adapter
-            .get_texture_format_features(format)
-            .flags
-            .sample_count_supported(4)
-    })
+fn depth_stencil_format(float_depth: bool) -> wgpu::TextureFormat {
+    if float_depth {
+        wgpu::TextureFormat::Depth32FloatStencil8
+    } else {
+        DEPTH_STENCIL_FORMAT
+    }
 }
 
 #[cfg(test)]

@@ -12,7 +12,8 @@
 //! winding     counter-clockwise front faces; flipped in passes whose view mirrors the world
 //! shading     unlit, or colour * (ambient + (1 - ambient) * max(0, dot(N, L))) with N the
 //!             world-space normal: an object shades the same seen directly or in a mirror
-//! depth       Depth24PlusStencil8: 8 stencil bits
+//! depth       Depth32FloatStencil8 with reversed Z (near -> 1) where the device has
+//!             DEPTH32FLOAT_STENCIL8, else Depth24PlusStencil8 with standard depth; 8 stencil bits
 //! ```
 //!
 //! # Modules

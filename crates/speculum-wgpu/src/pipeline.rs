@@ -5,7 +5,7 @@
 //!             | TexturedMirror (reflection texture + surface) | Surface (a shiny mirror's own surface)
 //! raster      cull none/back; front face Ccw, or Cw when the pass's view mirrors the world
 //!             (odd number of reflections: det(view) < 0)
-//! depth       compare + write; format Depth24PlusStencil8
+//! depth       compare + write; format Capabilities::depth_stencil_format()
 //! stencil     compare + pass op (fail and depth-fail keep); reference set per draw;
 //!             read and write masks 0xff
 //! colour      Rgba8Unorm, write all or nothing, blend Replace | Modulate (dst * src)
@@ -28,7 +28,7 @@ use crate::context::GpuContext;
 use crate::depth_order::DepthOrder;
 use crate::error::GpuError;
 use crate::geometry::Vertex;
-use crate::target::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT};
+use crate::target::COLOR_FORMAT;
 use crate::uniforms::{ObjectUniforms, PassUniforms};
 
 const SCENE_WGSL: &str = include_str!("shaders/scene.wgsl");
@@ -525,7 +525,7 @@ impl PipelineCache {
                     conservative: false,
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_STENCIL_FORMAT,
+                    format: self.ctx.capabilities().depth_stencil_format(),
                     depth_write_enabled: Some(key.state.depth_write),
                     depth_compare: Some(key.state.depth_compare),
                     stencil: wgpu::StencilState {

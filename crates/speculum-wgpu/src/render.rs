@@ -228,7 +228,11 @@ pub fn render_scene_curved(
     }
     let plan = scene
         .plan(&PlanOptions {
-            depth_range: DepthRange::ZeroToOne,
+            depth_range: if ctx.capabilities().float_depth {
+                DepthRange::ReverseZ
+            } else {
+                DepthRange::ZeroToOne
+            },
             infinite_far: false,
             max_bounces: options.max_bounces,
             ..PlanOptions::default()
@@ -318,7 +322,11 @@ pub fn render_scene_curved(
     let frame = Frame {
         plan: &plan,
         drawables: &drawables,
-        depth: DepthOrder::Standard,
+        depth: if ctx.capabilities().float_depth {
+            DepthOrder::Reversed
+        } else {
+            DepthOrder::Standard
+        },
         clip_distances,
         cull: options.cull,
         scissor: options.scissor,

@@ -18,7 +18,9 @@ use crate::uniforms::align_up;
 
 /// The colour format of every target.
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-/// The depth-stencil format of every target (8 stencil bits).
+/// The depth-stencil format of targets on devices without
+/// `DEPTH32FLOAT_STENCIL8` (8 stencil bits); see
+/// [`crate::Capabilities::depth_stencil_format`].
 pub const DEPTH_STENCIL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
 
 /// An RGBA8 image, rows top to bottom, 4 bytes per pixel.
@@ -178,7 +180,7 @@ impl RenderTarget {
                 .then(|| texture("speculum resolved colour target", COLOR_FORMAT, 1, readable));
             let (_depth, depth_stencil_view) = texture(
                 "speculum depth-stencil target",
-                DEPTH_STENCIL_FORMAT,
+                ctx.capabilities().depth_stencil_format(),
                 samples,
                 wgpu::TextureUsages::RENDER_ATTACHMENT,
             );
