@@ -89,6 +89,14 @@ impl DepthRangeArg {
 /// folder does not exist, or it is itself a folder.
 pub(crate) fn check_output(path: &std::path::Path) -> Result<(), CliError> {
     let shown = path.display();
+    let png = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if !png && !path.is_dir() {
+        return Err(CliError(format!(
+            "cannot write {shown}: the output is a PNG, name it *.png"
+        )));
+    }
     if path.is_dir() || path.as_os_str().to_string_lossy().ends_with('/') {
         return Err(CliError(format!(
             "cannot write {shown}: it is a folder; give a file name such as {shown}/out.png"
@@ -103,6 +111,28 @@ pub(crate) fn check_output(path: &std::path::Path) -> Result<(), CliError> {
             "cannot write {shown}: the folder {} does not exist",
             folder.display()
         )));
+    }
+    Ok(())
+}
+
+/// Checks the command line's overrides against the scene format's limits.
+pub(crate) fn check_overrides(
+    max_bounces: Option<u32>,
+    size: [Option<u32>; 2],
+) -> Result<(), CliError> {
+    if let Some(n) = max_bounces.filter(|&n| n > speculum_scene::MAX_BOUNCES) {
+        return Err(CliError(format!(
+            "--max-bounces must be at most {}, got {n}",
+            speculum_scene::MAX_BOUNCES
+        )));
+    }
+    for (flag, v) in ["--width", "--height"].into_iter().zip(size) {
+        if let Some(v) = v.filter(|&v| v == 0 || v > speculum_scene::MAX_IMAGE_SIZE) {
+            return Err(CliError(format!(
+                "{flag} must be between 1 and {}, got {v}",
+                speculum_scene::MAX_IMAGE_SIZE
+            )));
+        }
     }
     Ok(())
 }

@@ -11,7 +11,7 @@ use speculum::plan::{Budgets, Plan};
 use speculum_scene::PlanOptions;
 
 use crate::error::CliError;
-use crate::{DepthRangeArg, load_scene};
+use crate::{DepthRangeArg, check_overrides, load_scene};
 
 /// Arguments of `speculum plan`.
 #[derive(Args)]
@@ -42,6 +42,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
     if args.max_passes == 0 {
         return Err(CliError("--max-passes must be at least 1".into()));
     }
+    check_overrides(args.max_bounces, [None, None])?;
     let scene = load_scene(args.scene.as_ref())?;
     let options = PlanOptions {
         depth_range: args.depth_range.to_core(),

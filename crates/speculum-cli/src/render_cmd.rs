@@ -8,7 +8,7 @@ use speculum_wgpu::{
 };
 
 use crate::error::CliError;
-use crate::{check_output, load_scene};
+use crate::{check_output, check_overrides, load_scene};
 
 /// Arguments of `speculum render`.
 #[derive(Args)]
@@ -90,6 +90,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
         )));
     }
     check_output(&args.output)?;
+    check_overrides(args.max_bounces, [args.width, args.height])?;
     let scene = load_scene(args.scene.as_ref())?;
     let backend = match args.backend {
         BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string()))?,

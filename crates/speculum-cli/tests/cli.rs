@@ -240,6 +240,10 @@ fn output_folders_are_checked_before_any_work() {
     let dir = tempfile::tempdir().unwrap();
     let d = dir.path().to_str().unwrap().to_string();
     for cmd in ["trace", "render", "diagram"] {
+        let jpg = format!("{d}/out.jpg");
+        let out = speculum(&[cmd, "-o", &jpg]);
+        assert_eq!(out.status.code(), Some(1), "{cmd}");
+        assert!(stderr(&out).contains("*.png"), "{cmd}: {}", stderr(&out));
         let out = speculum(&[cmd, "-o", &d]);
         assert_eq!(out.status.code(), Some(1), "{cmd}");
         assert!(
@@ -290,7 +294,9 @@ fn render_writes_the_demo_and_refuses_bad_options() {
     for (args, needle) in [
         (&["--msaa", "3"][..], "--msaa"),
         (&["--technique", "background"], "background"),
-        (&["--width", "0"], "image size"),
+        (&["--width", "0"], "--width"),
+        (&["--height", "9000"], "--height"),
+        (&["--max-bounces", "99999"], "--max-bounces"),
     ] {
         let bad = dir.path().join("bad.png");
         let mut all = vec!["render", "-o", bad.to_str().unwrap()];
