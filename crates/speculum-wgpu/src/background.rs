@@ -26,9 +26,7 @@ use crate::error::GpuError;
 use crate::pipeline::{CullMode, DrawState};
 use crate::recorder::{PixelRect, Recorder};
 use crate::render::Frame;
-use crate::stencil::{
-    black_mirrors, draw_childless_mirror, draw_closing_mirror, opaque_state, visible_objects,
-};
+use crate::stencil::{draw_closing_mirror, draw_opaque, opaque_state};
 
 /// Whether the technique applies to `plan`: `Err` with the reason when it
 /// does not.
@@ -97,16 +95,7 @@ pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), Gp
             stencil: None,
             ..opaque_state(frame, child)
         };
-        for k in visible_objects(frame, child) {
-            rec.draw_object(k, &reflected.two_sided())?;
-        }
-        let black = DrawState {
-            cull: CullMode::None,
-            ..reflected
-        };
-        for b in black_mirrors(frame, child) {
-            draw_childless_mirror(frame, rec, b, &black)?;
-        }
+        draw_opaque(frame, rec, child, &reflected)?;
         // 2 the mirror, modulating the reflection
         rec.use_pass(0)?;
         rec.reset_depth(frame.depth, None)?;
@@ -125,15 +114,6 @@ pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), Gp
         },
     )?;
     // 4 the unreflected scene
-    for k in visible_objects(frame, camera) {
-        rec.draw_object(k, &camera_state.two_sided())?;
-    }
-    let black = DrawState {
-        cull: CullMode::None,
-        ..camera_state
-    };
-    for b in black_mirrors(frame, camera) {
-        draw_childless_mirror(frame, rec, b, &black)?;
-    }
+    draw_opaque(frame, rec, camera, &camera_state)?;
     Ok(())
 }

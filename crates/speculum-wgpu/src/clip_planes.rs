@@ -52,9 +52,7 @@ use crate::error::GpuError;
 use crate::pipeline::{BlendMode, CullMode, DrawState};
 use crate::recorder::{PixelRect, Recorder};
 use crate::render::Frame;
-use crate::stencil::{
-    black_mirrors, draw_childless_mirror, draw_closing_mirror, pass_rect, visible_objects,
-};
+use crate::stencil::{draw_closing_mirror, draw_opaque, pass_rect};
 
 /// The technique's name in messages.
 const NAME: &str = "clip-planes";
@@ -179,15 +177,6 @@ fn compose(
     for &(_, m) in &children {
         draw_closing_mirror(frame, rec, m, &opaque)?;
     }
-    for k in visible_objects(frame, pass) {
-        rec.draw_object(k, &opaque.two_sided())?;
-    }
-    let black = DrawState {
-        cull: CullMode::None,
-        ..opaque
-    };
-    for m in black_mirrors(frame, pass) {
-        draw_childless_mirror(frame, rec, m, &black)?;
-    }
+    draw_opaque(frame, rec, pass, &opaque)?;
     Ok(())
 }

@@ -145,6 +145,25 @@ pub(crate) fn draw_closing_mirror(
     }
 }
 
+/// Draws what pass `pass` shows opaquely with `state`: its objects not
+/// outside its frustum, two-sided, and its mirrors without a child pass in
+/// black (both sides: past max_bounces, pruned, or seen from behind).
+pub(crate) fn draw_opaque(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    pass: &Pass,
+    state: &DrawState,
+) -> Result<(), GpuError> {
+    let state = state.two_sided();
+    for k in visible_objects(frame, pass) {
+        rec.draw_object(k, &state)?;
+    }
+    for m in black_mirrors(frame, pass) {
+        draw_childless_mirror(frame, rec, m, &state)?;
+    }
+    Ok(())
+}
+
 /// The fixed-function state of pass `pass`'s opaque draws.
 pub(crate) fn opaque_state(frame: &Frame<'_>, pass: &Pass) -> DrawState {
     DrawState {
@@ -218,16 +237,7 @@ pub(crate) fn record_first(
         stencil: None,
         ..opaque_state(frame, camera)
     };
-    for k in visible_objects(frame, camera) {
-        rec.draw_object(k, &free.two_sided())?;
-    }
-    let black = DrawState {
-        cull: CullMode::None,
-        ..free
-    };
-    for m in black_mirrors(frame, camera) {
-        draw_childless_mirror(frame, rec, m, &black)?;
-    }
+    draw_opaque(frame, rec, camera, &free)?;
     for (&c, &base) in camera.children.iter().zip(bases) {
         let Some(m) = passes[c].mirror() else {
             continue;
@@ -289,16 +299,7 @@ fn draw_pass(
     }
     rec.set_stencil_reference(level);
     let opaque = opaque_state(frame, pass);
-    for k in visible_objects(frame, pass) {
-        rec.draw_object(k, &opaque.two_sided())?;
-    }
-    let black = DrawState {
-        cull: CullMode::None,
-        ..opaque
-    };
-    for m in black_mirrors(frame, pass) {
-        draw_childless_mirror(frame, rec, m, &black)?;
-    }
+    draw_opaque(frame, rec, pass, &opaque)?;
     for &c in &pass.children {
         let child = &passes[c];
         let Some(m) = child.mirror() else {

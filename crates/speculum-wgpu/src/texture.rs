@@ -37,9 +37,7 @@ use crate::pipeline::DrawState;
 use crate::recorder::PixelRect;
 use crate::render::Frame;
 use crate::renderer::{LoadMode, Renderer};
-use crate::stencil::{
-    black_mirrors, draw_childless_mirror, opaque_state, pass_rect, visible_objects,
-};
+use crate::stencil::{draw_opaque, opaque_state, pass_rect};
 use crate::target::RenderTarget;
 use crate::uniforms::PassUniforms;
 
@@ -147,16 +145,7 @@ fn render_pass(
                 stencil: None,
                 ..opaque_state(frame, pass)
             };
-            for k in visible_objects(frame, pass) {
-                rec.draw_object(k, &opaque.two_sided())?;
-            }
-            let black = DrawState {
-                cull: crate::pipeline::CullMode::None,
-                ..opaque
-            };
-            for m in black_mirrors(frame, pass) {
-                draw_childless_mirror(frame, rec, m, &black)?;
-            }
+            draw_opaque(frame, rec, pass, &opaque)?;
             for (m, binding, _) in &children {
                 rec.draw_textured_mirror(*m, &opaque, binding)?;
             }
