@@ -143,7 +143,12 @@ impl SceneDrawables {
                     center,
                     half_extents,
                 } => (
-                    Mesh::cuboid_checked(*center, *half_extents).map_err(named(what))?,
+                    huge_faces_split(
+                        Mesh::cuboid_checked(*center, *half_extents).map_err(named(what))?,
+                        *center,
+                        *half_extents,
+                        &eyes,
+                    ),
                     Bounds::Aabb {
                         min: *center - *half_extents,
                         max: *center + *half_extents,
@@ -238,6 +243,27 @@ impl SceneDrawables {
             shading,
             background: scene.background.to_array(),
         })
+    }
+}
+
+/// A box whose faces are thousands of times longer than their distance from
+/// the nearest eye (a ground plane modelled as a huge box) split into a
+/// grid, so that no triangle is more than `HUGE_FACE_RATIO` times that
+/// distance (up to the subdivision cap): rasterisers interpolate depth in
+/// f32, and across such a triangle the error hides nearby surfaces, such as
+/// a mirror lying just above a ground box of half-extent 1e5.
+fn huge_faces_split(mesh: Mesh, center: Vec3, half: Vec3, eyes: &[Vec3]) -> Mesh {
+    const HUGE_FACE_RATIO: f32 = 1000.0;
+    let nearest = eyes
+        .iter()
+        .map(|e| ((*e - center).abs() - half).max(Vec3::ZERO).length())
+        .fold(f32::INFINITY, f32::min)
+        .max(1e-3);
+    let max_edge = HUGE_FACE_RATIO * nearest;
+    if 2.0 * half.max_element() > max_edge {
+        crate::curved::subdivide(&mesh, max_edge)
+    } else {
+        mesh
     }
 }
 

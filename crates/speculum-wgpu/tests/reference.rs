@@ -13,7 +13,7 @@ const HEIGHT: u32 = 120;
 /// The scenes whose plans the background technique handles: one level of
 /// reflections, first-level mirrors apart on screen. The others must be
 /// refused with `TechniqueNotApplicable`.
-const BACKGROUND_APPLIES: [&str; 12] = [
+const BACKGROUND_APPLIES: [&str; 13] = [
     "orientation",
     "behind-mirror",
     "bounce-limit",
@@ -26,6 +26,7 @@ const BACKGROUND_APPLIES: [&str; 12] = [
     "shiny-lambert",
     "shiny-texture",
     "shiny-bounce-limit",
+    "huge-ground",
 ];
 
 /// The scenes whose plans the clip-plane technique refuses (with
@@ -165,6 +166,11 @@ scene_tests! {
     // objects (about 9500 of 16800 pixels wrong); reversed Z in a float
     // depth buffer (DEPTH32FLOAT_STENCIL8, which the CI drivers have) can.
     a_tiny_near_plane_matches_the_tracer => "tiny-near",
+    // A ground box of half-extent 1e5 just under a floor mirror: drawn as 2
+    // triangles a face, depth interpolation across them hid the mirror (GL:
+    // 48 % of non-edge pixels right; Vulkan's float depth alone copes);
+    // huge faces are split (scene_adapter::huge_faces_split).
+    a_huge_ground_box_matches_the_tracer => "huge-ground",
     // Shiny mirrors: mix * reflectance * reflected + (1 - mix) * S. A colour
     // surface unlit; colour surfaces under lambert on a tilted mirror (plus
     // one seen from behind: black); the marble floor (a 64 x 64 texture);
