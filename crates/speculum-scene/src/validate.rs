@@ -114,11 +114,19 @@ impl Ctx<'_> {
 
     fn nonzero(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
         let p = self.finite3(path, v)?;
-        match p.try_normalize() {
+        // In f64: the squared length of a finite f32 vector near 1e38 would
+        // overflow f32 and read as zero.
+        match unit_f64(p) {
             Some(n) => Ok(n),
             None => self.err(path, format!("must not be zero, got {}", fmt_vec(&v))),
         }
     }
+}
+
+/// `v / |v|` computed in f64, so that neither tiny nor huge finite f32
+/// vectors under- or overflow; `None` for the zero vector.
+fn unit_f64(v: Vec3) -> Option<Vec3> {
+    v.as_dvec3().try_normalize().map(|n| n.as_vec3())
 }
 
 /// Sine of the angle between two unit vectors.
@@ -185,7 +193,10 @@ fn resolve_camera(cx: &Ctx, c: &CameraDesc) -> R<Camera> {
     let eye = cx.finite3("camera.eye", c.eye)?;
     let target = cx.finite3("camera.target", c.target)?;
     let up_unit = cx.nonzero("camera.up", c.up)?;
-    let Some(forward) = (target - eye).try_normalize() else {
+    let Some(forward) = (target.as_dvec3() - eye.as_dvec3())
+        .try_normalize()
+        .map(|n| n.as_vec3())
+    else {
         return cx.err(
             "camera.target",
             format!("must differ from camera.eye, both are {}", fmt_vec(&c.eye)),
@@ -198,6 +209,18 @@ fn resolve_camera(cx: &Ctx, c: &CameraDesc) -> R<Camera> {
                 "must not be parallel to the view direction (target - eye), got up {} and direction {}",
                 fmt_vec(&c.up),
                 fmt_vec(&forward.to_array())
+            ),
+        );
+    }
+    // The renderers build the view in f32 (speculum::look_at): an eye and
+    // target so far apart that their difference overflows f32 cannot be.
+    if speculum::look_at(eye, target, Vec3::from_array(c.up)).is_none() {
+        return cx.err(
+            "camera.target",
+            format!(
+                "the view from {} to {} cannot be built in f32: the coordinates are too large",
+                fmt_vec(&c.eye),
+                fmt_vec(&c.target)
             ),
         );
     }

@@ -468,3 +468,22 @@ fn missing_file_names_the_file() {
         "{err}"
     );
 }
+
+/// Huge but finite vectors are not "zero": normalised in f64 (a squared
+/// length near 9e76 overflows f32). An eye and target whose difference
+/// overflows f32 are refused with a reason, since no f32 view exists.
+#[test]
+fn huge_vectors_are_not_reported_as_zero() {
+    let s = Scene::from_json_str(
+        &with(valid(), "/mirrors/0/normal", json!([0.0, 3e38, 0.0])).to_string(),
+        "x.json",
+    )
+    .unwrap();
+    assert_eq!(s.mirrors[0].normal, speculum_scene::glam::Vec3::Y);
+    let far_target = with(valid(), "/camera/target", json!([0.0, 0.0, -3e38]));
+    let msg = error_of(&with(far_target, "/camera/eye", json!([0.0, 0.0, 3e38])));
+    assert!(
+        msg.contains("camera.target") && msg.contains("too large"),
+        "{msg}"
+    );
+}
