@@ -3,24 +3,25 @@
 //!
 //! ```text
 //! primary ray   Tracer::primary_ray_at(x, height / 2), x = (i + 0.5) width / n, i = 0..n
-//!               hits count at view depth in [near, far], as in the reference tracer
-//! each segment  nearest hit among objects (box, sphere, mesh surfaces) and mirrors
-//!               (the mirror just left is skipped; hits closer than epsilon ignored)
-//! mirror front  dot(d, n) < 0: bounce with speculum::reflect_vector(plane, d)
-//! mirror back   the ray stops (the mirror is opaque from behind)
+//! bounces       the reference tracer's (Tracer::trace_primary_at): its bounce points,
+//!               planar mirrors only, at most max_bounces of them (the diagram's depth);
+//!               the next planar mirror met is the BounceLimit
 //! sphere mirror, water
 //!               the ray stops there (RayStop::Surface): sample rays follow planar
 //!               mirrors only; the diagram shows a sphere mirror's reflections as
 //!               the core's reflection points and virtual vertices instead
+//! end point     the tracer names what the last segment hit but not where: that one
+//!               segment is intersected with that one object or surface (f32); an
+//!               escaped ray is drawn to the far plane (primary segment) or `escape` long
 //! ```
 //!
-//! The bounce rule comes from the core crate; the scene crate's reference
-//! tracer, which derives it independently, must agree on each ray's mirror
-//! path (the tests check this).
+//! The path is the reference tracer's, which derives reflection itself in
+//! `f64`; the tests check its bounce points against the core crate's mirror
+//! planes and law of reflection.
 
-use speculum::{Plane, reflect_vector};
+use speculum::Plane;
 use speculum_scene::glam::{Vec2, Vec3};
-use speculum_scene::{Scene, Shape, Tracer};
+use speculum_scene::{RayStop as TraceStop, Scene, Shape, SurfaceId, Tracer};
 
 /// How a sample ray's drawing ends.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -89,9 +90,6 @@ pub(crate) fn trace_samples(
         return Vec::new();
     }
     let tracer = Tracer::new(scene);
-    let planes: Vec<Option<Plane>> = (0..scene.mirrors.len())
-        .map(|i| mirror_plane(scene, i))
-        .collect();
     let epsilon = tracer.epsilon() as f32 * 10.0;
     let cam = &scene.camera;
     let forward = cam.basis().forward;
@@ -100,46 +98,38 @@ pub(crate) fn trace_samples(
             let x = (f64::from(i) + 0.5) * f64::from(cam.width) / f64::from(n);
             let y = f64::from(cam.height) * 0.5;
             let ray = tracer.primary_ray_at(x, y);
+            let traced = tracer.trace_primary_at(x, y);
             let mut points = vec![ray.origin];
             let mut path = Vec::new();
-            let (mut o, mut d) = (ray.origin, ray.direction);
-            let df = d.dot(forward);
-            let (mut t_min, mut t_max) = (cam.near / df, cam.far / df);
-            let mut skip = None;
-            let stop = loop {
-                match nearest(scene, &planes, o, d, t_min, t_max, skip) {
-                    None => {
-                        points.push(o + d * t_max.min(escape));
-                        break RayStop::Escaped;
+            let mut stop = None;
+            for bounce in &traced.bounces {
+                points.push(bounce.point);
+                match bounce.surface {
+                    SurfaceId::Mirror(m) if path.len() < max_bounces => path.push(m),
+                    SurfaceId::Mirror(m) => {
+                        stop = Some(RayStop::BounceLimit(m));
+                        break;
                     }
-                    Some((t, Hit::Object(i))) => {
-                        points.push(o + d * t);
-                        break RayStop::Object(i);
-                    }
-                    Some((t, Hit::Surface(s))) => {
-                        points.push(o + d * t);
-                        break RayStop::Surface(s);
-                    }
-                    Some((t, Hit::Mirror(m))) => {
-                        let p = o + d * t;
-                        points.push(p);
-                        let Some(plane) = planes[m] else {
-                            break RayStop::MirrorBack(m);
-                        };
-                        if d.dot(plane.normal) > 0.0 {
-                            break RayStop::MirrorBack(m);
-                        }
-                        if path.len() >= max_bounces {
-                            break RayStop::BounceLimit(m);
-                        }
-                        path.push(m);
-                        d = reflect_vector(&plane, d).normalize();
-                        o = p;
-                        (t_min, t_max) = (epsilon, f32::INFINITY);
-                        skip = Some(m);
+                    surface => {
+                        stop = Some(RayStop::Surface(surface));
+                        break;
                     }
                 }
-            };
+            }
+            let stop = stop.unwrap_or_else(|| {
+                // The last segment: from the eye within [near, far], or
+                // from the last bounce.
+                let (o, d, t_min, t_max) = match traced.bounces.last() {
+                    Some(b) => (b.point, b.direction, epsilon, f32::INFINITY),
+                    None => {
+                        let df = ray.direction.dot(forward);
+                        (ray.origin, ray.direction, cam.near / df, cam.far / df)
+                    }
+                };
+                let (stop, t) = last_hit(scene, traced.stop, o, d, t_min, t_max);
+                points.push(o + d * t.unwrap_or(t_max.min(escape)));
+                stop
+            });
             SampleRay {
                 pixel: Vec2::new(x as f32, y as f32),
                 points,
@@ -150,80 +140,50 @@ pub(crate) fn trace_samples(
         .collect()
 }
 
-#[derive(Debug, Clone, Copy)]
-enum Hit {
-    Object(usize),
-    Mirror(usize),
-    Surface(speculum_scene::SurfaceId),
-}
-
-fn nearest(
+/// How a ray ends whose tracing stopped with `stop` (no bounce there), and
+/// the distance along its last segment `o + t d` to what stopped it (`None`
+/// when it escaped, or if f32 misses what the tracer hit in f64).
+fn last_hit(
     scene: &Scene,
-    planes: &[Option<Plane>],
+    stop: TraceStop,
     o: Vec3,
     d: Vec3,
     t_min: f32,
     t_max: f32,
-    skip: Option<usize>,
-) -> Option<(f32, Hit)> {
-    let mut best = None;
-    let mut limit = t_max;
-    for (i, obj) in scene.objects.iter().enumerate() {
-        if let Some(t) = hit_shape(&obj.shape, o, d, t_min, limit) {
-            limit = t;
-            best = Some((t, Hit::Object(i)));
+) -> (RayStop, Option<f32>) {
+    let plane_t = |plane: Option<Plane>| {
+        let plane = plane?;
+        Some(-plane.signed_distance(o) / plane.normal.dot(d)).filter(|t| t.is_finite())
+    };
+    let surface_t = |surface: SurfaceId| match surface {
+        SurfaceId::Mirror(m) => plane_t(mirror_plane(scene, m)),
+        SurfaceId::SphereMirror(k) => {
+            let s = scene.sphere_mirrors.get(k)?;
+            let sphere = Shape::Sphere {
+                center: s.center,
+                radius: s.radius,
+            };
+            hit_shape(&sphere, o, d, t_min, t_max)
+        }
+        SurfaceId::Water(k) => plane_t(scene.water.get(k)?.plane()),
+    };
+    match stop {
+        TraceStop::Background => (RayStop::Escaped, None),
+        TraceStop::Object(i) => (
+            RayStop::Object(i),
+            scene
+                .objects
+                .get(i)
+                .and_then(|obj| hit_shape(&obj.shape, o, d, t_min, t_max)),
+        ),
+        TraceStop::Back(s @ SurfaceId::Mirror(m)) => (RayStop::MirrorBack(m), surface_t(s)),
+        TraceStop::BounceLimit(s @ SurfaceId::Mirror(m)) => (RayStop::BounceLimit(m), surface_t(s)),
+        TraceStop::Back(s) | TraceStop::BounceLimit(s) => (RayStop::Surface(s), surface_t(s)),
+        TraceStop::TotalInternalReflection(k) => {
+            let s = SurfaceId::Water(k);
+            (RayStop::Surface(s), surface_t(s))
         }
     }
-    for (i, m) in scene.mirrors.iter().enumerate() {
-        if skip == Some(i) {
-            continue;
-        }
-        let Some(plane) = planes[i] else { continue };
-        let denom = plane.normal.dot(d);
-        if denom == 0.0 {
-            continue;
-        }
-        let t = -plane.signed_distance(o) / denom;
-        if !(t >= t_min && t <= limit) {
-            continue;
-        }
-        if inside_polygon(&m.vertices, plane.normal, o + d * t) {
-            limit = t;
-            best = Some((t, Hit::Mirror(i)));
-        }
-    }
-    for (i, s) in scene.sphere_mirrors.iter().enumerate() {
-        let sphere = Shape::Sphere {
-            center: s.center,
-            radius: s.radius,
-        };
-        if let Some(t) = hit_shape(&sphere, o, d, t_min, limit) {
-            limit = t;
-            best = Some((t, Hit::Surface(speculum_scene::SurfaceId::SphereMirror(i))));
-        }
-    }
-    for (i, w) in scene.water.iter().enumerate() {
-        let denom = w.normal.dot(d);
-        if denom == 0.0 {
-            continue;
-        }
-        let t = (w.center - o).dot(w.normal) / denom;
-        if t >= t_min && t <= limit && inside_polygon(&w.vertices, w.normal, o + d * t) {
-            limit = t;
-            best = Some((t, Hit::Surface(speculum_scene::SurfaceId::Water(i))));
-        }
-    }
-    best
-}
-
-/// Whether `p` (on the polygon's plane) lies inside the convex polygon whose
-/// vertices run counter-clockwise around `normal`.
-pub(crate) fn inside_polygon(vertices: &[Vec3], normal: Vec3, p: Vec3) -> bool {
-    let k = vertices.len();
-    (0..k).all(|i| {
-        let (a, b) = (vertices[i], vertices[(i + 1) % k]);
-        (b - a).cross(p - a).dot(normal) >= 0.0
-    })
 }
 
 /// The nearest surface hit of a shape with `t` in `[t_min, t_max]`.
