@@ -139,21 +139,8 @@ impl Reference {
     /// Fraction of non-edge pixels of `image` within [`TOLERANCE`] of the
     /// reference, and the number of non-edge pixels.
     pub fn fraction_within(&self, image: &Image) -> (f64, usize) {
-        let (mut good, mut total) = (0usize, 0usize);
-        for y in 0..self.height {
-            for x in 0..self.width {
-                let i = (y * self.width + x) as usize;
-                if self.edge[i] {
-                    continue;
-                }
-                total += 1;
-                let got = image.pixel(x, y).unwrap_or([0; 4]);
-                if (0..3).all(|c| got[c].abs_diff(self.rgb[i][c]) <= TOLERANCE) {
-                    good += 1;
-                }
-            }
-        }
-        (good as f64 / total.max(1) as f64, total)
+        let (fraction, total, _) = self.stats(image, TOLERANCE);
+        (fraction, total)
     }
 
     /// Asserts the fraction; on failure writes actual, expected and
