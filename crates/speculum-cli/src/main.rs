@@ -21,7 +21,7 @@ use crate::error::CliError;
     about = "Real-time planar mirrors: render, ray trace, plan and diagram mirror scenes",
     long_about = "Real-time planar mirrors: render a JSON scene on the GPU with the stencil, \
 projected-texture, background-fill, clip-plane or stencil-first technique (spherical mirrors \
-and water with the stencil technique), ray trace the reference image on the CPU, \
+and water by virtual vertices or per-pixel ray casting), ray trace the reference image on the CPU, \
 print the plan of reflection passes, or draw a bird's-eye diagram. Without a scene file \
 each command uses the built-in demo scene.",
     after_help = "Examples:\n  speculum render -o demo.png\n  speculum trace scenes/corridor.json -o ref.png --samples 2\n  \
@@ -37,7 +37,8 @@ enum Command {
     /// Render the scene on the GPU (stencil, texture, background, clip-planes or stencil-first).
     #[command(
         after_help = "Examples:\n  speculum render -o demo.png\n  speculum render scenes/corridor.json -o corridor.png --technique texture --msaa 4\n  \
-speculum render scenes/mirror-room.json -o room.png --backend gl --profile"
+speculum render scenes/mirror-room.json -o room.png --backend gl --profile\n  \
+speculum render scenes/concave-mirror.json -o concave.png --curved ray-cast"
     )]
     Render(render_cmd::RenderArgs),
     /// Print the plan of reflection passes.

@@ -4,7 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use speculum_wgpu::{
-    Backend, ClipMethod, ContextOptions, GpuContext, RenderOptions, Technique, render_scene,
+    Backend, ClipMethod, ContextOptions, CurvedMethod, CurvedOptions, GpuContext, RenderOptions,
+    Renderer, Technique, render_scene_curved,
 };
 
 use crate::error::CliError;
@@ -48,6 +49,25 @@ pub(crate) struct RenderArgs {
     /// Print GPU time per pass (where the adapter has timestamp queries).
     #[arg(long)]
     profile: bool,
+    /// How sphere mirrors and water are drawn.
+    #[arg(long, value_enum, default_value = "auto")]
+    curved: CurvedArg,
+    /// Virtual vertices: the longest edge of geometry seen in a sphere
+    /// mirror or through water, as a fraction of the surface's size
+    /// (radius, larger half side).
+    #[arg(long, default_value_t = CurvedOptions::default().max_edge)]
+    max_edge: f32,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum CurvedArg {
+    /// Virtual vertices where they apply (stencil technique, one convex sphere mirror or water
+    /// surface, no planar mirrors), ray casting elsewhere.
+    Auto,
+    /// Each vertex of the reflected (refracted) scene moved to its image; refuses other scenes.
+    VirtualVertex,
+    /// Each pixel of the surface ray cast exactly: any technique and mix of surfaces.
+    RayCast,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -91,6 +111,12 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
     }
     check_output(&args.output)?;
     check_overrides(args.max_bounces, [args.width, args.height])?;
+    if !(args.max_edge.is_finite() && args.max_edge > 0.0) {
+        return Err(CliError(format!(
+            "--max-edge must be positive and finite, got {}",
+            args.max_edge
+        )));
+    }
     let scene = load_scene(args.scene.as_ref())?;
     let backend = match args.backend {
         BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string()))?,
@@ -122,7 +148,17 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
         scissor: !args.no_scissor,
         profile: args.profile,
     };
-    let out = render_scene(&ctx, &scene, &options).map_err(|e| CliError(e.to_string()))?;
+    let curved = CurvedOptions {
+        max_edge: args.max_edge,
+        method: match args.curved {
+            CurvedArg::Auto => CurvedMethod::Auto,
+            CurvedArg::VirtualVertex => CurvedMethod::VirtualVertex,
+            CurvedArg::RayCast => CurvedMethod::RayCast,
+        },
+    };
+    let mut renderer = Renderer::new(&ctx).map_err(|e| CliError(e.to_string()))?;
+    let out = render_scene_curved(&mut renderer, &scene, &options, &curved)
+        .map_err(|e| CliError(e.to_string()))?;
     // The renderer plans with the default budgets; say so when the pass
     // budget, the one budget that can drop visible reflections, did.
     let plan_options = speculum_scene::PlanOptions {

@@ -408,3 +408,81 @@ fn huge_mirror_counts_and_bounces_finish_within_the_budget() {
     .sum();
     assert!(pruned > 0);
 }
+
+/// The RGB bytes of an 8-bit RGB PNG.
+fn png_rgb(path: &Path) -> Vec<u8> {
+    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    buf.truncate(info.buffer_size());
+    buf
+}
+
+#[test]
+fn curved_scenes_render_the_picture_trace_draws() {
+    // The promise, as a user checks it: `render` and `trace` of a
+    // scene with a sphere mirror or water give the same picture. Every
+    // pixel is compared, edges included (the library's tests exclude
+    // them); measured 99.5 % or more within 3/255 on each scene here
+    // (virtual vertices: sphere-mirror, water; ray casting: the concave
+    // mirror and the sphere among planar mirrors), so 98 % leaves room for
+    // other drivers' silhouettes while a wrong reflection (tens of percent
+    // of the surface) fails.
+    let dir = tempfile::tempdir().unwrap();
+    for name in [
+        "sphere-mirror.json",
+        "water.json",
+        "concave-mirror.json",
+        "sphere-hall.json",
+    ] {
+        let gpu = dir.path().join("gpu.png");
+        let cpu = dir.path().join("cpu.png");
+        let out = speculum(&["render", &scene_path(name), "-o", gpu.to_str().unwrap()]);
+        if !out.status.success() && stderr(&out).contains("no GPU adapter") {
+            assert!(
+                std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
+                "SPECULUM_REQUIRE_GPU=1 but: {}",
+                stderr(&out)
+            );
+            eprintln!(
+                "SKIPPED curved_scenes_render_the_picture_trace_draws: {}",
+                stderr(&out)
+            );
+            return;
+        }
+        assert!(out.status.success(), "{name}: {}", stderr(&out));
+        let out = speculum(&["trace", &scene_path(name), "-o", cpu.to_str().unwrap()]);
+        assert!(out.status.success(), "{name}: {}", stderr(&out));
+        let (a, b) = (png_rgb(&gpu), png_rgb(&cpu));
+        assert_eq!(a.len(), b.len(), "{name}");
+        let pixels = a.len() / 3;
+        let close = a
+            .chunks_exact(3)
+            .zip(b.chunks_exact(3))
+            .filter(|(p, q)| (0..3).all(|c| p[c].abs_diff(q[c]) <= 3))
+            .count();
+        let fraction = close as f64 / pixels as f64;
+        eprintln!(
+            "{name}: {:.3}% of {pixels} pixels within 3/255",
+            100.0 * fraction
+        );
+        assert!(fraction >= 0.98, "{name}: only {:.3}%", 100.0 * fraction);
+    }
+    // Virtual vertices asked for where they cannot draw: a clear refusal,
+    // no output; a bad --max-edge likewise.
+    let bad = dir.path().join("bad.png");
+    for (args, needle) in [
+        (&["--curved", "virtual-vertex"][..], "concave"),
+        (&["--max-edge", "0"], "--max-edge"),
+    ] {
+        let mut all = vec!["render", "-o", bad.to_str().unwrap()];
+        let scene = scene_path("concave-mirror.json");
+        all.push(&scene);
+        all.extend_from_slice(args);
+        let out = speculum(&all);
+        assert_eq!(out.status.code(), Some(1), "{args:?}");
+        assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
+        assert!(!bad.exists(), "{args:?}: no output file");
+    }
+}

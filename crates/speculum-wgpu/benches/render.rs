@@ -24,8 +24,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use speculum_scene::trace::RenderOptions as TraceOptions;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::{
-    CurvedOptions, GpuContext, RenderOptions, Renderer, Technique, render_scene_curved,
-    render_scene_with,
+    CurvedMethod, CurvedOptions, GpuContext, RenderOptions, Renderer, Technique,
+    render_scene_curved, render_scene_with,
 };
 
 const WIDTH: u32 = 320;
@@ -73,21 +73,45 @@ fn bench(c: &mut Criterion) {
         let mut no_ball = ball.clone();
         no_ball.sphere_mirrors.clear();
         let mut g = c.benchmark_group("sphere_mirror");
-        for (label, s, max_edge) in [
+        let ray_cast = CurvedOptions {
+            method: CurvedMethod::RayCast,
+            ..CurvedOptions::default()
+        };
+        for (label, s, curved) in [
             (
-                "with sphere mirror, default max_edge",
+                "with sphere mirror, virtual vertices, default max_edge",
                 &ball,
-                CurvedOptions::default().max_edge,
+                CurvedOptions::default(),
             ),
-            ("with sphere mirror, max_edge 1.0", &ball, 1.0),
-            ("without sphere mirror", &no_ball, 1.0),
+            (
+                "with sphere mirror, virtual vertices, max_edge 1.0",
+                &ball,
+                CurvedOptions::with_max_edge(1.0),
+            ),
+            ("with sphere mirror, ray cast", &ball, ray_cast),
+            ("without sphere mirror", &no_ball, CurvedOptions::default()),
         ] {
-            let curved = CurvedOptions { max_edge };
             g.bench_function(label, |b| {
                 b.iter(|| {
                     render_scene_curved(&mut renderer, s, &RenderOptions::default(), &curved)
                         .expect("frame renders")
                 })
+            });
+        }
+        g.finish();
+
+        // Sphere mirrors among planar mirrors (ray cast in every pass):
+        // the hall against itself without its sphere mirror.
+        let hall = scene("sphere-between-mirrors");
+        let mut no_sphere = hall.clone();
+        no_sphere.sphere_mirrors.clear();
+        let mut g = c.benchmark_group("sphere_hall");
+        for (label, s) in [
+            ("with sphere mirror, ray cast", &hall),
+            ("without sphere mirror", &no_sphere),
+        ] {
+            g.bench_function(label, |b| {
+                b.iter(|| frame(&mut renderer, s, &RenderOptions::default()))
             });
         }
         g.finish();

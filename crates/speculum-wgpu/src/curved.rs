@@ -41,17 +41,19 @@
 //! `tests/curved.rs` measure the image error against the reference tracer at
 //! two settings.
 //!
-//! # Scope (what is refused)
+//! # Scope
 //!
 //! The reflected (refracted) scene is the scene's objects only. So that no
-//! image is silently wrong, a scene is refused with a [`GpuError`] when it
-//! has a sphere mirror or water surface together with planar mirrors or
-//! another sphere mirror or water surface (the reflection would have to show
-//! them, or a planar mirror's pass would have to show the curved surface),
-//! when it has a concave sphere mirror (up to four images of a point: the
-//! single-image choice of the core's solver would tear; see
-//! [`concave_reason`]), with any technique other than the stencil technique,
-//! and on an adapter without `Features::CLIP_DISTANCES`.
+//! image is silently wrong, [`CurvedMethod::VirtualVertex`] refuses with a
+//! [`GpuError`] a scene that has a sphere mirror or water surface together
+//! with planar mirrors or another sphere mirror or water surface (the
+//! reflection would have to show them, or a planar mirror's pass would have
+//! to show the curved surface), a concave sphere mirror (up to four images
+//! of a point: the single-image choice of the core's solver would tear; see
+//! [`concave_reason`]), any technique other than the stencil technique, and
+//! an adapter without `Features::CLIP_DISTANCES`. [`CurvedMethod::Auto`],
+//! the default, draws those scenes by ray casting instead
+//! ([`crate::raycast`]).
 //!
 //! # Objects crossing the water plane or piercing a sphere mirror
 //!
@@ -82,25 +84,70 @@ use crate::scene_adapter::{MAX_SPHERE_RINGS, SPHERE_TOLERANCE_PX};
 /// The most grid cells along a triangle's side when refining it.
 pub const MAX_SUBDIVISIONS: u32 = 128;
 
-/// How geometry drawn through a curved surface is tessellated.
+/// How sphere mirrors and water surfaces are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum CurvedMethod {
+    /// [`CurvedMethod::VirtualVertex`] where it applies (see the [module
+    /// docs](self), "Scope"), [`CurvedMethod::RayCast`] elsewhere.
+    #[default]
+    Auto,
+    /// This module: the reflected (refracted) objects drawn with each
+    /// vertex at its virtual vertex. Only for the stencil technique, one
+    /// convex sphere mirror or water surface, no planar mirrors, and an
+    /// adapter with clip distances; other scenes are refused.
+    VirtualVertex,
+    /// Module [`crate::raycast`]: each pixel of the surface ray cast
+    /// exactly; every technique, any mix of surfaces, concave mirrors.
+    RayCast,
+}
+
+impl CurvedMethod {
+    /// The name used in messages and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurvedMethod::Auto => "auto",
+            CurvedMethod::VirtualVertex => "virtual-vertex",
+            CurvedMethod::RayCast => "ray-cast",
+        }
+    }
+}
+
+/// How sphere mirrors and water surfaces are drawn, and how finely
+/// geometry drawn through them by virtual vertices is tessellated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurvedOptions {
     /// The longest edge of refined geometry, as a fraction of the surface's
     /// size (a sphere mirror's radius, a water rectangle's larger half
-    /// side); positive and finite.
+    /// side); positive and finite. Used by [`CurvedMethod::VirtualVertex`].
     pub max_edge: f32,
+    /// The method.
+    pub method: CurvedMethod,
+}
+
+impl CurvedOptions {
+    /// The default method with refined edges of at most `max_edge`.
+    pub fn with_max_edge(max_edge: f32) -> CurvedOptions {
+        CurvedOptions {
+            max_edge,
+            ..CurvedOptions::default()
+        }
+    }
 }
 
 impl Default for CurvedOptions {
     /// `max_edge` 0.25: four times finer than the coarsest setting (1.0)
     /// at which every non-edge pixel of the test scenes was still within
-    /// 3/255 of the reference tracer (see `tests/curved.rs`).
+    /// 3/255 of the reference tracer (see `tests/curved.rs`); the method
+    /// [`CurvedMethod::Auto`].
     fn default() -> Self {
-        CurvedOptions { max_edge: 0.25 }
+        CurvedOptions {
+            max_edge: 0.25,
+            method: CurvedMethod::Auto,
+        }
     }
 }
 
-/// The curved surface of a scene that the stencil technique draws.
+/// The curved surface of a scene that the virtual-vertex method draws.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum CurvedSurface {
     /// `Scene::sphere_mirrors[i]`, convex.
@@ -109,13 +156,13 @@ pub(crate) enum CurvedSurface {
     Water(usize, Water),
 }
 
-/// Why a concave sphere mirror is refused.
+/// Why the virtual-vertex method refuses a concave sphere mirror.
 pub fn concave_reason(index: usize) -> String {
     format!(
         "sphere mirror {index} (Scene::sphere_mirrors[{index}]) is concave: inside a concave \
          mirror a scene point has up to four reflection points (Alhazen's problem), so one \
          virtual vertex per vertex draws only one image and tears where the chosen image \
-         changes; concave sphere mirrors are rendered by `speculum trace` only"
+         changes"
     )
 }
 
@@ -126,14 +173,50 @@ fn name(surface: &CurvedSurface) -> String {
     }
 }
 
-/// The scene's curved surface, or `None` without one; `Err` where the
-/// technique, the adapter or the scene is outside what is supported (see
-/// the module docs).
-pub(crate) fn check(
+/// How a frame draws the scene's curved surfaces.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum CurvedChoice {
+    /// The scene has none.
+    None,
+    /// This module's virtual vertices, for the one surface.
+    VirtualVertex(CurvedSurface),
+    /// Module [`crate::raycast`], for all of them.
+    RayCast,
+}
+
+/// The method `options` picks for `scene` with `technique` on `ctx`.
+///
+/// # Errors
+///
+/// For [`CurvedMethod::VirtualVertex`], the refusal of
+/// [`virtual_vertex_refusal`].
+pub(crate) fn choose(
     ctx: &GpuContext,
     scene: &Scene,
     technique: Technique,
-) -> Result<Option<CurvedSurface>, GpuError> {
+    options: &CurvedOptions,
+) -> Result<CurvedChoice, GpuError> {
+    if scene.sphere_mirrors.is_empty() && scene.water.is_empty() {
+        return Ok(CurvedChoice::None);
+    }
+    match options.method {
+        CurvedMethod::RayCast => Ok(CurvedChoice::RayCast),
+        CurvedMethod::VirtualVertex => {
+            virtual_vertex_refusal(ctx, scene, technique).map(CurvedChoice::VirtualVertex)
+        }
+        CurvedMethod::Auto => Ok(virtual_vertex_refusal(ctx, scene, technique)
+            .map_or(CurvedChoice::RayCast, CurvedChoice::VirtualVertex)),
+    }
+}
+
+/// The scene's one curved surface when the virtual-vertex method applies to
+/// `scene` drawn with `technique` on `ctx`; `Err` says why it does not
+/// (see the module docs). The scene must have a sphere mirror or water.
+pub(crate) fn virtual_vertex_refusal(
+    ctx: &GpuContext,
+    scene: &Scene,
+    technique: Technique,
+) -> Result<CurvedSurface, GpuError> {
     let mut surfaces: Vec<CurvedSurface> = scene
         .sphere_mirrors
         .iter()
@@ -147,34 +230,33 @@ pub(crate) fn check(
                 .map(|(i, w)| CurvedSurface::Water(i, *w)),
         )
         .collect();
-    let Some(first) = surfaces.first().copied() else {
-        return Ok(None);
-    };
-    if technique != Technique::Stencil {
-        return Err(GpuError::TechniqueNotApplicable {
-            technique: technique.name(),
-            reason: format!(
-                "{} is drawn by the stencil technique only (--technique stencil), or by \
-                 `speculum trace`",
-                name(&first)
-            ),
-        });
-    }
     let refuse = |reason: String| GpuError::TechniqueNotApplicable {
-        technique: "stencil",
+        technique: "virtual-vertex curved surfaces",
         reason,
     };
+    let Some(first) = surfaces.first().copied() else {
+        return Err(refuse(
+            "the scene has no sphere mirror or water surface".into(),
+        ));
+    };
+    let fallback = "; the ray-cast method (--curved ray-cast, the default's choice here) draws it";
+    if technique != Technique::Stencil {
+        return Err(refuse(format!(
+            "{} is drawn by virtual vertices in the stencil technique only (--technique \
+             stencil){fallback}",
+            name(&first)
+        )));
+    }
     if let Some(CurvedSurface::Sphere(i, _)) = surfaces
         .iter()
         .find(|s| matches!(s, CurvedSurface::Sphere(_, m) if m.concave))
     {
-        return Err(refuse(concave_reason(*i)));
+        return Err(refuse(format!("{}{fallback}", concave_reason(*i))));
     }
     if !scene.mirrors.is_empty() {
         return Err(refuse(format!(
-            "{} and {} planar mirror(s): a sphere mirror or water surface is drawn showing the \
-             scene's objects only and is not drawn inside planar mirror passes, so a scene \
-             with both is rendered by `speculum trace` only",
+            "{} and {} planar mirror(s): virtual vertices draw the scene's objects only and \
+             are not drawn inside planar mirror passes{fallback}",
             name(&first),
             scene.mirrors.len()
         )));
@@ -182,9 +264,8 @@ pub(crate) fn check(
     if surfaces.len() > 1 {
         let second = surfaces.swap_remove(1);
         return Err(refuse(format!(
-            "{} and {}: a sphere mirror or water surface is drawn showing the scene's objects \
-             only, not other sphere mirrors or water, so a scene with more than one is \
-             rendered by `speculum trace` only",
+            "{} and {}: virtual vertices draw the scene's objects only, not other sphere \
+             mirrors or water{fallback}",
             name(&first),
             name(&second)
         )));
@@ -193,12 +274,12 @@ pub(crate) fn check(
         return Err(GpuError::MissingFeature {
             feature: "CLIP_DISTANCES",
             adapter: ctx.describe(),
-            alternative: "sphere mirrors and water need hardware clip distances (vertices \
-                          without an image remove their triangles); render the scene with \
-                          `speculum trace` instead",
+            alternative: "virtual vertices need hardware clip distances (vertices without an \
+                          image remove their triangles); the ray-cast method (--curved \
+                          ray-cast) does not",
         });
     }
-    Ok(Some(first))
+    Ok(first)
 }
 
 /// `mesh` with every triangle split into a `k x k` barycentric grid,

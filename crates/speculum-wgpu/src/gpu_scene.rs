@@ -53,6 +53,9 @@ pub struct GpuScene {
     pub(crate) surface_views: Vec<wgpu::TextureView>,
     /// Per mirror drawable: group 2 of [`crate::ShaderKind::Surface`].
     pub(crate) surface_bind_groups: Vec<wgpu::BindGroup>,
+    /// Group 2 of [`crate::ShaderKind::RayCast`], once
+    /// [`GpuScene::set_ray_cast_scene`] uploaded it.
+    pub(crate) ray_cast_bind_group: Option<wgpu::BindGroup>,
     object_count: usize,
 }
 
@@ -179,9 +182,28 @@ impl GpuScene {
                 ranges,
                 surface_views,
                 surface_bind_groups,
+                ray_cast_bind_group: None,
                 object_count: objects.len(),
             }
         })
+    }
+
+    /// Uploads the scene buffer that [`crate::ShaderKind::RayCast`] draws
+    /// read ([`crate::raycast::scene_buffer`]).
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::MissingFeature`] on a device without storage buffers in
+    /// fragment shaders, [`GpuError::InvalidInput`] for a buffer larger
+    /// than the device binds, and wgpu errors.
+    pub fn set_ray_cast_scene(
+        &mut self,
+        ctx: &GpuContext,
+        layouts: &Layouts,
+        slots: &[[u32; 4]],
+    ) -> Result<(), GpuError> {
+        self.ray_cast_bind_group = Some(crate::raycast::bind(ctx, layouts, slots)?);
+        Ok(())
     }
 
     /// Number of objects.

@@ -132,6 +132,7 @@ pub mod geometry;
 pub mod gpu_scene;
 pub mod pipeline;
 pub mod profiler;
+pub mod raycast;
 pub mod recorder;
 pub mod render;
 pub mod renderer;
@@ -145,7 +146,7 @@ pub mod texture;
 pub mod uniforms;
 
 pub use context::{Backend, Capabilities, ContextOptions, GpuContext};
-pub use curved::CurvedOptions;
+pub use curved::{CurvedMethod, CurvedOptions};
 pub use depth_order::DepthOrder;
 pub use error::{GpuError, INSTALL_HINT};
 pub use geometry::{FULLSCREEN_TRIANGLE, Mesh, SphereTessellation, Vertex};

@@ -33,6 +33,7 @@ use crate::uniforms::{ObjectUniforms, PassUniforms};
 
 const SCENE_WGSL: &str = include_str!("shaders/scene.wgsl");
 const CURVED_WGSL: &str = include_str!("shaders/curved.wgsl");
+const RAYCAST_WGSL: &str = include_str!("shaders/raycast.wgsl");
 
 /// Which shader a pipeline runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -65,6 +66,11 @@ pub enum ShaderKind {
     /// A water rectangle's mask: discards pixels whose eye ray is totally
     /// internally reflected. Needs the clip-distance shader variant.
     WaterMask,
+    /// A sphere mirror or water surface ray cast per pixel
+    /// (`raycast.wgsl`): the exact surface point's depth and what its
+    /// reflected (refracted) ray returns. Group 2 is the scene buffer
+    /// ([`Layouts::world`]).
+    RayCast,
 }
 
 impl ShaderKind {
@@ -260,7 +266,11 @@ pub struct Layouts {
     pub texture: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::Surface`]: the surface texture at binding 2.
     pub surface: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::RayCast`]: the scene buffer at binding 3
+    /// (read-only storage, fragment stage).
+    pub world: wgpu::BindGroupLayout,
     pipeline: wgpu::PipelineLayout,
+    world_pipeline: wgpu::PipelineLayout,
     textured_pipeline: wgpu::PipelineLayout,
     surface_pipeline: wgpu::PipelineLayout,
 }
@@ -328,6 +338,24 @@ impl Layouts {
             label: Some("speculum surface texture layout"),
             entries: &[texture_entry(2)],
         });
+        let world = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("speculum ray-cast scene layout"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 3,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Storage { read_only: true },
+                    has_dynamic_offset: false,
+                    min_binding_size: wgpu::BufferSize::new(48),
+                },
+                count: None,
+            }],
+        });
+        let world_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum ray-cast pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object), Some(&world)],
+            immediate_size: 0,
+        });
         let surface_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("speculum surface pipeline layout"),
             bind_group_layouts: &[Some(&pass), Some(&object), Some(&surface)],
@@ -343,7 +371,9 @@ impl Layouts {
             object,
             texture,
             surface,
+            world,
             pipeline,
+            world_pipeline,
             textured_pipeline,
             surface_pipeline,
         }
@@ -363,7 +393,8 @@ pub fn scene_shader_source(clip_distances: bool) -> String {
     } else {
         ("", "", "")
     };
-    let mut source = SCENE_WGSL
+    let mut source = [SCENE_WGSL, RAYCAST_WGSL]
+        .concat()
         .replace("//!CLIP_ENABLE", enable)
         .replace("//!CLIP_MEMBER", member)
         .replace("//!CLIP_WRITE", write);
@@ -467,10 +498,12 @@ impl PipelineCache {
             ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),
             ShaderKind::WaterRefracted => ("vs_water_refracted", "fs_scene"),
             ShaderKind::WaterMask => ("vs_surface", "fs_water_mask"),
+            ShaderKind::RayCast => ("vs_raycast", "fs_raycast"),
         };
         let layout = match key.shader {
             ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
             ShaderKind::Surface => &self.layouts.surface_pipeline,
+            ShaderKind::RayCast => &self.layouts.world_pipeline,
             _ => &self.layouts.pipeline,
         };
         let far_constant;
@@ -598,6 +631,8 @@ mod tests {
                 "fs_textured",
                 "vs_surface",
                 "fs_surface",
+                "vs_raycast",
+                "fs_raycast",
             ] {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),

@@ -116,7 +116,8 @@ impl Recorder<'_> {
 
     /// Draws object `index` with `shader` (one that takes the object
     /// vertex layout: [`ShaderKind::Scene`], [`ShaderKind::SphereReflected`],
-    /// [`ShaderKind::WaterRefracted`]).
+    /// [`ShaderKind::WaterRefracted`], [`ShaderKind::RayCast`], which binds
+    /// the scene buffer of [`crate::GpuScene::set_ray_cast_scene`]).
     pub fn draw_object_as(
         &mut self,
         index: usize,
@@ -128,6 +129,17 @@ impl Recorder<'_> {
                 what: format!("object {index}"),
                 reason: format!("the scene has {} objects", self.scene.object_count()),
             });
+        }
+        if shader == ShaderKind::RayCast {
+            let group =
+                self.scene
+                    .ray_cast_bind_group
+                    .as_ref()
+                    .ok_or_else(|| GpuError::InvalidInput {
+                        what: format!("object {index}"),
+                        reason: "drawn ray cast before GpuScene::set_ray_cast_scene".into(),
+                    })?;
+            self.pass.set_bind_group(2, group, &[]);
         }
         self.draw_drawable(index, shader, state)
     }

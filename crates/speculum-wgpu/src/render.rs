@@ -11,7 +11,9 @@
 //!   (colour or texture, uv map, weight 1 - mix)
 //! 4 the technique draws the plan (see `stencil`, `texture`, `background`,
 //!   `clip_planes`); the clip-plane technique replaces every mirror pass's
-//!   projection by the camera's and clips by the core's plan_clip_planes
+//!   projection by the camera's and clips by the core's plan_clip_planes;
+//!   sphere mirrors and water by virtual vertices (`curved`, stencil only) or
+//!   ray cast in every pass with the objects (`raycast`)
 //! 5 the RGBA8 image is read back: round(clamp(c) * 255), no sRGB
 //! ```
 
@@ -21,7 +23,7 @@ use speculum::plan::Plan;
 use speculum_scene::{PlanOptions, Scene};
 
 use crate::context::GpuContext;
-use crate::curved::CurvedOptions;
+use crate::curved::{CurvedChoice, CurvedOptions};
 use crate::depth_order::DepthOrder;
 use crate::error::GpuError;
 use crate::profiler::PassTiming;
@@ -182,17 +184,20 @@ pub fn render_scene_with(
     render_scene_curved(renderer, scene, options, &CurvedOptions::default())
 }
 
-/// [`render_scene_with`] with the tessellation of geometry seen in a sphere
-/// mirror or through water set by `curved` (see [`crate::curved`]).
+/// [`render_scene_with`] with the method for sphere mirrors and water
+/// surfaces, and the tessellation of geometry seen in them by virtual
+/// vertices, set by `curved` (see [`crate::curved`] and [`crate::raycast`]).
 ///
 /// # Errors
 ///
 /// Those of [`render_scene`], and for a scene with a sphere mirror or a
-/// water surface: [`GpuError::TechniqueNotApplicable`] for a technique
-/// other than the stencil technique, a concave sphere mirror, or one
-/// together with planar mirrors or another sphere mirror or water surface;
-/// [`GpuError::MissingFeature`] without `CLIP_DISTANCES`;
-/// [`GpuError::InvalidInput`] for a `max_edge` that is not positive.
+/// water surface: with [`crate::CurvedMethod::VirtualVertex`],
+/// [`GpuError::TechniqueNotApplicable`] for a scene or technique it cannot
+/// draw exactly and [`GpuError::MissingFeature`] without `CLIP_DISTANCES`;
+/// [`GpuError::InvalidInput`] for a `max_edge` that is not positive when
+/// virtual vertices are used; when ray casting, [`GpuError::MissingFeature`]
+/// on an adapter without storage buffers in fragment shaders and
+/// [`GpuError::InvalidInput`] for a scene too large to bind.
 pub fn render_scene_curved(
     renderer: &mut Renderer,
     scene: &Scene,
@@ -200,7 +205,11 @@ pub fn render_scene_curved(
     curved: &CurvedOptions,
 ) -> Result<RenderOutput, GpuError> {
     let ctx = renderer.context().clone();
-    let curved_surface = crate::curved::check(&ctx, scene, options.technique)?;
+    let curved_choice = crate::curved::choose(&ctx, scene, options.technique, curved)?;
+    let curved_surface = match curved_choice {
+        CurvedChoice::VirtualVertex(surface) => Some(surface),
+        CurvedChoice::None | CurvedChoice::RayCast => None,
+    };
     if options.msaa != 1 && options.msaa != 4 {
         return Err(GpuError::UnsupportedMsaa {
             samples: options.msaa,
@@ -241,7 +250,16 @@ pub fn render_scene_curved(
             details: e.to_string(),
         })?;
     let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
-    let drawables = SceneDrawables::new(&scene, &eyes, height)?;
+    let mut drawables = SceneDrawables::new(&scene, &eyes, height)?;
+    let max_bounces = options.max_bounces.unwrap_or(scene.max_bounces);
+    let ray_cast_scene = if curved_choice == CurvedChoice::RayCast {
+        drawables = drawables.with_ray_cast_surfaces(&scene)?;
+        let slots = crate::raycast::scene_buffer(&scene, max_bounces)?;
+        crate::raycast::check(&ctx, core::mem::size_of_val(slots.as_slice()) as u64)?;
+        Some(slots)
+    } else {
+        None
+    };
     let camera_projection = plan.camera().projection;
     // Reflection passes clipped by clip distances start from the camera's
     // projection with its far plane at infinity: only primary rays stop at
@@ -277,6 +295,7 @@ pub fn render_scene_curved(
             };
             PassUniforms::new(pass.view, projection, clip_plane, &drawables.shading)
                 .with_background(drawables.background)
+                .with_eye(pass.eye, pass.depth())
         })
         .collect();
     if let Some(sets) = &clip_sets {
@@ -299,7 +318,6 @@ pub fn render_scene_curved(
             *block = clipped;
         }
     }
-    let max_bounces = options.max_bounces.unwrap_or(scene.max_bounces);
     let curved_draws = curved_surface
         .map(|s| crate::curved::prepare(&scene, s, curved, height, max_bounces))
         .transpose()?;
@@ -307,6 +325,7 @@ pub fn render_scene_curved(
         let block = |projection| {
             PassUniforms::new(plan.camera().view, projection, None, &drawables.shading)
                 .with_background(drawables.background)
+                .with_eye(scene.camera.eye, 0)
                 .with_curved(d.params)
         };
         passes.push(block(camera_projection));
@@ -314,7 +333,7 @@ pub fn render_scene_curved(
         crate::curved::CurvedSlots {
             block: passes.len() - 2,
             inside_block: passes.len() - 1,
-            first_object: drawables.objects.len(),
+            first_object: drawables.objects.len() + drawables.ray_cast.len(),
             object_count: d.objects.len(),
             surface: 3 * drawables.mirrors.len(),
         }
@@ -351,14 +370,20 @@ pub fn render_scene_curved(
         }))
         .chain(curved_draws.iter().map(|d| d.mesh.clone()))
         .collect();
+    // Objects: the scene's, then the ray-cast surfaces (module `raycast`),
+    // then the virtual-vertex method's refined objects.
     let objects: Vec<_> = drawables
         .objects
         .iter()
+        .chain(&drawables.ray_cast)
         .chain(curved_draws.iter().flat_map(|d| d.objects.iter()))
         .cloned()
         .collect();
-    let gpu_scene =
+    let mut gpu_scene =
         renderer.upload_scene_with_surfaces(&objects, &mirrors, &drawables.mirror_surfaces)?;
+    if let Some(slots) = &ray_cast_scene {
+        gpu_scene.set_ray_cast_scene(&ctx, renderer.pipelines().layouts(), slots)?;
+    }
     // Every technique but `texture` draws the whole frame into one target.
     let mut one_target = |label: &str,
                           body: &mut dyn FnMut(&mut Recorder<'_>) -> Result<(), GpuError>|

@@ -77,7 +77,7 @@ impl Bounds {
         }
     }
 
-    fn of_points(points: &[Vec3]) -> Bounds {
+    pub(crate) fn of_points(points: &[Vec3]) -> Bounds {
         let min = points.iter().copied().fold(Vec3::INFINITY, Vec3::min);
         let max = points.iter().copied().fold(Vec3::NEG_INFINITY, Vec3::max);
         Bounds::Aabb { min, max }
@@ -104,6 +104,12 @@ pub struct SceneDrawables {
     pub shading: Shading,
     /// The scene's background.
     pub background: [f32; 3],
+    /// Sphere mirrors and water drawn by ray casting (module `raycast`):
+    /// their covering meshes, uploaded after `objects`, and their bounds;
+    /// empty unless [`SceneDrawables::with_ray_cast_surfaces`] added them.
+    pub ray_cast: Vec<DrawObject>,
+    /// The culling volume of each of `ray_cast`.
+    pub ray_cast_bounds: Vec<Bounds>,
 }
 
 impl SceneDrawables {
@@ -242,7 +248,22 @@ impl SceneDrawables {
             mirror_planes,
             shading,
             background: scene.background.to_array(),
+            ray_cast: Vec::new(),
+            ray_cast_bounds: Vec::new(),
         })
+    }
+
+    /// The same drawables with `scene`'s sphere mirrors and water surfaces
+    /// added as ray-cast surfaces ([`crate::raycast::surfaces`]).
+    ///
+    /// # Errors
+    ///
+    /// Those of [`crate::raycast::surfaces`].
+    pub fn with_ray_cast_surfaces(mut self, scene: &Scene) -> Result<SceneDrawables, GpuError> {
+        let (meshes, bounds) = crate::raycast::surfaces(scene)?.into_iter().unzip();
+        self.ray_cast = meshes;
+        self.ray_cast_bounds = bounds;
+        Ok(self)
     }
 }
 

@@ -31,7 +31,7 @@ use speculum::Containment;
 use speculum::plan::Pass;
 
 use crate::error::GpuError;
-use crate::pipeline::{BlendMode, CullMode, DrawState, StencilMode};
+use crate::pipeline::{BlendMode, CullMode, DrawState, ShaderKind, StencilMode};
 use crate::recorder::{PixelRect, Recorder};
 use crate::render::Frame;
 
@@ -146,8 +146,10 @@ pub(crate) fn draw_closing_mirror(
 }
 
 /// Draws what pass `pass` shows opaquely with `state`: its objects not
-/// outside its frustum, two-sided, and its mirrors without a child pass in
-/// black (both sides: past max_bounces, pruned, or seen from behind).
+/// outside its frustum, two-sided, its ray-cast sphere mirrors and water
+/// surfaces (module `raycast`; drawables after the objects), and its
+/// mirrors without a child pass in black (both sides: past max_bounces,
+/// pruned, or seen from behind).
 pub(crate) fn draw_opaque(
     frame: &Frame<'_>,
     rec: &mut Recorder<'_>,
@@ -157,6 +159,12 @@ pub(crate) fn draw_opaque(
     let state = state.two_sided();
     for k in visible_objects(frame, pass) {
         rec.draw_object(k, &state)?;
+    }
+    let d = frame.drawables;
+    for (k, bounds) in d.ray_cast_bounds.iter().enumerate() {
+        if !frame.cull || bounds.test(&pass.frustum) != Containment::Outside {
+            rec.draw_object_as(d.objects.len() + k, ShaderKind::RayCast, &state)?;
+        }
     }
     for m in black_mirrors(frame, pass) {
         draw_childless_mirror(frame, rec, m, &state)?;

@@ -43,6 +43,10 @@ pub struct PassUniforms {
     ///                 [1] = (eye, 0), [2] = (n1 on the eye's side, n2 on the other, 0, 0)
     /// ```
     pub curved: [[f32; 4]; 3],
+    /// The pass's eye in xyz (the virtual eye of a reflection pass) and in
+    /// w how many reflections lie before the pass (its depth): the ray-cast
+    /// curved surfaces (module `raycast`) start their rays here.
+    pub eye: [f32; 4],
 }
 
 impl PassUniforms {
@@ -73,7 +77,15 @@ impl PassUniforms {
             background: [0.0, 0.0, 0.0, 1.0],
             extra_clip: [Self::NO_CLIP.to_array(); Self::EXTRA_CLIP_PLANES],
             curved: [[0.0; 4]; 3],
+            eye: [0.0; 4],
         }
+    }
+
+    /// The same block with the pass's `eye` and `depth` (reflections
+    /// before it), see [`PassUniforms::eye`].
+    pub fn with_eye(mut self, eye: speculum::glam::Vec3, depth: usize) -> Self {
+        self.eye = eye.extend(depth as f32).to_array();
+        self
     }
 
     /// The same block with the curved-surface parameters `curved` (see
@@ -263,9 +275,9 @@ mod tests {
     fn blocks_match_the_wgsl_layout_sizes() {
         // WGSL uniform layout: two mat4x4<f32> (64 bytes each), four
         // 16-byte vectors, array<vec4<f32>, 7> (112 bytes), then
-        // array<vec4<f32>, 3> (48 bytes) = 352 bytes;
+        // array<vec4<f32>, 3> (48 bytes), one vec4<f32> = 368 bytes;
         // ObjectUniforms is five vec4<f32> and one vec4<u32> = 96 bytes.
-        assert_eq!(core::mem::size_of::<PassUniforms>(), 352);
+        assert_eq!(core::mem::size_of::<PassUniforms>(), 368);
         assert_eq!(core::mem::size_of::<ObjectUniforms>(), 96);
     }
 

@@ -41,7 +41,8 @@ use common::reference::{REQUIRED_FRACTION, Reference, TOLERANCE, backends, load_
 use speculum_scene::Scene;
 use speculum_scene::trace::{RayStop, Tracer};
 use speculum_wgpu::{
-    CurvedOptions, GpuError, RenderOptions, Renderer, Technique, render_scene, render_scene_curved,
+    CurvedMethod, CurvedOptions, GpuError, RenderOptions, Renderer, Technique, render_scene,
+    render_scene_curved,
 };
 
 /// The largest difference allowed at any non-edge pixel at the default
@@ -54,22 +55,25 @@ const WIDTH: u32 = 160;
 const HEIGHT: u32 = 120;
 
 fn render(scene: &Scene, max_edge: f32) -> Vec<(&'static str, speculum_wgpu::Image)> {
-    render_with(scene, max_edge, &RenderOptions::default())
+    render_with(
+        scene,
+        &CurvedOptions::with_max_edge(max_edge),
+        &RenderOptions::default(),
+    )
 }
 
 fn render_with(
     scene: &Scene,
-    max_edge: f32,
+    curved: &CurvedOptions,
     options: &RenderOptions,
 ) -> Vec<(&'static str, speculum_wgpu::Image)> {
     backends("curved")
         .into_iter()
         .map(|(backend, ctx)| {
             let mut renderer = Renderer::new(&ctx).unwrap();
-            let image =
-                render_scene_curved(&mut renderer, scene, options, &CurvedOptions { max_edge })
-                    .unwrap_or_else(|e| panic!("{backend}: {e}"))
-                    .image;
+            let image = render_scene_curved(&mut renderer, scene, options, curved)
+                .unwrap_or_else(|e| panic!("{backend}: {e}"))
+                .image;
             (backend, image)
         })
         .collect()
@@ -85,8 +89,12 @@ fn compare_scene(name: &str, scene: &Scene) {
 }
 
 fn compare_scene_with(name: &str, scene: &Scene, options: &RenderOptions) {
+    compare_curved(name, scene, &CurvedOptions::default(), options);
+}
+
+fn compare_curved(name: &str, scene: &Scene, curved: &CurvedOptions, options: &RenderOptions) {
     let reference = Reference::trace(scene);
-    for (backend, image) in render_with(scene, CurvedOptions::default().max_edge, options) {
+    for (backend, image) in render_with(scene, curved, options) {
         let label = format!("curved-{name}-{backend}");
         reference.check(&label, &image);
         let (_, total, worst) = reference.stats(&image, TOLERANCE);
@@ -202,6 +210,90 @@ fn past_max_bounces_and_from_inside_a_sphere_mirror_is_black() {
 }
 
 #[test]
+fn ray_casting_draws_the_virtual_vertex_scenes_as_well() {
+    // The same scenes with CurvedMethod::RayCast: no tessellation error,
+    // the same standard (and the same WORST) as the virtual vertices.
+    let ray_cast = CurvedOptions {
+        method: CurvedMethod::RayCast,
+        ..CurvedOptions::default()
+    };
+    let options = RenderOptions::default();
+    for name in [
+        "sphere-mirror",
+        "sphere-mirror-around",
+        "sphere-mirror-pierced",
+        "water",
+        "water-stripes",
+        "water-below",
+    ] {
+        let scene = load_scene(name, WIDTH, HEIGHT);
+        compare_curved(&format!("{name}-ray-cast"), &scene, &ray_cast, &options);
+    }
+    let mut far = load_scene("sphere-mirror-around", WIDTH, HEIGHT);
+    far.camera.far = 5.0;
+    compare_curved("sphere-mirror-far-ray-cast", &far, &ray_cast, &options);
+    let mut inside = load_scene("sphere-mirror-around", WIDTH, HEIGHT);
+    inside.camera.eye = speculum::glam::Vec3::new(0.1, 0.2, 0.3);
+    inside.camera.target = speculum::glam::Vec3::new(0.0, 0.0, -1.0);
+    compare_curved(
+        "sphere-mirror-inside-ray-cast",
+        &inside,
+        &ray_cast,
+        &options,
+    );
+    let mut limit = load_scene("water-below", WIDTH, HEIGHT);
+    limit.max_bounces = 0;
+    compare_curved(
+        "water-below-bounce-limit-ray-cast",
+        &limit,
+        &ray_cast,
+        &options,
+    );
+    compare_curved(
+        "sphere-mirror-msaa4-ray-cast",
+        &load_scene("sphere-mirror", WIDTH, HEIGHT),
+        &ray_cast,
+        &RenderOptions {
+            msaa: 4,
+            ..RenderOptions::default()
+        },
+    );
+}
+
+#[test]
+fn the_default_method_ray_casts_what_virtual_vertices_refuse() {
+    // Auto: every technique, concave mirrors, curved surfaces with planar
+    // mirrors and with each other render (and match the tracer; the
+    // reference tests cover the images in every technique).
+    let scenes = [
+        scene_from(BALL, ""),
+        scene_from(CUP, ""),
+        scene_from(BALL, MIRROR),
+        scene_from(&format!("{BALL}{POOL}"), ""),
+    ];
+    for (backend, ctx) in backends("curved auto") {
+        for (k, scene) in scenes.iter().enumerate() {
+            for technique in [
+                Technique::Stencil,
+                Technique::Texture,
+                Technique::StencilFirst,
+            ] {
+                let options = RenderOptions {
+                    technique,
+                    ..RenderOptions::default()
+                };
+                let out = render_scene(&ctx, scene, &options)
+                    .unwrap_or_else(|e| panic!("{backend} scene {k} {technique:?}: {e}"));
+                Reference::trace(scene).check(
+                    &format!("curved-auto-{k}-{backend}-{}", technique.name()),
+                    &out.image,
+                );
+            }
+        }
+    }
+}
+
+#[test]
 fn unrefined_geometry_is_measurably_worse() {
     // The refinement is what makes the images agree: without it (max_edge
     // 1000, every triangle as the scene gives it) the sphere mirror and the
@@ -224,16 +316,23 @@ fn unrefined_geometry_is_measurably_worse() {
     }
 }
 
+/// The errors of rendering `scene` with `technique` and, explicitly, the
+/// virtual-vertex method, on every backend.
 fn refusal(scene: &Scene, technique: Technique) -> Vec<GpuError> {
     backends("curved refusals")
         .into_iter()
         .map(|(backend, ctx)| {
-            match render_scene(
-                &ctx,
+            let mut renderer = Renderer::new(&ctx).unwrap();
+            match render_scene_curved(
+                &mut renderer,
                 scene,
                 &RenderOptions {
                     technique,
                     ..RenderOptions::default()
+                },
+                &CurvedOptions {
+                    method: CurvedMethod::VirtualVertex,
+                    ..CurvedOptions::default()
                 },
             ) {
                 Ok(_) => panic!("{backend}: rendered a scene it must refuse"),
@@ -277,8 +376,11 @@ fn assert_refused(errors: &[GpuError], technique: &str, words: &[&str]) {
     }
 }
 
+/// The refusals' technique name.
+const VV: &str = "virtual-vertex curved surfaces";
+
 #[test]
-fn other_techniques_refuse_sphere_mirrors_and_water() {
+fn other_techniques_refuse_virtual_vertices() {
     for technique in [
         Technique::Texture,
         Technique::Background,
@@ -286,22 +388,22 @@ fn other_techniques_refuse_sphere_mirrors_and_water() {
         Technique::StencilFirst,
     ] {
         let errors = refusal(&scene_from(BALL, ""), technique);
-        assert_refused(&errors, technique.name(), &["sphere mirror 0", "stencil"]);
+        assert_refused(&errors, VV, &["sphere mirror 0", "stencil", "ray-cast"]);
         let errors = refusal(&scene_from(POOL, ""), technique);
-        assert_refused(&errors, technique.name(), &["water surface 0", "stencil"]);
+        assert_refused(&errors, VV, &["water surface 0", "stencil", "ray-cast"]);
     }
 }
 
 #[test]
-fn unsupported_combinations_are_refused() {
+fn virtual_vertices_refuse_what_they_cannot_draw() {
     assert_refused(
         &refusal(&scene_from(CUP, ""), Technique::Stencil),
-        "stencil",
+        VV,
         &["sphere mirror 0", "concave", "four reflection points"],
     );
     assert_refused(
         &refusal(&scene_from(BALL, MIRROR), Technique::Stencil),
-        "stencil",
+        VV,
         &["sphere mirror 0", "1 planar mirror"],
     );
     assert_refused(
@@ -309,15 +411,19 @@ fn unsupported_combinations_are_refused() {
             &scene_from(&format!("{BALL}{POOL}"), ""),
             Technique::Stencil,
         ),
-        "stencil",
-        &["sphere mirror 0", "water surface 0", "more than one"],
+        VV,
+        &[
+            "sphere mirror 0",
+            "water surface 0",
+            "not other sphere mirrors",
+        ],
     );
     assert_refused(
         &refusal(
             &scene_from(&format!("{BALL}{BALL}"), ""),
             Technique::Stencil,
         ),
-        "stencil",
+        VV,
         &["sphere mirror 0", "sphere mirror 1"],
     );
 }
@@ -332,7 +438,7 @@ fn a_non_positive_max_edge_is_rejected() {
                 &mut renderer,
                 &scene,
                 &RenderOptions::default(),
-                &CurvedOptions { max_edge },
+                &CurvedOptions::with_max_edge(max_edge),
             )
             .err()
             .unwrap_or_else(|| panic!("{backend}: max_edge {max_edge} accepted"));

@@ -13,7 +13,7 @@ const HEIGHT: u32 = 120;
 /// The scenes whose plans the background technique handles: one level of
 /// reflections, first-level mirrors apart on screen. The others must be
 /// refused with `TechniqueNotApplicable`.
-const BACKGROUND_APPLIES: [&str; 13] = [
+const BACKGROUND_APPLIES: [&str; 18] = [
     "orientation",
     "behind-mirror",
     "bounce-limit",
@@ -27,6 +27,11 @@ const BACKGROUND_APPLIES: [&str; 13] = [
     "shiny-texture",
     "shiny-bounce-limit",
     "huge-ground",
+    "concave-dome",
+    "water-mirror-bottom",
+    "two-sphere-mirrors",
+    "sphere-closeup-mirrors",
+    "sphere-in-mirror-limit",
 ];
 
 /// The scenes whose plans the clip-plane technique refuses (with
@@ -181,4 +186,23 @@ scene_tests! {
     textured_marble_floor_matches_the_tracer => "shiny-texture",
     shiny_mirrors_two_bounces_deep_match_the_tracer => "shiny-two-bounces",
     shiny_mirror_past_the_bounce_limit_matches_the_tracer => "shiny-bounce-limit",
+    // Sphere mirrors and water that the virtual-vertex method refuses,
+    // ray cast per pixel (module `raycast`), in every technique: inside a
+    // concave mirror (several images of a point, three bounces deep); a
+    // convex sphere mirror between two facing planar mirrors (it is seen
+    // in their passes and shows them); water over a floor mirror (in,
+    // down, back up and out: three bounces); two convex sphere mirrors
+    // seeing each other, a concave one seen from outside (black) and a
+    // shiny textured floor mirror.
+    concave_sphere_mirror_matches_the_tracer => "concave-dome",
+    sphere_mirror_between_planar_mirrors_matches_the_tracer => "sphere-between-mirrors",
+    water_over_a_mirror_matches_the_tracer => "water-mirror-bottom",
+    // The same sphere filling the view: the planar mirrors it shows (the
+    // one behind the camera in its middle) cover most of the image.
+    planar_mirrors_seen_in_a_sphere_mirror_match_the_tracer => "sphere-closeup-mirrors",
+    // two-sphere-mirrors with max_bounces 1: the sphere mirrors seen in the
+    // shiny floor show only its surface (their reflection would be the
+    // second bounce); seen directly they reflect.
+    a_sphere_mirror_in_a_planar_mirror_counts_the_bounce => "sphere-in-mirror-limit",
+    sphere_mirrors_seeing_each_other_match_the_tracer => "two-sphere-mirrors",
 }

@@ -24,6 +24,9 @@ struct PassUniforms {
     extra_clip: array<vec4<f32>, 7>,
     // The curved surface of a sphere-mirror or water draw (curved.wgsl).
     curved: array<vec4<f32>, 3>,
+    // xyz: the pass's eye (a reflection pass's virtual eye); w: how many
+    // reflections lie before the pass (raycast.wgsl).
+    eye: vec4<f32>,
 };
 
 struct ObjectUniforms {
