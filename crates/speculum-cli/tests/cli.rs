@@ -193,6 +193,32 @@ fn trace_writes_an_rgb_png() {
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
     assert_eq!(png_size(&png), (32, 24));
+    // The same overrides as `render`, checked the same way.
+    let out = speculum(&[
+        "trace",
+        scene.to_str().unwrap(),
+        "-o",
+        png.to_str().unwrap(),
+        "--width",
+        "40",
+        "--height",
+        "20",
+        "--max-bounces",
+        "0",
+    ]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert_eq!(png_size(&png), (40, 20));
+    // max_bounces 0: the floor mirror is black. The view axis (from the eye
+    // (0, 1.6, 4.5) to the target (0, 0.4, 0)) meets y = 0 at z = -1.5,
+    // inside the mirror's z range [-2, 2] and clear of the box at x < -0.4.
+    let rgb = png_rgb(&png);
+    let centre = &rgb[3 * (10 * 40 + 20)..][..3];
+    assert_eq!(centre, [0, 0, 0]);
+    let bad = dir.path().join("bad.png");
+    let out = speculum(&["trace", "-o", bad.to_str().unwrap(), "--width", "0"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("--width"), "{}", stderr(&out));
+    assert!(!bad.exists());
 }
 
 #[test]
