@@ -267,10 +267,12 @@ pub struct Layouts {
     /// Group 2 of [`ShaderKind::Surface`]: the surface texture at binding 2.
     pub surface: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::RayCast`]: the scene buffer at binding 3
-    /// (read-only storage, fragment stage).
-    pub world: wgpu::BindGroupLayout,
+    /// (read-only storage, fragment stage); `None` on a device without
+    /// storage buffers in fragment shaders (some GL ES 3.0 drivers), which
+    /// cannot ray cast but draws everything else.
+    pub world: Option<wgpu::BindGroupLayout>,
     pipeline: wgpu::PipelineLayout,
-    world_pipeline: wgpu::PipelineLayout,
+    world_pipeline: Option<wgpu::PipelineLayout>,
     textured_pipeline: wgpu::PipelineLayout,
     surface_pipeline: wgpu::PipelineLayout,
 }
@@ -338,23 +340,27 @@ impl Layouts {
             label: Some("speculum surface texture layout"),
             entries: &[texture_entry(2)],
         });
-        let world = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-            label: Some("speculum ray-cast scene layout"),
-            entries: &[wgpu::BindGroupLayoutEntry {
-                binding: 3,
-                visibility: wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer {
-                    ty: wgpu::BufferBindingType::Storage { read_only: true },
-                    has_dynamic_offset: false,
-                    min_binding_size: wgpu::BufferSize::new(48),
-                },
-                count: None,
-            }],
+        let world = (device.limits().max_storage_buffers_per_shader_stage > 0).then(|| {
+            device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("speculum ray-cast scene layout"),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(48),
+                    },
+                    count: None,
+                }],
+            })
         });
-        let world_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("speculum ray-cast pipeline layout"),
-            bind_group_layouts: &[Some(&pass), Some(&object), Some(&world)],
-            immediate_size: 0,
+        let world_pipeline = world.as_ref().map(|world| {
+            device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("speculum ray-cast pipeline layout"),
+                bind_group_layouts: &[Some(&pass), Some(&object), Some(world)],
+                immediate_size: 0,
+            })
         });
         let surface_pipeline = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("speculum surface pipeline layout"),
@@ -503,7 +509,11 @@ impl PipelineCache {
         let layout = match key.shader {
             ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
             ShaderKind::Surface => &self.layouts.surface_pipeline,
-            ShaderKind::RayCast => &self.layouts.world_pipeline,
+            ShaderKind::RayCast => self
+                .layouts
+                .world_pipeline
+                .as_ref()
+                .ok_or_else(|| crate::raycast::no_storage_buffers(&self.ctx))?,
             _ => &self.layouts.pipeline,
         };
         let far_constant;

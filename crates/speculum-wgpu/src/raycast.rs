@@ -272,17 +272,23 @@ pub fn surfaces(scene: &Scene) -> Result<Vec<(DrawObject, Bounds)>, GpuError> {
     Ok(out)
 }
 
+/// The error of ray casting on a device without storage buffers in
+/// fragment shaders.
+pub(crate) fn no_storage_buffers(ctx: &GpuContext) -> GpuError {
+    GpuError::MissingFeature {
+        feature: "storage buffers in fragment shaders",
+        adapter: ctx.describe(),
+        alternative: "sphere mirrors and water in this scene are ray cast per pixel from a \
+                      storage buffer; render the scene with `speculum trace` instead",
+    }
+}
+
 /// Whether `ctx` can ray-cast: a read-only storage buffer in the fragment
 /// stage holding `bytes`. `Err` says why not.
 pub(crate) fn check(ctx: &GpuContext, bytes: u64) -> Result<(), GpuError> {
     let limits = ctx.device().limits();
     if limits.max_storage_buffers_per_shader_stage == 0 {
-        return Err(GpuError::MissingFeature {
-            feature: "storage buffers in fragment shaders",
-            adapter: ctx.describe(),
-            alternative: "sphere mirrors and water in this scene are ray cast per pixel from a \
-                          storage buffer; render the scene with `speculum trace` instead",
-        });
+        return Err(no_storage_buffers(ctx));
     }
     let max = limits
         .max_storage_buffer_binding_size
@@ -307,6 +313,10 @@ pub(crate) fn bind(
 ) -> Result<wgpu::BindGroup, GpuError> {
     let bytes: &[u8] = bytemuck::cast_slice(slots);
     check(ctx, bytes.len() as u64)?;
+    let layout = layouts
+        .world
+        .as_ref()
+        .ok_or_else(|| no_storage_buffers(ctx))?;
     ctx.scoped("upload ray-cast scene", |device| {
         let buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("speculum ray-cast scene"),
@@ -317,7 +327,7 @@ pub(crate) fn bind(
         ctx.queue().write_buffer(&buffer, 0, bytes);
         device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("speculum ray-cast scene bind group"),
-            layout: &layouts.world,
+            layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 3,
                 resource: buffer.as_entire_binding(),

@@ -205,6 +205,18 @@ pub fn render_scene_curved(
     curved: &CurvedOptions,
 ) -> Result<RenderOutput, GpuError> {
     let ctx = renderer.context().clone();
+    if let Some(n) = options
+        .max_bounces
+        .filter(|&n| n > speculum_scene::MAX_BOUNCES)
+    {
+        return Err(GpuError::InvalidInput {
+            what: "RenderOptions::max_bounces".into(),
+            reason: format!(
+                "at most {} (the scene format's limit), got {n}",
+                speculum_scene::MAX_BOUNCES
+            ),
+        });
+    }
     let curved_choice = crate::curved::choose(&ctx, scene, options.technique, curved)?;
     let curved_surface = match curved_choice {
         CurvedChoice::VirtualVertex(surface) => Some(surface),

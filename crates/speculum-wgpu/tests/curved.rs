@@ -454,3 +454,85 @@ fn objects_piercing_a_sphere_mirror_are_cut_at_its_surface() {
     // surface, where a point is its own image.
     compare("sphere-mirror-pierced");
 }
+
+#[test]
+fn a_device_without_fragment_storage_buffers_draws_planar_mirrors_and_refuses_ray_casting() {
+    // Some GL ES 3.0 drivers have no storage buffers in fragment shaders.
+    // A device created with that limit at 0 must still render planar
+    // mirrors (and virtual vertices), and refuse ray casting clearly.
+    let required = speculum_wgpu::testing::gpu_required();
+    for backends in [wgpu::Backends::VULKAN, wgpu::Backends::GL] {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
+        desc.backends = backends;
+        let instance = wgpu::Instance::new(desc);
+        let adapter = match pollster::block_on(
+            instance.request_adapter(&wgpu::RequestAdapterOptions::default()),
+        ) {
+            Ok(a) => a,
+            Err(e) if required => panic!("SPECULUM_REQUIRE_GPU=1 but no {backends:?} adapter: {e}"),
+            Err(e) => {
+                eprintln!("SKIPPED: {backends:?}: {e}");
+                continue;
+            }
+        };
+        let limits = wgpu::Limits {
+            max_storage_buffers_per_shader_stage: 0,
+            ..adapter.limits()
+        };
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            required_features: adapter.features() & wgpu::Features::CLIP_DISTANCES,
+            required_limits: limits,
+            ..wgpu::DeviceDescriptor::default()
+        }))
+        .unwrap_or_else(|e| panic!("{backends:?}: {e}"));
+        assert_eq!(device.limits().max_storage_buffers_per_shader_stage, 0);
+        let ctx = speculum_wgpu::GpuContext::from_existing(device, queue, Some(&adapter));
+        let planar = scene_from("", MIRROR);
+        let out = render_scene(&ctx, &planar, &RenderOptions::default())
+            .unwrap_or_else(|e| panic!("{backends:?}: planar mirrors: {e}"));
+        Reference::trace(&planar).check(&format!("no-storage-{backends:?}"), &out.image);
+        match render_scene(&ctx, &scene_from(CUP, ""), &RenderOptions::default()) {
+            Err(GpuError::MissingFeature { feature, .. }) => {
+                assert_eq!(feature, "storage buffers in fragment shaders")
+            }
+            other => panic!("{backends:?}: ray casting without storage buffers gave {other:?}"),
+        }
+    }
+}
+
+#[test]
+fn ray_cast_silhouettes_agree_with_the_tracer_to_the_pixel() {
+    // Ray casting evaluates the tracer's ray through each pixel centre, so
+    // unlike rasterised silhouettes its edges agree too: here every pixel
+    // is compared, edges included. Measured 99.9 to 100 % on both backends;
+    // the textbook discriminant b^2 - (|o - c|^2 - r^2) in f32 gave 98.35 %
+    // on the distant sphere (a speckled rim), so 99.5 % is a real bound.
+    let ray_cast = CurvedOptions {
+        method: CurvedMethod::RayCast,
+        ..CurvedOptions::default()
+    };
+    for name in [
+        "sphere-mirror",
+        "sphere-mirror-far-eye",
+        "concave-dome",
+        "water-stripes",
+    ] {
+        let scene = load_scene(name, WIDTH, HEIGHT);
+        let reference = Reference::trace(&scene);
+        for (backend, image) in render_with(&scene, &ray_cast, &RenderOptions::default()) {
+            let mut close = 0usize;
+            for y in 0..HEIGHT {
+                for x in 0..WIDTH {
+                    let want = reference.rgb[(y * WIDTH + x) as usize];
+                    let got = image.pixel(x, y).unwrap();
+                    if (0..3).all(|c| want[c].abs_diff(got[c]) <= TOLERANCE) {
+                        close += 1;
+                    }
+                }
+            }
+            let fraction = close as f64 / f64::from(WIDTH * HEIGHT);
+            eprintln!("{name} {backend}: {:.3}% of all pixels", 100.0 * fraction);
+            assert!(fraction >= 0.995, "{name} {backend}: {fraction}");
+        }
+    }
+}

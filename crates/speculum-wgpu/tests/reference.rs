@@ -13,7 +13,7 @@ const HEIGHT: u32 = 120;
 /// The scenes whose plans the background technique handles: one level of
 /// reflections, first-level mirrors apart on screen. The others must be
 /// refused with `TechniqueNotApplicable`.
-const BACKGROUND_APPLIES: [&str; 18] = [
+const BACKGROUND_APPLIES: [&str; 19] = [
     "orientation",
     "behind-mirror",
     "bounce-limit",
@@ -32,6 +32,7 @@ const BACKGROUND_APPLIES: [&str; 18] = [
     "two-sphere-mirrors",
     "sphere-closeup-mirrors",
     "sphere-in-mirror-limit",
+    "sphere-mirror-far-eye",
 ];
 
 /// The scenes whose plans the clip-plane technique refuses (with
@@ -204,5 +205,10 @@ scene_tests! {
     // shiny floor show only its surface (their reflection would be the
     // second bounce); seen directly they reflect.
     a_sphere_mirror_in_a_planar_mirror_counts_the_bounce => "sphere-in-mirror-limit",
+    // A unit sphere mirror seen from 1000 units away through a 0.24 degree
+    // field of view: ray against sphere in f32 must not cancel b^2 against
+    // |o - c|^2 (the textbook discriminant gave a black, speckled rim;
+    // found by review).
+    a_distant_sphere_mirror_matches_the_tracer => "sphere-mirror-far-eye",
     sphere_mirrors_seeing_each_other_match_the_tracer => "two-sphere-mirrors",
 }

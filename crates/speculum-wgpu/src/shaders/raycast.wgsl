@@ -21,8 +21,9 @@ const HIT_SPHERE: u32 = 3u;
 const HIT_WATER: u32 = 4u;
 
 // Secondary rays ignore hits nearer than this times max(1, |p|) (the
-// largest coordinate of the point they leave): the tracer's 1e-7 scaled
-// to f32, about 170 f32 ulps.
+// largest coordinate of the point they leave): 100 times the tracer's
+// 1e-7, 84 to 168 f32 ulps of |p|. It matters only where another surface
+// touches the one the ray leaves.
 const RAY_EPSILON: f32 = 1.0e-5;
 
 fn slot(i: u32) -> vec4<f32> {
@@ -108,23 +109,35 @@ fn line_crosses_box(o: vec3<f32>, d: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) ->
     return t0 <= t1;
 }
 
+// The roots of |o + t d - c| = r for unit d, (near, far); w = 0: the line
+// misses. With b = dot(d, o - c), the discriminant r^2 - |o - c|^2 + b^2
+// is computed as r^2 - |q|^2 with q = (o - c) - b d, the vector from the
+// centre to the line's nearest point: no cancellation of two large squares
+// when the sphere is far from o (f32 has no digits to spare there).
+fn sphere_roots(o: vec3<f32>, d: vec3<f32>, c: vec3<f32>, r: f32) -> vec3<f32> {
+    let oc = o - c;
+    let b = dot(d, oc);
+    let q = oc - b * d;
+    let disc = (r - length(q)) * (r + length(q));
+    if disc < 0.0 {
+        return vec3<f32>(0.0);
+    }
+    let s = sqrt(disc);
+    return vec3<f32>(-b - s, -b + s, 1.0);
+}
+
 // |o + t d - c| = r for unit d: the smaller root in [t_min, t_max], else
 // the larger; < 0: none.
 fn ray_sphere(o: vec3<f32>, d: vec3<f32>, c: vec3<f32>, r: f32, t_min: f32, t_max: f32) -> f32 {
-    let oc = o - c;
-    let b = dot(d, oc);
-    let disc = b * b - (dot(oc, oc) - r * r);
-    if disc < 0.0 {
+    let roots = sphere_roots(o, d, c, r);
+    if roots.z == 0.0 {
         return -1.0;
     }
-    let s = sqrt(disc);
-    let near = -b - s;
-    if near >= t_min && near <= t_max {
-        return near;
+    if roots.x >= t_min && roots.x <= t_max {
+        return roots.x;
     }
-    let far = -b + s;
-    if far >= t_min && far <= t_max {
-        return far;
+    if roots.y >= t_min && roots.y <= t_max {
+        return roots.y;
     }
     return -1.0;
 }
@@ -174,7 +187,7 @@ fn nearest(o: vec3<f32>, d: vec3<f32>, t_min: f32, leave_kind: u32, leave_index:
             let t = ray_sphere(o, d, a.xyz, a.w, t_min, limit);
             if t >= 0.0 {
                 limit = t;
-                best = Hit(t, HIT_OBJECT, i, (o + d * t - a.xyz) / a.w);
+                best = Hit(t, HIT_OBJECT, i, ((o - a.xyz) + d * t) / a.w);
             }
         } else {
             // A mesh: its bounding box, then two-sided Moller-Trumbore.
@@ -339,7 +352,9 @@ fn shade_path(first: Hit, origin: vec3<f32>, direction: vec3<f32>, bounces_befor
         } else if hit.kind == HIT_SPHERE {
             let s = slot(at.z + 2u * hit.index);
             let m = slot(at.z + 2u * hit.index + 1u);
-            let outward = (p - s.xyz) / s.w;
+            // (o - c) + t d, not p - c: p is rounded at |p|, the sphere's
+            // own scale may be much smaller.
+            let outward = normalize((o - s.xyz) + d * hit.t);
             let dn = dot(d, outward);
             let concave = m.w > 0.5;
             if (concave && !(dn > 0.0)) || (!concave && !(dn < 0.0)) {
@@ -426,13 +441,10 @@ fn fs_raycast(@location(0) world: vec3<f32>) -> RayCastFragment {
     var hit = no_hit();
     if kind == 1u {
         let s = slot(at.z + 2u * index);
-        let oc = eye - s.xyz;
-        let b = dot(d, oc);
-        let disc = b * b - (dot(oc, oc) - s.w * s.w);
-        if disc >= 0.0 {
-            let root = sqrt(disc);
+        let roots = sphere_roots(eye, d, s.xyz, s.w);
+        if roots.z != 0.0 {
             for (var k = 0; k < 2; k++) {
-                let t = -b + select(-root, root, k == 1);
+                let t = select(roots.x, roots.y, k == 1);
                 if t > 0.0 && seen_by_pass(eye + d * t) {
                     hit = Hit(t, HIT_SPHERE, index, vec3<f32>(0.0));
                     break;
