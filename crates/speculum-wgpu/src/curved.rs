@@ -39,7 +39,9 @@
 //! [`CurvedOptions::max_edge`] times the surface's size (the sphere's radius,
 //! the water rectangle's larger half side). The tests in
 //! `tests/curved.rs` measure the image error against the reference tracer at
-//! two settings.
+//! two settings. A [`crate::Renderer`] keeps the last refinement and reuses
+//! it while the objects, the surface, the eye, the image height, `max_edge`
+//! and `max_bounces` stay the same.
 //!
 //! # Scope
 //!
@@ -342,7 +344,7 @@ pub fn subdivide(mesh: &Mesh, max_edge: f32) -> Mesh {
 }
 
 /// Everything the curved draws need, uploaded with the scene.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub(crate) struct CurvedDraws {
     pub(crate) surface: CurvedSurface,
     /// Refined copies of the scene's objects, drawn inside.
@@ -483,6 +485,57 @@ pub(crate) fn prepare(
     })
 }
 
+/// The last frame's [`CurvedDraws`] and everything [`prepare`] read to
+/// build them, kept by a [`crate::Renderer`] so that repeated frames of one
+/// scene (an animation that moves nothing, a benchmark) refine the objects
+/// once.
+#[derive(Debug, Default)]
+pub(crate) struct CurvedCache {
+    entry: Option<(CacheKey, CurvedDraws)>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct CacheKey {
+    objects: Vec<speculum_scene::Object>,
+    surface: CurvedSurface,
+    eye: Vec3,
+    fov_y_deg: f32,
+    height: u32,
+    max_edge: f32,
+    max_bounces: u32,
+}
+
+impl CurvedCache {
+    /// [`prepare`]'s result for these arguments: the cached one when the
+    /// last call had the same inputs, else a new one (then cached).
+    pub(crate) fn get(
+        &mut self,
+        scene: &Scene,
+        surface: CurvedSurface,
+        options: &CurvedOptions,
+        height: u32,
+        max_bounces: u32,
+    ) -> Result<CurvedDraws, GpuError> {
+        let key = CacheKey {
+            objects: scene.objects.clone(),
+            surface,
+            eye: scene.camera.eye,
+            fov_y_deg: scene.camera.fov_y_deg,
+            height,
+            max_edge: options.max_edge,
+            max_bounces,
+        };
+        if let Some((cached, draws)) = &self.entry
+            && *cached == key
+        {
+            return Ok(draws.clone());
+        }
+        let draws = prepare(scene, surface, options, height, max_bounces)?;
+        self.entry = Some((key, draws.clone()));
+        Ok(draws)
+    }
+}
+
 fn named(e: GpuError, surface: &CurvedSurface) -> GpuError {
     GpuError::InvalidInput {
         what: name(surface),
@@ -589,6 +642,40 @@ pub(crate) fn record(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_cache_returns_what_prepare_builds_for_the_scene_at_hand() {
+        let json = |x: f32| {
+            format!(
+                r#"{{"camera": {{"eye": [0, 1, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+                    "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 32, "height": 24}},
+                  "background": [0, 0, 0], "max_bounces": 1,
+                  "objects": [{{"kind": "sphere_mirror", "center": [0, 0, 0], "radius": 1,
+                                "reflectance": [1, 1, 1]}},
+                              {{"kind": "box", "center": [{x}, 0, 2], "half_extents": [0.5, 0.5, 0.5],
+                                "color": [1, 0, 0]}}]}}"#
+            )
+        };
+        let a = Scene::from_json_str(&json(2.0), "a.json").unwrap();
+        let b = Scene::from_json_str(&json(-2.0), "b.json").unwrap();
+        let surface = |s: &Scene| CurvedSurface::Sphere(0, s.sphere_mirrors[0]);
+        let options = CurvedOptions::default();
+        let mut cache = CurvedCache::default();
+        let first = cache.get(&a, surface(&a), &options, 24, 1).unwrap();
+        assert_eq!(first, prepare(&a, surface(&a), &options, 24, 1).unwrap());
+        assert_eq!(cache.get(&a, surface(&a), &options, 24, 1).unwrap(), first);
+        // The box moved: the cache must not hand back the old refinement.
+        let moved = cache.get(&b, surface(&b), &options, 24, 1).unwrap();
+        assert_ne!(moved, first);
+        assert_eq!(moved, prepare(&b, surface(&b), &options, 24, 1).unwrap());
+        // Nor for another tessellation or bounce count.
+        let coarse = CurvedOptions::with_max_edge(1.0);
+        assert_eq!(
+            cache.get(&b, surface(&b), &coarse, 24, 1).unwrap(),
+            prepare(&b, surface(&b), &coarse, 24, 1).unwrap()
+        );
+        assert!(!cache.get(&b, surface(&b), &coarse, 24, 0).unwrap().shows);
+    }
 
     fn vector_area(t: [Vec3; 3]) -> Vec3 {
         0.5 * (t[1] - t[0]).cross(t[2] - t[0])

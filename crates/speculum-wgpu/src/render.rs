@@ -174,8 +174,9 @@ pub fn render_scene(
     render_scene_with(&mut renderer, scene, options)
 }
 
-/// [`render_scene`] with a renderer that keeps its pipelines between frames
-/// (for repeated frames, as in benchmarks).
+/// [`render_scene`] with a renderer that keeps its pipelines, and the
+/// virtual-vertex method's refined objects of the last scene, between
+/// frames (for repeated frames, as in animations and benchmarks).
 pub fn render_scene_with(
     renderer: &mut Renderer,
     scene: &Scene,
@@ -331,7 +332,11 @@ pub fn render_scene_curved(
         }
     }
     let curved_draws = curved_surface
-        .map(|s| crate::curved::prepare(&scene, s, curved, height, max_bounces))
+        .map(|s| {
+            renderer
+                .curved_cache
+                .get(&scene, s, curved, height, max_bounces)
+        })
         .transpose()?;
     let curved_slots = curved_draws.as_ref().map(|d| {
         let block = |projection| {

@@ -109,6 +109,8 @@ pub struct Renderer {
     pipelines: PipelineCache,
     profiler: Option<GpuProfiler>,
     timings: Vec<PassTiming>,
+    /// The virtual-vertex method's refined objects of the last frame.
+    pub(crate) curved_cache: crate::curved::CurvedCache,
 }
 
 impl Renderer {
@@ -122,6 +124,7 @@ impl Renderer {
             pipelines: PipelineCache::new(ctx)?,
             profiler: None,
             timings: Vec::new(),
+            curved_cache: crate::curved::CurvedCache::default(),
         })
     }
 
