@@ -31,8 +31,8 @@
 //! have to invert per vertex and clip to polygons in a curved space. The
 //! reflected ray of one pixel has none of these problems: it is what the
 //! scene format defines. The cost is a loop over the scene per pixel of
-//! the surface per bounce (no acceleration structure: bounds per mesh, as in
-//! the tracer), so large meshes seen in curved surfaces are slow.
+//! the surface per bounce, each mesh walked through its bounding volume
+//! hierarchy.
 //!
 //! # The scene buffer
 //!
@@ -43,10 +43,11 @@
 //! slot 0      counts (objects, mirrors, sphere mirrors, water)
 //! slot 1      first slot of each of those four tables
 //! slot 2      (max_bounces, 0, 0, 0)
-//! object      4 slots: (kind 0 box | 1 sphere | 2 mesh, first triangle slot, triangles, 0),
-//!             box (min, _) (max, _) | sphere (centre, radius) (_) | mesh bounds (min, _) (max, _),
-//!             (colour, 0)
-//! triangle    4 slots: (a, _) (b - a, _) (c - a, _) (stored normal, _)
+//! object      4 slots: (kind 0 box | 1 sphere | 2 mesh, first triangle slot, BVH nodes,
+//!             first node slot), box (min, _) (max, _) | sphere (centre, radius) (_) |
+//!             mesh bounds (min, _) (max, _), (colour, 0)
+//! BVH node    2 slots: (min, triangle count), (max, first triangle | next node); see `BvhNode`
+//! triangle    4 slots: (a, _) (b - a, _) (c - a, _) (stored normal, _), in the BVH's order
 //! mirror      6 slots: (first vertex slot, vertex count, surface 0 none | 1 colour | 2 texture, 0),
 //!             (unit normal, _), (reflectance, mix), (surface colour, _) or
 //!             (first texel word, width, height, 0), uv_u, uv_v
@@ -135,8 +136,16 @@ pub fn scene_buffer(scene: &Scene, max_bounces: u32) -> Result<Vec<Slot>, GpuErr
                 ([1, 0, 0, 0], f(*center, *radius), f(Vec3::ZERO, 0.0))
             }
             Shape::Mesh(mesh) => {
+                let mut order: Vec<usize> = (0..mesh.triangles.len()).collect();
+                let nodes = bvh(&mesh.triangles, &mut order);
+                let first_node = count(tail_at + tail.len(), &what)?;
+                for n in &nodes {
+                    tail.push(f(n.min, f32::from_bits(n.count)));
+                    tail.push(f(n.max, f32::from_bits(n.link)));
+                }
                 let first = count(tail_at + tail.len(), &what)?;
-                for t in &mesh.triangles {
+                for &k in &order {
+                    let t = &mesh.triangles[k];
                     let [a, b, c] = t.vertices;
                     tail.extend_from_slice(&[
                         f(a, 0.0),
@@ -146,7 +155,7 @@ pub fn scene_buffer(scene: &Scene, max_bounces: u32) -> Result<Vec<Slot>, GpuErr
                     ]);
                 }
                 (
-                    [2, first, count(mesh.triangles.len(), &what)?, 0],
+                    [2, first, count(nodes.len(), &what)?, first_node],
                     f(mesh.bounds_min, 0.0),
                     f(mesh.bounds_max, 0.0),
                 )
@@ -217,6 +226,90 @@ pub fn scene_buffer(scene: &Scene, max_bounces: u32) -> Result<Vec<Slot>, GpuErr
     texels.resize(texels.len().div_ceil(4) * 4, 0);
     slots.extend(texels.chunks_exact(4).map(|c| [c[0], c[1], c[2], c[3]]));
     Ok(slots)
+}
+
+/// The most triangles in a leaf of a mesh's bounding volume hierarchy.
+const LEAF_TRIANGLES: usize = 4;
+
+/// A node of a mesh's bounding volume hierarchy, in depth-first order (a
+/// node's first child follows it):
+///
+/// ```text
+/// min, max    the box round its triangles, padded outwards by a relative 1e-5
+///             (only ever visits more nodes: the nearest hit is the same)
+/// count       leaf: its triangles, `link` the first (in the reordered list);
+///             interior: 0, `link` the node after its subtree (where a ray that
+///             misses the box goes on; a leaf's is always the next node)
+/// ```
+///
+/// The shader walks it without a stack: at node `i`, a ray that meets the
+/// box (within the nearest hit so far) tests a leaf's triangles and goes
+/// on to `i + 1`; one that misses goes to `i + 1` from a leaf and to `link`
+/// from an interior node. Every node is visited at most once.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct BvhNode {
+    min: Vec3,
+    max: Vec3,
+    count: u32,
+    link: u32,
+}
+
+/// The hierarchy of `triangles` (median split of the centroids along the
+/// box's longest axis), reordering `order` (indices into `triangles`) so
+/// that each leaf's triangles are consecutive.
+fn bvh(triangles: &[speculum_scene::Triangle], order: &mut [usize]) -> Vec<BvhNode> {
+    fn build(
+        triangles: &[speculum_scene::Triangle],
+        order: &mut [usize],
+        first: usize,
+        nodes: &mut Vec<BvhNode>,
+    ) {
+        let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+        for &k in order.iter() {
+            for v in triangles[k].vertices {
+                min = min.min(v);
+                max = max.max(v);
+            }
+        }
+        let pad = (max - min).max_element() * 1e-5 + min.abs().max(max.abs()).max_element() * 1e-6;
+        let at = nodes.len();
+        nodes.push(BvhNode {
+            min: min - Vec3::splat(pad),
+            max: max + Vec3::splat(pad),
+            count: 0,
+            link: 0,
+        });
+        if order.len() <= LEAF_TRIANGLES {
+            nodes[at].count = order.len() as u32;
+            nodes[at].link = first as u32;
+            return;
+        }
+        let centroid = |k: usize| {
+            let [a, b, c] = triangles[k].vertices;
+            (a + b + c) / 3.0
+        };
+        let extent = max - min;
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
+        let half = order.len() / 2;
+        order.select_nth_unstable_by(half, |&a, &b| {
+            centroid(a)[axis].total_cmp(&centroid(b)[axis])
+        });
+        let (left, right) = order.split_at_mut(half);
+        build(triangles, left, first, nodes);
+        build(triangles, right, first + half, nodes);
+        nodes[at].link = nodes.len() as u32;
+    }
+    let mut nodes = Vec::with_capacity(2 * order.len().div_ceil(LEAF_TRIANGLES));
+    if !order.is_empty() {
+        build(triangles, order, 0, &mut nodes);
+    }
+    nodes
 }
 
 /// The covering meshes of `scene`'s sphere mirrors then water surfaces,
@@ -396,6 +489,66 @@ mod tests {
         // Red = 0x0000ff; (1, 2, 3) = 0x030201.
         assert_eq!(slots.len(), 26);
         assert_eq!(slots[25], [0xff, 0x03_02_01, 0, 0]);
+    }
+
+    #[test]
+    fn the_bvh_partitions_the_triangles_and_links_its_subtrees() {
+        // 1000 pseudo-random triangles (an LCG, fixed): each appears in
+        // exactly one leaf, leaves hold consecutive runs of at most
+        // LEAF_TRIANGLES, every box holds its subtree's vertices, and each
+        // interior node's link is the node after its subtree.
+        let mut state = 12345u64;
+        let mut r = move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 40) as f32 / (1u64 << 24) as f32 * 10.0 - 5.0
+        };
+        let triangles: Vec<speculum_scene::Triangle> = (0..1000)
+            .map(|_| {
+                let a = Vec3::new(r(), r(), r());
+                let b = a + Vec3::new(r(), r(), r()) * 0.1;
+                let c = a + Vec3::new(r(), r(), r()) * 0.1;
+                speculum_scene::Triangle {
+                    vertices: [a, b, c],
+                    normal: (b - a).cross(c - a).normalize_or_zero(),
+                }
+            })
+            .collect();
+        let mut order: Vec<usize> = (0..triangles.len()).collect();
+        let nodes = bvh(&triangles, &mut order);
+        let mut sorted = order.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..1000).collect::<Vec<_>>());
+        // Returns the end of the subtree at `i` and the triangle run it covers.
+        fn check(
+            nodes: &[BvhNode],
+            i: usize,
+            tris: &[speculum_scene::Triangle],
+            order: &[usize],
+        ) -> (usize, std::ops::Range<usize>) {
+            let n = nodes[i];
+            let (end, run) = if n.count > 0 {
+                assert!(n.count as usize <= LEAF_TRIANGLES);
+                (i + 1, n.link as usize..(n.link + n.count) as usize)
+            } else {
+                let (mid, left) = check(nodes, i + 1, tris, order);
+                let (end, right) = check(nodes, mid, tris, order);
+                assert_eq!(left.end, right.start, "node {i}: runs not consecutive");
+                assert_eq!(n.link as usize, end, "node {i}: link");
+                (end, left.start..right.end)
+            };
+            for &k in &order[run.clone()] {
+                for v in tris[k].vertices {
+                    assert!(v.cmpge(n.min).all() && v.cmple(n.max).all(), "node {i}");
+                }
+            }
+            (end, run)
+        }
+        let (end, run) = check(&nodes, 0, &triangles, &order);
+        assert_eq!(end, nodes.len());
+        assert_eq!(run, 0..1000);
+        assert!(bvh(&[], &mut []).is_empty());
     }
 
     #[test]

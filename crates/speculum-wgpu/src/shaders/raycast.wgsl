@@ -126,6 +126,25 @@ fn sphere_roots(o: vec3<f32>, d: vec3<f32>, c: vec3<f32>, r: f32) -> vec3<f32> {
     return vec3<f32>(-b - s, -b + s, 1.0);
 }
 
+// Whether the ray meets the box at some t in [t_min, t_max].
+fn box_overlaps(o: vec3<f32>, d: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>, t_min: f32, t_max: f32) -> bool {
+    var t0 = t_min;
+    var t1 = t_max;
+    for (var a = 0u; a < 3u; a++) {
+        if d[a] == 0.0 {
+            if o[a] < lo[a] || o[a] > hi[a] {
+                return false;
+            }
+            continue;
+        }
+        let ta = (lo[a] - o[a]) / d[a];
+        let tb = (hi[a] - o[a]) / d[a];
+        t0 = max(t0, min(ta, tb));
+        t1 = min(t1, max(ta, tb));
+    }
+    return t0 <= t1;
+}
+
 // |o + t d - c| = r for unit d: the smaller root in [t_min, t_max], else
 // the larger; < 0: none.
 fn ray_sphere(o: vec3<f32>, d: vec3<f32>, c: vec3<f32>, r: f32, t_min: f32, t_max: f32) -> f32 {
@@ -190,35 +209,51 @@ fn nearest(o: vec3<f32>, d: vec3<f32>, t_min: f32, leave_kind: u32, leave_index:
                 best = Hit(t, HIT_OBJECT, i, ((o - a.xyz) + d * t) / a.w);
             }
         } else {
-            // A mesh: its bounding box, then two-sided Moller-Trumbore.
+            // A mesh: its bounding box, then its bounding volume hierarchy
+            // (raycast.rs, BvhNode) walked without a stack, and two-sided
+            // Moller-Trumbore in the leaves.
             if !line_crosses_box(o, d, a.xyz, b) {
                 continue;
             }
-            for (var k = 0u; k < head.z; k++) {
-                let tri = head.y + 4u * k;
-                let ta = slot(tri).xyz;
-                let e1 = slot(tri + 1u).xyz;
-                let e2 = slot(tri + 2u).xyz;
-                let p = cross(d, e2);
-                let det = dot(e1, p);
-                if det == 0.0 {
+            var n = 0u;
+            while n < head.z {
+                let lo = scene_data[head.w + 2u * n];
+                let hi = scene_data[head.w + 2u * n + 1u];
+                let meets = box_overlaps(o, d, bitcast<vec3<f32>>(lo.xyz), bitcast<vec3<f32>>(hi.xyz), t_min, limit);
+                if lo.w == 0u && !meets {
+                    n = hi.w;
                     continue;
                 }
-                let inv = 1.0 / det;
-                let s = o - ta;
-                let u = dot(s, p) * inv;
-                if u < 0.0 || u > 1.0 {
+                n += 1u;
+                if !meets {
                     continue;
                 }
-                let q = cross(s, e1);
-                let v = dot(d, q) * inv;
-                if v < 0.0 || u + v > 1.0 {
-                    continue;
-                }
-                let t = dot(e2, q) * inv;
-                if t >= t_min && t <= limit {
-                    limit = t;
-                    best = Hit(t, HIT_OBJECT, i, slot(tri + 3u).xyz);
+                for (var k = hi.w; k < hi.w + lo.w; k++) {
+                    let tri = head.y + 4u * k;
+                    let ta = slot(tri).xyz;
+                    let e1 = slot(tri + 1u).xyz;
+                    let e2 = slot(tri + 2u).xyz;
+                    let p = cross(d, e2);
+                    let det = dot(e1, p);
+                    if det == 0.0 {
+                        continue;
+                    }
+                    let inv = 1.0 / det;
+                    let s = o - ta;
+                    let u = dot(s, p) * inv;
+                    if u < 0.0 || u > 1.0 {
+                        continue;
+                    }
+                    let q = cross(s, e1);
+                    let v = dot(d, q) * inv;
+                    if v < 0.0 || u + v > 1.0 {
+                        continue;
+                    }
+                    let t = dot(e2, q) * inv;
+                    if t >= t_min && t <= limit {
+                        limit = t;
+                        best = Hit(t, HIT_OBJECT, i, slot(tri + 3u).xyz);
+                    }
                 }
             }
         }
