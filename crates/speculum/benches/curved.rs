@@ -2,6 +2,17 @@
 //! spherical-mirror solver (convex and concave) and the exact refraction
 //! solver over a tessellated object, against a `Mat4` point transform and
 //! the planar `reflect_point` per vertex (the baselines, in the same run).
+//!
+//! Each solver twice: the one-off function per vertex
+//! (`sphere_reflection_point`, `refraction_virtual_vertex`: the per-eye
+//! setup redone for every vertex), and the prepared view a renderer uses
+//! for one eye (`SphereMirrorView`, `RefractionView`: made once per
+//! iteration, then one call per vertex).
+//!
+//! The sphere, the eye and the indices go through `black_box`, as a
+//! renderer reads them from the scene: folded in as constants they change
+//! the generated code (in one run here the prepared refraction from the air
+//! took 1.3 x as long with literal indices).
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -9,8 +20,8 @@ use std::time::Duration;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use speculum::glam::{Mat4, Vec3};
 use speculum::{
-    Plane, SphereSide, paraxial_refraction_matrix, reflect_point, refraction_virtual_vertex,
-    sphere_reflection_point,
+    Plane, RefractionView, SphereMirrorView, SphereSide, paraxial_refraction_matrix, reflect_point,
+    refraction_virtual_vertex, sphere_reflection_point,
 };
 
 /// Vertices of a 64 x 64 grid.
@@ -72,11 +83,29 @@ fn curved(c: &mut Criterion) {
             for (o, v) in out.iter_mut().zip(&wall) {
                 if let Ok(r) = sphere_reflection_point(
                     black_box(Vec3::ZERO),
-                    1.0,
+                    black_box(1.0),
                     black_box(eye),
                     *v,
                     SphereSide::Convex,
                 ) {
+                    *o = r.virtual_vertex;
+                }
+            }
+            black_box(&out);
+        })
+    });
+
+    g.bench_function("sphere_convex_view", |b| {
+        b.iter(|| {
+            let view = SphereMirrorView::new(
+                black_box(Vec3::ZERO),
+                black_box(1.0),
+                black_box(eye),
+                SphereSide::Convex,
+            )
+            .unwrap();
+            for (o, v) in out.iter_mut().zip(&wall) {
+                if let Ok(r) = view.reflect(*v) {
                     *o = r.virtual_vertex;
                 }
             }
@@ -96,11 +125,29 @@ fn curved(c: &mut Criterion) {
             for (o, v) in out.iter_mut().zip(&inside) {
                 if let Ok(r) = sphere_reflection_point(
                     black_box(Vec3::ZERO),
-                    10.0,
+                    black_box(10.0),
                     black_box(inner_eye),
                     *v,
                     SphereSide::Concave,
                 ) {
+                    *o = r.virtual_vertex;
+                }
+            }
+            black_box(&out);
+        })
+    });
+
+    g.bench_function("sphere_concave_view", |b| {
+        b.iter(|| {
+            let view = SphereMirrorView::new(
+                black_box(Vec3::ZERO),
+                black_box(10.0),
+                black_box(inner_eye),
+                SphereSide::Concave,
+            )
+            .unwrap();
+            for (o, v) in out.iter_mut().zip(&inside) {
+                if let Ok(r) = view.reflect(*v) {
                     *o = r.virtual_vertex;
                 }
             }
@@ -123,11 +170,28 @@ fn curved(c: &mut Criterion) {
             for (o, v) in out.iter_mut().zip(&bed) {
                 if let Ok(r) = refraction_virtual_vertex(
                     black_box(&water),
-                    1.0,
-                    1.333,
+                    black_box(1.0),
+                    black_box(1.333),
                     black_box(above_eye),
                     *v,
                 ) {
+                    *o = r.virtual_vertex;
+                }
+            }
+            black_box(&out);
+        })
+    });
+    g.bench_function("refraction_exact_eye_in_air_view", |b| {
+        b.iter(|| {
+            let view = RefractionView::new(
+                black_box(&water),
+                black_box(1.0),
+                black_box(1.333),
+                black_box(above_eye),
+            )
+            .unwrap();
+            for (o, v) in out.iter_mut().zip(&bed) {
+                if let Ok(r) = view.refract(*v) {
                     *o = r.virtual_vertex;
                 }
             }
@@ -141,11 +205,28 @@ fn curved(c: &mut Criterion) {
             for (o, v) in out.iter_mut().zip(&sky) {
                 if let Ok(r) = refraction_virtual_vertex(
                     black_box(&water),
-                    1.333,
-                    1.0,
+                    black_box(1.333),
+                    black_box(1.0),
                     black_box(below_eye),
                     *v,
                 ) {
+                    *o = r.virtual_vertex;
+                }
+            }
+            black_box(&out);
+        })
+    });
+    g.bench_function("refraction_exact_eye_in_water_view", |b| {
+        b.iter(|| {
+            let view = RefractionView::new(
+                black_box(&water),
+                black_box(1.333),
+                black_box(1.0),
+                black_box(below_eye),
+            )
+            .unwrap();
+            for (o, v) in out.iter_mut().zip(&sky) {
+                if let Ok(r) = view.refract(*v) {
                     *o = r.virtual_vertex;
                 }
             }

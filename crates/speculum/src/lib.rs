@@ -129,12 +129,14 @@ pub use reflection::{
     reflection_matrix,
 };
 pub use refraction::{
-    Refraction, RefractionError, critical_angle, paraxial_depth_error, paraxial_refraction_matrix,
-    refract_direction, refraction_virtual_vertex,
+    Refraction, RefractionError, RefractionView, critical_angle, paraxial_depth_error,
+    paraxial_refraction_matrix, refract_direction, refraction_virtual_vertex,
 };
 pub use scissor::{
     MAX_CLIPPED_VERTICES, ScissorRect, ScreenPolygon, crop_to_rect, rect_of_points, scissor_rect,
     screen_polygon,
 };
-pub use sphere_mirror::{SphereError, SphereReflection, SphereSide, sphere_reflection_point};
+pub use sphere_mirror::{
+    SphereError, SphereMirrorView, SphereReflection, SphereSide, sphere_reflection_point,
+};
 pub use view::{flips_winding, reflected_eye, reflected_view, reflected_view_proper};

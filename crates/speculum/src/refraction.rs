@@ -28,9 +28,14 @@
 //! equation with the roles of eye and object swapped and `n` replaced by
 //! `n1 / n2` when it is in the denser one). With `m >= 1` the ratio of the
 //! indices, `F(tau) = a tau + b tau / sqrt(m^2 + (m^2 - 1) tau^2) - x` is
-//! increasing and concave, and the paraxial guess `tau0 = x / (a + b / m)`
-//! has `F(tau0) <= 0`: Newton's method from there climbs monotonically to
-//! the root, quadratically at the end, with no safeguard needed.
+//! increasing and concave, and both the paraxial guess `x / (a + b / m)`
+//! and the asymptotic one `(x - b / sqrt(m^2 - 1)) / a` are below the root;
+//! from the larger, three Halley steps (cubic convergence) reach it to
+//! rounding, which a Newton step checks, with a safeguarded iteration
+//! behind them for the rare point where they do not.
+//!
+//! [`RefractionView`] does the per-eye part once, for the many points a
+//! renderer refracts per frame.
 //!
 //! Every point has exactly one refraction point, also with the eye in the
 //! denser medium: a point in the rarer medium is seen through Snell's
@@ -111,6 +116,9 @@ fn valid_index(n: f32) -> bool {
 /// `|V - S| != |X - S|` in general: a refracted point has no exact image.
 /// A point on the interface is its own refraction (`S = V = X`).
 ///
+/// This prepares a [`RefractionView`] and refracts one point with it; for
+/// many points seen from one eye, prepare the view once.
+///
 /// # Errors
 ///
 /// [`RefractionError`]: invalid indices or interface, non-finite input,
@@ -129,6 +137,7 @@ fn valid_index(n: f32) -> bool {
 /// assert!(r.point.abs_diff_eq(Vec3::new(4.0, 0.0, 0.0), 1e-5));
 /// assert!(r.virtual_vertex.abs_diff_eq(Vec3::new(7.0, -2.25, 0.0), 1e-5));
 /// ```
+#[inline]
 pub fn refraction_virtual_vertex(
     interface: &Plane,
     n1: f32,
@@ -142,91 +151,356 @@ pub fn refraction_virtual_vertex(
     if !interface.normal.is_finite() || !interface.d.is_finite() {
         return Err(RefractionError::InvalidInterface);
     }
+    // Non-finite input first, whichever argument it is in.
     if !eye.is_finite() || !point.is_finite() {
         return Err(RefractionError::NonFinite);
     }
-    // Unit by `Plane`'s guarantee (to f32 rounding, which is the precision
-    // of the input anyway).
-    if interface.normal == Vec3::ZERO {
-        return Err(RefractionError::InvalidInterface);
-    }
-    let normal = D3::from_vec3(interface.normal);
-    let offset = interface.d as f64;
-    let (e, x) = (D3::from_vec3(eye), D3::from_vec3(point));
-    let se = normal.dot(e) + offset;
-    let sx = normal.dot(x) + offset;
-    if se == 0.0 {
-        return Err(RefractionError::EyeOnInterface);
-    }
-    if sx == 0.0 {
-        return Ok(Refraction {
-            point,
-            virtual_vertex: point,
-        });
-    }
-    if (se > 0.0) == (sx > 0.0) {
-        return Err(RefractionError::SameSide);
-    }
-    // Towards the eye; heights measured along it.
-    let up = if se > 0.0 { normal } else { normal * -1.0 };
-    let (h, depth) = (abs64(se), abs64(sx));
-    let eye_foot = e - up * h;
-    let point_foot = x + up * depth;
-    let across = point_foot - eye_foot;
-    let dist = across.length();
-    let n = n2 as f64 / n1 as f64;
+    RefractionView::new(interface, n1, n2, eye)?.refract(point)
+}
 
-    let (s, apparent) = if dist == 0.0 {
-        (eye_foot, depth / n)
-    } else {
-        let toward = across * (1.0 / dist);
-        if n >= 1.0 {
+/// A flat refracting interface seen from one eye, prepared for refracting
+/// many points: what [`refraction_virtual_vertex`] computes from the
+/// interface, the indices and the eye alone is done once here, and
+/// [`refract`](Self::refract) does the per-point solve
+/// ([`refraction_virtual_vertex`] is this view made and used once, so the
+/// results are the same).
+///
+/// A renderer drawing an object under water for one eye makes one view per
+/// interface and calls [`refract`](Self::refract) per vertex. The view is
+/// small, `Copy`, and allocates nothing.
+///
+/// ```
+/// use speculum::{Plane, RefractionView, refraction_virtual_vertex, glam::Vec3};
+/// // Water y = 0 with relative index 4/3 (n1 = 3, n2 = 4), eye 3 above.
+/// let water = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+/// let eye = Vec3::new(0.0, 3.0, 0.0);
+/// let view = RefractionView::new(&water, 3.0, 4.0, eye).unwrap();
+/// // The fish 4 below and 7 across appears at depth 2.25 (worked in
+/// // `refraction_virtual_vertex`), seen through S = (4, 0, 0).
+/// let r = view.refract(Vec3::new(7.0, -4.0, 0.0)).unwrap();
+/// assert!(r.point.abs_diff_eq(Vec3::new(4.0, 0.0, 0.0), 1e-5));
+/// assert!(r.virtual_vertex.abs_diff_eq(Vec3::new(7.0, -2.25, 0.0), 1e-5));
+/// // Straight below the eye: depth times n1 / n2 = 3/4.
+/// let r = view.refract(Vec3::new(0.0, -2.0, 0.0)).unwrap();
+/// assert!(r.virtual_vertex.abs_diff_eq(Vec3::new(0.0, -1.5, 0.0), 1e-6));
+/// // Any point: the same answer as the one-off function.
+/// let x = Vec3::new(-2.5, -1.0, 6.0);
+/// let once = refraction_virtual_vertex(&water, 3.0, 4.0, eye, x).unwrap();
+/// assert!(view.refract(x).unwrap().virtual_vertex.abs_diff_eq(once.virtual_vertex, 1e-6));
+/// // The eye may not be on the interface.
+/// assert_eq!(RefractionView::new(&water, 3.0, 4.0, Vec3::new(1.0, 0.0, 2.0)),
+///            Err(speculum::RefractionError::EyeOnInterface));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RefractionView {
+    normal: D3,
+    offset: f64,
+    /// `dot(N, E) + d`, not zero.
+    eye_side: f64,
+    /// The unit normal towards the eye; heights are measured along it.
+    up: D3,
+    /// The eye's height above the interface, `|dot(N, E) + d| > 0`.
+    height: f64,
+    /// The eye's foot on the interface.
+    eye_foot: D3,
+    /// `n = n2 / n1`.
+    ratio: f64,
+    /// `m = max(n, 1 / n) >= 1`, the ratio of the denser index to the rarer.
+    m: f64,
+    /// `1 / sqrt(m^2 - 1)` (infinite for `m = 1`), for the solver's start.
+    inv_sqrt_k: f64,
+}
+
+impl RefractionView {
+    /// The interface with index `n1` on the eye's side and `n2` on the
+    /// other, seen from `eye`. The interface's orientation does not matter;
+    /// its normal is taken as unit, as [`Plane`] guarantees.
+    ///
+    /// # Errors
+    ///
+    /// [`RefractionError::InvalidIndex`],
+    /// [`RefractionError::InvalidInterface`], [`RefractionError::NonFinite`]
+    /// (the eye) or [`RefractionError::EyeOnInterface`]. Never panics.
+    #[inline(always)]
+    pub fn new(
+        interface: &Plane,
+        n1: f32,
+        n2: f32,
+        eye: Vec3,
+    ) -> Result<RefractionView, RefractionError> {
+        if !valid_index(n1) || !valid_index(n2) {
+            return Err(RefractionError::InvalidIndex);
+        }
+        if !interface.normal.is_finite() || !interface.d.is_finite() {
+            return Err(RefractionError::InvalidInterface);
+        }
+        if !eye.is_finite() {
+            return Err(RefractionError::NonFinite);
+        }
+        // Unit by `Plane`'s guarantee (to f32 rounding, which is the precision
+        // of the input anyway).
+        if interface.normal == Vec3::ZERO {
+            return Err(RefractionError::InvalidInterface);
+        }
+        let normal = D3::from_vec3(interface.normal);
+        let offset = interface.d as f64;
+        let e = D3::from_vec3(eye);
+        let se = normal.dot(e) + offset;
+        if se == 0.0 {
+            return Err(RefractionError::EyeOnInterface);
+        }
+        // Towards the eye; heights measured along it.
+        let up = if se > 0.0 { normal } else { normal * -1.0 };
+        let h = abs64(se);
+        let (n1, n2) = (n1 as f64, n2 as f64);
+        let n = n2 / n1;
+        // m and 1 / sqrt(m^2 - 1) from the indices, side by side (no division
+        // waits for another): with lo <= hi the indices, m = hi / lo and
+        // m^2 - 1 = (hi - lo)(hi + lo) / lo^2.
+        let (lo, hi) = if n2 >= n1 { (n1, n2) } else { (n2, n1) };
+        let m = hi / lo;
+        let inv_sqrt_k = lo / sqrt64((hi - lo) * (hi + lo));
+        Ok(RefractionView {
+            normal,
+            offset,
+            eye_side: se,
+            up,
+            height: h,
+            eye_foot: e - up * h,
+            ratio: n,
+            m,
+            inv_sqrt_k,
+        })
+    }
+
+    /// The refraction of `point` (X): the same as
+    /// [`refraction_virtual_vertex`] with this view's interface, indices and
+    /// eye.
+    ///
+    /// # Errors
+    ///
+    /// [`RefractionError::NonFinite`], [`RefractionError::SameSide`] or
+    /// [`RefractionError::OutOfRange`]. Never panics.
+    // Always inlined: called once per vertex, the result then stays in
+    // registers; returned through memory it can stall the caller's loads of
+    // it (store forwarding), which cost more than the solve in the benches.
+    #[inline(always)]
+    pub fn refract(&self, point: Vec3) -> Result<Refraction, RefractionError> {
+        match self.refract_fast(point) {
+            Some(done) => done,
+            // The coordinates apart: a `Vec3` argument goes through memory,
+            // and the fast path's loads of it from there can stall.
+            None => self.refract_general(point.x, point.y, point.z),
+        }
+    }
+
+    /// The common case with nothing but the straight path: the result, or
+    /// `None` to leave the point to [`Self::refract_general`] (non-finite
+    /// input, a point straight below or above the eye, no convergence in
+    /// the fixed steps, a result near the limits of `f32`). What it returns
+    /// is what the general path would return.
+    #[inline(always)]
+    fn refract_fast(&self, point: Vec3) -> Option<Result<Refraction, RefractionError>> {
+        let x = D3::from_vec3(point);
+        // Non-finite only if the point is (0 * inf is NaN).
+        let sx = self.normal.dot(x) + self.offset;
+        if !sx.is_finite() {
+            return None;
+        }
+        if sx == 0.0 {
+            return Some(Ok(Refraction {
+                point,
+                virtual_vertex: point,
+            }));
+        }
+        if (self.eye_side > 0.0) == (sx > 0.0) {
+            return Some(Err(RefractionError::SameSide));
+        }
+        let (up, h, m) = (self.up, self.height, self.m);
+        let depth = abs64(sx);
+        let point_foot = x + up * depth;
+        let across = point_foot - self.eye_foot;
+        let dist = across.length();
+        if !(dist > 0.0) {
+            return None;
+        }
+        let (s, apparent) = if self.ratio >= 1.0 {
             // Eye in the rarer medium: tau = tan theta1.
-            let tau = solve_rarer_tangent(h, depth, n, dist);
-            let s = eye_foot + toward * (h * tau);
-            (s, depth / sqrt64(n * n + (n * n - 1.0) * tau * tau))
+            let (tau, r) = fast_rarer_tangent(h, depth, m, dist, self.inv_sqrt_k)?;
+            (self.eye_foot + across * (h * tau / dist), depth / r)
         } else {
             // Eye in the denser medium: tau = tan theta2, m = n1 / n2.
-            let m = 1.0 / n;
-            let tau = solve_rarer_tangent(depth, h, m, dist);
-            let s = point_foot - toward * (depth * tau);
-            (s, depth * sqrt64(m * m + (m * m - 1.0) * tau * tau))
+            let (tau, r) = fast_rarer_tangent(depth, h, m, dist, self.inv_sqrt_k)?;
+            (point_foot - across * (depth * tau / dist), depth * r)
+        };
+        let v = point_foot - up * apparent;
+        // Within f32 for sure (NaN fails too; rounding near the limit is the
+        // general path's).
+        let big = abs64(s.x) + abs64(s.y) + abs64(s.z) + abs64(v.x) + abs64(v.y) + abs64(v.z);
+        if !(big < F32_SAFE) {
+            return None;
         }
-    };
-    let v = point_foot - up * apparent;
-    let out = Refraction {
-        point: s.to_vec3(),
-        virtual_vertex: v.to_vec3(),
-    };
-    if out.point.is_finite() && out.virtual_vertex.is_finite() {
-        Ok(out)
-    } else {
-        Err(RefractionError::OutOfRange)
+        Some(Ok(Refraction {
+            point: s.to_vec3(),
+            virtual_vertex: v.to_vec3(),
+        }))
+    }
+
+    /// Every case, by the method of the module docs.
+    #[inline(never)]
+    fn refract_general(&self, x: f32, y: f32, z: f32) -> Result<Refraction, RefractionError> {
+        let point = Vec3::new(x, y, z);
+        if !point.is_finite() {
+            return Err(RefractionError::NonFinite);
+        }
+        let x = D3::from_vec3(point);
+        let sx = self.normal.dot(x) + self.offset;
+        if sx == 0.0 {
+            return Ok(Refraction {
+                point,
+                virtual_vertex: point,
+            });
+        }
+        if (self.eye_side > 0.0) == (sx > 0.0) {
+            return Err(RefractionError::SameSide);
+        }
+        let (up, h, n, m) = (self.up, self.height, self.ratio, self.m);
+        let depth = abs64(sx);
+        let point_foot = x + up * depth;
+        let across = point_foot - self.eye_foot;
+        let dist = across.length();
+
+        let (s, apparent) = if dist == 0.0 {
+            (self.eye_foot, depth / n)
+        } else {
+            let toward = across * (1.0 / dist);
+            if n >= 1.0 {
+                // Eye in the rarer medium: tau = tan theta1.
+                let (tau, r) = solve_rarer_tangent(h, depth, m, dist, self.inv_sqrt_k);
+                let s = self.eye_foot + toward * (h * tau);
+                (s, depth / r)
+            } else {
+                // Eye in the denser medium: tau = tan theta2, m = n1 / n2.
+                let (tau, r) = solve_rarer_tangent(depth, h, m, dist, self.inv_sqrt_k);
+                let s = point_foot - toward * (depth * tau);
+                (s, depth * r)
+            }
+        };
+        let v = point_foot - up * apparent;
+        let out = Refraction {
+            point: s.to_vec3(),
+            virtual_vertex: v.to_vec3(),
+        };
+        if out.point.is_finite() && out.virtual_vertex.is_finite() {
+            Ok(out)
+        } else {
+            Err(RefractionError::OutOfRange)
+        }
     }
 }
 
+/// Below this an `f64` certainly rounds to a finite `f32`.
+const F32_SAFE: f64 = f32::MAX as f64;
+
 /// The root of `F(tau) = a tau + b tau / sqrt(m^2 + (m^2 - 1) tau^2) - x`
-/// for `a, b, x > 0`, `m >= 1`: Newton from the paraxial guess, which is
-/// below the root; `F` is concave, so the iterates rise monotonically. It
-/// stops after a step below 1e-7 of `tau`: convergence is quadratic, so the
-/// error left is of the order of the square of that step.
-fn solve_rarer_tangent(a: f64, b: f64, m: f64, x: f64) -> f64 {
+/// for `a, b, x > 0`, `m >= 1` (`inv_sqrt_k = 1 / sqrt(m^2 - 1)`), and
+/// `R = sqrt(m^2 + (m^2 - 1) tau^2)` there.
+///
+/// `F` is increasing (`F' >= a`) and concave, and `G(tau) = F(tau) + x -
+/// a tau` lies below both its tangent at 0, `b tau / m`, and its asymptote,
+/// `b / sqrt(m^2 - 1)`: so the roots of `a tau + b tau / m = x` (the
+/// paraxial guess) and of `a tau + b / sqrt(m^2 - 1) = x` are both below
+/// the root, and the larger is the start. The root is below `x / a`, where
+/// `F > 0`.
+///
+/// [`fast_rarer_tangent`] first: three Halley steps from the start,
+/// verified. Otherwise (rarely) Halley's
+/// method again from the start, kept inside the bracket of the signs of `F`
+/// seen so far by a bisection when a step would leave it, stopping after a
+/// step below 1e-6 of `tau` (the error left is of the order of its cube).
+fn solve_rarer_tangent(a: f64, b: f64, m: f64, x: f64, inv_sqrt_k: f64) -> (f64, f64) {
+    if let Some(done) = fast_rarer_tangent(a, b, m, x, inv_sqrt_k) {
+        return done;
+    }
     let m2 = m * m;
-    let mut tau = x * m / (a * m + b);
+    let k = m2 - 1.0;
+    let (mut lo, mut hi) = (rarer_tangent_start(a, b, m, x, inv_sqrt_k), x / a);
+    let mut tau = lo;
     for _ in 0..64 {
-        let inv = 1.0 / sqrt64(m2 + (m2 - 1.0) * tau * tau);
-        let f = a * tau + b * tau * inv - x;
-        if !(f < 0.0) {
+        let (f, df, ddf, r2) = rarer_tangent_eval(a, b, m, x, tau);
+        if f < 0.0 {
+            lo = tau;
+        } else if f > 0.0 {
+            hi = tau;
+        } else {
             break;
         }
-        let df = a + b * m2 * inv * inv * inv;
-        let step = -f / df;
-        tau += step;
-        if !(step > 1e-7 * tau) {
+        let next = tau - halley(f, df, ddf, r2);
+        let next = if next > lo && next < hi {
+            next
+        } else {
+            0.5 * (lo + hi)
+        };
+        let moved = abs64(next - tau);
+        tau = next;
+        if !(moved > 1e-6 * tau) {
             break;
         }
     }
-    tau
+    (tau, sqrt64(m2 + k * tau * tau))
+}
+
+/// [`solve_rarer_tangent`]'s straight path, or `None`: three Halley steps
+/// from the start (whose error is at most about half of `tau`; the
+/// convergence is cubic), accepted when Newton's step before the last,
+/// `|F / F'|`, was below 1e-6 of `tau`: since `F' >= a > 0` and `F` is
+/// concave, only a point that close to the one root passes (a small Halley
+/// step alone does not suffice: it also vanishes where `F F''` is huge),
+/// and the last step then leaves an error of the order of 1e-18 `tau`.
+#[inline(always)]
+fn fast_rarer_tangent(a: f64, b: f64, m: f64, x: f64, inv_sqrt_k: f64) -> Option<(f64, f64)> {
+    let mut tau = rarer_tangent_start(a, b, m, x, inv_sqrt_k);
+    let mut near = false;
+    for i in 0..3 {
+        let (f, df, ddf, r2) = rarer_tangent_eval(a, b, m, x, tau);
+        if i == 2 {
+            // |F / F'| = |F R| R^2 / (F' R^3).
+            near = abs64(f) * r2 <= 1e-6 * tau * df;
+        }
+        tau -= halley(f, df, ddf, r2);
+    }
+    near.then(|| (tau, sqrt64(m * m + (m * m - 1.0) * tau * tau)))
+}
+
+/// The larger of the two lower bounds of [`solve_rarer_tangent`]: compared
+/// multiplied out, so that only one is divided.
+#[inline(always)]
+fn rarer_tangent_start(a: f64, b: f64, m: f64, x: f64, inv_sqrt_k: f64) -> f64 {
+    // paraxial x m / (a m + b), asymptote (x - b / sqrt(m^2 - 1)) / a.
+    let (pn, pd) = (x * m, a * m + b);
+    let an = x - b * inv_sqrt_k;
+    if an * pd > pn * a { an / a } else { pn / pd }
+}
+
+/// `F R`, `F' R^3` (> 0), `F'' R^5` and `R^2` at `tau`
+/// (`R = sqrt(m^2 + (m^2 - 1) tau^2)`): polynomials in `tau` and `R`.
+#[inline(always)]
+fn rarer_tangent_eval(a: f64, b: f64, m: f64, x: f64, tau: f64) -> (f64, f64, f64, f64) {
+    let m2 = m * m;
+    let k = m2 - 1.0;
+    let r2 = m2 + k * tau * tau;
+    let r = sqrt64(r2);
+    let f = (a * tau - x) * r + b * tau;
+    let df = a * r2 * r + b * m2;
+    let ddf = -3.0 * b * m2 * k * tau;
+    (f, df, ddf, r2)
+}
+
+/// Halley's step, `2 F F' / (2 F'^2 - F F'')`, from [`rarer_tangent_eval`]'s
+/// terms (the powers of `R` cancel but for `R^2`).
+#[inline(always)]
+fn halley(f: f64, df: f64, ddf: f64, r2: f64) -> f64 {
+    2.0 * f * df * r2 / (2.0 * df * df - f * ddf)
 }
 
 /// The paraxial refraction map as one 4x4 matrix (column vectors): depth

@@ -33,7 +33,12 @@
 //! `Q <= 0` at the end towards X; a safeguarded Newton iteration (a Newton
 //! step when it stays inside the bracket, bisection otherwise), started on
 //! the bisector `t = 0`, finds it in f64. When no part of the arc is seen
-//! from both, X has no reflection: [`SphereError::NotVisible`].
+//! from both, X has no reflection: [`SphereError::NotVisible`]. In front
+//! of that sits a straight path for the common case: Halley's method from
+//! a series estimate of the root (usually one step), whose result is kept
+//! only when it converged on the arc to a point seen from both (then, by
+//! the uniqueness above, it is the root), and a test that says
+//! `NotVisible` at once when the two caps clearly do not meet.
 //!
 //! **Concave** ([`SphereSide::Concave`], E strictly inside, X inside or on
 //! the sphere): every root of `Q` on the circle is a reflection point, and
@@ -145,6 +150,9 @@ impl core::error::Error for SphereError {}
 /// to about f32 precision. A scene point on the sphere is its own
 /// reflection (`P = V = X`) when the eye sees it.
 ///
+/// This prepares a [`SphereMirrorView`] and reflects one point with it;
+/// for many points seen from one eye, prepare the view once.
+///
 /// # Errors
 ///
 /// [`SphereError`]: invalid sphere or non-finite input, the eye or the
@@ -168,6 +176,7 @@ impl core::error::Error for SphereError {}
 ///                                      Vec3::new(0.0, -3.0, 0.0), SphereSide::Convex);
 /// assert_eq!(hidden, Err(speculum::SphereError::NotVisible));
 /// ```
+#[inline]
 pub fn sphere_reflection_point(
     center: Vec3,
     radius: f32,
@@ -178,106 +187,366 @@ pub fn sphere_reflection_point(
     if !center.is_finite() || !radius.is_finite() || !(radius > 0.0) {
         return Err(SphereError::InvalidSphere);
     }
+    // Non-finite input first, whichever argument it is in.
     if !eye.is_finite() || !point.is_finite() {
         return Err(SphereError::NonFinite);
     }
-    let c = D3::from_vec3(center);
-    let r = radius as f64;
-    let de = D3::from_vec3(eye) - c;
-    let dx = D3::from_vec3(point) - c;
-    let (e, x) = (de.length(), dx.length());
-    match side {
-        SphereSide::Convex => {
-            if !(e > r) {
-                return Err(SphereError::EyeNotOutside);
-            }
-            if !(x >= r) {
-                return Err(SphereError::PointInside);
-            }
+    SphereMirrorView::new(center, radius, eye, side)?.reflect(point)
+}
+
+/// A spherical mirror seen from one eye, prepared for reflecting many
+/// points: what [`sphere_reflection_point`] computes from the sphere and
+/// the eye alone is done once here, and [`reflect`](Self::reflect) does
+/// the per-point solve ([`sphere_reflection_point`] is this view made and
+/// used once, so the results are the same).
+///
+/// A renderer drawing a reflected mesh for one eye makes one view per
+/// sphere and calls [`reflect`](Self::reflect) per vertex. The view is
+/// small, `Copy`, and allocates nothing.
+///
+/// ```
+/// use speculum::{SphereMirrorView, SphereSide, sphere_reflection_point, glam::Vec3};
+/// // Unit ball at the origin, eye at (2, 3, 0).
+/// let eye = Vec3::new(2.0, 3.0, 0.0);
+/// let view = SphereMirrorView::new(Vec3::ZERO, 1.0, eye, SphereSide::Convex).unwrap();
+/// // The point mirror-symmetric to the eye about the y axis reflects at
+/// // P = (0, 1, 0), V = (-2, -1, 0) (worked in `sphere_reflection_point`).
+/// let r = view.reflect(Vec3::new(-2.0, 3.0, 0.0)).unwrap();
+/// assert!(r.point.abs_diff_eq(Vec3::Y, 1e-6));
+/// assert!(r.virtual_vertex.abs_diff_eq(Vec3::new(-2.0, -1.0, 0.0), 1e-5));
+/// // Any other point: the same answer as the one-off function.
+/// let x = Vec3::new(-1.5, 0.5, 2.0);
+/// assert_eq!(view.reflect(x),
+///            sphere_reflection_point(Vec3::ZERO, 1.0, eye, x, SphereSide::Convex));
+/// // The eye must be on the reflecting side.
+/// assert_eq!(SphereMirrorView::new(Vec3::ZERO, 1.0, Vec3::ZERO, SphereSide::Convex),
+///            Err(speculum::SphereError::EyeNotOutside));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SphereMirrorView {
+    center: D3,
+    radius: f64,
+    side: SphereSide,
+    /// `e = |E - C|`.
+    eye_dist: f64,
+    /// The unit vector from C towards E (zero when E = C, concave only).
+    toward_eye: D3,
+    /// `e^2 - r^2` (convex; the squared length of the eye's tangents).
+    eye_tangent2: f64,
+}
+
+impl SphereMirrorView {
+    /// The mirror (`center`, `radius`) on the given `side`, seen from `eye`.
+    ///
+    /// # Errors
+    ///
+    /// [`SphereError::InvalidSphere`], [`SphereError::NonFinite`] (the eye),
+    /// [`SphereError::EyeNotOutside`] (convex) or
+    /// [`SphereError::EyeNotInside`] (concave). Never panics.
+    #[inline(always)]
+    pub fn new(
+        center: Vec3,
+        radius: f32,
+        eye: Vec3,
+        side: SphereSide,
+    ) -> Result<SphereMirrorView, SphereError> {
+        if !center.is_finite() || !radius.is_finite() || !(radius > 0.0) {
+            return Err(SphereError::InvalidSphere);
         }
-        SphereSide::Concave => {
-            if !(e < r) {
-                return Err(SphereError::EyeNotInside);
-            }
-            if !(x <= r) {
-                return Err(SphereError::PointOutside);
-            }
-            if e == 0.0 && x == 0.0 {
-                return Err(SphereError::Indeterminate);
-            }
+        if !eye.is_finite() {
+            return Err(SphereError::NonFinite);
         }
+        let c = D3::from_vec3(center);
+        let r = radius as f64;
+        let de = D3::from_vec3(eye) - c;
+        let e = de.length();
+        let inside = match side {
+            SphereSide::Convex => !(e > r),
+            SphereSide::Concave => !(e < r),
+        };
+        if inside {
+            return Err(match side {
+                SphereSide::Convex => SphereError::EyeNotOutside,
+                SphereSide::Concave => SphereError::EyeNotInside,
+            });
+        }
+        let toward_eye = if e > 0.0 {
+            de * (1.0 / e)
+        } else {
+            D3::new(0.0, 0.0, 0.0)
+        };
+        Ok(SphereMirrorView {
+            center: c,
+            radius: r,
+            side,
+            eye_dist: e,
+            toward_eye,
+            eye_tangent2: (e - r) * (e + r),
+        })
     }
 
-    // The plane of C, E, X: u towards E (towards X when E = C), v the
-    // in-plane perpendicular on X's side, X = (xc, xs) with xs >= 0.
-    let u = if e > 0.0 {
-        de * (1.0 / e)
-    } else {
-        dx * (1.0 / x)
-    };
-    let xc = dx.dot(u);
-    let w = dx - u * xc;
-    let wl = w.length();
-    let (v, xs) = if wl > 1e-9 * x {
-        (w * (1.0 / wl), wl)
-    } else {
-        // Collinear: any plane containing the line.
-        (u.any_orthogonal(), 0.0)
-    };
-    // (cos, sin) of theta/2 without cancellation: (x + xc, xs) and
-    // (xs, x - xc) both point along it; use the longer.
-    let (h1, h2) = if xc >= 0.0 {
-        (x + xc, xs)
-    } else {
-        (xs, x - xc)
-    };
-    let hl = sqrt64(h1 * h1 + h2 * h2);
-    let (cs, sn) = if hl > 0.0 {
-        (h1 / hl, h2 / hl)
-    } else {
-        (1.0, 0.0)
-    };
-    let b1 = u * cs + v * sn;
-    let b2 = v * cs - u * sn;
-    let eye2 = (e * cs, -e * sn);
-    let point2 = (x * cs, x * sn);
-    let q = Quartic {
-        a: r * (x - e) * sn,
-        b: 4.0 * e * x + 2.0 * r * (e + x) * cs,
-        d: 2.0 * r * (e + x) * cs - 4.0 * e * x,
-    };
-    let half = sn / (1.0 + cs);
-
-    let t = match side {
-        SphereSide::Convex => match fast_convex_root(&q, half, r, eye2, point2) {
-            Some(t) => t,
-            None => convex_root(&q, half, r, e, x, cs, sn)?,
-        },
-        SphereSide::Concave => shortest_path_root(&q, half, r, eye2, point2),
-    };
-
-    let (nx, ny) = unit_at(t);
-    // V = X mirrored in the tangent plane at P, which at the root is
-    // P + |X - P| normalize(P - E) (the law of reflection), without roots.
-    let k = 2.0 * ((point2.0 - r * nx) * nx + (point2.1 - r * ny) * ny);
-    let v2 = (point2.0 - k * nx, point2.1 - k * ny);
-    let n3 = b1 * nx + b2 * ny;
-    let p3 = c + n3 * r;
-    let v3 = c + b1 * v2.0 + b2 * v2.1;
-    let normal = match side {
-        SphereSide::Convex => n3,
-        SphereSide::Concave => n3 * -1.0,
-    };
-    let out = SphereReflection {
-        point: p3.to_vec3(),
-        normal: normal.to_vec3(),
-        virtual_vertex: v3.to_vec3(),
-    };
-    if out.point.is_finite() && out.normal.is_finite() && out.virtual_vertex.is_finite() {
-        Ok(out)
-    } else {
-        Err(SphereError::OutOfRange)
+    /// The reflection of `point` (X): the same as
+    /// [`sphere_reflection_point`] with this view's sphere, eye and side.
+    ///
+    /// # Errors
+    ///
+    /// [`SphereError::NonFinite`], [`SphereError::PointInside`] (convex),
+    /// [`SphereError::PointOutside`] (concave), [`SphereError::NotVisible`]
+    /// (convex: the point is behind the sphere),
+    /// [`SphereError::Indeterminate`] (concave, E = X = C) or
+    /// [`SphereError::OutOfRange`]. Never panics.
+    // Always inlined: called once per vertex, the result then stays in
+    // registers; returned through memory it can stall the caller's loads of
+    // it (store forwarding), which cost more than the solve in the benches.
+    #[inline(always)]
+    pub fn reflect(&self, point: Vec3) -> Result<SphereReflection, SphereError> {
+        if self.side == SphereSide::Convex
+            && let Some(done) = self.reflect_convex_fast(point)
+        {
+            return done;
+        }
+        // The coordinates apart: a `Vec3` argument goes through memory, and
+        // the fast path's loads of it from there can stall.
+        self.reflect_general(point.x, point.y, point.z)
     }
+
+    /// Convex, the common case, with nothing but the straight path: the
+    /// result, or `None` to leave the point to [`Self::reflect_general`]
+    /// (non-finite input, a point inside, collinear input, a point near the
+    /// edge of visibility, no convergence in a few steps). What it returns
+    /// is what the general path would return, up to rounding: the same
+    /// checks, and a root only when it is verified to be the one on the part
+    /// of the arc seen from both E and X.
+    #[inline(always)]
+    fn reflect_convex_fast(&self, point: Vec3) -> Option<Result<SphereReflection, SphereError>> {
+        let r = self.radius;
+        let e = self.eye_dist;
+        let u = self.toward_eye;
+        let dx = D3::from_vec3(point) - self.center;
+        let x = dx.length();
+        let xc = dx.dot(u);
+        let w = dx - u * xc;
+        let xs = w.length();
+        // Non-finite input makes x NaN or infinite and fails one of these;
+        // the general path names the error.
+        if !(x >= r) || !(xs > 1e-9 * x) {
+            return None;
+        }
+        // Hidden: the caps E and X see (half-angles alpha_E, alpha_X, with
+        // cos alpha = r / distance) do not meet on the arc between them,
+        // theta > alpha_E + alpha_X, which multiplied out is
+        // sqrt((e^2 - r^2)(x^2 - r^2)) < r^2 - e xc. Only clear cases here
+        // (the margin is far above rounding); the general path decides the rest.
+        let gap = r * r - e * xc - 1e-9 * (e * x);
+        if gap > 0.0 && self.eye_tangent2 * ((x - r) * (x + r)) < gap * gap {
+            return Some(Err(SphereError::NotVisible));
+        }
+        let (h1, h2) = if xc >= 0.0 {
+            (x + xc, xs)
+        } else {
+            (xs, x - xc)
+        };
+        let hl = sqrt64(h1 * h1 + h2 * h2);
+        // Q times hl, from the unnormalised (h1, h2): the same roots,
+        // without waiting for the division by hl.
+        let rc = 2.0 * r * (e + x) * h1;
+        let ex4 = 4.0 * e * x * hl;
+        let q = Quartic {
+            a: r * (x - e) * h2,
+            b: ex4 + rc,
+            d: rc - ex4,
+        };
+        // |t| <= half = tan(theta / 4) = h2 / (hl + h1).
+        let t = quick_convex_root(&q, h2, hl + h1)?;
+        // One division for 1 / hl and 1 / xs.
+        let k = 1.0 / (hl * xs);
+        let (cs, sn) = (h1 * xs * k, h2 * xs * k);
+        let eye2 = (e * cs, -e * sn);
+        let point2 = (x * cs, x * sn);
+        let (nx, ny) = unit_at(t);
+        if !seen_by_both(r, eye2, point2, (nx, ny)) {
+            return None;
+        }
+        let v = w * (hl * k);
+        let b1 = u * cs + v * sn;
+        let b2 = v * cs - u * sn;
+        Some(self.finish(b1, b2, point2, (nx, ny)))
+    }
+
+    /// Every case, by the method of the module docs: the setup, then
+    /// Halley from the bisector with the bracketed solve behind it (convex)
+    /// or the shortest light path (concave).
+    #[inline(never)]
+    fn reflect_general(&self, x: f32, y: f32, z: f32) -> Result<SphereReflection, SphereError> {
+        let point = Vec3::new(x, y, z);
+        if !point.is_finite() {
+            return Err(SphereError::NonFinite);
+        }
+        let r = self.radius;
+        let e = self.eye_dist;
+        let dx = D3::from_vec3(point) - self.center;
+        let x = dx.length();
+        match self.side {
+            SphereSide::Convex => {
+                if !(x >= r) {
+                    return Err(SphereError::PointInside);
+                }
+            }
+            SphereSide::Concave => {
+                if !(x <= r) {
+                    return Err(SphereError::PointOutside);
+                }
+                if e == 0.0 && x == 0.0 {
+                    return Err(SphereError::Indeterminate);
+                }
+            }
+        }
+
+        // The plane of C, E, X: u towards E (towards X when E = C), v the
+        // in-plane perpendicular on X's side, X = (xc, xs) with xs >= 0.
+        let u = if e > 0.0 {
+            self.toward_eye
+        } else {
+            dx * (1.0 / x)
+        };
+        let xc = dx.dot(u);
+        let w = dx - u * xc;
+        let wl = w.length();
+        let (v, xs) = if wl > 1e-9 * x {
+            (w * (1.0 / wl), wl)
+        } else {
+            // Collinear: any plane containing the line.
+            (u.any_orthogonal(), 0.0)
+        };
+        // (cos, sin) of theta/2 without cancellation: (x + xc, xs) and
+        // (xs, x - xc) both point along it; use the longer.
+        let (h1, h2) = if xc >= 0.0 {
+            (x + xc, xs)
+        } else {
+            (xs, x - xc)
+        };
+        let hl = sqrt64(h1 * h1 + h2 * h2);
+        let (cs, sn) = if hl > 0.0 {
+            (h1 / hl, h2 / hl)
+        } else {
+            (1.0, 0.0)
+        };
+        let b1 = u * cs + v * sn;
+        let b2 = v * cs - u * sn;
+        let eye2 = (e * cs, -e * sn);
+        let point2 = (x * cs, x * sn);
+        let q = Quartic {
+            a: r * (x - e) * sn,
+            b: 4.0 * e * x + 2.0 * r * (e + x) * cs,
+            d: 2.0 * r * (e + x) * cs - 4.0 * e * x,
+        };
+        let half = sn / (1.0 + cs);
+
+        let t = match self.side {
+            SphereSide::Convex => match fast_convex_root(&q, half, r, eye2, point2) {
+                Some(t) => t,
+                None => convex_root(&q, half, r, e, x, cs, sn)?,
+            },
+            SphereSide::Concave => shortest_path_root(&q, half, r, eye2, point2),
+        };
+        self.finish(b1, b2, point2, unit_at(t))
+    }
+
+    /// The reflection from the unit normal `n` at P in the plane's frame
+    /// (`b1` along the bisector, `b2` towards X), X there being `point2`.
+    #[inline(always)]
+    fn finish(
+        &self,
+        b1: D3,
+        b2: D3,
+        point2: (f64, f64),
+        (nx, ny): (f64, f64),
+    ) -> Result<SphereReflection, SphereError> {
+        let r = self.radius;
+        // V = X mirrored in the tangent plane at P, which at the root is
+        // P + |X - P| normalize(P - E) (the law of reflection), without roots.
+        let k = 2.0 * ((point2.0 - r * nx) * nx + (point2.1 - r * ny) * ny);
+        let v2 = (point2.0 - k * nx, point2.1 - k * ny);
+        let n3 = b1 * nx + b2 * ny;
+        let p3 = self.center + n3 * r;
+        let v3 = self.center + b1 * v2.0 + b2 * v2.1;
+        let normal = match self.side {
+            SphereSide::Convex => n3,
+            SphereSide::Concave => n3 * -1.0,
+        };
+        let out = SphereReflection {
+            point: p3.to_vec3(),
+            normal: normal.to_vec3(),
+            virtual_vertex: v3.to_vec3(),
+        };
+        if out.point.is_finite() && out.normal.is_finite() && out.virtual_vertex.is_finite() {
+            Ok(out)
+        } else {
+            Err(SphereError::OutOfRange)
+        }
+    }
+}
+
+/// Both E (`eye`) and X (`point`) see the point `r n` of the circle:
+/// `dot(n, E - P) > 0` and `dot(n, X - P) > 0`.
+#[inline(always)]
+fn seen_by_both(r: f64, eye: (f64, f64), point: (f64, f64), (nx, ny): (f64, f64)) -> bool {
+    let (px, py) = (r * nx, r * ny);
+    let seen_by_eye = (eye.0 - px) * nx + (eye.1 - py) * ny > 0.0;
+    let seen_by_point = (point.0 - px) * nx + (point.1 - py) * ny > 0.0;
+    seen_by_eye && seen_by_point
+}
+
+/// The convex fast path's root of `q` (scaled by any positive factor),
+/// `|t| <= half_num / half_den` at every step, or `None`.
+///
+/// The start is the reflection point to fifth order in `t1 = A / D`
+/// (Newton's step from the bisector, where `Q'' = 0`; `A` is small: it
+/// vanishes for `e = x` and as `r / e`, `r / x` go to zero). With
+/// `beta = B / D`, reverting the series of `D t + B t^3 + A t^4 = A`:
+///
+/// ```text
+/// t = t1 - beta t1^3 + (3 beta^2 - 1) t1^5 + O(t1^7)
+/// ```
+///
+/// From there one Halley step usually suffices: it is accepted at once
+/// when the error it leaves, about `C step^3` with
+/// `C = (Q''/2Q')^2 - Q'''/(6 Q')` (bounded here by the sum of the
+/// magnitudes), is below 1e-15 (an error in `t` of 1e-15 moves P by about
+/// 2e-15 r); otherwise the iteration goes on, as in [`fast_convex_root`],
+/// until a step is below 1e-6, which leaves about `C 1e-18`.
+#[inline(always)]
+fn quick_convex_root(q: &Quartic, half_num: f64, half_den: f64) -> Option<f64> {
+    let inv_d = 1.0 / q.d;
+    let t1 = q.a * inv_d;
+    let beta = q.b * inv_d;
+    let t12 = t1 * t1;
+    let mut t = t1 * (1.0 + t12 * ((3.0 * beta * beta - 1.0) * t12 - beta));
+    for i in 0..8 {
+        // Halley's step (cubic convergence; Q'' is cheap for a quartic).
+        let (f, df) = q.eval(t);
+        let (_, ddf) = q.eval_derivative(t);
+        let inv = 1.0 / (2.0 * df * df - f * ddf);
+        let step = 2.0 * f * df * inv;
+        let converged = if i == 0 {
+            // C |step|^3 from Q', Q'', Q''' at the start: 1 / (4 Q'^2) is
+            // inv / 2 up to the f Q'' term, which |step| <= 1e-3 keeps small.
+            let d3 = 24.0 * q.a * t + 6.0 * q.b;
+            let c = (0.5 * ddf * ddf + abs64(d3 * df) * (1.0 / 3.0)) * abs64(inv);
+            let s = abs64(step);
+            s <= 1e-3 && c * s * s * s <= 1e-15
+        } else {
+            abs64(step) <= 1e-6
+        };
+        t -= step;
+        if !(abs64(t) * half_den <= half_num) {
+            return None;
+        }
+        if converged {
+            return Some(t);
+        }
+    }
+    None
 }
 
 /// Convex, the common case: Halley's method on `Q` from the bisector `t = 0`,

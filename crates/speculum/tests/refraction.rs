@@ -8,8 +8,8 @@ use common::*;
 use proptest::prelude::*;
 use speculum::glam::{DVec3, Vec3};
 use speculum::{
-    Plane, RefractionError, critical_angle, paraxial_depth_error, paraxial_refraction_matrix,
-    refract_direction, refraction_virtual_vertex,
+    Plane, Refraction, RefractionError, RefractionView, critical_angle, paraxial_depth_error,
+    paraxial_refraction_matrix, refract_direction, refraction_virtual_vertex,
 };
 
 // ---- independent reference computations (f64) ----
@@ -33,6 +33,93 @@ fn snell(d: DVec3, n: DVec3, n1: f64, n2: f64) -> Option<DVec3> {
 fn dist_to_ray(o: DVec3, d: DVec3, x: DVec3) -> f64 {
     let s = (x - o).dot(d).max(0.0);
     (o + s * d - x).length()
+}
+
+/// Everything a refraction must satisfy, checked by tracing the eye's ray
+/// towards V: it meets the interface at S, refracts there (Snell's law by
+/// components) and passes through X; n1 sin theta1 = n2 sin theta2 at S; V
+/// is on the normal through X, on X's side, at depth d tan theta2 / tan
+/// theta1. With the eye in the denser medium too: every point has a
+/// refraction, none is lost to total internal reflection.
+fn check_refraction(
+    p: &Plane,
+    n1: f32,
+    n2: f32,
+    e: Vec3,
+    x: Vec3,
+    r: &Refraction,
+) -> Result<(), TestCaseError> {
+    let (nd, k) = (p.normal.as_dvec3(), p.d as f64);
+    let (ed, xd) = (e.as_dvec3(), x.as_dvec3());
+    let (s, v) = (r.point.as_dvec3(), r.virtual_vertex.as_dvec3());
+    let scale = (ed.length() + xd.length() + k.abs()) as f32;
+    let tol = 1e-5 * scale as f64;
+    prop_assert!((nd.dot(s) + k).abs() <= tol, "S off the interface");
+    let h = nd.dot(ed) + k;
+    let depth = -(nd.dot(xd) + k);
+    // V on the normal through X, on X's side.
+    let off = v - xd;
+    prop_assert!((off - off.dot(nd) * nd).length() <= tol, "V not above X");
+    prop_assert!((nd.dot(v) + k) * h <= tol * h.abs(), "V on the eye's side");
+    // Trace from E towards V.
+    let d = (v - ed).normalize();
+    let hit = ray_plane(ed, d, nd, k);
+    prop_assert!(hit.is_some(), "the ray towards V misses the interface");
+    let hit = hit.unwrap();
+    let cos1 = d.dot(nd).abs();
+    // At grazing angles the hit moves fast with the direction.
+    prop_assert!(
+        (hit - s).length() <= tol / cos1.max(1e-3),
+        "hit {hit} vs S {s}"
+    );
+    let lever = 1.0 + (xd - s).length() / (ed - s).length().max(1e-9);
+    let sin_out = (1.0 - cos1 * cos1).sqrt() * n1 as f64 / n2 as f64;
+    let t = match snell(d, nd, n1 as f64, n2 as f64) {
+        Some(t) => t,
+        None => {
+            // Only the f32 rounding of V can tip a ray that leaves at
+            // grazing (a point just across the surface, far to the side)
+            // past the critical angle.
+            prop_assert!(
+                sin_out < 1.0 + 1e-5,
+                "total internal reflection on the way to a point"
+            );
+            return Ok(());
+        }
+    };
+    // Near grazing exit, d theta2 / d theta1 = n1 cos theta1 / (n2 cos theta2)
+    // amplifies the direction error.
+    let amp = 1.0 + n1 as f64 * cos1 / (n2 as f64 * t.dot(nd).abs().max(1e-4));
+    let miss = dist_to_ray(s, t, xd);
+    prop_assert!(
+        miss <= tol * lever * amp / cos1.max(1e-3),
+        "refracted ray misses X by {miss}"
+    );
+    // Snell at S, from the solver's S alone.
+    let (u1, u2) = ((s - ed).normalize(), (xd - s).normalize());
+    let (sin1, sin2) = (u1.cross(nd).length(), u2.cross(nd).length());
+    // S is good to tol; that tilts the two legs by tol / leg length.
+    let snell_tol = 3.0 * (tol / (ed - s).length() + tol / (xd - s).length().max(tol)) + 1e-6;
+    prop_assert!(
+        (n1 as f64 * sin1 - n2 as f64 * sin2).abs() <= snell_tol,
+        "Snell: {} vs {}",
+        n1 as f64 * sin1,
+        n2 as f64 * sin2
+    );
+    // Depth ratio tan theta2 / tan theta1, away from normal incidence and
+    // from grazing (where the tangents measured from the f32 S are
+    // ill-conditioned; the ray trace above covers those).
+    let cos2 = (1.0 - sin2 * sin2).sqrt();
+    if sin1 > 1e-2 && sin2 > 1e-2 && cos1 > 0.1 && cos2 > 0.1 && depth > 1e-2 {
+        let ratio = (sin2 / cos2) / (sin1 / cos1);
+        let apparent = -(nd.dot(v) + k);
+        prop_assert!(
+            (apparent - depth * ratio).abs() <= 1e-3 * (1.0 + depth * ratio) * lever,
+            "apparent depth {apparent} vs {}",
+            depth * ratio
+        );
+    }
+    Ok(())
 }
 
 // ---- strategies ----
@@ -303,6 +390,118 @@ fn errors() {
     assert!(!RefractionError::SameSide.to_string().is_empty());
 }
 
+/// The prepared view's errors, and the checks it shares with the one-off
+/// function: the indices and the interface are checked when the view is
+/// made, the eye too; a point, when it is refracted.
+#[test]
+fn view_errors() {
+    let water = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+    let e = Vec3::new(0.0, 1.0, 0.0);
+    let new = |p: &Plane, n1, n2, e| RefractionView::new(p, n1, n2, e);
+    assert_eq!(new(&water, 0.0, 1.0, e), Err(RefractionError::InvalidIndex));
+    assert_eq!(
+        new(&water, 1.0, f32::NAN, e),
+        Err(RefractionError::InvalidIndex)
+    );
+    let broken = Plane {
+        normal: Vec3::ZERO,
+        d: 0.0,
+    };
+    assert_eq!(
+        new(&broken, 1.0, 1.0, e),
+        Err(RefractionError::InvalidInterface)
+    );
+    let infinite = Plane {
+        normal: Vec3::Y,
+        d: f32::INFINITY,
+    };
+    assert_eq!(
+        new(&infinite, 1.0, 1.0, e),
+        Err(RefractionError::InvalidInterface)
+    );
+    assert_eq!(
+        new(&water, 1.0, 1.333, Vec3::new(0.0, f32::NAN, 0.0)),
+        Err(RefractionError::NonFinite)
+    );
+    assert_eq!(
+        new(&water, 1.0, 1.333, Vec3::new(3.0, 0.0, -1.0)),
+        Err(RefractionError::EyeOnInterface)
+    );
+    let view = new(&water, 1.0, 1.333, e).unwrap();
+    assert_eq!(
+        view.refract(Vec3::new(1.0, f32::INFINITY, 0.0)),
+        Err(RefractionError::NonFinite)
+    );
+    assert_eq!(
+        view.refract(Vec3::new(f32::NAN, -1.0, 0.0)),
+        Err(RefractionError::NonFinite)
+    );
+    assert_eq!(
+        view.refract(Vec3::new(1.0, 2.0, 0.0)),
+        Err(RefractionError::SameSide)
+    );
+    // On the interface: the point itself.
+    let on = Vec3::new(2.0, 0.0, -3.0);
+    let r = view.refract(on).unwrap();
+    assert_eq!((r.point, r.virtual_vertex), (on, on));
+    // Straight below the eye (no horizontal direction): depth n1 / n2 = 1 / 1.333.
+    let r = view.refract(Vec3::new(0.0, -2.0, 0.0)).unwrap();
+    assert!(close3(r.point, Vec3::ZERO, 1e-6), "{r:?}");
+    assert!(close3(
+        r.virtual_vertex,
+        Vec3::new(0.0, -2.0 / 1.333, 0.0),
+        1e-6
+    ));
+}
+
+/// Points where the solver's three fixed steps do not reach the root and
+/// the safeguarded iteration finishes the job (found by searching for
+/// them: an eye just above the water and a deep point far off, or from under
+/// water a point just above the surface, far to the side). The results are
+/// checked against ray tracing like every other.
+#[test]
+fn solver_fallback_cases_agree_with_ray_tracing() {
+    let water = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+    let cases = [
+        (
+            1.0,
+            1.333,
+            Vec3::new(0.0, 0.0014489299, 0.0),
+            Vec3::new(7.274679, -7.6039, 0.0),
+        ),
+        (
+            1.0,
+            1.333,
+            Vec3::new(0.0, 0.0014576032, 0.0),
+            Vec3::new(10.363461, -10.902228, 0.0),
+        ),
+        (
+            1.0,
+            1.333,
+            Vec3::new(0.0, 0.0080038225, 0.0),
+            Vec3::new(1.9118288, -1.970616, 0.0),
+        ),
+        (
+            1.333,
+            1.0,
+            Vec3::new(0.0, 0.08586601, 0.0),
+            Vec3::new(0.0829076, -0.0005726311, 0.0),
+        ),
+        (
+            1.333,
+            1.0,
+            Vec3::new(0.0, 3.875875, 0.0),
+            Vec3::new(4.401611, -0.00039743527, 0.0),
+        ),
+    ];
+    for (n1, n2, e, x) in cases {
+        let r = refraction_virtual_vertex(&water, n1, n2, e, x).unwrap();
+        check_refraction(&water, n1, n2, e, x, &r).unwrap();
+        let view = RefractionView::new(&water, n1, n2, e).unwrap();
+        assert_eq!(view.refract(x), Ok(r));
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(4000))]
 
@@ -321,60 +520,60 @@ proptest! {
             // far above the rounding of the f32 inputs: nothing else may fail.
             Err(err) => return Err(TestCaseError::fail(format!("{err:?}"))),
         };
-        let (nd, k) = (p.normal.as_dvec3(), p.d as f64);
-        let (ed, xd) = (e.as_dvec3(), x.as_dvec3());
-        let (s, v) = (r.point.as_dvec3(), r.virtual_vertex.as_dvec3());
-        let scale = (ed.length() + xd.length() + k.abs()) as f32;
-        let tol = 1e-5 * scale as f64;
-        prop_assert!((nd.dot(s) + k).abs() <= tol, "S off the interface");
-        let h = nd.dot(ed) + k;
-        let depth = -(nd.dot(xd) + k);
-        // V on the normal through X, on X's side.
-        let off = v - xd;
-        prop_assert!((off - off.dot(nd) * nd).length() <= tol, "V not above X");
-        prop_assert!((nd.dot(v) + k) * h <= tol * h.abs(), "V on the eye's side");
-        // Trace from E towards V.
-        let d = (v - ed).normalize();
-        let hit = ray_plane(ed, d, nd, k);
-        prop_assert!(hit.is_some(), "the ray towards V misses the interface");
-        let hit = hit.unwrap();
-        let cos1 = d.dot(nd).abs();
-        // At grazing angles the hit moves fast with the direction.
-        prop_assert!((hit - s).length() <= tol / cos1.max(1e-3), "hit {hit} vs S {s}");
-        let lever = 1.0 + (xd - s).length() / (ed - s).length().max(1e-9);
-        let sin_out = (1.0 - cos1 * cos1).sqrt() * n1 as f64 / n2 as f64;
-        let t = match snell(d, nd, n1 as f64, n2 as f64) {
-            Some(t) => t,
-            None => {
-                // Only the f32 rounding of V can tip a ray that leaves at
-                // grazing (a point just across the surface, far to the side)
-                // past the critical angle.
-                prop_assert!(sin_out < 1.0 + 1e-5, "total internal reflection on the way to a point");
-                return Ok(());
+        check_refraction(&p, n1, n2, e, x, &r)?;
+    }
+
+    /// The prepared view, made once for an eye, agrees exactly with the
+    /// one-off function for every point it refracts: the point of the case,
+    /// points scattered around it, one straight below (or above) the eye,
+    /// one on the interface and one on the eye's side; and what it returns
+    /// passes the ray-tracing checks.
+    #[test]
+    fn view_agrees_with_function((p, n1, n2, e, x) in case(),
+                                 offsets in proptest::collection::vec((coord(40.0), coord(40.0), 1e-4f32..20.0), 1..8)) {
+        let view = RefractionView::new(&p, n1, n2, e).unwrap();
+        let (e1, e2) = basis(p.normal);
+        let origin = p.project_point(Vec3::ZERO);
+        let mut points = vec![
+            x,
+            p.project_point(e) - 2.0 * p.normal,
+            p.project_point(x),
+            e + p.normal,
+        ];
+        points.extend(offsets.iter().map(|&(u, v, d)| origin + u * e1 + v * e2 - d * p.normal));
+        for q in points {
+            let once = refraction_virtual_vertex(&p, n1, n2, e, q);
+            let prepared = view.refract(q);
+            prop_assert_eq!(prepared, once, "point {}", q);
+            if let Ok(r) = prepared
+                && p.signed_distance(q) < -1e-3
+            {
+                check_refraction(&p, n1, n2, e, q, &r)?;
             }
-        };
-        // Near grazing exit, d theta2 / d theta1 = n1 cos theta1 / (n2 cos theta2)
-        // amplifies the direction error.
-        let amp = 1.0 + n1 as f64 * cos1 / (n2 as f64 * t.dot(nd).abs().max(1e-4));
-        let miss = dist_to_ray(s, t, xd);
-        prop_assert!(miss <= tol * lever * amp / cos1.max(1e-3), "refracted ray misses X by {miss}");
-        // Snell at S, from the solver's S alone.
-        let (u1, u2) = ((s - ed).normalize(), (xd - s).normalize());
-        let (sin1, sin2) = (u1.cross(nd).length(), u2.cross(nd).length());
-        // S is good to tol; that tilts the two legs by tol / leg length.
-        let snell_tol = 3.0 * (tol / (ed - s).length() + tol / (xd - s).length().max(tol)) + 1e-6;
-        prop_assert!((n1 as f64 * sin1 - n2 as f64 * sin2).abs() <= snell_tol,
-            "Snell: {} vs {}", n1 as f64 * sin1, n2 as f64 * sin2);
-        // Depth ratio tan theta2 / tan theta1, away from normal incidence and
-        // from grazing (where the tangents measured from the f32 S are
-        // ill-conditioned; the ray trace above covers those).
-        let cos2 = (1.0 - sin2 * sin2).sqrt();
-        if sin1 > 1e-2 && sin2 > 1e-2 && cos1 > 0.1 && cos2 > 0.1 && depth > 1e-2 {
-            let ratio = (sin2 / cos2) / (sin1 / cos1);
-            let apparent = -(nd.dot(v) + k);
-            prop_assert!((apparent - depth * ratio).abs() <= 1e-3 * (1.0 + depth * ratio) * lever,
-                "apparent depth {apparent} vs {}", depth * ratio);
         }
+    }
+
+    /// Eyes and points from just beside the interface to far from it
+    /// (log-uniform heights 1e-3 to 20 and depths 1e-4 to 20, up to 80
+    /// apart): the range where the solver's fixed steps sometimes fall
+    /// short and the safeguarded iteration finishes. Ray tracing agrees.
+    #[test]
+    fn near_and_far_agree_with_ray_tracing(
+        n1 in index(), n2 in index(),
+        lh in -3.0f32..1.3, ld in -4.0f32..1.3, across in 1e-3f32..80.0, turn in 0.0f32..6.3,
+    ) {
+        let water = Plane::from_point_normal(Vec3::new(0.5, -1.0, 2.0), Vec3::new(0.0, 0.6, 0.8)).unwrap();
+        let (e1, e2) = basis(water.normal);
+        let foot = water.project_point(Vec3::ZERO);
+        let e = foot + 10f32.powf(lh) * water.normal;
+        let x = foot + across * (turn.cos() * e1 + turn.sin() * e2) - 10f32.powf(ld) * water.normal;
+        let r = refraction_virtual_vertex(&water, n1, n2, e, x);
+        let r = match r {
+            Ok(r) => r,
+            Err(err) => return Err(TestCaseError::fail(format!("{err:?}"))),
+        };
+        check_refraction(&water, n1, n2, e, x, &r)?;
+        prop_assert_eq!(RefractionView::new(&water, n1, n2, e).unwrap().refract(x), Ok(r));
     }
 
     /// V tends to X as n2 tends to n1: with n2 = n1 (1 + delta) the depth
@@ -471,6 +670,13 @@ proptest! {
         };
         if let Ok(r) = refraction_virtual_vertex(&p, n1, n2, e, x) {
             prop_assert!(r.point.is_finite() && r.virtual_vertex.is_finite());
+        }
+        if let Ok(view) = RefractionView::new(&p, n1, n2, e) {
+            let got = view.refract(x);
+            prop_assert_eq!(got, refraction_virtual_vertex(&p, n1, n2, e, x));
+            if let Ok(r) = got {
+                prop_assert!(r.point.is_finite() && r.virtual_vertex.is_finite());
+            }
         }
         if let Some(m) = paraxial_refraction_matrix(&p, n1, n2) {
             prop_assert!(m.is_finite());

@@ -9,7 +9,8 @@ use common::*;
 use proptest::prelude::*;
 use speculum::glam::{DVec3, Vec3};
 use speculum::{
-    Plane, SphereError, SphereReflection, SphereSide, reflect_point, sphere_reflection_point,
+    Plane, SphereError, SphereMirrorView, SphereReflection, SphereSide, reflect_point,
+    sphere_reflection_point,
 };
 
 // ---- independent reference computations (f64) ----
@@ -415,6 +416,61 @@ fn errors() {
     assert!(!SphereError::NotVisible.to_string().is_empty());
 }
 
+/// The prepared view's errors: the sphere and the eye are checked when the
+/// view is made, a point when it is reflected; the same errors the one-off
+/// function names.
+#[test]
+fn view_errors() {
+    use SphereSide::*;
+    let c = Vec3::ZERO;
+    let out = Vec3::new(0.0, 3.0, 0.0);
+    let inside = Vec3::new(0.0, 0.5, 0.0);
+    for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+        assert_eq!(
+            SphereMirrorView::new(c, bad, out, Convex),
+            Err(SphereError::InvalidSphere)
+        );
+    }
+    assert_eq!(
+        SphereMirrorView::new(Vec3::NAN, 1.0, out, Convex),
+        Err(SphereError::InvalidSphere)
+    );
+    assert_eq!(
+        SphereMirrorView::new(c, 1.0, Vec3::INFINITY, Convex),
+        Err(SphereError::NonFinite)
+    );
+    assert_eq!(
+        SphereMirrorView::new(c, 1.0, inside, Convex),
+        Err(SphereError::EyeNotOutside)
+    );
+    assert_eq!(
+        SphereMirrorView::new(c, 1.0, Vec3::Y, Convex),
+        Err(SphereError::EyeNotOutside)
+    );
+    assert_eq!(
+        SphereMirrorView::new(c, 1.0, out, Concave),
+        Err(SphereError::EyeNotInside)
+    );
+    let convex = SphereMirrorView::new(c, 1.0, out, Convex).unwrap();
+    assert_eq!(convex.reflect(inside), Err(SphereError::PointInside));
+    assert_eq!(
+        convex.reflect(Vec3::new(f32::NAN, 2.0, 0.0)),
+        Err(SphereError::NonFinite)
+    );
+    assert_eq!(
+        convex.reflect(Vec3::new(0.0, 2.0, f32::NEG_INFINITY)),
+        Err(SphereError::NonFinite)
+    );
+    assert_eq!(
+        convex.reflect(Vec3::new(0.0, -5.0, 0.0)),
+        Err(SphereError::NotVisible)
+    );
+    let concave = SphereMirrorView::new(c, 1.0, inside, Concave).unwrap();
+    assert_eq!(concave.reflect(out), Err(SphereError::PointOutside));
+    let centre = SphereMirrorView::new(c, 1.0, Vec3::ZERO, Concave).unwrap();
+    assert_eq!(centre.reflect(Vec3::ZERO), Err(SphereError::Indeterminate));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(4000))]
 
@@ -510,6 +566,71 @@ proptest! {
         prop_assert!(len <= shortest + 1e-5 * scale, "path {len} vs shortest sampled {shortest}");
     }
 
+    /// The prepared view, made once for an eye, agrees exactly with the
+    /// one-off function for every point it reflects (the case's point,
+    /// points on the line through C and E in front of the sphere and behind
+    /// it, a point on the sphere, random points around), and what it returns
+    /// passes the same checks: ray tracing for a reflection, and for
+    /// `NotVisible` no sampled point of the great circle seen from both.
+    #[test]
+    fn view_agrees_with_function_convex((c, r, e, x) in convex_case(),
+                                        more in proptest::collection::vec((dir(), 1.0f64..30.0), 1..6)) {
+        let view = SphereMirrorView::new(c, r, e, SphereSide::Convex).unwrap();
+        let (cd, rd, ed) = (dv(c), r as f64, dv(e));
+        let toward = (ed - cd).normalize();
+        let mut points = vec![
+            x,
+            (cd + toward * (0.5 * (ed - cd).length() + 0.6 * rd)).as_vec3(),
+            (cd - toward * (2.0 * rd)).as_vec3(),
+            (cd + dv(x - c).normalize() * rd).as_vec3(),
+        ];
+        points.extend(more.iter().map(|(d, k)| (cd + *d * (k * rd)).as_vec3()));
+        for q in points {
+            let prepared = view.reflect(q);
+            prop_assert_eq!(prepared, sphere_reflection_point(c, r, e, q, SphereSide::Convex), "point {}", q);
+            match prepared {
+                Ok(refl) => check_reflection(c, r, e, q, SphereSide::Convex, &refl)?,
+                Err(SphereError::NotVisible) => {
+                    let qd = dv(q);
+                    let circle = great_circle(cd, rd, ed, qd, 2048);
+                    let seen = circle.iter().any(|(p, n)| {
+                        n.dot((ed - *p).normalize()) > 1e-3 && n.dot((qd - *p).normalize()) > 1e-3
+                    });
+                    prop_assert!(!seen, "visible but NotVisible: {}", q);
+                }
+                // Rounding of the f32 point can put it a hair inside.
+                Err(SphereError::PointInside) => prop_assert!((dv(q) - cd).length() <= rd * (1.0 + 1e-6) + 1e-6 * cd.length()),
+                Err(other) => return Err(TestCaseError::fail(format!("{other:?} for {q}"))),
+            }
+        }
+    }
+
+    /// The same for a concave mirror: the view agrees exactly with the
+    /// one-off function, and its reflections pass ray tracing.
+    #[test]
+    fn view_agrees_with_function_concave((c, r, e, x) in concave_case(),
+                                         more in proptest::collection::vec((dir(), 0.0f64..0.999), 1..6)) {
+        let view = match SphereMirrorView::new(c, r, e, SphereSide::Concave) {
+            Ok(view) => view,
+            // Rounding of the f32 eye can put it on the sphere.
+            Err(err) => {
+                prop_assert_eq!(err, SphereError::EyeNotInside);
+                prop_assert!(((dv(e) - dv(c)).length() / r as f64) > 0.998);
+                return Ok(());
+            }
+        };
+        let cd = dv(c);
+        let mut points = vec![x, e, c];
+        points.extend(more.iter().map(|(d, k)| (cd + *d * (k * r as f64)).as_vec3()));
+        for q in points {
+            let prepared = view.reflect(q);
+            prop_assert_eq!(prepared, sphere_reflection_point(c, r, e, q, SphereSide::Concave), "point {}", q);
+            if let Ok(refl) = prepared {
+                check_reflection(c, r, e, q, SphereSide::Concave, &refl)?;
+            }
+        }
+    }
+
     /// A sphere of huge radius tends to the planar mirror. The sphere of
     /// radius R under the plane y = 0 (centre (0, -R, 0)) deviates from it
     /// by the sag s^2 / (2R) at lateral distance s, and a convex mirror of
@@ -551,6 +672,13 @@ proptest! {
         };
         if let Ok(refl) = sphere_reflection_point(c, r, e, x, side) {
             prop_assert!(refl.point.is_finite() && refl.normal.is_finite() && refl.virtual_vertex.is_finite());
+        }
+        if let Ok(view) = SphereMirrorView::new(c, r, e, side) {
+            let got = view.reflect(x);
+            prop_assert_eq!(got, sphere_reflection_point(c, r, e, x, side));
+            if let Ok(refl) = got {
+                prop_assert!(refl.point.is_finite() && refl.normal.is_finite() && refl.virtual_vertex.is_finite());
+            }
         }
     }
 }
