@@ -155,6 +155,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
             CurvedArg::VirtualVertex => CurvedMethod::VirtualVertex,
             CurvedArg::RayCast => CurvedMethod::RayCast,
         },
+        ..CurvedOptions::default()
     };
     let mut renderer = Renderer::new(&ctx).map_err(|e| CliError(e.to_string()))?;
     let out = render_scene_curved(&mut renderer, &scene, &options, &curved)

@@ -116,6 +116,31 @@ fn bench(c: &mut Criterion) {
         }
         g.finish();
 
+        // Meshes seen in curved surfaces: two 1920-triangle tori in a
+        // concave dome, ray cast with and without the meshes' hierarchies,
+        // and the same scene without its curved surfaces.
+        let tori = scene("tori");
+        let mut flat_tori = tori.clone();
+        flat_tori.sphere_mirrors.clear();
+        let mut g = c.benchmark_group("ray_cast_meshes");
+        for (label, s, hierarchy) in [
+            ("tori, mesh hierarchy", &tori, true),
+            ("tori, every triangle", &tori, false),
+            ("tori without curved surfaces", &flat_tori, true),
+        ] {
+            let curved = CurvedOptions {
+                mesh_hierarchy: hierarchy,
+                ..CurvedOptions::default()
+            };
+            g.bench_function(label, |b| {
+                b.iter(|| {
+                    render_scene_curved(&mut renderer, s, &RenderOptions::default(), &curved)
+                        .expect("frame renders")
+                })
+            });
+        }
+        g.finish();
+
         let mut g = c.benchmark_group("technique");
         for technique in [
             Technique::Stencil,

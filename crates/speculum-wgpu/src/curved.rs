@@ -124,6 +124,10 @@ pub struct CurvedOptions {
     pub max_edge: f32,
     /// The method.
     pub method: CurvedMethod,
+    /// Ray casting walks each mesh through a bounding volume hierarchy
+    /// (default `true`); `false` tests every triangle of a mesh for every
+    /// ray, the same image more slowly (for comparison, as in the benches).
+    pub mesh_hierarchy: bool,
 }
 
 impl CurvedOptions {
@@ -140,11 +144,12 @@ impl Default for CurvedOptions {
     /// `max_edge` 0.25: four times finer than the coarsest setting (1.0)
     /// at which every non-edge pixel of the test scenes was still within
     /// 3/255 of the reference tracer (see `tests/curved.rs`); the method
-    /// [`CurvedMethod::Auto`].
+    /// [`CurvedMethod::Auto`], with mesh hierarchies.
     fn default() -> Self {
         CurvedOptions {
             max_edge: 0.25,
             method: CurvedMethod::Auto,
+            mesh_hierarchy: true,
         }
     }
 }

@@ -91,13 +91,24 @@ fn count(n: usize, what: &str) -> Result<u32, GpuError> {
 }
 
 /// The scene buffer of `scene` (see the [module docs](self)) for rays that
-/// may make `max_bounces` reflections and refractions.
+/// may make `max_bounces` reflections and refractions; with `hierarchy`
+/// false every mesh is one leaf (every ray tests all its triangles: the
+/// comparison for [`crate::CurvedOptions::mesh_hierarchy`]).
 ///
 /// # Errors
 ///
 /// [`GpuError::InvalidInput`] naming the part of the scene that does not
 /// fit in 32-bit offsets.
-pub fn scene_buffer(scene: &Scene, max_bounces: u32) -> Result<Vec<Slot>, GpuError> {
+pub fn scene_buffer(
+    scene: &Scene,
+    max_bounces: u32,
+    hierarchy: bool,
+) -> Result<Vec<Slot>, GpuError> {
+    let leaf = if hierarchy {
+        LEAF_TRIANGLES
+    } else {
+        usize::MAX
+    };
     const HEADER: usize = 3;
     let objects_at = HEADER;
     let mirrors_at = objects_at + 4 * scene.objects.len();
@@ -137,7 +148,7 @@ pub fn scene_buffer(scene: &Scene, max_bounces: u32) -> Result<Vec<Slot>, GpuErr
             }
             Shape::Mesh(mesh) => {
                 let mut order: Vec<usize> = (0..mesh.triangles.len()).collect();
-                let nodes = bvh(&mesh.triangles, &mut order);
+                let nodes = bvh(&mesh.triangles, &mut order, leaf);
                 let first_node = count(tail_at + tail.len(), &what)?;
                 for n in &nodes {
                     tail.push(f(n.min, f32::from_bits(n.count)));
@@ -255,13 +266,15 @@ struct BvhNode {
 }
 
 /// The hierarchy of `triangles` (median split of the centroids along the
-/// box's longest axis), reordering `order` (indices into `triangles`) so
-/// that each leaf's triangles are consecutive.
-fn bvh(triangles: &[speculum_scene::Triangle], order: &mut [usize]) -> Vec<BvhNode> {
+/// box's longest axis, leaves of at most `leaf` triangles), reordering
+/// `order` (indices into `triangles`) so that each leaf's triangles are
+/// consecutive.
+fn bvh(triangles: &[speculum_scene::Triangle], order: &mut [usize], leaf: usize) -> Vec<BvhNode> {
     fn build(
         triangles: &[speculum_scene::Triangle],
         order: &mut [usize],
         first: usize,
+        leaf: usize,
         nodes: &mut Vec<BvhNode>,
     ) {
         let (mut min, mut max) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
@@ -279,7 +292,7 @@ fn bvh(triangles: &[speculum_scene::Triangle], order: &mut [usize]) -> Vec<BvhNo
             count: 0,
             link: 0,
         });
-        if order.len() <= LEAF_TRIANGLES {
+        if order.len() <= leaf {
             nodes[at].count = order.len() as u32;
             nodes[at].link = first as u32;
             return;
@@ -301,13 +314,13 @@ fn bvh(triangles: &[speculum_scene::Triangle], order: &mut [usize]) -> Vec<BvhNo
             centroid(a)[axis].total_cmp(&centroid(b)[axis])
         });
         let (left, right) = order.split_at_mut(half);
-        build(triangles, left, first, nodes);
-        build(triangles, right, first + half, nodes);
+        build(triangles, left, first, leaf, nodes);
+        build(triangles, right, first + half, leaf, nodes);
         nodes[at].link = nodes.len() as u32;
     }
-    let mut nodes = Vec::with_capacity(2 * order.len().div_ceil(LEAF_TRIANGLES));
+    let mut nodes = Vec::with_capacity(2 * order.len().div_ceil(leaf.clamp(1, LEAF_TRIANGLES)));
     if !order.is_empty() {
-        build(triangles, order, 0, &mut nodes);
+        build(triangles, order, 0, leaf.max(1), &mut nodes);
     }
     nodes
 }
@@ -462,7 +475,7 @@ mod tests {
         let scene_file = dir.path().join("s.json");
         std::fs::write(&scene_file, json).unwrap();
         let scene = Scene::load(&scene_file).unwrap();
-        let slots = scene_buffer(&scene, 5).unwrap();
+        let slots = scene_buffer(&scene, 5, true).unwrap();
         // Tables after the 3 header slots: 1 object (4 slots) at 3, 1
         // mirror (6) at 7, 1 sphere (2) at 13, 1 water (3) at 15; then the
         // mirror's 3 vertices at 18, the water's 4 at 21, the texels at
@@ -516,7 +529,7 @@ mod tests {
             })
             .collect();
         let mut order: Vec<usize> = (0..triangles.len()).collect();
-        let nodes = bvh(&triangles, &mut order);
+        let nodes = bvh(&triangles, &mut order, LEAF_TRIANGLES);
         let mut sorted = order.clone();
         sorted.sort_unstable();
         assert_eq!(sorted, (0..1000).collect::<Vec<_>>());
@@ -548,7 +561,12 @@ mod tests {
         let (end, run) = check(&nodes, 0, &triangles, &order);
         assert_eq!(end, nodes.len());
         assert_eq!(run, 0..1000);
-        assert!(bvh(&[], &mut []).is_empty());
+        assert!(bvh(&[], &mut [], LEAF_TRIANGLES).is_empty());
+        // Without a hierarchy: one leaf with every triangle.
+        let mut order: Vec<usize> = (0..triangles.len()).collect();
+        let flat = bvh(&triangles, &mut order, usize::MAX);
+        assert_eq!(flat.len(), 1);
+        assert_eq!((flat[0].count, flat[0].link), (1000, 0));
     }
 
     #[test]

@@ -267,7 +267,7 @@ pub fn render_scene_curved(
     let max_bounces = options.max_bounces.unwrap_or(scene.max_bounces);
     let ray_cast_scene = if curved_choice == CurvedChoice::RayCast {
         drawables = drawables.with_ray_cast_surfaces(&scene)?;
-        let slots = crate::raycast::scene_buffer(&scene, max_bounces)?;
+        let slots = crate::raycast::scene_buffer(&scene, max_bounces, curved.mesh_hierarchy)?;
         crate::raycast::check(&ctx, core::mem::size_of_val(slots.as_slice()) as u64)?;
         Some(slots)
     } else {

@@ -537,63 +537,14 @@ fn ray_cast_silhouettes_agree_with_the_tracer_to_the_pixel() {
     }
 }
 
-/// A torus of `segments x sides` quads (two triangles each) as OBJ text:
-/// major radius 0.6, minor 0.25, in the xz plane.
-fn torus_obj(segments: u32, sides: u32) -> String {
-    use std::f32::consts::TAU;
-    let mut obj = String::new();
-    for i in 0..segments {
-        for j in 0..sides {
-            let (u, v) = (
-                TAU * i as f32 / segments as f32,
-                TAU * j as f32 / sides as f32,
-            );
-            let ring = 0.6 + 0.25 * v.cos();
-            obj += &format!(
-                "v {} {} {}\n",
-                ring * u.cos(),
-                0.25 * v.sin(),
-                ring * u.sin()
-            );
-        }
-    }
-    let at = |i: u32, j: u32| (i % segments) * sides + (j % sides) + 1;
-    for i in 0..segments {
-        for j in 0..sides {
-            let (a, b, c, d) = (at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-            obj += &format!("f {a} {b} {c}\nf {a} {c} {d}\n");
-        }
-    }
-    obj
-}
-
 #[test]
 fn meshes_seen_in_curved_surfaces_match_the_tracer() {
     // Two tori of 1920 triangles each (the ray cast walks each mesh's
     // bounding volume hierarchy) inside a concave dome, with a convex sphere
     // mirror and a floor mirror: every object is seen in curved surfaces,
     // up to three bounces.
-    let dir = tempfile::tempdir().unwrap();
-    std::fs::write(dir.path().join("torus.obj"), torus_obj(40, 24)).unwrap();
-    let json = r#"{
-      "camera": {"eye": [0, 1.6, 3.2], "target": [0, 0.6, 0], "up": [0, 1, 0],
-                 "fov_y_deg": 65, "near": 0.1, "far": 100, "width": 160, "height": 120},
-      "background": [1, 0, 1], "max_bounces": 3, "shading": "lambert",
-      "light": {"direction_to_light": [0.3, 1, 0.5], "ambient": 0.25},
-      "objects": [
-        {"kind": "sphere_mirror", "center": [0, 1, 0], "radius": 5, "reflectance": [0.8, 0.85, 0.9], "concave": true},
-        {"kind": "sphere_mirror", "center": [0.9, 0.7, -0.6], "radius": 0.5, "reflectance": [0.9, 0.9, 0.9]},
-        {"kind": "mesh", "path": "torus.obj", "color": [0.9, 0.5, 0.2],
-         "transform": {"translation": [-0.9, 0.7, 0.2], "rotation_deg": [60, 20, 0]}},
-        {"kind": "mesh", "path": "torus.obj", "color": [0.3, 0.6, 0.9],
-         "transform": {"translation": [0.4, 1.6, -1.2], "rotation_deg": [-30, 0, 45], "scale": 0.8}},
-        {"kind": "box", "center": [0, -0.2, 0], "half_extents": [2, 0.1, 2], "color": [0.6, 0.6, 0.5]}
-      ],
-      "mirrors": [{"center": [0, -0.09, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
-                   "half_size": [1.2, 1.2], "reflectance": [0.7, 0.7, 0.7]}] }"#;
-    let path = dir.path().join("tori.json");
-    std::fs::write(&path, json).unwrap();
-    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    // tests/scenes/tori.json with torus.obj (scripts/gen_torus.py).
+    let scene = load_scene("tori", WIDTH, HEIGHT);
     assert_eq!(
         scene
             .objects
@@ -605,4 +556,10 @@ fn meshes_seen_in_curved_surfaces_match_the_tracer() {
         2
     );
     compare_scene("tori", &scene);
+    // Without the hierarchy (every triangle tested): the same image.
+    let flat = CurvedOptions {
+        mesh_hierarchy: false,
+        ..CurvedOptions::default()
+    };
+    compare_curved("tori-flat", &scene, &flat, &RenderOptions::default());
 }
