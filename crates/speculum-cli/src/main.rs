@@ -118,6 +118,27 @@ pub(crate) fn check_output(path: &std::path::Path) -> Result<(), CliError> {
 }
 
 /// Checks the command line's overrides against the scene format's limits.
+/// The image size and bounce overrides that `render` and `trace` share.
+#[derive(clap::Args)]
+pub(crate) struct ImageOverrides {
+    /// Image width (the vertical field of view is kept).
+    #[arg(long)]
+    pub(crate) width: Option<u32>,
+    /// Image height.
+    #[arg(long)]
+    pub(crate) height: Option<u32>,
+    /// Override the scene's max_bounces.
+    #[arg(long)]
+    pub(crate) max_bounces: Option<u32>,
+}
+
+impl ImageOverrides {
+    /// `Err` naming the flag that is out of the scene format's limits.
+    pub(crate) fn check(&self) -> Result<(), CliError> {
+        check_overrides(self.max_bounces, [self.width, self.height])
+    }
+}
+
 pub(crate) fn check_overrides(
     max_bounces: Option<u32>,
     size: [Option<u32>; 2],

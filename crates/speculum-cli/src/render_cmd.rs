@@ -9,7 +9,7 @@ use speculum_wgpu::{
 };
 
 use crate::error::CliError;
-use crate::{check_output, check_overrides, load_scene};
+use crate::{ImageOverrides, check_output, load_scene};
 
 /// Arguments of `speculum render`.
 #[derive(Args)]
@@ -22,15 +22,8 @@ pub(crate) struct RenderArgs {
     /// How mirrors are drawn.
     #[arg(long, value_enum, default_value = "stencil")]
     technique: TechniqueArg,
-    /// Image width (the vertical field of view is kept).
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height.
-    #[arg(long)]
-    height: Option<u32>,
-    /// Override the scene's max_bounces.
-    #[arg(long)]
-    max_bounces: Option<u32>,
+    #[command(flatten)]
+    overrides: ImageOverrides,
     /// Samples per pixel.
     #[arg(long, default_value_t = 1)]
     msaa: u32,
@@ -110,7 +103,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
         )));
     }
     check_output(&args.output)?;
-    check_overrides(args.max_bounces, [args.width, args.height])?;
+    args.overrides.check()?;
     if !(args.max_edge.is_finite() && args.max_edge > 0.0) {
         return Err(CliError(format!(
             "--max-edge must be positive and finite, got {}",
@@ -136,9 +129,9 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
             TechniqueArg::ClipPlanes => Technique::ClipPlanes,
             TechniqueArg::StencilFirst => Technique::StencilFirst,
         },
-        width: args.width,
-        height: args.height,
-        max_bounces: args.max_bounces,
+        width: args.overrides.width,
+        height: args.overrides.height,
+        max_bounces: args.overrides.max_bounces,
         msaa: args.msaa,
         clip: match args.clip {
             ClipArg::Oblique => ClipMethod::ObliqueNearPlane,
@@ -163,7 +156,7 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
     // The renderer plans with the default budgets; say so when the pass
     // budget, the one budget that can drop visible reflections, did.
     let plan_options = speculum_scene::PlanOptions {
-        max_bounces: args.max_bounces,
+        max_bounces: args.overrides.max_bounces,
         ..speculum_scene::PlanOptions::default()
     };
     if let Ok(plan) = scene.plan(&plan_options) {

@@ -7,7 +7,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use speculum_scene::{MAX_SAMPLES, RenderOptions, Tracer};
 
 use crate::error::CliError;
-use crate::{check_output, check_overrides, load_scene};
+use crate::{ImageOverrides, check_output, load_scene};
 
 /// Arguments of `speculum trace`.
 #[derive(Args)]
@@ -20,30 +20,19 @@ pub(crate) struct TraceArgs {
     /// Supersampling: N x N rays per pixel, averaged (anti-aliased reference).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=MAX_SAMPLES as i64))]
     samples: u32,
-    /// Image width (the vertical field of view is kept), as for `render`.
-    #[arg(long)]
-    width: Option<u32>,
-    /// Image height.
-    #[arg(long)]
-    height: Option<u32>,
-    /// Override the scene's max_bounces.
-    #[arg(long)]
-    max_bounces: Option<u32>,
+    /// The same overrides as `render`.
+    #[command(flatten)]
+    overrides: ImageOverrides,
 }
 
 pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     check_output(&args.output)?;
-    check_overrides(args.max_bounces, [args.width, args.height])?;
+    args.overrides.check()?;
     let mut scene = load_scene(args.scene.as_ref())?;
-    if let Some(w) = args.width {
-        scene.camera.width = w;
-    }
-    if let Some(h) = args.height {
-        scene.camera.height = h;
-    }
-    if let Some(n) = args.max_bounces {
-        scene.max_bounces = n;
-    }
+    let o = &args.overrides;
+    scene.camera.width = o.width.unwrap_or(scene.camera.width);
+    scene.camera.height = o.height.unwrap_or(scene.camera.height);
+    scene.max_bounces = o.max_bounces.unwrap_or(scene.max_bounces);
     let tracer = Tracer::new(&scene);
     let rows = u64::from(scene.camera.height);
     // indicatif draws nothing when stderr is not a terminal.

@@ -22,6 +22,21 @@ fn scene_path(name: &str) -> String {
         .to_string()
 }
 
+/// Whether `out` failed for want of a GPU adapter, which skips `test`
+/// (and fails it under SPECULUM_REQUIRE_GPU=1).
+fn skipped_without_gpu(test: &str, out: &Output) -> bool {
+    if out.status.success() || !stderr(out).contains("no GPU adapter") {
+        return false;
+    }
+    assert!(
+        std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
+        "SPECULUM_REQUIRE_GPU=1 but: {}",
+        stderr(out)
+    );
+    eprintln!("SKIPPED {test}: {}", stderr(out));
+    true
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -303,16 +318,7 @@ fn render_writes_the_demo_and_refuses_bad_options() {
         "--height",
         "100",
     ]);
-    if !out.status.success() && stderr(&out).contains("no GPU adapter") {
-        assert!(
-            std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
-            "SPECULUM_REQUIRE_GPU=1 but: {}",
-            stderr(&out)
-        );
-        eprintln!(
-            "SKIPPED render_writes_the_demo_and_refuses_bad_options: {}",
-            stderr(&out)
-        );
+    if skipped_without_gpu("render_writes_the_demo_and_refuses_bad_options", &out) {
         return;
     }
     assert!(out.status.success(), "{}", stderr(&out));
@@ -465,16 +471,7 @@ fn curved_scenes_render_the_picture_trace_draws() {
         let gpu = dir.path().join("gpu.png");
         let cpu = dir.path().join("cpu.png");
         let out = speculum(&["render", &scene_path(name), "-o", gpu.to_str().unwrap()]);
-        if !out.status.success() && stderr(&out).contains("no GPU adapter") {
-            assert!(
-                std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
-                "SPECULUM_REQUIRE_GPU=1 but: {}",
-                stderr(&out)
-            );
-            eprintln!(
-                "SKIPPED curved_scenes_render_the_picture_trace_draws: {}",
-                stderr(&out)
-            );
+        if skipped_without_gpu("curved_scenes_render_the_picture_trace_draws", &out) {
             return;
         }
         assert!(out.status.success(), "{name}: {}", stderr(&out));

@@ -92,21 +92,7 @@ fn ray_box(o: vec3<f32>, d: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>, t_min: f32,
 // Whether the line o + t d (any t) meets the box: the tracer's mesh
 // bounds test.
 fn line_crosses_box(o: vec3<f32>, d: vec3<f32>, lo: vec3<f32>, hi: vec3<f32>) -> bool {
-    var t0 = -3.0e38;
-    var t1 = 3.0e38;
-    for (var a = 0u; a < 3u; a++) {
-        if d[a] == 0.0 {
-            if o[a] < lo[a] || o[a] > hi[a] {
-                return false;
-            }
-            continue;
-        }
-        let ta = (lo[a] - o[a]) / d[a];
-        let tb = (hi[a] - o[a]) / d[a];
-        t0 = max(t0, min(ta, tb));
-        t1 = min(t1, max(ta, tb));
-    }
-    return t0 <= t1;
+    return box_overlaps(o, d, lo, hi, -3.0e38, 3.0e38);
 }
 
 // The roots of |o + t d - c| = r for unit d, (near, far); w = 0: the line
