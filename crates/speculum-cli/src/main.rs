@@ -117,7 +117,6 @@ pub(crate) fn check_output(path: &std::path::Path) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Checks the command line's overrides against the scene format's limits.
 /// The image size and bounce overrides that `render` and `trace` share.
 #[derive(clap::Args)]
 pub(crate) struct ImageOverrides {
@@ -139,6 +138,7 @@ impl ImageOverrides {
     }
 }
 
+/// Checks the command line's overrides against the scene format's limits.
 pub(crate) fn check_overrides(
     max_bounces: Option<u32>,
     size: [Option<u32>; 2],

@@ -247,7 +247,10 @@ const LEAF_TRIANGLES: usize = 4;
 ///
 /// ```text
 /// min, max    the box round its triangles, padded outwards by a relative 1e-5
-///             (only ever visits more nodes: the nearest hit is the same)
+///             of its own size (the shader widens it further by 4e-7 of the ray
+///             origin's largest coordinate, where the slab test rounds): padding
+///             only ever visits more nodes, so the nearest hit is the one the
+///             triangles give, up to f32 rounding at their edges
 /// count       leaf: its triangles, `link` the first (in the reordered list);
 ///             interior: 0, `link` the node after its subtree (where a ray that
 ///             misses the box goes on; a leaf's is always the next node)

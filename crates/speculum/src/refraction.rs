@@ -641,3 +641,36 @@ pub fn refract_direction(incident: Vec3, normal: Vec3, n1: f32, n2: f32) -> Opti
     let t = eta * i + (eta * c - sqrt(k)) * nv;
     t.try_normalize()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fast_rarer_tangent_is_a_root_where_it_answers() {
+        // The safeguarded iteration runs only when the fast path declines,
+        // so check the fast path's answers against the equation itself:
+        // F(tau) = a tau + b tau / sqrt(m^2 + (m^2 - 1) tau^2) - x = 0, and
+        // R = sqrt(m^2 + (m^2 - 1) tau^2), over a grid of heights, depths,
+        // index ratios and offsets (x from grazing-close to far).
+        let mut answered = 0;
+        for &a in &[0.01, 0.3, 1.0, 4.0] {
+            for &b in &[0.05, 0.5, 2.0, 10.0] {
+                for &m in &[1.0001, 1.05, 1.333, 1.5, 2.4] {
+                    for &x in &[1e-4, 0.01, 0.3, 1.0, 5.0, 40.0, 1e3] {
+                        let inv_sqrt_k = 1.0 / sqrt64(m * m - 1.0);
+                        let Some((tau, r)) = fast_rarer_tangent(a, b, m, x, inv_sqrt_k) else {
+                            continue;
+                        };
+                        answered += 1;
+                        let want_r = sqrt64(m * m + (m * m - 1.0) * tau * tau);
+                        let f = a * tau + b * tau / want_r - x;
+                        assert!(abs64(f) <= 1e-12 * x, "a {a} b {b} m {m} x {x}: F = {f}");
+                        assert!(abs64(r - want_r) <= 1e-12 * want_r);
+                    }
+                }
+            }
+        }
+        assert!(answered > 400, "the fast path answered {answered} of 560");
+    }
+}

@@ -769,3 +769,64 @@ fn shortest_path_root(q: &Quartic, half: f64, r: f64, eye: (f64, f64), point: (f
     }
     best
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fixed LCG in [-1, 1).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f32 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 40) as f32 / (1u64 << 23) as f32 - 1.0
+        }
+        fn vec(&mut self, scale: f32) -> Vec3 {
+            Vec3::new(self.next(), self.next(), self.next()) * scale
+        }
+    }
+
+    #[test]
+    fn the_convex_fast_path_agrees_with_the_general_path() {
+        // `sphere_reflection_point` is the view used once, so comparing the
+        // two public entry points proves nothing; the two internal paths
+        // are computed differently (series start and one Halley step
+        // against the bracketed solve), so compare them: wherever the fast
+        // path answers, the general path must give the same kind of answer
+        // and the same point and virtual vertex up to f32 rounding.
+        let mut rng = Lcg(7);
+        let (mut fast, mut hidden) = (0, 0);
+        for _ in 0..20000 {
+            let center = rng.vec(3.0);
+            let radius = 0.2 + 1.5 * (rng.next() + 1.0);
+            let eye = center
+                + rng.vec(1.0).normalize_or(Vec3::X) * radius * (1.01 + 4.0 * (rng.next() + 1.0));
+            let point = center
+                + rng.vec(1.0).normalize_or(Vec3::Y) * radius * (1.0 + 3.0 * (rng.next() + 1.0));
+            let view = SphereMirrorView::new(center, radius, eye, SphereSide::Convex).unwrap();
+            let Some(quick) = view.reflect_convex_fast(point) else {
+                continue;
+            };
+            let general = view.reflect_general(point.x, point.y, point.z);
+            match (quick, general) {
+                (Ok(q), Ok(g)) => {
+                    fast += 1;
+                    let scale = 1.0 + center.abs().max_element() + radius + point.distance(eye);
+                    assert!(q.point.distance(g.point) <= 2e-6 * scale, "{q:?} {g:?}");
+                    assert!(q.normal.distance(g.normal) <= 2e-6, "{q:?} {g:?}");
+                    assert!(
+                        q.virtual_vertex.distance(g.virtual_vertex) <= 4e-6 * scale,
+                        "{q:?} {g:?}"
+                    );
+                }
+                (Err(SphereError::NotVisible), Err(SphereError::NotVisible)) => hidden += 1,
+                (q, g) => panic!("fast {q:?}, general {g:?} (eye {eye}, point {point})"),
+            }
+        }
+        // The fast path is the common one, and both of its answers occur.
+        assert!(fast > 8000 && hidden > 500, "fast {fast}, hidden {hidden}");
+    }
+}

@@ -201,11 +201,14 @@ fn nearest(o: vec3<f32>, d: vec3<f32>, t_min: f32, leave_kind: u32, leave_index:
             if !line_crosses_box(o, d, a.xyz, b) {
                 continue;
             }
+            // The slab test rounds at the origin's scale: widen the boxes by
+            // a few ulps of it (the nodes' own padding is at their scale).
+            let grow = vec3<f32>(4.0e-7 * max(abs(o.x), max(abs(o.y), abs(o.z))));
             var n = 0u;
             while n < head.z {
                 let lo = scene_data[head.w + 2u * n];
                 let hi = scene_data[head.w + 2u * n + 1u];
-                let meets = box_overlaps(o, d, bitcast<vec3<f32>>(lo.xyz), bitcast<vec3<f32>>(hi.xyz), t_min, limit);
+                let meets = box_overlaps(o, d, bitcast<vec3<f32>>(lo.xyz) - grow, bitcast<vec3<f32>>(hi.xyz) + grow, t_min, limit);
                 if lo.w == 0u && !meets {
                     n = hi.w;
                     continue;
