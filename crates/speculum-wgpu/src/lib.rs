@@ -34,7 +34,8 @@
 //! | [`texture`] | the projected-texture technique |
 //! | `background` | the background-fill technique (one level, mirrors apart on screen) |
 //! | `clip_planes` | the clip-plane technique: no stencil, hardware clip distances, deepest passes first |
-//! | [`curved`] | convex sphere mirrors and water in the stencil technique: virtual vertices in the vertex shader, [`CurvedOptions`], [`curved::subdivide`] |
+//! | [`curved`] | convex sphere mirrors and water in the stencil technique: virtual vertices in the vertex shader, [`CurvedOptions`], [`CurvedMethod`], [`curved::subdivide`] |
+//! | [`raycast`] | sphere mirrors (convex and concave) and water in every technique and pass: per-pixel ray casting of their reflected and refracted rays |
 //! | [`profiler`] | [`GpuProfiler`]: per-pass GPU times from timestamp queries |
 //! | [`testing`] | GPU tests that skip loudly, or fail under `SPECULUM_REQUIRE_GPU=1` |
 //!
@@ -99,13 +100,18 @@
 //!   modulating it, the parent's scene.
 //!
 //! Sphere mirrors and water surfaces (the scene's `sphere_mirrors` and
-//! `water`) are drawn by the stencil technique only ([`curved`]): the
-//! surface marked in the stencil, then the scene's objects, refined, with
-//! every vertex moved to its virtual vertex in the vertex shader (an f32
-//! port of the core's solvers), the result modulated by the reflectance or
-//! transmittance. Scenes this cannot draw exactly (a concave sphere mirror,
-//! one together with planar mirrors or with another sphere mirror or water,
-//! other techniques, no `CLIP_DISTANCES`) are refused with a [`GpuError`].
+//! `water`) are drawn one of two ways ([`CurvedMethod`]). Virtual vertices
+//! ([`curved`]): the surface marked in the stencil, then the scene's
+//! objects, refined, with every vertex moved to its virtual vertex in the
+//! vertex shader (an f32 port of the core's solvers), the result modulated
+//! by the reflectance or transmittance; the lecture's method, exact up to
+//! the tessellation, for one convex sphere mirror or water surface without
+//! planar mirrors in the stencil technique. Ray casting ([`raycast`]): the
+//! surface drawn in every pass with the objects, each of its pixels
+//! following its own reflected or refracted ray through the whole scene,
+//! for everything else (concave mirrors, mixes with planar mirrors or each
+//! other, every technique). The default, [`CurvedMethod::Auto`], picks
+//! virtual vertices where they apply.
 //!
 //! In every technique a mirror without a child pass (past `max_bounces`,
 //! pruned, or seen from behind) is drawn opaque black, and a pass does not
