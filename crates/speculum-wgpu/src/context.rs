@@ -135,6 +135,11 @@ pub struct Capabilities {
     /// distant objects still sort right. Without it, `Depth24PlusStencil8`
     /// with standard depth.
     pub float_depth: bool,
+    /// Sample-rate shading (`DownlevelFlags::MULTISAMPLED_SHADING`): with
+    /// 4x multisampling, ray-cast sphere mirrors and water run their
+    /// fragment shader per sample, so their outlines are anti-aliased.
+    /// Known only with an adapter; `false` without one.
+    pub sample_shading: bool,
     /// Largest 2D texture side.
     pub max_texture_side: u32,
     /// Alignment of dynamic uniform-buffer offsets.
@@ -168,6 +173,11 @@ impl Capabilities {
             timestamps: features.contains(wgpu::Features::TIMESTAMP_QUERY),
             msaa4,
             float_depth,
+            sample_shading: adapter.is_some_and(|a| {
+                a.get_downlevel_capabilities()
+                    .flags
+                    .contains(wgpu::DownlevelFlags::MULTISAMPLED_SHADING)
+            }),
             max_texture_side: limits.max_texture_dimension_2d,
             uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         }

@@ -389,6 +389,18 @@ impl Layouts {
 /// The WGSL source, with or without hardware clip distances (the curved
 /// draws' entry points, `curved.wgsl`, only with them).
 pub fn scene_shader_source(clip_distances: bool) -> String {
+    shader_source(clip_distances, false)
+}
+
+/// [`scene_shader_source`] with the ray-cast fragment shader run per sample
+/// (`@interpolate(perspective, sample)`): for [`ShaderKind::RayCast`] into
+/// multisampled targets on devices with sample-rate shading
+/// ([`crate::Capabilities::sample_shading`]).
+pub fn sampled_shader_source(clip_distances: bool) -> String {
+    shader_source(clip_distances, true)
+}
+
+fn shader_source(clip_distances: bool, sampled: bool) -> String {
     let (enable, member, write) = if clip_distances {
         (
             "enable clip_distances;",
@@ -399,11 +411,17 @@ pub fn scene_shader_source(clip_distances: bool) -> String {
     } else {
         ("", "", "")
     };
+    let sample_at = if sampled {
+        "@interpolate(perspective, sample)"
+    } else {
+        ""
+    };
     let mut source = [SCENE_WGSL, RAYCAST_WGSL]
         .concat()
         .replace("//!CLIP_ENABLE", enable)
         .replace("//!CLIP_MEMBER", member)
-        .replace("//!CLIP_WRITE", write);
+        .replace("//!CLIP_WRITE", write)
+        .replace("//!SAMPLE_AT", sample_at);
     if clip_distances {
         source.push_str(CURVED_WGSL);
     }
@@ -417,6 +435,9 @@ pub struct PipelineCache {
     layouts: Layouts,
     plain: wgpu::ShaderModule,
     clipped: Option<wgpu::ShaderModule>,
+    /// [`sampled_shader_source`] without and with clip distances, compiled
+    /// on first use.
+    sampled: [Option<wgpu::ShaderModule>; 2],
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
 }
 
@@ -444,6 +465,7 @@ impl PipelineCache {
             layouts,
             plain,
             clipped,
+            sampled: [None, None],
             pipelines: HashMap::new(),
         })
     }
@@ -469,9 +491,29 @@ impl PipelineCache {
         if let Some(p) = self.pipelines.get(key) {
             return Ok(p.clone());
         }
+        if self.per_sample(key) {
+            let clip = usize::from(key.state.clip_distance);
+            if self.sampled[clip].is_none() {
+                let module = self.ctx.scoped("compile sampled scene shader", |device| {
+                    device.create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some("speculum scene shader, ray cast per sample"),
+                        source: wgpu::ShaderSource::Wgsl(sampled_shader_source(clip == 1).into()),
+                    })
+                })?;
+                self.sampled[clip] = Some(module);
+            }
+        }
         let pipeline = self.build(key)?;
         self.pipelines.insert(*key, pipeline.clone());
         Ok(pipeline)
+    }
+
+    /// Whether `key`'s fragment shader runs per sample: a ray cast into a
+    /// multisampled target on a device with sample-rate shading.
+    fn per_sample(&self, key: &PipelineKey) -> bool {
+        key.shader == ShaderKind::RayCast
+            && key.samples > 1
+            && self.ctx.capabilities().sample_shading
     }
 
     fn build(&self, key: &PipelineKey) -> Result<wgpu::RenderPipeline, GpuError> {
@@ -486,6 +528,14 @@ impl PipelineCache {
         let clip = (key.state.clip_distance && !matches!(key.shader, ShaderKind::DepthReset(_)))
             || key.shader.needs_clip_distances();
         let module = match (clip, &self.clipped) {
+            _ if self.per_sample(key) => {
+                self.sampled[usize::from(clip)]
+                    .as_ref()
+                    .ok_or_else(|| GpuError::InvalidInput {
+                        what: "pipeline".into(),
+                        reason: "the per-sample shader was not compiled".into(),
+                    })?
+            }
             (false, _) => &self.plain,
             (true, Some(m)) => m,
             (true, None) => {
@@ -617,17 +667,22 @@ mod tests {
         // Both WGSL variants go through naga's parser and validator on the CPU
         // (no adapter needed), with the capabilities the variant needs.
         use wgpu::naga::valid::{Capabilities, ValidationFlags, Validator};
-        for clip in [false, true] {
-            let source = scene_shader_source(clip);
+        for (clip, sampled) in [(false, false), (true, false), (false, true), (true, true)] {
+            let source = shader_source(clip, sampled);
+            assert_eq!(source.contains("interpolate(perspective, sample)"), sampled);
+            assert!(!source.contains("//!SAMPLE_AT"), "unreplaced marker");
             assert_eq!(source.contains("clip_distances"), clip);
             assert!(!source.contains("//!CLIP"), "unreplaced marker");
             let module = wgpu::naga::front::wgsl::parse_str(&source)
                 .unwrap_or_else(|e| panic!("clip={clip}: {}", e.emit_to_string(&source)));
-            let caps = if clip {
+            let mut caps = if clip {
                 Capabilities::CLIP_DISTANCES
             } else {
                 Capabilities::empty()
             };
+            if sampled {
+                caps |= Capabilities::MULTISAMPLED_SHADING;
+            }
             Validator::new(ValidationFlags::all(), caps)
                 .validate(&module)
                 .unwrap_or_else(|e| panic!("clip={clip}: {e:?}"));

@@ -563,3 +563,67 @@ fn meshes_seen_in_curved_surfaces_match_the_tracer() {
     };
     compare_curved("tori-flat", &scene, &flat, &RenderOptions::default());
 }
+
+#[test]
+fn ray_cast_outlines_are_multisampled_like_other_edges() {
+    // With 4x MSAA and sample-rate shading the ray cast runs per sample, so
+    // every pixel (edges included) should be the mean of the tracer's rays
+    // through the four standard sample positions (Vulkan's and D3D's 4x
+    // pattern), up to the 8-bit storage of each sample. Rasterised edges
+    // (the objects seen directly) are resolved from the same positions.
+    const SAMPLES: [(f64, f64); 4] = [
+        (0.375, 0.125),
+        (0.875, 0.375),
+        (0.125, 0.625),
+        (0.625, 0.875),
+    ];
+    let ray_cast = CurvedOptions {
+        method: CurvedMethod::RayCast,
+        ..CurvedOptions::default()
+    };
+    let scene = load_scene("sphere-mirror-far-eye", WIDTH, HEIGHT);
+    let tracer = Tracer::new(&scene);
+    let reference: Vec<[u8; 3]> = (0..HEIGHT)
+        .flat_map(|y| (0..WIDTH).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let sum = SAMPLES
+                .iter()
+                .fold(speculum::glam::Vec3::ZERO, |s, (dx, dy)| {
+                    s + tracer
+                        .trace_primary_at(f64::from(x) + dx, f64::from(y) + dy)
+                        .color
+                        .clamp(speculum::glam::Vec3::ZERO, speculum::glam::Vec3::ONE)
+                });
+            (sum / 4.0).to_array().map(|c| (c * 255.0).round() as u8)
+        })
+        .collect();
+    for (backend, ctx) in backends("ray-cast msaa") {
+        if !ctx.capabilities().sample_shading {
+            eprintln!("SKIPPED: {backend} has no sample-rate shading");
+            continue;
+        }
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let image = render_scene_curved(
+            &mut renderer,
+            &scene,
+            &RenderOptions {
+                msaa: 4,
+                ..RenderOptions::default()
+            },
+            &ray_cast,
+        )
+        .unwrap()
+        .image;
+        let close = (0..HEIGHT)
+            .flat_map(|y| (0..WIDTH).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let got = image.pixel(x, y).unwrap();
+                let want = reference[(y * WIDTH + x) as usize];
+                (0..3).all(|c| got[c].abs_diff(want[c]) <= TOLERANCE)
+            })
+            .count();
+        let fraction = close as f64 / f64::from(WIDTH * HEIGHT);
+        eprintln!("{backend}: {:.3}% of all pixels", 100.0 * fraction);
+        assert!(fraction >= 0.995, "{backend}: {fraction}");
+    }
+}

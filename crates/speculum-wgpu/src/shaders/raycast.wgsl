@@ -415,9 +415,16 @@ fn shade_path(first: Hit, origin: vec3<f32>, direction: vec3<f32>, bounces_befor
     return gathered;
 }
 
+// The marker SAMPLE_AT (pipeline.rs) is the perspective, per-sample
+// interpolation attribute in the module for multisampled targets on devices with sample-rate shading:
+// the fragment shader then runs per sample, at the sample's position, so
+// the outline, depth and colour of a ray-cast surface are resolved like any
+// multisampled edge; elsewhere it is removed (one ray per pixel centre).
 struct RayCastOut {
     @builtin(position) clip_position: vec4<f32>,
-    @location(0) world: vec3<f32>,
+    @location(0)
+    //!SAMPLE_AT
+    world: vec3<f32>,
     //!CLIP_MEMBER
 };
 
@@ -456,7 +463,11 @@ struct RayCastFragment {
 };
 
 @fragment
-fn fs_raycast(@location(0) world: vec3<f32>) -> RayCastFragment {
+fn fs_raycast(
+    @location(0)
+    //!SAMPLE_AT
+    world: vec3<f32>,
+) -> RayCastFragment {
     let eye = pass_u.eye.xyz;
     let d = normalize(world - eye);
     let kind = u32(object_u.color.x + 0.5);
