@@ -43,10 +43,14 @@ const CLIP_PLANES_REFUSED: [&str; 2] = ["overlapping-mirrors", "tiny-near"];
 /// Scenes checked on Vulkan only. `tiny-near` (near = 1e-7) needs the
 /// float depth buffer with reversed Z: on Vulkan it gives 100 %; on wgpu's
 /// GL backend the same depth format measured 97.2 % of non-edge pixels (the
-/// former 24-bit buffer: about 43 % on Vulkan), so something in the GL path
-/// (presumably its conversion of depth through the -1..1 range) costs
-/// reversed Z part of its precision. Not hidden behind a lower threshold:
-/// reported here and in docs/techniques.md.
+/// former 24-bit buffer: about 43 % on Vulkan). The cause is in wgpu's GL
+/// path: it does not use `glClipControl` but has naga rewrite every vertex
+/// shader's output to GL's -1..1 depth (`gl_Position.z * 2.0 -
+/// gl_Position.w`, naga's `WriterFlags::ADJUST_COORDINATE_SPACE`, set
+/// unconditionally in wgpu-hal 30's GL device), and GL maps it back with
+/// `(z + 1) / 2`: the round trip adds 1 to reversed Z's tiny far depths
+/// and so rounds away the float buffer's precision there. Not hidden
+/// behind a lower threshold: reported here and in docs/techniques.md.
 const VULKAN_ONLY: [&str; 1] = ["tiny-near"];
 
 fn compare(scene_name: &str) {
