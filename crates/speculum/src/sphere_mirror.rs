@@ -50,7 +50,11 @@
 //! one leg and keeps the other, so the minimum lies on the arc `[-T, T]`;
 //! the roots there are found exactly by isolating them between the roots of
 //! `Q'` (which are isolated between the roots of `Q'' = 6 t (2 A t + B)`),
-//! and the one with the least `L` is kept. Two images of equal path length
+//! and the one with the least `L` is kept. In front of that sits a
+//! straight path for the common case: when `Q'` keeps one sign on the arc
+//! (decided from its values at the ends and at the roots of `Q''`), `Q` has
+//! a single root there, which is then the shortest path, found by Halley's
+//! method. Two images of equal path length
 //! (a symmetric configuration) are a tie, resolved towards the eye's side
 //! (the smaller `t`); the chosen image jumps there, as it must for any
 //! single choice, so tessellated geometry can tear along that curve.
@@ -402,6 +406,35 @@ impl SphereMirrorView {
             }
         }
 
+        let Frame {
+            b1,
+            b2,
+            eye2,
+            point2,
+            q,
+            half,
+            cs,
+            sn,
+        } = self.frame(dx, x);
+        let t = match self.side {
+            SphereSide::Convex => match fast_convex_root(&q, half, r, eye2, point2) {
+                Some(t) => t,
+                None => convex_root(&q, half, r, e, x, cs, sn)?,
+            },
+            SphereSide::Concave => match fast_concave_root(&q, half) {
+                Some(t) => t,
+                None => shortest_path_root(&q, half, r, eye2, point2),
+            },
+        };
+        self.finish(b1, b2, point2, unit_at(t))
+    }
+
+    /// The plane's frame and the quartic for the point `C + dx`, `x = |dx|`
+    /// (see the module docs), once the point passed the side's checks.
+    #[inline(always)]
+    fn frame(&self, dx: D3, x: f64) -> Frame {
+        let r = self.radius;
+        let e = self.eye_dist;
         // The plane of C, E, X: u towards E (towards X when E = C), v the
         // in-plane perpendicular on X's side, X = (xc, xs) with xs >= 0.
         let u = if e > 0.0 {
@@ -442,14 +475,16 @@ impl SphereMirrorView {
         };
         let half = sn / (1.0 + cs);
 
-        let t = match self.side {
-            SphereSide::Convex => match fast_convex_root(&q, half, r, eye2, point2) {
-                Some(t) => t,
-                None => convex_root(&q, half, r, e, x, cs, sn)?,
-            },
-            SphereSide::Concave => shortest_path_root(&q, half, r, eye2, point2),
-        };
-        self.finish(b1, b2, point2, unit_at(t))
+        Frame {
+            b1,
+            b2,
+            eye2,
+            point2,
+            q,
+            half,
+            cs,
+            sn,
+        }
     }
 
     /// The reflection from the unit normal `n` at P in the plane's frame
@@ -608,6 +643,20 @@ fn convex_root(
         return Err(SphereError::NotVisible);
     }
     Ok(root_in(|t| q.eval(t), lo, hi, 0.0f64.max(lo).min(hi)))
+}
+
+/// The plane of C, E and X in the module docs' frame: `b1` along the
+/// bisector, `b2` towards X; E and X there; the quartic; `half = T`; and
+/// `(cos, sin)` of `theta / 2`.
+struct Frame {
+    b1: D3,
+    b2: D3,
+    eye2: (f64, f64),
+    point2: (f64, f64),
+    q: Quartic,
+    half: f64,
+    cs: f64,
+    sn: f64,
 }
 
 /// `Q(t) = a (t^4 - 1) + b t^3 + d t` (see the module docs).
@@ -770,6 +819,77 @@ fn shortest_path_root(q: &Quartic, half: f64, r: f64, eye: (f64, f64), point: (f
     best
 }
 
+/// Concave, the common case: the shortest light path when `Q` is
+/// monotone on the arc `[-half, half]`, or `None` to leave the point to
+/// [`shortest_path_root`].
+///
+/// `Q' = t^2 (4 a t + 3 b) + d` is monotone between the roots `0` and
+/// `t* = -b / (2 a)` of `Q''`, so its extremes on the arc are among its
+/// values at `-half`, `0` (that is `d`), `t*` when inside (there
+/// `Q' = b t*^2 + d = b^3 / (4 a^2) + d`) and `half`. When these all have
+/// one sign, clear of rounding (at least `m = 1e-4 (4|a| + 3|b| + |d|)` in
+/// magnitude), `Q` is strictly monotone on the arc with `|Q'| >= m`, so
+/// with `Q(-half)` and `Q(half)` of opposite signs it has exactly one root
+/// there: the only critical point of `L` on the arc, which is where the
+/// global minimum lies (module docs), so the root the exact path keeps.
+/// Halley's method from a series estimate of it (as for the convex
+/// mirror, or the secant through the ends when that leaves the arc), kept
+/// only on the arc, stops at a `t` with `|Q(t)| <= 1e-11 m`;
+/// by the mean value theorem `|t - root| <= |Q(t)| / m`, that is 1e-11
+/// plus the rounding of `Q` (about `2e-15 (|a| + |b| + |d|) / m`, below
+/// 3e-11): P within about 1e-10 r of the exact path's root.
+#[inline(always)]
+fn fast_concave_root(q: &Quartic, half: f64) -> Option<f64> {
+    if !(half > 0.0) {
+        return None;
+    }
+    let (a, b, d) = (q.a, q.b, q.d);
+    let (f_lo, d_lo) = q.eval(-half);
+    let (f_hi, d_hi) = q.eval(half);
+    let rising = d > 0.0;
+    let mut one_sign = (d_lo > 0.0) == rising && (d_hi > 0.0) == rising;
+    let mut m = abs64(d).min(abs64(d_lo)).min(abs64(d_hi));
+    if abs64(b) < 2.0 * abs64(a) * half {
+        let d_star = b * b * b / (4.0 * a * a) + d;
+        one_sign &= (d_star > 0.0) == rising;
+        m = m.min(abs64(d_star));
+    }
+    let scale = 4.0 * abs64(a) + 3.0 * abs64(b) + abs64(d);
+    // NaN fails every comparison and goes to the exact path.
+    let brackets = if rising {
+        f_lo < 0.0 && f_hi > 0.0
+    } else {
+        f_lo > 0.0 && f_hi < 0.0
+    };
+    if !(one_sign && m >= 1e-4 * scale && brackets) {
+        return None;
+    }
+    let tol = 1e-11 * m;
+    // The series start of `quick_convex_root` (d = Q'(0) is clear of 0),
+    // or the secant through the ends when it leaves the arc.
+    let inv_d = 1.0 / d;
+    let t1 = a * inv_d;
+    let beta = b * inv_d;
+    let t12 = t1 * t1;
+    let mut t = t1 * (1.0 + t12 * ((3.0 * beta * beta - 1.0) * t12 - beta));
+    if !(abs64(t) < half) {
+        t = half * (f_lo + f_hi) / (f_lo - f_hi);
+    }
+    for _ in 0..8 {
+        let (f, df) = q.eval(t);
+        if abs64(f) <= tol {
+            return Some(t);
+        }
+        // Halley's step (cubic convergence; Q'' is cheap for a quartic).
+        let ddf = 6.0 * t * (2.0 * a * t + b);
+        t -= 2.0 * f * df / (2.0 * df * df - f * ddf);
+        if !(abs64(t) <= half) {
+            return None;
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -826,7 +946,70 @@ mod tests {
                 (q, g) => panic!("fast {q:?}, general {g:?} (eye {eye}, point {point})"),
             }
         }
-        // The fast path is the common one, and both of its answers occur.
+        // The fast path is the common one. and both of its answers occur.
         assert!(fast > 8000 && hidden > 500, "fast {fast}, hidden {hidden}");
+    }
+
+    #[test]
+    fn the_concave_fast_path_agrees_with_the_general_path() {
+        // Both roots come from the same frame and quartic; the fast one is
+        // Halley's method behind a monotonicity test, the general one
+        // isolates every root on the arc and compares path lengths. Wherever
+        // the fast path answers, the two must be the same root (up to the
+        // rounding both carry, far below f32), and the reflections the same
+        // up to f32 rounding. The near-mirror half has three roots on the arc
+        // in about a third of its cases (counted by sampling Q's sign); a
+        // fast path that skipped the test on Q' and took the direction of Q
+        // from one end instead of from Q'(0) fails here.
+        let mut rng = Lcg(11);
+        let (mut tried, mut fast) = (0, 0);
+        for i in 0..20000 {
+            let center = rng.vec(3.0);
+            let radius = 0.2 + 1.5 * (rng.next() + 1.0);
+            // Every other case with both near the mirror, where the arc
+            // often holds three reflections (two images and a saddle).
+            let near = i % 2 == 0;
+            let (lo, span) = if near { (0.6, 0.2) } else { (0.0, 0.5) };
+            let eye = center
+                + rng.vec(1.0).normalize_or(Vec3::X)
+                    * radius
+                    * (lo + 0.998 * span * (rng.next() + 1.0));
+            // One point in ten on the sphere (up to f32 rounding: those
+            // that land outside are skipped).
+            let reach = if i % 10 == 1 {
+                1.0
+            } else {
+                lo + span * (rng.next() + 1.0)
+            };
+            let point = center + rng.vec(1.0).normalize_or(Vec3::Y) * radius * reach;
+            let view = SphereMirrorView::new(center, radius, eye, SphereSide::Concave).unwrap();
+            let dx = D3::from_vec3(point) - view.center;
+            let x = dx.length();
+            if !(x <= view.radius) {
+                continue;
+            }
+            tried += 1;
+            let f = view.frame(dx, x);
+            let general = shortest_path_root(&f.q, f.half, view.radius, f.eye2, f.point2);
+            let Some(quick) = fast_concave_root(&f.q, f.half) else {
+                continue;
+            };
+            fast += 1;
+            assert!(
+                abs64(quick - general) <= 1e-9,
+                "fast {quick}, general {general} (eye {eye}, point {point})"
+            );
+            let q = view.finish(f.b1, f.b2, f.point2, unit_at(quick)).unwrap();
+            let g = view.finish(f.b1, f.b2, f.point2, unit_at(general)).unwrap();
+            let scale = 1.0 + center.abs().max_element() + radius;
+            assert!(q.point.distance(g.point) <= 2e-6 * scale, "{q:?} {g:?}");
+            assert!(q.normal.distance(g.normal) <= 2e-6, "{q:?} {g:?}");
+            assert!(
+                q.virtual_vertex.distance(g.virtual_vertex) <= 4e-6 * scale,
+                "{q:?} {g:?}"
+            );
+        }
+        // The fast path is the common one (10354 of 18983 when written).
+        assert!(tried > 18000 && fast > 8000, "fast {fast} of {tried}");
     }
 }
