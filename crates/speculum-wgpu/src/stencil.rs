@@ -34,6 +34,7 @@ use crate::error::GpuError;
 use crate::pipeline::{BlendMode, CullMode, DrawState, ShaderKind, StencilMode};
 use crate::recorder::{PixelRect, Recorder};
 use crate::render::Frame;
+use crate::scene_adapter::Bounds;
 
 /// The pixel rectangle a pass draws in: its scissor, or the whole image.
 pub(crate) fn pass_rect(frame: &Frame<'_>, pass: &Pass) -> PixelRect {
@@ -162,9 +163,24 @@ pub(crate) fn draw_opaque(
     }
     let d = frame.drawables;
     for (k, bounds) in d.ray_cast_bounds.iter().enumerate() {
-        if !frame.cull || bounds.test(&pass.frustum) != Containment::Outside {
-            rec.draw_object_as(d.objects.len() + k, ShaderKind::RayCast, &state)?;
+        let seen = bounds.test(&pass.frustum);
+        if frame.cull && seen == Containment::Outside {
+            continue;
         }
+        // A sphere's covering mesh wholly inside the pass's frustum is cut
+        // by no near, mirror or far plane, so its front faces cover every
+        // pixel its back faces do: culling the back faces shades each pixel
+        // once instead of twice (the shader writes its depth, so the second
+        // fragment would run in full before failing the depth test).
+        let state = if seen == Containment::Inside && matches!(bounds, Bounds::Sphere { .. }) {
+            DrawState {
+                cull: CullMode::Back,
+                ..state
+            }
+        } else {
+            state
+        };
+        rec.draw_object_as(d.objects.len() + k, ShaderKind::RayCast, &state)?;
     }
     for m in black_mirrors(frame, pass) {
         draw_childless_mirror(frame, rec, m, &state)?;
