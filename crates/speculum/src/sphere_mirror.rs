@@ -946,7 +946,7 @@ mod tests {
                 (q, g) => panic!("fast {q:?}, general {g:?} (eye {eye}, point {point})"),
             }
         }
-        // The fast path is the common one. and both of its answers occur.
+        // The fast path is the common one, and both of its answers occur.
         assert!(fast > 8000 && hidden > 500, "fast {fast}, hidden {hidden}");
     }
 
