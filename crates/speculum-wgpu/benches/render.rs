@@ -6,6 +6,12 @@
 //! technique      stencil vs texture vs background on floor-mirror (all three apply)
 //! cull_scissor   per-pass culling and scissor on vs off (corridor, 6 bounces)
 //! gpu_vs_tracer  the stencil renderer vs the CPU reference tracer, same scene and size
+//! frame          prepared frames (Renderer::draw, submit, wait; no readback) of mirror-room
+//!                and of the same scene without mirrors at 320x240 and 1280x720, with the
+//!                ideal ratio 1 + (pixel centres of the reflection passes) / (width x height)
+//!                printed beside a measured one; the demo at 1280x720 (frames per second =
+//!                1 / time); and the parts of a frame: planning alone, planning and recording
+//!                without submitting
 //! sphere_mirror  sphere-mirror (objects in front of a convex sphere mirror, drawn again
 //!                refined through the virtual-vertex shader) at the default max_edge
 //!                and at 1.0, vs the same scene without the sphere mirror
@@ -21,11 +27,12 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use speculum_scene::PlanOptions;
 use speculum_scene::trace::RenderOptions as TraceOptions;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::{
-    CurvedMethod, CurvedOptions, GpuContext, RenderOptions, Renderer, Technique,
-    render_scene_curved, render_scene_with,
+    CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, PreparedScene,
+    RenderOptions, Renderer, Technique, render_scene_curved, render_scene_with,
 };
 
 const WIDTH: u32 = 320;
@@ -41,6 +48,134 @@ fn scene(name: &str) -> Scene {
     scene
 }
 
+/// A render target the bench owns, as a program drawing into its own
+/// frame would.
+fn target(ctx: &GpuContext, width: u32, height: u32) -> wgpu::Texture {
+    ctx.device().create_texture(&wgpu::TextureDescriptor {
+        label: Some("bench frame"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+        view_formats: &[],
+    })
+}
+
+/// One prepared frame: draw, submit, wait for the device.
+fn prepared_frame(
+    renderer: &mut Renderer,
+    prepared: &mut PreparedScene,
+    view: &wgpu::TextureView,
+    camera: &FrameCamera,
+    submit: bool,
+) {
+    let ctx = renderer.context().clone();
+    let mut encoder = ctx
+        .device()
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+    renderer
+        .draw(
+            &mut encoder,
+            prepared,
+            &FrameTarget::new(view),
+            camera,
+            &RenderOptions::default(),
+        )
+        .expect("frame draws");
+    if submit {
+        ctx.queue().submit([encoder.finish()]);
+        ctx.wait_idle().expect("device finishes");
+    }
+}
+
+/// The `frame` group (see the module docs).
+fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
+    let ctx = renderer.context().clone();
+    let mut g = c.benchmark_group("frame");
+    for (width, height) in [(320, 240), (1280, 720)] {
+        let mut room = scene("mirror-room");
+        room.camera.width = width;
+        room.camera.height = height;
+        let mut bare = room.clone();
+        bare.mirrors.clear();
+        let plan = room.plan(&PlanOptions::default()).expect("plans");
+        let reflected: u64 = plan.passes()[1..].iter().map(|p| p.pixels).sum();
+        let ideal = 1.0 + reflected as f64 / (f64::from(width) * f64::from(height));
+        let texture = target(&ctx, width, height);
+        let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+        let camera = FrameCamera::of_scene(&room.camera).expect("camera");
+        let mut times = Vec::new();
+        for (label, s) in [
+            ("mirror-room", &room),
+            ("mirror-room without mirrors", &bare),
+        ] {
+            let mut prepared = renderer.prepare(s).expect("prepares");
+            g.bench_function(format!("{label} {width}x{height}"), |b| {
+                b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, true))
+            });
+            // A quick measured ratio to print beside the ideal one (the
+            // criterion figures above are the ones to quote).
+            let mut samples: Vec<f64> = (0..15)
+                .map(|_| {
+                    let t = std::time::Instant::now();
+                    prepared_frame(renderer, &mut prepared, &view, &camera, true);
+                    t.elapsed().as_secs_f64()
+                })
+                .collect();
+            samples.sort_by(f64::total_cmp);
+            times.push(samples[samples.len() / 2]);
+        }
+        eprintln!(
+            "frame {width}x{height}: {} passes, ideal ratio {ideal:.3}, measured (median of 15) \
+             {:.3}",
+            plan.passes().len(),
+            times[0] / times[1]
+        );
+        if width == 1280 {
+            // The parts of a mirror-room frame: the plan alone, and the plan
+            // with the recording of every draw, not submitted.
+            let mirrors = room.plan_mirrors();
+            let plan_camera = room
+                .plan_camera(speculum::DepthRange::ReverseZ, false)
+                .expect("camera");
+            g.bench_function("mirror-room 1280x720 planning", |b| {
+                b.iter(|| {
+                    speculum::plan::plan(
+                        &plan_camera,
+                        &mirrors,
+                        room.max_bounces as usize,
+                        &speculum::plan::Budgets::default(),
+                    )
+                    .expect("plans")
+                })
+            });
+            let mut prepared = renderer.prepare(&room).expect("prepares");
+            g.bench_function("mirror-room 1280x720 planning + recording", |b| {
+                b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, false))
+            });
+        }
+    }
+    let mut demo =
+        Scene::load(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/demo.json"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    demo.camera.width = 1280;
+    demo.camera.height = 720;
+    let texture = target(&ctx, 1280, 720);
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let camera = FrameCamera::of_scene(&demo.camera).expect("camera");
+    let mut prepared = renderer.prepare(&demo).expect("prepares");
+    g.bench_function("demo 1280x720", |b| {
+        b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, true))
+    });
+    g.finish();
+}
+
 fn bench(c: &mut Criterion) {
     let renderer = match GpuContext::from_env().and_then(|ctx| Renderer::new(&ctx)) {
         Ok(r) => Some(r),
@@ -52,6 +187,7 @@ fn bench(c: &mut Criterion) {
     let floor = scene("floor-mirror");
     if let Some(mut renderer) = renderer {
         eprintln!("adapter: {}", renderer.context().describe());
+        frame_group(c, &mut renderer);
         let frame = |renderer: &mut Renderer, scene: &Scene, options: &RenderOptions| {
             render_scene_with(renderer, scene, options).expect("frame renders")
         };

@@ -78,6 +78,15 @@ pub enum GpuError {
         /// What the planner said.
         details: String,
     },
+    /// The texture given to [`crate::Renderer::draw`] cannot be drawn
+    /// into: its format, usage, shape, or it was destroyed.
+    InvalidTarget {
+        /// What is wrong with it.
+        reason: String,
+    },
+    /// A [`crate::PreparedScene`] drawn by a renderer on another device
+    /// than the one it was prepared on.
+    ForeignScene,
     /// Input geometry or parameters are not usable; `what` names the field.
     InvalidInput {
         /// Which input, for example `"objects[2].mesh.indices[7]"`.
@@ -139,6 +148,12 @@ impl fmt::Display for GpuError {
             GpuError::Plan { details } => {
                 write!(f, "planning the reflection passes failed: {details}")
             }
+            GpuError::InvalidTarget { reason } => write!(f, "frame target: {reason}"),
+            GpuError::ForeignScene => write!(
+                f,
+                "the scene was prepared on another device than the renderer's: prepare it with \
+                 this renderer"
+            ),
             GpuError::InvalidInput { what, reason } => write!(f, "{what}: {reason}"),
         }
     }

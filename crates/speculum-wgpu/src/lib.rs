@@ -16,27 +16,41 @@
 //!             DEPTH32FLOAT_STENCIL8, else Depth24PlusStencil8 with standard depth; 8 stencil bits
 //! ```
 //!
-//! # Modules
+//! # Layers
+//!
+//! Each layer imports only the layers below it (a folder per layer; no
+//! module imports one that imports it back):
+//!
+//! ```text
+//! render.rs, renderer.rs    render_scene*: a scene to an image; the Renderer: prepare, draw
+//! frame.rs, prepared.rs     one frame into the caller's encoder; a scene uploaded once
+//! technique/                frame queries + shared draws, then one module per technique
+//! prepare/                  scene -> drawables, their layout, ray-cast buffers, virtual vertices
+//! draw/                     meshes, shading, uniform blocks, draw state, shaders, pipelines,
+//!                           the GPU scene, the recorder
+//! gpu/                      context, formats, targets + readback, uniform arrays, profiler,
+//!                           creation counts
+//! options.rs, camera.rs,    plain data: techniques and options, cameras, the error type
+//! error.rs
+//! ```
 //!
 //! | module | what |
 //! |---|---|
-//! | [`context`] | [`GpuContext`]: backend choice (`WGPU_BACKEND`), adapter, device, optional `CLIP_DISTANCES` / `TIMESTAMP_QUERY`, wgpu errors as [`GpuError`] |
-//! | [`geometry`] | [`Mesh`]: boxes, UV spheres with a bounded silhouette error, mirror polygons, the full-screen triangle |
-//! | [`pipeline`] | [`PipelineKey`] / [`DrawState`] and the [`PipelineCache`] |
-//! | [`uniforms`] | per-pass and per-drawable uniform blocks |
-//! | [`gpu_scene`] | [`DrawObject`] and the uploaded [`GpuScene`] |
-//! | [`recorder`] | [`Recorder`]: the draw operations a plan executor uses |
-//! | [`target`] | [`RenderTarget`] (MSAA 1 or 4, resolve, depth-stencil) and [`Image`] readback |
-//! | [`renderer`] | [`Renderer`]: [`Renderer::render_direct`] and [`Renderer::record_frame`] |
-//! | [`scene_adapter`] | [`SceneDrawables`]: a `speculum_scene::Scene` as meshes, bounds and shading |
-//! | [`render`] | [`render_scene`]: plan a scene and draw it with a [`Technique`] |
-//! | `stencil` | the stencil technique's recursion |
-//! | [`texture`] | the projected-texture technique |
-//! | `background` | the background-fill technique (one level, mirrors apart on screen) |
-//! | `clip_planes` | the clip-plane technique: no stencil, hardware clip distances, deepest passes first |
-//! | [`curved`] | convex sphere mirrors and water in the stencil technique: virtual vertices in the vertex shader, [`CurvedOptions`], [`CurvedMethod`], [`curved::subdivide`] |
-//! | [`raycast`] | sphere mirrors (convex and concave) and water in every technique and pass: per-pixel ray casting of their reflected and refracted rays |
-//! | [`profiler`] | [`GpuProfiler`]: per-pass GPU times from timestamp queries |
+//! | [`render`] | [`render_scene`], [`render_scene_with`], [`render_scene_curved`]: a scene to an image, over prepare + draw + readback |
+//! | [`renderer`] | [`Renderer`]: [`Renderer::prepare`], [`Renderer::draw`], and the low-level [`Renderer::record_frame`] / [`Renderer::render_direct`] |
+//! | [`frame`] | one frame: [`FrameTarget`], [`FrameReport`]; checks, planning, uniforms, attachments, dispatch by technique |
+//! | [`prepared`] | [`PreparedScene`]: what depends on the scene alone, uploaded once |
+//! | [`technique::frame`], [`technique::draws`] | the frame a technique draws and the draws techniques share |
+//! | [`technique::stencil`], [`technique::stencil_first`], [`technique::texture`], [`technique::background`], [`technique::clip_planes`], [`technique::virtual_vertex`] | one module per technique |
+//! | [`prepare::drawables`], [`prepare::bounds`], [`prepare::layout`] | [`SceneDrawables`] (one [`MirrorDrawable`] per mirror), culling [`Bounds`], the typed [`DrawableLayout`] |
+//! | [`prepare::raycast`], [`prepare::virtual_vertex`] | the ray-cast scene buffer and covering meshes; the virtual-vertex method's scope and refinement |
+//! | [`draw::mesh`] | [`Mesh`]: boxes, UV spheres ([`SphereTessellation::for_sphere`]), polygons, [`subdivide`] |
+//! | [`draw::state`], [`draw::pipeline`], [`draw::shaders`] | [`PipelineKey`] / [`DrawState`], the [`PipelineCache`], the WGSL sources |
+//! | [`draw::blocks`], [`draw::shading`] | [`PassUniforms`], [`ObjectUniforms`]; the scene's [`Shading`] checked |
+//! | [`draw::gpu_scene`], [`draw::recorder`] | the uploaded [`GpuScene`]; [`Recorder`]: the draw operations of a render pass |
+//! | [`gpu::context`], [`gpu::formats`] | [`GpuContext`] (backend choice, `WGPU_BACKEND`, features), [`DepthOrder`], colour formats |
+//! | [`gpu::target`], [`gpu::uniform_array`], [`gpu::profiler`], [`gpu::created`] | [`RenderTarget`] and [`Image`] readback, [`UniformArray`], [`GpuProfiler`], [`Created`] |
+//! | [`options`], [`camera`], [`error`] | [`Technique`], [`RenderOptions`], [`CurvedOptions`]; [`FrameCamera`], [`CameraMatrices`]; [`GpuError`] |
 //! | [`testing`] | GPU tests that skip loudly, or fail under `SPECULUM_REQUIRE_GPU=1` |
 //!
 //! # Example
@@ -128,46 +142,45 @@
 //! sample carries its own stencil and depth, so the same sequences work at
 //! 4 samples.
 
-mod background;
-mod clip_planes;
-pub mod context;
-pub mod curved;
-pub mod depth_order;
+pub mod camera;
+pub mod draw;
 pub mod error;
-pub mod geometry;
-pub mod gpu_scene;
-pub mod pipeline;
-pub mod profiler;
-pub mod raycast;
-pub mod recorder;
+pub mod frame;
+pub mod gpu;
+pub mod options;
+pub mod prepare;
+pub mod prepared;
 pub mod render;
 pub mod renderer;
-pub mod scene_adapter;
-pub mod shading;
-mod stencil;
-pub mod target;
+pub mod technique;
 #[doc(hidden)]
 pub mod testing;
-pub mod texture;
-pub mod uniforms;
 
-pub use context::{Backend, Capabilities, ContextOptions, GpuContext};
-pub use curved::{CurvedMethod, CurvedOptions};
-pub use depth_order::DepthOrder;
+pub use camera::{CameraMatrices, FrameCamera};
+pub use draw::blocks::{ObjectUniforms, PassUniforms};
+pub use draw::gpu_scene::{DrawObject, GpuScene, MeshRange};
+pub use draw::mesh::{
+    FULLSCREEN_TRIANGLE, MAX_SPHERE_RINGS, MAX_SUBDIVISIONS, Mesh, SPHERE_TOLERANCE_PX,
+    SphereTessellation, Vertex, subdivide, subdivision_counts,
+};
+pub use draw::pipeline::{Layouts, PipelineCache};
+pub use draw::recorder::{PassInputs, PassTarget, Recorder};
+pub use draw::shading::validate as validate_shading;
+pub use draw::state::{BlendMode, CullMode, DrawState, PipelineKey, ShaderKind, StencilMode};
 pub use error::{GpuError, INSTALL_HINT};
-pub use geometry::{FULLSCREEN_TRIANGLE, Mesh, SphereTessellation, Vertex};
-pub use gpu_scene::{DrawObject, GpuScene, MeshRange};
-pub use pipeline::{
-    BlendMode, CullMode, DrawState, PipelineCache, PipelineKey, ShaderKind, StencilMode,
-};
-pub use profiler::{GpuProfiler, PassTiming};
-pub use recorder::{PixelRect, Recorder};
-pub use render::{
-    ClipMethod, RenderOptions, RenderOutput, Technique, render_scene, render_scene_curved,
-    render_scene_with,
-};
-pub use renderer::{CameraMatrices, FrameSettings, LoadMode, Renderer};
-pub use scene_adapter::{Bounds, SceneDrawables};
-pub use shading::Shading;
-pub use target::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT, Image, RenderTarget};
-pub use uniforms::{ObjectUniforms, PassUniforms};
+pub use frame::{FrameReport, FrameTarget};
+pub use gpu::context::{Backend, Capabilities, ContextOptions, GpuContext};
+pub use gpu::created::Created;
+pub use gpu::formats::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT, DepthOrder, is_color_target_format};
+pub use gpu::profiler::{GpuProfiler, PassTiming};
+pub use gpu::target::{Image, RenderTarget, read_texture};
+pub use gpu::uniform_array::UniformArray;
+pub use options::{ClipMethod, CurvedMethod, CurvedOptions, RenderOptions, Technique};
+pub use prepare::bounds::Bounds;
+pub use prepare::drawables::{Detail, MirrorDrawable, SceneDrawables};
+pub use prepare::layout::DrawableLayout;
+pub use prepared::PreparedScene;
+pub use render::{RenderOutput, render_scene, render_scene_curved, render_scene_with};
+pub use renderer::{FrameSettings, LoadMode, Renderer};
+pub use speculum_scene::{Light, Shading};
+pub use technique::texture::TexturePool;

@@ -1,56 +1,34 @@
-//! The renderer: pipelines, frames, and the direct (mirror-free) draw path.
+//! The renderer: pipelines and the resources frames reuse, the per-frame
+//! API, and the low-level draw path.
 //!
 //! ```text
+//! prepare         a scene uploaded once (PreparedScene)
+//! draw            one frame of a prepared scene into the caller's encoder and target, from
+//!                 any camera (crate::frame); steady frames create no GPU object
+//! read_timings    after the caller submitted a profiled frame: its render passes' GPU times
 //! render_direct   clear to background, draw every object once with the camera,
 //!                 read back: the image of a scene without mirrors
 //! record_frame    one render pass on a target with a set of pass blocks; the body
-//!                 issues Recorder operations (the plan executor's entry point)
+//!                 issues Recorder operations (the low-level entry point)
 //! ```
 
-use speculum::glam::Mat4;
+use speculum_scene::{Scene, Shading};
 
-use crate::context::GpuContext;
-use crate::depth_order::DepthOrder;
+use crate::camera::{CameraMatrices, FrameCamera};
+use crate::draw::blocks::PassUniforms;
+use crate::draw::gpu_scene::{DrawObject, GpuScene};
+use crate::draw::pipeline::PipelineCache;
+use crate::draw::recorder::{PassInputs, PassTarget, Recorder};
+use crate::draw::state::DrawState;
 use crate::error::GpuError;
-use crate::gpu_scene::{DrawObject, GpuScene};
-use crate::pipeline::{DrawState, PipelineCache};
-use crate::profiler::{GpuProfiler, PassTiming};
-use crate::recorder::Recorder;
-use crate::shading::Shading;
-use crate::target::{Image, RenderTarget};
-use crate::uniforms::{PassUniforms, UniformArray};
-
-/// A camera as the rasteriser sees it.
-///
-/// ```text
-/// clip = projection * view * world    (column vectors, column-major)
-/// z / w in [0, 1] (DepthOrder::Standard) or [1, 0] (DepthOrder::Reversed)
-/// x / w = -1 is the left edge, y / w = +1 the top edge of the image
-/// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CameraMatrices {
-    /// World to view.
-    pub view: Mat4,
-    /// View to clip.
-    pub projection: Mat4,
-}
-
-impl CameraMatrices {
-    fn validate(&self) -> Result<(), GpuError> {
-        for (what, m) in [
-            ("camera.view", self.view),
-            ("camera.projection", self.projection),
-        ] {
-            if !m.is_finite() {
-                return Err(GpuError::InvalidInput {
-                    what: what.into(),
-                    reason: "non-finite matrix entry".into(),
-                });
-            }
-        }
-        Ok(())
-    }
-}
+use crate::frame::{FrameReport, FrameResources, FrameTarget, PROFILED_PASSES};
+use crate::gpu::context::GpuContext;
+use crate::gpu::formats::{COLOR_FORMAT, DepthOrder};
+use crate::gpu::profiler::{GpuProfiler, PassTiming};
+use crate::gpu::target::{Image, RenderTarget};
+use crate::gpu::uniform_array::UniformArray;
+use crate::options::{CurvedOptions, RenderOptions};
+use crate::prepared::PreparedScene;
 
 /// Image size, sampling, background, shading and depth convention of a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -103,28 +81,63 @@ pub enum LoadMode {
 }
 
 /// Renders frames on one device.
+///
+/// ```
+/// use speculum_scene::Scene;
+/// use speculum_wgpu::{FrameCamera, FrameTarget, GpuContext, RenderOptions, Renderer};
+/// let Ok(ctx) = GpuContext::from_env() else { return };
+/// let scene = Scene::from_json_str(r#"{
+///   "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 32, "height": 24},
+///   "background": [0, 0, 0], "max_bounces": 2,
+///   "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
+///                "half_size": [2, 2], "reflectance": [0.8, 0.8, 0.8]}] }"#, "doc.json").unwrap();
+/// let mut renderer = Renderer::new(&ctx).unwrap();
+/// let mut prepared = renderer.prepare(&scene).unwrap();          // once per scene
+/// let texture = ctx.device().create_texture(&wgpu::TextureDescriptor {
+///     label: Some("my frame"),
+///     size: wgpu::Extent3d { width: 64, height: 48, depth_or_array_layers: 1 },
+///     mip_level_count: 1, sample_count: 1, dimension: wgpu::TextureDimension::D2,
+///     format: wgpu::TextureFormat::Rgba8UnormSrgb,
+///     usage: wgpu::TextureUsages::RENDER_ATTACHMENT, view_formats: &[],
+/// });
+/// let view = texture.create_view(&Default::default());
+/// for step in 0..3 {                                             // every frame
+///     let eye = speculum::glam::Vec3::new(0.3 * step as f32, 1.0, 4.0);
+///     let camera = FrameCamera::look_at(eye, speculum::glam::Vec3::ZERO,
+///                                       speculum::glam::Vec3::Y, 60.0, 0.1, 100.0).unwrap();
+///     let mut encoder = ctx.device().create_command_encoder(&Default::default());
+///     let report = renderer
+///         .draw(&mut encoder, &mut prepared, &FrameTarget::new(&view), &camera,
+///               &RenderOptions::default())
+///         .unwrap();
+///     assert_eq!(report.passes, 2); // the camera and the floor's reflection
+///     ctx.queue().submit([encoder.finish()]);
+/// }
+/// ```
 #[derive(Debug)]
 pub struct Renderer {
     ctx: GpuContext,
     pipelines: PipelineCache,
-    profiler: Option<GpuProfiler>,
+    frame: FrameResources,
     timings: Vec<PassTiming>,
-    /// The virtual-vertex method's refined objects of the last frame.
-    pub(crate) curved_cache: crate::curved::CurvedCache,
+    /// The last scene `render_scene_with` drew, prepared, for repeated
+    /// frames of one scene.
+    last: Option<PreparedScene>,
 }
 
 impl Renderer {
     /// The most passes profiled in one frame.
-    pub const PROFILED_PASSES: u32 = 256;
+    pub const PROFILED_PASSES: u32 = PROFILED_PASSES;
 
     /// A renderer on `ctx`: compiles the shaders.
     pub fn new(ctx: &GpuContext) -> Result<Renderer, GpuError> {
         Ok(Renderer {
             ctx: ctx.clone(),
             pipelines: PipelineCache::new(ctx)?,
-            profiler: None,
+            frame: FrameResources::default(),
             timings: Vec::new(),
-            curved_cache: crate::curved::CurvedCache::default(),
+            last: None,
         })
     }
 
@@ -138,6 +151,106 @@ impl Renderer {
         &mut self.pipelines
     }
 
+    /// Uploads `scene` for [`Renderer::draw`], with the default
+    /// [`CurvedOptions`].
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Renderer::prepare_with`].
+    pub fn prepare(&self, scene: &Scene) -> Result<PreparedScene, GpuError> {
+        self.prepare_with(scene, &CurvedOptions::default())
+    }
+
+    /// Uploads `scene` for [`Renderer::draw`]: meshes, mirror surfaces and
+    /// their textures, the ray-cast scene buffer, and the objects refined
+    /// for virtual vertices, as `curved` says.
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::InvalidInput`] for geometry that cannot be drawn (an
+    /// unvalidated scene), a texture larger than the device takes or a
+    /// `max_edge` that is not positive where virtual vertices apply; wgpu
+    /// errors.
+    pub fn prepare_with(
+        &self,
+        scene: &Scene,
+        curved: &CurvedOptions,
+    ) -> Result<PreparedScene, GpuError> {
+        PreparedScene::new(&self.ctx, self.pipelines.layouts(), scene, curved)
+    }
+
+    /// Records one frame of `prepared` into `encoder`, drawing into
+    /// `target` (its size is the image size) from `camera`, as `options`
+    /// say (their `width` and `height` must be `None` or the target's).
+    ///
+    /// The frame's uniforms are written with `Queue::write_buffer`: submit
+    /// `encoder` before the next `draw` of this renderer. A steady frame
+    /// (the same target size and format, the same options, meshes whose
+    /// tessellation the camera's move did not change) creates no buffer,
+    /// texture, bind group or pipeline; it makes one texture view, the
+    /// check that the target was not destroyed ([`crate::GpuContext::created`]
+    /// counts them).
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::ForeignScene`] for a scene prepared on another device,
+    /// [`GpuError::InvalidTarget`] for a target of another format, usage or
+    /// shape, or a destroyed one, and the errors of [`crate::render_scene`];
+    /// nothing is recorded into `encoder` then.
+    pub fn draw(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        prepared: &mut PreparedScene,
+        target: &FrameTarget<'_>,
+        camera: &FrameCamera,
+        options: &RenderOptions,
+    ) -> Result<FrameReport, GpuError> {
+        crate::frame::draw(
+            &self.ctx,
+            &mut self.pipelines,
+            &mut self.frame,
+            encoder,
+            prepared,
+            target,
+            camera,
+            options,
+        )
+    }
+
+    /// The GPU times of the render passes of the last profiled frame drawn
+    /// by [`Renderer::draw`], once its encoder was submitted (waits for the
+    /// GPU). Empty without timestamp queries, or when it was read already.
+    pub fn read_timings(&mut self) -> Result<Vec<PassTiming>, GpuError> {
+        match self.frame.profiler.as_mut() {
+            Some(p) => p.read(&self.ctx),
+            None => Ok(Vec::new()),
+        }
+    }
+
+    /// The prepared scene `render_scene_with` keeps for `scene`: the last
+    /// one when it was prepared from a scene that differs at most in its
+    /// camera, with the same `curved`; else a new one. Taken out of the
+    /// renderer: give it back with [`Renderer::keep_prepared`].
+    pub(crate) fn take_prepared(
+        &mut self,
+        scene: &Scene,
+        curved: &CurvedOptions,
+    ) -> Result<PreparedScene, GpuError> {
+        if let Some(last) = self.last.take() {
+            let mut same = scene.clone();
+            same.camera = last.scene().camera;
+            if same == *last.scene() && last.curved_options() == curved {
+                return Ok(last);
+            }
+        }
+        self.prepare_with(scene, curved)
+    }
+
+    /// Keeps `prepared` for the next [`Renderer::take_prepared`].
+    pub(crate) fn keep_prepared(&mut self, prepared: PreparedScene) {
+        self.last = Some(prepared);
+    }
+
     /// GPU times of the passes recorded with a profile label since the last
     /// [`Renderer::clear_timings`] ([`Renderer::render_direct`] clears them
     /// first). Empty without timestamp queries.
@@ -148,6 +261,11 @@ impl Renderer {
     /// Forgets the collected pass timings.
     pub fn clear_timings(&mut self) {
         self.timings.clear();
+    }
+
+    /// Keeps `timings` as [`Renderer::last_timings`].
+    pub(crate) fn set_timings(&mut self, timings: Vec<PassTiming>) {
+        self.timings = timings;
     }
 
     /// Uploads drawables for [`Renderer::record_frame`].
@@ -176,69 +294,6 @@ impl Renderer {
         )
     }
 
-    /// The group-2 bind group of [`crate::ShaderKind::TexturedMirror`]:
-    /// `target`'s resolved colour, the projective texture matrix that maps
-    /// world points to its texture coordinates, and the surface texture of
-    /// mirror drawable `mirror` of `scene` (its 1 x 1 stand-in for a plain
-    /// mirror).
-    pub fn reflection_binding(
-        &self,
-        target: &RenderTarget,
-        texture_matrix: Mat4,
-        scene: &GpuScene,
-        mirror: usize,
-    ) -> Result<wgpu::BindGroup, GpuError> {
-        let surface = scene
-            .surface_views
-            .get(mirror)
-            .ok_or_else(|| GpuError::InvalidInput {
-                what: format!("mirror {mirror}"),
-                reason: format!("the scene has {} mirrors", scene.mirror_count()),
-            })?;
-        if !texture_matrix.is_finite() {
-            return Err(GpuError::InvalidInput {
-                what: "texture matrix".into(),
-                reason: "non-finite entry".into(),
-            });
-        }
-        let layouts = self.pipelines.layouts();
-        self.ctx
-            .scoped("create reflection texture binding", |device| {
-                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some("speculum texture matrix"),
-                    size: 64,
-                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                self.ctx.queue().write_buffer(
-                    &buffer,
-                    0,
-                    bytemuck::cast_slice(&texture_matrix.to_cols_array()),
-                );
-                let view = target
-                    .resolved_texture()
-                    .create_view(&wgpu::TextureViewDescriptor::default());
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
-                    label: Some("speculum reflection texture bind group"),
-                    layout: &layouts.texture,
-                    entries: &[
-                        wgpu::BindGroupEntry {
-                            binding: 0,
-                            resource: wgpu::BindingResource::TextureView(&view),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 1,
-                            resource: buffer.as_entire_binding(),
-                        },
-                        wgpu::BindGroupEntry {
-                            binding: 2,
-                            resource: wgpu::BindingResource::TextureView(surface),
-                        },
-                    ],
-                })
-            })
-    }
-
     /// Renders `objects` from `camera`, without mirrors, and reads the image
     /// back.
     pub fn render_direct(
@@ -248,7 +303,7 @@ impl Renderer {
         settings: &FrameSettings,
     ) -> Result<Image, GpuError> {
         camera.validate()?;
-        settings.shading.validate()?;
+        crate::draw::shading::validate(&settings.shading)?;
         self.clear_timings();
         let target =
             RenderTarget::new(&self.ctx, settings.width, settings.height, settings.samples)?;
@@ -294,19 +349,16 @@ impl Renderer {
         profile_label: Option<&str>,
         body: impl FnOnce(&mut Recorder<'_>) -> Result<(), GpuError>,
     ) -> Result<(), GpuError> {
-        if profile_label.is_some() && self.profiler.is_none() {
-            self.profiler = GpuProfiler::new(&self.ctx, Self::PROFILED_PASSES)?;
+        if profile_label.is_some() && self.frame.profiler.is_none() {
+            self.frame.profiler = GpuProfiler::new(&self.ctx, PROFILED_PASSES)?;
         }
         let uniforms = UniformArray::new(&self.ctx, "speculum pass uniforms", passes)?;
         let ctx = self.ctx.clone();
         let pipelines = &mut self.pipelines;
-        let profiler = &mut self.profiler;
+        let profiler = &mut self.frame.profiler;
         ctx.scoped("record frame", |device| -> Result<(), GpuError> {
-            let bind_group = uniforms.bind_group(
-                device,
-                &pipelines.layouts().pass,
-                "speculum pass bind group",
-            );
+            let bind_group =
+                uniforms.bind_group(&ctx, &pipelines.layouts().pass, "speculum pass bind group");
             let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
                 label: Some("speculum frame encoder"),
             });
@@ -328,31 +380,25 @@ impl Renderer {
                 _ => None,
             };
             let body_result = {
-                let pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("speculum render pass"),
-                    color_attachments: &[Some(target.color_attachment(color_load))],
-                    depth_stencil_attachment: Some(
-                        target.depth_stencil_attachment(depth_load, stencil_load),
-                    ),
+                let mut recorder = Recorder::begin(
+                    &mut encoder,
+                    PassTarget {
+                        color: target.color_attachment(color_load),
+                        depth_stencil: target.depth_stencil_attachment(depth_load, stencil_load),
+                        format: COLOR_FORMAT,
+                        samples: target.samples(),
+                        size: (target.width(), target.height()),
+                    },
+                    PassInputs {
+                        pipelines,
+                        scene,
+                        pass_uniforms: &uniforms,
+                        pass_bind_group: &bind_group,
+                    },
                     timestamp_writes,
-                    occlusion_query_set: None,
-                    multiview_mask: None,
-                });
-                let mut recorder = Recorder {
-                    pass,
-                    pipelines,
-                    scene,
-                    pass_uniforms: &uniforms,
-                    pass_bind_group: &bind_group,
-                    samples: target.samples(),
-                    size: (target.width(), target.height()),
-                    current_pass: None,
-                };
+                );
                 let result = body(&mut recorder);
-                // wgpu's GL backend resolves multisampled targets with a
-                // framebuffer blit, which the scissor test still clips: end
-                // every pass with the whole target as scissor.
-                recorder.clear_scissor();
+                recorder.end();
                 result
             };
             // A failed body is not submitted: its timestamp slots are dropped.
@@ -367,7 +413,7 @@ impl Renderer {
             ctx.queue().submit([encoder.finish()]);
             Ok(())
         })??;
-        if let (Some(_), Some(p)) = (profile_label, self.profiler.as_mut()) {
+        if let (Some(_), Some(p)) = (profile_label, self.frame.profiler.as_mut()) {
             self.timings.extend(p.read(&self.ctx)?);
         }
         Ok(())

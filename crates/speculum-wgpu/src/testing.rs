@@ -9,7 +9,7 @@
 //!
 //! The backend comes from `WGPU_BACKEND` as for [`GpuContext::from_env`].
 
-use crate::context::GpuContext;
+use crate::gpu::context::GpuContext;
 
 /// The environment variable that turns a missing adapter into a failure.
 pub const REQUIRE_GPU_ENV: &str = "SPECULUM_REQUIRE_GPU";

@@ -7,18 +7,18 @@ use common::*;
 use speculum::glam::Vec3;
 use speculum_wgpu::testing::test_context_or_skip;
 use speculum_wgpu::{
-    CameraMatrices, DepthOrder, DrawObject, FrameSettings, GpuError, Mesh, Renderer, Shading,
-    SphereTessellation,
+    CameraMatrices, DepthOrder, DrawObject, FrameSettings, GpuError, Light, Mesh, Renderer,
+    Shading, SphereTessellation,
 };
 
 const BACKGROUND: [f32; 3] = [0.2, 0.4, 0.6]; // levels 51, 102, 153 exactly
 
 fn lambert() -> Shading {
     // L = (-1, 2, 2) / 3, ambient 0.2.
-    Shading::Lambert {
+    Shading::Lambert(Light {
         direction_to_light: Vec3::new(-1.0, 2.0, 2.0),
         ambient: 0.2,
-    }
+    })
 }
 
 /// The box of the head-on test: centre (1, 0.5, 0), half extents 0.5, so
@@ -315,10 +315,10 @@ fn bad_input_is_an_error_not_a_panic() {
         .unwrap_err();
     assert!(e.to_string().contains("camera.view"), "{e}");
     let dark = FrameSettings {
-        shading: Shading::Lambert {
+        shading: Shading::Lambert(Light {
             direction_to_light: Vec3::ZERO,
             ambient: 0.5,
-        },
+        }),
         ..FrameSettings::new(8, 8)
     };
     let e = renderer

@@ -8,12 +8,12 @@
 mod common;
 
 use common::*;
+use speculum::ScissorRect;
 use speculum::glam::{Mat4, Vec3, Vec4};
 use speculum_wgpu::testing::{has_clip_distances_or_skip, test_context_or_skip};
 use speculum_wgpu::{
     BlendMode, CameraMatrices, CullMode, DepthOrder, DrawObject, DrawState, FrameSettings, Image,
-    LoadMode, Mesh, PassUniforms, PixelRect, Recorder, RenderTarget, Renderer, Shading,
-    StencilMode,
+    Light, LoadMode, Mesh, PassUniforms, Recorder, RenderTarget, Renderer, Shading, StencilMode,
 };
 
 const W: u32 = 40;
@@ -52,10 +52,10 @@ fn mirrored_view_with_flipped_winding_gives_the_mirror_image() {
         return;
     };
     let mut renderer = Renderer::new(&ctx).unwrap();
-    let shading = Shading::Lambert {
+    let shading = Shading::Lambert(Light {
         direction_to_light: Vec3::new(-1.0, 2.0, 2.0),
         ambient: 0.2,
-    };
+    });
     let objects = [
         DrawObject {
             mesh: Mesh::cuboid(Vec3::new(1.0, 0.5, 0.0), Vec3::splat(0.5)),
@@ -205,7 +205,7 @@ fn one_mirror_stencil_sequence_marks_opens_modulates_and_closes() {
             )?;
             // Columns 0..=12 only: reset depth where stencil = 0, then blue.
             // Inside the mirror this happens only if step 4 decremented to 0.
-            assert!(rec.set_scissor(PixelRect {
+            assert!(rec.set_scissor(ScissorRect {
                 x: 0,
                 y: 0,
                 width: 13,

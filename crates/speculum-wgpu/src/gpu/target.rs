@@ -12,16 +12,10 @@
 
 use std::sync::mpsc;
 
-use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::uniforms::align_up;
-
-/// The colour format of every target.
-pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
-/// The depth-stencil format of targets on devices without
-/// `DEPTH32FLOAT_STENCIL8` (8 stencil bits); see
-/// [`crate::Capabilities::depth_stencil_format`].
-pub const DEPTH_STENCIL_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth24PlusStencil8;
+use crate::gpu::context::GpuContext;
+use crate::gpu::formats::COLOR_FORMAT;
+use crate::gpu::uniform_array::align_up;
 
 /// An RGBA8 image, rows top to bottom, 4 bytes per pixel.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -144,9 +138,9 @@ impl RenderTarget {
             height,
             depth_or_array_layers: 1,
         };
-        ctx.scoped("create render target", |device| {
+        ctx.scoped("create render target", |_| {
             let texture = |label, format, samples, usage| {
-                let t = device.create_texture(&wgpu::TextureDescriptor {
+                let t = ctx.create_texture(&wgpu::TextureDescriptor {
                     label: Some(label),
                     size,
                     mip_level_count: 1,
@@ -156,10 +150,13 @@ impl RenderTarget {
                     usage,
                     view_formats: &[],
                 });
-                let v = t.create_view(&wgpu::TextureViewDescriptor {
-                    label: Some(label),
-                    ..Default::default()
-                });
+                let v = ctx.create_texture_view(
+                    &t,
+                    &wgpu::TextureViewDescriptor {
+                        label: Some(label),
+                        ..Default::default()
+                    },
+                );
                 (t, v)
             };
             // Resolved colour is read back, or sampled by the texture technique.
@@ -249,62 +246,98 @@ impl RenderTarget {
         }
     }
 
-    /// The single-sample texture holding the final colour.
+    /// A view of [`RenderTarget::resolved_texture`].
+    pub fn resolved_view(&self) -> &wgpu::TextureView {
+        self.resolve.as_ref().map_or(&self.color_view, |(_, v)| v)
+    }
+
+    /// The single-sample colour texture: the target itself, or its resolve
+    /// texture with MSAA.
     pub fn resolved_texture(&self) -> &wgpu::Texture {
         self.resolve.as_ref().map_or(&self.color, |(t, _)| t)
     }
 
     /// Copies the colour back to the CPU, waiting for the GPU.
     pub fn read_image(&self, ctx: &GpuContext) -> Result<Image, GpuError> {
-        let stride = padded_bytes_per_row(self.width);
-        let size = u64::from(stride) * u64::from(self.height);
-        let buffer = ctx.scoped("copy image to readback buffer", |device| {
-            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some("speculum readback buffer"),
-                size,
-                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                mapped_at_creation: false,
-            });
-            let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
-                label: Some("speculum readback encoder"),
-            });
-            encoder.copy_texture_to_buffer(
-                wgpu::TexelCopyTextureInfo {
-                    texture: self.resolved_texture(),
-                    mip_level: 0,
-                    origin: wgpu::Origin3d::ZERO,
-                    aspect: wgpu::TextureAspect::All,
-                },
-                wgpu::TexelCopyBufferInfo {
-                    buffer: &buffer,
-                    layout: wgpu::TexelCopyBufferLayout {
-                        offset: 0,
-                        bytes_per_row: Some(stride),
-                        rows_per_image: Some(self.height),
-                    },
-                },
-                wgpu::Extent3d {
-                    width: self.width,
-                    height: self.height,
-                    depth_or_array_layers: 1,
-                },
-            );
-            ctx.queue().submit([encoder.finish()]);
-            buffer
-        })?;
-        let padded = read_buffer(ctx, &buffer)?;
-        Image::from_rgba(
-            self.width,
-            self.height,
-            unpad_rows(&padded, self.width, self.height),
-        )
-        .ok_or_else(|| GpuError::Readback {
-            details: "readback buffer has the wrong size".into(),
-        })
+        read_texture(ctx, self.resolved_texture())
     }
 }
 
-/// Maps a `MAP_READ` buffer, waits for it and copies its bytes out.
+/// Copies a single-sample RGBA8 or BGRA8 texture (unorm or sRGB: the
+/// stored bytes) with `COPY_SRC` back to the CPU as an RGBA image, waiting
+/// for the GPU.
+pub fn read_texture(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<Image, GpuError> {
+    let (width, height) = (texture.width(), texture.height());
+    let bgra = matches!(
+        texture.format(),
+        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+    );
+    if !(bgra
+        || matches!(
+            texture.format(),
+            wgpu::TextureFormat::Rgba8Unorm | wgpu::TextureFormat::Rgba8UnormSrgb
+        ))
+        || texture.sample_count() != 1
+        || !texture.usage().contains(wgpu::TextureUsages::COPY_SRC)
+    {
+        return Err(GpuError::InvalidInput {
+            what: "texture to read back".into(),
+            reason: format!(
+                "needs a single-sample RGBA8 or BGRA8 texture with COPY_SRC, got {:?} x{} {:?}",
+                texture.format(),
+                texture.sample_count(),
+                texture.usage()
+            ),
+        });
+    }
+    let stride = padded_bytes_per_row(width);
+    let size = u64::from(stride) * u64::from(height);
+    let buffer = ctx.scoped("copy image to readback buffer", |device| {
+        let buffer = ctx.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("speculum readback buffer"),
+            size,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("speculum readback encoder"),
+        });
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(stride),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        ctx.queue().submit([encoder.finish()]);
+        buffer
+    })?;
+    let padded = read_buffer(ctx, &buffer)?;
+    let mut rgba = unpad_rows(&padded, width, height);
+    if bgra {
+        for pixel in rgba.chunks_exact_mut(4) {
+            pixel.swap(0, 2);
+        }
+    }
+    Image::from_rgba(width, height, rgba).ok_or_else(|| GpuError::Readback {
+        details: "readback buffer has the wrong size".into(),
+    })
+}
+
 pub(crate) fn read_buffer(ctx: &GpuContext, buffer: &wgpu::Buffer) -> Result<Vec<u8>, GpuError> {
     let (sender, receiver) = mpsc::channel();
     buffer.map_async(wgpu::MapMode::Read, .., move |result| {

@@ -120,14 +120,18 @@ fn fs_depth_reset() -> @location(0) vec4<f32> {
 }
 
 // Projected-texture mirrors: the mirror polygon drawn with the reflection
-// rendered into `reflection` (which holds only the reflection pass's
-// scissor rectangle). `texture_u.matrix` maps a world point to projective
-// texture coordinates (u, v, _, q) of that rectangle (the core's
-// projective_texture_matrix_rect); u / q, v / q in [0, 1], v down. The
-// texel is fetched without filtering: on the mirror, (u, v) is the screen
-// position of the fragment, so pixel centres land on texel centres.
+// rendered into the top-left `texture_u.size` texels of `reflection` (the
+// reflection pass's scissor rectangle; the texture may be larger, as the
+// renderer reuses textures between frames). `texture_u.matrix` maps a world
+// point to projective texture coordinates (u, v, _, q) of that rectangle
+// (the core's projective_texture_matrix_rect); u / q, v / q in [0, 1], v
+// down. The texel is fetched without filtering: on the mirror, (u, v) is
+// the screen position of the fragment, so pixel centres land on texel
+// centres.
 struct TextureUniforms {
     matrix: mat4x4<f32>,
+    // xy: the rectangle's width and height in texels.
+    size: vec4<u32>,
 };
 
 @group(2) @binding(0) var reflection: texture_2d<f32>;
@@ -161,7 +165,7 @@ fn fs_textured(
     @location(1) world: vec3<f32>,
     @location(2) normal: vec3<f32>,
 ) -> @location(0) vec4<f32> {
-    let size = vec2<i32>(textureDimensions(reflection));
+    let size = vec2<i32>(texture_u.size.xy);
     let uv = tex.xy / tex.w;
     let texel = clamp(vec2<i32>(floor(uv * vec2<f32>(size))), vec2<i32>(0, 0), size - vec2<i32>(1, 1));
     let c = textureLoad(reflection, texel, 0);

@@ -1,5 +1,6 @@
-//! Triangle meshes on the CPU side: boxes, UV spheres, mirror polygons and
-//! the full-screen triangle.
+//! Triangle meshes on the CPU side: boxes, UV spheres, mirror polygons,
+//! the full-screen triangle, and their refinement (subdivision, and UV
+//! spheres tessellated for their size on screen).
 //!
 //! ```text
 //! winding     every triangle is counter-clockwise seen from outside (the side its
@@ -413,6 +414,129 @@ impl SphereTessellation {
     }
 }
 
+/// The most grid cells along a triangle's side when refining it.
+pub const MAX_SUBDIVISIONS: u32 = 128;
+
+/// The most rings a scene sphere is tessellated with (512 segments x 256
+/// rings, about 130 000 vertices). Its relative error is about
+/// `pi^2 / (4 * 256^2) = 3.8e-5` (see [`SphereTessellation`]), so the
+/// silhouette stays within 0.25 px up to a radius of about 6 600 px.
+pub const MAX_SPHERE_RINGS: u32 = 256;
+
+/// The silhouette tolerance of scene spheres, in pixels.
+pub const SPHERE_TOLERANCE_PX: f32 = 0.25;
+
+impl SphereTessellation {
+    /// The tessellation of a sphere of `radius` seen from `distance` (from
+    /// its centre; at least `1.05 * radius` is assumed) on an image whose
+    /// focal length is `focal_px` pixels: its silhouette within
+    /// [`SPHERE_TOLERANCE_PX`], at most [`MAX_SPHERE_RINGS`] rings.
+    ///
+    /// ```text
+    /// angular radius asin(r / D); on screen tan(asin(r / D)) * focal = focal * r / sqrt(D^2 - r^2)
+    /// ```
+    ///
+    /// ```
+    /// use speculum_wgpu::SphereTessellation;
+    /// // focal 50 px, r = 1 at D = 5: 50 / sqrt(24) = 10.2 px.
+    /// assert_eq!(SphereTessellation::for_sphere(1.0, 5.0, 50.0),
+    ///            SphereTessellation::for_screen_radius(50.0 / 24f32.sqrt(), 0.25));
+    /// ```
+    pub fn for_sphere(radius: f32, distance: f32, focal_px: f32) -> SphereTessellation {
+        let distance = distance.max(1.05 * radius);
+        let radius_px = focal_px * radius / (distance * distance - radius * radius).sqrt();
+        let t = SphereTessellation::for_screen_radius(radius_px, SPHERE_TOLERANCE_PX);
+        if t.rings > MAX_SPHERE_RINGS {
+            SphereTessellation {
+                segments: 2 * MAX_SPHERE_RINGS,
+                rings: MAX_SPHERE_RINGS,
+            }
+        } else {
+            t
+        }
+    }
+}
+
+/// The grid size [`subdivide`] splits triangle `p` into:
+/// `ceil(longest edge / max_edge)` clamped to `1..=MAX_SUBDIVISIONS`.
+fn subdivision_count(p: [Vec3; 3], max_edge: f32) -> u32 {
+    let longest = (p[1] - p[0])
+        .length()
+        .max((p[2] - p[1]).length())
+        .max((p[0] - p[2]).length());
+    let cells = (longest / max_edge).ceil();
+    if cells.is_finite() {
+        (cells as u32).clamp(1, MAX_SUBDIVISIONS)
+    } else {
+        1
+    }
+}
+
+/// The grid size of each triangle of `mesh` in [`subdivide`]`(mesh,
+/// max_edge)`: equal counts give equal subdivided meshes.
+///
+/// ```
+/// use speculum_wgpu::{Mesh, subdivide, subdivision_counts};
+/// use speculum::glam::Vec3;
+/// let cube = Mesh::cuboid(Vec3::ZERO, Vec3::ONE); // diagonals 2.83
+/// assert_eq!(subdivision_counts(&cube, 1.0), vec![3; 12]);
+/// ```
+pub fn subdivision_counts(mesh: &Mesh, max_edge: f32) -> Vec<u32> {
+    mesh.triangles()
+        .map(|p| subdivision_count(p, max_edge))
+        .collect()
+}
+
+/// `mesh` with every triangle split into a `k x k` barycentric grid,
+/// `k = ceil(longest edge / max_edge)` clamped to `1..=MAX_SUBDIVISIONS`;
+/// normals interpolated and renormalised; windings kept.
+///
+/// ```
+/// use speculum_wgpu::{Mesh, subdivide};
+/// use speculum::glam::{Mat4, Vec3};
+/// let cube = Mesh::cuboid(Vec3::ZERO, Vec3::ONE); // faces 2 x 2, diagonals 2.83
+/// let fine = subdivide(&cube, 1.0);               // k = 3: 9 triangles each
+/// assert_eq!(fine.triangle_count(), 12 * 9);
+/// ```
+pub fn subdivide(mesh: &Mesh, max_edge: f32) -> Mesh {
+    let vertices = mesh.vertices();
+    let mut out_vertices: Vec<Vertex> = Vec::new();
+    let mut out_indices: Vec<u32> = Vec::new();
+    for tri in mesh.indices().chunks_exact(3) {
+        let v = [0, 1, 2].map(|i| vertices[tri[i] as usize]);
+        let p = v.map(|x| Vec3::from_array(x.position));
+        let n = v.map(|x| Vec3::from_array(x.normal));
+        let k = subdivision_count(p, max_edge);
+        let base = out_vertices.len() as u32;
+        // Grid point (i, j): a + (b - a) i / k + (c - a) j / k, i + j <= k,
+        // stored row by row (i), j inside.
+        let row_start = |i: u32| i * (k + 1) - i * (i.saturating_sub(1)) / 2;
+        let at = |i: u32, j: u32| base + row_start(i) + j;
+        for i in 0..=k {
+            for j in 0..=(k - i) {
+                let (wb, wc) = (i as f32 / k as f32, j as f32 / k as f32);
+                let wa = 1.0 - wb - wc;
+                let position = p[0] * wa + p[1] * wb + p[2] * wc;
+                let normal = (n[0] * wa + n[1] * wb + n[2] * wc).try_normalize();
+                out_vertices.push(Vertex {
+                    position: position.to_array(),
+                    normal: normal.unwrap_or(n[0]).to_array(),
+                });
+            }
+        }
+        for i in 0..k {
+            for j in 0..(k - i) {
+                out_indices.extend_from_slice(&[at(i, j), at(i + 1, j), at(i, j + 1)]);
+                if i + j + 1 < k {
+                    out_indices.extend_from_slice(&[at(i + 1, j), at(i + 1, j + 1), at(i, j + 1)]);
+                }
+            }
+        }
+    }
+    // Same finite positions and in-range indices as the input: valid.
+    Mesh::new(out_vertices, out_indices).unwrap_or_default()
+}
+
 /// The full-screen triangle in clip space (w = 1): it covers
 /// `[-1, 1] x [-1, 1]` and is counter-clockwise. The depth-reset shader builds
 /// the same three points from the vertex index.
@@ -527,5 +651,70 @@ mod tests {
             let x = speculum::glam::Vec2::from_array(corner);
             assert!(edge(a, b, x) >= 0.0 && edge(b, c, x) >= 0.0 && edge(c, a, x) >= 0.0);
         }
+    }
+
+    fn vector_area(t: [Vec3; 3]) -> Vec3 {
+        0.5 * (t[1] - t[0]).cross(t[2] - t[0])
+    }
+
+    #[test]
+    fn subdivision_keeps_area_winding_and_bounds_the_edges() {
+        // A box 4 x 1 x 0.5: its faces' triangles have edges up to
+        // sqrt(4^2 + 1^2) = 4.12; max_edge 0.3 gives k = ceil(4.12 / 0.3) = 14
+        // on those. Every small triangle must face the way its parent does,
+        // the vector areas must add up to the parent's, and no edge may be
+        // longer than max_edge.
+        let coarse = Mesh::cuboid(Vec3::new(1.0, 2.0, 3.0), Vec3::new(2.0, 0.5, 0.25));
+        let max_edge = 0.3;
+        let fine = subdivide(&coarse, max_edge);
+        let total = |m: &Mesh| {
+            m.triangles()
+                .map(vector_area)
+                .fold(Vec3::ZERO, |a, b| a + b)
+        };
+        let abs_total = |m: &Mesh| m.triangles().map(|t| vector_area(t).length()).sum::<f32>();
+        assert!(
+            total(&fine).length() < 1e-3,
+            "closed surface: {}",
+            total(&fine)
+        );
+        assert!((abs_total(&fine) - abs_total(&coarse)).abs() < 1e-3 * abs_total(&coarse));
+        // Per parent face: group by the stored normal.
+        for n in [
+            Vec3::X,
+            Vec3::NEG_X,
+            Vec3::Y,
+            Vec3::NEG_Y,
+            Vec3::Z,
+            Vec3::NEG_Z,
+        ] {
+            let area: f32 = fine
+                .indices()
+                .chunks_exact(3)
+                .filter(|t| Vec3::from_array(fine.vertices()[t[0] as usize].normal) == n)
+                .map(|t| {
+                    let p = [0, 1, 2]
+                        .map(|i| Vec3::from_array(fine.vertices()[t[i] as usize].position));
+                    let a = vector_area(p);
+                    assert!(a.dot(n) > 0.0, "a sub-triangle of face {n} faces away");
+                    a.dot(n)
+                })
+                .sum();
+            let want = match (n.x != 0.0, n.y != 0.0) {
+                (true, _) => 1.0 * 0.5,
+                (_, true) => 4.0 * 0.5,
+                _ => 4.0 * 1.0,
+            };
+            assert!((area - want).abs() < 1e-4, "face {n}: {area} vs {want}");
+        }
+        for t in fine.triangles() {
+            for (a, b) in [(0, 1), (1, 2), (2, 0)] {
+                assert!(t[a].distance(t[b]) <= max_edge * 1.0001);
+            }
+        }
+        // With edges shorter than max_edge: the same triangles, same order
+        // and winding.
+        let same: Vec<_> = subdivide(&coarse, 1000.0).triangles().collect();
+        assert_eq!(same, coarse.triangles().collect::<Vec<_>>());
     }
 }

@@ -15,7 +15,8 @@
 use std::sync::{Arc, Mutex};
 
 use crate::error::GpuError;
-use crate::target::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT};
+use crate::gpu::created::{Counter, Created, Kind};
+use crate::gpu::formats::{COLOR_FORMAT, depth_stencil_format};
 
 /// Which graphics API to run on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -127,7 +128,7 @@ pub struct Capabilities {
     pub clip_distances: bool,
     /// `Features::TIMESTAMP_QUERY` is enabled: [`crate::GpuProfiler`] works.
     pub timestamps: bool,
-    /// 4x multisampling of [`COLOR_FORMAT`] and [`DEPTH_STENCIL_FORMAT`].
+    /// 4x multisampling of [`COLOR_FORMAT`] and [`crate::DEPTH_STENCIL_FORMAT`].
     pub msaa4: bool,
     /// `Features::DEPTH32FLOAT_STENCIL8` is enabled: targets use a float
     /// depth buffer with reversed Z (near -> 1), whose relative precision
@@ -149,7 +150,7 @@ pub struct Capabilities {
 impl Capabilities {
     /// The depth-stencil format of this device's targets:
     /// `Depth32FloatStencil8` with [`float_depth`](Self::float_depth), else
-    /// [`DEPTH_STENCIL_FORMAT`].
+    /// [`crate::DEPTH_STENCIL_FORMAT`].
     pub fn depth_stencil_format(&self) -> wgpu::TextureFormat {
         depth_stencil_format(self.float_depth)
     }
@@ -196,6 +197,9 @@ pub struct GpuContext {
     /// Errors that reached the device's uncaptured-error handler (only for
     /// devices this crate created; [`GpuContext::scoped`] drains it).
     uncaptured: Arc<Mutex<Vec<String>>>,
+    /// The objects this crate created on the device; also what tells this
+    /// context (and its clones) from others.
+    created: Arc<Counter>,
 }
 
 impl GpuContext {
@@ -282,6 +286,7 @@ impl GpuContext {
             device,
             queue,
             uncaptured,
+            created: Arc::default(),
         })
     }
 
@@ -304,6 +309,7 @@ impl GpuContext {
             device,
             queue,
             uncaptured: Arc::new(Mutex::new(Vec::new())),
+            created: Arc::default(),
         }
     }
 
@@ -369,6 +375,95 @@ impl GpuContext {
         Ok(value)
     }
 
+    /// How many GPU objects of each kind this crate has created on this
+    /// context so far (all its clones together): compare two snapshots
+    /// with [`Created::since`].
+    pub fn created(&self) -> Created {
+        self.created.snapshot()
+    }
+
+    /// Whether `other` is this context or one of its clones. (wgpu's
+    /// device handles of two instances can compare equal, so the context
+    /// carries its own identity: a device wrapped twice with
+    /// [`GpuContext::from_existing`] gives two contexts that are not the
+    /// same; share clones of one instead.)
+    pub fn same_device(&self, other: &GpuContext) -> bool {
+        Arc::ptr_eq(&self.created, &other.created)
+    }
+
+    /// Creates a buffer (counted).
+    pub(crate) fn create_buffer(&self, desc: &wgpu::BufferDescriptor<'_>) -> wgpu::Buffer {
+        self.created.note(Kind::Buffer);
+        self.device.create_buffer(desc)
+    }
+
+    /// Creates a texture (counted).
+    pub(crate) fn create_texture(&self, desc: &wgpu::TextureDescriptor<'_>) -> wgpu::Texture {
+        self.created.note(Kind::Texture);
+        self.device.create_texture(desc)
+    }
+
+    /// Creates a view of `texture` (counted).
+    pub(crate) fn create_texture_view(
+        &self,
+        texture: &wgpu::Texture,
+        desc: &wgpu::TextureViewDescriptor<'_>,
+    ) -> wgpu::TextureView {
+        self.created.note(Kind::TextureView);
+        texture.create_view(desc)
+    }
+
+    /// Creates a bind group (counted).
+    pub(crate) fn create_bind_group(
+        &self,
+        desc: &wgpu::BindGroupDescriptor<'_>,
+    ) -> wgpu::BindGroup {
+        self.created.note(Kind::BindGroup);
+        self.device.create_bind_group(desc)
+    }
+
+    /// Creates a bind group layout (counted).
+    pub(crate) fn create_bind_group_layout(
+        &self,
+        desc: &wgpu::BindGroupLayoutDescriptor<'_>,
+    ) -> wgpu::BindGroupLayout {
+        self.created.note(Kind::Layout);
+        self.device.create_bind_group_layout(desc)
+    }
+
+    /// Creates a pipeline layout (counted).
+    pub(crate) fn create_pipeline_layout(
+        &self,
+        desc: &wgpu::PipelineLayoutDescriptor<'_>,
+    ) -> wgpu::PipelineLayout {
+        self.created.note(Kind::Layout);
+        self.device.create_pipeline_layout(desc)
+    }
+
+    /// Creates a render pipeline (counted).
+    pub(crate) fn create_render_pipeline(
+        &self,
+        desc: &wgpu::RenderPipelineDescriptor<'_>,
+    ) -> wgpu::RenderPipeline {
+        self.created.note(Kind::Pipeline);
+        self.device.create_render_pipeline(desc)
+    }
+
+    /// Creates a shader module (counted).
+    pub(crate) fn create_shader_module(
+        &self,
+        desc: wgpu::ShaderModuleDescriptor<'_>,
+    ) -> wgpu::ShaderModule {
+        self.created.note(Kind::ShaderModule);
+        self.device.create_shader_module(desc)
+    }
+
+    /// Creates a query set (counted).
+    pub(crate) fn create_query_set(&self, desc: &wgpu::QuerySetDescriptor<'_>) -> wgpu::QuerySet {
+        self.created.note(Kind::QuerySet);
+        self.device.create_query_set(desc)
+    }
+
     /// Blocks until all submitted work has finished.
     pub fn wait_idle(&self) -> Result<(), GpuError> {
         self.device
@@ -409,17 +504,66 @@ impl DeviceTypeName for wgpu::AdapterInfo {
     }
 }
 
-fn depth_stencil_format(float_depth: bool) -> wgpu::TextureFormat {
-    if float_depth {
-        wgpu::TextureFormat::Depth32FloatStencil8
-    } else {
-        DEPTH_STENCIL_FORMAT
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The creation counter is only as complete as the calls routed through
+    /// it: no file of the crate but this one may call wgpu's create methods.
+    #[test]
+    fn every_gpu_object_is_created_through_the_counting_methods() {
+        fn files(dir: &std::path::Path, out: &mut Vec<std::path::PathBuf>) {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    files(&path, out);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    out.push(path);
+                }
+            }
+        }
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut all = Vec::new();
+        for dir in ["src", "examples"] {
+            if root.join(dir).is_dir() {
+                files(&root.join(dir), &mut all);
+            }
+        }
+        assert!(all.len() > 20, "found only {} sources", all.len());
+        let mut direct = vec![".create_view(".to_owned()];
+        for call in [
+            "create_buffer(",
+            "create_texture(",
+            "create_bind_group(",
+            "create_bind_group_layout(",
+            "create_pipeline_layout(",
+            "create_render_pipeline(",
+            "create_shader_module(",
+            "create_query_set(",
+        ] {
+            direct.push(format!("device.{call}"));
+            direct.push(format!("device().{call}"));
+        }
+        for path in all {
+            if path.ends_with("gpu/context.rs") || path.starts_with(root.join("examples")) {
+                continue;
+            }
+            let text = std::fs::read_to_string(&path).unwrap();
+            // Doc examples are the caller's code: they may create what they like.
+            let code: String = text
+                .lines()
+                .filter(|l| !l.trim_start().starts_with("//"))
+                .collect::<Vec<_>>()
+                .join("\n");
+            for call in &direct {
+                assert!(
+                    !code.contains(call.as_str()),
+                    "{} calls {call} directly: use the GpuContext method that counts it",
+                    path.display()
+                );
+            }
+        }
+    }
 
     #[test]
     fn backend_names_parse_and_unknown_names_are_errors() {

@@ -48,11 +48,11 @@
 use speculum::glam::Vec4;
 use speculum::plan::{Plan, clip_convex, pixel_centers_covered};
 
+use crate::draw::recorder::Recorder;
+use crate::draw::state::{BlendMode, CullMode, DrawState};
 use crate::error::GpuError;
-use crate::pipeline::{BlendMode, CullMode, DrawState};
-use crate::recorder::{PixelRect, Recorder};
-use crate::render::Frame;
-use crate::stencil::{draw_closing_mirror, draw_opaque, pass_rect};
+use crate::technique::draws::{draw_closing_mirror, draw_opaque};
+use crate::technique::frame::Frame;
 
 /// The technique's name in messages.
 const NAME: &str = "clip-planes";
@@ -136,16 +136,10 @@ fn compose(
 ) -> Result<(), GpuError> {
     let passes = frame.plan.passes();
     let pass = &passes[id];
-    let mirror_count = frame.drawables.mirrors.len();
     let rect = if id == 0 {
-        PixelRect {
-            x: 0,
-            y: 0,
-            width: frame.width,
-            height: frame.height,
-        }
+        frame.full_rect()
     } else {
-        pass_rect(frame, pass)
+        frame.pass_rect(pass)
     };
     let opaque = state(frame, id);
     let children: Vec<(usize, usize)> = pass
@@ -155,12 +149,12 @@ fn compose(
         .filter_map(|&c| passes[c].mirror().map(|m| (c, m)))
         .collect();
     for &(c, m) in &children {
-        if !rec.set_scissor(pass_rect(frame, &passes[c])) {
+        if !rec.set_scissor(frame.pass_rect(&passes[c])) {
             continue;
         }
         rec.use_pass(id)?;
         rec.draw_mirror(
-            2 * mirror_count + m,
+            frame.layout.window(m),
             &DrawState {
                 depth_compare: wgpu::CompareFunction::Always,
                 depth_write: false,

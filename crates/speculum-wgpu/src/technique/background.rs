@@ -22,11 +22,11 @@
 
 use speculum::plan::Plan;
 
+use crate::draw::recorder::Recorder;
+use crate::draw::state::{CullMode, DrawState};
 use crate::error::GpuError;
-use crate::pipeline::{CullMode, DrawState};
-use crate::recorder::{PixelRect, Recorder};
-use crate::render::Frame;
-use crate::stencil::{draw_closing_mirror, draw_opaque, opaque_state};
+use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
+use crate::technique::frame::Frame;
 
 /// Whether the technique applies to `plan`: `Err` with the reason when it
 /// does not.
@@ -78,14 +78,7 @@ pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), Gp
         let Some(m) = child.mirror() else {
             continue;
         };
-        let s = child.scissor;
-        let rect = PixelRect {
-            x: s.x,
-            y: s.y,
-            width: s.width,
-            height: s.height,
-        };
-        if !rec.set_scissor(rect) {
+        if !rec.set_scissor(child.scissor) {
             continue;
         }
         // 1 the reflected scene

@@ -1,5 +1,5 @@
 //! Sphere mirrors and water surfaces by per-pixel ray casting: exact where
-//! the virtual-vertex method of [`crate::curved`] cannot be, in every
+//! the virtual-vertex method of [`crate::prepare::virtual_vertex`] cannot be, in every
 //! technique, at any depth of planar reflection.
 //!
 //! ```text
@@ -60,12 +60,10 @@
 use speculum::glam::{Vec3, Vec4};
 use speculum_scene::{Scene, Shape, SurfaceBase};
 
-use crate::context::GpuContext;
+use crate::draw::gpu_scene::DrawObject;
+use crate::draw::mesh::{Mesh, SphereTessellation};
 use crate::error::GpuError;
-use crate::geometry::{Mesh, SphereTessellation};
-use crate::gpu_scene::DrawObject;
-use crate::pipeline::Layouts;
-use crate::scene_adapter::Bounds;
+use crate::prepare::bounds::Bounds;
 
 /// The rings of a ray-cast sphere mirror's covering mesh (twice as many
 /// segments): faces span at most `pi / 24 + 2 pi / 48 = 0.26` rad, so the
@@ -379,70 +377,6 @@ pub fn surfaces(scene: &Scene) -> Result<Vec<(DrawObject, Bounds)>, GpuError> {
         ));
     }
     Ok(out)
-}
-
-/// The error of ray casting on a device without storage buffers in
-/// fragment shaders.
-pub(crate) fn no_storage_buffers(ctx: &GpuContext) -> GpuError {
-    GpuError::MissingFeature {
-        feature: "storage buffers in fragment shaders",
-        adapter: ctx.describe(),
-        alternative: "sphere mirrors and water in this scene are ray cast per pixel from a \
-                      storage buffer; render the scene with `speculum trace` instead",
-    }
-}
-
-/// Whether `ctx` can ray-cast: a read-only storage buffer in the fragment
-/// stage holding `bytes`. `Err` says why not.
-pub(crate) fn check(ctx: &GpuContext, bytes: u64) -> Result<(), GpuError> {
-    let limits = ctx.device().limits();
-    if limits.max_storage_buffers_per_shader_stage == 0 {
-        return Err(no_storage_buffers(ctx));
-    }
-    let max = limits
-        .max_storage_buffer_binding_size
-        .min(limits.max_buffer_size);
-    if bytes > max {
-        return Err(GpuError::InvalidInput {
-            what: "scene".into(),
-            reason: format!(
-                "the ray-cast scene buffer needs {bytes} bytes, the device binds at most {max}: \
-                 fewer or smaller meshes and textures, or `speculum trace`"
-            ),
-        });
-    }
-    Ok(())
-}
-
-/// Uploads `slots` as group 2 of [`crate::ShaderKind::RayCast`].
-pub(crate) fn bind(
-    ctx: &GpuContext,
-    layouts: &Layouts,
-    slots: &[Slot],
-) -> Result<wgpu::BindGroup, GpuError> {
-    let bytes: &[u8] = bytemuck::cast_slice(slots);
-    check(ctx, bytes.len() as u64)?;
-    let layout = layouts
-        .world
-        .as_ref()
-        .ok_or_else(|| no_storage_buffers(ctx))?;
-    ctx.scoped("upload ray-cast scene", |device| {
-        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("speculum ray-cast scene"),
-            size: bytes.len() as u64,
-            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
-        ctx.queue().write_buffer(&buffer, 0, bytes);
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("speculum ray-cast scene bind group"),
-            layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 3,
-                resource: buffer.as_entire_binding(),
-            }],
-        })
-    })
 }
 
 #[cfg(test)]

@@ -16,23 +16,45 @@
 //! from the call; wgpu validation errors of the recorded commands are reported
 //! when the frame is submitted (see [`crate::Renderer::record_frame`]).
 
-use crate::depth_order::DepthOrder;
-use crate::error::GpuError;
-use crate::gpu_scene::GpuScene;
-use crate::pipeline::{DrawState, PipelineCache, PipelineKey, ShaderKind, StencilMode};
-use crate::uniforms::UniformArray;
+use speculum::ScissorRect;
 
-/// A pixel rectangle, top-left origin.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct PixelRect {
-    /// Left column.
-    pub x: u32,
-    /// Top row.
-    pub y: u32,
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
+use crate::draw::gpu_scene::GpuScene;
+use crate::draw::pipeline::PipelineCache;
+use crate::draw::state::{DrawState, PipelineKey, ShaderKind, StencilMode};
+use crate::error::GpuError;
+use crate::gpu::formats::DepthOrder;
+use crate::gpu::uniform_array::UniformArray;
+
+/// What a render pass draws into: the colour attachment (with its resolve
+/// target under MSAA) and the depth-stencil attachment, with what they
+/// start from.
+#[derive(Debug)]
+pub struct PassTarget<'t> {
+    /// The colour attachment.
+    pub color: wgpu::RenderPassColorAttachment<'t>,
+    /// The depth-stencil attachment.
+    pub depth_stencil: wgpu::RenderPassDepthStencilAttachment<'t>,
+    /// The colour format (pipelines are built for it).
+    pub format: wgpu::TextureFormat,
+    /// Samples per pixel of both attachments.
+    pub samples: u32,
+    /// The part of the attachments drawn into, from their top-left corner:
+    /// the viewport and the largest scissor (attachments may be larger).
+    pub size: (u32, u32),
+}
+
+/// What the draws of one render pass read: the drawables, the pass blocks
+/// and the pipelines.
+#[derive(Debug)]
+pub struct PassInputs<'r> {
+    /// Pipelines by key.
+    pub pipelines: &'r mut PipelineCache,
+    /// The uploaded drawables.
+    pub scene: &'r GpuScene,
+    /// The pass blocks.
+    pub pass_uniforms: &'r UniformArray,
+    /// Group 0: `pass_uniforms` bound with a dynamic offset.
+    pub pass_bind_group: &'r wgpu::BindGroup,
 }
 
 /// Draws into an open render pass.
@@ -44,8 +66,51 @@ pub struct Recorder<'r> {
     pub(crate) pass_uniforms: &'r UniformArray,
     pub(crate) pass_bind_group: &'r wgpu::BindGroup,
     pub(crate) samples: u32,
+    pub(crate) format: wgpu::TextureFormat,
     pub(crate) size: (u32, u32),
     pub(crate) current_pass: Option<usize>,
+}
+
+impl<'r> Recorder<'r> {
+    /// Begins a render pass on `encoder` into `target`, viewport and
+    /// scissor the target's `size`, timed by `timestamps` if given.
+    pub fn begin(
+        encoder: &'r mut wgpu::CommandEncoder,
+        target: PassTarget<'_>,
+        inputs: PassInputs<'r>,
+        timestamps: Option<wgpu::RenderPassTimestampWrites<'_>>,
+    ) -> Recorder<'r> {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("speculum render pass"),
+            color_attachments: &[Some(target.color)],
+            depth_stencil_attachment: Some(target.depth_stencil),
+            timestamp_writes: timestamps,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        let (w, h) = target.size;
+        pass.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
+        let mut recorder = Recorder {
+            pass,
+            pipelines: inputs.pipelines,
+            scene: inputs.scene,
+            pass_uniforms: inputs.pass_uniforms,
+            pass_bind_group: inputs.pass_bind_group,
+            samples: target.samples,
+            format: target.format,
+            size: target.size,
+            current_pass: None,
+        };
+        recorder.clear_scissor();
+        recorder
+    }
+
+    /// Ends the render pass. wgpu's GL backend resolves multisampled
+    /// targets with a framebuffer blit, which the scissor test still clips:
+    /// the pass ends with the whole drawn area as scissor.
+    pub fn end(mut self) {
+        self.clear_scissor();
+    }
 }
 
 impl Recorder<'_> {
@@ -70,7 +135,7 @@ impl Recorder<'_> {
     /// returns `true`. When the clamped rectangle is empty, the scissor is
     /// left as it was and `false` tells the caller to skip the draws meant
     /// for it (wgpu has no empty scissor).
-    pub fn set_scissor(&mut self, rect: PixelRect) -> bool {
+    pub fn set_scissor(&mut self, rect: ScissorRect) -> bool {
         let (w, h) = self.size;
         let x0 = rect.x.min(w);
         let y0 = rect.y.min(h);
@@ -175,7 +240,7 @@ impl Recorder<'_> {
 
     /// Draws mirror polygon `index` showing the reflection texture bound by
     /// `texture` (a bind group of [`crate::pipeline::Layouts::texture`], see
-    /// [`crate::Renderer::reflection_binding`]), modulated by the mirror's
+    /// [`crate::technique::texture`]), modulated by the mirror's
     /// colour.
     pub fn draw_textured_mirror(
         &mut self,
@@ -258,6 +323,7 @@ impl Recorder<'_> {
             shader: ShaderKind::DepthReset(order),
             state,
             samples: self.samples,
+            format: self.format,
         };
         let pipeline = self.pipelines.get(&key)?;
         self.require_pass()?;
@@ -287,6 +353,7 @@ impl Recorder<'_> {
             shader,
             state: *state,
             samples: self.samples,
+            format: self.format,
         };
         let pipeline = self.pipelines.get(&key)?;
         let (Some(range), Some(offset)) = (

@@ -9,9 +9,9 @@
 //! ([`crate::Capabilities::timestamps`]); otherwise [`GpuProfiler::new`]
 //! returns `None` and passes run unprofiled.
 
-use crate::context::GpuContext;
 use crate::error::GpuError;
-use crate::target::read_buffer;
+use crate::gpu::context::GpuContext;
+use crate::gpu::target::read_buffer;
 
 /// The GPU time one render pass took.
 #[derive(Debug, Clone, PartialEq)]
@@ -42,20 +42,20 @@ impl GpuProfiler {
         }
         let capacity = capacity.clamp(1, wgpu::QUERY_SET_MAX_QUERIES / 2);
         let bytes = u64::from(capacity) * 2 * u64::from(wgpu::QUERY_SIZE);
-        ctx.scoped("create timestamp queries", |device| {
+        ctx.scoped("create timestamp queries", |_| {
             Some(GpuProfiler {
-                queries: device.create_query_set(&wgpu::QuerySetDescriptor {
+                queries: ctx.create_query_set(&wgpu::QuerySetDescriptor {
                     label: Some("speculum pass timestamps"),
                     ty: wgpu::QueryType::Timestamp,
                     count: capacity * 2,
                 }),
-                resolve: device.create_buffer(&wgpu::BufferDescriptor {
+                resolve: ctx.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("speculum timestamp resolve buffer"),
                     size: bytes,
                     usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
                     mapped_at_creation: false,
                 }),
-                readback: device.create_buffer(&wgpu::BufferDescriptor {
+                readback: ctx.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("speculum timestamp readback buffer"),
                     size: bytes,
                     usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,

@@ -12,13 +12,18 @@
 //! A plan executor uploads once per frame and draws the same buffers in every
 //! pass; only the pass block (camera, clip plane) changes between passes.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use speculum_scene::{Surface, SurfaceBase};
 
-use crate::context::GpuContext;
+use crate::draw::blocks::ObjectUniforms;
+use crate::draw::mesh::{Mesh, Vertex};
+use crate::draw::pipeline::{Layouts, no_storage_buffers};
 use crate::error::GpuError;
-use crate::geometry::{Mesh, Vertex};
-use crate::pipeline::Layouts;
-use crate::uniforms::{ObjectUniforms, UniformArray};
+use crate::gpu::context::GpuContext;
+use crate::gpu::uniform_array::UniformArray;
+
+static NEXT_SCENE_ID: AtomicU64 = AtomicU64::new(0);
 
 /// Something to draw: a mesh and its colour (linear RGB; for a mirror, the
 /// colour its front is drawn in, usually its reflectance).
@@ -53,9 +58,14 @@ pub struct GpuScene {
     pub(crate) surface_views: Vec<wgpu::TextureView>,
     /// Per mirror drawable: group 2 of [`crate::ShaderKind::Surface`].
     pub(crate) surface_bind_groups: Vec<wgpu::BindGroup>,
-    /// Group 2 of [`crate::ShaderKind::RayCast`], once
+    /// Group 2 of [`crate::ShaderKind::RayCast`] and its buffer, once
     /// [`GpuScene::set_ray_cast_scene`] uploaded it.
     pub(crate) ray_cast_bind_group: Option<wgpu::BindGroup>,
+    ray_cast_buffer: Option<wgpu::Buffer>,
+    /// The device the buffers live on.
+    ctx: GpuContext,
+    /// Unique among the scenes of this process.
+    id: u64,
     object_count: usize,
 }
 
@@ -97,35 +107,13 @@ impl GpuScene {
                 ),
             });
         }
-        let mut vertices: Vec<Vertex> = Vec::new();
-        let mut indices: Vec<u32> = Vec::new();
-        let mut ranges = Vec::with_capacity(objects.len() + mirrors.len());
-        let mut colors = Vec::with_capacity(objects.len() + mirrors.len());
-        let all = objects
+        let (vertices, indices, ranges) = pack(objects, mirrors)?;
+        let colors: Vec<ObjectUniforms> = objects
             .iter()
-            .enumerate()
-            .map(|(i, o)| ("objects", i, o))
-            .chain(mirrors.iter().enumerate().map(|(i, o)| ("mirrors", i, o)));
-        for (list, i, object) in all {
-            if !object.color.iter().all(|c| c.is_finite()) {
-                return Err(GpuError::InvalidInput {
-                    what: format!("{list}[{i}].color"),
-                    reason: format!("non-finite component in {:?}", object.color),
-                });
-            }
-            let too_big = || GpuError::InvalidInput {
-                what: format!("{list}[{i}].mesh"),
-                reason: "the scene has more vertices or indices than one draw can address".into(),
-            };
-            ranges.push(MeshRange {
-                first_index: u32::try_from(indices.len()).map_err(|_| too_big())?,
-                index_count: u32::try_from(object.mesh.indices().len()).map_err(|_| too_big())?,
-                base_vertex: i32::try_from(vertices.len()).map_err(|_| too_big())?,
-            });
-            vertices.extend_from_slice(object.mesh.vertices());
-            indices.extend_from_slice(object.mesh.indices());
-            colors.push(ObjectUniforms::new(object.color));
-        }
+            .chain(mirrors)
+            .map(|o| ObjectUniforms::new(o.color))
+            .collect();
+        let mut colors = colors;
         for (m, surface) in surfaces.iter().enumerate() {
             if let Some(surface) = surface {
                 if !(surface.uv_u.is_finite() && surface.uv_v.is_finite()) {
@@ -140,41 +128,14 @@ impl GpuScene {
         }
         let (surface_views, surface_bind_groups) =
             upload_surface_textures(ctx, layouts, mirrors.len(), surfaces)?;
-        // Keep buffers non-empty (an empty scene still binds them).
-        if vertices.is_empty() {
-            vertices.push(Vertex {
-                position: [0.0; 3],
-                normal: [0.0; 3],
-            });
-        }
-        while indices.len() < 4 {
-            indices.push(0);
-        }
         let colors = UniformArray::new(ctx, "speculum drawable colours", &colors)?;
-        ctx.scoped("upload scene", |device| {
-            let buffer = |label, bytes: &[u8], usage| {
-                let b = device.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(label),
-                    size: bytes.len() as u64,
-                    usage: usage | wgpu::BufferUsages::COPY_DST,
-                    mapped_at_creation: false,
-                });
-                ctx.queue().write_buffer(&b, 0, bytes);
-                b
-            };
+        ctx.scoped("upload scene", |_| {
+            let (vertices, indices) = geometry_buffers(ctx, &vertices, &indices);
             GpuScene {
-                vertices: buffer(
-                    "speculum vertices",
-                    bytemuck::cast_slice(&vertices),
-                    wgpu::BufferUsages::VERTEX,
-                ),
-                indices: buffer(
-                    "speculum indices",
-                    bytemuck::cast_slice(&indices),
-                    wgpu::BufferUsages::INDEX,
-                ),
+                vertices,
+                indices,
                 color_bind_group: colors.bind_group(
-                    device,
+                    ctx,
                     &layouts.object,
                     "speculum drawable colours bind group",
                 ),
@@ -183,13 +144,64 @@ impl GpuScene {
                 surface_views,
                 surface_bind_groups,
                 ray_cast_bind_group: None,
+                ray_cast_buffer: None,
+                ctx: ctx.clone(),
+                id: NEXT_SCENE_ID.fetch_add(1, Ordering::Relaxed),
                 object_count: objects.len(),
             }
         })
     }
 
+    /// Uploads new meshes for the same drawables (the same objects and
+    /// mirrors, in the same order and colours, tessellated anew): a new
+    /// vertex and index buffer, everything else kept.
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::InvalidInput`] when the counts differ from the upload's,
+    /// and the errors of [`GpuScene::upload`].
+    pub fn replace_meshes(
+        &mut self,
+        objects: &[DrawObject],
+        mirrors: &[DrawObject],
+    ) -> Result<(), GpuError> {
+        if objects.len() != self.object_count || objects.len() + mirrors.len() != self.ranges.len()
+        {
+            return Err(GpuError::InvalidInput {
+                what: "GpuScene::replace_meshes".into(),
+                reason: format!(
+                    "{} objects and {} mirrors for a scene uploaded with {} and {}",
+                    objects.len(),
+                    mirrors.len(),
+                    self.object_count,
+                    self.mirror_count()
+                ),
+            });
+        }
+        let (vertices, indices, ranges) = pack(objects, mirrors)?;
+        let ctx = self.ctx.clone();
+        let (vertex_buffer, index_buffer) = ctx.scoped("upload meshes", |_| {
+            geometry_buffers(&ctx, &vertices, &indices)
+        })?;
+        self.vertices = vertex_buffer;
+        self.indices = index_buffer;
+        self.ranges = ranges;
+        Ok(())
+    }
+
+    /// A number no other scene uploaded by this process has: what caches
+    /// of bind groups that refer to the scene's textures are keyed by.
+    pub fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// Whether the scene was uploaded to `ctx`'s device.
+    pub fn is_on(&self, ctx: &GpuContext) -> bool {
+        self.ctx.same_device(ctx)
+    }
+
     /// Uploads the scene buffer that [`crate::ShaderKind::RayCast`] draws
-    /// read ([`crate::raycast::scene_buffer`]).
+    /// read ([`crate::prepare::raycast::scene_buffer`]).
     ///
     /// # Errors
     ///
@@ -202,8 +214,46 @@ impl GpuScene {
         layouts: &Layouts,
         slots: &[[u32; 4]],
     ) -> Result<(), GpuError> {
-        self.ray_cast_bind_group = Some(crate::raycast::bind(ctx, layouts, slots)?);
+        let bytes: &[u8] = bytemuck::cast_slice(slots);
+        check_ray_cast(ctx, bytes.len() as u64)?;
+        let layout = layouts
+            .world
+            .as_ref()
+            .ok_or_else(|| no_storage_buffers(ctx))?;
+        let (buffer, group) = ctx.scoped("upload ray-cast scene", |_| {
+            let buffer = ctx.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("speculum ray-cast scene"),
+                size: bytes.len() as u64,
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+                mapped_at_creation: false,
+            });
+            ctx.queue().write_buffer(&buffer, 0, bytes);
+            let group = ctx.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("speculum ray-cast scene bind group"),
+                layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 3,
+                    resource: buffer.as_entire_binding(),
+                }],
+            });
+            (buffer, group)
+        })?;
+        self.ray_cast_buffer = Some(buffer);
+        self.ray_cast_bind_group = Some(group);
         Ok(())
+    }
+
+    /// Overwrites slot `index` of the ray-cast scene buffer (a frame's
+    /// settings in its header, such as `max_bounces`): a write, no new
+    /// buffer. Nothing happens without a ray-cast scene.
+    pub fn write_ray_cast_slot(&self, index: usize, slot: [u32; 4]) {
+        if let Some(buffer) = &self.ray_cast_buffer {
+            self.ctx.queue().write_buffer(
+                buffer,
+                (index * 16) as u64,
+                bytemuck::cast_slice(&[slot]),
+            );
+        }
     }
 
     /// Number of objects.
@@ -220,6 +270,105 @@ impl GpuScene {
     pub fn range(&self, index: usize) -> Option<MeshRange> {
         self.ranges.get(index).copied()
     }
+}
+
+/// The meshes of `objects` then `mirrors` in one vertex and one index
+/// array, with each drawable's range.
+#[allow(clippy::type_complexity)]
+fn pack(
+    objects: &[DrawObject],
+    mirrors: &[DrawObject],
+) -> Result<(Vec<Vertex>, Vec<u32>, Vec<MeshRange>), GpuError> {
+    let mut vertices: Vec<Vertex> = Vec::new();
+    let mut indices: Vec<u32> = Vec::new();
+    let mut ranges = Vec::with_capacity(objects.len() + mirrors.len());
+    let all = objects
+        .iter()
+        .enumerate()
+        .map(|(i, o)| ("objects", i, o))
+        .chain(mirrors.iter().enumerate().map(|(i, o)| ("mirrors", i, o)));
+    for (list, i, object) in all {
+        if !object.color.iter().all(|c| c.is_finite()) {
+            return Err(GpuError::InvalidInput {
+                what: format!("{list}[{i}].color"),
+                reason: format!("non-finite component in {:?}", object.color),
+            });
+        }
+        let too_big = || GpuError::InvalidInput {
+            what: format!("{list}[{i}].mesh"),
+            reason: "the scene has more vertices or indices than one draw can address".into(),
+        };
+        ranges.push(MeshRange {
+            first_index: u32::try_from(indices.len()).map_err(|_| too_big())?,
+            index_count: u32::try_from(object.mesh.indices().len()).map_err(|_| too_big())?,
+            base_vertex: i32::try_from(vertices.len()).map_err(|_| too_big())?,
+        });
+        vertices.extend_from_slice(object.mesh.vertices());
+        indices.extend_from_slice(object.mesh.indices());
+    }
+    // Keep buffers non-empty (an empty scene still binds them).
+    if vertices.is_empty() {
+        vertices.push(Vertex {
+            position: [0.0; 3],
+            normal: [0.0; 3],
+        });
+    }
+    while indices.len() < 4 {
+        indices.push(0);
+    }
+    Ok((vertices, indices, ranges))
+}
+
+/// The vertex and index buffers holding `vertices` and `indices`.
+fn geometry_buffers(
+    ctx: &GpuContext,
+    vertices: &[Vertex],
+    indices: &[u32],
+) -> (wgpu::Buffer, wgpu::Buffer) {
+    let buffer = |label, bytes: &[u8], usage| {
+        let b = ctx.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: bytes.len() as u64,
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        ctx.queue().write_buffer(&b, 0, bytes);
+        b
+    };
+    (
+        buffer(
+            "speculum vertices",
+            bytemuck::cast_slice(vertices),
+            wgpu::BufferUsages::VERTEX,
+        ),
+        buffer(
+            "speculum indices",
+            bytemuck::cast_slice(indices),
+            wgpu::BufferUsages::INDEX,
+        ),
+    )
+}
+
+/// Whether `ctx` can ray-cast: a read-only storage buffer in the fragment
+/// stage holding `bytes`. `Err` says why not.
+pub(crate) fn check_ray_cast(ctx: &GpuContext, bytes: u64) -> Result<(), GpuError> {
+    let limits = ctx.device().limits();
+    if limits.max_storage_buffers_per_shader_stage == 0 {
+        return Err(no_storage_buffers(ctx));
+    }
+    let max = limits
+        .max_storage_buffer_binding_size
+        .min(limits.max_buffer_size);
+    if bytes > max {
+        return Err(GpuError::InvalidInput {
+            what: "scene".into(),
+            reason: format!(
+                "the ray-cast scene buffer needs {bytes} bytes, the device binds at most {max}: \
+                 fewer or smaller meshes and textures, or `speculum trace`"
+            ),
+        });
+    }
+    Ok(())
 }
 
 /// The surface texture of each of `count` mirror drawables (the 1 x 1
@@ -255,14 +404,14 @@ fn upload_surface_textures(
             });
         }
     }
-    ctx.scoped("upload surface textures", |device| {
+    ctx.scoped("upload surface textures", |_| {
         let texture = |width: u32, height: u32, rgba: &[u8]| {
             let size = wgpu::Extent3d {
                 width,
                 height,
                 depth_or_array_layers: 1,
             };
-            let texture = device.create_texture(&wgpu::TextureDescriptor {
+            let texture = ctx.create_texture(&wgpu::TextureDescriptor {
                 label: Some("speculum surface texture"),
                 size,
                 mip_level_count: 1,
@@ -287,7 +436,7 @@ fn upload_surface_textures(
                 },
                 size,
             );
-            texture.create_view(&wgpu::TextureViewDescriptor::default())
+            ctx.create_texture_view(&texture, &wgpu::TextureViewDescriptor::default())
         };
         let stand_in = texture(1, 1, &[0, 0, 0, 255]);
         let views: Vec<wgpu::TextureView> = (0..count)
@@ -306,7 +455,7 @@ fn upload_surface_textures(
         let groups = views
             .iter()
             .map(|view| {
-                device.create_bind_group(&wgpu::BindGroupDescriptor {
+                ctx.create_bind_group(&wgpu::BindGroupDescriptor {
                     label: Some("speculum surface texture bind group"),
                     layout: &layouts.surface,
                     entries: &[wgpu::BindGroupEntry {

@@ -1,5 +1,5 @@
-//! Uniform data: one block per pass (camera, clip plane, shading) and one per
-//! drawable (colours), packed at the device's dynamic-offset alignment.
+//! The uniform blocks the shaders read: one per pass (camera, clip plane,
+//! shading) and one per drawable (colours), laid out as in `scene.wgsl`.
 //!
 //! ```text
 //! group 0 binding 0   PassUniforms    dynamic offset = pass index * stride
@@ -9,9 +9,7 @@
 
 use speculum::glam::{Mat4, Vec4};
 
-use crate::context::GpuContext;
-use crate::error::GpuError;
-use crate::shading::Shading;
+use speculum_scene::Shading;
 
 /// The per-pass block, laid out as `PassUniforms` in `scene.wgsl`.
 #[repr(C)]
@@ -63,10 +61,9 @@ impl PassUniforms {
     pub fn new(view: Mat4, projection: Mat4, clip_plane: Option<Vec4>, shading: &Shading) -> Self {
         let (light, mode) = match *shading {
             Shading::Unlit => ([0.0, 1.0, 0.0, 1.0], 0),
-            Shading::Lambert {
-                direction_to_light,
-                ambient,
-            } => (direction_to_light.extend(ambient).to_array(), 1),
+            Shading::Lambert(light) => {
+                (light.direction_to_light.extend(light.ambient).to_array(), 1)
+            }
         };
         PassUniforms {
             view: view.to_cols_array_2d(),
@@ -176,97 +173,6 @@ impl ObjectUniforms {
     }
 }
 
-/// `value` rounded up to a multiple of `alignment` (a power of two, as wgpu
-/// guarantees for its alignments).
-pub(crate) fn align_up(value: u64, alignment: u64) -> u64 {
-    value.div_ceil(alignment) * alignment
-}
-
-/// An array of uniform blocks in one buffer, each at an aligned offset.
-#[derive(Debug)]
-pub struct UniformArray {
-    buffer: wgpu::Buffer,
-    stride: u64,
-    count: usize,
-    block_size: u64,
-}
-
-impl UniformArray {
-    /// Uploads `blocks`, one per stride.
-    pub fn new<T: bytemuck::Pod>(
-        ctx: &GpuContext,
-        label: &'static str,
-        blocks: &[T],
-    ) -> Result<UniformArray, GpuError> {
-        let block_size = core::mem::size_of::<T>() as u64;
-        let stride = align_up(
-            block_size,
-            u64::from(ctx.capabilities().uniform_offset_alignment.max(1)),
-        );
-        // A buffer of at least one stride, so an empty array still binds.
-        let count = blocks.len();
-        let mut bytes = vec![0u8; (stride * count.max(1) as u64) as usize];
-        for (i, block) in blocks.iter().enumerate() {
-            let at = i * stride as usize;
-            bytes[at..at + block_size as usize].copy_from_slice(bytemuck::bytes_of(block));
-        }
-        let buffer = ctx.scoped("create uniform buffer", |device| {
-            let buffer = device.create_buffer(&wgpu::BufferDescriptor {
-                label: Some(label),
-                size: bytes.len() as u64,
-                usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
-                mapped_at_creation: false,
-            });
-            ctx.queue().write_buffer(&buffer, 0, &bytes);
-            buffer
-        })?;
-        Ok(UniformArray {
-            buffer,
-            stride,
-            count,
-            block_size,
-        })
-    }
-
-    /// Number of blocks.
-    pub fn len(&self) -> usize {
-        self.count
-    }
-
-    /// Whether there are no blocks.
-    pub fn is_empty(&self) -> bool {
-        self.count == 0
-    }
-
-    /// The dynamic offset of block `index`, or `None` past the end.
-    pub fn offset(&self, index: usize) -> Option<u32> {
-        (index < self.count)
-            .then(|| u32::try_from(index as u64 * self.stride).ok())
-            .flatten()
-    }
-
-    /// A bind group exposing one block at a time (dynamic offset).
-    pub(crate) fn bind_group(
-        &self,
-        device: &wgpu::Device,
-        layout: &wgpu::BindGroupLayout,
-        label: &'static str,
-    ) -> wgpu::BindGroup {
-        device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(label),
-            layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
-                    buffer: &self.buffer,
-                    offset: 0,
-                    size: wgpu::BufferSize::new(self.block_size),
-                }),
-            }],
-        })
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -279,13 +185,5 @@ mod tests {
         // ObjectUniforms is five vec4<f32> and one vec4<u32> = 96 bytes.
         assert_eq!(core::mem::size_of::<PassUniforms>(), 368);
         assert_eq!(core::mem::size_of::<ObjectUniforms>(), 96);
-    }
-
-    #[test]
-    fn align_up_rounds_to_the_next_multiple() {
-        assert_eq!(align_up(176, 256), 256);
-        assert_eq!(align_up(256, 256), 256);
-        assert_eq!(align_up(257, 256), 512);
-        assert_eq!(align_up(0, 256), 0);
     }
 }

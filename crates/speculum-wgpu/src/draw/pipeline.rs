@@ -1,0 +1,399 @@
+//! Render pipelines, built on first use and cached by their
+//! [`PipelineKey`], and the bind group layouts they share.
+//!
+//! ```text
+//! depth       format Capabilities::depth_stencil_format()
+//! colour      the key's format (the renderer's own targets: COLOR_FORMAT)
+//! samples     1 or 4
+//! clipping    with clip distances: clip_distances[0] = dot(clip_plane, (p, 1)) and
+//!             clip_distances[1..8] = dot(extra_clip[i], (p, 1)) in the vertex shader
+//! ```
+//!
+//! Every pipeline shares one layout: group 0 is the pass block and group 1 the
+//! drawable block, both with dynamic offsets (see [`crate::draw::blocks`]);
+//! group 2 holds textures: for [`ShaderKind::TexturedMirror`] the
+//! reflection (binding 0), its matrix and size (1) and the mirror's surface texture
+//! (2), for [`ShaderKind::Surface`] the surface texture (binding 2) alone.
+
+use std::collections::HashMap;
+
+use crate::draw::blocks::{ObjectUniforms, PassUniforms};
+use crate::draw::mesh::Vertex;
+use crate::draw::shaders::{sampled_shader_source, scene_shader_source};
+use crate::draw::state::{CullMode, PipelineKey, ShaderKind};
+use crate::error::GpuError;
+use crate::gpu::context::GpuContext;
+
+/// Bind group layouts shared by all pipelines.
+#[derive(Debug)]
+pub struct Layouts {
+    /// Group 0: the pass block (dynamic offset).
+    pub pass: wgpu::BindGroupLayout,
+    /// Group 1: the drawable block (dynamic offset).
+    pub object: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::TexturedMirror`]: the reflection texture,
+    /// its projective texture matrix and the mirror's surface texture.
+    pub texture: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::Surface`]: the surface texture at binding 2.
+    pub surface: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::RayCast`]: the scene buffer at binding 3
+    /// (read-only storage, fragment stage); `None` on a device without
+    /// storage buffers in fragment shaders (some GL ES 3.0 drivers), which
+    /// cannot ray cast but draws everything else.
+    pub world: Option<wgpu::BindGroupLayout>,
+    pipeline: wgpu::PipelineLayout,
+    world_pipeline: Option<wgpu::PipelineLayout>,
+    textured_pipeline: wgpu::PipelineLayout,
+    surface_pipeline: wgpu::PipelineLayout,
+}
+
+impl Layouts {
+    fn new(ctx: &GpuContext) -> Layouts {
+        let uniform_layout = |label, size: usize, visibility| {
+            ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: true,
+                        min_binding_size: wgpu::BufferSize::new(size as u64),
+                    },
+                    count: None,
+                }],
+            })
+        };
+        let pass = uniform_layout(
+            "speculum pass uniforms layout",
+            core::mem::size_of::<PassUniforms>(),
+            wgpu::ShaderStages::VERTEX_FRAGMENT,
+        );
+        let object = uniform_layout(
+            "speculum object uniforms layout",
+            core::mem::size_of::<ObjectUniforms>(),
+            wgpu::ShaderStages::FRAGMENT,
+        );
+        let pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object)],
+            immediate_size: 0,
+        });
+        let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::FRAGMENT,
+            ty: wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                view_dimension: wgpu::TextureViewDimension::D2,
+                multisampled: false,
+            },
+            count: None,
+        };
+        let texture = ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("speculum reflection texture layout"),
+            entries: &[
+                texture_entry(0),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(80),
+                    },
+                    count: None,
+                },
+                texture_entry(2),
+            ],
+        });
+        let surface = ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("speculum surface texture layout"),
+            entries: &[texture_entry(2)],
+        });
+        let world = (ctx.device().limits().max_storage_buffers_per_shader_stage > 0).then(|| {
+            ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("speculum ray-cast scene layout"),
+                entries: &[wgpu::BindGroupLayoutEntry {
+                    binding: 3,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Storage { read_only: true },
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(48),
+                    },
+                    count: None,
+                }],
+            })
+        });
+        let world_pipeline = world.as_ref().map(|world| {
+            ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("speculum ray-cast pipeline layout"),
+                bind_group_layouts: &[Some(&pass), Some(&object), Some(world)],
+                immediate_size: 0,
+            })
+        });
+        let surface_pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum surface pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object), Some(&surface)],
+            immediate_size: 0,
+        });
+        let textured_pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum textured mirror pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object), Some(&texture)],
+            immediate_size: 0,
+        });
+        Layouts {
+            pass,
+            object,
+            texture,
+            surface,
+            world,
+            pipeline,
+            world_pipeline,
+            textured_pipeline,
+            surface_pipeline,
+        }
+    }
+}
+
+/// The error of ray casting on a device without storage buffers in
+/// fragment shaders.
+pub(crate) fn no_storage_buffers(ctx: &GpuContext) -> GpuError {
+    GpuError::MissingFeature {
+        feature: "storage buffers in fragment shaders",
+        adapter: ctx.describe(),
+        alternative: "sphere mirrors and water in this scene are ray cast per pixel from a \
+                      storage buffer; render the scene with `speculum trace` instead",
+    }
+}
+
+/// Pipelines by key, built on first use.
+#[derive(Debug)]
+pub struct PipelineCache {
+    ctx: GpuContext,
+    layouts: Layouts,
+    plain: wgpu::ShaderModule,
+    clipped: Option<wgpu::ShaderModule>,
+    /// [`sampled_shader_source`] without and with clip distances, compiled
+    /// on first use.
+    sampled: [Option<wgpu::ShaderModule>; 2],
+    pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
+}
+
+impl PipelineCache {
+    /// Compiles the shaders (the clip-distance variant only where the device
+    /// has the feature).
+    pub fn new(ctx: &GpuContext) -> Result<PipelineCache, GpuError> {
+        let module = |clip: bool, label| {
+            ctx.scoped("compile scene shader", |_| {
+                ctx.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some(label),
+                    source: wgpu::ShaderSource::Wgsl(scene_shader_source(clip).into()),
+                })
+            })
+        };
+        let plain = module(false, "speculum scene shader")?;
+        let clipped = if ctx.capabilities().clip_distances {
+            Some(module(true, "speculum scene shader with clip distances")?)
+        } else {
+            None
+        };
+        let layouts = ctx.scoped("create pipeline layout", |_| Layouts::new(ctx))?;
+        Ok(PipelineCache {
+            ctx: ctx.clone(),
+            layouts,
+            plain,
+            clipped,
+            sampled: [None, None],
+            pipelines: HashMap::new(),
+        })
+    }
+
+    /// The shared bind group layouts.
+    pub fn layouts(&self) -> &Layouts {
+        &self.layouts
+    }
+
+    /// Number of pipelines built so far.
+    pub fn len(&self) -> usize {
+        self.pipelines.len()
+    }
+
+    /// Whether no pipeline has been built yet.
+    pub fn is_empty(&self) -> bool {
+        self.pipelines.is_empty()
+    }
+
+    /// The pipeline for `key`, built on first use. Returns a handle (cheap to
+    /// clone; wgpu keeps pipelines alive while a pass uses them).
+    pub fn get(&mut self, key: &PipelineKey) -> Result<wgpu::RenderPipeline, GpuError> {
+        if let Some(p) = self.pipelines.get(key) {
+            return Ok(p.clone());
+        }
+        if self.per_sample(key) {
+            let clip = usize::from(key.state.clip_distance);
+            if self.sampled[clip].is_none() {
+                let module = self.ctx.scoped("compile sampled scene shader", |_| {
+                    self.ctx.create_shader_module(wgpu::ShaderModuleDescriptor {
+                        label: Some("speculum scene shader, ray cast per sample"),
+                        source: wgpu::ShaderSource::Wgsl(sampled_shader_source(clip == 1).into()),
+                    })
+                })?;
+                self.sampled[clip] = Some(module);
+            }
+        }
+        let pipeline = self.build(key)?;
+        self.pipelines.insert(*key, pipeline.clone());
+        Ok(pipeline)
+    }
+
+    /// Whether `key`'s fragment shader runs per sample: a ray cast into a
+    /// multisampled target on a device with sample-rate shading.
+    fn per_sample(&self, key: &PipelineKey) -> bool {
+        key.shader == ShaderKind::RayCast
+            && key.samples > 1
+            && self.ctx.capabilities().sample_shading
+    }
+
+    fn build(&self, key: &PipelineKey) -> Result<wgpu::RenderPipeline, GpuError> {
+        if key.samples != 1 && key.samples != 4 {
+            return Err(GpuError::UnsupportedMsaa {
+                samples: key.samples,
+            });
+        }
+        if key.samples == 4 && !self.ctx.capabilities().msaa4 {
+            return Err(GpuError::UnsupportedMsaa { samples: 4 });
+        }
+        let clip = (key.state.clip_distance && !matches!(key.shader, ShaderKind::DepthReset(_)))
+            || key.shader.needs_clip_distances();
+        let module = match (clip, &self.clipped) {
+            _ if self.per_sample(key) => {
+                self.sampled[usize::from(clip)]
+                    .as_ref()
+                    .ok_or_else(|| GpuError::InvalidInput {
+                        what: "pipeline".into(),
+                        reason: "the per-sample shader was not compiled".into(),
+                    })?
+            }
+            (false, _) => &self.plain,
+            (true, Some(m)) => m,
+            (true, None) => {
+                return Err(GpuError::InvalidInput {
+                    what: "pipeline clip_distance".into(),
+                    reason: "the device was created without Features::CLIP_DISTANCES".into(),
+                });
+            }
+        };
+        let (vs, fs) = match key.shader {
+            ShaderKind::Scene => ("vs_scene", "fs_scene"),
+            ShaderKind::Mirror => ("vs_scene", "fs_mirror"),
+            ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
+            ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
+            ShaderKind::Surface => ("vs_surface", "fs_surface"),
+            ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),
+            ShaderKind::WaterRefracted => ("vs_water_refracted", "fs_scene"),
+            ShaderKind::WaterMask => ("vs_surface", "fs_water_mask"),
+            ShaderKind::RayCast => ("vs_raycast", "fs_raycast"),
+        };
+        let layout = match key.shader {
+            ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
+            ShaderKind::Surface => &self.layouts.surface_pipeline,
+            ShaderKind::RayCast => self
+                .layouts
+                .world_pipeline
+                .as_ref()
+                .ok_or_else(|| no_storage_buffers(&self.ctx))?,
+            _ => &self.layouts.pipeline,
+        };
+        let far_constant;
+        let constants: &[(&str, f64)] = match key.shader {
+            ShaderKind::DepthReset(order) => {
+                far_constant = [("FAR_DEPTH", f64::from(order.far()))];
+                &far_constant
+            }
+            _ => &[],
+        };
+        let vertex_buffers: &[Option<wgpu::VertexBufferLayout<'_>>] = match key.shader {
+            ShaderKind::DepthReset(_) => &[],
+            _ => &[Some(Vertex::LAYOUT)],
+        };
+        let stencil_face = match key.state.stencil {
+            None => wgpu::StencilFaceState::IGNORE,
+            Some(s) => wgpu::StencilFaceState {
+                compare: s.compare,
+                fail_op: wgpu::StencilOperation::Keep,
+                depth_fail_op: wgpu::StencilOperation::Keep,
+                pass_op: s.pass_op,
+            },
+        };
+        let label = format!("speculum pipeline {key:?}");
+        self.ctx.scoped("create render pipeline", |_| {
+            self.ctx
+                .create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(&label),
+                    layout: Some(layout),
+                    vertex: wgpu::VertexState {
+                        module,
+                        entry_point: Some(vs),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants,
+                            ..Default::default()
+                        },
+                        buffers: vertex_buffers,
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        strip_index_format: None,
+                        front_face: if key.state.flip_winding {
+                            wgpu::FrontFace::Cw
+                        } else {
+                            wgpu::FrontFace::Ccw
+                        },
+                        cull_mode: match key.state.cull {
+                            CullMode::None => None,
+                            CullMode::Back => Some(wgpu::Face::Back),
+                        },
+                        unclipped_depth: false,
+                        polygon_mode: wgpu::PolygonMode::Fill,
+                        conservative: false,
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: self.ctx.capabilities().depth_stencil_format(),
+                        depth_write_enabled: Some(key.state.depth_write),
+                        depth_compare: Some(key.state.depth_compare),
+                        stencil: wgpu::StencilState {
+                            front: stencil_face,
+                            back: stencil_face,
+                            read_mask: 0xff,
+                            write_mask: 0xff,
+                        },
+                        bias: wgpu::DepthBiasState::default(),
+                    }),
+                    multisample: wgpu::MultisampleState {
+                        count: key.samples,
+                        mask: !0,
+                        alpha_to_coverage_enabled: false,
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module,
+                        entry_point: Some(fs),
+                        compilation_options: wgpu::PipelineCompilationOptions {
+                            constants,
+                            ..Default::default()
+                        },
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: key.format,
+                            blend: key.state.blend.state(),
+                            write_mask: if key.state.color_write {
+                                wgpu::ColorWrites::ALL
+                            } else {
+                                wgpu::ColorWrites::empty()
+                            },
+                        })],
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+        })
+    }
+}

@@ -1,0 +1,168 @@
+//! Plain data that says how frames are drawn: the technique, the clipping
+//! method, the per-frame options and how curved surfaces are drawn.
+//!
+//! ```text
+//! Technique       stencil | texture | background | clip-planes | stencil-first
+//! ClipMethod      oblique near plane | hardware clip distance
+//! RenderOptions   technique, size overrides, max_bounces, msaa, clip, cull, scissor, profile
+//! CurvedOptions   how sphere mirrors and water are drawn, given when a scene is prepared:
+//!                 the method, the refinement of virtual vertices (max_edge), mesh hierarchies
+//!                 for ray casting
+//! ```
+
+/// How mirrors are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Technique {
+    /// Recursive stencil masking (depth-count scheme), one render target.
+    #[default]
+    Stencil,
+    /// Each reflection rendered into its own texture and projected onto its
+    /// mirror, children first.
+    Texture,
+    /// The lecture's background-fill technique: only for one level of
+    /// non-overlapping mirrors.
+    Background,
+    /// No stencil: each reflection clipped by hardware clip distances to
+    /// its mirror's portal cone, passes composed deepest first. Needs
+    /// `Features::CLIP_DISTANCES`, windows of at most 7 edges and children
+    /// of one pass apart on screen (see module `clip_planes`).
+    ClipPlanes,
+    /// The stencil technique with every first-level mirror drawn into the
+    /// stencil (its own reference) before any reflected scene, the stencil
+    /// test on for each whole reflected scene.
+    StencilFirst,
+}
+
+impl Technique {
+    /// The name used in messages and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Technique::Stencil => "stencil",
+            Technique::Texture => "texture",
+            Technique::Background => "background",
+            Technique::ClipPlanes => "clip-planes",
+            Technique::StencilFirst => "stencil-first",
+        }
+    }
+}
+
+/// How reflected geometry is clipped at the mirror plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ClipMethod {
+    /// Lengyel's oblique near plane (the plan's projections): works everywhere.
+    #[default]
+    ObliqueNearPlane,
+    /// A hardware clip distance with the camera's projection; needs
+    /// `Features::CLIP_DISTANCES`.
+    ClipDistances,
+}
+
+/// How a frame is drawn: by [`crate::render_scene`] (which also takes the
+/// image size from here) and by [`crate::Renderer::draw`] (which draws at
+/// its target's size and refuses a `width` or `height` that differs).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct RenderOptions {
+    /// The technique.
+    pub technique: Technique,
+    /// Image width, overriding the scene's (the vertical fov is kept).
+    pub width: Option<u32>,
+    /// Image height, overriding the scene's.
+    pub height: Option<u32>,
+    /// Overrides the scene's `max_bounces`.
+    pub max_bounces: Option<u32>,
+    /// Samples per pixel: 1 or 4.
+    pub msaa: u32,
+    /// Clipping at the mirror plane.
+    pub clip: ClipMethod,
+    /// Cull each pass's objects to its portal frustum.
+    pub cull: bool,
+    /// Restrict each pass to its scissor rectangle.
+    pub scissor: bool,
+    /// Collect GPU timings (where the adapter has timestamp queries).
+    pub profile: bool,
+}
+
+impl Default for RenderOptions {
+    fn default() -> Self {
+        RenderOptions {
+            technique: Technique::Stencil,
+            width: None,
+            height: None,
+            max_bounces: None,
+            msaa: 1,
+            clip: ClipMethod::ObliqueNearPlane,
+            cull: true,
+            scissor: true,
+            profile: false,
+        }
+    }
+}
+
+/// How sphere mirrors and water surfaces are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum CurvedMethod {
+    /// [`CurvedMethod::VirtualVertex`] where it applies (see
+    /// [`crate::prepare::virtual_vertex`], "Scope"), [`CurvedMethod::RayCast`]
+    /// elsewhere.
+    #[default]
+    Auto,
+    /// The reflected (refracted) objects drawn with each
+    /// vertex at its virtual vertex. Only for the stencil technique, one
+    /// convex sphere mirror or water surface, no planar mirrors, and an
+    /// adapter with clip distances; other scenes are refused.
+    VirtualVertex,
+    /// [`crate::prepare::raycast`]: each pixel of the surface ray cast
+    /// exactly; every technique, any mix of surfaces, concave mirrors.
+    RayCast,
+}
+
+impl CurvedMethod {
+    /// The name used in messages and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            CurvedMethod::Auto => "auto",
+            CurvedMethod::VirtualVertex => "virtual-vertex",
+            CurvedMethod::RayCast => "ray-cast",
+        }
+    }
+}
+
+/// How sphere mirrors and water surfaces are drawn, and how finely
+/// geometry drawn through them by virtual vertices is tessellated.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CurvedOptions {
+    /// The longest edge of refined geometry, as a fraction of the surface's
+    /// size (a sphere mirror's radius, a water rectangle's larger half
+    /// side); positive and finite. Used by [`CurvedMethod::VirtualVertex`].
+    pub max_edge: f32,
+    /// The method.
+    pub method: CurvedMethod,
+    /// Ray casting walks each mesh through a bounding volume hierarchy
+    /// (default `true`); `false` tests every triangle of a mesh for every
+    /// ray, the same image more slowly (for comparison, as in the benches).
+    pub mesh_hierarchy: bool,
+}
+
+impl CurvedOptions {
+    /// The default method with refined edges of at most `max_edge`.
+    pub fn with_max_edge(max_edge: f32) -> CurvedOptions {
+        CurvedOptions {
+            max_edge,
+            ..CurvedOptions::default()
+        }
+    }
+}
+
+impl Default for CurvedOptions {
+    /// `max_edge` 0.25: four times finer than the coarsest setting (1.0)
+    /// at which every non-edge pixel of the test scenes was still within
+    /// 3/255 of the reference tracer (see `tests/curved.rs`); the method
+    /// [`CurvedMethod::Auto`], with mesh hierarchies.
+    fn default() -> Self {
+        CurvedOptions {
+            max_edge: 0.25,
+            method: CurvedMethod::Auto,
+            mesh_hierarchy: true,
+        }
+    }
+}

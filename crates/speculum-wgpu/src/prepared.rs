@@ -1,0 +1,207 @@
+//! A scene uploaded once for many frames: everything that depends on the
+//! scene alone, on the GPU ([`crate::Renderer::prepare`]).
+//!
+//! ```text
+//! drawables      objects, mirrors (weight, black, window), shading, background
+//! ray casting    covering meshes and the scene buffer, when the scene has sphere mirrors or
+//!                water and the device binds storage buffers in fragment shaders
+//! virtual vertex the objects refined for the one convex sphere mirror or water surface,
+//!                when the scene allows the method (CurvedOptions::method not RayCast)
+//! planner        the mirrors as the planner takes them
+//! per frame      spheres (and huge boxes) tessellated for the frame's nearest eye: the
+//!                meshes are uploaded again only when that tessellation changes
+//! ```
+
+use speculum::glam::Vec3;
+use speculum::plan;
+use speculum_scene::Scene;
+
+use crate::draw::gpu_scene::{DrawObject, GpuScene};
+use crate::draw::mesh::SphereTessellation;
+use crate::draw::pipeline::Layouts;
+use crate::error::GpuError;
+use crate::gpu::context::GpuContext;
+use crate::options::{CurvedMethod, CurvedOptions};
+use crate::prepare::drawables::{SceneDrawables, focal_px};
+use crate::prepare::layout::DrawableLayout;
+use crate::prepare::raycast::scene_buffer;
+use crate::prepare::virtual_vertex::{CurvedDraws, candidate, prepare as refine};
+
+/// A scene on the GPU, drawn by [`crate::Renderer::draw`] as often as
+/// wanted, from any camera.
+#[derive(Debug)]
+pub struct PreparedScene {
+    pub(crate) scene: Scene,
+    pub(crate) curved: CurvedOptions,
+    pub(crate) drawables: SceneDrawables,
+    pub(crate) virtual_vertex: Option<CurvedDraws>,
+    /// The virtual-vertex surface's mesh and the sphere tessellation it was
+    /// built for.
+    surface: Option<(DrawObject, Option<SphereTessellation>)>,
+    pub(crate) layout: DrawableLayout,
+    pub(crate) gpu: GpuScene,
+    pub(crate) mirrors: Vec<plan::Mirror>,
+    /// Why ray casting is not possible, for a scene with curved surfaces.
+    pub(crate) ray_cast_error: Option<GpuError>,
+    /// The `max_bounces` in the ray-cast scene buffer's header.
+    pub(crate) ray_cast_bounces: u32,
+    /// The eyes and height the meshes were last built for.
+    height: u32,
+}
+
+impl PreparedScene {
+    /// Uploads `scene` (see the module docs).
+    pub(crate) fn new(
+        ctx: &GpuContext,
+        layouts: &Layouts,
+        scene: &Scene,
+        curved: &CurvedOptions,
+    ) -> Result<PreparedScene, GpuError> {
+        let height = scene.camera.height;
+        let mut drawables = SceneDrawables::new(scene, &[], height)?;
+        let has_curved = !(scene.sphere_mirrors.is_empty() && scene.water.is_empty());
+        let mut ray_cast_error = None;
+        let mut slots = None;
+        if has_curved {
+            drawables = drawables.with_ray_cast_surfaces(scene)?;
+            let buffer = scene_buffer(scene, scene.max_bounces, curved.mesh_hierarchy)?;
+            match crate::draw::gpu_scene::check_ray_cast(
+                ctx,
+                core::mem::size_of_val(buffer.as_slice()) as u64,
+            ) {
+                Ok(()) => slots = Some(buffer),
+                Err(e) => ray_cast_error = Some(e),
+            }
+        }
+        let virtual_vertex = match (curved.method, candidate(ctx, scene)) {
+            (CurvedMethod::RayCast, _) | (_, None) => None,
+            (_, Some(surface)) => Some(refine(scene, surface, curved)?),
+        };
+        let focal = focal_px(scene, height);
+        let surface = virtual_vertex
+            .as_ref()
+            .map(|d| d.surface.mesh(scene.camera.eye, focal))
+            .transpose()?;
+        let layout = DrawableLayout {
+            objects: drawables.objects.len(),
+            ray_cast: drawables.ray_cast.len(),
+            refined: virtual_vertex.as_ref().map_or(0, |d| d.objects.len()),
+            mirrors: drawables.mirrors.len(),
+            curved_surface: surface.is_some(),
+        };
+        let (objects, mirrors) =
+            upload_lists(&drawables, virtual_vertex.as_ref(), surface.as_ref());
+        let surfaces: Vec<_> = drawables
+            .mirrors
+            .iter()
+            .map(|m| m.surface.clone())
+            .collect();
+        let mut gpu = GpuScene::upload_with_surfaces(ctx, layouts, &objects, &mirrors, &surfaces)?;
+        if let Some(slots) = &slots {
+            gpu.set_ray_cast_scene(ctx, layouts, slots)?;
+        }
+        Ok(PreparedScene {
+            scene: scene.clone(),
+            curved: *curved,
+            drawables,
+            virtual_vertex,
+            surface,
+            layout,
+            gpu,
+            mirrors: scene.plan_mirrors(),
+            ray_cast_error,
+            ray_cast_bounces: scene.max_bounces,
+            height,
+        })
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The options the scene was prepared with.
+    pub fn curved_options(&self) -> &CurvedOptions {
+        &self.curved
+    }
+
+    /// The uploaded drawables.
+    pub fn gpu_scene(&self) -> &GpuScene {
+        &self.gpu
+    }
+
+    /// Makes the meshes fit a frame seen from `eyes` (the plan's eyes; the
+    /// camera's first) on an image `height` pixels high with vertical field
+    /// of view `fov_y_deg`: uploads them again only when a sphere's
+    /// tessellation or a huge box's split changes. Returns whether it did.
+    pub(crate) fn fit_meshes(
+        &mut self,
+        eyes: &[Vec3],
+        camera_eye: Vec3,
+        fov_y_deg: f32,
+        height: u32,
+    ) -> Result<bool, GpuError> {
+        // The drawables follow the frame's camera: the scene keeps its own
+        // (the tessellation reads the field of view from it).
+        let mut scene = self.scene.clone();
+        scene.camera.fov_y_deg = fov_y_deg;
+        scene.camera.height = height;
+        let details = SceneDrawables::details(&scene, eyes, height);
+        let surface_detail = self
+            .virtual_vertex
+            .as_ref()
+            .map(|d| d.surface.mesh(camera_eye, focal_px(&scene, height)))
+            .transpose()?;
+        let surface_same = match (&surface_detail, &self.surface) {
+            (Some((_, a)), Some((_, b))) => a == b,
+            (None, None) => true,
+            _ => false,
+        };
+        if details == self.drawables.details && surface_same && height == self.height {
+            return Ok(false);
+        }
+        let mut drawables = SceneDrawables::new(&scene, eyes, height)?;
+        drawables.ray_cast = std::mem::take(&mut self.drawables.ray_cast);
+        drawables.ray_cast_bounds = std::mem::take(&mut self.drawables.ray_cast_bounds);
+        self.drawables = drawables;
+        self.surface = surface_detail;
+        self.height = height;
+        let (objects, mirrors) = upload_lists(
+            &self.drawables,
+            self.virtual_vertex.as_ref(),
+            self.surface.as_ref(),
+        );
+        self.gpu.replace_meshes(&objects, &mirrors)?;
+        Ok(true)
+    }
+}
+
+/// The object and mirror drawables in the order of [`DrawableLayout`].
+fn upload_lists(
+    drawables: &SceneDrawables,
+    virtual_vertex: Option<&CurvedDraws>,
+    surface: Option<&(DrawObject, Option<SphereTessellation>)>,
+) -> (Vec<DrawObject>, Vec<DrawObject>) {
+    let objects = drawables
+        .objects
+        .iter()
+        .chain(&drawables.ray_cast)
+        .chain(virtual_vertex.iter().flat_map(|d| d.objects.iter()))
+        .cloned()
+        .collect();
+    let mirrors = drawables
+        .mirrors
+        .iter()
+        .map(|m| m.object.clone())
+        .chain(drawables.mirrors.iter().map(|m| DrawObject {
+            mesh: m.object.mesh.clone(),
+            color: [0.0; 3],
+        }))
+        .chain(drawables.mirrors.iter().map(|m| DrawObject {
+            mesh: m.object.mesh.clone(),
+            color: drawables.background,
+        }))
+        .chain(surface.map(|(mesh, _)| mesh.clone()))
+        .collect();
+    (objects, mirrors)
+}

@@ -1,0 +1,99 @@
+//! What a technique draws from: one frame's plan, drawables and settings,
+//! and the questions every technique asks of them (a pass's rectangle, the
+//! objects it sees, the mirrors it draws black).
+//!
+//! ```text
+//! pass_rect(P)         P's scissor, or the whole image without scissoring
+//! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
+//! black_mirrors(P)     mirrors P draws opaque black: not its own mirror, not in its plane,
+//!                      without a child pass in P, not Outside P's frustum
+//! ```
+
+use speculum::plan::{Pass, Plan};
+use speculum::{Containment, ScissorRect};
+
+use crate::gpu::formats::DepthOrder;
+use crate::prepare::drawables::SceneDrawables;
+use crate::prepare::layout::DrawableLayout;
+
+/// Everything a technique needs to draw one frame.
+pub(crate) struct Frame<'a> {
+    pub(crate) plan: &'a Plan,
+    pub(crate) drawables: &'a SceneDrawables,
+    pub(crate) layout: DrawableLayout,
+    pub(crate) depth: DepthOrder,
+    pub(crate) clip_distances: bool,
+    /// Whether the prepared ray-cast surfaces are drawn (sphere mirrors and
+    /// water ray cast, not drawn by virtual vertices).
+    pub(crate) ray_cast: bool,
+    pub(crate) cull: bool,
+    pub(crate) scissor: bool,
+    pub(crate) width: u32,
+    pub(crate) height: u32,
+}
+
+impl Frame<'_> {
+    /// The whole image.
+    pub(crate) fn full_rect(&self) -> ScissorRect {
+        ScissorRect {
+            x: 0,
+            y: 0,
+            width: self.width,
+            height: self.height,
+        }
+    }
+
+    /// The pixel rectangle a pass draws in: its scissor, or the whole image.
+    pub(crate) fn pass_rect(&self, pass: &Pass) -> ScissorRect {
+        if self.scissor {
+            pass.scissor
+        } else {
+            self.full_rect()
+        }
+    }
+
+    /// The objects pass `pass` draws: all of them, or those not outside its
+    /// frustum when culling.
+    pub(crate) fn visible_objects<'f>(
+        &'f self,
+        pass: &'f Pass,
+    ) -> impl Iterator<Item = usize> + 'f {
+        self.drawables
+            .object_bounds
+            .iter()
+            .enumerate()
+            .filter(move |(_, b)| !self.cull || b.test(&pass.frustum) != Containment::Outside)
+            .map(|(k, _)| k)
+    }
+
+    /// The mirrors pass `pass` draws opaque black: not its own, not in its
+    /// plane, without a child pass, and (when culling) not outside its
+    /// frustum.
+    pub(crate) fn black_mirrors<'f>(&'f self, pass: &'f Pass) -> impl Iterator<Item = usize> + 'f {
+        let passes = self.plan.passes();
+        let d = self.drawables;
+        (0..d.mirrors.len()).filter(move |&m| {
+            if pass.mirror() == Some(m)
+                || pass.children.iter().any(|&c| passes[c].mirror() == Some(m))
+            {
+                return false;
+            }
+            if let Some(plane) = pass.clip_plane {
+                let mesh = &d.mirrors[m].object.mesh;
+                let scale = mesh.vertices().iter().fold(1.0f32, |s, v| {
+                    s.max(v.position.iter().fold(0.0f32, |a, c| a.max(c.abs())))
+                });
+                let coplanar = mesh.vertices().iter().all(|v| {
+                    plane
+                        .signed_distance(speculum::glam::Vec3::from_array(v.position))
+                        .abs()
+                        <= 1e-5 * scale
+                });
+                if coplanar {
+                    return false;
+                }
+            }
+            !self.cull || d.mirrors[m].bounds.test(&pass.frustum) != Containment::Outside
+        })
+    }
+}

@@ -1,0 +1,97 @@
+//! The stencil technique: the plan's tree drawn depth first into one target,
+//! each reflection masked to its mirror by the depth-count stencil scheme.
+//!
+//! ```text
+//! draw(pass P, level L = P.stencil_ref), scissor = P.scissor, stencil EQUAL L:
+//!   objects not Outside P.frustum           depth nearer + write, winding flipped by parity
+//!   mirrors without a child pass in P       opaque black, both sides (past max_bounces,
+//!                                           pruned, or seen from behind); a shiny one
+//!                                           shows (1 - mix) * S in front (its reflection
+//!                                           is black). P's own mirror and mirrors in its
+//!                                           plane are skipped (they lie on P's near plane)
+//!   for each child C (mirror m, level L+1), scissor = C.scissor:
+//!     mark     m, front faces, stencil EQUAL L -> INCR, depth nearer, no colour or depth write
+//!     open     full screen where stencil = L+1: far depth and the background colour
+//!     inside   draw(C)
+//!     close    far depth where stencil = L+1; m again where stencil = L+1 -> DECR,
+//!              depth nearer-or-equal + write, colour dst * reflectance; a shiny
+//!              mirror: dst * (mix * reflectance) + (1 - mix) * S (blend constant
+//!              mix * reflectance, the Surface shader's output added)
+//! ```
+//!
+//! A pixel of the mirror therefore ends as `reflectance * (what C drew)`
+//! (`mix * reflectance * (what C drew) + (1 - mix) * S` when shiny), and the
+//! mirror's own depth is back for what P draws later. The mirror drawables
+//! are uploaded twice: `layout.mirror(m)` in the weight of its reflection
+//! (front) and black (back), `layout.black(m)` black on both sides. `S` is the shiny surface
+//! shaded like an object with the mirror's normal: its colour, or its
+//! texture sampled bilinearly as the tracer does (see `scene.wgsl`).
+
+use crate::draw::recorder::Recorder;
+use crate::draw::state::{DrawState, StencilMode};
+use crate::error::GpuError;
+use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
+use crate::technique::frame::Frame;
+
+/// Records the whole plan (pass 0 and, recursively, its children).
+pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
+    draw_pass(frame, rec, 0, 0)
+}
+
+/// Draws pass `id` and its subtree with stencil levels `stencil_ref + offset`.
+pub(crate) fn draw_pass(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    id: usize,
+    offset: u32,
+) -> Result<(), GpuError> {
+    let passes = frame.plan.passes();
+    let pass = &passes[id];
+    let level = pass.stencil_ref + offset;
+    rec.use_pass(id)?;
+    if !rec.set_scissor(frame.pass_rect(pass)) {
+        return Ok(());
+    }
+    rec.set_stencil_reference(level);
+    let opaque = opaque_state(frame, pass);
+    draw_opaque(frame, rec, pass, &opaque)?;
+    for &c in &pass.children {
+        let child = &passes[c];
+        let Some(m) = child.mirror() else {
+            continue;
+        };
+        let rect = frame.pass_rect(child);
+        if !rec.set_scissor(rect) {
+            continue;
+        }
+        rec.set_stencil_reference(level);
+        rec.draw_mirror(
+            frame.layout.mirror(m),
+            &DrawState {
+                depth_write: false,
+                stencil: Some(StencilMode::EQUAL_INCREMENT),
+                color_write: false,
+                ..opaque
+            },
+        )?;
+        rec.set_stencil_reference(child.stencil_ref + offset);
+        rec.use_pass(c)?;
+        rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
+        draw_pass(frame, rec, c, offset)?;
+        rec.use_pass(id)?;
+        rec.set_scissor(rect);
+        rec.set_stencil_reference(child.stencil_ref + offset);
+        rec.reset_depth(frame.depth, Some(StencilMode::EQUAL))?;
+        draw_closing_mirror(
+            frame,
+            rec,
+            m,
+            &DrawState {
+                depth_compare: frame.depth.nearer_or_equal(),
+                stencil: Some(StencilMode::EQUAL_DECREMENT),
+                ..opaque
+            },
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,122 @@
+//! The stencil-first variant of the stencil technique: pass 0 drawn first,
+//! then every first-level mirror marked in the stencil with its own
+//! reference, then each first-level reflection with the stencil test on for
+//! the whole reflected scene.
+//!
+//! ```text
+//! pass 0, no stencil test:  objects, black mirrors
+//! mark:   each first-level mirror m_k: stencil REPLACE base_k, depth nearer + write,
+//!         no colour (nearer mirrors win where they overlap)
+//! each first-level pass C_k, stencil test on for the whole pass, scissor C_k.scissor:
+//!   open    full screen where stencil = base_k: far depth, background
+//!   inside  draw(C_k) with the depth-count scheme offset by base_k - 1
+//!   close   m_k where stencil = base_k, depth always: colour dst * reflectance
+//!           (dst * mix * reflectance + (1 - mix) * S when shiny)
+//! ```
+
+use crate::draw::recorder::Recorder;
+use crate::draw::state::{DrawState, StencilMode};
+use crate::error::GpuError;
+use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
+use crate::technique::frame::Frame;
+use crate::technique::stencil::draw_pass;
+
+/// The stencil-first variant's reference bases: first-level pass `k` (in
+/// pass 0's child order) and its subtree use the values
+/// `base_k ..= base_k + max_depth - 1`, `base_k = 1 + k * max_depth`, so
+/// every first-level mirror has its own reference and the depth count
+/// below it never reaches another's. `Err` when 8 bits do not hold them.
+pub(crate) fn first_bases(frame: &Frame<'_>) -> Result<Vec<u32>, GpuError> {
+    let plan = frame.plan;
+    let first = &plan.passes()[0].children;
+    let depth = plan.max_depth().max(1) as u64;
+    let needed = first.len() as u64 * depth;
+    if needed > 255 {
+        return Err(GpuError::TechniqueNotApplicable {
+            technique: "stencil-first",
+            reason: format!(
+                "{} first-level mirrors with passes {} reflections deep need {} stencil values \
+                 (one range of {} per first-level mirror) and the stencil has 255; use the \
+                 stencil technique or fewer bounces",
+                first.len(),
+                depth,
+                needed,
+                depth
+            ),
+        });
+    }
+    Ok((0..first.len() as u32)
+        .map(|k| 1 + k * depth as u32)
+        .collect())
+}
+
+/// Records the stencil-first variant (after [`first_bases`] passed):
+///
+/// ```text
+/// pass 0, no stencil test:  objects, black mirrors
+/// mark:   each first-level mirror m_k: stencil REPLACE base_k, depth nearer + write,
+///         no colour (nearer mirrors win where they overlap)
+/// each first-level pass C_k, stencil test on for the whole pass, scissor C_k.scissor:
+///   open    full screen where stencil = base_k: far depth, background
+///   inside  draw(C_k) with the depth-count scheme offset by base_k - 1
+///   close   m_k where stencil = base_k, depth always: colour dst * reflectance
+///           (dst * mix * reflectance + (1 - mix) * S when shiny)
+/// ```
+pub(crate) fn record_first(
+    frame: &Frame<'_>,
+    rec: &mut Recorder<'_>,
+    bases: &[u32],
+) -> Result<(), GpuError> {
+    let passes = frame.plan.passes();
+    let camera = &passes[0];
+    rec.use_pass(0)?;
+    rec.clear_scissor();
+    let free = DrawState {
+        stencil: None,
+        ..opaque_state(frame, camera)
+    };
+    draw_opaque(frame, rec, camera, &free)?;
+    for (&c, &base) in camera.children.iter().zip(bases) {
+        let Some(m) = passes[c].mirror() else {
+            continue;
+        };
+        rec.set_stencil_reference(base);
+        rec.draw_mirror(
+            frame.layout.mirror(m),
+            &DrawState {
+                stencil: Some(StencilMode::REPLACE),
+                color_write: false,
+                ..free
+            },
+        )?;
+    }
+    for (&c, &base) in camera.children.iter().zip(bases) {
+        let child = &passes[c];
+        let Some(m) = child.mirror() else {
+            continue;
+        };
+        let rect = frame.pass_rect(child);
+        if !rec.set_scissor(rect) {
+            continue;
+        }
+        rec.set_stencil_reference(base);
+        rec.use_pass(c)?;
+        rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
+        draw_pass(frame, rec, c, base - child.stencil_ref)?;
+        rec.use_pass(0)?;
+        rec.set_scissor(rect);
+        rec.set_stencil_reference(base);
+        draw_closing_mirror(
+            frame,
+            rec,
+            m,
+            &DrawState {
+                depth_compare: wgpu::CompareFunction::Always,
+                depth_write: false,
+                stencil: Some(StencilMode::EQUAL),
+                ..free
+            },
+        )?;
+    }
+    Ok(())
+}

@@ -1,0 +1,353 @@
+//! The projected-texture technique: each pass rendered into a texture that
+//! holds its scissor rectangle (in the texture's top-left corner: the
+//! textures are kept between frames in a [`TexturePool`] and grow, never
+//! shrink), children first (post-order), then the parent draws each child's
+//! mirror sampling the child's texture with the core's
+//! [`speculum::projective_texture_matrix_rect`].
+//!
+//! ```text
+//! render(P):
+//!   for each child C: render(C)                  its texture, C.scissor-sized
+//!   target P.scissor-sized, cleared to the background, far depth
+//!   projection: crop(P.scissor) * P's projection  (the rectangle fills the target)
+//!   objects not Outside P.frustum, mirrors without a child black (as in `stencil`;
+//!   (1 - mix) * S in front for a shiny one)
+//!   each child's mirror m, one draw with two textures (multitexture):
+//!     colour = weight * texel(T_C * x) + (1 - mix) * S(x),
+//!     weight = reflectance (mix * reflectance for a shiny mirror, else the surface term is 0),
+//!     T_C = projective_texture_matrix_rect(C.projection * C.view, viewport, C.scissor)
+//! ```
+//!
+//! On mirror `m` a point and its reflection project to the same pixel (the
+//! reflection fixes the mirror plane), so `T_C x` is the point's screen
+//! position inside `C.scissor`: the texel whose centre is the fragment's
+//! pixel centre.
+//!
+//! The crop: with the rectangle `(x, y, w, h)` of a `W x H` viewport, a
+//! pixel `px = (ndc_x + 1) W / 2` is the texel `px - x`, whose NDC in the
+//! `w`-wide target is `2 (px - x) / w - 1 = (W / w) ndc_x + (W - 2x) / w - 1`.
+//! With y down in pixels (`py = (1 - ndc_y) H / 2`) the same steps give
+//! `ndc_y' = (H / h) ndc_y + 1 - (H - 2y) / h`. In clip space (times `w_clip`)
+//! that is the core's [`speculum::crop_to_rect`].
+
+use speculum::glam::{Mat4, UVec2};
+use speculum::{ScissorRect, TextureOrigin, crop_to_rect, projective_texture_matrix_rect};
+
+use crate::draw::blocks::PassUniforms;
+use crate::draw::gpu_scene::GpuScene;
+use crate::draw::pipeline::PipelineCache;
+use crate::draw::recorder::{PassInputs, PassTarget, Recorder};
+use crate::draw::state::DrawState;
+use crate::error::GpuError;
+use crate::gpu::context::GpuContext;
+use crate::gpu::formats::COLOR_FORMAT;
+use crate::gpu::profiler::GpuProfiler;
+use crate::gpu::target::RenderTarget;
+use crate::gpu::uniform_array::UniformArray;
+use crate::technique::draws::{draw_opaque, opaque_state};
+use crate::technique::frame::Frame;
+
+/// `rect` clamped to the viewport, or `None` when nothing is left.
+fn clamped(rect: ScissorRect, width: u32, height: u32) -> Option<ScissorRect> {
+    let x0 = rect.x.min(width);
+    let y0 = rect.y.min(height);
+    let x1 = rect.x.saturating_add(rect.width).min(width);
+    let y1 = rect.y.saturating_add(rect.height).min(height);
+    (x1 > x0 && y1 > y0).then_some(ScissorRect {
+        x: x0,
+        y: y0,
+        width: x1 - x0,
+        height: y1 - y0,
+    })
+}
+
+/// The group-2 uniforms of [`crate::ShaderKind::TexturedMirror`], as
+/// `TextureUniforms` in `scene.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+struct TextureUniforms {
+    matrix: [f32; 16],
+    size: [u32; 4],
+}
+
+/// The texture of one plan pass, kept between frames.
+#[derive(Debug)]
+struct Slot {
+    target: RenderTarget,
+    uniforms: wgpu::Buffer,
+    /// Group 2 bind groups of this texture, by (scene, mirror).
+    bindings: Vec<(u64, usize, wgpu::BindGroup)>,
+}
+
+/// The technique's textures, one per plan pass (by pass id), reused by the
+/// frames that follow: a texture is made anew only when a pass's rectangle
+/// outgrows it or the sample count changes.
+#[derive(Debug, Default)]
+pub struct TexturePool {
+    slots: Vec<Option<Slot>>,
+}
+
+impl TexturePool {
+    /// The slot of pass `id`, at least `width` x `height` with `samples`.
+    fn slot(
+        &mut self,
+        ctx: &GpuContext,
+        id: usize,
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> Result<&mut Slot, GpuError> {
+        if self.slots.len() <= id {
+            self.slots.resize_with(id + 1, || None);
+        }
+        let fits = self.slots[id].as_ref().is_some_and(|s| {
+            s.target.width() >= width
+                && s.target.height() >= height
+                && s.target.samples() == samples
+        });
+        if !fits {
+            let (w, h) = self.slots[id].as_ref().map_or((width, height), |s| {
+                (s.target.width().max(width), s.target.height().max(height))
+            });
+            let target = RenderTarget::new(ctx, w, h, samples)?;
+            let uniforms = ctx.scoped("create texture uniforms", |_| {
+                ctx.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("speculum reflection texture uniforms"),
+                    size: core::mem::size_of::<TextureUniforms>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                })
+            })?;
+            self.slots[id] = Some(Slot {
+                target,
+                uniforms,
+                bindings: Vec::new(),
+            });
+        }
+        self.slots[id]
+            .as_mut()
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: "texture pool".into(),
+                reason: format!("no slot {id}"),
+            })
+    }
+}
+
+/// What the technique records with.
+pub(crate) struct TextureRecording<'a> {
+    pub(crate) ctx: &'a GpuContext,
+    pub(crate) encoder: &'a mut wgpu::CommandEncoder,
+    pub(crate) pipelines: &'a mut PipelineCache,
+    pub(crate) scene: &'a GpuScene,
+    /// [`blocks`] of the frame, one per plan pass.
+    pub(crate) uniforms: &'a UniformArray,
+    pub(crate) bind_group: &'a wgpu::BindGroup,
+    pub(crate) samples: u32,
+    pub(crate) profiler: Option<&'a mut GpuProfiler>,
+}
+
+/// The technique's pass blocks: each pass's projection followed by the
+/// crop of its rectangle, so that the rectangle fills the texture's
+/// viewport.
+pub(crate) fn blocks(frame: &Frame<'_>, passes: &[PassUniforms]) -> Vec<PassUniforms> {
+    let viewport = UVec2::new(frame.width, frame.height);
+    frame
+        .plan
+        .passes()
+        .iter()
+        .zip(passes)
+        .map(|(pass, block)| {
+            let rect = if pass.parent.is_none() {
+                Some(frame.full_rect())
+            } else {
+                clamped(frame.pass_rect(pass), frame.width, frame.height)
+            };
+            let mut block = *block;
+            if let Some(rect) = rect {
+                let projection = Mat4::from_cols_array_2d(&block.projection);
+                block.projection = (crop_to_rect(viewport, rect) * projection).to_cols_array_2d();
+            }
+            block
+        })
+        .collect()
+}
+
+/// Records the plan: every reflection into its texture, pass 0 into
+/// `target` (the whole image).
+pub(crate) fn record(
+    frame: &Frame<'_>,
+    rec: &mut TextureRecording<'_>,
+    pool: &mut TexturePool,
+    target: PassTarget<'_>,
+) -> Result<(), GpuError> {
+    let children = render_children(frame, rec, pool, 0)?;
+    draw_pass(frame, rec, 0, target, "texture pass 0", &children)
+}
+
+/// Renders the children of pass `id` into their textures; returns the
+/// mirror and group-2 bind group of each one drawn.
+fn render_children(
+    frame: &Frame<'_>,
+    rec: &mut TextureRecording<'_>,
+    pool: &mut TexturePool,
+    id: usize,
+) -> Result<Vec<(usize, wgpu::BindGroup)>, GpuError> {
+    let passes = frame.plan.passes();
+    let viewport = UVec2::new(frame.width, frame.height);
+    let mut out = Vec::with_capacity(passes[id].children.len());
+    for &c in &passes[id].children {
+        let child = &passes[c];
+        let Some(m) = child.mirror() else {
+            continue;
+        };
+        let Some(rect) = clamped(frame.pass_rect(child), frame.width, frame.height) else {
+            continue;
+        };
+        let grandchildren = render_children(frame, rec, pool, c)?;
+        let slot = pool.slot(rec.ctx, c, rect.width, rect.height, rec.samples)?;
+        let pass_target = PassTarget {
+            color: slot
+                .target
+                .color_attachment(wgpu::LoadOp::Clear(background(frame))),
+            depth_stencil: slot.target.depth_stencil_attachment(
+                wgpu::LoadOp::Clear(frame.depth.far()),
+                wgpu::LoadOp::Clear(0),
+            ),
+            format: COLOR_FORMAT,
+            samples: rec.samples,
+            size: (rect.width, rect.height),
+        };
+        let label = format!("texture pass {c}");
+        draw_pass(frame, rec, c, pass_target, &label, &grandchildren)?;
+        let matrix = projective_texture_matrix_rect(
+            child.projection * child.view,
+            viewport,
+            rect,
+            TextureOrigin::TopLeft,
+        )
+        .ok_or_else(|| GpuError::InvalidInput {
+            what: format!("pass {c} texture matrix"),
+            reason: "empty rectangle".into(),
+        })?;
+        if !matrix.is_finite() {
+            return Err(GpuError::InvalidInput {
+                what: format!("pass {c} texture matrix"),
+                reason: "non-finite entry".into(),
+            });
+        }
+        let uniforms = TextureUniforms {
+            matrix: matrix.to_cols_array(),
+            size: [rect.width, rect.height, 0, 0],
+        };
+        rec.ctx
+            .queue()
+            .write_buffer(&slot.uniforms, 0, bytemuck::bytes_of(&uniforms));
+        out.push((m, binding(rec, slot, m)?));
+    }
+    Ok(out)
+}
+
+/// The group-2 bind group of [`crate::ShaderKind::TexturedMirror`] for
+/// mirror `m` showing `slot`'s texture: made on first use.
+fn binding(
+    rec: &TextureRecording<'_>,
+    slot: &mut Slot,
+    m: usize,
+) -> Result<wgpu::BindGroup, GpuError> {
+    let scene_id = rec.scene.id();
+    if let Some((_, _, group)) = slot
+        .bindings
+        .iter()
+        .find(|(s, mirror, _)| *s == scene_id && *mirror == m)
+    {
+        return Ok(group.clone());
+    }
+    let surface = rec
+        .scene
+        .surface_views
+        .get(m)
+        .ok_or_else(|| GpuError::InvalidInput {
+            what: format!("mirror {m}"),
+            reason: format!("the scene has {} mirrors", rec.scene.mirror_count()),
+        })?;
+    let layouts = rec.pipelines.layouts();
+    let group = rec.ctx.scoped("create reflection texture binding", |_| {
+        rec.ctx.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("speculum reflection texture bind group"),
+            layout: &layouts.texture,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(slot.target.resolved_view()),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: slot.uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(surface),
+                },
+            ],
+        })
+    })?;
+    // A scene dropped since keeps its bind groups only until the slot is
+    // remade; the most recent scenes stay.
+    if slot.bindings.len() >= 64 {
+        slot.bindings.remove(0);
+    }
+    slot.bindings.push((scene_id, m, group.clone()));
+    Ok(group)
+}
+
+fn background(frame: &Frame<'_>) -> wgpu::Color {
+    let [r, g, b] = frame.drawables.background;
+    wgpu::Color {
+        r: f64::from(r),
+        g: f64::from(g),
+        b: f64::from(b),
+        a: 1.0,
+    }
+}
+
+/// Draws pass `id` into `target`: its objects and black mirrors, and each
+/// child's mirror showing the child's texture.
+fn draw_pass(
+    frame: &Frame<'_>,
+    rec: &mut TextureRecording<'_>,
+    id: usize,
+    target: PassTarget<'_>,
+    label: &str,
+    children: &[(usize, wgpu::BindGroup)],
+) -> Result<(), GpuError> {
+    let pass = &frame.plan.passes()[id];
+    let timestamps = rec
+        .profiler
+        .as_mut()
+        .and_then(|p| p.timestamp_writes(label));
+    let mut recorder = Recorder::begin(
+        rec.encoder,
+        target,
+        PassInputs {
+            pipelines: rec.pipelines,
+            scene: rec.scene,
+            pass_uniforms: rec.uniforms,
+            pass_bind_group: rec.bind_group,
+        },
+        timestamps,
+    );
+    let result = (|| {
+        recorder.use_pass(id)?;
+        let opaque = DrawState {
+            stencil: None,
+            ..opaque_state(frame, pass)
+        };
+        draw_opaque(frame, &mut recorder, pass, &opaque)?;
+        for (m, binding) in children {
+            recorder.draw_textured_mirror(frame.layout.mirror(*m), &opaque, binding)?;
+        }
+        Ok(())
+    })();
+    recorder.end();
+    result
+}
