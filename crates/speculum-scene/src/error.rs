@@ -9,9 +9,14 @@
 //! scenes/x.json: mirrors[1].half_size: must be positive, got [0, 2]
 //! scenes/x.json: line 4, column 17: expected `,` or `}`
 //! scenes/x.json: camera.eye[1]: line 3, column 20: number out of range
+//! scenes/x.json: objects[0].path: /dev/zero: it is a character device, not a regular file (only regular files are read)
+//! scenes/x.json: mirrors[0].surface.texture: scenes/bomb.png: the texture is 30000 texels wide, more than the limit of 8192
 //! ```
 
 use core::fmt;
+use std::path::{Path, PathBuf};
+
+use crate::limits::{Exceeded, FileError};
 
 /// A scene that could not be read, parsed or validated.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,6 +65,17 @@ pub enum SceneErrorKind {
         /// What is wrong, e.g. `must be positive, got [0, 2]`.
         message: String,
     },
+    /// A file was refused before it was read or decoded: over one of the
+    /// [`Limits`](crate::limits::Limits).
+    Limit {
+        /// Path of the field that names the file (`objects[2].path`), empty
+        /// for the scene file itself.
+        path: String,
+        /// The file refused; `None` for the scene file itself.
+        file: Option<PathBuf>,
+        /// Which limit, its value and what was found.
+        exceeded: Exceeded,
+    },
 }
 
 impl SceneError {
@@ -77,12 +93,33 @@ impl SceneError {
         }
     }
 
+    /// A file named by the field at `path` was refused by
+    /// [`Limits::open`](crate::limits::Limits::open) or a decoded limit.
+    pub(crate) fn refused(source: &str, path: &str, file: &Path, error: FileError) -> Self {
+        let kind = match error {
+            FileError::Exceeded(exceeded) => SceneErrorKind::Limit {
+                path: path.to_owned(),
+                file: Some(file.to_path_buf()),
+                exceeded,
+            },
+            other => SceneErrorKind::Invalid {
+                path: path.to_owned(),
+                message: format!("{}: {other}", file.display()),
+            },
+        };
+        SceneError {
+            source: source.to_owned(),
+            kind,
+        }
+    }
+
     /// The field path the error is about, if it has one (empty for the document itself).
     pub fn path(&self) -> Option<&str> {
         match &self.kind {
             SceneErrorKind::Syntax { path, .. }
             | SceneErrorKind::Structure { path, .. }
-            | SceneErrorKind::Invalid { path, .. } => Some(path),
+            | SceneErrorKind::Invalid { path, .. }
+            | SceneErrorKind::Limit { path, .. } => Some(path),
             SceneErrorKind::Io { .. } => None,
         }
     }
@@ -158,6 +195,19 @@ impl fmt::Display for SceneError {
                     write!(f, "{path}: ")?;
                 }
                 write!(f, "{message}")
+            }
+            SceneErrorKind::Limit {
+                path,
+                file,
+                exceeded,
+            } => {
+                if !path.is_empty() {
+                    write!(f, "{path}: ")?;
+                }
+                if let Some(file) = file {
+                    write!(f, "{}: ", file.display())?;
+                }
+                write!(f, "{exceeded}")
             }
         }
     }

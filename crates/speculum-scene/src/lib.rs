@@ -15,6 +15,10 @@
 //!   and meshes as world-space triangles;
 //! - [`SceneError`]: names the file, the field path (`mirrors[1].half_size`)
 //!   and for JSON syntax the line and column;
+//! - [`limits`]: [`Limits`] on every file a scene names (only regular
+//!   files, sizes, texture dimensions, triangle counts, decoded bytes),
+//!   checked before the bytes are read or decoded, and the one opener
+//!   ([`Limits::open`]) that every loader uses;
 //! - [`trace`]: the reference ray tracer ([`Tracer`]), single rays with their
 //!   mirror paths, and multi-threaded rendering with optional supersampling;
 //! - [`Image`]: linear RGB `f32` pixels, 8-bit conversion
@@ -62,6 +66,7 @@ mod convert;
 pub mod error;
 pub mod format;
 pub mod image;
+pub mod limits;
 mod mesh;
 pub mod scene;
 pub mod surface;
@@ -79,7 +84,8 @@ pub use scene::{
     Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
     Triangle, Water,
 };
-pub use surface::{Surface, SurfaceBase, Texture};
+pub use limits::Limits;
+pub use surface::{Surface, SurfaceBase, Texture, TextureError};
 pub use trace::{
     Bounce, MAX_SAMPLES, Ray, RayEnd, RayStop, RenderOptions, SECONDARY_RAY_EPSILON, SurfaceId,
     Traced, Tracer,

@@ -9,10 +9,11 @@
 //! Scale factors are positive, so the transform keeps the winding and the
 //! flat normal of the world-space triangle is its outward normal.
 
-use std::io::BufReader;
+use std::io::{BufReader, Read};
 use std::path::Path;
 
 use crate::glam::{Mat3, Vec3};
+use crate::limits::{Budget, Exceeded, FileError, FileKind, LimitedFile};
 use crate::scene::{Mesh, Triangle};
 
 /// A validated model-to-world transform.
@@ -33,11 +34,37 @@ impl Transform {
     }
 }
 
-/// Loads an OBJ file; the error is a message for the `path` field.
-pub(crate) fn load_obj(file: &Path, transform: &Transform) -> Result<Mesh, String> {
-    let f = std::fs::File::open(file)
-        .map_err(|e| format!("cannot open mesh file {}: {e}", file.display()))?;
-    let mut reader = BufReader::new(f);
+/// Why a mesh file was not loaded; the caller adds the field path.
+#[derive(Debug)]
+pub(crate) enum MeshError {
+    /// Refused by [`Limits::open`](crate::limits::Limits::open): not a
+    /// regular file, or over a limit (also found while reading).
+    File(FileError),
+    /// Unreadable or not a usable OBJ: the message names the file.
+    Invalid(String),
+}
+
+/// Loads an OBJ file within the limits of `budget`, and counts it there.
+///
+/// Triangles are counted as the bytes pass (see [`TriangleCounter`]), so
+/// that a file over a triangle limit stops being read at the first
+/// triangle past it; the count of the parsed file is checked again.
+pub(crate) fn load_obj(
+    file: &Path,
+    transform: &Transform,
+    budget: &mut Budget,
+) -> Result<Mesh, MeshError> {
+    let f = budget
+        .limits
+        .open(file, FileKind::Mesh)
+        .map_err(|e| match e {
+            FileError::Io { message } => MeshError::Invalid(format!(
+                "cannot open mesh file {}: {message}",
+                file.display()
+            )),
+            refused => MeshError::File(refused),
+        })?;
+    let mut reader = BufReader::new(TriangleCounter::new(f, budget));
     // Separate position, normal and texture indices (single_index: false, the
     // default): only positions are used.
     let options = tobj::LoadOptions {
@@ -47,13 +74,38 @@ pub(crate) fn load_obj(file: &Path, transform: &Transform) -> Result<Mesh, Strin
         ..tobj::LoadOptions::default()
     };
     // Materials are not part of the scene format: never open .mtl files.
-    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| {
+    let parsed = tobj::load_obj_buf(&mut reader, &options, |_| {
         Err(tobj::LoadError::OpenFileFailed)
-    })
-    .map_err(|e| format!("cannot parse mesh file {} as OBJ: {e}", file.display()))?;
+    });
+    let counter = reader.get_ref();
+    if let Some(exceeded) = counter.exceeded {
+        return Err(MeshError::File(FileError::Exceeded(exceeded)));
+    }
+    if counter.inner.overrun() {
+        return Err(MeshError::File(counter.inner.overrun_error()));
+    }
+    let (models, _materials) = parsed.map_err(|e| {
+        MeshError::Invalid(format!(
+            "cannot parse mesh file {} as OBJ: {e}",
+            file.display()
+        ))
+    })?;
+    let read: u64 = models
+        .iter()
+        .map(|m| (m.mesh.indices.len() / 3) as u64)
+        .sum();
+    budget
+        .check_mesh(read, true)
+        .map_err(|e| MeshError::File(FileError::Exceeded(e)))?;
+    let mesh = build_mesh(file, transform, &models).map_err(MeshError::Invalid)?;
+    budget.add_mesh(read);
+    Ok(mesh)
+}
 
+/// World-space triangles of the parsed models; the error is a message.
+fn build_mesh(file: &Path, transform: &Transform, models: &[tobj::Model]) -> Result<Mesh, String> {
     let mut triangles = Vec::new();
-    for model in &models {
+    for model in models {
         let positions = &model.mesh.positions;
         let vertex = |i: u32| -> Option<Vec3> {
             let i = i as usize;
@@ -115,4 +167,129 @@ pub(crate) fn load_obj(file: &Path, transform: &Transform) -> Result<Mesh, Strin
         bounds_min,
         bounds_max,
     })
+}
+
+/// Counts the triangles of an OBJ's face lines as their bytes are read, the
+/// way `tobj` triangulates them: a line whose first word is `f` with `n`
+/// vertices gives `n - 2` triangles (none for fewer than 3). At the first
+/// triangle past the budget, reading fails and `exceeded` says why.
+///
+/// Words are split at ASCII white space, so the count is never more than
+/// the parser's (which also splits at Unicode white space); the parsed
+/// count is checked again after parsing.
+struct TriangleCounter<'b> {
+    inner: LimitedFile,
+    budget: &'b Budget,
+    state: Line,
+    triangles: u64,
+    exceeded: Option<Exceeded>,
+}
+
+/// Where the counter is in the current line.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Line {
+    /// Before the first word.
+    Start,
+    /// In the first word; `true` while it is exactly `f` so far.
+    First(bool),
+    /// In a face line: in a word or not, and the vertices seen.
+    Face { in_word: bool, vertices: u64 },
+    /// In any other line.
+    Other,
+}
+
+impl<'b> TriangleCounter<'b> {
+    fn new(inner: LimitedFile, budget: &'b Budget) -> Self {
+        TriangleCounter {
+            inner,
+            budget,
+            state: Line::Start,
+            triangles: 0,
+            exceeded: None,
+        }
+    }
+
+    /// Advances over `bytes`; `Err` at the first triangle over the budget.
+    fn count(&mut self, bytes: &[u8]) -> Result<(), Exceeded> {
+        for &b in bytes {
+            let space = matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c);
+            self.state = match (self.state, b) {
+                (_, b'\n') => Line::Start,
+                (Line::Start, _) if space => Line::Start,
+                (Line::Start, _) => Line::First(b == b'f'),
+                (Line::First(true), _) if space => Line::Face {
+                    in_word: false,
+                    vertices: 0,
+                },
+                (Line::First(_), _) if space => Line::Other,
+                (Line::First(_), _) => Line::First(false),
+                (Line::Face { vertices, .. }, _) if space => Line::Face {
+                    in_word: false,
+                    vertices,
+                },
+                (Line::Face { in_word: true, vertices }, _) => Line::Face {
+                    in_word: true,
+                    vertices,
+                },
+                (Line::Face { in_word: false, vertices }, _) => {
+                    if vertices >= 2 {
+                        self.triangles += 1;
+                        self.budget.check_mesh(self.triangles, false)?;
+                    }
+                    Line::Face {
+                        in_word: true,
+                        vertices: vertices + 1,
+                    }
+                }
+                (Line::Other, _) => Line::Other,
+            };
+        }
+        Ok(())
+    }
+}
+
+impl Read for TriangleCounter<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        if let Some(e) = self.exceeded {
+            return Err(std::io::Error::other(e));
+        }
+        let n = self.inner.read(buf)?;
+        if let Err(e) = self.count(&buf[..n]) {
+            self.exceeded = Some(e);
+            return Err(std::io::Error::other(e));
+        }
+        Ok(n)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::limits::Limits;
+
+    /// The triangles the counter finds in `text`, fed in chunks of `chunk` bytes.
+    fn counted(text: &str, chunk: usize) -> u64 {
+        let budget = Budget::new(&Limits::DEFAULT);
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("m.obj");
+        std::fs::write(&path, text).unwrap();
+        let file = Limits::DEFAULT.open(&path, FileKind::Mesh).unwrap();
+        let mut c = TriangleCounter::new(file, &budget);
+        for part in text.as_bytes().chunks(chunk) {
+            c.count(part).unwrap();
+        }
+        c.triangles
+    }
+
+    #[test]
+    fn the_counter_counts_faces_as_tobj_triangulates_them() {
+        // By hand: a triangle (1), a quad (2), a pentagon with v/vt/vn words
+        // and tabs (3), a line and a point (0), "fo" and "vf" lines (0), a
+        // face whose "f" follows spaces (1), an "f" alone (0).
+        let text = "v 0 0 0\nf 1 2 3\nf 1 2 3 4\r\nf\t1/1/1 2/2/2  3/3/3 4/4/4 5/5/5\n\
+                    l 1 2\np 1\nfo 1 2 3\nvf 1 2 3\n   f 1 2 3\nf\n";
+        for chunk in [1, 2, 3, 7, text.len()] {
+            assert_eq!(counted(text, chunk), 7, "chunks of {chunk}");
+        }
+    }
 }

@@ -24,6 +24,7 @@ use std::path::{Path, PathBuf};
 use crate::error::{SceneError, SceneErrorKind};
 use crate::format::SceneDesc;
 use crate::glam::Vec3;
+use crate::limits::{FileError, FileKind, Limits};
 
 /// A validated scene, ready to render.
 ///
@@ -406,17 +407,53 @@ impl Scene {
         SceneDesc::from_json_str(text, source)?.resolve(source, base_dir)
     }
 
-    /// Reads, parses and validates a scene file. Mesh paths are relative to the file's folder.
+    /// Reads, parses and validates a scene file. Mesh paths are relative to
+    /// the file's folder. The scene file and every file it names are read
+    /// within [`Limits::DEFAULT`].
     pub fn load(path: impl AsRef<Path>) -> Result<Scene, SceneError> {
+        Scene::load_with_limits(path, &Limits::DEFAULT)
+    }
+
+    /// [`load`](Self::load) within `limits`: the scene file must be a regular
+    /// file of at most [`Limits::scene_file_bytes`], and the meshes and
+    /// textures it names are held to the rest of `limits`.
+    ///
+    /// ```
+    /// # use speculum_scene::{Scene, SceneErrorKind, limits::{Limit, Limits}};
+    /// let dir = tempfile::tempdir().unwrap();
+    /// let path = dir.path().join("s.json");
+    /// std::fs::write(&path, "{}").unwrap();
+    /// let tiny = Limits { scene_file_bytes: 1, ..Limits::DEFAULT };
+    /// let err = Scene::load_with_limits(&path, &tiny).unwrap_err();
+    /// assert!(matches!(err.kind,
+    ///     SceneErrorKind::Limit { exceeded, .. } if exceeded.limit == Limit::FileBytes(speculum_scene::limits::FileKind::Scene)));
+    /// ```
+    pub fn load_with_limits(path: impl AsRef<Path>, limits: &Limits) -> Result<Scene, SceneError> {
         let path = path.as_ref();
         let source = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| SceneError {
+        let error = |kind| SceneError {
             source: source.clone(),
-            kind: SceneErrorKind::Io {
+            kind,
+        };
+        let bytes = limits.read(path, FileKind::Scene).map_err(|e| match e {
+            FileError::Io { message } => error(SceneErrorKind::Io { message }),
+            FileError::NotRegular { .. } => error(SceneErrorKind::Invalid {
+                path: String::new(),
                 message: e.to_string(),
-            },
+            }),
+            FileError::Exceeded(exceeded) => error(SceneErrorKind::Limit {
+                path: String::new(),
+                file: None,
+                exceeded,
+            }),
         })?;
-        Scene::from_json_str(&text, &source)
+        let text = String::from_utf8(bytes).map_err(|e| {
+            error(SceneErrorKind::Io {
+                message: format!("the file is not UTF-8 text: {e}"),
+            })
+        })?;
+        let base = path.parent().unwrap_or(Path::new(""));
+        SceneDesc::from_json_str(&text, &source)?.resolve_with_limits(&source, base, limits)
     }
 }
 

@@ -26,6 +26,50 @@ use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use crate::glam::{DVec3, Vec3, Vec4};
+use crate::limits::{Budget, FileError, FileKind, Limits};
+
+/// Why [`Texture::load`] refused a file.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TextureError {
+    /// Not a regular file, or over a limit ([`Limits`]).
+    File {
+        /// The file.
+        file: PathBuf,
+        /// Why it was refused.
+        error: FileError,
+    },
+    /// Unreadable, or not an 8-bit RGB or RGBA PNG: the message names the file.
+    Invalid(String),
+}
+
+impl core::fmt::Display for TextureError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        match self {
+            TextureError::File { file, error } => write!(f, "{}: {error}", file.display()),
+            TextureError::Invalid(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for TextureError {}
+
+/// A decoding error, or the limit it came from when the file grew past
+/// its size limit while it was decoded.
+fn overrun_or(
+    path: &Path,
+    e: &png::DecodingError,
+    other: impl Fn(String) -> TextureError,
+) -> TextureError {
+    if let png::DecodingError::IoError(io) = e
+        && let Some(error) = io.get_ref().and_then(|r| r.downcast_ref::<FileError>())
+    {
+        return TextureError::File {
+            file: path.to_path_buf(),
+            error: error.clone(),
+        };
+    }
+    other(e.to_string())
+}
 
 /// A decoded texture: 8-bit RGB texels, row 0 at the top.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,20 +85,39 @@ pub struct Texture {
 }
 
 impl Texture {
-    /// Loads an 8-bit RGB or RGBA PNG; the message says what is wrong.
-    pub fn load(path: &Path) -> Result<Texture, String> {
-        let file = std::fs::File::open(path)
-            .map_err(|e| format!("cannot read the texture {}: {e}", path.display()))?;
-        let bad = |e: String| format!("{} is not a usable PNG: {e}", path.display());
-        let decoder = png::Decoder::new(std::io::BufReader::new(file));
-        let mut reader = decoder.read_info().map_err(|e| bad(e.to_string()))?;
-        let size = reader
-            .output_buffer_size()
-            .ok_or_else(|| bad("too large".into()))?;
-        let mut buf = vec![0u8; size];
-        let info = reader
-            .next_frame(&mut buf)
-            .map_err(|e| bad(e.to_string()))?;
+    /// Loads an 8-bit RGB or RGBA PNG within `limits`.
+    ///
+    /// The file is opened with [`Limits::open`]; its width and height are
+    /// checked against [`Limits::texture_size`] and its decoded size against
+    /// [`Limits::decoded_bytes`] from the PNG header, before any pixel is
+    /// decoded, so a small file that declares a huge image is refused at
+    /// once. Decoding takes `width * height * channels` bytes besides the
+    /// texture's own `width * height * 3`.
+    pub fn load(path: &Path, limits: &Limits) -> Result<Texture, TextureError> {
+        Texture::load_within(path, &mut Budget::new(limits))
+    }
+
+    /// [`load`](Self::load) against what a scene has decoded so far.
+    pub(crate) fn load_within(path: &Path, budget: &mut Budget) -> Result<Texture, TextureError> {
+        let file = budget
+            .limits
+            .open(path, FileKind::Texture)
+            .map_err(|e| match e {
+                FileError::Io { message } => TextureError::Invalid(format!(
+                    "cannot read the texture {}: {message}",
+                    path.display()
+                )),
+                error => TextureError::File {
+                    file: path.to_path_buf(),
+                    error,
+                },
+            })?;
+        let bad = |e: String| TextureError::Invalid(format!("{} is not a usable PNG: {e}", path.display()));
+        let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+            .read_info()
+            .map_err(|e| overrun_or(path, &e, bad))?;
+        let info = reader.info();
+        let (w, h) = (info.width, info.height);
         if info.bit_depth != png::BitDepth::Eight {
             return Err(bad(format!(
                 "{:?}-bit samples; textures must be 8-bit RGB or RGBA",
@@ -70,15 +133,28 @@ impl Texture {
                 )));
             }
         };
-        let (w, h) = (info.width, info.height);
-        let rgb = buf[..info.line_size * h as usize]
-            .chunks_exact(info.line_size)
+        budget
+            .check_texture(w, h)
+            .map_err(|e| TextureError::File {
+                file: path.to_path_buf(),
+                error: FileError::Exceeded(e),
+            })?;
+        let size = reader
+            .output_buffer_size()
+            .ok_or_else(|| bad("too large".into()))?;
+        let mut buf = vec![0u8; size];
+        let frame = reader
+            .next_frame(&mut buf)
+            .map_err(|e| overrun_or(path, &e, bad))?;
+        let rgb = buf[..frame.line_size * h as usize]
+            .chunks_exact(frame.line_size)
             .flat_map(|row| {
                 row[..w as usize * channels]
                     .chunks_exact(channels)
                     .map(|c| [c[0], c[1], c[2]])
             })
             .collect();
+        budget.add_texture(w, h);
         Ok(Texture {
             file: path.to_path_buf(),
             width: w,

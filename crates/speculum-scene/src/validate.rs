@@ -14,6 +14,8 @@
 //! - objects: the fields of their kind and no others; sizes, radii and
 //!   scales positive; mesh files that exist and parse; `color` required
 //!   for box, sphere and mesh;
+//! - every file the scene names: a regular file within the
+//!   [`Limits`](crate::limits::Limits), checked before it is read or decoded;
 //! - sphere mirrors: `radius` positive, `reflectance` in `[0, 1]`;
 //! - water: the rectangle rules of mirrors (normal non-zero, `up` not
 //!   parallel to it, `half_size` positive), `ior` finite and positive,
@@ -31,6 +33,7 @@
 //! "Parallel" means the sine of the angle between the two vectors is at most
 //! [`PARALLEL_TOLERANCE`].
 
+use std::cell::RefCell;
 use std::path::Path;
 use std::sync::Arc;
 
@@ -40,9 +43,10 @@ use crate::format::{
     SurfaceDesc,
 };
 use crate::glam::{Vec2, Vec3};
-use crate::mesh::{Transform, load_obj};
+use crate::limits::{Budget, Limits};
+use crate::mesh::{MeshError, Transform, load_obj};
 use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape, SphereMirror, Water};
-use crate::surface::{Surface, SurfaceBase, Texture};
+use crate::surface::{Surface, SurfaceBase, Texture, TextureError};
 
 /// The largest image width or height a scene may ask for (the largest 2D
 /// texture every wgpu adapter supports with default limits).
@@ -59,6 +63,8 @@ type R<T> = Result<T, SceneError>;
 
 struct Ctx<'a> {
     source: &'a str,
+    /// What the meshes and textures loaded so far cost against the limits.
+    budget: RefCell<Budget>,
 }
 
 impl Ctx<'_> {
@@ -137,8 +143,23 @@ fn sin_angle(a: Vec3, b: Vec3) -> f32 {
 impl SceneDesc {
     /// Validates the description and resolves its geometry. Mesh paths are
     /// resolved relative to `base_dir`; `source` names the scene in errors.
+    /// The files it names are read within [`Limits::DEFAULT`].
     pub fn resolve(&self, source: &str, base_dir: &Path) -> Result<Scene, SceneError> {
-        let cx = Ctx { source };
+        self.resolve_with_limits(source, base_dir, &Limits::DEFAULT)
+    }
+
+    /// [`resolve`](Self::resolve), reading the files the scene names
+    /// (meshes, textures) within `limits`.
+    pub fn resolve_with_limits(
+        &self,
+        source: &str,
+        base_dir: &Path,
+        limits: &Limits,
+    ) -> Result<Scene, SceneError> {
+        let cx = Ctx {
+            source,
+            budget: RefCell::new(Budget::new(limits)),
+        };
         let camera = resolve_camera(&cx, &self.camera)?;
         let background = cx.color("background", self.background)?;
         if self.max_bounces > MAX_BOUNCES {
@@ -388,8 +409,13 @@ fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Re
             let file = o.path.as_deref().ok_or_else(|| missing("path"))?;
             let transform = resolve_transform(cx, path, o)?;
             let resolved = base_dir.join(file);
-            let mesh = load_obj(&resolved, &transform)
-                .map_err(|m| SceneError::invalid(cx.source, format!("{path}.path"), m))?;
+            let field = format!("{path}.path");
+            let mesh = load_obj(&resolved, &transform, &mut cx.budget.borrow_mut()).map_err(
+                |e| match e {
+                    MeshError::File(e) => SceneError::refused(cx.source, &field, &resolved, e),
+                    MeshError::Invalid(m) => SceneError::invalid(cx.source, &field, m),
+                },
+            )?;
             (color, Shape::Mesh(mesh))
         }
         ObjectKind::SphereMirror => {
@@ -557,8 +583,14 @@ fn resolve_surface(
         }
         (Some(c), None) => SurfaceBase::Color(cx.color(&format!("{spath}.color"), *c)?),
         (None, Some(file)) => {
-            let texture = Texture::load(&base_dir.join(file))
-                .map_err(|m| SceneError::invalid(cx.source, format!("{spath}.texture"), m))?;
+            let field = format!("{spath}.texture");
+            let texture = Texture::load_within(&base_dir.join(file), &mut cx.budget.borrow_mut())
+                .map_err(|e| match e {
+                    TextureError::File { file, error } => {
+                        SceneError::refused(cx.source, &field, &file, error)
+                    }
+                    TextureError::Invalid(m) => SceneError::invalid(cx.source, &field, m),
+                })?;
             SurfaceBase::Texture(Arc::new(texture))
         }
     };
