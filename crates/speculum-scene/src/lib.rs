@@ -80,11 +80,11 @@ pub use format::{
     SurfaceDesc, TransformDesc,
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
+pub use limits::Limits;
 pub use scene::{
     Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
     Triangle, Water,
 };
-pub use limits::Limits;
 pub use surface::{Surface, SurfaceBase, Texture, TextureError};
 pub use trace::{
     Bounce, MAX_SAMPLES, Ray, RayEnd, RayStop, RenderOptions, SECONDARY_RAY_EPSILON, SurfaceId,

@@ -295,7 +295,10 @@ impl fmt::Display for FileError {
         match self {
             FileError::Io { message } => f.write_str(message),
             FileError::NotRegular { what } => {
-                write!(f, "it is {what}, not a regular file (only regular files are read)")
+                write!(
+                    f,
+                    "it is {what}, not a regular file (only regular files are read)"
+                )
             }
             FileError::Exceeded(e) => write!(f, "{e}"),
         }

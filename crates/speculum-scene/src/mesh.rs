@@ -210,8 +210,20 @@ impl<'b> TriangleCounter<'b> {
     }
 
     /// Advances over `bytes`; `Err` at the first triangle over the budget.
-    fn count(&mut self, bytes: &[u8]) -> Result<(), Exceeded> {
-        for &b in bytes {
+    fn count(&mut self, mut bytes: &[u8]) -> Result<(), Exceeded> {
+        while let Some((&b, rest)) = bytes.split_first() {
+            if self.state == Line::Other {
+                // Most bytes are in vertex lines: skip to the line's end.
+                match bytes.iter().position(|&c| c == b'\n') {
+                    Some(end) => {
+                        bytes = &bytes[end + 1..];
+                        self.state = Line::Start;
+                        continue;
+                    }
+                    None => return Ok(()),
+                }
+            }
+            bytes = rest;
             let space = matches!(b, b' ' | b'\t' | b'\r' | 0x0b | 0x0c);
             self.state = match (self.state, b) {
                 (_, b'\n') => Line::Start,
@@ -227,11 +239,23 @@ impl<'b> TriangleCounter<'b> {
                     in_word: false,
                     vertices,
                 },
-                (Line::Face { in_word: true, vertices }, _) => Line::Face {
+                (
+                    Line::Face {
+                        in_word: true,
+                        vertices,
+                    },
+                    _,
+                ) => Line::Face {
                     in_word: true,
                     vertices,
                 },
-                (Line::Face { in_word: false, vertices }, _) => {
+                (
+                    Line::Face {
+                        in_word: false,
+                        vertices,
+                    },
+                    _,
+                ) => {
                     if vertices >= 2 {
                         self.triangles += 1;
                         self.budget.check_mesh(self.triangles, false)?;
@@ -266,6 +290,71 @@ impl Read for TriangleCounter<'_> {
 mod tests {
     use super::*;
     use crate::limits::Limits;
+    use proptest::prelude::*;
+
+    /// What `tobj`, configured as `load_obj` configures it, triangulates `text` into.
+    fn tobj_triangles(text: &str) -> Option<u64> {
+        let options = tobj::LoadOptions {
+            triangulate: true,
+            ignore_points: true,
+            ignore_lines: true,
+            ..tobj::LoadOptions::default()
+        };
+        let (models, _) = tobj::load_obj_buf(&mut text.as_bytes(), &options, |_| {
+            Err(tobj::LoadError::OpenFileFailed)
+        })
+        .ok()?;
+        Some(
+            models
+                .iter()
+                .map(|m| (m.mesh.indices.len() / 3) as u64)
+                .sum(),
+        )
+    }
+
+    fn line() -> impl Strategy<Value = String> {
+        let word = prop::sample::select(vec!["1", "2", "3", "-1", "2/2", "3//1", "1/3/2"]);
+        let gap = prop::sample::select(vec![" ", "\t", "  ", " \t"]);
+        let face = (
+            prop::sample::select(vec!["", " ", "\t"]),
+            prop::collection::vec((gap, word), 0..9),
+            prop::sample::select(vec!["", "\r", " "]),
+        )
+            .prop_map(|(lead, words, end)| {
+                let body: String = words.iter().map(|(g, w)| format!("{g}{w}")).collect();
+                format!("{lead}f{body}{end}")
+            });
+        let other = prop::sample::select(vec![
+            "v 0.5 1 2",
+            "vn 0 0 1",
+            "vt 0 1",
+            "# f 1 2 3",
+            "",
+            "l 1 2",
+            "p 1",
+            "o thing",
+            "g group",
+            "fo 1 2 3",
+            "s off",
+            "vf 1 2 3",
+        ])
+        .prop_map(str::to_owned);
+        prop_oneof![face, other]
+    }
+
+    proptest! {
+        /// The streaming count agrees with the parser's wherever the parser
+        /// accepts the file, however the bytes are split.
+        #[test]
+        fn the_counter_agrees_with_tobj(lines in prop::collection::vec(line(), 0..30), chunk in 1usize..40) {
+            let text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\nvn 0 1 0\nvn 1 0 0\n".to_owned()
+                + &lines.join("\n") + "\n";
+            // (About half the cases parse; tobj rejects the others.)
+            if let Some(want) = tobj_triangles(&text) {
+                prop_assert_eq!(counted(&text, chunk), want, "{}", text);
+            }
+        }
+    }
 
     /// The triangles the counter finds in `text`, fed in chunks of `chunk` bytes.
     fn counted(text: &str, chunk: usize) -> u64 {

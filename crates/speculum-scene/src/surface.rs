@@ -112,7 +112,9 @@ impl Texture {
                     error,
                 },
             })?;
-        let bad = |e: String| TextureError::Invalid(format!("{} is not a usable PNG: {e}", path.display()));
+        let bad = |e: String| {
+            TextureError::Invalid(format!("{} is not a usable PNG: {e}", path.display()))
+        };
         let mut reader = png::Decoder::new(std::io::BufReader::new(file))
             .read_info()
             .map_err(|e| overrun_or(path, &e, bad))?;
@@ -133,12 +135,10 @@ impl Texture {
                 )));
             }
         };
-        budget
-            .check_texture(w, h)
-            .map_err(|e| TextureError::File {
-                file: path.to_path_buf(),
-                error: FileError::Exceeded(e),
-            })?;
+        budget.check_texture(w, h).map_err(|e| TextureError::File {
+            file: path.to_path_buf(),
+            error: FileError::Exceeded(e),
+        })?;
         let size = reader
             .output_buffer_size()
             .ok_or_else(|| bad("too large".into()))?;

@@ -586,11 +586,11 @@ fn resolve_surface(
             let field = format!("{spath}.texture");
             let texture = Texture::load_within(&base_dir.join(file), &mut cx.budget.borrow_mut())
                 .map_err(|e| match e {
-                    TextureError::File { file, error } => {
-                        SceneError::refused(cx.source, &field, &file, error)
-                    }
-                    TextureError::Invalid(m) => SceneError::invalid(cx.source, &field, m),
-                })?;
+                TextureError::File { file, error } => {
+                    SceneError::refused(cx.source, &field, &file, error)
+                }
+                TextureError::Invalid(m) => SceneError::invalid(cx.source, &field, m),
+            })?;
             SurfaceBase::Texture(Arc::new(texture))
         }
     };

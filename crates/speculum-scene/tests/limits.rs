@@ -114,7 +114,11 @@ fn lying_png(width: u32, height: u32) -> Vec<u8> {
     chunk(&mut out, b"IHDR", &ihdr);
     // zlib header 78 01, one final stored block of length 0 (01 0000 ffff),
     // Adler-32 of nothing (1).
-    chunk(&mut out, b"IDAT", &[0x78, 0x01, 0x01, 0, 0, 0xff, 0xff, 0, 0, 0, 1]);
+    chunk(
+        &mut out,
+        b"IDAT",
+        &[0x78, 0x01, 0x01, 0, 0, 0xff, 0xff, 0, 0, 0, 1],
+    );
     chunk(&mut out, b"IEND", &[]);
     out
 }
@@ -126,10 +130,7 @@ fn grey_png(path: &Path, width: u32, height: u32) {
     enc.set_color(png::ColorType::Rgb);
     enc.set_depth(png::BitDepth::Eight);
     let data = vec![128u8; (width * height * 3) as usize];
-    enc.write_header()
-        .unwrap()
-        .write_image_data(&data)
-        .unwrap();
+    enc.write_header().unwrap().write_image_data(&data).unwrap();
 }
 
 #[test]
@@ -194,7 +195,9 @@ fn fifos_are_refused_without_blocking() {
     assert_eq!(err.path(), Some("mirrors[0].surface.texture"));
     assert!(err.to_string().contains("pipe: it is a FIFO"), "{err}");
     // The opener itself, which a glTF loader or a viewer will use.
-    let err = within(5, move || Limits::DEFAULT.open(&fifo, FileKind::Mesh).unwrap_err());
+    let err = within(5, move || {
+        Limits::DEFAULT.open(&fifo, FileKind::Mesh).unwrap_err()
+    });
     assert_eq!(err, FileError::NotRegular { what: "a FIFO" });
 }
 
@@ -230,7 +233,11 @@ fn a_png_that_declares_30000_pixels_a_side_is_refused_from_its_header() {
     let path = scene(dir.path(), "", &textured_mirror("bomb.png"));
     let start = std::time::Instant::now();
     let err = Scene::load(&path).unwrap_err();
-    assert!(start.elapsed() < Duration::from_secs(2), "{:?}", start.elapsed());
+    assert!(
+        start.elapsed() < Duration::from_secs(2),
+        "{:?}",
+        start.elapsed()
+    );
     let (field, exceeded) = limit_of(&err);
     assert_eq!(field, "mirrors[0].surface.texture");
     assert_eq!(
@@ -242,9 +249,8 @@ fn a_png_that_declares_30000_pixels_a_side_is_refused_from_its_header() {
         }
     );
     assert!(
-        err.to_string().ends_with(
-            "bomb.png: the texture is 30000 texels wide, more than the limit of 8192"
-        ),
+        err.to_string()
+            .ends_with("bomb.png: the texture is 30000 texels wide, more than the limit of 8192"),
         "{err}"
     );
     // The height is checked too.
@@ -283,13 +289,20 @@ fn textures_at_the_size_and_decoded_limits_load_and_one_texel_more_is_refused() 
         }
     );
     // Decoded bytes: 4 x 3 texels x 3 bytes = 36; two such mirrors 72.
-    let two = format!("{},{}", textured_mirror("4x3.png"), textured_mirror("4x3.png"));
+    let two = format!(
+        "{},{}",
+        textured_mirror("4x3.png"),
+        textured_mirror("4x3.png")
+    );
     let path = scene(dir.path(), "", &two);
     let at = Limits {
         decoded_bytes: 72,
         ..Limits::DEFAULT
     };
-    assert_eq!(Scene::load_with_limits(&path, &at).unwrap().mirrors.len(), 2);
+    assert_eq!(
+        Scene::load_with_limits(&path, &at).unwrap().mirrors.len(),
+        2
+    );
     let under = Limits {
         decoded_bytes: 71,
         ..Limits::DEFAULT
@@ -380,7 +393,10 @@ fn the_scene_triangle_and_decoded_limits_count_every_mesh() {
     let two = |a: &str, b: &str| format!("{},{}", mesh_object(a), mesh_object(b));
     let path = scene(dir.path(), &two("five.obj", "five.obj"), "");
     assert_eq!(
-        Scene::load_with_limits(&path, &limits).unwrap().objects.len(),
+        Scene::load_with_limits(&path, &limits)
+            .unwrap()
+            .objects
+            .len(),
         2
     );
     // 5 + 6 = 11: the second mesh is refused, counted while it is read.
@@ -519,7 +535,10 @@ fn a_file_that_grows_after_it_is_opened_is_read_to_its_limit_plus_one() {
             found: Found::AtLeast(11)
         })
     );
-    assert!(err.to_string().contains("grew to at least 11 bytes"), "{err}");
+    assert!(
+        err.to_string().contains("grew to at least 11 bytes"),
+        "{err}"
+    );
     // And the whole-file reader says the same.
     assert_eq!(
         limits.read(&path, FileKind::Mesh).unwrap_err(),
