@@ -115,7 +115,7 @@ pub use magnify::magnified_reflected_view;
 pub use oblique::{
     ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane,
 };
-pub use plane::Plane;
+pub use plane::{COPLANAR_TOLERANCE, Plane};
 pub use polygon::{
     CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError,
     convex_polygon_plane,

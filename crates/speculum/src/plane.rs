@@ -5,11 +5,16 @@
 //! signed distance:  s(x) = dot(normal, x) + d   (> 0 on the front side, where normal points)
 //! as a Vec4:        p = (normal, d),  s(x) = dot(p, (x, 1))
 //! transform by M:   p' = M^-T p       (planes are covectors; points go x' = M x)
+//! contains points:  |s(v)| <= COPLANAR_TOLERANCE * max(1, max_i max|v_i coordinate|)  for every v_i
 //! ```
 
 use glam::{Mat4, Vec3, Vec4};
 
 use crate::math::sqrt;
+
+/// Tolerance of [`Plane::contains_points`]: absolute for coordinates up to
+/// 1, relative to the largest coordinate beyond (about 84 f32 ulps of it).
+pub const COPLANAR_TOLERANCE: f32 = 1e-5;
 
 /// An oriented plane `dot(normal, x) + d = 0` with a unit `normal`.
 ///
@@ -150,6 +155,42 @@ impl Plane {
     #[inline]
     pub fn signed_distance(&self, p: Vec3) -> f32 {
         self.normal.dot(p) + self.d
+    }
+
+    /// Whether every point lies in the plane, to within
+    /// [`COPLANAR_TOLERANCE`] times the points' scale (their largest
+    /// absolute coordinate, at least 1):
+    ///
+    /// ```text
+    /// scale = max(1, max_i max(|x_i|, |y_i|, |z_i|))
+    /// in    |dot(normal, v_i) + d| <= COPLANAR_TOLERANCE * scale   for every i
+    /// ```
+    ///
+    /// A renderer uses it to tell a mirror lying in another's plane (a pane
+    /// of the same wall), which a pass clipped at that plane must not draw.
+    /// `false` for an empty slice (no polygon) and for non-finite points.
+    ///
+    /// ```
+    /// use speculum::{Plane, glam::Vec3};
+    /// let wall = Plane::from_point_normal(Vec3::new(0.0, 0.0, -3.0), Vec3::Z).unwrap();
+    /// // A pane of the wall z = -3, and one 1 mm in front of it: the scale is
+    /// // 3, so the tolerance is 3e-5, and 1e-3 is well outside it.
+    /// let pane = [Vec3::new(1.0, 0.0, -3.0), Vec3::new(2.0, 0.0, -3.0), Vec3::new(2.0, 1.0, -3.0)];
+    /// assert!(wall.contains_points(&pane));
+    /// let front = pane.map(|v| v + Vec3::new(0.0, 0.0, 1e-3));
+    /// assert!(!wall.contains_points(&front));
+    /// ```
+    pub fn contains_points(&self, points: &[Vec3]) -> bool {
+        if points.is_empty() || !points.iter().all(|v| v.is_finite()) {
+            return false;
+        }
+        let scale = points
+            .iter()
+            .fold(1.0f32, |s, v| s.max(v.abs().max_element()));
+        let limit = COPLANAR_TOLERANCE * scale;
+        points
+            .iter()
+            .all(|v| self.signed_distance(*v).abs() <= limit)
     }
 
     /// The plane as a `Vec4` `(normal, d)`, so that `s(x) = dot(p, (x, 1))`.

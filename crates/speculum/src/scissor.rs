@@ -8,6 +8,16 @@
 //! rect   x = floor(min px), y = floor(min py), right = ceil(max px), bottom = ceil(max py), clamped
 //! ```
 //!
+//! A [`ScissorRect`] covers the half-open pixel ranges
+//!
+//! ```text
+//! columns  x <= px < x + width        rows  y <= py < y + height      (u64 sums: no overflow)
+//! empty    width == 0 or height == 0: covers no pixel
+//! intersection  [max(x_a, x_b), min(x_a + w_a, x_b + w_b)) per axis, None when empty
+//! overlaps      the intersection is not empty (they share a pixel)
+//! clamped(W, H) the intersection with ScissorRect::full((W, H)) = [0, W) x [0, H)
+//! ```
+//!
 //! Clipping before the divide is what makes a polygon that crosses the
 //! eye plane (a floor running under the camera) come out right: dividing
 //! its vertices behind the eye by their negative `w` would fling them to
@@ -27,16 +37,21 @@ const W_MIN: f32 = 1e-6;
 /// one more for the planner's parent plane).
 pub const MAX_CLIPPED_VERTICES: usize = MAX_POLYGON_VERTICES + 7;
 
-/// A pixel rectangle, top-left origin, `x` right and `y` down.
+/// A pixel rectangle, top-left origin, `x` right and `y` down: the columns
+/// `x..x + width` and the rows `y..y + height` (see the module docs).
+///
+/// The rectangles [`scissor_rect`] and [`rect_of_points`] return, and the
+/// planner's, are never empty; one built by hand (or `Default`) may be,
+/// and then covers no pixel.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct ScissorRect {
     /// Left column.
     pub x: u32,
     /// Top row.
     pub y: u32,
-    /// Width in pixels (at least 1).
+    /// Width in pixels (at least 1 unless the rectangle is empty).
     pub width: u32,
-    /// Height in pixels (at least 1).
+    /// Height in pixels (at least 1 unless the rectangle is empty).
     pub height: u32,
 }
 
@@ -54,6 +69,87 @@ impl ScissorRect {
     /// Number of pixels covered.
     pub fn area(&self) -> u64 {
         self.width as u64 * self.height as u64
+    }
+
+    /// Whether it covers no pixel (a zero width or height).
+    pub fn is_empty(&self) -> bool {
+        self.width == 0 || self.height == 0
+    }
+
+    /// The pixels both rectangles cover; `None` when they share none (or
+    /// either is empty).
+    ///
+    /// ```text
+    /// x0 = max(a.x, b.x), x1 = min(a.x + a.width, b.x + b.width)   (the same for y)
+    /// Some(x0, y0, x1 - x0, y1 - y0) when x1 > x0 and y1 > y0, else None
+    /// ```
+    ///
+    /// ```
+    /// use speculum::ScissorRect;
+    /// // Columns 2..6 and 4..10 share 4..6; rows 0..3 and 1..9 share 1..3.
+    /// let a = ScissorRect { x: 2, y: 0, width: 4, height: 3 };
+    /// let b = ScissorRect { x: 4, y: 1, width: 6, height: 8 };
+    /// assert_eq!(a.intersection(&b), Some(ScissorRect { x: 4, y: 1, width: 2, height: 2 }));
+    /// // Columns 2..6 and 6..8 touch but share no pixel.
+    /// let c = ScissorRect { x: 6, y: 0, width: 2, height: 3 };
+    /// assert_eq!(a.intersection(&c), None);
+    /// ```
+    pub fn intersection(&self, other: &ScissorRect) -> Option<ScissorRect> {
+        // In u64: `x + width` of two u32 cannot overflow there, and every
+        // end is at least its start, so the result's sides fit in u32.
+        let span = |start: u32, len: u32, other_start: u32, other_len: u32| {
+            let lo = start.max(other_start);
+            let hi = (u64::from(start) + u64::from(len))
+                .min(u64::from(other_start) + u64::from(other_len));
+            (hi > u64::from(lo)).then(|| (lo, (hi - u64::from(lo)) as u32))
+        };
+        let (x, width) = span(self.x, self.width, other.x, other.width)?;
+        let (y, height) = span(self.y, self.height, other.y, other.height)?;
+        Some(ScissorRect {
+            x,
+            y,
+            width,
+            height,
+        })
+    }
+
+    /// Whether the rectangles share at least one pixel: their
+    /// [`intersection`](Self::intersection) is not empty. Rectangles that
+    /// only touch along an edge do not overlap; an empty one overlaps nothing.
+    ///
+    /// ```
+    /// use speculum::ScissorRect;
+    /// let left = ScissorRect { x: 0, y: 0, width: 10, height: 10 };
+    /// // Columns 9..19 share column 9 with 0..10.
+    /// assert!(left.overlaps(&ScissorRect { x: 9, y: 5, width: 10, height: 10 }));
+    /// // Columns 10..20 start where 0..10 ends.
+    /// assert!(!left.overlaps(&ScissorRect { x: 10, y: 0, width: 10, height: 10 }));
+    /// ```
+    pub fn overlaps(&self, other: &ScissorRect) -> bool {
+        self.intersection(other).is_some()
+    }
+
+    /// The part of the rectangle inside a `viewport.x` x `viewport.y`
+    /// viewport (top-left origin): its intersection with
+    /// [`full(viewport)`](Self::full). `None` when nothing is left (the
+    /// rectangle lies outside, or either is empty): a renderer then skips the
+    /// draws meant for it (wgpu has no empty scissor).
+    ///
+    /// ```text
+    /// x0 = min(x, W), x1 = min(x + width, W)    y0 = min(y, H), y1 = min(y + height, H)
+    /// Some(x0, y0, x1 - x0, y1 - y0) when x1 > x0 and y1 > y0, else None
+    /// ```
+    ///
+    /// ```
+    /// use speculum::{ScissorRect, glam::UVec2};
+    /// // Columns 90..130 of a 100-wide viewport keep 90..100; rows 10..30 stay.
+    /// let r = ScissorRect { x: 90, y: 10, width: 40, height: 20 };
+    /// assert_eq!(r.clamped(UVec2::new(100, 50)), Some(ScissorRect { x: 90, y: 10, width: 10, height: 20 }));
+    /// // Starting at column 100, nothing is left.
+    /// assert_eq!(ScissorRect { x: 100, ..r }.clamped(UVec2::new(100, 50)), None);
+    /// ```
+    pub fn clamped(self, viewport: UVec2) -> Option<ScissorRect> {
+        self.intersection(&ScissorRect::full(viewport))
     }
 }
 

@@ -489,3 +489,82 @@ fn mirror_reflectance_is_checked() {
         Err(MirrorError::Polygon(_))
     ));
 }
+
+/// Two wall panes side by side and one in front: worked by hand. The eye
+/// at (0, 1, 4) looks down -z with a 1.2 rad view, square, 64 pixels: at
+/// distance 6 (the wall z = -2) the view is 2 * 6 * tan(0.6) = 8.21 units
+/// wide, 7.8 pixels per unit, centre column 32. Pane 0, x in [-2, -1]:
+/// columns 16.4..24.2; pane 1, x in [1, 2]: 39.8..47.6 (apart). Pane 2 at
+/// z = -1.9 (distance 5.9, 7.93 px per unit), x in [-0.5, 0.5]: columns
+/// 28.0..36.0, apart from both; widened to x in [-1.5, 1.5]: 20.1..43.9,
+/// overlapping both, pane 0 first.
+#[test]
+fn overlapping_children_by_hand() {
+    let cam = camera(
+        Vec3::new(0.0, 1.0, 4.0),
+        Vec3::new(0.0, 1.0, 0.0),
+        1.2,
+        1.0,
+        UVec2::new(64, 64),
+    );
+    let pane = |x: f32, half_w: f32, z: f32| {
+        rect(Vec3::new(x, 1.0, z), Vec3::Z, Vec3::Y, half_w, 0.5, 0.9)
+    };
+    let apart = [
+        pane(-1.5, 0.5, -2.0),
+        pane(1.5, 0.5, -2.0),
+        pane(0.0, 0.5, -1.9),
+    ];
+    let p = plan(&cam, &apart, 1, &everything()).unwrap();
+    assert_eq!(p.passes()[0].children.len(), 3);
+    assert_eq!(p.overlapping_children(0), None);
+    let wide = [
+        pane(-1.5, 0.5, -2.0),
+        pane(1.5, 0.5, -2.0),
+        pane(0.0, 1.5, -1.9),
+    ];
+    let p = plan(&cam, &wide, 1, &everything()).unwrap();
+    let (a, b) = p.overlapping_children(0).unwrap();
+    let mirrors = (p.passes()[a].mirror(), p.passes()[b].mirror());
+    assert_eq!(mirrors, (Some(0), Some(2)));
+    // A pass without children, and a pass that does not exist.
+    assert_eq!(p.overlapping_children(a), None);
+    assert_eq!(p.overlapping_children(p.passes().len()), None);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// Against the rectangles' edges: a pair of children overlaps when
+    /// neither lies wholly left, right, above or below the other (the
+    /// background technique's test), and the first such pair is returned.
+    #[test]
+    fn overlapping_children_agrees_with_edge_test(eye in point(10.0), target in point(10.0),
+                                                  mirrors in proptest::collection::vec(any_mirror(), 0..8),
+                                                  n in 1usize..3) {
+        let Some(view) = look_at(eye, target, Vec3::Y) else { return Ok(()) };
+        let proj = perspective(1.2, 1.3, 0.05, 500.0, DepthRange::ZeroToOne).unwrap();
+        let cam = Camera::new(view, proj, UVec2::new(96, 64), DepthRange::ZeroToOne).unwrap();
+        let mirrors: Vec<Mirror> = mirrors.into_iter().flatten().collect();
+        let p = plan(&cam, &mirrors, n, &everything()).unwrap();
+        for parent in 0..p.passes().len() {
+            let children = &p.passes()[parent].children;
+            let mut expected = None;
+            'pairs: for (i, &a) in children.iter().enumerate() {
+                for &b in &children[i + 1..] {
+                    let (ra, rb) = (p.passes()[a].scissor, p.passes()[b].scissor);
+                    let end = |start: u32, len: u32| u64::from(start) + u64::from(len);
+                    let apart = end(ra.x, ra.width) <= u64::from(rb.x)
+                        || end(rb.x, rb.width) <= u64::from(ra.x)
+                        || end(ra.y, ra.height) <= u64::from(rb.y)
+                        || end(rb.y, rb.height) <= u64::from(ra.y);
+                    if !apart {
+                        expected = Some((a, b));
+                        break 'pairs;
+                    }
+                }
+            }
+            prop_assert_eq!(p.overlapping_children(parent), expected);
+        }
+    }
+}

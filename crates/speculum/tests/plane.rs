@@ -163,3 +163,79 @@ proptest! {
         prop_assert!(valid(sane.transform(m)));
     }
 }
+
+/// `contains_points`, worked by hand. The wall x + y = sqrt(2) (the plane
+/// above: unit normal (1, 1, 0)/sqrt2, d = -1). Points on it: (1/sqrt2 +
+/// t, 1/sqrt2 - t, z). Coordinates up to about 10.7, so the tolerance is
+/// 1e-5 * 10.7 = 1.07e-4: moving a point 5e-5 along the normal keeps it,
+/// 5e-4 does not.
+#[test]
+fn contains_points_by_hand() {
+    let p = Plane::new(Vec3::new(1.0, 1.0, 0.0), -core::f32::consts::SQRT_2).unwrap();
+    let h = core::f32::consts::FRAC_1_SQRT_2;
+    let on = |t: f32, z: f32| Vec3::new(h + t, h - t, z);
+    let pane = [on(-3.0, 0.0), on(10.0, 0.0), on(10.0, 2.0), on(-3.0, 2.0)];
+    assert!(p.contains_points(&pane));
+    let shift = |s: f32| pane.map(|v| v + p.normal * s);
+    assert!(p.contains_points(&shift(5e-5)));
+    assert!(!p.contains_points(&shift(5e-4)));
+    assert!(!p.contains_points(&shift(-5e-4)));
+    // One vertex off is enough.
+    let mut one_off = pane;
+    one_off[2] += p.normal * 5e-4;
+    assert!(!p.contains_points(&one_off));
+    // Near the origin the tolerance is absolute, 1e-5: a point 2e-5 off is out.
+    let floor = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+    let small = [
+        Vec3::new(0.1, 0.0, 0.1),
+        Vec3::new(0.2, 0.0, 0.1),
+        Vec3::new(0.2, 2e-5, 0.2),
+    ];
+    assert!(!floor.contains_points(&small));
+    assert!(floor.contains_points(&small[..2]));
+    // Degenerate input: no points, or non-finite ones.
+    assert!(!floor.contains_points(&[]));
+    assert!(!floor.contains_points(&[Vec3::new(f32::NAN, 0.0, 0.0)]));
+    assert!(!floor.contains_points(&[Vec3::new(f32::INFINITY, 0.0, 0.0)]));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Against the distances computed in f64 from the plane's defining
+    /// point and normal: every point within the tolerance (with a margin
+    /// of f32 rounding either way) is accepted, every one clearly outside
+    /// is refused.
+    #[test]
+    fn contains_points_agrees_with_f64_distances(
+        point in proptest::array::uniform3(-50.0f32..50.0),
+        normal in proptest::array::uniform3(-1.0f32..1.0),
+        offsets in proptest::collection::vec((-60.0f32..60.0, -60.0f32..60.0, -3e-3f32..3e-3), 1..8),
+    ) {
+        let (point, normal) = (Vec3::from(point), Vec3::from(normal));
+        prop_assume!(normal.length() > 0.1);
+        let Some(plane) = Plane::from_point_normal(point, normal) else { return Ok(()) };
+        // Two directions in the plane.
+        let u = plane.normal.any_orthonormal_vector();
+        let v = plane.normal.cross(u);
+        let pts: Vec<Vec3> = offsets
+            .iter()
+            .map(|&(a, b, s)| point + u * a + v * b + plane.normal * s)
+            .collect();
+        let n64 = normal.as_dvec3().normalize();
+        let p64 = point.as_dvec3();
+        let scale = pts.iter().fold(1.0f64, |s, q| s.max(f64::from(q.abs().max_element())));
+        let limit = 1e-5 * scale;
+        let dist = |q: &Vec3| (q.as_dvec3() - p64).dot(n64).abs();
+        // f32 rounding of the plane and the points: a few ulps of the scale.
+        let slack = 1e-6 * scale;
+        let all_in = pts.iter().all(|q| dist(q) <= limit - slack);
+        let some_out = pts.iter().any(|q| dist(q) > limit + slack);
+        if all_in {
+            prop_assert!(plane.contains_points(&pts));
+        }
+        if some_out {
+            prop_assert!(!plane.contains_points(&pts));
+        }
+    }
+}

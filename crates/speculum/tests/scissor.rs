@@ -298,3 +298,133 @@ fn crop_maps_the_rectangle_corners_to_the_target_corners() {
         assert_eq!((c.z, c.w), (0.7, 2.0));
     }
 }
+
+/// The pixels a rectangle covers, listed one by one: the definition of
+/// `intersection`, `overlaps` and `clamped` the tests check against.
+fn pixels(r: ScissorRect) -> std::collections::BTreeSet<(u32, u32)> {
+    (r.x..r.x + r.width)
+        .flat_map(|x| (r.y..r.y + r.height).map(move |y| (x, y)))
+        .collect()
+}
+
+fn rect(x: u32, y: u32, width: u32, height: u32) -> ScissorRect {
+    ScissorRect {
+        x,
+        y,
+        width,
+        height,
+    }
+}
+
+/// Known answers, worked by hand.
+#[test]
+fn intersection_by_hand() {
+    // Columns 10..30 and 25..45 share 25..30 (5 wide); rows 5..15 and 0..8
+    // share 5..8 (3 high).
+    assert_eq!(
+        rect(10, 5, 20, 10).intersection(&rect(25, 0, 20, 8)),
+        Some(rect(25, 5, 5, 3))
+    );
+    // One inside the other: the inner one.
+    assert_eq!(
+        rect(0, 0, 100, 100).intersection(&rect(40, 50, 3, 7)),
+        Some(rect(40, 50, 3, 7))
+    );
+    // Touching along the edge x = 30 (columns 10..30 and 30..40): nothing.
+    assert_eq!(rect(10, 5, 20, 10).intersection(&rect(30, 5, 10, 10)), None);
+    // Apart in y only: rows 0..4 and 4..9.
+    assert_eq!(rect(0, 0, 10, 4).intersection(&rect(0, 4, 10, 5)), None);
+    // An empty rectangle shares nothing, even inside another.
+    assert_eq!(rect(0, 0, 10, 10).intersection(&rect(5, 5, 0, 3)), None);
+    // Ends past u32::MAX do not wrap: columns 4294967290..(2^32 + 4) and
+    // 4294967280..4294967295 share 4294967290..4294967295 (5 wide).
+    assert_eq!(
+        rect(u32::MAX - 5, 0, 10, 1).intersection(&rect(u32::MAX - 15, 0, 15, 1)),
+        Some(rect(u32::MAX - 5, 0, 5, 1))
+    );
+}
+
+#[test]
+fn overlaps_by_hand() {
+    let a = rect(10, 10, 10, 10); // columns and rows 10..20
+    assert!(a.overlaps(&rect(19, 19, 5, 5))); // shares pixel (19, 19)
+    assert!(!a.overlaps(&rect(20, 10, 5, 5))); // starts at column 20
+    assert!(!a.overlaps(&rect(0, 0, 10, 30))); // ends at column 10
+    assert!(!a.overlaps(&rect(10, 20, 10, 10))); // starts at row 20
+    assert!(a.overlaps(&a));
+    assert!(!a.overlaps(&rect(12, 12, 3, 0))); // empty
+    assert!(!ScissorRect::default().overlaps(&ScissorRect::default()));
+}
+
+#[test]
+fn clamped_by_hand() {
+    let viewport = UVec2::new(320, 240);
+    // Columns 300..340 keep 300..320 (20 wide); rows 230..250 keep 230..240.
+    assert_eq!(
+        rect(300, 230, 40, 20).clamped(viewport),
+        Some(rect(300, 230, 20, 10))
+    );
+    // Inside: unchanged.
+    assert_eq!(rect(1, 2, 3, 4).clamped(viewport), Some(rect(1, 2, 3, 4)));
+    // Starting at the right edge, or below the bottom: nothing left.
+    assert_eq!(rect(320, 0, 5, 5).clamped(viewport), None);
+    assert_eq!(rect(0, 240, 5, 5).clamped(viewport), None);
+    // A side that would overflow u32: columns 10..(10 + u32::MAX) keep 10..320.
+    assert_eq!(
+        rect(10, 0, u32::MAX, 240).clamped(viewport),
+        Some(rect(10, 0, 310, 240))
+    );
+    // An empty viewport keeps nothing; an empty rectangle neither.
+    assert_eq!(rect(0, 0, 5, 5).clamped(UVec2::new(0, 240)), None);
+    assert_eq!(rect(3, 3, 0, 5).clamped(viewport), None);
+    // The whole viewport is its own clamp.
+    assert_eq!(
+        ScissorRect::full(viewport).clamped(viewport),
+        Some(ScissorRect::full(viewport))
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(2000))]
+
+    /// Against the pixel sets: the intersection covers exactly the pixels
+    /// both cover, `overlaps` says whether there is one, and `clamped` keeps
+    /// exactly the pixels inside the viewport.
+    #[test]
+    fn rect_ops_agree_with_pixel_sets(a in (0u32..24, 0u32..24, 0u32..12, 0u32..12),
+                                     b in (0u32..24, 0u32..24, 0u32..12, 0u32..12),
+                                     size in (0u32..30, 0u32..30)) {
+        let (a, b) = (rect(a.0, a.1, a.2, a.3), rect(b.0, b.1, b.2, b.3));
+        let both: std::collections::BTreeSet<_> = pixels(a).intersection(&pixels(b)).copied().collect();
+        match a.intersection(&b) {
+            Some(i) => {
+                prop_assert!(i.width >= 1 && i.height >= 1);
+                prop_assert_eq!(pixels(i), both.clone());
+            }
+            None => prop_assert!(both.is_empty()),
+        }
+        prop_assert_eq!(a.overlaps(&b), !both.is_empty());
+        prop_assert_eq!(a.overlaps(&b), b.overlaps(&a));
+        let inside: std::collections::BTreeSet<_> =
+            pixels(a).into_iter().filter(|&(x, y)| x < size.0 && y < size.1).collect();
+        match a.clamped(UVec2::new(size.0, size.1)) {
+            Some(c) => prop_assert_eq!(pixels(c), inside),
+            None => prop_assert!(inside.is_empty()),
+        }
+    }
+
+    /// No overflow or panic for any rectangles.
+    #[test]
+    fn rect_ops_any_values(a in any::<[u32; 4]>(), b in any::<[u32; 4]>(), v in any::<(u32, u32)>()) {
+        let (a, b) = (rect(a[0], a[1], a[2], a[3]), rect(b[0], b[1], b[2], b[3]));
+        if let Some(i) = a.intersection(&b) {
+            prop_assert!(i.x >= a.x.max(b.x) && i.y >= a.y.max(b.y));
+            prop_assert!(u64::from(i.x) + u64::from(i.width) <= u64::from(a.x) + u64::from(a.width));
+            prop_assert!(u64::from(i.y) + u64::from(i.height) <= u64::from(b.y) + u64::from(b.height));
+        }
+        if let Some(c) = a.clamped(UVec2::new(v.0, v.1)) {
+            prop_assert!(u64::from(c.x) + u64::from(c.width) <= u64::from(v.0));
+            prop_assert!(u64::from(c.y) + u64::from(c.height) <= u64::from(v.1));
+        }
+    }
+}
