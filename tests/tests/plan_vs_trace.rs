@@ -78,8 +78,8 @@ fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
     // is invisible to the tracer but part of a conservative region.
     let eye = scene.camera.eye;
     let near_ok = scene.mirrors.iter().all(|m| {
-        let d = m.normal.dot(eye) + m.plane_d();
-        d.abs() > 0.1
+        m.plane()
+            .is_some_and(|plane| plane.signed_distance(eye).abs() > 0.1)
     });
     near_ok.then_some(scene)
 }

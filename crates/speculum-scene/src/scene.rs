@@ -9,6 +9,10 @@
 //!     up      = cross(right, forward)           // cross(right, up) = -forward
 //! mirrors: vertices in world space, counter-clockwise seen from the front
 //!     (the side `normal` points to); `normal` is unit length.
+//! mirror plane (Mirror::plane, Mirror::polygon_plane): the core's
+//!     speculum::convex_polygon_plane of the vertices: Newell's normal, through the
+//!     centroid, front side the one the vertices run counter-clockwise from; the
+//!     planner's plan::Mirror::plane is the same plane, and `normal` is its normal.
 //! sphere mirrors: the `sphere_mirror` entries of the file's `objects`, in file order;
 //!     convex: the outside reflects; concave: the inside reflects.
 //! water: the `water` entries of the file's `objects`, in file order; a rectangle
@@ -316,7 +320,9 @@ pub struct Mirror {
     /// A rectangle's corners come in the order
     /// `center - r*hx - u*hy, center + r*hx - u*hy, center + r*hx + u*hy, center - r*hx + u*hy`.
     pub vertices: Vec<Vec3>,
-    /// Unit normal of the reflecting side.
+    /// Unit normal of the reflecting side: the normal of
+    /// [`plane`](Self::plane), stored (a rectangle's is its corners'
+    /// plane's, which agrees with the file's `normal` to rounding).
     pub normal: Vec3,
     /// Linear RGB reflectance in `[0, 1]`.
     pub reflectance: Vec3,
@@ -331,9 +337,56 @@ impl Mirror {
         sum / self.vertices.len().max(1) as f32
     }
 
-    /// `d` of the mirror's plane `dot(normal, x) + d = 0`, through the centroid.
-    pub fn plane_d(&self) -> f32 {
-        -self.normal.dot(self.centroid())
+    /// The mirror's plane, front side reflecting: [`Mirror::polygon_plane`]
+    /// of its vertices, the one definition that validation, the planner
+    /// (its `plan::Mirror::plane`), the renderers and the diagrams share.
+    /// `None` only for a hand-built mirror whose vertices are not a convex
+    /// planar polygon (a validated scene's always are).
+    ///
+    /// ```
+    /// # use speculum_scene::{Scene, glam::Vec3};
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 1, 5], "target": [0, 1, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 4, "height": 3},
+    ///   "background": [0, 0, 0], "max_bounces": 1,
+    ///   "mirrors": [{"center": [0, 1, -3], "normal": [0, 0, 2], "up": [0, 1, 0],
+    ///                "half_size": [2, 1], "reflectance": [1, 1, 1]}] }"#, "doc.json").unwrap();
+    /// // The wall z = -3 facing +z: (0, 0, 1) . x + 3 = 0; the eye is 8 in front.
+    /// let plane = scene.mirrors[0].plane().unwrap();
+    /// assert_eq!((plane.normal, plane.d), (Vec3::Z, 3.0));
+    /// assert_eq!(plane.signed_distance(scene.camera.eye), 8.0);
+    /// ```
+    pub fn plane(&self) -> Option<speculum::Plane> {
+        Mirror::polygon_plane(&self.vertices).ok()
+    }
+
+    /// The plane of a mirror polygon, checked as validation checks it: the
+    /// core's [`speculum::convex_polygon_plane`] (Newell's normal through
+    /// the centroid, front side the one from which the vertices run
+    /// counter-clockwise; planarity and convexity within
+    /// [`speculum::PLANARITY_TOLERANCE`] and
+    /// [`speculum::CONVEXITY_TOLERANCE`]).
+    ///
+    /// ```text
+    /// c = sum_i v_i / k,   n = normalize(sum_i (v_i - c) x (v_{i+1} - c)),   d = -dot(n, c)
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// The core's [`speculum::PolygonError`] when the vertices are not a
+    /// convex planar polygon of 3 to [`speculum::MAX_POLYGON_VERTICES`]
+    /// finite vertices.
+    ///
+    /// ```
+    /// # use speculum_scene::{Mirror, glam::Vec3};
+    /// // A floor triangle, counter-clockwise seen from above: y = 1 facing up.
+    /// let tri = [Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.0, 1.0, 1.0), Vec3::new(1.0, 1.0, -1.0)];
+    /// let plane = Mirror::polygon_plane(&tri).unwrap();
+    /// assert_eq!((plane.normal, plane.d), (Vec3::Y, -1.0));
+    /// assert!(Mirror::polygon_plane(&tri[..2]).is_err());
+    /// ```
+    pub fn polygon_plane(vertices: &[Vec3]) -> Result<speculum::Plane, speculum::PolygonError> {
+        speculum::convex_polygon_plane(vertices)
     }
 
     /// The corners of the rectangle form, per the scene format:

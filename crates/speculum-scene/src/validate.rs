@@ -19,11 +19,13 @@
 //!   parallel to it, `half_size` positive), `ior` finite and positive,
 //!   `transmittance` in `[0, 1]`;
 //! - mirrors: exactly one of the two forms; rectangle normal non-zero, `up`
-//!   not parallel to it, `half_size` positive; polygon planar and convex,
-//!   as the core's `speculum::convex_polygon_plane` checks it (at most
+//!   not parallel to it, `half_size` positive; polygon (or the rectangle's
+//!   corners) planar and convex, as [`Mirror::polygon_plane`] (the core's
+//!   `speculum::convex_polygon_plane`) checks it (at most
 //!   `speculum::MAX_POLYGON_VERTICES` vertices, tolerances
 //!   `speculum::PLANARITY_TOLERANCE` and `speculum::CONVEXITY_TOLERANCE`),
-//!   so that the planner keeps every mirror;
+//!   so that the planner keeps every mirror; the mirror's `normal` is that
+//!   plane's normal;
 //! - mirror `surface`: exactly one of `color` (in `[0, 1]`) and `texture`
 //!   (an 8-bit RGB or RGBA PNG that exists, relative to the scene file's
 //!   folder), `mix` in `[0, 1]`.
@@ -420,7 +422,7 @@ fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Re
                 &format!("{path}.transmittance"),
                 o.transmittance.ok_or_else(|| missing("transmittance"))?,
             )?;
-            let (corners, normal) = resolve_rectangle(cx, path, center, normal, up, half_size)?;
+            let (corners, normal, _) = resolve_rectangle(cx, path, center, normal, up, half_size)?;
             return Ok(Resolved::Water(Water {
                 center,
                 vertices: corners,
@@ -465,15 +467,15 @@ fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
     })
 }
 
-/// A mirror polygon, checked by the core's `speculum::convex_polygon_plane`
-/// (the planner's own check, so that it takes every mirror and mirror
-/// indices stay the file's): its unit normal, or an error at the vertex to
-/// blame.
-fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<Vec3> {
+/// A mirror polygon, checked by [`Mirror::polygon_plane`] (the core's
+/// `speculum::convex_polygon_plane`, the planner's own check, so that it
+/// takes every mirror and mirror indices stay the file's): its plane, or an
+/// error at the vertex to blame.
+fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<speculum::Plane> {
     use speculum::PolygonError as E;
     let n = points.len();
-    let (at, message) = match speculum::convex_polygon_plane(points) {
-        Ok(plane) => return Ok(plane.normal),
+    let (at, message) = match Mirror::polygon_plane(points) {
+        Ok(plane) => return Ok(plane),
         Err(E::TooFewVertices) => (
             None,
             format!("a polygon needs at least 3 vertices, got {n}"),
@@ -595,10 +597,10 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
             for (i, v) in vertices.iter().enumerate() {
                 points.push(cx.finite3(&format!("{vpath}[{i}]"), *v)?);
             }
-            let normal = check_polygon(cx, &vpath, &points)?;
+            let plane = check_polygon(cx, &vpath, &points)?;
             Ok(Mirror {
                 vertices: points,
-                normal,
+                normal: plane.normal,
                 reflectance,
                 surface: None,
             })
@@ -621,10 +623,10 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
                 );
             };
             let center = cx.finite3(&format!("{path}.center"), c)?;
-            let (corners, normal) = resolve_rectangle(cx, path, center, nrm, up, hs)?;
+            let (corners, _, plane) = resolve_rectangle(cx, path, center, nrm, up, hs)?;
             Ok(Mirror {
                 vertices: corners.to_vec(),
-                normal,
+                normal: plane.normal,
                 reflectance,
                 surface: None,
             })
@@ -633,7 +635,8 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
 }
 
 /// The rectangle form shared by mirrors and water: its corners (the mirror
-/// rule) and unit normal, or an error naming the field.
+/// rule), the file's normal made unit and the corners' plane
+/// ([`Mirror::polygon_plane`]), or an error naming the field.
 fn resolve_rectangle(
     cx: &Ctx,
     path: &str,
@@ -641,7 +644,7 @@ fn resolve_rectangle(
     nrm: [f32; 3],
     up: [f32; 3],
     hs: [f32; 2],
-) -> R<([Vec3; 4], Vec3)> {
+) -> R<([Vec3; 4], Vec3, speculum::Plane)> {
     let normal = cx.nonzero(&format!("{path}.normal"), nrm)?;
     let up_unit = cx.nonzero(&format!("{path}.up"), up)?;
     if sin_angle(normal, up_unit) <= PARALLEL_TOLERANCE {
@@ -669,6 +672,6 @@ fn resolve_rectangle(
     else {
         return cx.err(path, "the rectangle's corners are not finite numbers");
     };
-    check_polygon(cx, path, &corners)?;
-    Ok((corners, normal))
+    let plane = check_polygon(cx, path, &corners)?;
+    Ok((corners, normal, plane))
 }
