@@ -12,7 +12,7 @@
 use serde_json::json;
 use speculum::glam::Vec2;
 use speculum::plan::{Budgets, Plan};
-use speculum_scene::{PlanOptions, RayEnd, Scene, Tracer};
+use speculum_scene::{PlanOptions, RayStop, Scene, Tracer};
 use speculum_tests::{Rng, convex_contains, distance_to_boundary};
 
 /// Pixels closer than this to a region's boundary are not checked: the
@@ -156,7 +156,7 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                 traced.mirror_path,
                 pass.id
             );
-            if traced.end == RayEnd::Background {
+            if traced.stop == RayStop::Background {
                 for &c in &pass.children {
                     assert!(
                         !convex_contains(&plan.passes()[c].region, p),

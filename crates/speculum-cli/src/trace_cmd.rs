@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
-use speculum_scene::{MAX_SAMPLES, RenderOptions, Tracer};
+use speculum_scene::{MAX_SAMPLES, TraceOptions, Tracer};
 
 use crate::error::CliError;
 use crate::{ImageOverrides, check_output, load_scene};
@@ -40,7 +40,7 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
         ProgressStyle::with_template("tracing {bar:40} {pos}/{len} rows, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let options = RenderOptions {
+    let options = TraceOptions {
         samples: args.samples,
         parallel: true,
     };

@@ -8,6 +8,7 @@
 //! pass           plan pass with path [.., m]: virtual eye = Pass::eye (from the core's
 //!                planner); wedge = from the projected virtual eye through the projected
 //!                vertices of mirror m; parent line = parent's eye -> centroid of m -> eye
+//! mirror planes  the scene's Mirror::plane (the planner's plane of the same polygon)
 //! pruned         for each drawn pass of depth < max_bounces and each mirror m that is not
 //!                its last and not one of its children: the candidate the planner pruned;
 //!                its eye = reflect_point(plane of m, pass eye); back-facing when the pass
@@ -18,14 +19,14 @@
 
 use speculum::plan::{Pass, Plan, Pruned};
 use speculum::reflect_point;
-use speculum_scene::Scene;
 use speculum_scene::glam::{Vec2, Vec3};
+use speculum_scene::{Mirror, Scene};
 
 use crate::curved::{SphereMirrorMark, WaterMark, sphere_mirror_marks, water_marks};
 use crate::footprint::{Footprint, convex_hull, farthest_pair, twice_area};
 use crate::label::{eye_label, mirror_label, path_label};
 use crate::projection::{PageTransform, fit_points};
-use crate::rays::{SampleRay, mirror_plane, trace_samples};
+use crate::rays::{SampleRay, trace_samples};
 use crate::{DiagramError, DiagramOptions, Mode, ViewAxis, ViewRect, Wedge};
 
 /// The width of the legend panel at the right of the image, in pixels, for an image `width` wide.
@@ -214,7 +215,7 @@ impl Diagram {
             .mirrors
             .iter()
             .enumerate()
-            .map(|(index, m)| mirror_mark(index, &m.vertices, m.normal, m.reflectance, axis))
+            .map(|(index, m)| mirror_mark(index, m, axis))
             .collect();
         let objects: Vec<ObjectMark> = scene
             .objects
@@ -323,20 +324,14 @@ impl Diagram {
 /// The margin around the drawing area, in pixels.
 pub(crate) const MARGIN_PX: f32 = 16.0;
 
-fn mirror_mark(
-    index: usize,
-    vertices: &[Vec3],
-    normal: Vec3,
-    reflectance: Vec3,
-    axis: ViewAxis,
-) -> MirrorMark {
-    let projected: Vec<Vec2> = vertices.iter().map(|v| axis.ground(*v)).collect();
+fn mirror_mark(index: usize, mirror: &Mirror, axis: ViewAxis) -> MirrorMark {
+    let normal = mirror.normal;
+    let projected: Vec<Vec2> = mirror.vertices.iter().map(|v| axis.ground(*v)).collect();
     let outline = convex_hull(projected.clone());
     let extent = farthest_pair(&projected)
         .map(|[a, b]| a.distance(b))
         .unwrap_or(0.0);
     let edge_on = outline.len() < 3 || twice_area(&outline).abs() <= 1e-3 * extent * extent;
-    let center_world = vertices.iter().copied().sum::<Vec3>() / vertices.len().max(1) as f32;
     MirrorMark {
         index,
         label: mirror_label(index),
@@ -346,10 +341,10 @@ fn mirror_mark(
             None
         },
         outline,
-        center: axis.ground(center_world),
+        center: axis.ground(mirror.centroid()),
         normal: Vec2::new(normal.dot(axis.right()), normal.dot(axis.up())),
         facing_viewer: normal.dot(axis.toward_viewer()),
-        reflectance,
+        reflectance: mirror.reflectance,
     }
 }
 
@@ -388,7 +383,8 @@ fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option
     let parent_eye = all.get(parent)?.eye;
     let ground = axis.ground(pass.eye);
     let projected: Vec<Vec2> = mirror.vertices.iter().map(|v| axis.ground(*v)).collect();
-    let foot = mirror_plane(scene, mirror_index)
+    let foot = mirror
+        .plane()
         .map_or(mirror.centroid(), |p| p.project_point(parent_eye));
     Some(PassMark {
         pass: pass.id,
@@ -409,9 +405,7 @@ fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option
 /// deep: (those facing their eye, how many face away).
 fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<PrunedMark>, usize) {
     let bounces = (scene.max_bounces as usize).min(max_depth);
-    let planes: Vec<_> = (0..scene.mirrors.len())
-        .map(|i| mirror_plane(scene, i))
-        .collect();
+    let planes: Vec<_> = scene.mirrors.iter().map(Mirror::plane).collect();
     let mut facing = Vec::new();
     let mut back = 0;
     for pass in all.iter().filter(|p| p.depth() < bounces) {
@@ -441,7 +435,7 @@ fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<Prun
 
 fn mirrored_scene(scene: &Scene, pass: &PassMark, axis: ViewAxis) -> Option<MirroredScene> {
     let mirror = *pass.mirror_path.first()?;
-    let plane = mirror_plane(scene, mirror)?;
+    let plane = scene.mirrors.get(mirror)?.plane()?;
     let map = |p: Vec3| reflect_point(&plane, p);
     let objects = scene
         .objects

@@ -5,6 +5,7 @@
 //! lines; pruned candidates; sample rays; virtual eyes; the eye; the scale
 //! bar; the legend panel at the right.
 
+use speculum_scene::RayStop;
 use speculum_scene::glam::{Vec2, Vec3};
 use tiny_skia::{
     Color, FillRule, LineCap, Paint, PathBuilder, Pixmap, Rect, Stroke, StrokeDash, Transform,
@@ -13,7 +14,6 @@ use tiny_skia::{
 use crate::diagram::{Diagram, MARGIN_PX, ObjectMark, legend_width};
 use crate::footprint::Footprint;
 use crate::label::eye_label;
-use crate::rays::RayStop;
 use crate::text::{Align, Text};
 use crate::{DiagramError, Mode};
 
@@ -501,13 +501,8 @@ impl Diagram {
             for p in &pts[1..pts.len().saturating_sub(1)] {
                 cv.circle(*p, 2.2, Some(RAY), None);
             }
-            if let (
-                Some(&end),
-                RayStop::Object(_)
-                | RayStop::MirrorBack(_)
-                | RayStop::BounceLimit(_)
-                | RayStop::Surface(_),
-            ) = (pts.last(), ray.stop)
+            if let Some(&end) = pts.last()
+                && ray.stop != RayStop::Background
             {
                 let d = 3.0;
                 cv.line(end - Vec2::splat(d), end + Vec2::splat(d), RAY, 1.3, None);

@@ -100,5 +100,5 @@ pub use options::{DiagramOptions, MAX_RAYS, MAX_SIZE, MIN_SIZE, Mode, ViewRect};
 pub use output::{encode_png, render_diagram, write_png};
 pub use plot::{LinePlot, Series};
 pub use projection::{PageTransform, ViewAxis};
-pub use rays::{RayStop, SampleRay};
+pub use rays::SampleRay;
 pub use wedge::Wedge;

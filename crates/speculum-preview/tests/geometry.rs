@@ -8,10 +8,10 @@ use std::path::PathBuf;
 use speculum::{Plane, reflect_point};
 use speculum_preview::glam::{Vec2, Vec3};
 use speculum_preview::{
-    Diagram, DiagramError, DiagramOptions, Footprint, Mode, RayStop, ViewAxis, ViewRect, Wedge,
+    Diagram, DiagramError, DiagramOptions, Footprint, Mode, ViewAxis, ViewRect, Wedge,
     render_diagram, write_png,
 };
-use speculum_scene::{PlanOptions, RayEnd, Scene, Tracer};
+use speculum_scene::{PlanOptions, RayStop, Scene, SurfaceId, Tracer};
 
 const SCENES: [&str; 4] = [
     "corridor.json",
@@ -178,17 +178,10 @@ fn sample_rays_agree_with_the_reference_tracer() {
         for ray in &d.rays {
             let t = tracer.trace_primary_at(f64::from(ray.pixel.x), f64::from(ray.pixel.y));
             assert_eq!(ray.mirror_path, t.mirror_path, "{name} at {:?}", ray.pixel);
-            let same_end = match (ray.stop, t.end) {
-                (RayStop::Escaped, RayEnd::Background) => true,
-                (RayStop::Object(a), RayEnd::Object(b)) => a == b,
-                (RayStop::MirrorBack(a), RayEnd::MirrorBack(b)) => a == b,
-                (RayStop::BounceLimit(a), RayEnd::BounceLimit(b)) => a == b,
-                _ => false,
-            };
-            assert!(
-                same_end,
+            assert_eq!(
+                ray.stop, t.stop,
                 "{name} at {:?}: {:?} vs {:?}",
-                ray.pixel, ray.stop, t.end
+                ray.pixel, ray.stop, t.stop
             );
         }
     }
@@ -543,4 +536,109 @@ fn side_view_separates_the_floor_mirror_image() {
     let [a, b] = d.mirrors[0].segment.unwrap();
     assert!((a.x - b.x).abs() > 3.99 && a.y.abs() < 1e-6 && b.y.abs() < 1e-6);
     assert!(render_diagram(&scene, &plan, &options).is_ok());
+}
+
+/// A sphere mirror (centre (-1.2, 0.5, 0), radius 0.7) and a vertical water
+/// pane (z = 0, x in [0.4, 2], index 1.333 behind it) with a box behind the
+/// pane, seen from (0, 1, 6): the middle row's rays meet both.
+fn curved_scene() -> Scene {
+    Scene::from_json_str(
+        r#"{
+  "camera": {"eye": [0, 1, 6], "target": [0, 0.5, 0], "up": [0, 1, 0],
+             "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 64, "height": 48},
+  "background": [0, 0, 0], "max_bounces": 4,
+  "objects": [
+    {"kind": "sphere_mirror", "center": [-1.2, 0.5, 0], "radius": 0.7, "reflectance": [0.9, 0.9, 0.9]},
+    {"kind": "water", "center": [1.2, 0.5, 0], "normal": [0, 0, 1], "up": [0, 1, 0],
+     "half_size": [0.8, 1], "ior": 1.333, "transmittance": [1, 1, 1]},
+    {"kind": "box", "center": [1.2, 0.5, -2], "half_extents": [2, 1, 0.2], "color": [1, 0, 0]}
+  ] }"#,
+        "curved.json",
+    )
+    .unwrap()
+}
+
+/// Sample rays follow the tracer through sphere mirrors and water as through
+/// planar mirrors: the polyline is the tracer's path (its bounce points and
+/// its last hit), each sphere bounce lies on the sphere and obeys the law
+/// of reflection about (p - c) / r, and each water crossing lies in the pane
+/// and obeys Snell's law, n1 sin(i) = n2 sin(t), checked here from the
+/// drawn segments.
+#[test]
+fn sample_rays_follow_sphere_mirrors_and_water() {
+    let scene = curved_scene();
+    let tracer = Tracer::new(&scene);
+    let d = build(&scene, Mode::Plan, 61);
+    let (center, radius) = (Vec3::new(-1.2, 0.5, 0.0), 0.7);
+    let (mut spheres, mut waters) = (0, 0);
+    for ray in &d.rays {
+        let t = tracer.trace_primary_at(f64::from(ray.pixel.x), f64::from(ray.pixel.y));
+        assert_eq!(ray.stop, t.stop, "at {:?}", ray.pixel);
+        let traced: Vec<SurfaceId> = t.bounces.iter().map(|b| b.surface).collect();
+        assert_eq!(ray.surfaces, traced);
+        assert_eq!(ray.points.len(), ray.surfaces.len() + 2);
+        // The diagram keeps the pixel in f32, so the ray traced again here
+        // starts a rounding away.
+        for (k, b) in t.bounces.iter().enumerate() {
+            assert!((ray.points[k + 1] - b.point).length() < 1e-4);
+        }
+        if let Some(end) = t.last_hit {
+            assert!((*ray.points.last().unwrap() - end).length() < 1e-4);
+        }
+        for (k, surface) in ray.surfaces.iter().enumerate() {
+            let p = ray.points[k + 1];
+            let din = (p - ray.points[k]).normalize();
+            let dout = (ray.points[k + 2] - p).normalize();
+            match surface {
+                SurfaceId::SphereMirror(0) => {
+                    assert!(((p - center).length() - radius).abs() < 1e-4);
+                    let n = (p - center) / radius;
+                    assert!((din.dot(n) + dout.dot(n)).abs() < 1e-4 && din.dot(n) < 0.0);
+                    assert!(((din - n * din.dot(n)) - (dout - n * dout.dot(n))).length() < 1e-4);
+                    spheres += 1;
+                }
+                SurfaceId::Water(0) => {
+                    assert!(p.z.abs() < 1e-5 && (0.4..=2.0).contains(&p.x));
+                    // From the +z side (index 1) into the water, or back out.
+                    let (n1, n2) = if din.z < 0.0 {
+                        (1.0, 1.333)
+                    } else {
+                        (1.333, 1.0)
+                    };
+                    let sin = |v: Vec3| v.cross(Vec3::Z).length();
+                    assert!((n1 * sin(din) - n2 * sin(dout)).abs() < 1e-4);
+                    // Refraction keeps the side-to-side direction: no turning back.
+                    assert_eq!(din.z.signum(), dout.z.signum());
+                    waters += 1;
+                }
+                other => panic!("unexpected surface {other:?}"),
+            }
+        }
+    }
+    assert!(
+        spheres >= 3 && waters >= 3,
+        "{spheres} sphere, {waters} water bounces"
+    );
+
+    // Limited to no bounce, each ray ends at its first surface, which is
+    // then the bounce limit.
+    let plan = scene.plan(&PlanOptions::default()).unwrap();
+    let options = DiagramOptions {
+        rays: 61,
+        depth: Some(0),
+        ..DiagramOptions::default()
+    };
+    let shallow = Diagram::build(&scene, &plan, &options).unwrap();
+    let mut cut = 0;
+    for (ray, full) in shallow.rays.iter().zip(&d.rays) {
+        assert!(ray.surfaces.is_empty());
+        if let Some(&first) = full.surfaces.first() {
+            assert_eq!(ray.stop, RayStop::BounceLimit(first));
+            assert_eq!(ray.points, full.points[..2]);
+            cut += 1;
+        } else {
+            assert_eq!(ray.points, full.points);
+        }
+    }
+    assert!(cut >= 6);
 }

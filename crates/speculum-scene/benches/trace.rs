@@ -11,7 +11,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use speculum_scene::{RenderOptions, Scene, Tracer};
+use speculum_scene::{Scene, TraceOptions, Tracer};
 
 fn bench_trace(c: &mut Criterion) {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/mirror-room.json");
@@ -23,7 +23,7 @@ fn bench_trace(c: &mut Criterion) {
     group.sample_size(10);
     group.throughput(Throughput::Elements(rays));
     group.bench_function("single-thread", |b| {
-        let options = RenderOptions {
+        let options = TraceOptions {
             samples: 1,
             parallel: false,
         };
@@ -32,7 +32,7 @@ fn bench_trace(c: &mut Criterion) {
     group.bench_function(
         format!("rayon-{}-threads", rayon::current_num_threads()),
         |b| {
-            let options = RenderOptions {
+            let options = TraceOptions {
                 samples: 1,
                 parallel: true,
             };

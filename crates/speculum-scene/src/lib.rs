@@ -16,7 +16,9 @@
 //! - [`SceneError`]: names the file, the field path (`mirrors[1].half_size`)
 //!   and for JSON syntax the line and column;
 //! - [`trace`]: the reference ray tracer ([`Tracer`]), single rays with their
-//!   mirror paths, and multi-threaded rendering with optional supersampling;
+//!   bounces, how they ended ([`RayStop`]) and where ([`Traced::last_hit`]),
+//!   and multi-threaded rendering ([`TraceOptions`]) with optional
+//!   supersampling;
 //! - [`Image`]: linear RGB `f32` pixels, 8-bit conversion
 //!   `round(clamp(c, 0, 1) * 255)`, atomic PNG writing.
 //!
@@ -32,7 +34,7 @@
 //! # Example
 //!
 //! ```
-//! use speculum_scene::{Scene, RenderOptions, Tracer, glam::Vec3};
+//! use speculum_scene::{Scene, TraceOptions, Tracer, glam::Vec3};
 //!
 //! // A 3x3 image of a red box straight ahead on a grey background.
 //! let scene = Scene::from_json_str(r#"{
@@ -43,7 +45,7 @@
 //!   "objects": [{"kind": "box", "center": [0, 0, 0], "half_extents": [0.5, 0.5, 0.5],
 //!                "color": [1, 0, 0]}] }"#, "example.json")?;
 //! let tracer = Tracer::new(&scene);
-//! let image = tracer.render(&RenderOptions::default());
+//! let image = tracer.render(&TraceOptions::default());
 //! // The centre pixel looks straight down -z at the box's front face.
 //! assert_eq!(image.get(1, 1), Some(Vec3::new(1.0, 0.0, 0.0)));
 //! // The corner pixel's ray passes beside the box.
@@ -81,7 +83,7 @@ pub use scene::{
 };
 pub use surface::{Surface, SurfaceBase, Texture};
 pub use trace::{
-    Bounce, MAX_SAMPLES, Ray, RayEnd, RayStop, RenderOptions, SECONDARY_RAY_EPSILON, SurfaceId,
-    Traced, Tracer,
+    Bounce, MAX_SAMPLES, Ray, RayStop, SECONDARY_RAY_EPSILON, SurfaceId, TraceOptions, Traced,
+    Tracer,
 };
 pub use validate::{MAX_BOUNCES, MAX_IMAGE_SIZE, PARALLEL_TOLERANCE};

@@ -63,7 +63,7 @@ use crate::scene::{Scene, Shape};
 /// of the point they leave (at least 1).
 pub const SECONDARY_RAY_EPSILON: f64 = 1e-7;
 
-/// The largest supersampling grid [`RenderOptions::samples`] may ask for.
+/// The largest supersampling grid [`TraceOptions::samples`] may ask for.
 pub const MAX_SAMPLES: u32 = 64;
 
 /// A ray: an origin and a unit direction.
@@ -73,25 +73,6 @@ pub struct Ray {
     pub origin: Vec3,
     /// Unit direction.
     pub direction: Vec3,
-}
-
-/// How a traced ray ended, in terms of objects and planar mirrors only (the
-/// view kept for existing users; [`Traced::stop`] covers every kind).
-///
-/// A ray that stops at a sphere mirror or a water surface (its back, total
-/// internal reflection, the bounce limit there) has `RayEnd::Background`
-/// here; its [`Traced::stop`] says what happened.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RayEnd {
-    /// It hit nothing: background.
-    Background,
-    /// It hit the object with this index.
-    Object(usize),
-    /// It hit the back of the mirror with this index: black.
-    MirrorBack(usize),
-    /// It hit the front of the mirror with this index after `max_bounces`
-    /// reflections: black. The mirror is not part of the path.
-    BounceLimit(usize),
 }
 
 /// A reflecting or refracting surface of a scene, by kind and index.
@@ -105,7 +86,8 @@ pub enum SurfaceId {
     Water(usize),
 }
 
-/// What ended a traced ray, for every kind of surface.
+/// What ended a traced ray, for every kind of surface: the one "how a ray
+/// ended" of the workspace (the diagrams' sample rays end the same way).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum RayStop {
     /// It hit nothing: background.
@@ -133,7 +115,13 @@ pub struct Bounce {
     pub direction: Vec3,
 }
 
-/// The result of tracing one ray.
+/// The result of tracing one ray: its colour and its whole path, from the
+/// eye through every bounce to where it ended.
+///
+/// ```text
+/// path      origin, bounces[0].point, ..., bounces[k-1].point, last_hit (when Some)
+/// segment i leaves bounces[i-1].point (the origin for i = 0) along bounces[i-1].direction
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Traced {
     /// Linear RGB colour the ray returns.
@@ -141,31 +129,19 @@ pub struct Traced {
     /// Indices of the planar mirrors the ray reflected from, in order (sphere
     /// mirrors and water are in [`bounces`](Self::bounces) only).
     pub mirror_path: Vec<usize>,
-    /// What ended the ray, for objects and planar mirrors (see [`RayEnd`]).
-    pub end: RayEnd,
     /// Every reflection and refraction, of every kind, in order.
     pub bounces: Vec<Bounce>,
-    /// What ended the ray, for every kind of surface.
+    /// What ended the ray.
     pub stop: RayStop,
-}
-
-impl RayStop {
-    /// The planar-only view of this stop ([`Traced::end`]).
-    pub fn ray_end(self) -> RayEnd {
-        match self {
-            RayStop::Background => RayEnd::Background,
-            RayStop::Object(i) => RayEnd::Object(i),
-            RayStop::Back(SurfaceId::Mirror(i)) => RayEnd::MirrorBack(i),
-            RayStop::BounceLimit(SurfaceId::Mirror(i)) => RayEnd::BounceLimit(i),
-            RayStop::Back(_) | RayStop::BounceLimit(_) | RayStop::TotalInternalReflection(_) => {
-                RayEnd::Background
-            }
-        }
-    }
+    /// Where the last segment ended: the point of what [`stop`](Self::stop)
+    /// names (the object hit, the back of the mirror, the surface met at the
+    /// bounce limit, the water surface that reflected totally). `None` when
+    /// the ray hit nothing ([`RayStop::Background`]).
+    pub last_hit: Option<Vec3>,
 }
 
 impl Traced {
-    fn new(color: Vec3, stop: RayStop, bounces: Vec<Bounce>) -> Traced {
+    fn new(color: Vec3, stop: RayStop, last_hit: Option<DVec3>, bounces: Vec<Bounce>) -> Traced {
         let mirror_path = bounces
             .iter()
             .filter_map(|b| match b.surface {
@@ -176,16 +152,16 @@ impl Traced {
         Traced {
             color,
             mirror_path,
-            end: stop.ray_end(),
             bounces,
             stop,
+            last_hit: last_hit.map(|p| p.as_vec3()),
         }
     }
 }
 
 /// Options of [`Tracer::render`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct RenderOptions {
+pub struct TraceOptions {
     /// Supersampling: `samples x samples` stratified rays per pixel (grid cell
     /// centres), averaged in linear RGB (a box filter). 1 traces pixel
     /// centres only. Clamped to `1..=MAX_SAMPLES`.
@@ -194,9 +170,9 @@ pub struct RenderOptions {
     pub parallel: bool,
 }
 
-impl Default for RenderOptions {
+impl Default for TraceOptions {
     fn default() -> Self {
-        RenderOptions {
+        TraceOptions {
             samples: 1,
             parallel: true,
         }
@@ -430,9 +406,9 @@ impl<'a> Tracer<'a> {
     /// [`primary_ray_at`](Self::primary_ray_at)), with near/far clipping.
     pub fn trace_primary_at(&self, x: f64, y: f64) -> Traced {
         let mut bounces = Vec::new();
-        let (color, stop) =
+        let (color, stop, hit) =
             self.trace_from(self.eye, self.primary_dir(x, y), true, Some(&mut bounces));
-        Traced::new(color, stop, bounces)
+        Traced::new(color, stop, hit, bounces)
     }
 
     /// Traces a ray from `origin` along `direction` (any non-zero length)
@@ -440,13 +416,13 @@ impl<'a> Tracer<'a> {
     /// A zero or non-finite direction returns the background.
     pub fn trace_ray(&self, origin: Vec3, direction: Vec3) -> Traced {
         let mut bounces = Vec::new();
-        let (color, stop) = match direction.as_dvec3().try_normalize() {
+        let (color, stop, hit) = match direction.as_dvec3().try_normalize() {
             Some(d) if origin.is_finite() => {
                 self.trace_from(origin.as_dvec3(), d, false, Some(&mut bounces))
             }
-            _ => (self.scene.background, RayStop::Background),
+            _ => (self.scene.background, RayStop::Background, None),
         };
-        Traced::new(color, stop, bounces)
+        Traced::new(color, stop, hit, bounces)
     }
 
     /// The colour of a primary ray through `(x, y)`, without recording the path.
@@ -455,13 +431,14 @@ impl<'a> Tracer<'a> {
             .0
     }
 
+    /// The colour, what ended the ray and where (`None`: it escaped).
     fn trace_from(
         &self,
         mut origin: DVec3,
         mut dir: DVec3,
         primary: bool,
         mut path: Option<&mut Vec<Bounce>>,
-    ) -> (Vec3, RayStop) {
+    ) -> (Vec3, RayStop, Option<DVec3>) {
         let scene = self.scene;
         let (mut t_min, mut t_max) = if primary {
             // View depth = t * dot(dir, forward); dot > 0 for every ray inside a fov < 180.
@@ -482,7 +459,11 @@ impl<'a> Tracer<'a> {
         let mut leaving = None;
         loop {
             let Some((t, what)) = self.nearest(origin, dir, t_min, t_max, leaving) else {
-                return (gathered + weight * scene.background, RayStop::Background);
+                return (
+                    gathered + weight * scene.background,
+                    RayStop::Background,
+                    None,
+                );
             };
             let hit = origin + dir * t;
             // The surface met, the factor on what the continued ray returns,
@@ -493,6 +474,7 @@ impl<'a> Tracer<'a> {
                     return (
                         gathered + weight * scene.shading.shade(color, normal.as_vec3()),
                         RayStop::Object(index),
+                        Some(hit),
                     );
                 }
                 HitWhat::Mirror { index } => {
@@ -500,7 +482,7 @@ impl<'a> Tracer<'a> {
                     let n = self.mirrors[index].normal;
                     let dn = dir.dot(n);
                     if dn > 0.0 {
-                        return (gathered, RayStop::Back(surface));
+                        return (gathered, RayStop::Back(surface), Some(hit));
                     }
                     let mirror = &scene.mirrors[index];
                     // A shiny mirror: (1 - mix) * shaded surface now, and
@@ -522,7 +504,7 @@ impl<'a> Tracer<'a> {
                     // concave: only rays from inside (dn > 0).
                     let front = if sphere.concave { dn > 0.0 } else { dn < 0.0 };
                     if !front {
-                        return (gathered, RayStop::Back(surface));
+                        return (gathered, RayStop::Back(surface), Some(hit));
                     }
                     let reflectance = scene.sphere_mirrors[index].reflectance;
                     (surface, reflectance, reflect(dir, outward))
@@ -536,14 +518,14 @@ impl<'a> Tracer<'a> {
                         (water.ior, 1.0, -n)
                     };
                     let Some(refracted) = refract(dir, facing, n1 / n2) else {
-                        return (gathered, RayStop::TotalInternalReflection(index));
+                        return (gathered, RayStop::TotalInternalReflection(index), Some(hit));
                     };
                     let transmittance = scene.water[index].transmittance;
                     (SurfaceId::Water(index), transmittance, refracted)
                 }
             };
             if bounces >= scene.max_bounces {
-                return (gathered, RayStop::BounceLimit(surface));
+                return (gathered, RayStop::BounceLimit(surface), Some(hit));
             }
             bounces += 1;
             weight *= factor;
@@ -623,7 +605,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// Renders the scene's camera image.
-    pub fn render(&self, options: &RenderOptions) -> Image {
+    pub fn render(&self, options: &TraceOptions) -> Image {
         self.render_with_progress(options, &|_, _| {})
     }
 
@@ -631,7 +613,7 @@ impl<'a> Tracer<'a> {
     /// row is finished (from worker threads when `parallel`).
     pub fn render_with_progress(
         &self,
-        options: &RenderOptions,
+        options: &TraceOptions,
         progress: &(dyn Fn(u32, u32) + Sync),
     ) -> Image {
         let cam = &self.scene.camera;
@@ -862,6 +844,6 @@ pub fn primary_ray(scene: &Scene, px: u32, py: u32) -> Ray {
 }
 
 /// Renders `scene` (see [`Tracer::render`]).
-pub fn render(scene: &Scene, options: &RenderOptions) -> Image {
+pub fn render(scene: &Scene, options: &TraceOptions) -> Image {
     Tracer::new(scene).render(options)
 }

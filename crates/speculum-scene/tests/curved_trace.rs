@@ -7,7 +7,7 @@
 use proptest::prelude::*;
 use speculum::glam::Vec3;
 use speculum::{SphereError, SphereSide, refraction_virtual_vertex, sphere_reflection_point};
-use speculum_scene::{Bounce, RayEnd, RayStop, RenderOptions, Scene, SurfaceId, Tracer};
+use speculum_scene::{Bounce, RayStop, Scene, SurfaceId, TraceOptions, Tracer};
 
 fn scene(objects: &str, mirrors: &str, max_bounces: u32) -> Scene {
     let json = format!(
@@ -47,7 +47,6 @@ fn centre_ray_on_a_convex_ball_comes_straight_back() {
     );
     let t = Tracer::new(&s).trace_pixel(2, 2);
     assert_eq!(t.stop, RayStop::Object(0));
-    assert_eq!(t.end, RayEnd::Object(0));
     assert!(t.mirror_path.is_empty());
     assert_eq!(t.bounces.len(), 1);
     let Bounce {
@@ -100,7 +99,6 @@ fn inside_a_sphere_mirror() {
     );
     let t = Tracer::new(&convex).trace_ray(Vec3::ZERO, Vec3::Z);
     assert_eq!(t.stop, RayStop::Back(SurfaceId::SphereMirror(0)));
-    assert_eq!(t.end, RayEnd::Background);
     assert_eq!(t.color, Vec3::ZERO);
 
     let concave = |objects: &str| {
@@ -270,7 +268,6 @@ fn transmittance_and_reflectance_multiply() {
     let s = scene(&objects, floor, 3);
     let t = Tracer::new(&s).trace_ray(Vec3::Y, Vec3::NEG_Y);
     assert_eq!(t.stop, RayStop::Object(0));
-    assert_eq!(t.end, RayEnd::Object(0));
     assert_eq!(t.mirror_path, vec![0]);
     let path: Vec<SurfaceId> = t.bounces.iter().map(|b| b.surface).collect();
     assert_eq!(
@@ -285,12 +282,10 @@ fn transmittance_and_reflectance_multiply() {
     let s2 = scene(&objects, floor, 2);
     let t = Tracer::new(&s2).trace_ray(Vec3::Y, Vec3::NEG_Y);
     assert_eq!(t.stop, RayStop::BounceLimit(SurfaceId::Water(0)));
-    assert_eq!(t.end, RayEnd::Background);
     assert_eq!(t.color, Vec3::ZERO);
     let s1 = scene(&objects, floor, 1);
     let t = Tracer::new(&s1).trace_ray(Vec3::Y, Vec3::NEG_Y);
     assert_eq!(t.stop, RayStop::BounceLimit(SurfaceId::Mirror(0)));
-    assert_eq!(t.end, RayEnd::BounceLimit(0));
 }
 
 /// A render of the sphere-mirror scene gives the same colours as tracing
@@ -306,7 +301,7 @@ fn render_matches_trace_pixel() {
         4,
     );
     let tracer = Tracer::new(&s);
-    let image = tracer.render(&RenderOptions {
+    let image = tracer.render(&TraceOptions {
         samples: 1,
         parallel: false,
     });
@@ -453,4 +448,51 @@ proptest! {
         let miss = distance_to_ray(x, b.point, b.direction);
         prop_assert!(miss <= REL_TOL * length, "refracted ray misses X by {miss} (path {length})");
     }
+}
+
+/// `Traced::last_hit` on curved surfaces, worked by hand: the point of
+/// the sphere's back, the point where total internal reflection stops the
+/// ray, the surface met at the bounce limit, the object after a refraction.
+#[test]
+fn last_hit_on_sphere_mirrors_and_water() {
+    let at = |t: &speculum_scene::Traced| t.last_hit.unwrap_or_else(|| panic!("{t:?}"));
+    // From the centre of a convex ball of radius 2 along +z: its inside, the
+    // back, at (0, 0, 2).
+    let convex = scene(
+        r#"{"kind": "sphere_mirror", "center": [0, 0, 0], "radius": 2, "reflectance": [1, 1, 1]}"#,
+        "",
+        3,
+    );
+    assert_close(
+        at(&Tracer::new(&convex).trace_ray(Vec3::ZERO, Vec3::Z)),
+        Vec3::new(0.0, 0.0, 2.0),
+    );
+    // A concave ball of radius 2 bounces the ray between z = 2 and z = -2:
+    // bounces at 2, -2, 2, and the fourth meeting (the limit) at z = -2.
+    let concave = scene(
+        r#"{"kind": "sphere_mirror", "center": [0, 0, 0], "radius": 2,
+            "reflectance": [0.25, 0.25, 0.25], "concave": true}"#,
+        "",
+        3,
+    );
+    let t = Tracer::new(&concave).trace_ray(Vec3::ZERO, Vec3::Z);
+    assert_eq!(t.stop, RayStop::BounceLimit(SurfaceId::SphereMirror(0)));
+    assert_close(at(&t), Vec3::new(0.0, 0.0, -2.0));
+    // Seen from the camera at z = 5, the concave ball's back is at z = 2.
+    assert_close(
+        at(&Tracer::new(&concave).trace_pixel(2, 2)),
+        Vec3::new(0.0, 0.0, 2.0),
+    );
+    // Water y = 0: from (0, -1, 0) at sin 0.76 (beyond the critical angle)
+    // the ray meets the surface at t = 1 / cos, x = tan = 0.76 / 0.64992 =
+    // 1.16937, and stops there. At sin 0.74 it refracts and escapes: no hit.
+    let s = scene(&water("1.333"), "", 4);
+    let tracer = Tracer::new(&s);
+    let dir = |sin: f32| Vec3::new(sin, (1.0 - sin * sin).sqrt(), 0.0);
+    let tir = tracer.trace_ray(Vec3::NEG_Y, dir(0.76));
+    assert_eq!(tir.stop, RayStop::TotalInternalReflection(0));
+    let tan = 0.76 / (1.0f32 - 0.76 * 0.76).sqrt();
+    assert!((tan - 1.16937).abs() < 1e-5);
+    assert_close(at(&tir), Vec3::new(tan, 0.0, 0.0));
+    assert_eq!(tracer.trace_ray(Vec3::NEG_Y, dir(0.74)).last_hit, None);
 }

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use speculum_scene::{RenderOptions, Scene, Tracer};
+use speculum_scene::{Scene, TraceOptions, Tracer};
 
 fn scenes_dir() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
@@ -20,7 +20,7 @@ fn every_example_scene_loads_and_traces() {
         count += 1;
         // Rendering at the file's size must give finite colours in [0, 1]
         // (all colours and reflectances are in [0, 1], and so is the lambert factor).
-        let image = Tracer::new(&scene).render(&RenderOptions::default());
+        let image = Tracer::new(&scene).render(&TraceOptions::default());
         assert_eq!(
             (image.width(), image.height()),
             (scene.camera.width, scene.camera.height)

@@ -3,7 +3,7 @@
 use std::path::Path;
 
 use speculum_scene::glam::Vec3;
-use speculum_scene::{RayEnd, Scene, Shape, Tracer};
+use speculum_scene::{RayStop, Scene, Shape, Tracer};
 
 /// A unit square in the z = 0 plane, counter-clockwise seen from +z, as one quad.
 const SQUARE_OBJ: &str =
@@ -66,10 +66,10 @@ fn transformed_mesh_triangles_by_hand() {
     // y in [0, 2]. N = +z, L = +z: factor 0.5 + 0.5 * 1 = 1.
     let tracer = Tracer::new(&scene);
     let hit = tracer.trace_pixel(4, 2);
-    assert_eq!(hit.end, RayEnd::Object(0));
+    assert_eq!(hit.stop, RayStop::Object(0));
     assert!((hit.color - Vec3::ONE).length() < 1e-6, "{}", hit.color);
     // Pixel (4, 5) looks along (0.125, -0.375, -1): y = -1.875 at z = 0, below the square.
-    assert_eq!(tracer.trace_pixel(4, 5).end, RayEnd::Background);
+    assert_eq!(tracer.trace_pixel(4, 5).stop, RayStop::Background);
 }
 
 #[test]
@@ -88,7 +88,7 @@ fn mesh_seen_from_behind_keeps_its_outward_normal() {
     // Pixel (3, 2) looks along (-0.125, 0.375, -1): (-0.625, 1.875) at z = 0,
     // inside x in [-2, 0], y in [0, 2].
     let hit = Tracer::new(&scene).trace_pixel(3, 2);
-    assert_eq!(hit.end, RayEnd::Object(0));
+    assert_eq!(hit.stop, RayStop::Object(0));
     assert!(
         (hit.color - Vec3::splat(0.5)).length() < 1e-6,
         "{}",

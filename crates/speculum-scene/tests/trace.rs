@@ -12,7 +12,7 @@
 //! 0.125, 0.375, 0.625, 0.875.
 
 use speculum_scene::glam::Vec3;
-use speculum_scene::{RayEnd, RenderOptions, Scene, Tracer};
+use speculum_scene::{RayStop, Scene, SurfaceId, TraceOptions, Tracer};
 
 /// `text` with `from` replaced by `to`; `from` must occur.
 fn replaced(text: &str, from: &str, to: &str) -> String {
@@ -53,30 +53,30 @@ fn box_faces_and_lambert_shades_by_hand() {
     // at x = -1.25, y = 0.25: inside x in [-3, -1], y in [-1, 1]. Normal +z,
     // N.L = 0.8, factor 0.2 + 0.8 * 0.8 = 0.84.
     let front = t.trace_pixel(1, 3);
-    assert_eq!(front.end, RayEnd::Object(0));
+    assert_eq!(front.stop, RayStop::Object(0));
     assert_close(front.color, Vec3::new(1.0, 0.5, 0.25) * 0.84);
 
     // Pixel (2, 3): direction (-0.375, 0.125, -1) misses the front face
     // (x = -0.75 at z = -2) and meets the right face x = -1 at t = 1/0.375,
     // z = -2.667, y = 0.333: inside. Normal +x, N.L = 0.6, factor 0.2 + 0.8 * 0.6 = 0.68.
     let side = t.trace_pixel(2, 3);
-    assert_eq!(side.end, RayEnd::Object(0));
+    assert_eq!(side.stop, RayStop::Object(0));
     assert_close(side.color, Vec3::new(1.0, 0.5, 0.25) * 0.68);
 
     // Pixel (3, 3): direction (-0.125, 0.125, -1) reaches x = -1 only at z = -8,
     // behind the box, and the front face at x = -0.25: background.
     let miss = t.trace_pixel(3, 3);
-    assert_eq!(miss.end, RayEnd::Background);
+    assert_eq!(miss.stop, RayStop::Background);
     assert_eq!(miss.color, Vec3::ZERO);
 
     // Pixel (2, 0): direction (-0.375, 0.875, -1) is at y = 2.333 on the
     // plane x = -1: above the box.
-    assert_eq!(t.trace_pixel(2, 0).end, RayEnd::Background);
+    assert_eq!(t.trace_pixel(2, 0).stop, RayStop::Background);
 
     // The rendered image agrees, and the 8-bit values are
     // round(0.84 * 255) = 214, round(0.42 * 255) = 107, round(0.21 * 255) = 54 (53.55),
     // round(0.68 * 255) = 173 (173.4), round(0.34 * 255) = 87 (86.7), round(0.17 * 255) = 43 (43.35).
-    let image = t.render(&RenderOptions::default());
+    let image = t.render(&TraceOptions::default());
     let rgb = image.to_rgb8();
     let at = |x: usize, y: usize| &rgb[3 * (y * 8 + x)..3 * (y * 8 + x) + 3];
     assert_eq!(at(1, 3), &[214, 107, 54]);
@@ -124,8 +124,8 @@ fn floor_mirror_reflection_by_hand() {
     // x = -0.4375, y = 1.4375: the box's front face, seen directly.
     let direct = t.trace_pixel(3, 3);
     assert_eq!(
-        (direct.end, direct.mirror_path.clone()),
-        (RayEnd::Object(0), vec![])
+        (direct.stop, direct.mirror_path.clone()),
+        (RayStop::Object(0), vec![])
     );
     assert_eq!(direct.color, box_color);
 
@@ -134,7 +134,7 @@ fn floor_mirror_reflection_by_hand() {
     // it reaches z = -3.5 at x = 0.4375, y = -1 + 3.5 * 0.625 = 1.1875: the front face.
     let reflected = t.trace_pixel(4, 6);
     assert_eq!(reflected.mirror_path, vec![0]);
-    assert_eq!(reflected.end, RayEnd::Object(0));
+    assert_eq!(reflected.stop, RayStop::Object(0));
     assert_close(reflected.color, r * box_color);
 
     // Pixel (3, 5): (-0.125, -0.375, -1): floor at t = 2.667. From (0, -1, 0)
@@ -142,8 +142,8 @@ fn floor_mirror_reflection_by_hand() {
     // face), then the bottom face y = 0.5 at t = 4: x = -0.5, z = -4: inside.
     let bottom = t.trace_pixel(3, 5);
     assert_eq!(
-        (bottom.end, bottom.mirror_path.clone()),
-        (RayEnd::Object(0), vec![0])
+        (bottom.stop, bottom.mirror_path.clone()),
+        (RayStop::Object(0), vec![0])
     );
     assert_close(bottom.color, r * box_color);
 
@@ -152,8 +152,8 @@ fn floor_mirror_reflection_by_hand() {
     // the reflected ray sees the background.
     let sky = t.trace_pixel(3, 7);
     assert_eq!(
-        (sky.end, sky.mirror_path.clone()),
-        (RayEnd::Background, vec![0])
+        (sky.stop, sky.mirror_path.clone()),
+        (RayStop::Background, vec![0])
     );
     assert_close(sky.color, r * Vec3::new(0.1, 0.2, 0.3));
 
@@ -201,7 +201,7 @@ fn zero_bounces_make_mirrors_black() {
     let t = Tracer::new(&s);
     let hit = t.trace_pixel(4, 6);
     assert_eq!(hit.color, Vec3::ZERO);
-    assert_eq!(hit.end, RayEnd::BounceLimit(0));
+    assert_eq!(hit.stop, RayStop::BounceLimit(SurfaceId::Mirror(0)));
     assert!(hit.mirror_path.is_empty());
     // Objects seen directly are unaffected.
     assert_eq!(t.trace_pixel(3, 3).color, Vec3::new(1.0, 1.0, 0.5));
@@ -219,7 +219,7 @@ fn back_of_a_mirror_is_black() {
     for (x, y) in [(4, 6), (3, 5), (3, 7)] {
         let hit = t.trace_pixel(x, y);
         assert_eq!(hit.color, Vec3::ZERO);
-        assert_eq!(hit.end, RayEnd::MirrorBack(0));
+        assert_eq!(hit.stop, RayStop::Back(SurfaceId::Mirror(0)));
         assert!(hit.mirror_path.is_empty());
     }
 }
@@ -248,7 +248,7 @@ fn facing_mirrors_multiply_reflectances() {
     let t = Tracer::new(&s);
     let hit = t.trace_pixel(2, 2);
     assert_eq!(hit.mirror_path, vec![0, 1, 0]);
-    assert_eq!(hit.end, RayEnd::Object(0));
+    assert_eq!(hit.stop, RayStop::Object(0));
     // rA^2 rB = (0.25 * 0.8, 0.81 * 0.5, 1 * 0.25) = (0.2, 0.405, 0.25).
     assert_close(hit.color, Vec3::new(0.2, 0.405, 0.25));
 
@@ -260,7 +260,7 @@ fn facing_mirrors_multiply_reflectances() {
     ));
     let hit2 = Tracer::new(&s2).trace_pixel(2, 2);
     assert_eq!(hit2.mirror_path, vec![0, 1]);
-    assert_eq!(hit2.end, RayEnd::BounceLimit(0));
+    assert_eq!(hit2.stop, RayStop::BounceLimit(SurfaceId::Mirror(0)));
     assert_eq!(hit2.color, Vec3::ZERO);
 
     // The same ray through the single-ray API, from the eye along d.
@@ -330,8 +330,8 @@ fn secondary_rays_are_not_clipped() {
     // depth 3.5 is clipped.
     let s = scene(&replaced(FLOOR_MIRROR, r#""far": 100"#, r#""far": 2"#));
     let t = Tracer::new(&s);
-    assert_eq!(t.trace_pixel(4, 6).end, RayEnd::Object(0));
-    assert_eq!(t.trace_pixel(3, 3).end, RayEnd::Background);
+    assert_eq!(t.trace_pixel(4, 6).stop, RayStop::Object(0));
+    assert_eq!(t.trace_pixel(3, 3).stop, RayStop::Background);
 }
 
 #[test]
@@ -347,13 +347,13 @@ fn supersampling_averages_in_linear_space() {
       "objects": [{"kind": "box", "center": [5, 0, -3], "half_extents": [5, 10, 1], "color": [1, 0, 0]}] }"#,
     );
     let t = Tracer::new(&s);
-    let aa = t.render(&RenderOptions {
+    let aa = t.render(&TraceOptions {
         samples: 2,
         parallel: false,
     });
     assert_close(aa.get(0, 0).unwrap(), Vec3::new(0.5, 0.0, 0.5));
     // samples = 4: sx = -0.75, -0.25, 0.25, 0.75: again half and half.
-    let aa4 = t.render(&RenderOptions {
+    let aa4 = t.render(&TraceOptions {
         samples: 4,
         parallel: true,
     });
@@ -367,12 +367,12 @@ fn parallel_and_sequential_renders_agree_and_report_progress() {
     let t = Tracer::new(&s);
     let calls = AtomicU32::new(0);
     let max_done = AtomicU32::new(0);
-    let par = t.render_with_progress(&RenderOptions::default(), &|done, total| {
+    let par = t.render_with_progress(&TraceOptions::default(), &|done, total| {
         assert_eq!(total, 8);
         calls.fetch_add(1, Ordering::Relaxed);
         max_done.fetch_max(done, Ordering::Relaxed);
     });
-    let seq = t.render(&RenderOptions {
+    let seq = t.render(&TraceOptions {
         samples: 1,
         parallel: false,
     });
@@ -405,10 +405,69 @@ fn sphere_pixel_by_hand() {
       "objects": [{"kind": "sphere", "center": [0, 0, -4], "radius": 1, "color": [1, 1, 1]}] }"#,
     );
     let hit = Tracer::new(&s).trace_pixel(3, 3);
-    assert_eq!(hit.end, RayEnd::Object(0));
+    assert_eq!(hit.stop, RayStop::Object(0));
     assert!(
         (hit.color - Vec3::splat(0.8279942)).abs().max_element() < 1e-5,
         "{}",
         hit.color
+    );
+}
+
+/// `Traced::last_hit`: where the last segment ended, worked by hand.
+#[test]
+fn last_hit_is_where_the_path_ends() {
+    let hit_at = |t: &speculum_scene::Traced, expected: Vec3| {
+        let p = t.last_hit.unwrap_or_else(|| panic!("no last hit: {t:?}"));
+        assert_close(p, expected);
+    };
+    // BOX_LAMBERT pixel (1, 3): (-0.625, 0.125, -1) reaches the front face
+    // z = -2 at t = 2: (-1.25, 0.25, -2). Pixel (2, 3): the right face
+    // x = -1 at t = 1 / 0.375: (-1, 0.3333, -2.6667). Pixel (3, 3) escapes.
+    let s = scene(BOX_LAMBERT);
+    let t = Tracer::new(&s);
+    hit_at(&t.trace_pixel(1, 3), Vec3::new(-1.25, 0.25, -2.0));
+    hit_at(&t.trace_pixel(2, 3), Vec3::new(-1.0, 1.0 / 3.0, -8.0 / 3.0));
+    assert_eq!(t.trace_pixel(3, 3).last_hit, None);
+
+    // FACING_MIRRORS pixel (2, 2): A at (0.25, 0, -1), B at (0.75, 0, 1), A
+    // at (1.25, 0, -1), then along (0.25, 0, 1) the face x = 1.5 at t = 1:
+    // (1.5, 0, 0). With two bounces the third meeting with A is the end.
+    let s = scene(FACING_MIRRORS);
+    let full = Tracer::new(&s).trace_pixel(2, 2);
+    let points: Vec<Vec3> = full.bounces.iter().map(|b| b.point).collect();
+    for (p, q) in points.iter().zip([
+        Vec3::new(0.25, 0.0, -1.0),
+        Vec3::new(0.75, 0.0, 1.0),
+        Vec3::new(1.25, 0.0, -1.0),
+    ]) {
+        assert_close(*p, q);
+    }
+    hit_at(&full, Vec3::new(1.5, 0.0, 0.0));
+    let s2 = scene(&replaced(
+        FACING_MIRRORS,
+        r#""max_bounces": 3"#,
+        r#""max_bounces": 2"#,
+    ));
+    hit_at(
+        &Tracer::new(&s2).trace_pixel(2, 2),
+        Vec3::new(1.25, 0.0, -1.0),
+    );
+
+    // FLOOR_MIRROR pixel (3, 7): (-0.125, -0.875, -1) meets the floor at
+    // t = 1 / 0.875, (-0.142857, 0, -1.142857), and the reflection escapes:
+    // no last hit, one bounce. Reflecting downwards, the floor's back is the
+    // end at that point.
+    let floor = scene(FLOOR_MIRROR);
+    let sky = Tracer::new(&floor).trace_pixel(3, 7);
+    assert_eq!((sky.last_hit, sky.bounces.len()), (None, 1));
+    assert_close(sky.bounces[0].point, Vec3::new(-1.0 / 7.0, 0.0, -8.0 / 7.0));
+    let back = scene(&replaced(
+        FLOOR_MIRROR,
+        r#""normal": [0, 1, 0]"#,
+        r#""normal": [0, -1, 0]"#,
+    ));
+    hit_at(
+        &Tracer::new(&back).trace_pixel(3, 7),
+        Vec3::new(-1.0 / 7.0, 0.0, -8.0 / 7.0),
     );
 }

@@ -21,7 +21,7 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use speculum_scene::trace::RenderOptions as TraceOptions;
+use speculum_scene::trace::TraceOptions;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::{
     CurvedMethod, CurvedOptions, GpuContext, RenderOptions, Renderer, Technique,

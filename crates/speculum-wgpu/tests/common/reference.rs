@@ -28,7 +28,7 @@
 
 use std::path::PathBuf;
 
-use speculum_scene::trace::{RayStop, RenderOptions as TraceOptions, SurfaceId};
+use speculum_scene::trace::{RayStop, SurfaceId, TraceOptions};
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::testing::gpu_required;
 use speculum_wgpu::{Backend, ContextOptions, GpuContext, Image};
