@@ -15,6 +15,10 @@
 //!   [`WaterMark`]), with the reflection point P and the virtual vertex V
 //!   (from the core's [`speculum::sphere_reflection_point`]) of each
 //!   object's reference point in each sphere mirror.
+//! - [`SampleRay`]s are the reference tracer's paths
+//!   ([`speculum_scene::Traced`]: its bounces and its last hit), so they
+//!   follow sphere mirrors and water as they follow planar mirrors, and end
+//!   the way the tracer says ([`speculum_scene::RayStop`]).
 //! - [`Mode`]: [`Mode::Plan`] (the whole pass tree), [`Mode::Viewpoint`]
 //!   (the lecture's Figure 54: the eye mirrored behind each first-level
 //!   mirror) and [`Mode::Scene`] (Figure 55: the scene mirrored through
@@ -34,13 +38,32 @@
 //!              and coloured by depth
 //! ```
 //!
-//! The virtual eyes are the plan's (the core's planner); the reflection of
-//! rays and of the scene uses the core's [`speculum::reflect_vector`] and
-//! [`speculum::reflect_point`]; nothing here re-derives them.
+//! The virtual eyes are the plan's (the core's planner); the mirror planes
+//! are the scene's ([`speculum_scene::Mirror::plane`]); the reflection of
+//! the scene uses the core's [`speculum::reflect_point`]; the sample rays
+//! are the tracer's; nothing here re-derives them.
 //!
 //! Text is DejaVu Sans (the `dejavu` crate), rasterised by ab_glyph and
 //! blended with integer arithmetic, so a diagram is the same to the pixel on
 //! every machine (the golden-image tests rely on it).
+//!
+//! ## Modules
+//!
+//! Imports point down this table, never up:
+//!
+//! ```text
+//! output          render_diagram, PNG encoding and atomic writing
+//! draw            Diagram::draw: the layers in order on one canvas
+//! layers/         one function per layer, in drawing order (layers::LAYERS)
+//! legend          the legend panel (the last layer)
+//! sheet           the diagram and its page as the layers read them
+//! canvas          drawing primitives (lines, fills, circles, labels) on a pixmap
+//! palette, text   colours; the embedded font
+//! diagram         Diagram::build: everything drawn, as ground geometry
+//! rays, curved    sample rays from the tracer; sphere-mirror and water marks
+//! footprint, wedge, projection, label, options, error
+//!                 outlines, wedges, the page transform, names, options, errors
+//! ```
 //!
 //! ## Example
 //!
@@ -74,17 +97,22 @@ pub use speculum_scene::glam;
 pub use tiny_skia;
 pub use tiny_skia::Pixmap;
 
+mod canvas;
 mod curved;
 mod diagram;
 mod draw;
 mod error;
 mod footprint;
 mod label;
+mod layers;
+mod legend;
 mod options;
 mod output;
+mod palette;
 mod plot;
 mod projection;
 mod rays;
+mod sheet;
 mod text;
 mod wedge;
 
@@ -92,12 +120,12 @@ pub use curved::{
     MAX_SPHERE_REFLECTIONS, SphereMirrorMark, SphereReflectionMark, WaterMark, reference_point,
 };
 pub use diagram::{Diagram, EyeMark, MirrorMark, MirroredScene, ObjectMark, PassMark, PrunedMark};
-pub use draw::{depth_color, mirror_color};
 pub use error::DiagramError;
 pub use footprint::{Footprint, convex_hull};
 pub use label::{eye_label, mirror_label, path_label};
 pub use options::{DiagramOptions, MAX_RAYS, MAX_SIZE, MIN_SIZE, Mode, ViewRect};
 pub use output::{encode_png, render_diagram, write_png};
+pub use palette::{depth_color, mirror_color};
 pub use plot::{LinePlot, Series};
 pub use projection::{PageTransform, ViewAxis};
 pub use rays::SampleRay;

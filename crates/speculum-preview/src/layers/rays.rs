@@ -1,0 +1,52 @@
+//! Sample rays, and in the lecture's modes their unfolded form.
+//!
+//! ```text
+//! ray        the polyline eye -> bounces -> end, a dot at each bounce (planar and
+//!            sphere mirrors, water), a cross at the end unless it escaped
+//! unfolded   Mode::Viewpoint and Mode::Scene, rays whose first bounce is a planar
+//!            mirror: the part after it mirrored back through that mirror, dashed;
+//!            Mode::Viewpoint also joins the first-level virtual eye to the first hit
+//! ```
+
+use speculum_scene::RayStop;
+use speculum_scene::glam::Vec2;
+
+use crate::canvas::Canvas;
+use crate::options::Mode;
+use crate::palette::{RAY, RAY_FAINT};
+use crate::sheet::Sheet;
+
+/// Every sample ray.
+pub(crate) fn sample_rays(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
+    let mode = s.d.options.mode;
+    for (ray, unfolded) in s.d.rays.iter().zip(&s.d.unfolded) {
+        if mode != Mode::Plan && unfolded.len() >= 2 {
+            let pts: Vec<Vec2> = unfolded.iter().map(|p| s.world(*p)).collect();
+            cv.stroke(&pts, RAY_FAINT, 1.0, Some([5.0, 4.0]), false);
+            if mode == Mode::Viewpoint
+                && let Some(p) = s.d.passes.iter().find(|p| {
+                    p.mirror_path.len() == 1 && p.mirror_path.first() == ray.mirror_path.first()
+                })
+            {
+                cv.line(
+                    s.pg(p.ground),
+                    s.world(ray.points[1]),
+                    RAY_FAINT,
+                    1.0,
+                    Some([2.0, 3.0]),
+                );
+            }
+        }
+        let pts: Vec<Vec2> = ray.points.iter().map(|p| s.world(*p)).collect();
+        cv.stroke(&pts, RAY, 1.3, None, false);
+        let bounces = pts.get(1..pts.len().saturating_sub(1)).unwrap_or(&[]);
+        for p in bounces {
+            cv.circle(*p, 2.2, Some(RAY), None);
+        }
+        if let Some(&end) = pts.last()
+            && ray.stop != RayStop::Background
+        {
+            cv.cross(end, 3.0, RAY, 1.3);
+        }
+    }
+}
