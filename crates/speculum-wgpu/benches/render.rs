@@ -28,7 +28,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use speculum_scene::PlanOptions;
-use speculum_scene::trace::RenderOptions as TraceOptions;
+use speculum_scene::trace::TraceOptions;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::{
     CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, PreparedScene,
