@@ -15,7 +15,8 @@
 //!   [`paraxial_refraction_matrix`]: virtual vertices for spherical mirrors
 //!   and flat refracting interfaces (water).
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
-//!   reflection passes up to n bounces.
+//!   reflection passes up to n bounces; [`plan::back_to_front`] orders
+//!   sibling passes for composing their windows without a stencil.
 //!
 //! ## Conventions
 //!

@@ -71,6 +71,7 @@
 //! ```
 
 mod build;
+mod order;
 mod region;
 
 use alloc::vec::Vec;
@@ -83,6 +84,7 @@ use crate::{
 };
 
 pub use build::plan;
+pub use order::{OrderError, Sibling, back_to_front};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
 
 /// The main camera of a plan.
