@@ -297,7 +297,12 @@ pub(crate) fn draw(
     } else {
         None
     };
-    let mut blocks = pass_blocks(prepared, &plan, clip_distances, clip_sets.as_deref())?;
+    let mut blocks = pass_blocks(
+        prepared,
+        &plan,
+        clip_distances,
+        clip_sets.as_ref().map(|c| c.sets.as_slice()),
+    )?;
     let curved_slots = match vv_surface {
         Some(surface) => {
             let params = surface.params(camera.eye())?;
@@ -431,9 +436,10 @@ pub(crate) fn draw(
             (Technique::StencilFirst, _) => {
                 stencil_first::record_first(&frame, &mut rec, bases.as_deref().unwrap_or(&[]))
             }
-            (Technique::ClipPlanes, _) => {
-                clip_planes::record(&frame, &mut rec, clip_sets.as_deref().unwrap_or(&[]))
-            }
+            (Technique::ClipPlanes, _) => match &clip_sets {
+                Some(clip) => clip_planes::record(&frame, &mut rec, clip),
+                None => Ok(()),
+            },
         };
         rec.end();
         result?;

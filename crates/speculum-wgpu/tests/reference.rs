@@ -36,9 +36,10 @@ const BACKGROUND_APPLIES: [&str; 19] = [
 ];
 
 /// The scenes whose plans the clip-plane technique refuses (with
-/// `TechniqueNotApplicable`): sibling windows that overlap on screen, or a
-/// window cut by its parent into more than 7 edges.
-const CLIP_PLANES_REFUSED: [&str; 2] = ["overlapping-mirrors", "tiny-near"];
+/// `TechniqueNotApplicable`): a window cut by its parent into more than 7
+/// edges. (Sibling windows that overlap on screen are composed back to
+/// front: `overlapping-mirrors`, `overlapping-wall-mirrors`.)
+const CLIP_PLANES_REFUSED: [&str; 1] = ["tiny-near"];
 
 /// Scenes checked on Vulkan only. `tiny-near` (near = 1e-7) needs the
 /// float depth buffer with reversed Z: on Vulkan it gives 100 %; on wgpu's
@@ -165,6 +166,7 @@ scene_tests! {
     floor_mirror_under_the_camera_matches_the_tracer => "floor-under-camera",
     bounce_limit_shows_black_like_the_tracer => "bounce-limit",
     overlapping_mirrors_match_the_tracer => "overlapping-mirrors",
+    overlapping_wall_mirrors_match_the_tracer => "overlapping-wall-mirrors",
     // The camera inside a box (a room made of one box): its walls are seen
     // from inside, as back faces, which the renderer must not cull; the
     // magenta background must show nowhere.

@@ -17,6 +17,7 @@
 //! when the frame is submitted (see [`crate::Renderer::record_frame`]).
 
 use speculum::ScissorRect;
+use speculum::glam::UVec2;
 
 use crate::draw::gpu_scene::GpuScene;
 use crate::draw::pipeline::PipelineCache;
@@ -137,14 +138,10 @@ impl Recorder<'_> {
     /// for it (wgpu has no empty scissor).
     pub fn set_scissor(&mut self, rect: ScissorRect) -> bool {
         let (w, h) = self.size;
-        let x0 = rect.x.min(w);
-        let y0 = rect.y.min(h);
-        let x1 = rect.x.saturating_add(rect.width).min(w);
-        let y1 = rect.y.saturating_add(rect.height).min(h);
-        if x1 <= x0 || y1 <= y0 {
+        let Some(r) = rect.clamped(UVec2::new(w, h)) else {
             return false;
-        }
-        self.pass.set_scissor_rect(x0, y0, x1 - x0, y1 - y0);
+        };
+        self.pass.set_scissor_rect(r.x, r.y, r.width, r.height);
         true
     }
 

@@ -38,8 +38,10 @@ pub struct MirrorDrawable {
     pub surface: Option<Surface>,
     /// The polygon's bounds.
     pub bounds: Bounds,
-    /// Its plane, front side positive.
+    /// Its plane, front side positive ([`speculum_scene::Mirror::plane`]).
     pub plane: Plane,
+    /// Its vertices, counter-clockwise seen from the front.
+    pub polygon: Vec<Vec3>,
 }
 
 /// What of an object's mesh depends on the eyes it is seen from.
@@ -240,11 +242,10 @@ impl SceneDrawables {
         let mut mirrors = Vec::with_capacity(scene.mirrors.len());
         for (i, mirror) in scene.mirrors.iter().enumerate() {
             let what = format!("mirrors[{i}]");
-            let plane =
-                Plane::from_polygon(&mirror.vertices).ok_or_else(|| GpuError::InvalidInput {
-                    what: what.clone(),
-                    reason: "degenerate polygon".into(),
-                })?;
+            let plane = mirror.plane().ok_or_else(|| GpuError::InvalidInput {
+                what: what.clone(),
+                reason: "degenerate polygon".into(),
+            })?;
             let weight = mirror.surface.as_ref().map_or(1.0, |s| s.mix);
             mirrors.push(MirrorDrawable {
                 object: DrawObject {
@@ -254,6 +255,7 @@ impl SceneDrawables {
                 surface: mirror.surface.clone(),
                 bounds: Bounds::of_points(&mirror.vertices),
                 plane,
+                polygon: mirror.vertices.clone(),
             });
         }
         crate::draw::shading::validate(&scene.shading)?;

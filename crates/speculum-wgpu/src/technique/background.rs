@@ -44,23 +44,14 @@ pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
             deep.mirror_path
         )));
     }
-    let first = &passes[0].children;
-    for (i, &a) in first.iter().enumerate() {
-        for &b in &first[i + 1..] {
-            let (ra, rb) = (passes[a].scissor, passes[b].scissor);
-            let apart = ra.x + ra.width <= rb.x
-                || rb.x + rb.width <= ra.x
-                || ra.y + ra.height <= rb.y
-                || rb.y + rb.height <= ra.y;
-            if !apart {
-                return Err(refuse(format!(
-                    "mirrors {} and {} overlap on screen (rectangles {ra:?} and {rb:?}); \
-                     use the stencil or texture technique",
-                    passes[a].mirror().unwrap_or(0),
-                    passes[b].mirror().unwrap_or(0)
-                )));
-            }
-        }
+    if let Some((a, b)) = plan.overlapping_children(0) {
+        let (ra, rb) = (passes[a].scissor, passes[b].scissor);
+        return Err(refuse(format!(
+            "mirrors {} and {} overlap on screen (rectangles {ra:?} and {rb:?}); use the \
+             stencil or texture technique",
+            passes[a].mirror().unwrap_or(0),
+            passes[b].mirror().unwrap_or(0)
+        )));
     }
     Ok(())
 }

@@ -11,13 +11,16 @@
 //!
 //! frame:   clear to background; compose(0)
 //! compose(P), scissor P.scissor (the whole image for pass 0):
-//!   for each child C (mirror m):
+//!   for each child C (mirror m), back to front (speculum::plan::back_to_front):
+//!     reset    far depth over C.scissor (no colour)
 //!     window   m with P's block, S(P), in the background colour, no depth test or write:
-//!              C's window starts as C's background
+//!              C's window starts as C's background, over any earlier sibling behind it
 //!     compose(C)                    C's window now holds C's image, unmodulated
-//!   reset    far depth over P.scissor (no colour)
-//!   mirrors  each child's m with P's block: depth nearer + write, colour dst * reflectance
-//!            (shiny: dst * mix * reflectance + (1 - mix) * S)
+//!     reset    far depth over C.scissor
+//!     close    m with P's block: depth nearer + write, colour dst * reflectance
+//!              (shiny: dst * mix * reflectance + (1 - mix) * S)
+//!   reset    far depth over P.scissor
+//!   depths   each child's m again, depth only (nearer + write)
 //!   scene    P's objects and its mirrors without a pass (black; (1 - mix) * S in front
 //!            for a shiny one), depth nearer + write
 //! ```
@@ -28,8 +31,12 @@
 //! pixel keeps `reflectance * image(C)` (the mirror's draw), where one of
 //! P's objects is nearer it replaces it, exactly as the stencil's close
 //! step and P's later draws. Nothing of C reaches a pixel outside its
-//! window (the clip planes), and the depth reset of a pass touches only
-//! depth, which no earlier-finished pass needs again.
+//! window (the clip planes). Siblings whose windows overlap are composed
+//! back to front, so where two overlap the later one, the one in front,
+//! replaces the earlier one's closed image with its own; the depth resets
+//! before each child give it a clean depth buffer in its rectangle, and
+//! the depth-only redraw of the children's mirrors restores, before P's
+//! own scene, the depths those resets took.
 //!
 //! What it cannot do, refused with [`GpuError`]:
 //!
@@ -40,13 +47,13 @@
 //!   cuts a child's mirror adds up to one edge per parent plane, so deep
 //!   passes through partly visible mirrors are the ones refused
 //!   ([`GpuError::TechniqueNotApplicable`]);
-//! - two children of one pass whose screen regions share a pixel centre:
-//!   without a stencil the second child's image would overwrite the
-//!   first's in the overlap before the mirrors are composed
-//!   ([`GpuError::TechniqueNotApplicable`]).
+//! - two children of one pass that overlap on screen and cross there (each
+//!   in front of the other somewhere), or siblings in front of each other in
+//!   a cycle: no back-to-front order exists
+//!   ([`GpuError::TechniqueNotApplicable`], naming the mirrors).
 
 use speculum::glam::Vec4;
-use speculum::plan::{Plan, clip_convex, pixel_centers_covered};
+use speculum::plan::{OrderError, Plan, back_to_front};
 
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{BlendMode, CullMode, DrawState};
@@ -57,12 +64,12 @@ use crate::technique::frame::Frame;
 /// The technique's name in messages.
 const NAME: &str = "clip-planes";
 
-/// The clip planes of every pass of `plan`, or why the technique does not
-/// apply (see the module docs). `None` for a pass with an empty window.
+/// The clip planes of every pass of `plan` and the back-to-front order of
+/// its children, or why the technique does not apply (see the module docs).
 pub(crate) fn plane_sets(
     plan: &Plan,
     mirrors: &[&[speculum::glam::Vec3]],
-) -> Result<Vec<Option<Vec<Vec4>>>, GpuError> {
+) -> Result<ClipPlan, GpuError> {
     let refuse = |reason: String| GpuError::TechniqueNotApplicable {
         technique: NAME,
         reason,
@@ -86,31 +93,45 @@ pub(crate) fn plane_sets(
             )));
         }
     }
+    let mut orders = Vec::with_capacity(passes.len());
     for pass in passes {
-        for (i, &a) in pass.children.iter().enumerate() {
-            for &b in &pass.children[i + 1..] {
-                let overlap = clip_convex(&passes[a].region, &passes[b].region);
-                if overlap.len() >= 3 && pixel_centers_covered(&overlap, 1) > 0 {
-                    return Err(refuse(format!(
-                        "mirror paths {:?} and {:?} overlap on screen inside pass {} and \
-                         the clip-plane technique has no stencil to keep them apart; use the \
-                         stencil or texture technique",
-                        passes[a].mirror_path, passes[b].mirror_path, pass.id
-                    )));
-                }
-            }
-        }
+        let order = back_to_front(plan, pass.id).map_err(|e| {
+            refuse(match e {
+                OrderError::Crossing { a, b } => format!(
+                    "mirrors {} and {} (passes {} and {}) overlap on screen inside pass {} and \
+                     each is in front of the other somewhere there: no order composes them \
+                     without a stencil; use the stencil or texture technique",
+                    a.mirror, b.mirror, a.pass, b.pass, pass.id
+                ),
+                OrderError::Cycle { a, b } => format!(
+                    "mirrors {} and {} (passes {} and {}) are in front of each other through \
+                     other siblings inside pass {}: no order composes them without a stencil; \
+                     use the stencil or texture technique",
+                    a.mirror, b.mirror, a.pass, b.pass, pass.id
+                ),
+                other => other.to_string(),
+            })
+        })?;
+        orders.push(order);
     }
-    Ok(sets)
+    Ok(ClipPlan { sets, orders })
+}
+
+/// What the technique draws with: each pass's clip planes (`None` for an
+/// empty window) and its children back to front.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct ClipPlan {
+    pub(crate) sets: Vec<Option<Vec<Vec4>>>,
+    pub(crate) orders: Vec<Vec<usize>>,
 }
 
 /// Records the frame (after [`plane_sets`] passed); `sets` are its result.
 pub(crate) fn record(
     frame: &Frame<'_>,
     rec: &mut Recorder<'_>,
-    sets: &[Option<Vec<Vec4>>],
+    clip: &ClipPlan,
 ) -> Result<(), GpuError> {
-    compose(frame, rec, sets, 0)
+    compose(frame, rec, clip, 0)
 }
 
 /// The fixed-function state of pass `id`'s draws: clipped, no stencil.
@@ -131,7 +152,7 @@ fn state(frame: &Frame<'_>, id: usize) -> DrawState {
 fn compose(
     frame: &Frame<'_>,
     rec: &mut Recorder<'_>,
-    sets: &[Option<Vec<Vec4>>],
+    clip: &ClipPlan,
     id: usize,
 ) -> Result<(), GpuError> {
     let passes = frame.plan.passes();
@@ -142,17 +163,18 @@ fn compose(
         frame.pass_rect(pass)
     };
     let opaque = state(frame, id);
-    let children: Vec<(usize, usize)> = pass
-        .children
+    let children: Vec<(usize, usize)> = clip.orders[id]
         .iter()
-        .filter(|&&c| sets[c].is_some())
+        .filter(|&&c| clip.sets[c].is_some())
         .filter_map(|&c| passes[c].mirror().map(|m| (c, m)))
         .collect();
     for &(c, m) in &children {
-        if !rec.set_scissor(frame.pass_rect(&passes[c])) {
+        let child_rect = frame.pass_rect(&passes[c]);
+        if !rec.set_scissor(child_rect) {
             continue;
         }
         rec.use_pass(id)?;
+        rec.reset_depth(frame.depth, None)?;
         rec.draw_mirror(
             frame.layout.window(m),
             &DrawState {
@@ -161,7 +183,11 @@ fn compose(
                 ..opaque
             },
         )?;
-        compose(frame, rec, sets, c)?;
+        compose(frame, rec, clip, c)?;
+        rec.set_scissor(child_rect);
+        rec.use_pass(id)?;
+        rec.reset_depth(frame.depth, None)?;
+        draw_closing_mirror(frame, rec, m, &opaque)?;
     }
     if !rec.set_scissor(rect) {
         return Ok(());
@@ -169,7 +195,13 @@ fn compose(
     rec.use_pass(id)?;
     rec.reset_depth(frame.depth, None)?;
     for &(_, m) in &children {
-        draw_closing_mirror(frame, rec, m, &opaque)?;
+        rec.draw_mirror(
+            frame.layout.mirror(m),
+            &DrawState {
+                color_write: false,
+                ..opaque
+            },
+        )?;
     }
     draw_opaque(frame, rec, pass, &opaque)?;
     Ok(())

@@ -9,6 +9,7 @@
 //!                      without a child pass in P, not Outside P's frustum
 //! ```
 
+use speculum::glam::UVec2;
 use speculum::plan::{Pass, Plan};
 use speculum::{Containment, ScissorRect};
 
@@ -35,12 +36,7 @@ pub(crate) struct Frame<'a> {
 impl Frame<'_> {
     /// The whole image.
     pub(crate) fn full_rect(&self) -> ScissorRect {
-        ScissorRect {
-            x: 0,
-            y: 0,
-            width: self.width,
-            height: self.height,
-        }
+        ScissorRect::full(UVec2::new(self.width, self.height))
     }
 
     /// The pixel rectangle a pass draws in: its scissor, or the whole image.
@@ -78,20 +74,11 @@ impl Frame<'_> {
             {
                 return false;
             }
-            if let Some(plane) = pass.clip_plane {
-                let mesh = &d.mirrors[m].object.mesh;
-                let scale = mesh.vertices().iter().fold(1.0f32, |s, v| {
-                    s.max(v.position.iter().fold(0.0f32, |a, c| a.max(c.abs())))
-                });
-                let coplanar = mesh.vertices().iter().all(|v| {
-                    plane
-                        .signed_distance(speculum::glam::Vec3::from_array(v.position))
-                        .abs()
-                        <= 1e-5 * scale
-                });
-                if coplanar {
-                    return false;
-                }
+            if pass
+                .clip_plane
+                .is_some_and(|plane| plane.contains_points(&d.mirrors[m].polygon))
+            {
+                return false;
             }
             !self.cull || d.mirrors[m].bounds.test(&pass.frustum) != Containment::Outside
         })

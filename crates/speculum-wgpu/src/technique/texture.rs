@@ -31,7 +31,7 @@
 //! that is the core's [`speculum::crop_to_rect`].
 
 use speculum::glam::{Mat4, UVec2};
-use speculum::{ScissorRect, TextureOrigin, crop_to_rect, projective_texture_matrix_rect};
+use speculum::{TextureOrigin, crop_to_rect, projective_texture_matrix_rect};
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::gpu_scene::GpuScene;
@@ -46,20 +46,6 @@ use crate::gpu::target::RenderTarget;
 use crate::gpu::uniform_array::UniformArray;
 use crate::technique::draws::{draw_opaque, opaque_state};
 use crate::technique::frame::Frame;
-
-/// `rect` clamped to the viewport, or `None` when nothing is left.
-fn clamped(rect: ScissorRect, width: u32, height: u32) -> Option<ScissorRect> {
-    let x0 = rect.x.min(width);
-    let y0 = rect.y.min(height);
-    let x1 = rect.x.saturating_add(rect.width).min(width);
-    let y1 = rect.y.saturating_add(rect.height).min(height);
-    (x1 > x0 && y1 > y0).then_some(ScissorRect {
-        x: x0,
-        y: y0,
-        width: x1 - x0,
-        height: y1 - y0,
-    })
-}
 
 /// The group-2 uniforms of [`crate::ShaderKind::TexturedMirror`], as
 /// `TextureUniforms` in `scene.wgsl`.
@@ -160,7 +146,7 @@ pub(crate) fn blocks(frame: &Frame<'_>, passes: &[PassUniforms]) -> Vec<PassUnif
             let rect = if pass.parent.is_none() {
                 Some(frame.full_rect())
             } else {
-                clamped(frame.pass_rect(pass), frame.width, frame.height)
+                frame.pass_rect(pass).clamped(viewport)
             };
             let mut block = *block;
             if let Some(rect) = rect {
@@ -200,7 +186,7 @@ fn render_children(
         let Some(m) = child.mirror() else {
             continue;
         };
-        let Some(rect) = clamped(frame.pass_rect(child), frame.width, frame.height) else {
+        let Some(rect) = frame.pass_rect(child).clamped(viewport) else {
             continue;
         };
         let grandchildren = render_children(frame, rec, pool, c)?;
