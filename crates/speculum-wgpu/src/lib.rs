@@ -1,6 +1,9 @@
-//! Headless wgpu renderer for speculum: scenes with planar mirrors drawn the
-//! real-time way, by rendering the scene again from reflected viewpoints, to
-//! an offscreen RGBA8 image.
+//! wgpu renderer for speculum: scenes with mirrors drawn the real-time way,
+//! by rendering the scene again from reflected viewpoints, into a caller's
+//! frame ([`Renderer::prepare`] once, [`Renderer::draw`] every frame, into
+//! the caller's encoder and texture, on the caller's device if it likes:
+//! [`GpuContext::from_existing`], `examples/own_device.rs`) or to an
+//! offscreen RGBA8 image ([`render_scene`]).
 //!
 //! # Conventions
 //!
@@ -83,44 +86,49 @@
 //!
 //! # How a plan is executed
 //!
-//! [`render_scene`] plans the scene with the core's planner (pass 0 is the
-//! camera, each other pass a mirror path with its view `V * R_a * R_b ...`,
-//! oblique projection, winding parity, world clip plane, scissor, stencil
-//! reference and portal frustum), uploads one [`uniforms::PassUniforms`]
-//! block per pass and the drawables once ([`GpuScene`]: objects, mirror
-//! polygons in their reflectance, and the same polygons in black), then runs
-//! the chosen [`Technique`]:
+//! [`Renderer::prepare`] uploads the drawables once ([`PreparedScene`],
+//! laid out by [`DrawableLayout`]: objects, mirror polygons in their
+//! reflectance, the same polygons in black and in the background colour).
+//! Every [`Renderer::draw`] plans the frame with the core's planner (pass 0
+//! is the camera, each other pass a mirror path with its view
+//! `V * R_a * R_b ...`, oblique projection, winding parity, world clip
+//! plane, scissor, stencil reference and portal frustum), writes one
+//! [`PassUniforms`] block per pass into the renderer's uniform buffer, then
+//! records the chosen [`Technique`] into the caller's encoder
+//! ([`render_scene`] is prepare, draw and readback):
 //!
-//! - **stencil** (module `stencil`): one target, the tree drawn depth first
+//! - **stencil** ([`technique::stencil`]): one target, the tree drawn depth first
 //!   with the depth-count stencil scheme (Valve's `PortalRender`, McReynolds
 //!   & Blythe 11.1.5): mark the mirror (INCR), fill its pixels with the
 //!   background and far depth, draw the child, reset depth, draw the mirror
 //!   again modulating the child's colours by its reflectance (DECR, writing
 //!   its depth). Depth `n` needs `n + 1` stencil values (8 bits).
-//! - **texture** ([`texture`]): each pass rendered into a texture of its
-//!   scissor's size, children first; the parent draws the mirror sampling
-//!   it through [`speculum::projective_texture_matrix_rect`].
-//! - **background** (module `background`): one level, mirrors apart on
+//! - **texture** ([`technique::texture`]): each pass rendered into a
+//!   texture holding its scissor rectangle (kept between frames, grown when
+//!   too small), children first; the parent draws the mirror sampling it
+//!   through [`speculum::projective_texture_matrix_rect`].
+//! - **background** ([`technique::background`]): one level, mirrors apart on
 //!   screen: reflection, depth clear, mirror modulated, a background that
 //!   fills the rest, the scene; other plans are refused.
-//! - **stencil-first** (module `stencil`): pass 0 drawn first, then every
+//! - **stencil-first** ([`technique::stencil_first`]): pass 0 drawn first, then every
 //!   first-level mirror marked in the stencil with its own reference, then
 //!   each first-level reflection with the stencil test on for the whole
 //!   pass (the depth count below it, in its own range of references).
-//! - **clip-planes** (module `clip_planes`): no stencil; each pass clipped
-//!   by up to 8 hardware clip distances to its mirror's cone
-//!   ([`speculum::plan_clip_planes`]), composed deepest first: window
-//!   filled with the background, the child drawn, depth reset, the mirror
-//!   modulating it, the parent's scene.
+//! - **clip-planes** ([`technique::clip_planes`]): no stencil; each pass
+//!   clipped by up to 8 hardware clip distances to its mirror's cone
+//!   ([`speculum::plan_clip_planes`]), composed deepest first, siblings
+//!   back to front ([`speculum::plan::back_to_front`]): window filled with
+//!   the background, the child drawn, depth reset, the mirror modulating
+//!   it; then the parent's scene.
 //!
 //! Sphere mirrors and water surfaces (the scene's `sphere_mirrors` and
 //! `water`) are drawn one of two ways ([`CurvedMethod`]). Virtual vertices
-//! ([`curved`]): the surface marked in the stencil, then the scene's
+//! ([`prepare::virtual_vertex`], [`technique::virtual_vertex`]): the surface marked in the stencil, then the scene's
 //! objects, refined, with every vertex moved to its virtual vertex in the
 //! vertex shader (an f32 port of the core's solvers), the result modulated
 //! by the reflectance or transmittance; the lecture's method, exact up to
 //! the tessellation, for one convex sphere mirror or water surface without
-//! planar mirrors in the stencil technique. Ray casting ([`raycast`]): the
+//! planar mirrors in the stencil technique. Ray casting ([`prepare::raycast`]): the
 //! surface drawn in every pass with the objects, each of its pixels
 //! following its own reflected or refracted ray through the whole scene,
 //! for everything else (concave mirrors, mixes with planar mirrors or each
