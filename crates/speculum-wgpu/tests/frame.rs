@@ -20,6 +20,18 @@ use speculum_wgpu::{
 const W: u32 = 96;
 const H: u32 = 72;
 
+/// The workspace's demo scene at W x H.
+fn demo() -> Scene {
+    let mut demo = Scene::load(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenes/demo.json"
+    ))
+    .unwrap_or_else(|e| panic!("{e}"));
+    demo.camera.width = W;
+    demo.camera.height = H;
+    demo
+}
+
 /// A texture the caller owns.
 fn texture(
     ctx: &GpuContext,
@@ -120,14 +132,7 @@ fn techniques(ctx: &GpuContext) -> Vec<Technique> {
 fn frames_of_a_moving_camera_equal_render_scene_byte_for_byte() {
     // The demo scene (spheres, boxes, three mirrors, 5 bounces) and the
     // curved sphere-hall, whose sphere mirrors are ray cast.
-    let demo = Scene::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/demo.json"
-    ))
-    .unwrap_or_else(|e| panic!("{e}"));
-    let mut demo = demo;
-    demo.camera.width = W;
-    demo.camera.height = H;
+    let demo = demo();
     let hall = load_scene("sphere-between-mirrors", W, H);
     for (backend, ctx) in backends("frames_equal_render_scene") {
         for (name, scene) in [("demo", &demo), ("sphere-between-mirrors", &hall)] {
@@ -165,14 +170,7 @@ fn frames_of_a_moving_camera_equal_render_scene_byte_for_byte() {
 
 #[test]
 fn steady_frames_create_no_gpu_objects() {
-    let demo = Scene::load(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../scenes/demo.json"
-    ))
-    .unwrap_or_else(|e| panic!("{e}"));
-    let mut demo = demo;
-    demo.camera.width = W;
-    demo.camera.height = H;
+    let demo = demo();
     let curved = load_scene("sphere-between-mirrors", W, H);
     for (backend, ctx) in backends("steady_frames_create_no_gpu_objects") {
         for (name, scene) in [("demo", &demo), ("sphere-between-mirrors", &curved)] {

@@ -264,7 +264,11 @@ impl PipelineCache {
         if key.samples == 4 && !self.ctx.capabilities().msaa4 {
             return Err(GpuError::UnsupportedMsaa { samples: 4 });
         }
-        let clip = (key.state.clip_distance && !matches!(key.shader, ShaderKind::DepthReset(_)))
+        let clip = (key.state.clip_distance
+            && !matches!(
+                key.shader,
+                ShaderKind::DepthReset(_) | ShaderKind::MirrorAtFar(_)
+            ))
             || key.shader.needs_clip_distances();
         let module = match (clip, &self.clipped) {
             _ if self.per_sample(key) => {
@@ -288,6 +292,7 @@ impl PipelineCache {
             ShaderKind::Scene => ("vs_scene", "fs_scene"),
             ShaderKind::Mirror => ("vs_scene", "fs_mirror"),
             ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
+            ShaderKind::MirrorAtFar(_) => ("vs_far", "fs_depth_reset"),
             ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
             ShaderKind::Surface => ("vs_surface", "fs_surface"),
             ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),
@@ -307,7 +312,7 @@ impl PipelineCache {
         };
         let far_constant;
         let constants: &[(&str, f64)] = match key.shader {
-            ShaderKind::DepthReset(order) => {
+            ShaderKind::DepthReset(order) | ShaderKind::MirrorAtFar(order) => {
                 far_constant = [("FAR_DEPTH", f64::from(order.far()))];
                 &far_constant
             }

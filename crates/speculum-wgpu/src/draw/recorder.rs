@@ -315,6 +315,38 @@ impl Recorder<'_> {
         self.full_screen(order, state)
     }
 
+    /// Writes the far depth of `order` over mirror drawable `index` (drawn
+    /// with the current pass block) where `stencil` passes: the depth reset
+    /// of a reflection over its mirror's pixels only.
+    pub fn reset_mirror_depth(
+        &mut self,
+        index: usize,
+        order: DepthOrder,
+        stencil: Option<StencilMode>,
+    ) -> Result<(), GpuError> {
+        self.draw_mirror_as(
+            index,
+            ShaderKind::MirrorAtFar(order),
+            &DrawState::depth_reset(stencil),
+        )
+    }
+
+    /// Like [`Recorder::reset_mirror_depth`], and also writes the current
+    /// pass block's background colour: a reflection starts from its
+    /// background inside its mirror.
+    pub fn fill_mirror(
+        &mut self,
+        index: usize,
+        order: DepthOrder,
+        stencil: Option<StencilMode>,
+    ) -> Result<(), GpuError> {
+        let state = DrawState {
+            color_write: true,
+            ..DrawState::depth_reset(stencil)
+        };
+        self.draw_mirror_as(index, ShaderKind::MirrorAtFar(order), &state)
+    }
+
     fn full_screen(&mut self, order: DepthOrder, state: DrawState) -> Result<(), GpuError> {
         let key = PipelineKey {
             shader: ShaderKind::DepthReset(order),

@@ -88,6 +88,7 @@ mod tests {
                 "fs_mirror",
                 "vs_fullscreen",
                 "fs_depth_reset",
+                "vs_far",
                 "vs_textured",
                 "fs_textured",
                 "vs_surface",

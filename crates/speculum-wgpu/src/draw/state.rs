@@ -28,6 +28,11 @@ pub enum ShaderKind {
     /// buffer; writes the pass block's background colour where the draw
     /// state writes colour.
     DepthReset(DepthOrder),
+    /// A mirror polygon at the far depth of the given order (its screen
+    /// position as drawn by the pass block, its depth the far value); the
+    /// background colour where the draw state writes colour. The region
+    /// fill and depth reset of a reflection over its mirror's pixels only.
+    MirrorAtFar(DepthOrder),
     /// Mirror polygons showing a reflection texture (group 2), modulated by
     /// the drawable's colour (its reflectance), plus the mirror's weighted
     /// surface `(1 - mix) * S` (zero for a plain mirror).

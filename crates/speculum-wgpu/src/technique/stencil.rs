@@ -11,9 +11,10 @@
 //!                                           plane are skipped (they lie on P's near plane)
 //!   for each child C (mirror m, level L+1), scissor = C.scissor:
 //!     mark     m, front faces, stencil EQUAL L -> INCR, depth nearer, no colour or depth write
-//!     open     full screen where stencil = L+1: far depth and the background colour
+//!     open     m at the far depth where stencil = L+1 (P's view: the pixels the mark
+//!              covered): far depth and the background colour
 //!     inside   draw(C)
-//!     close    far depth where stencil = L+1; m again where stencil = L+1 -> DECR,
+//!     close    m at the far depth where stencil = L+1; m again where stencil = L+1 -> DECR,
 //!              depth nearer-or-equal + write, colour dst * reflectance; a shiny
 //!              mirror: dst * (mix * reflectance) + (1 - mix) * S (blend constant
 //!              mix * reflectance, the Surface shader's output added)
@@ -75,13 +76,20 @@ pub(crate) fn draw_pass(
             },
         )?;
         rec.set_stencil_reference(child.stencil_ref + offset);
-        rec.use_pass(c)?;
-        rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
+        rec.fill_mirror(
+            frame.layout.mirror(m),
+            frame.depth,
+            Some(StencilMode::EQUAL),
+        )?;
         draw_pass(frame, rec, c, offset)?;
         rec.use_pass(id)?;
         rec.set_scissor(rect);
         rec.set_stencil_reference(child.stencil_ref + offset);
-        rec.reset_depth(frame.depth, Some(StencilMode::EQUAL))?;
+        rec.reset_mirror_depth(
+            frame.layout.mirror(m),
+            frame.depth,
+            Some(StencilMode::EQUAL),
+        )?;
         draw_closing_mirror(
             frame,
             rec,

@@ -112,6 +112,17 @@ fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f
     return vec4<f32>(x, y, FAR_DEPTH, 1.0);
 }
 
+// A mirror polygon at the far depth: a reflection pass's region fill and
+// depth reset over its mirror's own pixels (the stencil test keeps them to
+// the marked ones) rather than the whole scissor rectangle. x, y and w are
+// the polygon's, so it covers every pixel and sample its mark covered (and,
+// unclipped by the near plane, maybe more, which the stencil rejects).
+@vertex
+fn vs_far(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> @builtin(position) vec4<f32> {
+    let clip = pass_u.projection * (pass_u.view * vec4<f32>(position, 1.0));
+    return vec4<f32>(clip.xy, FAR_DEPTH * clip.w, clip.w);
+}
+
 // The depth reset writes no colour when its pipeline's write mask is empty;
 // with colour writes on it is the region fill: the pass's background.
 @fragment
