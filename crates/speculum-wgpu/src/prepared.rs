@@ -22,7 +22,7 @@ use crate::draw::pipeline::Layouts;
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::options::{CurvedMethod, CurvedOptions};
-use crate::prepare::drawables::{SceneDrawables, focal_px};
+use crate::prepare::drawables::{SceneDrawables, focal_px, focal_px_of};
 use crate::prepare::layout::DrawableLayout;
 use crate::prepare::raycast::scene_buffer;
 use crate::prepare::virtual_vertex::{CurvedDraws, candidate, prepare as refine};
@@ -141,30 +141,31 @@ impl PreparedScene {
         fov_y_deg: f32,
         height: u32,
     ) -> Result<bool, GpuError> {
-        // The drawables follow the frame's camera: the scene keeps its own
-        // (the tessellation reads the field of view from it).
-        let mut scene = self.scene.clone();
-        scene.camera.fov_y_deg = fov_y_deg;
-        scene.camera.height = height;
-        let details = SceneDrawables::details(&scene, eyes, height);
-        let surface_detail = self
+        let details = SceneDrawables::details(&self.scene, eyes, fov_y_deg, height);
+        let focal = focal_px_of(fov_y_deg, height);
+        let surface_tessellation = self
             .virtual_vertex
             .as_ref()
-            .map(|d| d.surface.mesh(camera_eye, focal_px(&scene, height)))
-            .transpose()?;
-        let surface_same = match (&surface_detail, &self.surface) {
-            (Some((_, a)), Some((_, b))) => a == b,
-            (None, None) => true,
-            _ => false,
-        };
+            .map(|d| d.surface.tessellation(camera_eye, focal));
+        let surface_same = surface_tessellation == self.surface.as_ref().map(|(_, t)| *t);
         if details == self.drawables.details && surface_same && height == self.height {
             return Ok(false);
         }
+        // The drawables follow the frame's camera (the tessellation reads
+        // the field of view from the scene): rebuilt from a copy of the
+        // scene with the frame's.
+        let mut scene = self.scene.clone();
+        scene.camera.fov_y_deg = fov_y_deg;
+        scene.camera.height = height;
         let mut drawables = SceneDrawables::new(&scene, eyes, height)?;
         drawables.ray_cast = std::mem::take(&mut self.drawables.ray_cast);
         drawables.ray_cast_bounds = std::mem::take(&mut self.drawables.ray_cast_bounds);
         self.drawables = drawables;
-        self.surface = surface_detail;
+        self.surface = self
+            .virtual_vertex
+            .as_ref()
+            .map(|d| d.surface.mesh(camera_eye, focal))
+            .transpose()?;
         self.height = height;
         let (objects, mirrors) = upload_lists(
             &self.drawables,

@@ -82,7 +82,13 @@ pub struct SceneDrawables {
 /// The focal length in pixels of `scene`'s camera on an image `height`
 /// pixels high (the vertical field of view is kept).
 pub(crate) fn focal_px(scene: &Scene, height: u32) -> f32 {
-    0.5 * height as f32 / (0.5 * scene.camera.fov_y()).tan()
+    focal_px_of(scene.camera.fov_y_deg, height)
+}
+
+/// The focal length in pixels of a vertical field of view of `fov_y_deg`
+/// on an image `height` pixels high: `(height / 2) / tan(fov_y / 2)`.
+pub(crate) fn focal_px_of(fov_y_deg: f32, height: u32) -> f32 {
+    0.5 * height as f32 / (0.5 * fov_y_deg.to_radians()).tan()
 }
 
 /// `eyes`, or the scene's camera when empty.
@@ -130,11 +136,12 @@ fn huge_face_edge(center: Vec3, half: Vec3, eyes: &[Vec3]) -> Option<f32> {
 
 impl SceneDrawables {
     /// What the meshes of `scene`'s objects depend on when seen from
-    /// `eyes` (the camera when empty) on an image `height` pixels high:
-    /// equal details give equal meshes.
-    pub fn details(scene: &Scene, eyes: &[Vec3], height: u32) -> Vec<Detail> {
+    /// `eyes` (the camera when empty) with a vertical field of view of
+    /// `fov_y_deg` on an image `height` pixels high: equal details give
+    /// equal meshes.
+    pub fn details(scene: &Scene, eyes: &[Vec3], fov_y_deg: f32, height: u32) -> Vec<Detail> {
         let eyes = eyes_or_camera(scene, eyes);
-        let focal = focal_px(scene, height);
+        let focal = focal_px_of(fov_y_deg, height);
         scene
             .objects
             .iter()
@@ -262,7 +269,7 @@ impl SceneDrawables {
         Ok(SceneDrawables {
             objects,
             object_bounds,
-            details: Self::details(scene, &eyes, height),
+            details: Self::details(scene, &eyes, scene.camera.fov_y_deg, height),
             mirrors,
             shading: scene.shading,
             background: scene.background.to_array(),

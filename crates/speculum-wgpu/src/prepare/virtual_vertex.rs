@@ -223,12 +223,12 @@ impl CurvedSurface {
         eye: Vec3,
         focal_px: f32,
     ) -> Result<(DrawObject, Option<SphereTessellation>), GpuError> {
-        let (mesh, t) = match *self {
+        let t = self.tessellation(eye, focal_px);
+        let mesh = match *self {
             CurvedSurface::Sphere(_, s) => {
-                let t = SphereTessellation::for_sphere(s.radius, eye.distance(s.center), focal_px);
-                (Mesh::uv_sphere(s.center, s.radius, t), Some(t))
+                Mesh::uv_sphere(s.center, s.radius, t.unwrap_or_default())
             }
-            CurvedSurface::Water(_, w) => (Mesh::polygon(&w.vertices, w.normal), None),
+            CurvedSurface::Water(_, w) => Mesh::polygon(&w.vertices, w.normal),
         };
         let mesh = mesh.map_err(|e| named(e, self))?;
         Ok((
@@ -238,6 +238,19 @@ impl CurvedSurface {
             },
             t,
         ))
+    }
+
+    /// The tessellation of the surface's mesh seen from `eye` (a sphere's;
+    /// `None` for water, whose mesh is its rectangle).
+    pub(crate) fn tessellation(&self, eye: Vec3, focal_px: f32) -> Option<SphereTessellation> {
+        match *self {
+            CurvedSurface::Sphere(_, s) => Some(SphereTessellation::for_sphere(
+                s.radius,
+                eye.distance(s.center),
+                focal_px,
+            )),
+            CurvedSurface::Water(..) => None,
+        }
     }
 
     /// The pass block's `curved` parameters for an eye at `eye`.
