@@ -119,7 +119,7 @@ pub use oblique::{
 pub use plane::{COPLANAR_TOLERANCE, Plane};
 pub use polygon::{
     CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError,
-    convex_polygon_plane,
+    convex_polygon_plane, rectangle_corners,
 };
 pub use portal_frustum::{Containment, MAX_FRUSTUM_PLANES, PortalFrustum};
 pub use projective_texture::{

@@ -9,11 +9,23 @@
 //!           this also rejects star polygons, whose turns all have one sign)
 //! extent    the largest distance of a vertex from the centroid
 //! noise     16 eps max|coordinate|: the rounding of the coordinates to f32
+//! blame     PolygonError::vertex: the vertex an error is reported at (the same in
+//!           the planner's messages and the scene validator's field paths)
+//! ```
+//!
+//! The rectangle form of a mirror (the scene format's rule), counter-clockwise
+//! seen from the side `normal` points to:
+//!
+//! ```text
+//! n = normalize(normal)
+//! u = normalize(up - n dot(up, n))          up, made orthogonal to n
+//! r = cross(u, n)                           right: cross(r, u) = n
+//! corners = [c - r hx - u hy, c + r hx - u hy, c + r hx + u hy, c - r hx + u hy]
 //! ```
 
 use core::fmt;
 
-use glam::Vec3;
+use glam::{Vec2, Vec3};
 
 use crate::Plane;
 
@@ -49,15 +61,47 @@ pub enum PolygonError {
         index: usize,
     },
     /// The polygon is not convex: the vertex at `index` lies outside the
-    /// edge from vertex `edge` to vertex `edge + 1`. Corners are checked
-    /// first, so for a dent the corner that turns the wrong way is vertex
-    /// `edge + 1` (and `index = edge + 2`).
+    /// edge from vertex `edge` to vertex `edge + 1` (indices mod the vertex
+    /// count). Corners are checked first, so for a dent the corner that
+    /// turns the wrong way is `vertex = edge + 1` (and `index = edge + 2`);
+    /// when every corner turns the right way but the polygon winds round
+    /// more than once (a star), `vertex = edge`.
     NonConvex {
+        /// The vertex to blame ([`PolygonError::vertex`]): the corner that
+        /// turns the wrong way, or for a star the first vertex of the edge.
+        vertex: usize,
         /// Index of the first vertex of the edge.
         edge: usize,
         /// Index of the vertex on the wrong side.
         index: usize,
     },
+}
+
+impl PolygonError {
+    /// The vertex the error is about, where there is one: the non-finite
+    /// or off-plane vertex, or the convexity error's
+    /// [`vertex`](PolygonError::NonConvex::vertex) (for a dent, the corner
+    /// that turns the wrong way). The planner's messages and the scene
+    /// validator's field paths (`mirrors[0].vertices[2]`) both name this one.
+    ///
+    /// ```
+    /// use speculum::{convex_polygon_plane, glam::Vec3};
+    /// // Vertex 2 lies inside the chord x + y = 2 of vertices 1 and 3: a dent at 2.
+    /// let dented = [Vec3::new(0.0, 0.0, 1.0), Vec3::new(2.0, 0.0, 1.0),
+    ///               Vec3::new(0.8, 0.8, 1.0), Vec3::new(0.0, 2.0, 1.0)];
+    /// let err = convex_polygon_plane(&dented).unwrap_err();
+    /// assert_eq!(err.vertex(), Some(2));
+    /// assert!(err.to_string().contains("vertex 2"), "{err}");
+    /// ```
+    pub fn vertex(&self) -> Option<usize> {
+        match *self {
+            PolygonError::NonFinite { index } | PolygonError::NonPlanar { index } => Some(index),
+            PolygonError::NonConvex { vertex, .. } => Some(vertex),
+            PolygonError::TooFewVertices
+            | PolygonError::TooManyVertices
+            | PolygonError::Degenerate => None,
+        }
+    }
 }
 
 impl fmt::Display for PolygonError {
@@ -75,9 +119,19 @@ impl fmt::Display for PolygonError {
             PolygonError::NonPlanar { index } => {
                 write!(f, "vertex {index} is not in the polygon's plane")
             }
-            PolygonError::NonConvex { edge, index } => write!(
+            PolygonError::NonConvex {
+                vertex,
+                edge,
+                index,
+            } if vertex != edge => write!(
                 f,
-                "the polygon is not convex: vertex {index} lies outside the edge from vertex {edge}"
+                "the polygon is not convex: the corner at vertex {vertex} turns the wrong way \
+                 (vertex {index} lies outside the edge from vertex {edge} to vertex {vertex})"
+            ),
+            PolygonError::NonConvex { edge, index, .. } => write!(
+                f,
+                "the polygon is not convex: it winds around more than once (vertex {index} lies \
+                 outside the edge that starts at vertex {edge})"
             ),
         }
     }
@@ -149,15 +203,72 @@ pub fn convex_polygon_plane(vertices: &[Vec3]) -> Result<Plane, PolygonError> {
     for edge in 0..k {
         let index = (edge + 2) % k;
         if outside(edge, index) {
-            return Err(PolygonError::NonConvex { edge, index });
+            return Err(PolygonError::NonConvex {
+                vertex: (edge + 1) % k,
+                edge,
+                index,
+            });
         }
     }
     // Then every vertex against every edge: a star winds around more than
     // once with every corner turning the right way.
     for edge in 0..k {
         if let Some(index) = (0..k).find(|&index| outside(edge, index)) {
-            return Err(PolygonError::NonConvex { edge, index });
+            return Err(PolygonError::NonConvex {
+                vertex: edge,
+                edge,
+                index,
+            });
         }
     }
     Ok(plane)
+}
+
+/// The corners of a rectangle (the scene format's rectangle form, see the
+/// module docs), counter-clockwise seen from the side `normal` points to.
+/// `normal` and `up` may have any non-zero length; only their directions
+/// count (they are scaled by their largest component before normalising, so
+/// tiny and huge vectors work). `None` when `normal` is zero, `up` is zero
+/// or parallel to it, a half size is not positive, or anything is not finite.
+///
+/// ```
+/// use speculum::{rectangle_corners, glam::{Vec2, Vec3}};
+/// // A floor facing +y with "up" towards -z: right = cross(-z, +y) = +x.
+/// let c = rectangle_corners(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::new(2.0, 1.0)).unwrap();
+/// assert_eq!(c, [Vec3::new(-2.0, 0.0, 1.0), Vec3::new(2.0, 0.0, 1.0),
+///                Vec3::new(2.0, 0.0, -1.0), Vec3::new(-2.0, 0.0, -1.0)]);
+/// assert!(rectangle_corners(Vec3::ZERO, Vec3::Y, Vec3::Y, Vec2::ONE).is_none());
+/// ```
+pub fn rectangle_corners(
+    center: Vec3,
+    normal: Vec3,
+    up: Vec3,
+    half_size: Vec2,
+) -> Option<[Vec3; 4]> {
+    if !(center.is_finite() && half_size.is_finite() && half_size.min_element() > 0.0) {
+        return None;
+    }
+    let n = direction(normal)?;
+    let up = direction(up)?;
+    let u = (up - n * up.dot(n)).try_normalize()?;
+    let r = u.cross(n);
+    let (hx, hy) = (r * half_size.x, u * half_size.y);
+    let corners = [
+        center - hx - hy,
+        center + hx - hy,
+        center + hx + hy,
+        center - hx + hy,
+    ];
+    corners.iter().all(|c| c.is_finite()).then_some(corners)
+}
+
+/// `v / |v|`, computed as `w / |w|` with `w = v / max|v_i|` so that neither
+/// tiny nor huge finite vectors under- or overflow; `None` for zero or
+/// non-finite `v`.
+fn direction(v: Vec3) -> Option<Vec3> {
+    let scale = v.abs().max_element();
+    if !(scale.is_finite() && scale > 0.0) {
+        return None;
+    }
+    (v / scale).try_normalize()
 }
