@@ -43,6 +43,15 @@ pub const MAX_CLIPPED_VERTICES: usize = MAX_POLYGON_VERTICES + 7;
 /// The rectangles [`scissor_rect`] and [`rect_of_points`] return, and the
 /// planner's, are never empty; one built by hand (or `Default`) may be,
 /// and then covers no pixel.
+///
+/// wgpu, Vulkan, Direct3D and Metal take it as it is. OpenGL's `glScissor`
+/// counts rows from the bottom of the viewport instead
+/// ([`y_from_bottom`](Self::y_from_bottom)):
+///
+/// ```text
+/// wgpu      set_scissor_rect(x, y, width, height)
+/// OpenGL    glScissor(x, viewport_height - (y + height), width, height)
+/// ```
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
 pub struct ScissorRect {
     /// Left column.
@@ -64,6 +73,23 @@ impl ScissorRect {
             width: viewport.x,
             height: viewport.y,
         }
+    }
+
+    /// The rectangle's lowest row counted from the bottom of a viewport
+    /// `viewport_height` rows high, as OpenGL's `glScissor` and
+    /// `glViewport` take it: `viewport_height - (y + height)`. `None` when
+    /// the rectangle reaches below the viewport.
+    ///
+    /// ```
+    /// use speculum::ScissorRect;
+    /// // Rows 10..30 of a 100-row viewport, counted from the top, are rows
+    /// // 70..90 counted from the bottom: glScissor(x, 70, width, 20).
+    /// let r = ScissorRect { x: 5, y: 10, width: 40, height: 20 };
+    /// assert_eq!(r.y_from_bottom(100), Some(70));
+    /// assert_eq!(r.y_from_bottom(25), None);
+    /// ```
+    pub fn y_from_bottom(&self, viewport_height: u32) -> Option<u32> {
+        viewport_height.checked_sub(self.y.checked_add(self.height)?)
     }
 
     /// Number of pixels covered.

@@ -384,6 +384,30 @@ fn clamped_by_hand() {
     );
 }
 
+/// OpenGL counts scissor rows from the bottom: the top-left rows y..y + h
+/// of an H-row viewport are the bottom-up rows H - (y + h) .. H - y.
+#[test]
+fn y_from_bottom_by_hand() {
+    // Rows 10..30 of 100 are rows 70..90 from the bottom.
+    assert_eq!(rect(5, 10, 40, 20).y_from_bottom(100), Some(70));
+    // The top row of a 240-row viewport is row 239 from the bottom; the
+    // whole viewport starts at 0 either way.
+    assert_eq!(rect(0, 0, 8, 1).y_from_bottom(240), Some(239));
+    assert_eq!(
+        ScissorRect::full(UVec2::new(320, 240)).y_from_bottom(240),
+        Some(0)
+    );
+    // Reaching below the viewport, or overflowing u32: no answer.
+    assert_eq!(rect(0, 230, 8, 20).y_from_bottom(240), None);
+    assert_eq!(rect(0, u32::MAX, 8, 2).y_from_bottom(240), None);
+    // In the pixel sets: row r from the top is row H - 1 - r from the bottom.
+    let (h, r) = (48, rect(3, 7, 5, 9));
+    let bottom = r.y_from_bottom(h).unwrap();
+    let top_rows: Vec<u32> = pixels(r).iter().map(|p| h - 1 - p.1).collect();
+    assert_eq!(top_rows.iter().min(), Some(&bottom));
+    assert_eq!(top_rows.iter().max(), Some(&(bottom + r.height - 1)));
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
