@@ -207,6 +207,57 @@ pub fn infinite_far(projection: Mat4, depth: DepthRange) -> Option<Mat4> {
     Some(out)
 }
 
+/// The near and far distances of a perspective projection of the form of
+/// the module table, read in the depth convention `depth` (`far` is
+/// infinite for an infinite far plane):
+///
+/// ```text
+///              near           far
+/// NegOneToOne  B / (A - 1)    B / (A + 1)
+/// ZeroToOne    B / A          B / (A + 1)
+/// ReverseZ     B / (A + 1)    B / A               (B / 0 = infinity)
+/// ```
+///
+/// `None` unless `projection` has that form with `0 < near < far`. A matrix
+/// made for reversed depth read as a forward one (or the other way round)
+/// gives `far <= near` and is refused. An OpenGL matrix read as 0..1 is not:
+/// `perspective(fov, a, n, F, NegOneToOne)` is, up to rounding,
+/// `perspective(fov, a, 2 F n / (F + n), F, ZeroToOne)`, so no test of the
+/// matrix can tell them apart; give the convention once, as
+/// [`plan::Camera::perspective`](crate::plan::Camera::perspective) does.
+///
+/// ```
+/// use speculum::{perspective, perspective_near_far, DepthRange};
+/// let p = perspective(1.0, 1.5, 0.5, 40.0, DepthRange::ReverseZ).unwrap();
+/// let (near, far) = perspective_near_far(p, DepthRange::ReverseZ).unwrap();
+/// assert!((near - 0.5).abs() < 1e-6 && (far - 40.0).abs() < 1e-3);
+/// assert_eq!(perspective_near_far(p, DepthRange::ZeroToOne), None);
+/// ```
+pub fn perspective_near_far(projection: Mat4, depth: DepthRange) -> Option<(f32, f32)> {
+    let p = projection;
+    let w_row = Vec4::new(p.x_axis.w, p.y_axis.w, p.z_axis.w, p.w_axis.w);
+    if !p.is_finite()
+        || w_row != Vec4::new(0.0, 0.0, -1.0, 0.0)
+        || p.x_axis.z != 0.0
+        || p.y_axis.z != 0.0
+    {
+        return None;
+    }
+    let (a, b) = (p.z_axis.z, p.w_axis.z);
+    let (near_den, far_den) = match depth {
+        DepthRange::NegOneToOne => (a - 1.0, a + 1.0),
+        DepthRange::ZeroToOne => (a, a + 1.0),
+        DepthRange::ReverseZ => (a + 1.0, a),
+    };
+    let near = b / near_den;
+    let far = if far_den == 0.0 {
+        f32::INFINITY
+    } else {
+        b / far_den
+    };
+    (near.is_finite() && near > 0.0 && far > near).then_some((near, far))
+}
+
 fn build(fov_y: f32, aspect: f32, near: f32, a: f32, b: f32) -> Option<Mat4> {
     let valid = fov_y.is_finite()
         && fov_y > 0.0

@@ -15,8 +15,15 @@
 //!   [`paraxial_refraction_matrix`]: virtual vertices for spherical mirrors
 //!   and flat refracting interfaces (water).
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
-//!   reflection passes up to n bounces; [`plan::back_to_front`] orders
+//!   reflection passes up to n bounces ([`plan::build`] from a [`Camera`]
+//!   and [`Mirror`]s, also at the root); [`plan::back_to_front`] orders
 //!   sibling passes for composing their windows without a stencil.
+//!
+//! The techniques are those of the lecture slides *Advanced Shading
+//! Techniques*, on reflection: planar reflectors (the stencil and
+//! projected-texture techniques), interreflections up to n bounces, curved
+//! reflectors and refraction. Where these docs say "the lecture", they mean
+//! those slides.
 //!
 //! ## Conventions
 //!
@@ -54,6 +61,24 @@
 //! // Draw the scene with proj_clipped * mirrored, front faces flipped,
 //! // masked to the floor's pixels.
 //! # let _ = proj_clipped;
+//! ```
+//!
+//! The planner lists every such pass, up to n bounces (feature `alloc`):
+//!
+//! ```
+//! use speculum::{Budgets, Camera, DepthRange, Mirror, look_at, plan, glam::{UVec2, Vec2, Vec3}};
+//!
+//! let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::new(0.0, 0.3, 0.0), Vec3::Y).unwrap();
+//! let camera = Camera::perspective(view, 60f32.to_radians(), 0.1, 100.0, UVec2::new(640, 480),
+//!                                  DepthRange::ZeroToOne).unwrap();
+//! // A 6 x 6 floor mirror facing up (+y), its "up" edge towards -z.
+//! let floor = Mirror::rectangle(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::splat(3.0),
+//!                               Vec3::splat(0.8)).unwrap();
+//! let passes = plan::build(&camera, &[floor], 2, &Budgets::default()).unwrap();
+//! // The camera, then the floor's reflection (a floor cannot see itself).
+//! assert_eq!(passes.passes().len(), 2);
+//! assert_eq!(passes.passes()[1].mirror_path, vec![0]);
+//! assert!(passes.passes()[1].flips_winding);
 //! ```
 //!
 //! ## Feature flags
@@ -105,13 +130,19 @@ mod view;
 mod clip_planes;
 #[cfg(feature = "alloc")]
 pub mod plan;
+// The planner's inputs and output, also at the root beside `look_at` and
+// `perspective`, where a user looks for a camera.
+#[cfg(feature = "alloc")]
+pub use plan::{Budgets, Camera, Mirror, Plan};
 #[cfg(feature = "alloc")]
 pub use clip_planes::{
     MAX_CLIP_DISTANCES, child_clip_planes, clip_polygon_to_planes, plan_clip_planes,
     portal_clip_planes,
 };
 
-pub use camera::{DepthRange, infinite_far, look_at, perspective, perspective_infinite};
+pub use camera::{
+    DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
+};
 pub use magnify::magnified_reflected_view;
 pub use oblique::{
     ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane,

@@ -50,20 +50,19 @@
 //! paths it could have explored.
 //!
 //! ```
-//! use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
-//! use speculum::plan::{plan, Budgets, Camera, Mirror};
+//! use speculum::{DepthRange, look_at, glam::{UVec2, Vec2, Vec3}};
+//! use speculum::plan::{self, Budgets, Camera, Mirror};
 //!
 //! let view = look_at(Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), Vec3::Y).unwrap();
-//! let proj = perspective(1.2, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
-//! let camera = Camera::new(view, proj, UVec2::new(64, 64), DepthRange::ZeroToOne).unwrap();
-//! // Two facing mirrors, at z = -2 (facing +z) and z = 2 (facing -z).
-//! let front = Mirror::new(vec![Vec3::new(-2.0, -1.0, -2.0), Vec3::new(2.0, -1.0, -2.0),
-//!                              Vec3::new(2.0, 3.0, -2.0), Vec3::new(-2.0, 3.0, -2.0)],
-//!                         Vec3::splat(0.9)).unwrap();
-//! let back = Mirror::new(vec![Vec3::new(2.0, -1.0, 2.0), Vec3::new(-2.0, -1.0, 2.0),
-//!                             Vec3::new(-2.0, 3.0, 2.0), Vec3::new(2.0, 3.0, 2.0)],
-//!                        Vec3::splat(0.9)).unwrap();
-//! let p = plan(&camera, &[front, back], 3, &Budgets::default()).unwrap();
+//! // The depth convention is given once: the camera builds its projection.
+//! let camera = Camera::perspective(view, 1.2, 0.1, 100.0, UVec2::new(64, 64),
+//!                                  DepthRange::ZeroToOne).unwrap();
+//! // Two facing mirrors 4 x 4, at z = -2 (facing +z) and z = 2 (facing -z).
+//! let front = Mirror::rectangle(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, Vec3::Y, Vec2::splat(2.0),
+//!                               Vec3::splat(0.9)).unwrap();
+//! let back = Mirror::rectangle(Vec3::new(0.0, 1.0, 2.0), Vec3::NEG_Z, Vec3::Y, Vec2::splat(2.0),
+//!                              Vec3::splat(0.9)).unwrap();
+//! let p = plan::build(&camera, &[front, back], 3, &Budgets::default()).unwrap();
 //! // The camera sees only the front mirror: paths [0], [0, 1], [0, 1, 0].
 //! let paths: Vec<_> = p.passes().iter().map(|pass| pass.mirror_path.clone()).collect();
 //! assert_eq!(paths, vec![vec![], vec![0], vec![0, 1], vec![0, 1, 0]]);
@@ -81,9 +80,14 @@ use glam::{Mat4, UVec2, Vec2, Vec3};
 
 use crate::{
     DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane, infinite_far,
+    perspective, perspective_infinite, perspective_near_far, rectangle_corners,
 };
 
 pub use build::plan;
+/// The planner's entry point under a name that does not repeat its module's:
+/// `speculum::plan::build(&camera, &mirrors, max_bounces, &budgets)`, the
+/// same function as [`plan()`].
+pub use build::plan as build;
 pub use order::{OrderError, Sibling, back_to_front};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
 
@@ -103,10 +107,65 @@ pub struct Camera {
 }
 
 impl Camera {
-    /// A camera; `None` when `view` is singular or non-finite, `projection`
-    /// is not a perspective projection of the form
-    /// [`perspective`](crate::perspective) makes (finite or infinite far),
-    /// or the viewport is empty.
+    /// The camera from its perspective parameters, with the depth
+    /// convention given once: the projection is built here, so it cannot
+    /// disagree with `depth_range`.
+    ///
+    /// ```text
+    /// aspect      viewport.x / viewport.y
+    /// projection  perspective(fov_y, aspect, near, far, depth_range)
+    ///             perspective_infinite(fov_y, aspect, near, depth_range) when far is +infinity
+    /// ```
+    ///
+    /// `None` when `view` is singular or non-finite, the viewport is empty,
+    /// or the parameters make no projection (`0 < fov_y < pi`,
+    /// `0 < near < far`).
+    ///
+    /// ```
+    /// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
+    /// use speculum::plan::Camera;
+    /// let view = look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::ZERO, Vec3::Y).unwrap();
+    /// let gl = Camera::perspective(view, 1.0, 0.1, 50.0, UVec2::new(800, 600),
+    ///                              DepthRange::NegOneToOne).unwrap();
+    /// let expected = perspective(1.0, 800.0 / 600.0, 0.1, 50.0, DepthRange::NegOneToOne).unwrap();
+    /// assert_eq!((gl.projection, gl.depth_range), (expected, DepthRange::NegOneToOne));
+    /// let endless = Camera::perspective(view, 1.0, 0.1, f32::INFINITY, UVec2::new(800, 600),
+    ///                                   DepthRange::ReverseZ).unwrap();
+    /// assert_eq!(endless.projection, endless.reflection_projection());
+    /// assert!(Camera::perspective(view, 1.0, 0.1, 0.05, UVec2::new(8, 8),
+    ///                             DepthRange::ZeroToOne).is_none());
+    /// ```
+    pub fn perspective(
+        view: Mat4,
+        fov_y: f32,
+        near: f32,
+        far: f32,
+        viewport: UVec2,
+        depth_range: DepthRange,
+    ) -> Option<Camera> {
+        if viewport.x == 0 || viewport.y == 0 {
+            return None;
+        }
+        let aspect = viewport.x as f32 / viewport.y as f32;
+        let projection = if far == f32::INFINITY {
+            perspective_infinite(fov_y, aspect, near, depth_range)
+        } else {
+            perspective(fov_y, aspect, near, far, depth_range)
+        }?;
+        Camera::new(view, projection, viewport, depth_range)
+    }
+
+    /// A camera from a projection made elsewhere; `depth_range` must be the
+    /// convention `projection` was made for. `None` when `view` is singular
+    /// or non-finite, the viewport is empty, or `projection` is not a
+    /// perspective projection of the form [`perspective`](crate::perspective)
+    /// makes (finite or infinite far) with `0 < near < far` in
+    /// `depth_range` ([`perspective_near_far`](crate::perspective_near_far)):
+    /// that refuses a reversed-Z matrix with a forward convention and the
+    /// other way round. An OpenGL matrix with `ZeroToOne` (or the other way
+    /// round) cannot be refused, as it is also a valid matrix of the other
+    /// convention with another near plane: prefer
+    /// [`Camera::perspective`], which takes the convention once.
     pub fn new(
         view: Mat4,
         projection: Mat4,
@@ -117,6 +176,7 @@ impl Camera {
         if !(det.is_finite() && det != 0.0 && viewport.x > 0 && viewport.y > 0) {
             return None;
         }
+        perspective_near_far(projection, depth_range)?;
         let reflection_projection = infinite_far(projection, depth_range)?;
         let eye = view.inverse().transform_point3(Vec3::ZERO);
         eye.is_finite().then_some(Camera {
@@ -179,6 +239,40 @@ impl Mirror {
         })
     }
 
+    /// A rectangular mirror in the scene format's rectangle form: its
+    /// corners are [`rectangle_corners`](crate::rectangle_corners)`(center,
+    /// normal, up, half_size)`, counter-clockwise seen from the side
+    /// `normal` points to (the reflecting side), `half_size` the half width
+    /// (along `right = cross(up, normal)`) and half height (along `up` made
+    /// orthogonal to `normal`).
+    ///
+    /// # Errors
+    ///
+    /// [`MirrorError::Rectangle`] when `normal` is zero, `up` is zero or
+    /// parallel to it, a half size is not positive or anything is not
+    /// finite; [`MirrorError::Reflectance`] as for [`Mirror::new`].
+    ///
+    /// ```
+    /// use speculum::{plan::Mirror, glam::{Vec2, Vec3}};
+    /// // A 4 x 2 wall mirror at z = -3 facing the viewer on +z.
+    /// let wall = Mirror::rectangle(Vec3::new(0.0, 1.0, -3.0), Vec3::Z, Vec3::Y,
+    ///                              Vec2::new(2.0, 1.0), Vec3::splat(0.9)).unwrap();
+    /// assert_eq!(wall.vertices(), &[Vec3::new(-2.0, 0.0, -3.0), Vec3::new(2.0, 0.0, -3.0),
+    ///                               Vec3::new(2.0, 2.0, -3.0), Vec3::new(-2.0, 2.0, -3.0)]);
+    /// assert_eq!(wall.plane().normal, Vec3::Z);
+    /// ```
+    pub fn rectangle(
+        center: Vec3,
+        normal: Vec3,
+        up: Vec3,
+        half_size: Vec2,
+        reflectance: Vec3,
+    ) -> Result<Mirror, MirrorError> {
+        let corners =
+            rectangle_corners(center, normal, up, half_size).ok_or(MirrorError::Rectangle)?;
+        Mirror::new(corners.to_vec(), reflectance)
+    }
+
     /// The vertices, counter-clockwise seen from the front.
     pub fn vertices(&self) -> &[Vec3] {
         &self.vertices
@@ -202,6 +296,9 @@ pub enum MirrorError {
     Polygon(PolygonError),
     /// A reflectance channel is outside `[0, 1]` or NaN.
     Reflectance,
+    /// [`Mirror::rectangle`]: the normal is zero, `up` is zero or parallel
+    /// to it, a half size is not positive, or a number is not finite.
+    Rectangle,
 }
 
 impl fmt::Display for MirrorError {
@@ -209,6 +306,10 @@ impl fmt::Display for MirrorError {
         match self {
             MirrorError::Polygon(e) => e.fmt(f),
             MirrorError::Reflectance => f.write_str("a reflectance must lie in [0, 1]"),
+            MirrorError::Rectangle => f.write_str(
+                "a rectangle needs a non-zero normal, an up direction not parallel to it and \
+                 positive half sizes, all finite",
+            ),
         }
     }
 }
