@@ -5,7 +5,10 @@
 //! view        speculum::look_at(eye, target, up)            (right-handed, -z forward)
 //! projection  speculum::perspective(fov_y, width / height, near, far, depth_range)
 //!             or perspective_infinite(..) with `infinite_far`
+//! camera      plan::Camera::perspective(view, fov_y, near, far or infinity, (width, height),
+//!             depth_range): the same projection, the convention given once
 //! mirrors     plan::Mirror::new(vertices, reflectance)       (index = position in `mirrors`)
+//!             (a rectangle's vertices are plan::Mirror::rectangle's corners)
 //! ```
 
 use speculum::glam::{Mat4, UVec2};
@@ -59,12 +62,19 @@ impl Scene {
         p.unwrap_or(Mat4::IDENTITY)
     }
 
-    /// The planner's camera.
+    /// The planner's camera, built by [`plan::Camera::perspective`] from the
+    /// scene's field of view, near and far (infinite when `infinite_far`)
+    /// and image size, with the depth convention given once. `None` only
+    /// for a hand-built scene that breaks the format's rules.
     pub fn plan_camera(&self, depth_range: DepthRange, infinite_far: bool) -> Option<plan::Camera> {
-        plan::Camera::new(
+        let c = &self.camera;
+        let far = if infinite_far { f32::INFINITY } else { c.far };
+        plan::Camera::perspective(
             self.view(),
-            self.projection(depth_range, infinite_far),
-            UVec2::new(self.camera.width, self.camera.height),
+            c.fov_y(),
+            c.near,
+            far,
+            UVec2::new(c.width, c.height),
             depth_range,
         )
     }
@@ -100,6 +110,6 @@ impl Scene {
             .plan_camera(options.depth_range, options.infinite_far)
             .ok_or(PlanError::InvalidCamera)?;
         let bounces = options.max_bounces.unwrap_or(self.max_bounces) as usize;
-        plan::plan(&camera, &self.plan_mirrors(), bounces, &options.budgets)
+        plan::build(&camera, &self.plan_mirrors(), bounces, &options.budgets)
     }
 }

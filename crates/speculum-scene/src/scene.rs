@@ -390,7 +390,9 @@ impl Mirror {
         speculum::convex_polygon_plane(vertices)
     }
 
-    /// The corners of the rectangle form, per the scene format:
+    /// The corners of the rectangle form, per the scene format: the core's
+    /// [`speculum::rectangle_corners`], the corners of
+    /// `speculum::plan::Mirror::rectangle`:
     ///
     /// ```text
     /// n = normalize(normal)
@@ -400,7 +402,8 @@ impl Mirror {
     /// ```
     ///
     /// counter-clockwise seen from the side `n` points to. `None` if `normal`
-    /// is zero or `up` is parallel to it (or anything is non-finite).
+    /// is zero, `up` is zero or parallel to it, a half size is not positive
+    /// (or anything is non-finite).
     ///
     /// ```
     /// # use speculum_scene::{Mirror, glam::{Vec2, Vec3}};
@@ -415,17 +418,7 @@ impl Mirror {
         up: Vec3,
         half_size: crate::glam::Vec2,
     ) -> Option<[Vec3; 4]> {
-        let n = normal.try_normalize()?;
-        let u = (up - n * up.dot(n)).try_normalize()?;
-        let r = u.cross(n);
-        let (hx, hy) = (r * half_size.x, u * half_size.y);
-        let corners = [
-            center - hx - hy,
-            center + hx - hy,
-            center + hx + hy,
-            center - hx + hy,
-        ];
-        corners.iter().all(|c| c.is_finite()).then_some(corners)
+        speculum::rectangle_corners(center, normal, up, half_size)
     }
 }
 

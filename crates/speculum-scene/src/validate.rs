@@ -496,61 +496,47 @@ fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
 /// A mirror polygon, checked by [`Mirror::polygon_plane`] (the core's
 /// `speculum::convex_polygon_plane`, the planner's own check, so that it
 /// takes every mirror and mirror indices stay the file's): its plane, or an
-/// error at the vertex to blame.
+/// error at the vertex to blame (`speculum::PolygonError::vertex`, the one
+/// the planner's message names).
 fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<speculum::Plane> {
     use speculum::PolygonError as E;
     let n = points.len();
-    let (at, message) = match Mirror::polygon_plane(points) {
+    let err = match Mirror::polygon_plane(points) {
         Ok(plane) => return Ok(plane),
-        Err(E::TooFewVertices) => (
-            None,
-            format!("a polygon needs at least 3 vertices, got {n}"),
-        ),
-        Err(E::TooManyVertices) => (
-            None,
-            format!(
-                "a polygon may have at most {} vertices, got {n}",
-                speculum::MAX_POLYGON_VERTICES
-            ),
-        ),
-        Err(E::NonFinite { index }) => (Some(index), "must be finite numbers".to_owned()),
-        Err(E::Degenerate) => (
-            None,
-            "the polygon has (almost) no area: its vertices coincide or lie on one line".to_owned(),
-        ),
-        Err(E::NonPlanar { index }) => (
-            Some(index),
-            format!(
-                "the polygon is not planar: this vertex is off the plane of the others by more than \
-                 {:e} x the polygon's size",
-                speculum::PLANARITY_TOLERANCE
-            ),
-        ),
-        Err(E::NonConvex { edge, index }) => {
-            let corner = (edge + 1) % n;
-            let message = if index == (edge + 2) % n {
-                "the polygon is not convex: the corner at this vertex turns the wrong way (the \
-                 vertices must run counter-clockwise around a convex polygon, seen from its \
-                 reflecting side)"
-                    .to_owned()
-            } else {
-                format!(
-                    "the polygon is not convex: it winds around more than once (vertex {index} \
-                     lies outside the edge from this vertex to vertex {})",
-                    (edge + 1) % n
-                )
-            };
-            (
-                Some(if index == (edge + 2) % n {
-                    corner
-                } else {
-                    edge
-                }),
-                message,
-            )
-        }
+        Err(err) => err,
     };
-    match at {
+    let message = match err {
+        E::TooFewVertices => format!("a polygon needs at least 3 vertices, got {n}"),
+        E::TooManyVertices => format!(
+            "a polygon may have at most {} vertices, got {n}",
+            speculum::MAX_POLYGON_VERTICES
+        ),
+        E::NonFinite { .. } => "must be finite numbers".to_owned(),
+        E::Degenerate => {
+            "the polygon has (almost) no area: its vertices coincide or lie on one line".to_owned()
+        }
+        E::NonPlanar { .. } => format!(
+            "the polygon is not planar: this vertex is off the plane of the others by more than \
+             {:e} x the polygon's size",
+            speculum::PLANARITY_TOLERANCE
+        ),
+        E::NonConvex {
+            vertex,
+            edge,
+            index,
+        } if vertex != edge => format!(
+            "the polygon is not convex: the corner at this vertex turns the wrong way (vertex \
+             {index} lies outside the edge from vertex {edge} to this one; the vertices must run \
+             counter-clockwise around a convex polygon, seen from its reflecting side)"
+        ),
+        E::NonConvex { vertex, index, .. } => format!(
+            "the polygon is not convex: it winds around more than once (vertex {index} lies \
+             outside the edge from this vertex to vertex {})",
+            (vertex + 1) % n
+        ),
+    };
+    // The vertex the core blames, the one the planner's message names.
+    match err.vertex() {
         Some(i) => cx.err(format!("{vpath}[{i}]"), message),
         None => cx.err(vpath, message),
     }
@@ -699,9 +685,14 @@ fn resolve_rectangle(
     if !hs.iter().all(|c| *c > 0.0) {
         return cx.err(hpath, format!("must be positive, got {}", fmt_vec(&hs)));
     }
-    let Some(corners) =
-        Mirror::rectangle_corners(center, normal, Vec3::from_array(up), Vec2::from_array(hs))
-    else {
+    // The file's normal and up as written: speculum::rectangle_corners makes
+    // them unit robustly, as plan::Mirror::rectangle does for a library user.
+    let Some(corners) = Mirror::rectangle_corners(
+        center,
+        Vec3::from_array(nrm),
+        Vec3::from_array(up),
+        Vec2::from_array(hs),
+    ) else {
         return cx.err(path, "the rectangle's corners are not finite numbers");
     };
     let plane = check_polygon(cx, path, &corners)?;
