@@ -124,7 +124,14 @@ impl SceneError {
         }
     }
 
-    pub(crate) fn from_json(source: &str, path: String, inner: serde_json::Error) -> Self {
+    /// serde's error at `path` while reading `text`, its message in the
+    /// scene format's words ([`crate::wording`]).
+    pub(crate) fn from_json(
+        source: &str,
+        path: String,
+        inner: serde_json::Error,
+        text: &str,
+    ) -> Self {
         let line = inner.line();
         let column = inner.column();
         let message = strip_position(&inner.to_string(), line, column);
@@ -132,6 +139,19 @@ impl SceneError {
         // whose name was never read (the text ended first) as "?".
         let path = path.trim_end_matches(".?").trim_end_matches('?').to_owned();
         let path = if path == "." { String::new() } else { path };
+        let message = match inner.classify() {
+            serde_json::error::Category::Data | serde_json::error::Category::Syntax => {
+                // Only an error needs the document as a value (for an
+                // object's kind); it parses unless the JSON is broken.
+                let document = if message.starts_with("unknown field") {
+                    serde_json::from_str::<serde_json::Value>(text).ok()
+                } else {
+                    None
+                };
+                crate::wording::reword(&path, &message, document.as_ref())
+            }
+            _ => message,
+        };
         let kind = match inner.classify() {
             serde_json::error::Category::Syntax | serde_json::error::Category::Eof => {
                 SceneErrorKind::Syntax {

@@ -145,6 +145,44 @@ pub enum ObjectKind {
     Water,
 }
 
+impl ObjectKind {
+    /// The kind as the messages name it: `box`, `sphere`, `mesh`, `sphere
+    /// mirror`, `water surface`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ObjectKind::Box => "box",
+            ObjectKind::Sphere => "sphere",
+            ObjectKind::Mesh => "mesh",
+            ObjectKind::SphereMirror => "sphere mirror",
+            ObjectKind::Water => "water surface",
+        }
+    }
+
+    /// The fields an object of this kind may have, `kind` first.
+    ///
+    /// ```
+    /// use speculum_scene::ObjectKind;
+    /// assert_eq!(ObjectKind::Box.fields(), ["kind", "color", "center", "half_extents"]);
+    /// ```
+    pub fn fields(self) -> &'static [&'static str] {
+        match self {
+            ObjectKind::Box => &["kind", "color", "center", "half_extents"],
+            ObjectKind::Sphere => &["kind", "color", "center", "radius"],
+            ObjectKind::Mesh => &["kind", "color", "path", "transform"],
+            ObjectKind::SphereMirror => &["kind", "center", "radius", "reflectance", "concave"],
+            ObjectKind::Water => &[
+                "kind",
+                "center",
+                "normal",
+                "up",
+                "half_size",
+                "ior",
+                "transmittance",
+            ],
+        }
+    }
+}
+
 /// An opaque object as written: which fields are required depends on
 /// [`kind`](Self::kind); a field that does not belong to the kind is an error.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

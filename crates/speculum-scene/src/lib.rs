@@ -14,7 +14,9 @@
 //!   (counter-clockwise seen from the front) and unit normals, the camera,
 //!   and meshes as world-space triangles;
 //! - [`SceneError`]: names the file, the field path (`mirrors[1].half_size`)
-//!   and for JSON syntax the line and column;
+//!   and for JSON syntax the line and column; unknown fields name the
+//!   fields of that object kind and the nearest one, type errors say what
+//!   the format wants ("an array of 3 numbers");
 //! - [`limits`]: [`Limits`] on every file a scene names (only regular
 //!   files, sizes, texture dimensions, triangle counts, decoded bytes),
 //!   checked before the bytes are read or decoded, and the one opener
@@ -74,6 +76,7 @@ pub mod scene;
 pub mod surface;
 pub mod trace;
 mod validate;
+mod wording;
 
 pub use convert::PlanOptions;
 pub use error::{SceneError, SceneErrorKind};

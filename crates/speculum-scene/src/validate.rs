@@ -310,26 +310,8 @@ enum Resolved {
 }
 
 fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Resolved> {
-    let (kind_name, allowed): (&str, &[&str]) = match o.kind {
-        ObjectKind::Box => ("box", &["color", "center", "half_extents"]),
-        ObjectKind::Sphere => ("sphere", &["color", "center", "radius"]),
-        ObjectKind::Mesh => ("mesh", &["color", "path", "transform"]),
-        ObjectKind::SphereMirror => (
-            "sphere mirror",
-            &["center", "radius", "reflectance", "concave"],
-        ),
-        ObjectKind::Water => (
-            "water surface",
-            &[
-                "center",
-                "normal",
-                "up",
-                "half_size",
-                "ior",
-                "transmittance",
-            ],
-        ),
-    };
+    let kind_name = o.kind.name();
+    let allowed = o.kind.fields();
     let present = [
         ("color", o.color.is_some()),
         ("center", o.center.is_some()),
@@ -347,10 +329,14 @@ fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Re
     ];
     for (field, is_present) in present {
         if is_present && !allowed.contains(&field) {
+            let near = match crate::wording::nearest(field, allowed) {
+                Some(near) => format!(" (did you mean `{near}`?)"),
+                None => String::new(),
+            };
             return cx.err(
                 format!("{path}.{field}"),
                 format!(
-                    "is not a field of a {kind_name} (a {kind_name} has kind, {})",
+                    "is not a field of a {kind_name}{near} (a {kind_name} has {})",
                     allowed.join(", ")
                 ),
             );
