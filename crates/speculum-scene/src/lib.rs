@@ -17,6 +17,8 @@
 //!   and for JSON syntax the line and column; unknown fields name the
 //!   fields of that object kind and the nearest one, type errors say what
 //!   the format wants ("an array of 3 numbers");
+//! - [`warning`]: [`Scene::warnings`], what a valid scene probably did not
+//!   mean (a mirror that faces nothing, so only its black back can show);
 //! - [`limits`]: [`Limits`] on every file a scene names (only regular
 //!   files, sizes, texture dimensions, triangle counts, decoded bytes),
 //!   checked before the bytes are read or decoded, and the one opener
@@ -76,6 +78,7 @@ pub mod scene;
 pub mod surface;
 pub mod trace;
 mod validate;
+pub mod warning;
 mod wording;
 
 pub use convert::PlanOptions;
@@ -96,3 +99,4 @@ pub use trace::{
     Tracer,
 };
 pub use validate::{MAX_BOUNCES, MAX_IMAGE_SIZE, PARALLEL_TOLERANCE};
+pub use warning::SceneWarning;
