@@ -77,6 +77,35 @@ pub(crate) fn mirror_name(mut i: usize) -> String {
     }
 }
 
+/// What the letters of the tree stand for, once: `mirrors: A = mirrors[0],
+/// B = mirrors[1]` for the mirrors the passes use (the first few when
+/// there are many); `None` when the plan has no reflection.
+fn mirror_legend(plan: &Plan) -> Option<String> {
+    const SHOWN: usize = 6;
+    let used: std::collections::BTreeSet<usize> = plan
+        .passes()
+        .iter()
+        .flat_map(|p| p.mirror_path.iter().copied())
+        .collect();
+    if used.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = used
+        .iter()
+        .take(SHOWN)
+        .map(|&m| format!("{} = mirrors[{m}]", mirror_name(m)))
+        .collect();
+    let more = if used.len() > SHOWN {
+        format!(
+            ", ... ({} mirrors; A to Z, then AA, AB, ... by position in the scene's `mirrors`)",
+            used.len()
+        )
+    } else {
+        String::new()
+    };
+    Some(format!("mirrors: {}{more}", names.join(", ")))
+}
+
 /// An `f32` as the shortest decimal that reads back as the same `f32`
 /// (`1.6`, not `1.6000001430511475`).
 fn num(x: f32) -> Value {
@@ -149,6 +178,9 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
         camera.viewport.y,
         depth.name()
     );
+    if let Some(legend) = mirror_legend(plan) {
+        let _ = writeln!(out, "{legend}");
+    }
     for p in plan.passes() {
         let indent = "  ".repeat(p.depth());
         let label = if p.mirror_path.is_empty() {
