@@ -7,7 +7,7 @@ use speculum_preview::{DiagramOptions, Mode, ViewAxis, render_diagram, write_png
 use speculum_scene::PlanOptions;
 
 use crate::error::CliError;
-use crate::{check_output, load_scene};
+use crate::{check_output, load_scene, report_written};
 
 /// Arguments of `speculum diagram`.
 #[derive(Args)]
@@ -18,7 +18,9 @@ pub(crate) struct DiagramArgs {
     #[arg(short, long)]
     output: PathBuf,
     /// What to draw: the whole plan, the eye and its mirror images
-    /// (the lecture's Figure 54), or the scene mirrored (Figure 55).
+    /// ("Mirror Reflection of the Viewpoint", Figure 54 of the lecture
+    /// "Advanced Shading Techniques"), or the scene mirrored ("Mirror
+    /// Reflection of the Scene", its Figure 55).
     #[arg(long, value_parser = ["plan", "viewpoint", "scene"], default_value = "plan")]
     mode: String,
     /// Sample rays from the eye, traced through their bounces.
@@ -35,7 +37,7 @@ pub(crate) struct DiagramArgs {
     axis: String,
 }
 
-pub(crate) fn run(args: &DiagramArgs) -> Result<(), CliError> {
+pub(crate) fn run(args: &DiagramArgs, quiet: bool) -> Result<(), CliError> {
     let mode: Mode = args.mode.parse().map_err(|e| CliError(format!("{e}")))?;
     let axis: ViewAxis = args.axis.parse().map_err(|e| CliError(format!("{e}")))?;
     let size = match args.size.as_slice() {
@@ -56,5 +58,17 @@ pub(crate) fn run(args: &DiagramArgs) -> Result<(), CliError> {
     let plan = scene.plan(&PlanOptions::default())?;
     let pixmap = render_diagram(&scene, &plan, &options).map_err(|e| CliError(e.to_string()))?;
     write_png(&pixmap, &args.output).map_err(|e| CliError(e.to_string()))?;
+    let passes = plan.passes().len();
+    report_written(
+        quiet,
+        &args.output,
+        &format!(
+            "{}x{} {} diagram, {passes} {}",
+            pixmap.width(),
+            pixmap.height(),
+            args.mode,
+            if passes == 1 { "pass" } else { "passes" }
+        ),
+    );
     Ok(())
 }

@@ -1,10 +1,12 @@
 //! `speculum`: render, trace, plan and diagram mirror scenes.
 
+mod adapters_cmd;
 mod demo;
 mod diagram_cmd;
 mod error;
 mod plan_cmd;
 mod render_cmd;
+mod runtime_dir;
 mod trace_cmd;
 
 use std::path::PathBuf;
@@ -23,11 +25,17 @@ use crate::error::CliError;
 projected-texture, background-fill, clip-plane or stencil-first technique (spherical mirrors \
 and water by virtual vertices or per-pixel ray casting), ray trace the reference image on the CPU, \
 print the plan of reflection passes, or draw a bird's-eye diagram. Without a scene file \
-each command uses the built-in demo scene.",
+each command uses the built-in demo scene. The techniques are those of the lecture \"Advanced \
+Shading Techniques\" on reflection (planar and curved reflectors, interreflections, refraction). \
+On success, render, trace and diagram print one line on stderr saying what they wrote; \
+problems with a scene that do not stop it print lines starting with `warning:`.",
     after_help = "Examples:\n  speculum render -o demo.png\n  speculum trace scenes/corridor.json -o ref.png --samples 2\n  \
-speculum plan scenes/corridor.json --json\n  speculum diagram -o diagram.png"
+speculum plan scenes/corridor.json --json\n  speculum diagram -o diagram.png\n  speculum adapters"
 )]
 struct Cli {
+    /// Do not print the `wrote ...` line on success (warnings and errors still print).
+    #[arg(short, long, global = true)]
+    quiet: bool,
     #[command(subcommand)]
     command: Command,
 }
@@ -56,6 +64,24 @@ speculum render scenes/concave-mirror.json -o concave.png --curved ray-cast"
         after_help = "Examples:\n  speculum diagram -o plan.png --rays 12\n  speculum diagram scenes/corridor.json -o eyes.png --mode viewpoint --depth 3"
     )]
     Diagram(diagram_cmd::DiagramArgs),
+    /// List the GPU adapters `render` can use, on Vulkan and on GL.
+    #[command(after_help = "Example:\n  speculum adapters")]
+    Adapters,
+}
+
+impl Command {
+    /// Whether the command starts a GPU driver.
+    fn uses_gpu(&self) -> bool {
+        matches!(self, Command::Render(_) | Command::Adapters)
+    }
+}
+
+/// The one line on stderr that says what a command wrote, unless `--quiet`:
+/// `wrote demo.png (640x400, 11 passes)`.
+pub(crate) fn report_written(quiet: bool, path: &std::path::Path, what: &str) {
+    if !quiet {
+        eprintln!("wrote {} ({what})", path.display());
+    }
 }
 
 /// The depth convention, as the CLI spells it.
@@ -160,12 +186,17 @@ pub(crate) fn check_overrides(
     Ok(())
 }
 
-/// The scene named on the command line, or the demo scene.
+/// The scene named on the command line, or the demo scene; its warnings
+/// go to stderr, each on a line starting with `warning:`.
 pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene, CliError> {
-    match path {
-        Some(p) => speculum_scene::Scene::load(p).map_err(CliError::from),
-        None => demo::scene(),
+    let scene = match path {
+        Some(p) => speculum_scene::Scene::load(p).map_err(CliError::from)?,
+        None => demo::scene()?,
+    };
+    for warning in scene.warnings() {
+        eprintln!("warning: {warning}");
     }
+    Ok(scene)
 }
 
 fn main() -> ExitCode {
@@ -183,11 +214,18 @@ fn main() -> ExitCode {
             return code;
         }
     };
+    if cli.command.uses_gpu() {
+        if let Some(code) = runtime_dir::rerun_if_needed() {
+            return code;
+        }
+    }
+    let quiet = cli.quiet;
     let result = match &cli.command {
-        Command::Render(args) => render_cmd::run(args),
+        Command::Render(args) => render_cmd::run(args, quiet),
         Command::Plan(args) => plan_cmd::run(args),
-        Command::Trace(args) => trace_cmd::run(args),
-        Command::Diagram(args) => diagram_cmd::run(args),
+        Command::Trace(args) => trace_cmd::run(args, quiet),
+        Command::Diagram(args) => diagram_cmd::run(args, quiet),
+        Command::Adapters => adapters_cmd::run(),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

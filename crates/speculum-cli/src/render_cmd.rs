@@ -9,7 +9,7 @@ use speculum_wgpu::{
 };
 
 use crate::error::CliError;
-use crate::{ImageOverrides, check_output, load_scene};
+use crate::{ImageOverrides, check_output, load_scene, report_written};
 
 /// Arguments of `speculum render`.
 #[derive(Args)]
@@ -95,7 +95,7 @@ enum ClipArg {
     ClipDistances,
 }
 
-pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
+pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
     if args.msaa != 1 && args.msaa != 4 {
         return Err(CliError(format!(
             "--msaa must be 1 or 4, got {}",
@@ -172,9 +172,20 @@ pub(crate) fn run(args: &RenderArgs) -> Result<(), CliError> {
     let image = &out.image;
     speculum_scene::write_rgb8_png(&args.output, image.width(), image.height(), &image.to_rgb())
         .map_err(|e| CliError(e.to_string()))?;
+    let passes = if out.passes == 1 { "pass" } else { "passes" };
+    report_written(
+        quiet,
+        &args.output,
+        &format!(
+            "{}x{}, {} {passes}",
+            image.width(),
+            image.height(),
+            out.passes
+        ),
+    );
     if args.profile {
         if out.timings.is_empty() {
-            eprintln!("no GPU timings: the adapter has no timestamp queries");
+            eprintln!("warning: no GPU timings: the adapter has no timestamp queries");
         } else {
             println!("{:<40} {:>12}", "pass", "GPU time");
             let mut total = 0.0f64;

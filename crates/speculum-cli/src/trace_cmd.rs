@@ -7,7 +7,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use speculum_scene::{MAX_SAMPLES, TraceOptions, Tracer};
 
 use crate::error::CliError;
-use crate::{ImageOverrides, check_output, load_scene};
+use crate::{ImageOverrides, check_output, load_scene, report_written};
 
 /// Arguments of `speculum trace`.
 #[derive(Args)]
@@ -25,7 +25,7 @@ pub(crate) struct TraceArgs {
     overrides: ImageOverrides,
 }
 
-pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
+pub(crate) fn run(args: &TraceArgs, quiet: bool) -> Result<(), CliError> {
     check_output(&args.output)?;
     args.overrides.check()?;
     let mut scene = load_scene(args.scene.as_ref())?;
@@ -49,5 +49,16 @@ pub(crate) fn run(args: &TraceArgs) -> Result<(), CliError> {
     image
         .write_png(&args.output)
         .map_err(|e| CliError(e.to_string()))?;
+    let rays = args.samples * args.samples;
+    report_written(
+        quiet,
+        &args.output,
+        &format!(
+            "{}x{}, CPU reference, {rays} {} per pixel",
+            image.width(),
+            image.height(),
+            if rays == 1 { "ray" } else { "rays" }
+        ),
+    );
     Ok(())
 }
