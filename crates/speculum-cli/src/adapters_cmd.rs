@@ -28,7 +28,9 @@ pub(crate) fn run() -> Result<(), CliError> {
         }
     }
     if found == 0 {
-        return Err(CliError(format!("no GPU adapter on Vulkan or GL; {INSTALL_HINT}")));
+        return Err(CliError(format!(
+            "no GPU adapter on Vulkan or GL; {INSTALL_HINT}"
+        )));
     }
     Ok(())
 }

@@ -100,7 +100,10 @@ mod tests {
     fn the_private_folder_is_the_users_alone() {
         use std::os::unix::fs::PermissionsExt;
         let folder = private_folder().unwrap();
-        let mode = std::fs::metadata(folder.path()).unwrap().permissions().mode();
+        let mode = std::fs::metadata(folder.path())
+            .unwrap()
+            .permissions()
+            .mode();
         assert_eq!(mode & 0o777, 0o700);
         assert!(usable(Some(folder.path().as_os_str())));
         let path = folder.path().to_path_buf();

@@ -123,9 +123,12 @@ fn render_says_what_it_wrote_and_nothing_that_looks_like_an_error() {
     assert_eq!(stderr(&out), "");
     // A failure in the re-run command: its one error, its exit status.
     let bad = dir.path().join("bad.png");
-    let out = speculum_with(&["render", "-o", bad.to_str().unwrap(), "--msaa", "3"], |c| {
-        c.env_remove("XDG_RUNTIME_DIR");
-    });
+    let out = speculum_with(
+        &["render", "-o", bad.to_str().unwrap(), "--msaa", "3"],
+        |c| {
+            c.env_remove("XDG_RUNTIME_DIR");
+        },
+    );
     assert_eq!(out.status.code(), Some(1));
     let text = stderr(&out);
     assert_eq!(text.lines().count(), 1, "{text}");
@@ -150,7 +153,10 @@ fn trace_and_diagram_say_what_they_wrote() {
         "2",
     ]);
     // 2 x 2 samples: 4 rays per pixel.
-    assert_eq!(wrote_line(&out, &png), "32x24, CPU reference, 4 rays per pixel");
+    assert_eq!(
+        wrote_line(&out, &png),
+        "32x24, CPU reference, 4 rays per pixel"
+    );
     let out = speculum(&[
         "trace",
         &scene_path("floor-mirror.json"),
@@ -177,10 +183,7 @@ fn trace_and_diagram_say_what_they_wrote() {
     ]);
     // The corridor: the camera and 6 bounces between two facing mirrors
     // (its plan, worked in the planner's tests): 7 passes.
-    assert_eq!(
-        wrote_line(&out, &diagram),
-        "300x200 plan diagram, 7 passes"
-    );
+    assert_eq!(wrote_line(&out, &diagram), "300x200 plan diagram, 7 passes");
 }
 
 /// A polygon mirror listed clockwise faces the wall it hangs on: the scene
@@ -203,13 +206,26 @@ fn a_mirror_facing_the_wall_is_a_warning_not_an_error() {
     let png = dir.path().join("wall.png");
     for args in [
         vec!["plan", scene.to_str().unwrap()],
-        vec!["trace", scene.to_str().unwrap(), "-o", png.to_str().unwrap()],
-        vec!["diagram", scene.to_str().unwrap(), "-o", png.to_str().unwrap()],
+        vec![
+            "trace",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+        ],
+        vec![
+            "diagram",
+            scene.to_str().unwrap(),
+            "-o",
+            png.to_str().unwrap(),
+        ],
     ] {
         let out = speculum(&args);
         assert!(out.status.success(), "{args:?}: {}", stderr(&out));
         let text = stderr(&out);
-        let warnings: Vec<&str> = text.lines().filter(|l| l.starts_with("warning: ")).collect();
+        let warnings: Vec<&str> = text
+            .lines()
+            .filter(|l| l.starts_with("warning: "))
+            .collect();
         assert_eq!(warnings.len(), 1, "{args:?}: {text}");
         assert!(
             warnings[0].contains("wall.json: mirrors[0]: ")
@@ -226,7 +242,10 @@ fn plan_says_which_mirror_each_letter_is() {
     let out = speculum(&["plan", &scene_path("demo.json")]);
     assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
-    let legend: Vec<&str> = text.lines().filter(|l| l.starts_with("mirrors: ")).collect();
+    let legend: Vec<&str> = text
+        .lines()
+        .filter(|l| l.starts_with("mirrors: "))
+        .collect();
     // The demo's three mirrors, in file order.
     assert_eq!(
         legend,
@@ -259,11 +278,18 @@ fn adapters_lists_vulkan_and_gl() {
     let text = String::from_utf8_lossy(&out.stdout).into_owned();
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(lines.len(), 2, "{text}");
-    assert!(lines[0].starts_with("vulkan: ") && lines[1].starts_with("gl: "), "{text}");
+    assert!(
+        lines[0].starts_with("vulkan: ") && lines[1].starts_with("gl: "),
+        "{text}"
+    );
     let found = lines.iter().filter(|l| !l.contains(": none (")).count();
     if found == 0 {
         assert_eq!(out.status.code(), Some(1));
-        assert!(stderr(&out).starts_with("error: no GPU adapter"), "{}", stderr(&out));
+        assert!(
+            stderr(&out).starts_with("error: no GPU adapter"),
+            "{}",
+            stderr(&out)
+        );
         assert!(
             std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
             "SPECULUM_REQUIRE_GPU=1 but no adapter: {text}"

@@ -509,10 +509,9 @@ impl SceneDesc {
     /// Errors carry the field path and, for syntax errors, line and column.
     pub fn from_json_str(text: &str, source: &str) -> Result<SceneDesc, SceneError> {
         let mut de = serde_json::Deserializer::from_str(text);
-        let desc: SceneDesc = serde_path_to_error::deserialize(&mut de)
-            .map_err(|e| {
-                SceneError::from_json(source, e.path().to_string(), e.into_inner(), text)
-            })?;
+        let desc: SceneDesc = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            SceneError::from_json(source, e.path().to_string(), e.into_inner(), text)
+        })?;
         de.end()
             .map_err(|e| SceneError::from_json(source, String::new(), e, text))?;
         Ok(desc)

@@ -80,7 +80,10 @@ impl Scene {
                     .sphere_mirrors
                     .iter()
                     .any(|s| plane.signed_distance(s.center) + s.radius > 0.0)
-                || self.water.iter().any(|w| w.vertices.iter().any(|v| in_front(*v)))
+                || self
+                    .water
+                    .iter()
+                    .any(|w| w.vertices.iter().any(|v| in_front(*v)))
                 || self
                     .mirrors
                     .iter()

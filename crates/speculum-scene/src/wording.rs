@@ -54,7 +54,8 @@ fn takes_at(path: &str) -> Option<&'static str> {
             "vertices" => Some("an array of 3 numbers (a vertex)"),
             "objects" => Some("an object"),
             "mirrors" => Some("an object (a mirror)"),
-            _ => takes(name).filter(|t| t.starts_with("an array of") && t.contains("numbers"))
+            _ => takes(name)
+                .filter(|t| t.starts_with("an array of") && t.contains("numbers"))
                 .map(|_| "a number"),
         },
     }
@@ -91,14 +92,21 @@ pub(crate) fn reword(path: &str, message: &str, document: Option<&Value>) -> Str
             return message.to_owned();
         };
         let names = backticked(expected);
-        let what = if path.ends_with("kind") { "kind" } else { "value" };
+        let what = if path.ends_with("kind") {
+            "kind"
+        } else {
+            "value"
+        };
         let quoted: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
         return match nearest(name, &names) {
             Some(near) => format!(
                 "unknown {what} \"{name}\" (did you mean \"{near}\"?); it is one of {}",
                 quoted.join(", ")
             ),
-            None => format!("unknown {what} \"{name}\"; it is one of {}", quoted.join(", ")),
+            None => format!(
+                "unknown {what} \"{name}\"; it is one of {}",
+                quoted.join(", ")
+            ),
         };
     }
     for prefix in ["invalid type: ", "invalid value: "] {
@@ -153,7 +161,10 @@ fn unknown_field(path: &str, field: &str, expected: &str, document: Option<&Valu
     if names.is_empty() {
         format!("unknown field `{field}`; {who} has no fields")
     } else {
-        format!("unknown field `{field}`{near}; {who} has {}", names.join(", "))
+        format!(
+            "unknown field `{field}`{near}; {who} has {}",
+            names.join(", ")
+        )
     }
 }
 
@@ -292,7 +303,10 @@ mod tests {
         let camera = ["eye", "target", "up", "fov_y_deg", "near", "far"];
         assert_eq!(nearest("fov", &camera), Some("fov_y_deg"));
         assert_eq!(nearest("fov_deg", &camera), Some("fov_y_deg"));
-        assert_eq!(nearest("vertex", &["vertices", "reflectance"]), Some("vertices"));
+        assert_eq!(
+            nearest("vertex", &["vertices", "reflectance"]),
+            Some("vertices")
+        );
     }
 
     #[test]
@@ -303,7 +317,10 @@ mod tests {
             takes_at("mirrors[0].vertices[2]"),
             Some("an array of 3 numbers (a vertex)")
         );
-        assert_eq!(takes_at("mirrors[0].half_size"), Some("an array of 2 numbers"));
+        assert_eq!(
+            takes_at("mirrors[0].half_size"),
+            Some("an array of 2 numbers")
+        );
         assert_eq!(takes_at("objects[1]"), Some("an object"));
         assert_eq!(takes_at("max_bounces"), Some("a whole number"));
         assert_eq!(takes_at("objects[0].whatever"), None);

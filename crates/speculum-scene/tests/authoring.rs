@@ -51,7 +51,11 @@ fn error(v: &Value) -> (String, String) {
 #[test]
 fn unknown_fields_list_the_kind_and_suggest_the_near_miss() {
     let mut v = base();
-    let object = v.pointer_mut("/objects/0").unwrap().as_object_mut().unwrap();
+    let object = v
+        .pointer_mut("/objects/0")
+        .unwrap()
+        .as_object_mut()
+        .unwrap();
     let half = object.remove("half_extents").unwrap();
     object.insert("half_extent".into(), half);
     let (path, message) = error(&v);
@@ -73,12 +77,14 @@ fn unknown_fields_list_the_kind_and_suggest_the_near_miss() {
     let (path, message) = error(&set(base(), "/camera/fov", json!(60)));
     assert_eq!(path, "camera.fov");
     assert!(
-        message.starts_with("unknown field `fov` (did you mean `fov_y_deg`?); the camera has eye, "),
+        message
+            .starts_with("unknown field `fov` (did you mean `fov_y_deg`?); the camera has eye, "),
         "{message}"
     );
     let (_, message) = error(&set(base(), "/mirrors/0/reflectanse", json!([1, 1, 1])));
     assert!(
-        message.starts_with("unknown field `reflectanse` (did you mean `reflectance`?); a mirror has"),
+        message
+            .starts_with("unknown field `reflectanse` (did you mean `reflectance`?); a mirror has"),
         "{message}"
     );
     // Nothing near: no guess, just the fields.
@@ -102,43 +108,109 @@ fn unknown_fields_list_the_kind_and_suggest_the_near_miss() {
 #[test]
 fn type_errors_use_the_format_words() {
     let cases = [
-        ("/objects/0/half_extents", json!([1, 1]), "objects[0].half_extents",
-         "expected an array of 3 numbers, got an array of 2"),
-        ("/objects/0/half_extents", json!("big"), "objects[0].half_extents",
-         "expected an array of 3 numbers, got the string \"big\""),
-        ("/objects/0/color", json!([1, 0, 0, 1]), "objects[0].color",
-         "expected an array of 3 numbers, got a longer array"),
-        ("/camera/eye", json!([0, "a", 0]), "camera.eye[1]",
-         "expected a number, got the string \"a\""),
-        ("/camera/fov_y_deg", json!([60]), "camera.fov_y_deg", "expected a number, got an array"),
-        ("/camera/width", json!(-8), "camera.width", "expected a whole number, got the number -8"),
-        ("/max_bounces", json!(1.5), "max_bounces", "expected a whole number, got the number 1.5"),
-        ("/mirrors", json!({"vertices": 3}), "mirrors",
-         "expected an array of mirrors, got an object"),
-        ("/mirrors/0/vertices", json!(3), "mirrors[0].vertices",
-         "expected an array of 3 to 16 vertices, each an array of 3 numbers, got the number 3"),
-        ("/mirrors/0/vertices/1", json!([2, 0]), "mirrors[0].vertices[1]",
-         "expected an array of 3 numbers (a vertex), got an array of 2"),
-        ("/mirrors/0/reflectance", json!(true), "mirrors[0].reflectance",
-         "expected an array of 3 numbers, got true"),
-        ("/objects/0/kind", json!("cube"), "objects[0].kind",
-         "unknown kind \"cube\"; it is one of \"box\", \"sphere\", \"mesh\", \"sphere_mirror\", \"water\""),
-        ("/objects/0/kind", json!("spheremirror"), "objects[0].kind",
-         "unknown kind \"spheremirror\" (did you mean \"sphere_mirror\"?); it is one of \"box\", \
-          \"sphere\", \"mesh\", \"sphere_mirror\", \"water\""),
-        ("/shading", json!("phong"), "shading",
-         "unknown value \"phong\"; it is one of \"unlit\", \"lambert\""),
+        (
+            "/objects/0/half_extents",
+            json!([1, 1]),
+            "objects[0].half_extents",
+            "expected an array of 3 numbers, got an array of 2",
+        ),
+        (
+            "/objects/0/half_extents",
+            json!("big"),
+            "objects[0].half_extents",
+            "expected an array of 3 numbers, got the string \"big\"",
+        ),
+        (
+            "/objects/0/color",
+            json!([1, 0, 0, 1]),
+            "objects[0].color",
+            "expected an array of 3 numbers, got a longer array",
+        ),
+        (
+            "/camera/eye",
+            json!([0, "a", 0]),
+            "camera.eye[1]",
+            "expected a number, got the string \"a\"",
+        ),
+        (
+            "/camera/fov_y_deg",
+            json!([60]),
+            "camera.fov_y_deg",
+            "expected a number, got an array",
+        ),
+        (
+            "/camera/width",
+            json!(-8),
+            "camera.width",
+            "expected a whole number, got the number -8",
+        ),
+        (
+            "/max_bounces",
+            json!(1.5),
+            "max_bounces",
+            "expected a whole number, got the number 1.5",
+        ),
+        (
+            "/mirrors",
+            json!({"vertices": 3}),
+            "mirrors",
+            "expected an array of mirrors, got an object",
+        ),
+        (
+            "/mirrors/0/vertices",
+            json!(3),
+            "mirrors[0].vertices",
+            "expected an array of 3 to 16 vertices, each an array of 3 numbers, got the number 3",
+        ),
+        (
+            "/mirrors/0/vertices/1",
+            json!([2, 0]),
+            "mirrors[0].vertices[1]",
+            "expected an array of 3 numbers (a vertex), got an array of 2",
+        ),
+        (
+            "/mirrors/0/reflectance",
+            json!(true),
+            "mirrors[0].reflectance",
+            "expected an array of 3 numbers, got true",
+        ),
+        (
+            "/objects/0/kind",
+            json!("cube"),
+            "objects[0].kind",
+            "unknown kind \"cube\"; it is one of \"box\", \"sphere\", \"mesh\", \"sphere_mirror\", \"water\"",
+        ),
+        (
+            "/objects/0/kind",
+            json!("spheremirror"),
+            "objects[0].kind",
+            "unknown kind \"spheremirror\" (did you mean \"sphere_mirror\"?); it is one of \"box\", \
+          \"sphere\", \"mesh\", \"sphere_mirror\", \"water\"",
+        ),
+        (
+            "/shading",
+            json!("phong"),
+            "shading",
+            "unknown value \"phong\"; it is one of \"unlit\", \"lambert\"",
+        ),
     ];
     for (pointer, value, want_path, want) in cases {
         let (path, message) = error(&set(base(), pointer, value));
-        assert_eq!((path.as_str(), message.as_str()), (want_path, want), "{pointer}");
+        assert_eq!(
+            (path.as_str(), message.as_str()),
+            (want_path, want),
+            "{pointer}"
+        );
     }
     // A sphere mirror's `concave` and a mesh's scale.
     let ball = json!({"kind": "sphere_mirror", "center": [0, 0, 0], "radius": 1,
                       "reflectance": [1, 1, 1], "concave": 1});
     assert_eq!(
         error(&set(base(), "/objects/0", ball)),
-        ("objects[0].concave".into(), "expected true or false, got the number 1".into())
+        (
+            "objects[0].concave".into(),
+            "expected true or false, got the number 1".into()
+        )
     );
     let mesh = json!({"kind": "mesh", "path": "x.obj", "color": [1, 1, 1],
                       "transform": {"scale": "x"}});
@@ -150,7 +222,12 @@ fn type_errors_use_the_format_words() {
         )
     );
     // serde's Rust names never reach the user.
-    for pointer in ["/camera/near", "/camera/height", "/objects/0/center", "/mirrors/0/vertices"] {
+    for pointer in [
+        "/camera/near",
+        "/camera/height",
+        "/objects/0/center",
+        "/mirrors/0/vertices",
+    ] {
         let (_, message) = error(&set(base(), pointer, json!({"a": 1})));
         for rust in ["f32", "u32", "sequence", "struct", "map"] {
             assert!(!message.contains(rust), "{pointer}: {message}");

@@ -138,7 +138,8 @@ fn the_core_and_the_validator_blame_the_same_dented_vertex() {
                 .collect();
             let core = plan::Mirror::new(points, Vec3::ONE).unwrap_err();
             assert!(
-                core.to_string().contains(&format!("the corner at vertex {j} ")),
+                core.to_string()
+                    .contains(&format!("the corner at vertex {j} ")),
                 "{core}"
             );
         }

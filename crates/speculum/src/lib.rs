@@ -133,12 +133,12 @@ pub mod plan;
 // The planner's inputs and output, also at the root beside `look_at` and
 // `perspective`, where a user looks for a camera.
 #[cfg(feature = "alloc")]
-pub use plan::{Budgets, Camera, Mirror, Plan};
-#[cfg(feature = "alloc")]
 pub use clip_planes::{
     MAX_CLIP_DISTANCES, child_clip_planes, clip_polygon_to_planes, plan_clip_planes,
     portal_clip_planes,
 };
+#[cfg(feature = "alloc")]
+pub use plan::{Budgets, Camera, Mirror, Plan};
 
 pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,

@@ -112,8 +112,7 @@ fn oblique_projections_follow_the_camera_convention() {
     )
     .unwrap();
     for depth in DEPTHS {
-        let cam =
-            Camera::perspective(view(), 1.0, 0.1, 100.0, UVec2::new(64, 48), depth).unwrap();
+        let cam = Camera::perspective(view(), 1.0, 0.1, 100.0, UVec2::new(64, 48), depth).unwrap();
         let p = plan::build(&cam, std::slice::from_ref(&floor), 1, &Budgets::default()).unwrap();
         let pass = &p.passes()[1];
         assert_eq!(pass.mirror_path, vec![0]);

@@ -79,8 +79,8 @@ use core::fmt;
 use glam::{Mat4, UVec2, Vec2, Vec3};
 
 use crate::{
-    DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane, infinite_far,
-    perspective, perspective_infinite, perspective_near_far, rectangle_corners,
+    DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane,
+    infinite_far, perspective, perspective_infinite, perspective_near_far, rectangle_corners,
 };
 
 pub use build::plan;
