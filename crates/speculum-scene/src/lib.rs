@@ -88,7 +88,7 @@ pub use format::{
     SurfaceDesc, TransformDesc,
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
-pub use limits::Limits;
+pub use limits::{Limits, MAX_IMAGE_SIZE};
 pub use scene::{
     Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
     Triangle, Water,
@@ -98,5 +98,5 @@ pub use trace::{
     Bounce, MAX_SAMPLES, Ray, RayStop, SECONDARY_RAY_EPSILON, SurfaceId, TraceOptions, Traced,
     Tracer,
 };
-pub use validate::{MAX_BOUNCES, MAX_IMAGE_SIZE, PARALLEL_TOLERANCE};
+pub use validate::{MAX_BOUNCES, PARALLEL_TOLERANCE};
 pub use warning::SceneWarning;

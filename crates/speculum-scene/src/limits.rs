@@ -65,6 +65,11 @@ pub struct Limits {
 
 const MIB: u64 = 1 << 20;
 
+/// The largest image width or height a scene may ask for, and the largest
+/// texture it may name (the largest 2D texture every wgpu adapter supports
+/// with default limits).
+pub const MAX_IMAGE_SIZE: u32 = 8192;
+
 impl Limits {
     /// The default limits: generous for real content, small enough that a
     /// hostile file costs at most a few hundred MB and a few seconds.
@@ -79,15 +84,17 @@ impl Limits {
         scene_file_bytes: 32 * MIB,
         mesh_file_bytes: 512 * MIB,
         texture_file_bytes: 320 * MIB,
-        texture_size: crate::validate::MAX_IMAGE_SIZE,
+        texture_size: MAX_IMAGE_SIZE,
         mesh_triangles: 4 * MIB,
         scene_triangles: 8 * MIB,
         decoded_bytes: 1024 * MIB,
     };
 
     /// What a decoded triangle costs against [`decoded_bytes`](Self::decoded_bytes):
-    /// the size of a [`Triangle`](crate::Triangle) (three vertices and a normal).
-    pub const TRIANGLE_BYTES: u64 = core::mem::size_of::<crate::scene::Triangle>() as u64;
+    /// the size of a [`Triangle`](crate::Triangle) (three vertices and a
+    /// normal, 4 x 3 x 4 bytes; `scene.rs` checks the two agree when it
+    /// compiles).
+    pub const TRIANGLE_BYTES: u64 = 48;
 
     /// What a decoded texel costs against [`decoded_bytes`](Self::decoded_bytes): RGB, 8 bits each.
     pub const TEXEL_BYTES: u64 = 3;

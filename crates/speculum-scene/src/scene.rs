@@ -313,6 +313,9 @@ pub struct Triangle {
     pub normal: Vec3,
 }
 
+// What the limits charge a loaded triangle is its size.
+const _: () = assert!(core::mem::size_of::<Triangle>() as u64 == Limits::TRIANGLE_BYTES);
+
 /// A one-sided planar mirror with its geometry resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mirror {
