@@ -214,10 +214,10 @@ fn main() -> ExitCode {
             return code;
         }
     };
-    if cli.command.uses_gpu() {
-        if let Some(code) = runtime_dir::rerun_if_needed() {
-            return code;
-        }
+    if cli.command.uses_gpu()
+        && let Some(code) = runtime_dir::rerun_if_needed()
+    {
+        return code;
     }
     let quiet = cli.quiet;
     let result = match &cli.command {

@@ -125,10 +125,10 @@ pub(crate) fn reword(path: &str, message: &str, document: Option<&Value>) -> Str
         let wanted = takes_at(path).map_or_else(|| serde_type(expected), str::to_owned);
         return format!("expected {wanted}, got an array of {n}");
     }
-    if message.starts_with("data did not match any variant") {
-        if let Some(wanted) = takes_at(path) {
-            return format!("expected {wanted}");
-        }
+    if message.starts_with("data did not match any variant")
+        && let Some(wanted) = takes_at(path)
+    {
+        return format!("expected {wanted}");
     }
     if message == "trailing characters" && !path.is_empty() {
         // Inside the document, the array reader stopped at its length and
@@ -258,8 +258,8 @@ fn distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=b.len() {
-        d[0][j] = j;
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
     }
     for i in 1..=a.len() {
         for j in 1..=b.len() {

@@ -158,9 +158,9 @@ impl Camera {
     /// A camera from a projection made elsewhere; `depth_range` must be the
     /// convention `projection` was made for. `None` when `view` is singular
     /// or non-finite, the viewport is empty, or `projection` is not a
-    /// perspective projection of the form [`perspective`](crate::perspective)
+    /// perspective projection of the form [`perspective`]
     /// makes (finite or infinite far) with `0 < near < far` in
-    /// `depth_range` ([`perspective_near_far`](crate::perspective_near_far)):
+    /// `depth_range` ([`perspective_near_far`]):
     /// that refuses a reversed-Z matrix with a forward convention and the
     /// other way round. An OpenGL matrix with `ZeroToOne` (or the other way
     /// round) cannot be refused, as it is also a valid matrix of the other
@@ -240,7 +240,7 @@ impl Mirror {
     }
 
     /// A rectangular mirror in the scene format's rectangle form: its
-    /// corners are [`rectangle_corners`](crate::rectangle_corners)`(center,
+    /// corners are [`rectangle_corners`]`(center,
     /// normal, up, half_size)`, counter-clockwise seen from the side
     /// `normal` points to (the reflecting side), `half_size` the half width
     /// (along `right = cross(up, normal)`) and half height (along `up` made
