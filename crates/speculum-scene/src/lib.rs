@@ -14,7 +14,11 @@
 //!   (counter-clockwise seen from the front) and unit normals, the camera,
 //!   and meshes as world-space triangles;
 //! - [`SceneError`]: names the file, the field path (`mirrors[1].half_size`)
-//!   and for JSON syntax the line and column;
+//!   and for JSON syntax the line and column; unknown fields name the
+//!   fields of that object kind and the nearest one, type errors say what
+//!   the format wants ("an array of 3 numbers");
+//! - [`warning`]: [`Scene::warnings`], what a valid scene probably did not
+//!   mean (a mirror that faces nothing, so only its black back can show);
 //! - [`limits`]: [`Limits`] on every file a scene names (only regular
 //!   files, sizes, texture dimensions, triangle counts, decoded bytes),
 //!   checked before the bytes are read or decoded, and the one opener
@@ -74,6 +78,8 @@ pub mod scene;
 pub mod surface;
 pub mod trace;
 mod validate;
+pub mod warning;
+mod wording;
 
 pub use convert::PlanOptions;
 pub use error::{SceneError, SceneErrorKind};
@@ -82,7 +88,7 @@ pub use format::{
     SurfaceDesc, TransformDesc,
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
-pub use limits::Limits;
+pub use limits::{Limits, MAX_IMAGE_SIZE};
 pub use scene::{
     Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
     Triangle, Water,
@@ -92,4 +98,5 @@ pub use trace::{
     Bounce, MAX_SAMPLES, Ray, RayStop, SECONDARY_RAY_EPSILON, SurfaceId, TraceOptions, Traced,
     Tracer,
 };
-pub use validate::{MAX_BOUNCES, MAX_IMAGE_SIZE, PARALLEL_TOLERANCE};
+pub use validate::{MAX_BOUNCES, PARALLEL_TOLERANCE};
+pub use warning::SceneWarning;

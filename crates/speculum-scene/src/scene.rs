@@ -313,6 +313,9 @@ pub struct Triangle {
     pub normal: Vec3,
 }
 
+// What the limits charge a loaded triangle is its size.
+const _: () = assert!(core::mem::size_of::<Triangle>() as u64 == Limits::TRIANGLE_BYTES);
+
 /// A one-sided planar mirror with its geometry resolved.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Mirror {
@@ -390,7 +393,9 @@ impl Mirror {
         speculum::convex_polygon_plane(vertices)
     }
 
-    /// The corners of the rectangle form, per the scene format:
+    /// The corners of the rectangle form, per the scene format: the core's
+    /// [`speculum::rectangle_corners`], the corners of
+    /// `speculum::plan::Mirror::rectangle`:
     ///
     /// ```text
     /// n = normalize(normal)
@@ -400,7 +405,8 @@ impl Mirror {
     /// ```
     ///
     /// counter-clockwise seen from the side `n` points to. `None` if `normal`
-    /// is zero or `up` is parallel to it (or anything is non-finite).
+    /// is zero, `up` is zero or parallel to it, a half size is not positive
+    /// (or anything is non-finite).
     ///
     /// ```
     /// # use speculum_scene::{Mirror, glam::{Vec2, Vec3}};
@@ -415,17 +421,7 @@ impl Mirror {
         up: Vec3,
         half_size: crate::glam::Vec2,
     ) -> Option<[Vec3; 4]> {
-        let n = normal.try_normalize()?;
-        let u = (up - n * up.dot(n)).try_normalize()?;
-        let r = u.cross(n);
-        let (hx, hy) = (r * half_size.x, u * half_size.y);
-        let corners = [
-            center - hx - hy,
-            center + hx - hy,
-            center + hx + hy,
-            center - hx + hy,
-        ];
-        corners.iter().all(|c| c.is_finite()).then_some(corners)
+        speculum::rectangle_corners(center, normal, up, half_size)
     }
 }
 
@@ -516,10 +512,11 @@ impl SceneDesc {
     /// Errors carry the field path and, for syntax errors, line and column.
     pub fn from_json_str(text: &str, source: &str) -> Result<SceneDesc, SceneError> {
         let mut de = serde_json::Deserializer::from_str(text);
-        let desc: SceneDesc = serde_path_to_error::deserialize(&mut de)
-            .map_err(|e| SceneError::from_json(source, e.path().to_string(), e.into_inner()))?;
+        let desc: SceneDesc = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+            SceneError::from_json(source, e.path().to_string(), e.into_inner(), text)
+        })?;
         de.end()
-            .map_err(|e| SceneError::from_json(source, String::new(), e))?;
+            .map_err(|e| SceneError::from_json(source, String::new(), e, text))?;
         Ok(desc)
     }
 }
