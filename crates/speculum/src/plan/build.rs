@@ -7,6 +7,9 @@ use core::cmp::Ordering;
 
 use glam::{Vec2, Vec3};
 
+use super::bridge::blockers;
+use super::occluder::Occluder;
+use super::occlusion::Viewpoint;
 use super::region::{clip_convex, pixel_centers_covered};
 use super::{Budgets, Camera, Mirror, Pass, Plan, PlanError, Pruned};
 use crate::scissor::screen_polygon_clipped;
@@ -51,7 +54,8 @@ impl Ord for Candidate {
 }
 
 /// Plans the reflection passes for `camera` and `mirrors` up to
-/// `max_bounces` reflections (see the [module docs](super)).
+/// `max_bounces` reflections (see the [module docs](super)), with nothing
+/// in the way: [`plan_with_occluders`] with no occluders.
 ///
 /// # Errors
 ///
@@ -61,6 +65,46 @@ impl Ord for Candidate {
 pub fn plan(
     camera: &Camera,
     mirrors: &[Mirror],
+    max_bounces: usize,
+    budgets: &Budgets,
+) -> Result<Plan, PlanError> {
+    plan_with_occluders(camera, mirrors, &[], max_bounces, budgets)
+}
+
+/// [`plan`], also pruning the candidates hidden behind `occluders`
+/// (counted in [`Pruned::occluded`]): a candidate whose whole window, seen
+/// from its parent's eye, is covered at every pixel centre by occluders
+/// that lie between that eye and its mirror. It never prunes a pass that
+/// shows a pixel, so a renderer draws the same image from either plan (see
+/// the [module docs](super#occlusion)).
+///
+/// ```
+/// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
+/// use speculum::plan::{plan_with_occluders, Budgets, Camera, Mirror, Occluder};
+///
+/// let view = look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
+/// let proj = perspective(1.0, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+/// let camera = Camera::new(view, proj, UVec2::new(64, 64), DepthRange::ZeroToOne).unwrap();
+/// // A mirror on the wall z = -3 facing the eye, and a wall at z = 0 in between
+/// // that covers everything the camera sees (x in [-10, 10], y in [-10, 10]).
+/// let mirror = Mirror::new(vec![Vec3::new(-1.0, 0.0, -3.0), Vec3::new(1.0, 0.0, -3.0),
+///                               Vec3::new(1.0, 2.0, -3.0), Vec3::new(-1.0, 2.0, -3.0)],
+///                          Vec3::splat(0.9)).unwrap();
+/// let wall = Occluder::aabb(Vec3::new(-10.0, -10.0, -0.1), Vec3::new(10.0, 10.0, 0.0)).unwrap();
+/// let open = plan_with_occluders(&camera, &[mirror.clone()], &[], 1, &Budgets::default()).unwrap();
+/// assert_eq!(open.passes().len(), 2);
+/// let walled = plan_with_occluders(&camera, &[mirror], &[wall], 1, &Budgets::default()).unwrap();
+/// assert_eq!(walled.passes().len(), 1);
+/// assert_eq!(walled.pruned().occluded, 1);
+/// ```
+///
+/// # Errors
+///
+/// As [`plan`].
+pub fn plan_with_occluders(
+    camera: &Camera,
+    mirrors: &[Mirror],
+    occluders: &[Occluder],
     max_bounces: usize,
     budgets: &Budgets,
 ) -> Result<Plan, PlanError> {
@@ -102,6 +146,7 @@ pub fn plan(
         inherit: sides,
     };
 
+    let blockers = blockers(occluders);
     let mut pruned = Pruned::default();
     let mut heap = BinaryHeap::new();
     let mut seq = 0;
@@ -118,11 +163,20 @@ pub fn plan(
         }
         let index = emitted.len();
         if node.pass.depth() < max_bounces {
+            let through = node.pass.mirror().and_then(|m| mirrors.get(m));
+            let viewpoint = Viewpoint::new(camera, &node.pass, through, occluders, &blockers);
             for (mi, mirror) in mirrors.iter().enumerate() {
                 if node.pass.mirror() == Some(mi) {
                     continue;
                 }
-                match child(camera, &node, index, mi, mirror, budgets) {
+                match child(
+                    camera,
+                    &node,
+                    index,
+                    (mi, mirror),
+                    budgets,
+                    viewpoint.as_ref(),
+                ) {
                     Ok((value, child)) => {
                         seq += 1;
                         heap.push(Candidate {
@@ -160,6 +214,7 @@ enum Reason {
     TooDim,
     OutsideParent,
     TooSmall,
+    Occluded,
 }
 
 impl Reason {
@@ -169,6 +224,7 @@ impl Reason {
             Reason::TooDim => pruned.too_dim += 1,
             Reason::OutsideParent => pruned.outside_parent += 1,
             Reason::TooSmall => pruned.too_small += 1,
+            Reason::Occluded => pruned.occluded += 1,
         }
     }
 }
@@ -178,9 +234,9 @@ fn child(
     camera: &Camera,
     parent: &Node,
     parent_index: usize,
-    mi: usize,
-    mirror: &Mirror,
+    (mi, mirror): (usize, &Mirror),
     budgets: &Budgets,
+    viewpoint: Option<&Viewpoint>,
 ) -> Result<(f32, Node), Reason> {
     let p = &parent.pass;
     let plane = mirror.plane();
@@ -208,6 +264,9 @@ fn child(
     let pixels = pixel_centers_covered(&region, u64::MAX);
     if pixels < budgets.min_pixels {
         return Err(Reason::TooSmall);
+    }
+    if viewpoint.is_some_and(|v| v.hides(&region, mirror)) {
+        return Err(Reason::Occluded);
     }
     let scissor = rect_of_points(&region, camera.viewport).ok_or(Reason::OutsideParent)?;
     // The pass's camera. With the mirror facing the eye and on screen, the

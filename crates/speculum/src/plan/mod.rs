@@ -30,7 +30,10 @@
 //! 3. `outside_parent`: its region is empty;
 //! 4. `too_small`: its region covers fewer than [`Budgets::min_pixels`] pixel
 //!    centres;
-//! 5. `budget`: it did not make the [`Budgets::max_passes`] most valuable
+//! 5. `occluded` (only with [`plan_with_occluders`]): its whole region is
+//!    hidden, at every pixel centre, behind occluders between the parent's
+//!    eye and its mirror (see [Occlusion](#occlusion));
+//! 6. `budget`: it did not make the [`Budgets::max_passes`] most valuable
 //!    passes (value = largest weight channel x pixel centres covered; value
 //!    never grows down a path, so the kept passes form a tree). Only the
 //!    candidates that were generated are counted, not their descendants.
@@ -44,6 +47,36 @@
 //! no pixel. Only the pass budget (256 passes, the camera's included, so at
 //! most 255 reflections deep, which fits 8 stencil bits) can drop visible
 //! passes, and the plan says how many.
+//!
+//! # Occlusion
+//!
+//! [`plan_with_occluders`] takes [`Occluder`]s: opaque convex volumes
+//! (axis-aligned boxes and spheres). A candidate child of pass `P` through
+//! mirror `c` is pruned as `occluded` when, in `P`'s own pixels (so an
+//! occluder seen in a reflection occludes there too), its region is covered
+//! at every pixel centre by the silhouettes of occluders cut to lie between
+//! `P`'s start surface (the near plane for the camera, `P`'s mirror for a
+//! reflection) and `c`'s plane:
+//!
+//! ```text
+//! usable in P     O not outside P's frustum, and clear of the start surface
+//! blocker         O cut to beyond the start plane, before c's plane, inside a guard band
+//! silhouette      hull of the blocker's projected vertices, shrunk by OCCLUSION_MARGIN px
+//! hidden          region grown by OCCLUSION_MARGIN, minus each silhouette in turn
+//!                 (convex pieces; a piece that covers no pixel centre is dropped): nothing left
+//! ```
+//!
+//! Every ray of `P` through a covered pixel centre meets a blocker after
+//! leaving the start surface and before `c`, and it enters the occluder
+//! there or sooner, so it never reaches `c`: the pruned pass, and every
+//! pass below it (which is never planned), shows nothing. A wall made of
+//! several boxes hides what is behind it because the region is cut by one
+//! silhouette after the other; two boxes that touch also make a bridge, the
+//! box inside their union across the touching faces (two halves of a wall
+//! make the whole wall), so that the margins the test keeps around each
+//! silhouette leave no crack at the seam. Where occluders meet otherwise, a
+//! pixel centre within the margins of their seam counts as visible (the
+//! test stays on the safe side).
 //!
 //! Planning is best-first: the cost grows with the passes emitted (each
 //! one generates at most `k - 1` candidates), not with the `k (k-1)^(n-1)`
@@ -70,9 +103,14 @@
 //! assert_eq!(p.stencil_bits(), 2);
 //! ```
 
+mod bridge;
 mod build;
+mod occluder;
+mod occlusion;
 mod order;
 mod region;
+mod silhouette;
+mod solid;
 
 use alloc::vec::Vec;
 use core::fmt;
@@ -83,7 +121,9 @@ use crate::{
     DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane, infinite_far,
 };
 
-pub use build::plan;
+pub use build::{plan, plan_with_occluders};
+pub use occluder::{Occluder, OccluderShape};
+pub use occlusion::{OCCLUSION_MARGIN, SPACE_MARGIN};
 pub use order::{OrderError, Sibling, back_to_front};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
 
@@ -301,12 +341,19 @@ pub struct Pruned {
     pub too_dim: usize,
     /// Past the pass budget.
     pub budget: usize,
+    /// Window hidden behind occluders ([`plan_with_occluders`]).
+    pub occluded: usize,
 }
 
 impl Pruned {
     /// The total.
     pub fn total(&self) -> usize {
-        self.back_facing + self.outside_parent + self.too_small + self.too_dim + self.budget
+        self.back_facing
+            + self.outside_parent
+            + self.too_small
+            + self.too_dim
+            + self.budget
+            + self.occluded
     }
 }
 

@@ -4,6 +4,11 @@
 //! polygons are convex, in pixel coordinates (top-left origin, y down), either winding
 //! clip_convex(a, b)       Sutherland-Hodgman: a clipped by each edge of b
 //! pixel centres           (x + 0.5, y + 0.5) for integer x, y, counted row by row
+//! convex_hull(points)     Andrew's monotone chain
+//! eroded(a, m)            the points at least m inside every edge of a (exact for convex a)
+//! grown(a, m)             a + [-m, m]^2 (Minkowski sum; contains a + disc of radius m)
+//! subtract_convex(a, b)   a minus b as convex pieces: for each edge of b in turn, the part of
+//!                         what is left of a outside that edge, then what is inside it goes on
 //! ```
 
 use alloc::vec::Vec;
@@ -80,6 +85,145 @@ pub fn clip_convex(subject: &[Vec2], clip: &[Vec2]) -> Vec<Vec2> {
         out
     } else {
         Vec::new()
+    }
+}
+
+/// The part of the polygon where `dot(normal, p) >= offset` (one
+/// Sutherland-Hodgman step; a convex polygon stays convex).
+pub(crate) fn clip_half_plane(poly: &[Vec2], normal: Vec2, offset: f32) -> Vec<Vec2> {
+    let mut out = Vec::with_capacity(poly.len() + 1);
+    for (i, &cur) in poly.iter().enumerate() {
+        let next = poly[(i + 1) % poly.len()];
+        let (dc, dn) = (normal.dot(cur) - offset, normal.dot(next) - offset);
+        if dc >= 0.0 {
+            out.push(cur);
+        }
+        if (dc >= 0.0) != (dn >= 0.0) {
+            out.push(cur + (next - cur) * (dc / (dc - dn)));
+        }
+    }
+    out
+}
+
+/// For each edge of the convex polygon, the inward normal (unit length) and
+/// the offset of the edge's line along it: inside is `dot(n, p) >= offset`.
+/// Zero-length edges are skipped.
+fn inward_edges(poly: &[Vec2]) -> impl Iterator<Item = (Vec2, f32)> + '_ {
+    let orientation = if signed_area2(poly) >= 0.0 { 1.0 } else { -1.0 };
+    (0..poly.len()).filter_map(move |i| {
+        let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+        let e = b - a;
+        let n = Vec2::new(-e.y, e.x) * orientation;
+        let len = n.length();
+        (len > 0.0).then(|| {
+            let n = n / len;
+            (n, n.dot(a))
+        })
+    })
+}
+
+/// The convex hull of `points`, counter-clockwise in a y-up frame;
+/// collinear points dropped. Fewer than 3 points when they are all on a
+/// line (or there are fewer than 3); non-finite points are ignored.
+pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
+    let mut p: Vec<Vec2> = points.iter().copied().filter(|v| v.is_finite()).collect();
+    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    p.dedup();
+    if p.len() < 3 {
+        return p;
+    }
+    let turn = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
+    let mut hull: Vec<Vec2> = Vec::with_capacity(p.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let step = |v: Vec2, hull: &mut Vec<Vec2>| {
+            while hull.len() >= start + 2 && turn(hull[hull.len() - 2], hull[hull.len() - 1], v) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(v);
+        };
+        if pass == 0 {
+            p.iter().for_each(|&v| step(v, &mut hull));
+        } else {
+            p.iter().rev().for_each(|&v| step(v, &mut hull));
+        }
+        // The last point of each chain is the first of the other.
+        hull.pop();
+    }
+    hull
+}
+
+/// The convex polygon shrunk by `margin`: the points at least `margin`
+/// inside every edge's line (for a convex polygon, exactly the points whose
+/// disc of radius `margin` lies inside). Empty when nothing is left.
+pub(crate) fn eroded(poly: &[Vec2], margin: f32) -> Vec<Vec2> {
+    if poly.len() < 3 {
+        return Vec::new();
+    }
+    let mut out = poly.to_vec();
+    for (n, offset) in inward_edges(poly) {
+        out = clip_half_plane(&out, n, offset + margin);
+        if out.len() < 3 {
+            return Vec::new();
+        }
+    }
+    if polygon_area(&out) > 0.0 {
+        out
+    } else {
+        Vec::new()
+    }
+}
+
+/// The Minkowski sum of the convex polygon and the square `[-margin,
+/// margin]^2`: it contains every point within `margin` of the polygon.
+pub(crate) fn grown(poly: &[Vec2], margin: f32) -> Vec<Vec2> {
+    let mut corners = Vec::with_capacity(4 * poly.len());
+    for v in poly {
+        for d in [
+            Vec2::new(-margin, -margin),
+            Vec2::new(margin, -margin),
+            Vec2::new(margin, margin),
+            Vec2::new(-margin, margin),
+        ] {
+            corners.push(*v + d);
+        }
+    }
+    convex_hull(&corners)
+}
+
+/// Appends to `out` the convex pieces of `subject` that lie outside the
+/// convex `hole` and pass `keep` (pieces share boundaries, which belong to
+/// both). Together with `subject` inside `hole` they make up `subject`.
+pub(crate) fn subtract_convex(
+    subject: &[Vec2],
+    hole: &[Vec2],
+    out: &mut Vec<Vec<Vec2>>,
+    keep: impl Fn(&[Vec2]) -> bool,
+) {
+    let bounds = |p: &[Vec2]| {
+        p.iter().fold(
+            (Vec2::splat(f32::INFINITY), Vec2::splat(f32::NEG_INFINITY)),
+            |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+        )
+    };
+    let ((slo, shi), (hlo, hhi)) = (bounds(subject), bounds(hole));
+    if hole.len() < 3 || slo.x > hhi.x || slo.y > hhi.y || hlo.x > shi.x || hlo.y > shi.y {
+        if keep(subject) {
+            out.push(subject.to_vec());
+        }
+        return;
+    }
+    let mut rest = subject.to_vec();
+    for (n, offset) in inward_edges(hole) {
+        let outside = clip_half_plane(&rest, -n, -offset);
+        if outside.len() >= 3 && keep(&outside) {
+            out.push(outside);
+        }
+        rest = clip_half_plane(&rest, n, offset);
+        if rest.len() < 3 {
+            return;
+        }
     }
 }
 

@@ -1,0 +1,226 @@
+//! The occlusion test of a candidate pass: is its whole window hidden,
+//! at every pixel centre, behind occluders between its parent's eye and
+//! its mirror?
+//!
+//! ```text
+//! parent pass P: eye E (its virtual eye), view-projection M = projection * view, and the
+//!   surface its rays start from: the near plane's rectangle for the camera, P's mirror
+//!   polygon for a reflection (what P shows is the world beyond that mirror, seen from E)
+//! candidate child through mirror c, window W (its region, in P's pixels)
+//!
+//! an occluder O is usable in P   when it may appear in P (not outside P's frustum)
+//!                                and keeps clear of the start surface by > m
+//! its blocker in the child       B = O ∩ {beyond the start plane by m} ∩ {before c by m}
+//!                                      ∩ {inside the guard band |x|, |y| <= 2w, w >= m}
+//!                                (a sphere: its outline disc seen from E, inside the ball)
+//! its silhouette                 S = hull(M B) in pixels, eroded by OCCLUSION_MARGIN
+//! hidden                         no pixel centre left in grow(W, OCCLUSION_MARGIN) - S_1 - S_2 - ...
+//! ```
+//!
+//! Why this never hides a visible pixel: a ray of P through a pixel centre
+//! `p` of `W` starts on the start surface `s` and reaches `c` at `t_c`
+//! (else `p` shows no part of `c` in this pass). If `p` is inside some
+//! `S_i`, the ray meets `B_i` at a point `x` with `t_s < t(x) < t_c`, since
+//! `B_i` lies beyond the start plane and before `c`'s plane; `x` is in
+//! `O_i`, and the ray starts outside `O_i` (which keeps clear of `s`), so it
+//! enters `O_i`, and stops, at or before `x`: before `c`. Every pixel centre
+//! of `W` is in some `S_i`, so no ray of the window reaches `c`, and the
+//! child (with all its descendants, whose windows lie inside its own) shows
+//! nothing. The margins absorb the rounding: the window grows and each
+//! silhouette shrinks by [`OCCLUSION_MARGIN`] pixels, and the solids keep a
+//! relative margin of [`SPACE_MARGIN`] from the planes. Pieces of the
+//! window that cover no pixel centre are dropped as they appear, as the
+//! `min_pixels` budget drops such regions: a pixel shows what its centre
+//! sees.
+
+use alloc::vec;
+use alloc::vec::Vec;
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+
+use super::bridge::Blocker;
+use super::occluder::Occluder;
+use super::region::{grown, pixel_centers_covered, subtract_convex};
+use super::silhouette::silhouette;
+use super::{Camera, Mirror, Pass};
+use crate::{DepthRange, Plane, PortalFrustum};
+
+/// How far, in pixels, the occlusion test keeps from deciding a pixel
+/// centre by rounding: the window is grown, and each occluder's
+/// silhouette shrunk, by this much. It bounds the error of the `f32`
+/// projections (about `1e-4` pixels for coordinates of tens of metres on a
+/// 1000-pixel view) with a wide factor; a pixel centre closer than this to
+/// the seam of two occluders that only touch counts as visible.
+pub const OCCLUSION_MARGIN: f32 = 1.0 / 256.0;
+
+/// The relative margin in space (times the scene's scale, its largest
+/// coordinate and at least 1) by which an occluder must keep clear of a
+/// pass's start surface, and its blocker of the planes around it.
+pub const SPACE_MARGIN: f32 = 1e-5;
+
+/// How far past the viewport's sides (in units of its half size) a blocker
+/// is kept: far enough not to matter, near enough that its pixel
+/// coordinates stay accurate.
+const GUARD_BAND: f32 = 2.0;
+
+/// A parent pass as the occlusion test sees it.
+pub(crate) struct Viewpoint<'a> {
+    eye: Vec3,
+    view_proj: Mat4,
+    size: Vec2,
+    /// Planes every blocker is cut by: the start plane, the guard band and
+    /// `w >= margin`, each kept side positive.
+    planes: [Vec4; 6],
+    /// The blockers usable in this pass, each with its margin in space.
+    occluders: Vec<(&'a Occluder, f32)>,
+}
+
+impl<'a> Viewpoint<'a> {
+    /// The viewpoint of `pass` (seen through `mirror`, its last mirror;
+    /// `None` for the camera) with the `blockers` (made of `occluders`)
+    /// usable in it; `None` when none is usable (or the pass's matrices are
+    /// degenerate).
+    pub(crate) fn new(
+        camera: &Camera,
+        pass: &Pass,
+        mirror: Option<&Mirror>,
+        occluders: &[Occluder],
+        blockers: &'a [Blocker],
+    ) -> Option<Viewpoint<'a>> {
+        if blockers.is_empty() {
+            return None;
+        }
+        let view_proj = camera.projection * pass.view;
+        let rows = view_proj.transpose();
+        let (r1, r2, r4) = (rows.x_axis, rows.y_axis, rows.w_axis);
+        let near_rect;
+        let (start_plane, start): (Plane, &[Vec3]) = match (mirror, pass.clip_plane) {
+            (Some(m), Some(plane)) => (plane, m.vertices()),
+            _ => {
+                let (plane, rect) = near_plane(view_proj, camera.depth_range)?;
+                near_rect = rect;
+                (plane, &near_rect[..])
+            }
+        };
+        let eye = pass.eye;
+        let scale = start
+            .iter()
+            .fold(eye.abs().max_element(), |s, v| s.max(v.abs().max_element()))
+            .max(1.0);
+        let margin = SPACE_MARGIN * scale;
+        let w = Plane::from_vec4(r4)?;
+        let planes = [
+            start_plane.to_vec4() - Vec4::W * margin,
+            GUARD_BAND * r4 - r1,
+            GUARD_BAND * r4 + r1,
+            GUARD_BAND * r4 - r2,
+            GUARD_BAND * r4 + r2,
+            w.to_vec4() - Vec4::W * margin,
+        ];
+        if !planes.iter().all(|q| q.is_finite()) {
+            return None;
+        }
+        let margin_of = |o: &Occluder| margin.max(SPACE_MARGIN * o.magnitude());
+        // Which given occluders keep clear of the start surface: a blocker
+        // is usable only where all its sources do.
+        let clear: Vec<bool> = occluders
+            .iter()
+            .map(|o| o.apart_from(start, margin_of(o)))
+            .collect();
+        let occluders: Vec<(&Occluder, f32)> = blockers
+            .iter()
+            .filter(|b| b.sources.iter().all(|&i| clear.get(i) == Some(&true)))
+            .filter_map(|b| {
+                let (lo, hi) = b.occluder.bounds();
+                let seen = pass.frustum.test_aabb(lo, hi) != crate::Containment::Outside;
+                seen.then(|| (&b.occluder, margin_of(&b.occluder)))
+            })
+            .collect();
+        (!occluders.is_empty()).then(|| Viewpoint {
+            eye,
+            view_proj,
+            size: camera.viewport.as_vec2(),
+            planes,
+            occluders,
+        })
+    }
+
+    /// Whether the child through `mirror`, with window `window` (its region
+    /// in this pass's pixels), is hidden at every pixel centre (see the
+    /// module docs). `false` when the window covers no pixel centre.
+    pub(crate) fn hides(&self, window: &[Vec2], mirror: &Mirror) -> bool {
+        let mut pieces = vec![grown(window, OCCLUSION_MARGIN)];
+        let covers = |p: &[Vec2]| pixel_centers_covered(p, 1) > 0;
+        if !covers(&pieces[0]) {
+            return false;
+        }
+        // The cone from the eye through the mirror, without its near plane
+        // (the mirror's, pushed last): an occluder outside it hides nothing.
+        let Some(cone) = PortalFrustum::new(self.eye, mirror.vertices()) else {
+            return false;
+        };
+        let sides = &cone.planes()[..cone.planes().len() - 1];
+        let before = mirror.plane().to_vec4();
+        let mut next = Vec::new();
+        for &(occluder, m) in &self.occluders {
+            if !(occluder.max_distance(before) > m)
+                || sides.iter().any(|q| occluder.max_distance(*q) < 0.0)
+            {
+                continue;
+            }
+            let Some(mut solid) = occluder.solid(self.eye, m) else {
+                continue;
+            };
+            for q in self.planes {
+                solid.cut(q);
+            }
+            solid.cut(before - Vec4::W * m);
+            if solid.is_empty() {
+                continue;
+            }
+            let hole = silhouette(&solid, self.view_proj, self.size, OCCLUSION_MARGIN);
+            if hole.len() < 3 {
+                continue;
+            }
+            next.clear();
+            for piece in &pieces {
+                subtract_convex(piece, &hole, &mut next, covers);
+            }
+            core::mem::swap(&mut pieces, &mut next);
+            if pieces.is_empty() {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+/// The camera's near plane (kept side away from the eye) and the corners
+/// of the view volume's near face, from the view-projection matrix.
+///
+/// ```text
+/// rows r1 .. r4 of M:  near r4 + r3 (NegOneToOne), r3 (ZeroToOne), r4 - r3 (ReverseZ)
+/// corners              M^-1 (x, y, z_near, 1), x, y in {-1, 1}, z_near -1, 0, 1 respectively
+/// ```
+fn near_plane(view_proj: Mat4, depth: DepthRange) -> Option<(Plane, [Vec3; 4])> {
+    let rows = view_proj.transpose();
+    let (r3, r4) = (rows.z_axis, rows.w_axis);
+    let (q, z) = match depth {
+        DepthRange::NegOneToOne => (r4 + r3, -1.0),
+        DepthRange::ZeroToOne => (r3, 0.0),
+        DepthRange::ReverseZ => (r4 - r3, 1.0),
+    };
+    let plane = Plane::from_vec4(q)?;
+    let inverse = view_proj.inverse();
+    let corner = |x: f32, y: f32| {
+        let p = inverse * Vec4::new(x, y, z, 1.0);
+        p.truncate() / p.w
+    };
+    let rect = [
+        corner(-1.0, -1.0),
+        corner(1.0, -1.0),
+        corner(1.0, 1.0),
+        corner(-1.0, 1.0),
+    ];
+    rect.iter().all(|v| v.is_finite()).then_some((plane, rect))
+}

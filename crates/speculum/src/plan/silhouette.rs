@@ -1,0 +1,47 @@
+//! The silhouette of a convex solid in a pass's pixels, shrunk to what it
+//! surely hides.
+//!
+//! ```text
+//! c = M (x, 1)      M = projection * view of the pass (clip space)
+//! pixel             ((c.x / c.w + 1) / 2 * width, (1 - c.y / c.w) / 2 * height)   top-left origin
+//! silhouette(S)     convex hull of the pixels of S's vertices, eroded by `margin` pixels
+//! ```
+//!
+//! The projection of a convex set in front of the eye (`w > 0` at every
+//! point) is the convex hull of its vertices' projections, and every ray
+//! from the eye through a point inside it meets the solid. Eroding by the
+//! margin keeps that true for the exact rays although the projection is
+//! computed in `f32`.
+
+use alloc::vec::Vec;
+
+use glam::{Mat4, Vec2};
+
+use super::region::{convex_hull, eroded};
+use super::solid::Solid;
+
+/// The pixels whose rays surely meet `solid`: empty when it has a vertex
+/// at or behind the eye plane (`w <= 0`), when it is degenerate on screen,
+/// or when the erosion leaves nothing.
+pub(crate) fn silhouette(solid: &Solid, view_proj: Mat4, size: Vec2, margin: f32) -> Vec<Vec2> {
+    let mut pixels = Vec::with_capacity(solid.points().len());
+    for p in solid.points() {
+        let c = view_proj * p.extend(1.0);
+        if !(c.w > 0.0) {
+            return Vec::new();
+        }
+        let ndc = Vec2::new(c.x / c.w, c.y / c.w);
+        pixels.push(Vec2::new(
+            (ndc.x + 1.0) * 0.5 * size.x,
+            (1.0 - ndc.y) * 0.5 * size.y,
+        ));
+    }
+    if !pixels.iter().all(|p| p.is_finite()) {
+        return Vec::new();
+    }
+    let hull = convex_hull(&pixels);
+    if hull.len() < 3 {
+        return Vec::new();
+    }
+    eroded(&hull, margin)
+}
