@@ -6,6 +6,8 @@
 //! projection  speculum::perspective(fov_y, width / height, near, far, depth_range)
 //!             or perspective_infinite(..) with `infinite_far`
 //! mirrors     plan::Mirror::new(vertices, reflectance)       (index = position in `mirrors`)
+//! occluders   plan::Occluder::aabb(center - half, center + half) per box object,
+//!             plan::Occluder::sphere(center, radius) per sphere object; meshes none
 //! ```
 
 use speculum::glam::{Mat4, UVec2};
@@ -13,6 +15,7 @@ use speculum::plan::{self, Budgets, Plan, PlanError};
 use speculum::{DepthRange, look_at, perspective, perspective_infinite};
 
 use crate::Scene;
+use crate::scene::Shape;
 
 /// How to plan a scene's reflection passes.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -25,6 +28,11 @@ pub struct PlanOptions {
     pub max_bounces: Option<u32>,
     /// Pruning budgets.
     pub budgets: Budgets,
+    /// Prune the passes hidden behind the scene's boxes and spheres
+    /// ([`Scene::plan_occluders`]; `pruned.occluded` counts them). On by
+    /// default: it never prunes a pass that shows a pixel, so the image is
+    /// the same either way, with fewer passes to draw.
+    pub occlusion: bool,
 }
 
 impl Default for PlanOptions {
@@ -34,6 +42,7 @@ impl Default for PlanOptions {
             infinite_far: false,
             max_bounces: None,
             budgets: Budgets::default(),
+            occlusion: true,
         }
     }
 }
@@ -78,7 +87,43 @@ impl Scene {
             .collect()
     }
 
-    /// The reflection plan of this scene.
+    /// The occluders of the planner, in object order: each box and each
+    /// sphere among [`Scene::objects`]. A mesh is none (its bounding box is
+    /// not opaque everywhere, and nothing proves the mesh closed and
+    /// convex); nor are sphere mirrors and water, whose pixels show
+    /// reflections of their own.
+    ///
+    /// ```
+    /// # use speculum_scene::Scene;
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 1, 4], "target": [0, 1, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 8, "height": 6},
+    ///   "background": [0, 0, 0], "max_bounces": 1,
+    ///   "objects": [{"kind": "box", "center": [0, 1, 0], "half_extents": [2, 1, 0.1],
+    ///                "color": [1, 1, 1]},
+    ///               {"kind": "sphere", "center": [0, 1, -2], "radius": 0.5, "color": [1, 0, 0]}],
+    ///   "mirrors": [] }"#, "doc.json").unwrap();
+    /// let occluders = scene.plan_occluders();
+    /// assert_eq!(occluders.len(), 2);
+    /// assert_eq!(occluders[0].bounds().0, speculum::glam::Vec3::new(-2.0, 0.0, -0.1));
+    /// ```
+    pub fn plan_occluders(&self) -> Vec<plan::Occluder> {
+        self.objects
+            .iter()
+            .filter_map(|o| match &o.shape {
+                // The same f32 corners as the tracer's boxes.
+                Shape::Box {
+                    center,
+                    half_extents,
+                } => plan::Occluder::aabb(*center - *half_extents, *center + *half_extents),
+                Shape::Sphere { center, radius } => plan::Occluder::sphere(*center, *radius),
+                Shape::Mesh(_) => None,
+            })
+            .collect()
+    }
+
+    /// The reflection plan of this scene (with its occluders when
+    /// `options.occlusion`).
     ///
     /// # Errors
     ///
@@ -100,6 +145,17 @@ impl Scene {
             .plan_camera(options.depth_range, options.infinite_far)
             .ok_or(PlanError::InvalidCamera)?;
         let bounces = options.max_bounces.unwrap_or(self.max_bounces) as usize;
-        plan::plan(&camera, &self.plan_mirrors(), bounces, &options.budgets)
+        let occluders = if options.occlusion {
+            self.plan_occluders()
+        } else {
+            Vec::new()
+        };
+        plan::plan_with_occluders(
+            &camera,
+            &self.plan_mirrors(),
+            &occluders,
+            bounces,
+            &options.budgets,
+        )
     }
 }
