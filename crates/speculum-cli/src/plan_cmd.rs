@@ -53,6 +53,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
             min_pixels: args.min_pixels,
             ..Budgets::default()
         },
+        ..PlanOptions::default()
     };
     let plan = scene.plan(&options)?;
     if args.json {
@@ -131,6 +132,7 @@ pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
             "too_small": pruned.too_small,
             "too_dim": pruned.too_dim,
             "budget": pruned.budget,
+            "occluded": pruned.occluded,
         },
     })
 }
@@ -186,8 +188,8 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
     let pr = plan.pruned();
     let _ = writeln!(
         out,
-        "pruned: {} back-facing, {} outside parent, {} too small, {} too dim, {} over budget",
-        pr.back_facing, pr.outside_parent, pr.too_small, pr.too_dim, pr.budget
+        "pruned: {} back-facing, {} outside parent, {} too small, {} too dim, {} over budget, {} occluded",
+        pr.back_facing, pr.outside_parent, pr.too_small, pr.too_dim, pr.budget, pr.occluded
     );
     out
 }

@@ -247,6 +247,7 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
         ("too small", p.too_small),
         ("too dim", p.too_dim),
         ("over budget", p.budget),
+        ("occluded", p.occluded),
     ] {
         if y < bottom {
             cv.text(&format!("{name}: {n}"), tx + 10.0, y, 11.5, gray);
