@@ -9,7 +9,7 @@ use glam::{Vec2, Vec3};
 
 use super::bridge::blockers;
 use super::occluder::Occluder;
-use super::occlusion::Viewpoint;
+use super::occlusion::{Rounding, Viewpoint};
 use super::region::{clip_convex, pixel_centers_covered};
 use super::{Budgets, Camera, Mirror, Pass, Plan, PlanError, Pruned};
 use crate::scissor::screen_polygon_clipped;
@@ -25,6 +25,12 @@ struct Node {
     parent: Option<usize>,
     /// Planes a child inherits (reflected through its mirror).
     inherit: PortalFrustum,
+    /// The largest coordinate of the virtual eyes and mirror planes along
+    /// the path (at least 1): how large the rounding of its view can be.
+    scale: f32,
+    /// A bound on the rounding of `pass.region`, in pixels (computed only
+    /// when there are occluders).
+    region_error: f32,
 }
 
 struct Candidate {
@@ -144,9 +150,12 @@ pub fn plan_with_occluders(
         },
         parent: None,
         inherit: sides,
+        scale: camera.eye().abs().max_element().max(1.0),
+        region_error: 0.0,
     };
 
     let blockers = blockers(occluders);
+    let rounding = Rounding::new(camera);
     let mut pruned = Pruned::default();
     let mut heap = BinaryHeap::new();
     let mut seq = 0;
@@ -164,7 +173,14 @@ pub fn plan_with_occluders(
         let index = emitted.len();
         if node.pass.depth() < max_bounces {
             let through = node.pass.mirror().and_then(|m| mirrors.get(m));
-            let viewpoint = Viewpoint::new(camera, &node.pass, through, occluders, &blockers);
+            let viewpoint = Viewpoint::new(
+                camera,
+                &node.pass,
+                through,
+                node.scale,
+                occluders,
+                &blockers,
+            );
             for (mi, mirror) in mirrors.iter().enumerate() {
                 if node.pass.mirror() == Some(mi) {
                     continue;
@@ -175,6 +191,7 @@ pub fn plan_with_occluders(
                     index,
                     (mi, mirror),
                     budgets,
+                    (!occluders.is_empty()).then_some(&rounding),
                     viewpoint.as_ref(),
                 ) {
                     Ok((value, child)) => {
@@ -236,6 +253,7 @@ fn child(
     parent_index: usize,
     (mi, mirror): (usize, &Mirror),
     budgets: &Budgets,
+    rounding: Option<&Rounding>,
     viewpoint: Option<&Viewpoint>,
 ) -> Result<(f32, Node), Reason> {
     let p = &parent.pass;
@@ -265,7 +283,10 @@ fn child(
     if pixels < budgets.min_pixels {
         return Err(Reason::TooSmall);
     }
-    if viewpoint.is_some_and(|v| v.hides(&region, mirror)) {
+    let region_error = rounding.map_or(0.0, |r| {
+        r.window_error(camera, p, parent.scale, parent.region_error, mirror)
+    });
+    if viewpoint.is_some_and(|v| v.hides(&region, region_error, mirror)) {
         return Err(Reason::Occluded);
     }
     let scissor = rect_of_points(&region, camera.viewport).ok_or(Reason::OutsideParent)?;
@@ -307,6 +328,14 @@ fn child(
             },
             parent: Some(parent_index),
             inherit: frustum,
+            scale: mirror
+                .vertices()
+                .iter()
+                .fold(parent.scale.max(eye.abs().max_element()), |s, v| {
+                    s.max(v.abs().max_element())
+                })
+                .max(plane.d.abs()),
+            region_error,
         },
     ))
 }

@@ -13,8 +13,14 @@
 //! its blocker in the child       B = O ∩ {beyond the start plane by m} ∩ {before c by m}
 //!                                      ∩ {inside the guard band |x|, |y| <= 2w, w >= m}
 //!                                (a sphere: its outline disc seen from E, inside the ball)
-//! its silhouette                 S = hull(M B) in pixels, eroded by OCCLUSION_MARGIN
-//! hidden                         no pixel centre left in grow(W, OCCLUSION_MARGIN) - S_1 - S_2 - ...
+//! its silhouette                 S = hull(M B) in pixels, each edge moved in by e (below)
+//! hidden                         no pixel centre left in grow(W, e_W) - S_1 - S_2 - ...
+//!
+//! rounding bound of a point x at clip w, in pixels (for the window: its vertices', and
+//! its parent's window's):
+//!   e(x, w) = OCCLUSION_MARGIN + PROJECTION_ERROR * focal * max(scale, |x|) / w
+//!   focal   the projection's focal length in pixels
+//!   scale   the largest coordinate of the virtual eyes and mirror planes along the path
 //! ```
 //!
 //! Why this never hides a visible pixel: a ray of P through a pixel centre
@@ -27,8 +33,11 @@
 //! of `W` is in some `S_i`, so no ray of the window reaches `c`, and the
 //! child (with all its descendants, whose windows lie inside its own) shows
 //! nothing. The margins absorb the rounding: the window grows and each
-//! silhouette shrinks by [`OCCLUSION_MARGIN`] pixels, and the solids keep a
-//! relative margin of [`SPACE_MARGIN`] from the planes. Pieces of the
+//! silhouette shrinks by a bound on the rounding of the `f32` projections,
+//! which grows with the coordinates of the eyes along the path and with
+//! nearness to the eye (blockers are cut to where it is under a pixel),
+//! and the solids keep a relative margin of [`SPACE_MARGIN`] from the
+//! planes. Pieces of the
 //! window that cover no pixel centre are dropped as they appear, as the
 //! `min_pixels` budget drops such regions: a pixel shows what its centre
 //! sees.
@@ -42,20 +51,24 @@ use super::bridge::Blocker;
 use super::occluder::Occluder;
 use super::region::{grown, pixel_centers_covered, subtract_convex};
 use super::silhouette::silhouette;
+use super::solid::Solid;
 use super::{Camera, Mirror, Pass};
-use crate::{DepthRange, Plane, PortalFrustum};
+use crate::{Containment, DepthRange, Plane, PortalFrustum};
 
-/// How far, in pixels, the occlusion test keeps from deciding a pixel
-/// centre by rounding: the window is grown, and each occluder's
-/// silhouette shrunk, by this much. It bounds the error of the `f32`
-/// projections (about `1e-4` pixels for coordinates of tens of metres on a
-/// 1000-pixel view) with a wide factor; a pixel centre closer than this to
-/// the seam of two occluders that only touch counts as visible.
+/// The least margin, in pixels, between a decided pixel centre and the
+/// edge of a window or silhouette: the rounding of the clipping in pixel
+/// coordinates. The projections add [`PROJECTION_ERROR`] to it.
 pub const OCCLUSION_MARGIN: f32 = 1.0 / 256.0;
 
-/// The relative margin in space (times the scene's scale, its largest
-/// coordinate and at least 1) by which an occluder must keep clear of a
-/// pass's start surface, and its blocker of the planes around it.
+/// The bound on the relative rounding of the planner's `f32` projections,
+/// in units of `focal * scale / w` pixels (see the module docs): 32 ulps,
+/// about ten times the worst measured over random chains of up to four
+/// reflections, where it stays under 3 ulps.
+pub const PROJECTION_ERROR: f32 = 32.0 * f32::EPSILON;
+
+/// The relative margin in space (times the scale, at least 1) by which an
+/// occluder must keep clear of a pass's start surface, and its blocker of
+/// the planes around it.
 pub const SPACE_MARGIN: f32 = 1e-5;
 
 /// How far past the viewport's sides (in units of its half size) a blocker
@@ -63,27 +76,98 @@ pub const SPACE_MARGIN: f32 = 1e-5;
 /// coordinates stay accurate.
 const GUARD_BAND: f32 = 2.0;
 
+/// How the rounding of a pass's projection grows (see the module docs).
+#[derive(Clone, Copy)]
+pub(crate) struct Rounding {
+    /// The focal length in pixels: the larger of the two axes'.
+    focal: f32,
+}
+
+impl Rounding {
+    pub(crate) fn new(camera: &Camera) -> Rounding {
+        let size = camera.viewport.as_vec2();
+        let p = camera.projection;
+        Rounding {
+            focal: (p.x_axis.x.abs() * size.x).max(p.y_axis.y.abs() * size.y) * 0.5,
+        }
+    }
+
+    /// `e(x, w)` for a point of largest coordinate `magnitude` at clip
+    /// `w`, in a pass of scale `scale`: infinite at or behind the eye plane.
+    pub(crate) fn error(&self, scale: f32, magnitude: f32, w: f32) -> f32 {
+        if !(w > 0.0) {
+            return f32::INFINITY;
+        }
+        OCCLUSION_MARGIN + PROJECTION_ERROR * self.focal * scale.max(magnitude) / w
+    }
+
+    /// The rounding bound of the region of the child through `mirror` of
+    /// `pass` (of scale `scale`, its own region's bound `parent`): the
+    /// larger of the parent's and that of the mirror's part on screen (cut
+    /// to the front of the pass's mirror and to the view volume's sides),
+    /// at its nearest point. Infinite when that part is empty or reaches the
+    /// eye plane.
+    pub(crate) fn window_error(
+        &self,
+        camera: &Camera,
+        pass: &Pass,
+        scale: f32,
+        parent: f32,
+        mirror: &Mirror,
+    ) -> f32 {
+        let rows = (camera.projection * pass.view).transpose();
+        let (r1, r2, r4) = (rows.x_axis, rows.y_axis, rows.w_axis);
+        let mut part = Solid::polygon(mirror.vertices());
+        if let Some(plane) = pass.clip_plane {
+            part.cut(plane.to_vec4());
+        }
+        for q in [r4 - r1, r4 + r1, r4 - r2, r4 + r2] {
+            part.cut(q);
+        }
+        let w = part
+            .points()
+            .iter()
+            .map(|p| r4.dot(p.extend(1.0)))
+            .fold(f32::INFINITY, f32::min);
+        if part.is_empty() || !w.is_finite() {
+            return f32::INFINITY;
+        }
+        let magnitude = mirror
+            .vertices()
+            .iter()
+            .fold(0.0f32, |m, v| m.max(v.abs().max_element()));
+        parent.max(self.error(scale, magnitude, w))
+    }
+}
+
 /// A parent pass as the occlusion test sees it.
 pub(crate) struct Viewpoint<'a> {
     eye: Vec3,
     view_proj: Mat4,
     size: Vec2,
-    /// Planes every blocker is cut by: the start plane, the guard band and
-    /// `w >= margin`, each kept side positive.
-    planes: [Vec4; 6],
-    /// The blockers usable in this pass, each with its margin in space.
-    occluders: Vec<(&'a Occluder, f32)>,
+    rounding: Rounding,
+    /// The largest coordinate of the virtual eyes and mirrors of the path.
+    scale: f32,
+    /// Planes every blocker is cut by: the start plane and the guard band,
+    /// each kept side positive.
+    planes: [Vec4; 5],
+    /// The view depth `w`, as a plane (unit normal).
+    depth: Vec4,
+    /// The blockers usable in this pass.
+    occluders: Vec<&'a Occluder>,
 }
 
 impl<'a> Viewpoint<'a> {
     /// The viewpoint of `pass` (seen through `mirror`, its last mirror;
-    /// `None` for the camera) with the `blockers` (made of `occluders`)
-    /// usable in it; `None` when none is usable (or the pass's matrices are
-    /// degenerate).
+    /// `None` for the camera), of scale `scale` (the largest coordinate of
+    /// the virtual eyes and mirror planes along its path, at least 1), with
+    /// the `blockers` (made of `occluders`) usable in it; `None` when none
+    /// is usable (or the pass's matrices are degenerate).
     pub(crate) fn new(
         camera: &Camera,
         pass: &Pass,
         mirror: Option<&Mirror>,
+        scale: f32,
         occluders: &[Occluder],
         blockers: &'a [Blocker],
     ) -> Option<Viewpoint<'a>> {
@@ -102,54 +186,58 @@ impl<'a> Viewpoint<'a> {
                 (plane, &near_rect[..])
             }
         };
-        let eye = pass.eye;
         let scale = start
             .iter()
-            .fold(eye.abs().max_element(), |s, v| s.max(v.abs().max_element()))
-            .max(1.0);
+            .fold(scale.max(1.0), |s, v| s.max(v.abs().max_element()));
         let margin = SPACE_MARGIN * scale;
-        let w = Plane::from_vec4(r4)?;
+        let depth = Plane::from_vec4(r4)?.to_vec4();
         let planes = [
             start_plane.to_vec4() - Vec4::W * margin,
             GUARD_BAND * r4 - r1,
             GUARD_BAND * r4 + r1,
             GUARD_BAND * r4 - r2,
             GUARD_BAND * r4 + r2,
-            w.to_vec4() - Vec4::W * margin,
         ];
         if !planes.iter().all(|q| q.is_finite()) {
             return None;
         }
-        let margin_of = |o: &Occluder| margin.max(SPACE_MARGIN * o.magnitude());
+        let margin_of = |o: &Occluder| SPACE_MARGIN * scale.max(o.magnitude());
         // Which given occluders keep clear of the start surface: a blocker
         // is usable only where all its sources do.
         let clear: Vec<bool> = occluders
             .iter()
             .map(|o| o.apart_from(start, margin_of(o)))
             .collect();
-        let occluders: Vec<(&Occluder, f32)> = blockers
+        let occluders: Vec<&Occluder> = blockers
             .iter()
             .filter(|b| b.sources.iter().all(|&i| clear.get(i) == Some(&true)))
-            .filter_map(|b| {
-                let (lo, hi) = b.occluder.bounds();
-                let seen = pass.frustum.test_aabb(lo, hi) != crate::Containment::Outside;
-                seen.then(|| (&b.occluder, margin_of(&b.occluder)))
+            .map(|b| &b.occluder)
+            .filter(|o| {
+                let (lo, hi) = o.bounds();
+                pass.frustum.test_aabb(lo, hi) != Containment::Outside
             })
             .collect();
         (!occluders.is_empty()).then(|| Viewpoint {
-            eye,
+            eye: pass.eye,
             view_proj,
             size: camera.viewport.as_vec2(),
+            rounding: Rounding::new(camera),
+            scale,
             planes,
+            depth,
             occluders,
         })
     }
 
     /// Whether the child through `mirror`, with window `window` (its region
-    /// in this pass's pixels), is hidden at every pixel centre (see the
-    /// module docs). `false` when the window covers no pixel centre.
-    pub(crate) fn hides(&self, window: &[Vec2], mirror: &Mirror) -> bool {
-        let mut pieces = vec![grown(window, OCCLUSION_MARGIN)];
+    /// in this pass's pixels, rounded by at most `window_error` pixels), is
+    /// hidden at every pixel centre (see the module docs). `false` when the
+    /// window covers no pixel centre.
+    pub(crate) fn hides(&self, window: &[Vec2], window_error: f32, mirror: &Mirror) -> bool {
+        if !window_error.is_finite() {
+            return false;
+        }
+        let mut pieces = vec![grown(window, window_error)];
         let covers = |p: &[Vec2]| pixel_centers_covered(p, 1) > 0;
         if !covers(&pieces[0]) {
             return false;
@@ -162,7 +250,9 @@ impl<'a> Viewpoint<'a> {
         let sides = &cone.planes()[..cone.planes().len() - 1];
         let before = mirror.plane().to_vec4();
         let mut next = Vec::new();
-        for &(occluder, m) in &self.occluders {
+        for &occluder in &self.occluders {
+            let scale = self.scale.max(occluder.magnitude());
+            let m = SPACE_MARGIN * scale;
             if !(occluder.max_distance(before) > m)
                 || sides.iter().any(|q| occluder.max_distance(*q) < 0.0)
             {
@@ -175,10 +265,15 @@ impl<'a> Viewpoint<'a> {
                 solid.cut(q);
             }
             solid.cut(before - Vec4::W * m);
+            // Nearer than this, a vertex's rounding bound exceeds a pixel.
+            let near = (self.rounding.error(scale, 0.0, 1.0) - OCCLUSION_MARGIN).max(m);
+            solid.cut(self.depth - Vec4::W * near);
             if solid.is_empty() {
                 continue;
             }
-            let hole = silhouette(&solid, self.view_proj, self.size, OCCLUSION_MARGIN);
+            let hole = silhouette(&solid, self.view_proj, self.size, |v, w| {
+                self.rounding.error(scale, v.abs().max_element(), w)
+            });
             if hole.len() < 3 {
                 continue;
             }

@@ -4,8 +4,8 @@
 //! polygons are convex, in pixel coordinates (top-left origin, y down), either winding
 //! clip_convex(a, b)       Sutherland-Hodgman: a clipped by each edge of b
 //! pixel centres           (x + 0.5, y + 0.5) for integer x, y, counted row by row
-//! convex_hull(points)     Andrew's monotone chain
-//! eroded(a, m)            the points at least m inside every edge of a (exact for convex a)
+//! convex_hull(points)     Andrew's monotone chain (indices into the points)
+//! eroded(a, m)            the points at least m(i) inside the line of every edge i of a
 //! grown(a, m)             a + [-m, m]^2 (Minkowski sum; contains a + disc of radius m)
 //! subtract_convex(a, b)   a minus b as convex pieces: for each edge of b in turn, the part of
 //!                         what is left of a outside that edge, then what is inside it goes on
@@ -105,10 +105,10 @@ pub(crate) fn clip_half_plane(poly: &[Vec2], normal: Vec2, offset: f32) -> Vec<V
     out
 }
 
-/// For each edge of the convex polygon, the inward normal (unit length) and
-/// the offset of the edge's line along it: inside is `dot(n, p) >= offset`.
-/// Zero-length edges are skipped.
-fn inward_edges(poly: &[Vec2]) -> impl Iterator<Item = (Vec2, f32)> + '_ {
+/// For each edge `i` of the convex polygon (from vertex `i` to `i + 1`), the
+/// inward normal (unit length) and the offset of the edge's line along it:
+/// inside is `dot(n, p) >= offset`. Zero-length edges are skipped.
+fn inward_edges(poly: &[Vec2]) -> impl Iterator<Item = (usize, Vec2, f32)> + '_ {
     let orientation = if signed_area2(poly) >= 0.0 { 1.0 } else { -1.0 };
     (0..poly.len()).filter_map(move |i| {
         let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
@@ -117,26 +117,32 @@ fn inward_edges(poly: &[Vec2]) -> impl Iterator<Item = (Vec2, f32)> + '_ {
         let len = n.length();
         (len > 0.0).then(|| {
             let n = n / len;
-            (n, n.dot(a))
+            (i, n, n.dot(a))
         })
     })
 }
 
-/// The convex hull of `points`, counter-clockwise in a y-up frame;
-/// collinear points dropped. Fewer than 3 points when they are all on a
-/// line (or there are fewer than 3); non-finite points are ignored.
-pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
-    let mut p: Vec<Vec2> = points.iter().copied().filter(|v| v.is_finite()).collect();
-    p.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    p.dedup();
-    if p.len() < 3 {
-        return p;
+/// The convex hull of `points`, as indices into them, counter-clockwise in
+/// a y-up frame; collinear and repeated points dropped. Fewer than 3 when
+/// the points are all on a line (or there are fewer than 3); non-finite
+/// points are ignored.
+pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].is_finite())
+        .collect();
+    order.sort_by(|&a, &b| {
+        let (a, b) = (points[a], points[b]);
+        a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y))
+    });
+    order.dedup_by(|a, b| points[*a] == points[*b]);
+    if order.len() < 3 {
+        return order;
     }
-    let turn = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
-    let mut hull: Vec<Vec2> = Vec::with_capacity(p.len() + 1);
+    let turn = |o: usize, a: usize, b: usize| (points[a] - points[o]).perp_dot(points[b] - points[o]);
+    let mut hull: Vec<usize> = Vec::with_capacity(order.len() + 1);
     for pass in 0..2 {
         let start = hull.len();
-        let step = |v: Vec2, hull: &mut Vec<Vec2>| {
+        let step = |v: usize, hull: &mut Vec<usize>| {
             while hull.len() >= start + 2 && turn(hull[hull.len() - 2], hull[hull.len() - 1], v) <= 0.0
             {
                 hull.pop();
@@ -144,9 +150,9 @@ pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
             hull.push(v);
         };
         if pass == 0 {
-            p.iter().for_each(|&v| step(v, &mut hull));
+            order.iter().for_each(|&v| step(v, &mut hull));
         } else {
-            p.iter().rev().for_each(|&v| step(v, &mut hull));
+            order.iter().rev().for_each(|&v| step(v, &mut hull));
         }
         // The last point of each chain is the first of the other.
         hull.pop();
@@ -154,16 +160,17 @@ pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<Vec2> {
     hull
 }
 
-/// The convex polygon shrunk by `margin`: the points at least `margin`
-/// inside every edge's line (for a convex polygon, exactly the points whose
-/// disc of radius `margin` lies inside). Empty when nothing is left.
-pub(crate) fn eroded(poly: &[Vec2], margin: f32) -> Vec<Vec2> {
+/// The convex polygon shrunk edge by edge: the points at least
+/// `margin(i)` inside the line of each edge `i` (from vertex `i` to
+/// `i + 1`). With one margin for all edges, exactly the points whose disc
+/// of that radius lies inside. Empty when nothing is left.
+pub(crate) fn eroded(poly: &[Vec2], margin: impl Fn(usize) -> f32) -> Vec<Vec2> {
     if poly.len() < 3 {
         return Vec::new();
     }
     let mut out = poly.to_vec();
-    for (n, offset) in inward_edges(poly) {
-        out = clip_half_plane(&out, n, offset + margin);
+    for (i, n, offset) in inward_edges(poly) {
+        out = clip_half_plane(&out, n, offset + margin(i));
         if out.len() < 3 {
             return Vec::new();
         }
@@ -189,7 +196,7 @@ pub(crate) fn grown(poly: &[Vec2], margin: f32) -> Vec<Vec2> {
             corners.push(*v + d);
         }
     }
-    convex_hull(&corners)
+    convex_hull(&corners).into_iter().map(|i| corners[i]).collect()
 }
 
 /// Appends to `out` the convex pieces of `subject` that lie outside the
@@ -215,7 +222,7 @@ pub(crate) fn subtract_convex(
         return;
     }
     let mut rest = subject.to_vec();
-    for (n, offset) in inward_edges(hole) {
+    for (_, n, offset) in inward_edges(hole) {
         let outside = clip_half_plane(&rest, -n, -offset);
         if outside.len() >= 3 && keep(&outside) {
             out.push(outside);
