@@ -38,6 +38,11 @@ use std::fs::File;
 use std::io::{self, Read, Seek, SeekFrom};
 use std::path::Path;
 
+/// The largest image width or height a scene may ask for (the largest 2D
+/// texture every wgpu adapter supports with default limits), and the
+/// largest texture side of [`Limits::DEFAULT`].
+pub const MAX_IMAGE_SIZE: u32 = 8192;
+
 /// The limits on the files a scene names and on what they decode to.
 ///
 /// [`Limits::DEFAULT`] is what [`Scene::load`](crate::Scene::load) uses;
@@ -79,15 +84,17 @@ impl Limits {
         scene_file_bytes: 32 * MIB,
         mesh_file_bytes: 512 * MIB,
         texture_file_bytes: 320 * MIB,
-        texture_size: crate::validate::MAX_IMAGE_SIZE,
+        texture_size: MAX_IMAGE_SIZE,
         mesh_triangles: 4 * MIB,
         scene_triangles: 8 * MIB,
         decoded_bytes: 1024 * MIB,
     };
 
     /// What a decoded triangle costs against [`decoded_bytes`](Self::decoded_bytes):
-    /// the size of a [`Triangle`](crate::Triangle) (three vertices and a normal).
-    pub const TRIANGLE_BYTES: u64 = core::mem::size_of::<crate::scene::Triangle>() as u64;
+    /// the size of a [`Triangle`](crate::Triangle): three vertices and a
+    /// normal, four `Vec3` (spelled so that this module, which the scene's
+    /// own modules import, imports none of them; a test checks it).
+    pub const TRIANGLE_BYTES: u64 = core::mem::size_of::<[crate::glam::Vec3; 4]>() as u64;
 
     /// What a decoded texel costs against [`decoded_bytes`](Self::decoded_bytes): RGB, 8 bits each.
     pub const TEXEL_BYTES: u64 = 3;

@@ -50,9 +50,7 @@ use crate::mesh::{MeshError, Transform, load_obj};
 use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape, SphereMirror, Water};
 use crate::surface::{Surface, SurfaceBase, Texture, TextureError};
 
-/// The largest image width or height a scene may ask for (the largest 2D
-/// texture every wgpu adapter supports with default limits).
-pub const MAX_IMAGE_SIZE: u32 = 8192;
+pub use crate::limits::MAX_IMAGE_SIZE;
 
 /// The largest `max_bounces` a scene may ask for: the planner's work grows
 /// exponentially with it, and the tracer's linearly.

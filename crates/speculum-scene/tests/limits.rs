@@ -145,8 +145,12 @@ fn the_defaults_are_the_documented_values() {
     assert_eq!(d.mesh_triangles, 4 << 20);
     assert_eq!(d.scene_triangles, 8 << 20);
     assert_eq!(d.decoded_bytes, 1 << 30);
-    // Three f32 vertices and an f32 normal.
+    // Three f32 vertices and an f32 normal: the size of a decoded triangle.
     assert_eq!(Limits::TRIANGLE_BYTES, 4 * 3 * 4);
+    assert_eq!(
+        Limits::TRIANGLE_BYTES,
+        std::mem::size_of::<speculum_scene::Triangle>() as u64
+    );
     assert_eq!(Limits::default(), d);
 }
 
