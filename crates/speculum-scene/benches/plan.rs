@@ -1,0 +1,51 @@
+//! Plan time and passes of `scenes/house.json` (8 rooms and a corridor,
+//! 29 mirrors, 50 boxes and balls, 4 bounces, default budgets) with the
+//! scene's boxes and spheres as occluders and without, in the same run.
+//! The plan with occluders does more per candidate (the occlusion test) and
+//! emits fewer passes; the ratio of the two times is what the test costs
+//! or saves on the CPU (every pass it prunes is a pass the GPU never draws).
+//!
+//! ```text
+//! cargo bench -p speculum-scene --bench plan
+//! ```
+
+use std::hint::black_box;
+use std::path::PathBuf;
+use std::time::Duration;
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use speculum_scene::{PlanOptions, Scene};
+
+fn bench_plan(c: &mut Criterion) {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/house.json");
+    let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let with = PlanOptions::default();
+    let without = PlanOptions {
+        occlusion: false,
+        ..PlanOptions::default()
+    };
+    for (name, options) in [("with occluders", &with), ("without occluders", &without)] {
+        let plan = scene.plan(options).expect("house.json plans");
+        eprintln!(
+            "house.json {name}: {} passes, deepest {}, pruned {:?}",
+            plan.passes().len(),
+            plan.max_depth(),
+            plan.pruned()
+        );
+    }
+    let mut group = c.benchmark_group("plan/house");
+    group
+        .measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500))
+        .sample_size(20);
+    group.bench_function("without-occluders", |b| {
+        b.iter(|| black_box(scene.plan(black_box(&without))))
+    });
+    group.bench_function("with-occluders", |b| {
+        b.iter(|| black_box(scene.plan(black_box(&with))))
+    });
+    group.finish();
+}
+
+criterion_group!(benches, bench_plan);
+criterion_main!(benches);
