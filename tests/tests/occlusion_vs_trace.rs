@@ -169,9 +169,17 @@ fn random_building(rng: &mut Rng, width: u32) -> Value {
                     rng.range(rx0 + 0.8, rx1 - 0.8),
                     rng.range(rz0 + 0.8, rz1 - 0.8),
                 );
-                let color = [rng.range(0.2, 1.0), rng.range(0.2, 1.0), rng.range(0.2, 1.0)];
+                let color = [
+                    rng.range(0.2, 1.0),
+                    rng.range(0.2, 1.0),
+                    rng.range(0.2, 1.0),
+                ];
                 if rng.unit() < 0.5 {
-                    let e = [rng.range(0.15, 0.5), rng.range(0.15, 0.6), rng.range(0.15, 0.5)];
+                    let e = [
+                        rng.range(0.15, 0.5),
+                        rng.range(0.15, 0.6),
+                        rng.range(0.15, 0.5),
+                    ];
                     objects.push(json!({"kind": "box", "center": [x, e[1], z],
                                         "half_extents": e, "color": color}));
                 } else {
@@ -183,9 +191,16 @@ fn random_building(rng: &mut Rng, width: u32) -> Value {
         }
     }
     // The camera: in a random room, or now and then outside looking in.
-    let (i, j) = ((rng.unit() * nx as f32) as usize, (rng.unit() * nz as f32) as usize);
+    let (i, j) = (
+        (rng.unit() * nx as f32) as usize,
+        (rng.unit() * nz as f32) as usize,
+    );
     let eye = if rng.unit() < 0.1 {
-        [x1 * 0.5 + rng.range(-2.0, 2.0), rng.range(1.0, 2.0), z1 + rng.range(1.0, 4.0)]
+        [
+            x1 * 0.5 + rng.range(-2.0, 2.0),
+            rng.range(1.0, 2.0),
+            z1 + rng.range(1.0, 4.0),
+        ]
     } else {
         [
             rng.range(xs[i] + 0.4, xs[i + 1] - 0.4),
@@ -196,7 +211,10 @@ fn random_building(rng: &mut Rng, width: u32) -> Value {
     // Half the time towards another room's middle (through walls or a
     // doorway), else any way.
     let target = if rng.unit() < 0.5 {
-        let (ti, tj) = ((rng.unit() * nx as f32) as usize, (rng.unit() * nz as f32) as usize);
+        let (ti, tj) = (
+            (rng.unit() * nx as f32) as usize,
+            (rng.unit() * nz as f32) as usize,
+        );
         [
             0.5 * (xs[ti] + xs[ti + 1]) + rng.range(-1.0, 1.0),
             rng.range(0.5, 2.0),
@@ -369,7 +387,6 @@ fn occlusion_never_prunes_a_visible_pass() {
         tally.reflected_pixels
     );
 }
-
 
 /// `scenes/house.json` (see `scripts/gen_house.py`): mirror `6 i + k` is
 /// mirror `k` of south room `S_i` (`k` = 0, 1, 2) or of north room `N_i`

@@ -69,7 +69,10 @@ fn the_mirror_alone_is_seen() {
     assert_eq!(p.passes()[1].pixels, 144);
     assert_eq!(p.pruned().occluded, 0);
     // `plan` is the same plan.
-    assert_eq!(plan(&camera(), &[mirror()], 1, &Budgets::default()).unwrap(), p);
+    assert_eq!(
+        plan(&camera(), &[mirror()], 1, &Budgets::default()).unwrap(),
+        p
+    );
 }
 
 #[test]
@@ -140,7 +143,12 @@ fn one_box_hides_the_mirror_exactly_when_it_covers_every_pixel_centre() {
     // h = 0.45: [44.375, 55.625], every centre 44.5 .. 55.5 of the mirror
     // (though not its whole rectangle [43.75, 56.25]): hidden.
     let cover = |h: f32| aabb([-h, 1.0 - h, -0.1], [h, 1.0 + h, 0.0]);
-    assert_eq!(plan_behind(&[mirror()], &[cover(0.45)], 1).pruned().occluded, 1);
+    assert_eq!(
+        plan_behind(&[mirror()], &[cover(0.45)], 1)
+            .pruned()
+            .occluded,
+        1
+    );
     // h = 0.4: [45, 55], which misses the centres at 44.5 and 55.5: seen.
     let p = plan_behind(&[mirror()], &[cover(0.4)], 1);
     assert_eq!((p.passes().len(), p.pruned().occluded), (2, 0));
@@ -154,25 +162,51 @@ fn a_sphere_hides_the_mirror_when_its_outline_covers_the_window() {
     // (44.5, 44.5) and the like, are 5.5 sqrt(2) = 7.78 pixels away.
     // r = 1: 12.9 pixels (12.66 for the inscribed 16-gon): hidden.
     let ball = |r: f32| Occluder::sphere(Vec3::new(0.0, 1.0, 0.0), r).unwrap();
-    assert_eq!(plan_behind(&[mirror()], &[ball(1.0)], 1).pruned().occluded, 1);
+    assert_eq!(
+        plan_behind(&[mirror()], &[ball(1.0)], 1).pruned().occluded,
+        1
+    );
     // r = 0.5: 6.30 pixels < 7.78: the corners show.
-    assert_eq!(plan_behind(&[mirror()], &[ball(0.5)], 1).pruned().occluded, 0);
+    assert_eq!(
+        plan_behind(&[mirror()], &[ball(0.5)], 1).pruned().occluded,
+        0
+    );
 }
 
 #[test]
 fn occluders_outside_the_eye_mirror_span_hide_nothing() {
     let big = |z0: f32, z1: f32| aabb([-10.0, -10.0, z0], [10.0, 10.0, z1]);
     // Behind the mirror (z in [-6, -5]), behind the camera (z in [5, 6]).
-    assert_eq!(plan_behind(&[mirror()], &[big(-6.0, -5.0)], 1).pruned().occluded, 0);
-    assert_eq!(plan_behind(&[mirror()], &[big(5.0, 6.0)], 1).pruned().occluded, 0);
+    assert_eq!(
+        plan_behind(&[mirror()], &[big(-6.0, -5.0)], 1)
+            .pruned()
+            .occluded,
+        0
+    );
+    assert_eq!(
+        plan_behind(&[mirror()], &[big(5.0, 6.0)], 1)
+            .pruned()
+            .occluded,
+        0
+    );
     // Across the near plane (z = 3.9), which primary rays start from: the
     // near face of the view volume is inside it, so it is not used (a ray
     // would start inside the box and might only leave it at its far side).
-    assert_eq!(plan_behind(&[mirror()], &[big(3.85, 3.95)], 1).pruned().occluded, 0);
+    assert_eq!(
+        plan_behind(&[mirror()], &[big(3.85, 3.95)], 1)
+            .pruned()
+            .occluded,
+        0
+    );
     // A box around the mirror itself (z in [-4.5, -3.5]): not all before the
     // mirror's plane, and cut to the part that is (z in [-4, -3.5]) it
     // still covers the window, so the mirror is hidden.
-    assert_eq!(plan_behind(&[mirror()], &[big(-4.5, -3.5)], 1).pruned().occluded, 1);
+    assert_eq!(
+        plan_behind(&[mirror()], &[big(-4.5, -3.5)], 1)
+            .pruned()
+            .occluded,
+        1
+    );
 }
 
 #[test]

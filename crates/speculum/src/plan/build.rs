@@ -174,12 +174,7 @@ pub fn plan_with_occluders(
         if node.pass.depth() < max_bounces {
             let through = node.pass.mirror().and_then(|m| mirrors.get(m));
             let viewpoint = Viewpoint::new(
-                camera,
-                &node.pass,
-                through,
-                node.scale,
-                occluders,
-                &blockers,
+                camera, &node.pass, through, node.scale, occluders, &blockers,
             );
             for (mi, mirror) in mirrors.iter().enumerate() {
                 if node.pass.mirror() == Some(mi) {

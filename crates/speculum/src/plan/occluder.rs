@@ -135,9 +135,11 @@ impl Occluder {
         match self.shape {
             OccluderShape::Aabb { min, max } => {
                 for axis in 0..3 {
-                    let (lo, hi) = polygon.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |r, v| {
-                        (r.0.min(v[axis]), r.1.max(v[axis]))
-                    });
+                    let (lo, hi) = polygon
+                        .iter()
+                        .fold((f32::INFINITY, f32::NEG_INFINITY), |r, v| {
+                            (r.0.min(v[axis]), r.1.max(v[axis]))
+                        });
                     if lo > max[axis] + margin || hi < min[axis] - margin {
                         return true;
                     }
@@ -147,14 +149,14 @@ impl Occluder {
                     let near = Vec3::select(p.normal.cmpge(Vec3::ZERO), min, max);
                     p.signed_distance(near) > margin
                 };
-                ahead(&plane) || ahead(&plane.flipped()) || (0..k).filter_map(edge).any(|p| ahead(&p))
+                ahead(&plane)
+                    || ahead(&plane.flipped())
+                    || (0..k).filter_map(edge).any(|p| ahead(&p))
             }
             OccluderShape::Sphere { center, radius } => {
                 let s = plane.signed_distance(center);
                 let q = center - plane.normal * s;
-                let inside = (0..k)
-                    .filter_map(edge)
-                    .all(|p| p.signed_distance(q) <= 0.0);
+                let inside = (0..k).filter_map(edge).all(|p| p.signed_distance(q) <= 0.0);
                 let distance = if inside {
                     abs(s)
                 } else {

@@ -138,12 +138,14 @@ pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<usize> {
     if order.len() < 3 {
         return order;
     }
-    let turn = |o: usize, a: usize, b: usize| (points[a] - points[o]).perp_dot(points[b] - points[o]);
+    let turn =
+        |o: usize, a: usize, b: usize| (points[a] - points[o]).perp_dot(points[b] - points[o]);
     let mut hull: Vec<usize> = Vec::with_capacity(order.len() + 1);
     for pass in 0..2 {
         let start = hull.len();
         let step = |v: usize, hull: &mut Vec<usize>| {
-            while hull.len() >= start + 2 && turn(hull[hull.len() - 2], hull[hull.len() - 1], v) <= 0.0
+            while hull.len() >= start + 2
+                && turn(hull[hull.len() - 2], hull[hull.len() - 1], v) <= 0.0
             {
                 hull.pop();
             }
@@ -196,7 +198,10 @@ pub(crate) fn grown(poly: &[Vec2], margin: f32) -> Vec<Vec2> {
             corners.push(*v + d);
         }
     }
-    convex_hull(&corners).into_iter().map(|i| corners[i]).collect()
+    convex_hull(&corners)
+        .into_iter()
+        .map(|i| corners[i])
+        .collect()
 }
 
 /// Appends to `out` the convex pieces of `subject` that lie outside the
