@@ -38,6 +38,11 @@ use std::fs::File;
 use std::io::{self, Read, Seek, SeekFrom};
 use std::path::Path;
 
+/// The largest image width or height a scene may ask for (the largest 2D
+/// texture every wgpu adapter supports with default limits), and the
+/// largest texture side of [`Limits::DEFAULT`].
+pub const MAX_IMAGE_SIZE: u32 = 8192;
+
 /// The limits on the files a scene names and on what they decode to.
 ///
 /// [`Limits::DEFAULT`] is what [`Scene::load`](crate::Scene::load) uses;
@@ -64,11 +69,6 @@ pub struct Limits {
 }
 
 const MIB: u64 = 1 << 20;
-
-/// The largest image width or height a scene may ask for, and the largest
-/// texture it may name (the largest 2D texture every wgpu adapter supports
-/// with default limits).
-pub const MAX_IMAGE_SIZE: u32 = 8192;
 
 impl Limits {
     /// The default limits: generous for real content, small enough that a
