@@ -1,6 +1,8 @@
 //! Shared helpers for the cross-crate tests: a small deterministic random
 //! number generator and random scene construction.
 
+pub mod building;
+
 use speculum::glam::{Vec2, Vec3};
 
 /// xorshift64*: deterministic, seedable, good enough to place mirrors.

@@ -36,6 +36,9 @@ pub(crate) struct PlanArgs {
     /// The fewest pixel centres a pass must cover.
     #[arg(long, default_value_t = Budgets::default().min_pixels)]
     min_pixels: u64,
+    /// Keep the passes the scene's boxes and spheres hide (no occlusion pruning).
+    #[arg(long)]
+    no_occlusion: bool,
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
@@ -53,6 +56,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
             min_pixels: args.min_pixels,
             ..Budgets::default()
         },
+        occlusion: !args.no_occlusion,
         ..PlanOptions::default()
     };
     let plan = scene.plan(&options)?;

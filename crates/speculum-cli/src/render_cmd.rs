@@ -39,6 +39,10 @@ pub(crate) struct RenderArgs {
     /// Do not restrict passes to their scissor rectangles.
     #[arg(long)]
     no_scissor: bool,
+    /// Draw the reflections the scene's boxes hide too (no occlusion pruning;
+    /// the image is the same).
+    #[arg(long)]
+    no_occlusion: bool,
     /// Print GPU time per pass (where the adapter has timestamp queries).
     #[arg(long)]
     profile: bool,
@@ -139,6 +143,7 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
         },
         cull: !args.no_cull,
         scissor: !args.no_scissor,
+        occlusion: !args.no_occlusion,
         profile: args.profile,
     };
     let curved = CurvedOptions {

@@ -262,9 +262,15 @@ pub(crate) fn draw(
         details: plan::PlanError::InvalidCamera.to_string(),
     })?;
     let max_bounces = options.max_bounces.unwrap_or(prepared.scene.max_bounces);
-    let plan = plan::plan(
+    let occluders: &[plan::Occluder] = if options.occlusion && options.msaa == 1 {
+        &prepared.occluders
+    } else {
+        &[]
+    };
+    let plan = plan::plan_with_occluders(
         &plan_camera,
         &prepared.mirrors,
+        occluders,
         max_bounces as usize,
         &Budgets::default(),
     )

@@ -78,6 +78,14 @@ pub struct RenderOptions {
     pub cull: bool,
     /// Restrict each pass to its scissor rectangle.
     pub scissor: bool,
+    /// Prune the passes whose mirror the scene's boxes hide at every pixel
+    /// centre ([`speculum::plan::plan_with_occluders`]): the image is the
+    /// same, the hidden reflections are not drawn. Only boxes occlude here
+    /// (a sphere is drawn as a tessellation inside the true sphere, which
+    /// may show a pixel the true sphere hides), and only with `msaa` 1 (the
+    /// planner decides at pixel centres; samples elsewhere may see past an
+    /// occluder's edge). `speculum plan` also counts spheres.
+    pub occlusion: bool,
     /// Collect GPU timings (where the adapter has timestamp queries).
     pub profile: bool,
 }
@@ -93,6 +101,7 @@ impl Default for RenderOptions {
             clip: ClipMethod::ObliqueNearPlane,
             cull: true,
             scissor: true,
+            occlusion: true,
             profile: false,
         }
     }

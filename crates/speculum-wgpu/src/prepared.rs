@@ -41,6 +41,9 @@ pub struct PreparedScene {
     pub(crate) layout: DrawableLayout,
     pub(crate) gpu: GpuScene,
     pub(crate) mirrors: Vec<plan::Mirror>,
+    /// The scene's boxes as the planner's occluders (see
+    /// [`crate::RenderOptions::occlusion`]).
+    pub(crate) occluders: Vec<plan::Occluder>,
     /// Why ray casting is not possible, for a scene with curved surfaces.
     pub(crate) ray_cast_error: Option<GpuError>,
     /// The `max_bounces` in the ray-cast scene buffer's header.
@@ -109,6 +112,11 @@ impl PreparedScene {
             layout,
             gpu,
             mirrors: scene.plan_mirrors(),
+            occluders: scene
+                .plan_occluders()
+                .into_iter()
+                .filter(|o| matches!(o.shape(), plan::OccluderShape::Aabb { .. }))
+                .collect(),
             ray_cast_error,
             ray_cast_bounces: scene.max_bounces,
             height,

@@ -121,11 +121,11 @@ use crate::{
     infinite_far, perspective, perspective_infinite, perspective_near_far, rectangle_corners,
 };
 
-pub use build::{plan, plan_with_occluders};
 /// The planner's entry point under a name that does not repeat its module's:
 /// `speculum::plan::build(&camera, &mirrors, max_bounces, &budgets)`, the
 /// same function as [`plan()`].
 pub use build::plan as build;
+pub use build::{plan, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
 pub use occlusion::{OCCLUSION_MARGIN, SPACE_MARGIN};
 pub use order::{OrderError, Sibling, back_to_front};
