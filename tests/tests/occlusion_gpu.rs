@@ -68,7 +68,10 @@ fn compare(backend: &str, ctx: &GpuContext, name: &str, scene: &Scene) -> (usize
             // Background fill and clip planes refuse some scenes (mirrors
             // that overlap on screen, deeper reflections): nothing to compare.
             Err(e) if matches!(technique, Technique::Background | Technique::ClipPlanes) => {
-                eprintln!("{name} on {backend}, {}: not compared: {e}", technique.name());
+                eprintln!(
+                    "{name} on {backend}, {}: not compared: {e}",
+                    technique.name()
+                );
                 continue;
             }
             Err(e) => panic!("{name} on {backend}, {}: {e}", technique.name()),

@@ -12,6 +12,8 @@
 //!                printed beside a measured one; the demo at 1280x720 (frames per second =
 //!                1 / time); and the parts of a frame: planning alone, planning and recording
 //!                without submitting
+//! occlusion      prepared frames of scenes/house.json at 1280x720 with occlusion pruning,
+//!                without it, and of the house with only the mirrors the tracer sees
 //! sphere_mirror  sphere-mirror (objects in front of a convex sphere mirror, drawn again
 //!                refined through the virtual-vertex shader) at the default max_edge
 //!                and at 1.0, vs the same scene without the sphere mirror
@@ -73,6 +75,7 @@ fn prepared_frame(
     prepared: &mut PreparedScene,
     view: &wgpu::TextureView,
     camera: &FrameCamera,
+    options: &RenderOptions,
     submit: bool,
 ) {
     let ctx = renderer.context().clone();
@@ -85,7 +88,7 @@ fn prepared_frame(
             prepared,
             &FrameTarget::new(view),
             camera,
-            &RenderOptions::default(),
+            options,
         )
         .expect("frame draws");
     if submit {
@@ -117,14 +120,30 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
         ] {
             let mut prepared = renderer.prepare(s).expect("prepares");
             g.bench_function(format!("{label} {width}x{height}"), |b| {
-                b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, true))
+                b.iter(|| {
+                    prepared_frame(
+                        renderer,
+                        &mut prepared,
+                        &view,
+                        &camera,
+                        &RenderOptions::default(),
+                        true,
+                    )
+                })
             });
             // A quick measured ratio to print beside the ideal one (the
             // criterion figures above are the ones to quote).
             let mut samples: Vec<f64> = (0..15)
                 .map(|_| {
                     let t = std::time::Instant::now();
-                    prepared_frame(renderer, &mut prepared, &view, &camera, true);
+                    prepared_frame(
+                        renderer,
+                        &mut prepared,
+                        &view,
+                        &camera,
+                        &RenderOptions::default(),
+                        true,
+                    );
                     t.elapsed().as_secs_f64()
                 })
                 .collect();
@@ -157,7 +176,16 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
             });
             let mut prepared = renderer.prepare(&room).expect("prepares");
             g.bench_function("mirror-room 1280x720 planning + recording", |b| {
-                b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, false))
+                b.iter(|| {
+                    prepared_frame(
+                        renderer,
+                        &mut prepared,
+                        &view,
+                        &camera,
+                        &RenderOptions::default(),
+                        false,
+                    )
+                })
             });
         }
     }
@@ -171,8 +199,85 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
     let camera = FrameCamera::of_scene(&demo.camera).expect("camera");
     let mut prepared = renderer.prepare(&demo).expect("prepares");
     g.bench_function("demo 1280x720", |b| {
-        b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, true))
+        b.iter(|| {
+            prepared_frame(
+                renderer,
+                &mut prepared,
+                &view,
+                &camera,
+                &RenderOptions::default(),
+                true,
+            )
+        })
     });
+    g.finish();
+}
+
+/// The `occlusion` group (see the module docs).
+fn occlusion_group(c: &mut Criterion, renderer: &mut Renderer) {
+    let ctx = renderer.context().clone();
+    let (width, height) = (1280, 720);
+    let mut house =
+        Scene::load(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/house.json"))
+            .unwrap_or_else(|e| panic!("{e}"));
+    house.camera.width = width;
+    house.camera.height = height;
+    // The mirrors a traced pixel centre reflects in, at any depth.
+    let tracer = Tracer::new(&house);
+    let mut seen = vec![false; house.mirrors.len()];
+    for y in 0..height {
+        for x in 0..width {
+            for m in tracer.trace_pixel(x, y).mirror_path {
+                seen[m] = true;
+            }
+        }
+    }
+    let mut visible = house.clone();
+    visible.mirrors = house
+        .mirrors
+        .iter()
+        .zip(&seen)
+        .filter(|&(_, &s)| s)
+        .map(|(m, _)| m.clone())
+        .collect();
+    let texture = target(&ctx, width, height);
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let camera = FrameCamera::of_scene(&house.camera).expect("camera");
+    let pruning = RenderOptions::default();
+    let open = RenderOptions {
+        occlusion: false,
+        ..pruning
+    };
+    let mut g = c.benchmark_group("occlusion");
+    for (label, scene, options) in [
+        ("house 1280x720 with pruning", &house, &pruning),
+        ("house 1280x720 without pruning", &house, &open),
+        ("house 1280x720 only the traced mirrors", &visible, &pruning),
+    ] {
+        let mut prepared = renderer.prepare(scene).expect("prepares");
+        let mut encoder = ctx
+            .device()
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+        let report = renderer
+            .draw(
+                &mut encoder,
+                &mut prepared,
+                &FrameTarget::new(&view),
+                &camera,
+                options,
+            )
+            .expect("frame draws");
+        ctx.queue().submit([encoder.finish()]);
+        eprintln!(
+            "{label}: {} mirrors, {} passes, {} pruned as occluded",
+            scene.mirrors.len(),
+            report.passes,
+            report.pruned.occluded
+        );
+        g.bench_function(label, |b| {
+            b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, options, true))
+        });
+    }
     g.finish();
 }
 
@@ -188,6 +293,7 @@ fn bench(c: &mut Criterion) {
     if let Some(mut renderer) = renderer {
         eprintln!("adapter: {}", renderer.context().describe());
         frame_group(c, &mut renderer);
+        occlusion_group(c, &mut renderer);
         let frame = |renderer: &mut Renderer, scene: &Scene, options: &RenderOptions| {
             render_scene_with(renderer, scene, options).expect("frame renders")
         };
