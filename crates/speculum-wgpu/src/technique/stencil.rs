@@ -14,8 +14,8 @@
 //!     open     m at the far depth where stencil = L+1 (P's view: the pixels the mark
 //!              covered): far depth and the background colour
 //!     inside   draw(C)
-//!     close    m at the far depth where stencil = L+1; m again where stencil = L+1 -> DECR,
-//!              depth nearer-or-equal + write, colour dst * reflectance; a shiny
+//!     close    m where stencil = L+1 -> DECR, depth always (the marked pixels are where m
+//!              passed the depth test) + write, colour dst * reflectance; a shiny
 //!              mirror: dst * (mix * reflectance) + (1 - mix) * S (blend constant
 //!              mix * reflectance, the Surface shader's output added)
 //! ```
@@ -85,17 +85,15 @@ pub(crate) fn draw_pass(
         rec.use_pass(id)?;
         rec.set_scissor(rect);
         rec.set_stencil_reference(child.stencil_ref + offset);
-        rec.reset_mirror_depth(
-            frame.layout.mirror(m),
-            frame.depth,
-            Some(StencilMode::EQUAL),
-        )?;
+        // The pixels at L+1 are those where m passed the depth test when
+        // marked: m is drawn there whatever C left in the depth buffer
+        // (the same pixels as a reset to far and a nearer-or-equal test).
         draw_closing_mirror(
             frame,
             rec,
             m,
             &DrawState {
-                depth_compare: frame.depth.nearer_or_equal(),
+                depth_compare: wgpu::CompareFunction::Always,
                 stencil: Some(StencilMode::EQUAL_DECREMENT),
                 ..opaque
             },
