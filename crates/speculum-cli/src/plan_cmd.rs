@@ -57,7 +57,6 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
             ..Budgets::default()
         },
         occlusion: !args.no_occlusion,
-        ..PlanOptions::default()
     };
     let plan = scene.plan(&options)?;
     if args.json {
