@@ -236,7 +236,7 @@ impl Recorder<'_> {
     }
 
     /// Draws mirror polygon `index` showing the reflection texture bound by
-    /// `texture` (a bind group of [`crate::pipeline::Layouts::texture`], see
+    /// `texture` (a bind group of [`crate::draw::pipeline::Layouts::texture`], see
     /// [`crate::technique::texture`]), modulated by the mirror's
     /// colour.
     pub fn draw_textured_mirror(

@@ -40,7 +40,7 @@ pub enum ShaderKind {
     /// A shiny mirror's own surface: `(1 - mix) * S` in front (`S` its base
     /// colour or bilinear texture sample, shaded like an object with the
     /// mirror's normal), `back_color` behind. The texture is group 2,
-    /// binding 2 ([`Layouts::surface`]).
+    /// binding 2 (`Layouts::surface`).
     Surface,
     /// Objects seen in a convex sphere mirror: each vertex moved to its
     /// virtual vertex (`curved.wgsl`), shaded as [`ShaderKind::Scene`].
@@ -56,7 +56,7 @@ pub enum ShaderKind {
     /// A sphere mirror or water surface ray cast per pixel
     /// (`raycast.wgsl`): the exact surface point's depth and what its
     /// reflected (refracted) ray returns. Group 2 is the scene buffer
-    /// ([`Layouts::world`]).
+    /// (`Layouts::world`).
     RayCast,
 }
 

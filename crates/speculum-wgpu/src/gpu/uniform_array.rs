@@ -68,7 +68,7 @@ impl UniformArray {
     /// Replaces the blocks by `blocks` (of the block type this array was
     /// made with): written in place when they fit, else into a new buffer
     /// of twice the blocks' number. Returns `true` when the buffer is new:
-    /// bind groups made by [`UniformArray::bind_group`] must then be made
+    /// bind groups made by `UniformArray::bind_group` must then be made
     /// again.
     ///
     /// # Errors

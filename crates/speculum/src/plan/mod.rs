@@ -127,7 +127,7 @@ use crate::{
 pub use build::plan as build;
 pub use build::{plan, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
-pub use occlusion::{OCCLUSION_MARGIN, SPACE_MARGIN};
+pub use occlusion::{OCCLUSION_MARGIN, PROJECTION_ERROR, SPACE_MARGIN};
 pub use order::{OrderError, Sibling, back_to_front};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
 
