@@ -11,10 +11,8 @@ use std::path::Path;
 use speculum_scene::Scene;
 use speculum_tests::Rng;
 use speculum_tests::building::random_building;
-use speculum_wgpu::testing::gpu_required;
-use speculum_wgpu::{
-    Backend, ContextOptions, GpuContext, RenderOptions, Renderer, Technique, render_scene_with,
-};
+use speculum_wgpu::testing::backends_or_skip as backends;
+use speculum_wgpu::{GpuContext, RenderOptions, Renderer, Technique, render_scene_with};
 
 const PLANAR: [Technique; 5] = [
     Technique::Stencil,
@@ -23,27 +21,6 @@ const PLANAR: [Technique; 5] = [
     Technique::ClipPlanes,
     Technique::StencilFirst,
 ];
-
-fn backends(test: &str) -> Vec<(&'static str, GpuContext)> {
-    let mut out = Vec::new();
-    for backend in [Backend::Vulkan, Backend::Gl] {
-        let options = ContextOptions {
-            backend,
-            ..ContextOptions::default()
-        };
-        match GpuContext::new(&options) {
-            Ok(ctx) => out.push((backend.name(), ctx)),
-            Err(e) if gpu_required() => {
-                panic!(
-                    "{test}: SPECULUM_REQUIRE_GPU=1 but no {} context: {e}",
-                    backend.name()
-                )
-            }
-            Err(e) => eprintln!("SKIPPED: {test} on {}: {e}", backend.name()),
-        }
-    }
-    out
-}
 
 /// Renders `scene` with and without occlusion pruning by every planar
 /// technique the adapter has; panics on the first pixel that differs.

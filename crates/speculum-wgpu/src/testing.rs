@@ -9,7 +9,7 @@
 //!
 //! The backend comes from `WGPU_BACKEND` as for [`GpuContext::from_env`].
 
-use crate::gpu::context::GpuContext;
+use crate::gpu::context::{Backend, ContextOptions, GpuContext};
 
 /// The environment variable that turns a missing adapter into a failure.
 pub const REQUIRE_GPU_ENV: &str = "SPECULUM_REQUIRE_GPU";
@@ -61,4 +61,32 @@ pub fn has_clip_distances_or_skip(ctx: &GpuContext, test: &str, required_in_ci: 
         ctx.describe()
     );
     false
+}
+
+/// A context for each of Vulkan and GL that exists here, named by its
+/// backend; a missing one fails test `test` under `SPECULUM_REQUIRE_GPU=1`
+/// and is a loud skip otherwise.
+///
+/// # Panics
+///
+/// When a backend has no adapter and `SPECULUM_REQUIRE_GPU=1`.
+pub fn backends_or_skip(test: &str) -> Vec<(&'static str, GpuContext)> {
+    let mut out = Vec::new();
+    for backend in [Backend::Vulkan, Backend::Gl] {
+        let options = ContextOptions {
+            backend,
+            ..ContextOptions::default()
+        };
+        match GpuContext::new(&options) {
+            Ok(ctx) => out.push((backend.name(), ctx)),
+            Err(e) if gpu_required() => {
+                panic!(
+                    "{test}: {REQUIRE_GPU_ENV}=1 but no {} context: {e}",
+                    backend.name()
+                )
+            }
+            Err(e) => eprintln!("SKIPPED: {test} on {}: {e}", backend.name()),
+        }
+    }
+    out
 }

@@ -30,8 +30,7 @@ use std::path::PathBuf;
 
 use speculum_scene::trace::{RayStop, SurfaceId, TraceOptions};
 use speculum_scene::{Scene, Tracer};
-use speculum_wgpu::testing::gpu_required;
-use speculum_wgpu::{Backend, ContextOptions, GpuContext, Image};
+use speculum_wgpu::Image;
 
 /// Tolerance in 8-bit levels away from edges.
 pub const TOLERANCE: u8 = 3;
@@ -222,28 +221,10 @@ pub fn write_png(name: &str, width: u32, height: u32, rgb: &[u8]) {
     eprintln!("wrote {}", path.display());
 }
 
-/// A context for each of Vulkan and GL that exists here. A missing backend
-/// is a failure under `SPECULUM_REQUIRE_GPU=1`, a loud skip otherwise.
-pub fn backends(test: &str) -> Vec<(&'static str, GpuContext)> {
-    let mut out = Vec::new();
-    for backend in [Backend::Vulkan, Backend::Gl] {
-        let options = ContextOptions {
-            backend,
-            ..ContextOptions::default()
-        };
-        match GpuContext::new(&options) {
-            Ok(ctx) => out.push((backend.name(), ctx)),
-            Err(e) if gpu_required() => {
-                panic!(
-                    "{test}: SPECULUM_REQUIRE_GPU=1 but no {} context: {e}",
-                    backend.name()
-                )
-            }
-            Err(e) => eprintln!("SKIPPED: {test} on {}: {e}", backend.name()),
-        }
-    }
-    out
-}
+/// A context for each of Vulkan and GL that exists here (not every test
+/// file that includes this module uses it).
+#[allow(unused_imports)]
+pub use speculum_wgpu::testing::backends_or_skip as backends;
 
 impl Reference {
     /// Over the non-edge pixels of `image`: the fraction within `tolerance`
