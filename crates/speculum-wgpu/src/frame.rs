@@ -35,12 +35,13 @@ use crate::draw::recorder::{PassInputs, PassTarget, Recorder};
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::{DepthOrder, is_color_target_format};
+use crate::gpu::occlusion::OcclusionQueries;
 use crate::gpu::profiler::GpuProfiler;
 use crate::gpu::uniform_array::UniformArray;
 use crate::options::{ClipMethod, RenderOptions, Technique};
 use crate::prepare::virtual_vertex::{CurvedChoice, choose};
 use crate::prepared::PreparedScene;
-use crate::technique::frame::Frame;
+use crate::technique::frame::{Frame, PassQueries};
 use crate::technique::texture::{TexturePool, TextureRecording};
 use crate::technique::virtual_vertex::CurvedSlots;
 use crate::technique::{background, clip_planes, stencil, stencil_first, texture, virtual_vertex};
@@ -91,6 +92,10 @@ pub struct FrameReport {
     /// Whether the frame's render passes were timed: read the times with
     /// [`crate::Renderer::read_timings`] after submitting the encoder.
     pub timed: bool,
+    /// Passes of the plan not drawn because their mirror passed no sample
+    /// when it was last marked, with their subtrees
+    /// ([`crate::RenderOptions::occlusion_queries`]); 0 without them.
+    pub skipped: usize,
 }
 
 /// The renderer's own textures of a frame: depth-stencil and, with MSAA,
@@ -222,6 +227,16 @@ pub(crate) fn draw(
     if options.msaa == 4 && !ctx.capabilities().msaa4 {
         return Err(GpuError::UnsupportedMsaa { samples: 4 });
     }
+    if options.occlusion_queries && options.technique != Technique::Stencil {
+        return Err(GpuError::InvalidInput {
+            what: "RenderOptions::occlusion_queries".into(),
+            reason: format!(
+                "the {} technique does not use them: occlusion queries work with the stencil \
+                 technique",
+                options.technique.name()
+            ),
+        });
+    }
     let clip_distances = options.clip == ClipMethod::ClipDistances;
     if clip_distances && !ctx.capabilities().clip_distances {
         return Err(GpuError::MissingFeature {
@@ -330,6 +345,28 @@ pub(crate) fn draw(
         }
         None => None,
     };
+    let (queries, query_paths) = if options.occlusion_queries {
+        prepared.occlusion_queries.collect(ctx);
+        let (queries, paths) = pass_queries(&plan, &prepared.occlusion_queries);
+        (Some(queries), paths)
+    } else {
+        (None, Vec::new())
+    };
+    let skipped = queries.as_ref().map_or(0, |q| q.skipped(&plan));
+    let query_set = if options.occlusion_queries {
+        prepared
+            .occlusion_queries
+            .query_set(ctx, query_paths.len() as u32)?
+    } else {
+        None
+    };
+    // Without a free readback buffer the marks count nothing this frame.
+    let queries = queries.map(|mut q| {
+        if query_set.is_none() {
+            q.query.iter_mut().for_each(|i| *i = None);
+        }
+        q
+    });
     let frame = Frame {
         plan: &plan,
         drawables: &prepared.drawables,
@@ -341,6 +378,7 @@ pub(crate) fn draw(
         scissor: options.scissor,
         width,
         height,
+        queries: queries.as_ref(),
     };
     if options.technique == Technique::Background {
         background::check(&plan)?;
@@ -407,6 +445,7 @@ pub(crate) fn draw(
         format: target.format,
         samples: options.msaa,
         size: (width, height),
+        occlusion_queries: query_set,
     };
     let scene = &prepared.gpu;
     if options.technique == Technique::Texture {
@@ -450,6 +489,10 @@ pub(crate) fn draw(
         rec.end();
         result?;
     }
+    let recorded_queries = query_set.is_some();
+    if recorded_queries {
+        prepared.occlusion_queries.finish(encoder, query_paths);
+    }
     if let Some(p) = profiler.as_mut() {
         p.resolve(encoder);
     }
@@ -459,7 +502,38 @@ pub(crate) fn draw(
         max_depth: plan.max_depth(),
         meshes_uploaded,
         timed: profiler.is_some(),
+        skipped,
     })
+}
+
+/// The occlusion queries of `plan`'s frame from `results` (the newest
+/// results of earlier frames): a query for each pass whose parent draws
+/// its content (its mirror is marked), hidden where that mirror passed no
+/// sample when last marked; and the mirror path of each query.
+fn pass_queries(plan: &Plan, results: &OcclusionQueries) -> (PassQueries, Vec<Vec<usize>>) {
+    let passes = plan.passes();
+    let mut queries = PassQueries {
+        query: vec![None; passes.len()],
+        hidden: vec![false; passes.len()],
+    };
+    let mut paths = Vec::new();
+    // Whether a pass's content is drawn; passes are numbered depth first,
+    // so a parent comes before its children.
+    let mut content = vec![false; passes.len()];
+    for (i, pass) in passes.iter().enumerate() {
+        let Some(parent) = pass.parent else {
+            content[i] = true;
+            continue;
+        };
+        if !content[parent] {
+            continue;
+        }
+        queries.query[i] = Some(paths.len() as u32);
+        paths.push(pass.mirror_path.clone());
+        queries.hidden[i] = results.hidden(&pass.mirror_path);
+        content[i] = !queries.hidden[i];
+    }
+    (queries, paths)
 }
 
 /// `load`, then stored.

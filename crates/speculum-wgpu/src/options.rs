@@ -86,6 +86,19 @@ pub struct RenderOptions {
     /// planner decides at pixel centres; samples elsewhere may see past an
     /// occluder's edge). `speculum plan` also counts spheres.
     pub occlusion: bool,
+    /// Between frames (stencil technique only): each reflection's mirror
+    /// mark counts its samples in an occlusion query, and a reflection
+    /// whose mirror passed none when it was last marked draws only its
+    /// mirror (as a mirror without a reflection) and skips its content and
+    /// its subtree ([`crate::FrameReport::skipped`]). The results are at
+    /// least one frame old: a mirror that comes into view shows black (or
+    /// its shiny surface alone) for the first frame or two, then its
+    /// reflection. Submit each frame's encoder before the next draw of the
+    /// same prepared scene (the results are read back when it is
+    /// submitted); one camera per prepared scene (the results are the last
+    /// frame's, whatever its camera). [`crate::render_scene`] never uses
+    /// them (one frame).
+    pub occlusion_queries: bool,
     /// Collect GPU timings (where the adapter has timestamp queries).
     pub profile: bool,
 }
@@ -102,6 +115,7 @@ impl Default for RenderOptions {
             cull: true,
             scissor: true,
             occlusion: true,
+            occlusion_queries: false,
             profile: false,
         }
     }

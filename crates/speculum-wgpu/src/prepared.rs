@@ -12,6 +12,7 @@
 //!                meshes are uploaded again only when that tessellation changes
 //! ```
 
+use crate::gpu::occlusion::OcclusionQueries;
 use speculum::glam::Vec3;
 use speculum::plan;
 use speculum_scene::Scene;
@@ -44,6 +45,9 @@ pub struct PreparedScene {
     /// The scene's boxes as the planner's occluders (see
     /// [`crate::RenderOptions::occlusion`]).
     pub(crate) occluders: Vec<plan::Occluder>,
+    /// The occlusion queries of its last frames
+    /// ([`crate::RenderOptions::occlusion_queries`]).
+    pub(crate) occlusion_queries: OcclusionQueries,
     /// Why ray casting is not possible, for a scene with curved surfaces.
     pub(crate) ray_cast_error: Option<GpuError>,
     /// The `max_bounces` in the ray-cast scene buffer's header.
@@ -117,6 +121,7 @@ impl PreparedScene {
                 .into_iter()
                 .filter(|o| matches!(o.shape(), plan::OccluderShape::Aabb { .. }))
                 .collect(),
+            occlusion_queries: OcclusionQueries::default(),
             ray_cast_error,
             ray_cast_bounces: scene.max_bounces,
             height,

@@ -130,6 +130,9 @@ pub fn render_scene_curved(
     let frame_options = RenderOptions {
         width: None,
         height: None,
+        // One frame: results of an earlier frame (another camera) must not
+        // decide what this one draws.
+        occlusion_queries: false,
         ..*options
     };
     let drawn = ctx.scoped("record frame", |device| {

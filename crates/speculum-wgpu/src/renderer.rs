@@ -388,6 +388,7 @@ impl Renderer {
                         format: COLOR_FORMAT,
                         samples: target.samples(),
                         size: (target.width(), target.height()),
+                        occlusion_queries: None,
                     },
                     PassInputs {
                         pipelines,

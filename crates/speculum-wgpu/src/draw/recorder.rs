@@ -7,6 +7,7 @@
 //! set_stencil_reference  the reference the stencil tests and REPLACE use
 //! draw_object(k, s)      object k with the Scene shader and draw state s
 //! draw_mirror(m, s)      mirror polygon m with the Mirror shader
+//! begin/end_occlusion_query(q)  count the samples of the draws between into query q
 //! draw_mirror_surface    mirror polygon m's shiny surface with the Surface shader
 //! reset_depth(order, s)  full-screen far depth where the stencil state s passes
 //! fill_background(o, s)  the same, also writing the pass block's background colour
@@ -42,6 +43,9 @@ pub struct PassTarget<'t> {
     /// The part of the attachments drawn into, from their top-left corner:
     /// the viewport and the largest scissor (attachments may be larger).
     pub size: (u32, u32),
+    /// The occlusion query set the pass's
+    /// [`Recorder::begin_occlusion_query`] counts into, if any.
+    pub occlusion_queries: Option<&'t wgpu::QuerySet>,
 }
 
 /// What the draws of one render pass read: the drawables, the pass blocks
@@ -86,7 +90,7 @@ impl<'r> Recorder<'r> {
             color_attachments: &[Some(target.color)],
             depth_stencil_attachment: Some(target.depth_stencil),
             timestamp_writes: timestamps,
-            occlusion_query_set: None,
+            occlusion_query_set: target.occlusion_queries,
             multiview_mask: None,
         });
         let (w, h) = target.size;
@@ -115,6 +119,19 @@ impl<'r> Recorder<'r> {
 }
 
 impl Recorder<'_> {
+    /// Counts the samples of the following draws that pass the depth and
+    /// stencil tests into query `index` of the pass's occlusion query set
+    /// (see [`PassTarget::occlusion_queries`]), until
+    /// [`Recorder::end_occlusion_query`].
+    pub fn begin_occlusion_query(&mut self, index: u32) {
+        self.pass.begin_occlusion_query(index);
+    }
+
+    /// Ends the occlusion query begun last.
+    pub fn end_occlusion_query(&mut self) {
+        self.pass.end_occlusion_query();
+    }
+
     /// Binds pass block `index` for the following draws.
     pub fn use_pass(&mut self, index: usize) -> Result<(), GpuError> {
         let offset = self

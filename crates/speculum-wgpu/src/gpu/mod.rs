@@ -6,6 +6,7 @@
 pub mod context;
 pub mod created;
 pub mod formats;
+pub(crate) mod occlusion;
 pub mod profiler;
 pub mod target;
 pub mod uniform_array;

@@ -5,6 +5,7 @@
 //! ```text
 //! pass_rect(P)         P's scissor, or the whole image without scissoring
 //! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
+//! queries              with occlusion queries: each pass's query and whether it is hidden
 //! black_mirrors(P)     mirrors P draws opaque black: not its own mirror, not in its plane,
 //!                      without a child pass in P, not Outside P's frustum
 //! ```
@@ -31,6 +32,31 @@ pub(crate) struct Frame<'a> {
     pub(crate) scissor: bool,
     pub(crate) width: u32,
     pub(crate) height: u32,
+    /// The frame's occlusion queries, when on (stencil technique only).
+    pub(crate) queries: Option<&'a PassQueries>,
+}
+
+/// A frame's occlusion queries ([`crate::RenderOptions::occlusion_queries`]),
+/// by pass id: the query a pass's mirror mark counts its samples into, and
+/// whether that mirror passed no sample when it was last marked (the pass
+/// then draws only its mirror, as a mirror without a child pass, and none
+/// of its content or subtree).
+#[derive(Debug, Default)]
+pub(crate) struct PassQueries {
+    pub(crate) query: Vec<Option<u32>>,
+    pub(crate) hidden: Vec<bool>,
+}
+
+impl PassQueries {
+    /// The passes of `plan` not drawn: the hidden ones and their subtrees.
+    pub(crate) fn skipped(&self, plan: &Plan) -> usize {
+        let passes = plan.passes();
+        let mut skipped = vec![false; passes.len()];
+        for (i, pass) in passes.iter().enumerate() {
+            skipped[i] = self.hidden[i] || pass.parent.is_some_and(|p| skipped[p]);
+        }
+        skipped.iter().filter(|&&s| s).count()
+    }
 }
 
 impl Frame<'_> {

@@ -18,6 +18,9 @@
 //!              passed the depth test) + write, colour dst * reflectance; a shiny
 //!              mirror: dst * (mix * reflectance) + (1 - mix) * S (blend constant
 //!              mix * reflectance, the Surface shader's output added)
+//!   with occlusion queries, the mark counts m's samples; when m passed none when it was
+//!   last marked, m is drawn as without a child where stencil = L+1 -> DECR (no open,
+//!   inside or close)
 //! ```
 //!
 //! A pixel of the mirror therefore ends as `reflectance * (what C drew)`
@@ -31,7 +34,9 @@
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{DrawState, StencilMode};
 use crate::error::GpuError;
-use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
+use crate::technique::draws::{
+    draw_childless_mirror, draw_closing_mirror, draw_opaque, opaque_state,
+};
 use crate::technique::frame::Frame;
 
 /// Records the whole plan (pass 0 and, recursively, its children).
@@ -66,6 +71,10 @@ pub(crate) fn draw_pass(
             continue;
         }
         rec.set_stencil_reference(level);
+        let query = frame.queries.and_then(|q| q.query[c]);
+        if let Some(q) = query {
+            rec.begin_occlusion_query(q);
+        }
         rec.draw_mirror(
             frame.layout.mirror(m),
             &DrawState {
@@ -75,7 +84,26 @@ pub(crate) fn draw_pass(
                 ..opaque
             },
         )?;
+        if query.is_some() {
+            rec.end_occlusion_query();
+        }
         rec.set_stencil_reference(child.stencil_ref + offset);
+        if frame.queries.is_some_and(|q| q.hidden[c]) {
+            // No sample of m passed when it was last marked: m is drawn as
+            // a mirror without a child over what the mark covered now
+            // (nothing, while it stays hidden), the stencil back to L.
+            draw_childless_mirror(
+                frame,
+                rec,
+                m,
+                &DrawState {
+                    depth_compare: wgpu::CompareFunction::Always,
+                    stencil: Some(StencilMode::EQUAL_DECREMENT),
+                    ..opaque
+                },
+            )?;
+            continue;
+        }
         rec.fill_mirror(
             frame.layout.mirror(m),
             frame.depth,

@@ -202,6 +202,7 @@ fn render_children(
             format: COLOR_FORMAT,
             samples: rec.samples,
             size: (rect.width, rect.height),
+            occlusion_queries: None,
         };
         let label = format!("texture pass {c}");
         draw_pass(frame, rec, c, pass_target, &label, &grandchildren)?;
