@@ -13,7 +13,9 @@
 //!                1 / time); and the parts of a frame: planning alone, planning and recording
 //!                without submitting
 //! occlusion      prepared frames of scenes/house.json at 1280x720 with occlusion pruning,
-//!                without it, and of the house with only the mirrors the tracer sees
+//!                without it, and of the house with only the mirrors the tracer sees; a
+//!                60-frame walk through the house with and without pruning and occlusion
+//!                queries (passes planned and drawn per frame printed)
 //! sphere_mirror  sphere-mirror (objects in front of a convex sphere mirror, drawn again
 //!                refined through the virtual-vertex shader) at the default max_edge
 //!                and at 1.0, vs the same scene without the sphere mirror
@@ -26,6 +28,8 @@
 //! `WGPU_BACKEND`; without an adapter only the tracer is measured.
 
 use std::path::PathBuf;
+
+use speculum::glam::Vec3;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -33,7 +37,7 @@ use speculum_scene::PlanOptions;
 use speculum_scene::trace::TraceOptions;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::{
-    CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, PreparedScene,
+    CurvedMethod, CurvedOptions, FrameCamera, FrameReport, FrameTarget, GpuContext, PreparedScene,
     RenderOptions, Renderer, Technique, render_scene_curved, render_scene_with,
 };
 
@@ -77,12 +81,12 @@ fn prepared_frame(
     camera: &FrameCamera,
     options: &RenderOptions,
     submit: bool,
-) {
+) -> FrameReport {
     let ctx = renderer.context().clone();
     let mut encoder = ctx
         .device()
         .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-    renderer
+    let report = renderer
         .draw(
             &mut encoder,
             prepared,
@@ -95,6 +99,7 @@ fn prepared_frame(
         ctx.queue().submit([encoder.finish()]);
         ctx.wait_idle().expect("device finishes");
     }
+    report
 }
 
 /// The `frame` group (see the module docs).
@@ -255,19 +260,7 @@ fn occlusion_group(c: &mut Criterion, renderer: &mut Renderer) {
         ("house 1280x720 only the traced mirrors", &visible, &pruning),
     ] {
         let mut prepared = renderer.prepare(scene).expect("prepares");
-        let mut encoder = ctx
-            .device()
-            .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-        let report = renderer
-            .draw(
-                &mut encoder,
-                &mut prepared,
-                &FrameTarget::new(&view),
-                &camera,
-                options,
-            )
-            .expect("frame draws");
-        ctx.queue().submit([encoder.finish()]);
+        let report = prepared_frame(renderer, &mut prepared, &view, &camera, options, true);
         eprintln!(
             "{label}: {} mirrors, {} passes, {} pruned as occluded",
             scene.mirrors.len(),
@@ -278,7 +271,64 @@ fn occlusion_group(c: &mut Criterion, renderer: &mut Renderer) {
             b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, options, true))
         });
     }
+    // A 60-frame walk: out of the south room through its doorway, a turn
+    // in the corridor, then east along it.
+    let walk: Vec<FrameCamera> = (0..60).map(walk_camera).collect();
+    let queries = |o: &RenderOptions| RenderOptions {
+        occlusion_queries: true,
+        ..*o
+    };
+    for (label, options) in [
+        ("house walk of 60 frames, pruning", pruning),
+        (
+            "house walk of 60 frames, pruning and queries",
+            queries(&pruning),
+        ),
+        ("house walk of 60 frames, no pruning", open),
+        (
+            "house walk of 60 frames, queries, no pruning",
+            queries(&open),
+        ),
+    ] {
+        let mut prepared = renderer.prepare(&house).expect("prepares");
+        let (mut planned, mut drawn) = (0, 0);
+        for camera in &walk {
+            let report = prepared_frame(renderer, &mut prepared, &view, camera, &options, true);
+            planned += report.passes;
+            drawn += report.passes - report.skipped;
+        }
+        eprintln!(
+            "{label}: {:.1} passes planned and {:.1} drawn per frame",
+            planned as f64 / 60.0,
+            drawn as f64 / 60.0
+        );
+        g.bench_function(label, |b| {
+            b.iter(|| {
+                for camera in &walk {
+                    prepared_frame(renderer, &mut prepared, &view, camera, &options, true);
+                }
+            })
+        });
+    }
     g.finish();
+}
+
+/// Frame `k` of the house walk (see `scripts/gen_house.py` for the plan).
+fn walk_camera(k: usize) -> FrameCamera {
+    let t = k as f32 / 20.0;
+    let (eye, look) = match k {
+        // North through S1's doorway (x 6.5 to 7.5) into the corridor.
+        0..20 => (Vec3::new(7.0, 1.6, 1.0 + 5.0 * t), Vec3::Z),
+        // A quarter turn to the east in the corridor.
+        20..40 => {
+            let a = (t - 1.0) * std::f32::consts::FRAC_PI_2;
+            (Vec3::new(7.0, 1.6, 6.0), Vec3::new(a.sin(), 0.0, a.cos()))
+        }
+        // East along the corridor.
+        _ => (Vec3::new(7.0 + 10.0 * (t - 2.0), 1.6, 6.0), Vec3::X),
+    };
+    let target = eye + 5.0 * look + Vec3::new(0.0, -0.3, 0.0);
+    FrameCamera::look_at(eye, target, Vec3::Y, 60.0, 0.05, 100.0).expect("camera")
 }
 
 fn bench(c: &mut Criterion) {
