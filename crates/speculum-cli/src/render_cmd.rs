@@ -144,6 +144,8 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
         cull: !args.no_cull,
         scissor: !args.no_scissor,
         occlusion: !args.no_occlusion,
+        // One frame: nothing earlier to learn from.
+        occlusion_queries: false,
         profile: args.profile,
     };
     let curved = CurvedOptions {

@@ -90,6 +90,8 @@ fn a_wall_of_two_boxes_hides_the_mirror() {
     assert_eq!(paths(&p), vec![vec![]]);
     assert_eq!(p.pruned().occluded, 1);
     assert_eq!(p.pruned().total(), 1);
+    // The camera pass says which mirror it was (a renderer need not draw it).
+    assert_eq!(p.passes()[0].occluded_mirrors, vec![0]);
 }
 
 #[test]
@@ -121,6 +123,11 @@ fn a_gap_of_one_pixel_shows_the_mirror() {
     let p = plan_behind(&[mirror()], &halves, 1);
     assert_eq!(paths(&p), vec![vec![], vec![0]]);
     assert_eq!(p.pruned().occluded, 0);
+    assert!(
+        p.passes()
+            .iter()
+            .all(|pass| pass.occluded_mirrors.is_empty())
+    );
 }
 
 #[test]
@@ -226,6 +233,9 @@ fn an_occluder_seen_in_a_reflection_occludes_there() {
     let walled = plan_behind(&[a, b], &[wall], 2);
     assert_eq!(paths(&walled), vec![vec![], vec![0]]);
     assert_eq!(walled.pruned().occluded, 1);
+    // B is hidden in the pass [A], not in the camera's (which it faces away from).
+    assert!(walled.passes()[0].occluded_mirrors.is_empty());
+    assert_eq!(walled.passes()[1].occluded_mirrors, vec![1]);
 }
 
 #[test]

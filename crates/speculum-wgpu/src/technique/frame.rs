@@ -7,7 +7,8 @@
 //! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
 //! queries              with occlusion queries: each pass's query and whether it is hidden
 //! black_mirrors(P)     mirrors P draws opaque black: not its own mirror, not in its plane,
-//!                      without a child pass in P, not Outside P's frustum
+//!                      without a child pass in P, not pruned as occluded in P (hidden at
+//!                      every pixel centre), not Outside P's frustum
 //! ```
 
 use speculum::glam::UVec2;
@@ -95,8 +96,11 @@ impl Frame<'_> {
         let passes = self.plan.passes();
         let d = self.drawables;
         (0..d.mirrors.len()).filter(move |&m| {
+            // A mirror pruned as occluded in this pass shows no pixel
+            // centre of it: drawing it black would change nothing.
             if pass.mirror() == Some(m)
                 || pass.children.iter().any(|&c| passes[c].mirror() == Some(m))
+                || pass.occluded_mirrors.contains(&m)
             {
                 return false;
             }

@@ -147,6 +147,7 @@ pub fn plan_with_occluders(
             stencil_ref: 0,
             weight: Vec3::ONE,
             frustum: full,
+            occluded_mirrors: Vec::new(),
         },
         parent: None,
         inherit: sides,
@@ -165,12 +166,13 @@ pub fn plan_with_occluders(
         node: root,
     });
     let mut emitted: Vec<Node> = Vec::new();
-    while let Some(Candidate { node, .. }) = heap.pop() {
+    while let Some(Candidate { mut node, .. }) = heap.pop() {
         if emitted.len() >= budgets.max_passes {
             pruned.budget += 1 + heap.len();
             break;
         }
         let index = emitted.len();
+        let mut occluded_mirrors = Vec::new();
         if node.pass.depth() < max_bounces {
             let through = node.pass.mirror().and_then(|m| mirrors.get(m));
             let viewpoint = Viewpoint::new(
@@ -197,10 +199,15 @@ pub fn plan_with_occluders(
                             node: child,
                         });
                     }
+                    Err(Reason::Occluded) => {
+                        pruned.occluded += 1;
+                        occluded_mirrors.push(mi);
+                    }
                     Err(reason) => reason.count(&mut pruned),
                 }
             }
         }
+        node.pass.occluded_mirrors = occluded_mirrors;
         emitted.push(node);
     }
 
@@ -320,6 +327,7 @@ fn child(
                 stencil_ref: depth as u32,
                 weight,
                 frustum,
+                occluded_mirrors: Vec::new(),
             },
             parent: Some(parent_index),
             inherit: frustum,

@@ -415,6 +415,10 @@ pub struct Pass {
     pub weight: Vec3,
     /// World-space volume whose objects can appear in this pass (conservative).
     pub frustum: PortalFrustum,
+    /// The mirrors whose candidate pass in this one was pruned as occluded
+    /// ([`Pruned::occluded`]): hidden at every pixel centre of `region`,
+    /// so a renderer may leave them out of this pass altogether.
+    pub occluded_mirrors: Vec<usize>,
 }
 
 impl Pass {
