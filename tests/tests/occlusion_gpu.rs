@@ -117,3 +117,31 @@ fn random_buildings_look_the_same_with_occlusion_pruning() {
         assert!(with < without, "random buildings: occlusion pruned nothing");
     }
 }
+
+/// With multisampling the renderer gives the planner no occluders (it
+/// decides at pixel centres; samples elsewhere may see past an edge):
+/// the house plans as many passes with `occlusion` on as off.
+#[test]
+fn multisampled_frames_do_not_prune_by_occlusion() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/house.json");
+    let mut scene = Scene::load(&path).unwrap();
+    (scene.camera.width, scene.camera.height) = (160, 100);
+    for (backend, ctx) in backends("multisampled_frames_do_not_prune_by_occlusion") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let mut passes = |msaa, occlusion| {
+            let options = RenderOptions {
+                msaa,
+                occlusion,
+                ..RenderOptions::default()
+            };
+            render_scene_with(&mut renderer, &scene, &options)
+                .unwrap()
+                .passes
+        };
+        let single = passes(1, true);
+        let open = passes(4, false);
+        let multi = passes(4, true);
+        assert!(single < open, "{backend}: nothing pruned at msaa 1");
+        assert_eq!(multi, open, "{backend}: pruned by occlusion at msaa 4");
+    }
+}

@@ -345,28 +345,26 @@ pub(crate) fn draw(
         }
         None => None,
     };
-    let (queries, query_paths) = if options.occlusion_queries {
+    let queries = if options.occlusion_queries {
         prepared.occlusion_queries.collect(ctx);
-        let (queries, paths) = pass_queries(&plan, &prepared.occlusion_queries);
-        (Some(queries), paths)
-    } else {
-        (None, Vec::new())
-    };
-    let skipped = queries.as_ref().map_or(0, |q| q.skipped(&plan));
-    let query_set = if options.occlusion_queries {
-        prepared
-            .occlusion_queries
-            .query_set(ctx, query_paths.len() as u32)?
+        let (mut queries, marks) = pass_queries(&plan, &prepared.occlusion_queries);
+        let free = prepared.occlusion_queries.reserve(ctx, marks)?;
+        if !free {
+            // No readback buffer free (frames not yet submitted or still on
+            // the GPU): nothing counts this frame, so nothing is skipped on
+            // results that could not be renewed.
+            queries.hidden.iter_mut().for_each(|h| *h = false);
+        }
+        queries.counting = free;
+        Some(queries)
     } else {
         None
     };
-    // Without a free readback buffer the marks count nothing this frame.
-    let queries = queries.map(|mut q| {
-        if query_set.is_none() {
-            q.query.iter_mut().for_each(|i| *i = None);
-        }
-        q
-    });
+    let skipped = queries.as_ref().map_or(0, |q| q.skipped(&plan));
+    let query_set = match &queries {
+        Some(q) if q.counting => prepared.occlusion_queries.query_set(),
+        _ => None,
+    };
     let frame = Frame {
         plan: &plan,
         drawables: &prepared.drawables,
@@ -489,9 +487,10 @@ pub(crate) fn draw(
         rec.end();
         result?;
     }
-    let recorded_queries = query_set.is_some();
-    if recorded_queries {
-        prepared.occlusion_queries.finish(encoder, query_paths);
+    if let Some(q) = queries.filter(|q| q.counting) {
+        prepared
+            .occlusion_queries
+            .finish(encoder, q.begun.into_inner());
     }
     if let Some(p) = profiler.as_mut() {
         p.resolve(encoder);
@@ -507,16 +506,16 @@ pub(crate) fn draw(
 }
 
 /// The occlusion queries of `plan`'s frame from `results` (the newest
-/// results of earlier frames): a query for each pass whose parent draws
-/// its content (its mirror is marked), hidden where that mirror passed no
-/// sample when last marked; and the mirror path of each query.
-fn pass_queries(plan: &Plan, results: &OcclusionQueries) -> (PassQueries, Vec<Vec<usize>>) {
+/// results of earlier frames): each pass hidden where its mirror passed no
+/// sample when last marked (only passes whose parent draws its content are
+/// marked); and how many marks the frame records at most.
+fn pass_queries(plan: &Plan, results: &OcclusionQueries) -> (PassQueries, u32) {
     let passes = plan.passes();
     let mut queries = PassQueries {
-        query: vec![None; passes.len()],
         hidden: vec![false; passes.len()],
+        ..PassQueries::default()
     };
-    let mut paths = Vec::new();
+    let mut marks = 0;
     // Whether a pass's content is drawn; passes are numbered depth first,
     // so a parent comes before its children.
     let mut content = vec![false; passes.len()];
@@ -528,12 +527,11 @@ fn pass_queries(plan: &Plan, results: &OcclusionQueries) -> (PassQueries, Vec<Ve
         if !content[parent] {
             continue;
         }
-        queries.query[i] = Some(paths.len() as u32);
-        paths.push(pass.mirror_path.clone());
+        marks += 1;
         queries.hidden[i] = results.hidden(&pass.mirror_path);
         content[i] = !queries.hidden[i];
     }
-    (queries, paths)
+    (queries, marks)
 }
 
 /// `load`, then stored.

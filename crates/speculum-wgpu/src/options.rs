@@ -90,14 +90,15 @@ pub struct RenderOptions {
     /// mark counts its samples in an occlusion query, and a reflection
     /// whose mirror passed none when it was last marked draws only its
     /// mirror (as a mirror without a reflection) and skips its content and
-    /// its subtree ([`crate::FrameReport::skipped`]). The results are at
-    /// least one frame old: a mirror that comes into view shows black (or
-    /// its shiny surface alone) for the first frame or two, then its
-    /// reflection. Submit each frame's encoder before the next draw of the
-    /// same prepared scene (the results are read back when it is
-    /// submitted); one camera per prepared scene (the results are the last
-    /// frame's, whatever its camera). [`crate::render_scene`] never uses
-    /// them (one frame).
+    /// its subtree ([`crate::FrameReport::skipped`]). The results are one
+    /// to three frames old (as many as are in flight): a mirror that comes
+    /// into view shows black (or its shiny surface alone) for its first one
+    /// to three frames, then its reflection. The results are read back when
+    /// each frame's encoder is submitted: a frame drawn while three earlier
+    /// ones are unsubmitted counts and skips nothing, and an encoder dropped
+    /// unsubmitted costs its buffer for 16 draws. One camera per prepared
+    /// scene (the results are the last frames', whatever their camera).
+    /// [`crate::render_scene`] never uses them (one frame).
     pub occlusion_queries: bool,
     /// Collect GPU timings (where the adapter has timestamp queries).
     pub profile: bool,

@@ -222,6 +222,55 @@ fn hidden_reflections_are_skipped_and_a_mirror_coming_into_view_is_black_for_one
     }
 }
 
+/// Encoders dropped without being submitted tie up the three readback
+/// buffers: while none is free a frame counts and skips nothing (it draws
+/// everything, so no stale result can hide a mirror), and after 16 draws
+/// the lost buffers are made anew and skipping resumes.
+#[test]
+fn dropped_encoders_skip_nothing_until_their_buffers_are_made_anew() {
+    let scene = scene();
+    for (backend, ctx) in backends("dropped encoders with occlusion queries") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let mut prepared = renderer.prepare(&scene).unwrap();
+        let mut without = renderer.prepare(&scene).unwrap();
+        let t = target(&ctx);
+        let camera = hidden_view();
+        let (_, reference) =
+            frame(&mut renderer, &mut without, &t, &camera, &options(false)).unwrap();
+        for _ in 0..2 {
+            frame(&mut renderer, &mut prepared, &t, &camera, &options(true)).unwrap();
+        }
+        for _ in 0..3 {
+            let mut encoder = ctx.device().create_command_encoder(&Default::default());
+            renderer
+                .draw(
+                    &mut encoder,
+                    &mut prepared,
+                    &FrameTarget::new(&t.view),
+                    &camera,
+                    &options(true),
+                )
+                .unwrap();
+            drop(encoder);
+        }
+        let (report, image) =
+            frame(&mut renderer, &mut prepared, &t, &camera, &options(true)).unwrap();
+        assert_eq!(
+            report.skipped, 0,
+            "{backend}: skipped with every buffer lost"
+        );
+        assert!(differences(&image, &reference).is_empty(), "{backend}");
+        let mut last = report;
+        for _ in 0..24 {
+            (last, _) = frame(&mut renderer, &mut prepared, &t, &camera, &options(true)).unwrap();
+        }
+        assert!(
+            last.skipped >= 1,
+            "{backend}: skipping never resumed: {last:?}"
+        );
+    }
+}
+
 #[test]
 fn steady_frames_with_queries_create_no_gpu_objects() {
     let scene = scene();
@@ -279,11 +328,15 @@ fn other_techniques_refuse_occlusion_queries() {
         let mut renderer = Renderer::new(&ctx).unwrap();
         let mut prepared = renderer.prepare(&scene).unwrap();
         let t = target(&ctx);
-        for technique in [
+        let mut others = vec![
             Technique::Texture,
             Technique::StencilFirst,
             Technique::Background,
-        ] {
+        ];
+        if ctx.capabilities().clip_distances {
+            others.push(Technique::ClipPlanes);
+        }
+        for technique in others {
             let err = frame(
                 &mut renderer,
                 &mut prepared,

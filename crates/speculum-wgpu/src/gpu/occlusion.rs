@@ -12,12 +12,14 @@
 //!            no sample; a path not in the results is not hidden
 //! ```
 //!
-//! The results are therefore at least one frame old. The query set, its
-//! resolve buffer and the ring grow (to the next power of two) only when a
-//! frame marks more mirrors than they hold; a steady frame creates
-//! nothing. When all three readback buffers are still waiting for their
-//! frames (encoders not yet submitted or not yet finished on the GPU),
-//! that frame records no queries and the last results stay.
+//! The results are therefore at least one frame old, and up to three with
+//! three frames in flight. The query set, its resolve buffer and the ring
+//! grow (to the next power of two) only when a frame marks more mirrors
+//! than they hold; a steady frame creates nothing. When all three readback
+//! buffers are still waiting for their frames (encoders not yet submitted
+//! or not yet finished on the GPU), that frame counts nothing and skips
+//! nothing. Results older than 8 draws are forgotten; a buffer whose
+//! encoder was dropped without being submitted is made anew after 16.
 
 use std::collections::HashMap;
 use std::sync::Arc;
@@ -31,6 +33,13 @@ const RING: usize = 3;
 
 /// The least number of queries allocated.
 const MIN_QUERIES: u32 = 16;
+
+/// Results older than this many draws are forgotten (nothing hidden).
+const MAX_AGE: u64 = 8;
+
+/// A readback buffer recorded this many draws ago and still not mapped is
+/// taken for lost (its encoder was dropped unsubmitted) and made anew.
+const LOST_AFTER: u64 = 16;
 
 /// States of a readback buffer.
 const FREE: u8 = 0;
@@ -71,6 +80,14 @@ pub(crate) struct OcclusionQueries {
 impl OcclusionQueries {
     /// Takes in the results that have arrived, without waiting.
     pub(crate) fn collect(&mut self, ctx: &GpuContext) {
+        self.frame += 1;
+        if self
+            .results_frame
+            .is_some_and(|f| self.frame.saturating_sub(f) > MAX_AGE)
+        {
+            self.results.clear();
+            self.results_frame = None;
+        }
         let Some(sized) = &mut self.sized else {
             return;
         };
@@ -107,13 +124,20 @@ impl OcclusionQueries {
                 self.results_frame = Some(r.frame);
             }
         }
-        for r in &mut sized.ring {
+        let bytes = u64::from(sized.capacity) * u64::from(wgpu::QUERY_SIZE);
+        for (i, r) in sized.ring.iter_mut().enumerate() {
             match r.state.load(Ordering::Acquire) {
                 MAPPED => {
                     r.buffer.unmap();
                     r.state.store(FREE, Ordering::Release);
                 }
                 FAILED => r.state.store(FREE, Ordering::Release),
+                RECORDED if self.frame.saturating_sub(r.frame) > LOST_AFTER => {
+                    // Its callback went with a dropped encoder: a new buffer
+                    // and state (the old callback, if it ever runs, sets the
+                    // old state).
+                    *r = readback(ctx, i, bytes);
+                }
                 _ => {}
             }
         }
@@ -124,13 +148,10 @@ impl OcclusionQueries {
         self.results.get(path) == Some(&false)
     }
 
-    /// The query set for a frame that marks `count` mirrors, grown if
-    /// needed, or `None` when no readback buffer is free.
-    pub(crate) fn query_set(
-        &mut self,
-        ctx: &GpuContext,
-        count: u32,
-    ) -> Result<Option<&wgpu::QuerySet>, GpuError> {
+    /// Makes room for a frame that marks up to `count` mirrors (growing the
+    /// query set and its buffers if needed) and says whether a readback
+    /// buffer is free for it: without one the frame counts nothing.
+    pub(crate) fn reserve(&mut self, ctx: &GpuContext, count: u32) -> Result<bool, GpuError> {
         if self.sized.as_ref().is_none_or(|s| s.capacity < count) {
             let capacity = count
                 .max(MIN_QUERIES)
@@ -147,14 +168,6 @@ impl OcclusionQueries {
                 });
             }
             let bytes = u64::from(capacity) * u64::from(wgpu::QUERY_SIZE);
-            let readback = |i| {
-                ctx.create_buffer(&wgpu::BufferDescriptor {
-                    label: Some(["speculum occlusion readback 0", "1", "2"][i]),
-                    size: bytes,
-                    usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
-                    mapped_at_creation: false,
-                })
-            };
             let sized = ctx.scoped("create occlusion queries", |_| Sized {
                 capacity,
                 set: ctx.create_query_set(&wgpu::QuerySetDescriptor {
@@ -168,34 +181,28 @@ impl OcclusionQueries {
                     usage: wgpu::BufferUsages::QUERY_RESOLVE | wgpu::BufferUsages::COPY_SRC,
                     mapped_at_creation: false,
                 }),
-                ring: (0..RING)
-                    .map(|i| Readback {
-                        buffer: readback(i),
-                        state: Arc::new(AtomicU8::new(FREE)),
-                        paths: Vec::new(),
-                        frame: 0,
-                    })
-                    .collect(),
+                ring: (0..RING).map(|i| readback(ctx, i, bytes)).collect(),
             })?;
             // Buffers still waiting are dropped with the old set; their
             // results are lost, the newest results stay.
             self.sized = Some(sized);
         }
-        let Some(sized) = &self.sized else {
-            return Ok(None);
-        };
-        let free = sized
-            .ring
-            .iter()
-            .any(|r| r.state.load(Ordering::Acquire) == FREE);
-        Ok(free.then_some(&sized.set))
+        Ok(self.sized.as_ref().is_some_and(|s| {
+            s.ring
+                .iter()
+                .any(|r| r.state.load(Ordering::Acquire) == FREE)
+        }))
+    }
+
+    /// The query set, once [`OcclusionQueries::reserve`] made it.
+    pub(crate) fn query_set(&self) -> Option<&wgpu::QuerySet> {
+        self.sized.as_ref().map(|s| &s.set)
     }
 
     /// Resolves this frame's queries (query `q` for `paths[q]`) into a free
     /// readback buffer that `encoder` maps when it is submitted. Record
     /// after the render pass that ran the queries.
     pub(crate) fn finish(&mut self, encoder: &mut wgpu::CommandEncoder, paths: Vec<Vec<usize>>) {
-        self.frame += 1;
         let Some(sized) = &mut self.sized else {
             return;
         };
@@ -223,5 +230,26 @@ impl OcclusionQueries {
         });
         r.paths = paths;
         r.frame = self.frame;
+    }
+}
+
+/// Readback buffer `i` of the ring, `bytes` long, free.
+fn readback(ctx: &GpuContext, i: usize, bytes: u64) -> Readback {
+    Readback {
+        buffer: ctx.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(
+                [
+                    "speculum occlusion readback 0",
+                    "speculum occlusion readback 1",
+                    "speculum occlusion readback 2",
+                ][i % RING],
+            ),
+            size: bytes,
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        }),
+        state: Arc::new(AtomicU8::new(FREE)),
+        paths: Vec::new(),
+        frame: 0,
     }
 }

@@ -11,6 +11,8 @@
 //!                      every pixel centre), not Outside P's frustum
 //! ```
 
+use std::cell::RefCell;
+
 use speculum::glam::UVec2;
 use speculum::plan::{Pass, Plan};
 use speculum::{Containment, ScissorRect};
@@ -38,17 +40,31 @@ pub(crate) struct Frame<'a> {
 }
 
 /// A frame's occlusion queries ([`crate::RenderOptions::occlusion_queries`]),
-/// by pass id: the query a pass's mirror mark counts its samples into, and
-/// whether that mirror passed no sample when it was last marked (the pass
-/// then draws only its mirror, as a mirror without a child pass, and none
-/// of its content or subtree).
+/// by pass id: whether a pass's mirror passed no sample when it was last
+/// marked (the pass then draws only its mirror, as a mirror without a
+/// child pass, and none of its content or subtree); and the queries begun,
+/// numbered in the order the marks are recorded.
 #[derive(Debug, Default)]
 pub(crate) struct PassQueries {
-    pub(crate) query: Vec<Option<u32>>,
     pub(crate) hidden: Vec<bool>,
+    /// Whether the render pass has a query set to count into.
+    pub(crate) counting: bool,
+    /// The mirror path of each query begun, in query order.
+    pub(crate) begun: RefCell<Vec<Vec<usize>>>,
 }
 
 impl PassQueries {
+    /// The query for the mark of `path`'s mirror about to be recorded, or
+    /// `None` when the frame counts nothing.
+    pub(crate) fn begin(&self, path: &[usize]) -> Option<u32> {
+        if !self.counting {
+            return None;
+        }
+        let mut begun = self.begun.borrow_mut();
+        begun.push(path.to_vec());
+        u32::try_from(begun.len() - 1).ok()
+    }
+
     /// The passes of `plan` not drawn: the hidden ones and their subtrees.
     pub(crate) fn skipped(&self, plan: &Plan) -> usize {
         let passes = plan.passes();

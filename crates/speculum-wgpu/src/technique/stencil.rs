@@ -71,11 +71,11 @@ pub(crate) fn draw_pass(
             continue;
         }
         rec.set_stencil_reference(level);
-        let query = frame.queries.and_then(|q| q.query[c]);
+        let query = frame.queries.and_then(|q| q.begin(&child.mirror_path));
         if let Some(q) = query {
             rec.begin_occlusion_query(q);
         }
-        rec.draw_mirror(
+        let marked = rec.draw_mirror(
             frame.layout.mirror(m),
             &DrawState {
                 depth_write: false,
@@ -83,10 +83,13 @@ pub(crate) fn draw_pass(
                 color_write: false,
                 ..opaque
             },
-        )?;
+        );
+        // Ended before any error goes up: a query left open would fail the
+        // whole encoder.
         if query.is_some() {
             rec.end_occlusion_query();
         }
+        marked?;
         rec.set_stencil_reference(child.stencil_ref + offset);
         if frame.queries.is_some_and(|q| q.hidden[c]) {
             // No sample of m passed when it was last marked: m is drawn as
