@@ -91,20 +91,20 @@ pub(crate) fn draw_pass(
         }
         marked?;
         rec.set_stencil_reference(child.stencil_ref + offset);
+        // The pixels at L+1 are those where m passed the depth test when
+        // marked: the closing draw covers them whatever C leaves in the
+        // depth buffer (the same pixels as a reset to far and a
+        // nearer-or-equal test), and takes the stencil back to L.
+        let close = DrawState {
+            depth_compare: wgpu::CompareFunction::Always,
+            stencil: Some(StencilMode::EQUAL_DECREMENT),
+            ..opaque
+        };
         if frame.queries.is_some_and(|q| q.hidden[c]) {
             // No sample of m passed when it was last marked: m is drawn as
             // a mirror without a child over what the mark covered now
-            // (nothing, while it stays hidden), the stencil back to L.
-            draw_childless_mirror(
-                frame,
-                rec,
-                m,
-                &DrawState {
-                    depth_compare: wgpu::CompareFunction::Always,
-                    stencil: Some(StencilMode::EQUAL_DECREMENT),
-                    ..opaque
-                },
-            )?;
+            // (nothing, while it stays hidden).
+            draw_childless_mirror(frame, rec, m, &close)?;
             continue;
         }
         rec.fill_mirror(
@@ -116,19 +116,7 @@ pub(crate) fn draw_pass(
         rec.use_pass(id)?;
         rec.set_scissor(rect);
         rec.set_stencil_reference(child.stencil_ref + offset);
-        // The pixels at L+1 are those where m passed the depth test when
-        // marked: m is drawn there whatever C left in the depth buffer
-        // (the same pixels as a reset to far and a nearer-or-equal test).
-        draw_closing_mirror(
-            frame,
-            rec,
-            m,
-            &DrawState {
-                depth_compare: wgpu::CompareFunction::Always,
-                stencil: Some(StencilMode::EQUAL_DECREMENT),
-                ..opaque
-            },
-        )?;
+        draw_closing_mirror(frame, rec, m, &close)?;
     }
     Ok(())
 }
