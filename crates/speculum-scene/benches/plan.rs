@@ -4,6 +4,8 @@
 //! The plan with occluders does more per candidate (the occlusion test) and
 //! emits fewer passes; the ratio of the two times is what the test costs
 //! or saves on the CPU (every pass it prunes is a pass the GPU never draws).
+//! The same for a view from the corridor at 1280x720 (a frame of the
+//! render bench's walk through the house).
 //!
 //! ```text
 //! cargo bench -p speculum-scene --bench plan
@@ -44,6 +46,26 @@ fn bench_plan(c: &mut Criterion) {
     group.bench_function("with-occluders", |b| {
         b.iter(|| black_box(scene.plan(black_box(&with))))
     });
+    // A frame of the render bench's walk: in the corridor at 1280x720,
+    // looking east along it, where many mirrors face the eye.
+    let mut corridor = scene.clone();
+    corridor.camera.eye = speculum_scene::glam::Vec3::new(12.0, 1.6, 6.0);
+    corridor.camera.target = speculum_scene::glam::Vec3::new(17.0, 1.3, 6.0);
+    (corridor.camera.width, corridor.camera.height) = (1280, 720);
+    for (name, options) in [
+        ("corridor 1280x720 with occluders", &with),
+        ("corridor 1280x720 without occluders", &without),
+    ] {
+        let plan = corridor.plan(options).expect("the corridor view plans");
+        eprintln!(
+            "house.json, {name}: {} passes, pruned {:?}",
+            plan.passes().len(),
+            plan.pruned()
+        );
+        group.bench_function(name, |b| {
+            b.iter(|| black_box(corridor.plan(black_box(options))))
+        });
+    }
     group.finish();
 }
 
