@@ -5,18 +5,22 @@
 //!
 //! ```text
 //! mirror k faces nothing   s(x) = dot(n_k, x) + d_k  (the mirror's plane, front where n_k points)
-//!                          s(eye) <= 0, and s(p) <= 0 for every point p of every object,
-//!                          sphere mirror, water surface and other mirror
-//!                          (objects by the corners of their bounding boxes, sphere
-//!                          mirrors by centre and radius, polygons by their vertices)
+//!                          s(eye) <= 0, and s(p) <= 0 for every point p of every sphere
+//!                          mirror, water surface and other mirror (sphere mirrors by
+//!                          centre and radius, polygons by their vertices)
 //! ```
 //!
-//! Then no ray can reach the mirror's front: a ray starts at the eye or
-//! leaves a surface, and all of them are behind the plane (or on it). The
-//! mirror shows only its back, which is black: almost always a polygon
-//! listed clockwise where counter-clockwise was meant (or a rectangle's
-//! normal pointing into the wall). The test is conservative: anything
-//! touching the front half-space, however far from the mirror, silences it.
+//! Then no ray can reach the mirror's front: a ray of the image starts at
+//! the eye, or continues from a mirror (planar or spherical) or a water
+//! surface, and all of them are behind the plane (or on it); a ray that
+//! starts behind the plane crosses it from behind. Objects do not count:
+//! nothing continues from a box, a ball or a mesh, so the wall or floor a
+//! mirror is fixed to, which always reaches past its plane, does not hide
+//! the mistake. The mirror shows only its back, which is black: almost
+//! always a polygon listed clockwise where counter-clockwise was meant (or
+//! a rectangle's normal pointing into the wall). The test is conservative:
+//! any source of rays touching the front half-space, however far from the
+//! mirror, silences it.
 
 use core::fmt;
 
@@ -72,10 +76,6 @@ impl Scene {
             };
             let in_front = |p: Vec3| plane.signed_distance(p) > 0.0;
             let faces_something = in_front(self.camera.eye)
-                || self.objects.iter().any(|o| {
-                    let (lo, hi) = o.shape.bounds();
-                    box_corners(lo, hi).any(in_front)
-                })
                 || self
                     .sphere_mirrors
                     .iter()
@@ -103,15 +103,4 @@ impl Scene {
         }
         out
     }
-}
-
-/// The 8 corners of the box `[lo, hi]`.
-fn box_corners(lo: Vec3, hi: Vec3) -> impl Iterator<Item = Vec3> {
-    (0..8).map(move |i| {
-        Vec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    })
 }

@@ -257,18 +257,24 @@ fn a_clockwise_mirror_facing_nothing_warns() {
     assert_eq!(scene.warnings().len(), 1);
 }
 
-/// Facing away from the camera is not enough: a mirror that faces an
-/// object (or another mirror, through which the camera may see it) can show
-/// something, and is left alone.
+/// Facing away from the camera is not enough: a mirror that faces another
+/// mirror (through which the camera may see it) can show something, and is
+/// left alone. An object in front of it is not enough to silence it:
+/// nothing continues from an object, so the mirror's front stays unseen
+/// (as with the wall or floor slab every mirror of the example scenes is
+/// fixed to).
 #[test]
 fn a_mirror_facing_something_does_not_warn() {
     let clockwise = json!([[-2, 0, -3], [-2, 2, -3], [2, 2, -3], [2, 0, -3]]);
     let facing_wall = set(base(), "/mirrors/0/vertices", clockwise);
-    // A sphere behind the wall mirror (z = -4 < -3) is in front of it.
-    let behind = json!({"kind": "sphere", "center": [0, 1, -4], "radius": 0.5, "color": [0, 1, 0]});
+    // A ball and a wall slab behind the wall mirror (z < -3) are in front
+    // of it: it still warns.
+    let ball = json!({"kind": "sphere", "center": [0, 1, -4], "radius": 0.5, "color": [0, 1, 0]});
+    let slab = json!({"kind": "box", "center": [0, 1, -3.1], "half_extents": [3, 2, 0.1],
+                      "color": [0.5, 0.5, 0.5]});
     let mut v = facing_wall.clone();
-    v["objects"].as_array_mut().unwrap().push(behind);
-    assert!(load(&v).unwrap().warnings().is_empty());
+    v["objects"].as_array_mut().unwrap().extend([ball, slab]);
+    assert_eq!(load(&v).unwrap().warnings().len(), 1);
     // A second mirror beyond it, facing back (+z): the first can be seen in it.
     let beyond = json!({"center": [0, 1, -6], "normal": [0, 0, 1], "up": [0, 1, 0],
                         "half_size": [2, 1], "reflectance": [1, 1, 1]});
