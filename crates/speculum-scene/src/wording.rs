@@ -50,6 +50,8 @@ fn takes_at(path: &str) -> Option<&'static str> {
     let last = path.rsplit('.').next().unwrap_or(path);
     match last.split_once('[') {
         None => takes(last),
+        // `vertices[2][1]`: a coordinate of a vertex.
+        Some(("vertices", index)) if index.contains('[') => Some("a number"),
         Some((name, _)) => match name {
             "vertices" => Some("an array of 3 numbers (a vertex)"),
             "objects" => Some("an object"),

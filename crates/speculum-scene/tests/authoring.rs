@@ -169,6 +169,12 @@ fn type_errors_use_the_format_words() {
             "expected an array of 3 numbers (a vertex), got an array of 2",
         ),
         (
+            "/mirrors/0/vertices/1/2",
+            json!("a"),
+            "mirrors[0].vertices[1][2]",
+            "expected a number, got the string \"a\"",
+        ),
+        (
             "/mirrors/0/reflectance",
             json!(true),
             "mirrors[0].reflectance",
