@@ -59,23 +59,36 @@ pub(crate) fn rerun_if_needed() -> Option<ExitCode> {
     Some(match status.code() {
         Some(0) => ExitCode::SUCCESS,
         Some(code) => ExitCode::from(u8::try_from(code).unwrap_or(1)),
-        None => ExitCode::FAILURE,
+        None => killed_by(&status),
     })
+}
+
+/// The exit status a shell gives a child killed by a signal: 128 + the
+/// signal's number (139 for a segmentation fault).
+fn killed_by(status: &std::process::ExitStatus) -> ExitCode {
+    #[cfg(unix)]
+    {
+        use std::os::unix::process::ExitStatusExt;
+        if let Some(signal) = status.signal() {
+            return ExitCode::from(u8::try_from(128 + signal).unwrap_or(1));
+        }
+    }
+    let _ = status;
+    ExitCode::FAILURE
 }
 
 /// A new folder in the temporary directory that only this user may enter
 /// (0700), removed when dropped.
 fn private_folder() -> Option<tempfile::TempDir> {
-    let folder = tempfile::Builder::new()
-        .prefix("speculum-runtime-")
-        .tempdir()
-        .ok()?;
+    let mut builder = tempfile::Builder::new();
+    builder.prefix("speculum-runtime-");
+    // Made 0700 in the one call that creates it: never open to others.
     #[cfg(unix)]
     {
         use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(folder.path(), std::fs::Permissions::from_mode(0o700)).ok()?;
+        builder.permissions(std::fs::Permissions::from_mode(0o700));
     }
-    Some(folder)
+    builder.tempdir().ok()
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@
 //! invalid length 2, expected an array of length 3    expected an array of 3 numbers, got an array of 2
 //! invalid type: sequence, expected u32               expected a whole number, got an array
 //! unknown variant `cube`, expected one of ...        unknown kind "cube"; it is one of "box", ...
+//! expected value (at `kind`, given 3)                expected "box", "sphere", "mesh", ...
 //! ```
 //!
 //! What a field takes comes from the field's name (the last name in its
@@ -110,6 +111,15 @@ pub(crate) fn reword(path: &str, message: &str, document: Option<&Value>) -> Str
                 quoted.join(", ")
             ),
         };
+    }
+    // serde_json reports a name of the format (`kind`, `shading`) given a
+    // value of the wrong type, and a value that is not JSON at all, as
+    // "expected value": say what the field takes.
+    if message == "expected value"
+        && !path.is_empty()
+        && let Some(wanted) = takes_at(path)
+    {
+        return format!("expected {wanted}");
     }
     for prefix in ["invalid type: ", "invalid value: "] {
         if let Some(rest) = message.strip_prefix(prefix) {

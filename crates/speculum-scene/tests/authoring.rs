@@ -175,6 +175,12 @@ fn type_errors_use_the_format_words() {
             "expected a number, got the string \"a\"",
         ),
         (
+            "/objects/0/kind",
+            json!(3),
+            "objects[0].kind",
+            "expected \"box\", \"sphere\", \"mesh\", \"sphere_mirror\" or \"water\"",
+        ),
+        (
             "/mirrors/0/reflectance",
             json!(true),
             "mirrors[0].reflectance",
