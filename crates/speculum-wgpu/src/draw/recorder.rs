@@ -231,25 +231,25 @@ impl Recorder<'_> {
         shader: ShaderKind,
         state: &DrawState,
     ) -> Result<(), GpuError> {
+        let drawable = self.mirror_drawable(index)?;
+        self.draw_drawable(drawable, shader, state)
+    }
+
+    /// The drawable of mirror `index`, or an error naming it.
+    fn mirror_drawable(&self, index: usize) -> Result<usize, GpuError> {
         if index >= self.scene.mirror_count() {
             return Err(GpuError::InvalidInput {
                 what: format!("mirror {index}"),
                 reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
             });
         }
-        self.draw_drawable(self.scene.object_count() + index, shader, state)
+        Ok(self.scene.object_count() + index)
     }
 
     /// Draws mirror polygon `index` with the Mirror shader (front: its
     /// colour, back: black).
     pub fn draw_mirror(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {
-        if index >= self.scene.mirror_count() {
-            return Err(GpuError::InvalidInput {
-                what: format!("mirror {index}"),
-                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
-            });
-        }
-        self.draw_drawable(self.scene.object_count() + index, ShaderKind::Mirror, state)
+        self.draw_mirror_as(index, ShaderKind::Mirror, state)
     }
 
     /// Draws mirror polygon `index` showing the reflection texture bound by
@@ -262,18 +262,9 @@ impl Recorder<'_> {
         state: &DrawState,
         texture: &wgpu::BindGroup,
     ) -> Result<(), GpuError> {
-        if index >= self.scene.mirror_count() {
-            return Err(GpuError::InvalidInput {
-                what: format!("mirror {index}"),
-                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
-            });
-        }
+        let drawable = self.mirror_drawable(index)?;
         self.pass.set_bind_group(2, texture, &[]);
-        self.draw_drawable(
-            self.scene.object_count() + index,
-            ShaderKind::TexturedMirror,
-            state,
-        )
+        self.draw_drawable(drawable, ShaderKind::TexturedMirror, state)
     }
 
     /// Draws mirror polygon `index` with the Surface shader: in front
@@ -283,18 +274,15 @@ impl Recorder<'_> {
     /// With [`crate::BlendMode::ModulateConstantAdd`] and the blend constant
     /// `mix * reflectance` this is a shiny mirror's close step.
     pub fn draw_mirror_surface(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {
+        let drawable = self.mirror_drawable(index)?;
         let Some(group) = self.scene.surface_bind_groups.get(index) else {
             return Err(GpuError::InvalidInput {
                 what: format!("mirror {index}"),
-                reason: format!("the scene has {} mirrors", self.scene.mirror_count()),
+                reason: "has no surface bind group".into(),
             });
         };
         self.pass.set_bind_group(2, group, &[]);
-        self.draw_drawable(
-            self.scene.object_count() + index,
-            ShaderKind::Surface,
-            state,
-        )
+        self.draw_drawable(drawable, ShaderKind::Surface, state)
     }
 
     /// A full-screen triangle at the far depth of `order` with `state`
