@@ -8,6 +8,8 @@ mod plan_cmd;
 mod render_cmd;
 mod runtime_dir;
 mod trace_cmd;
+#[cfg(feature = "view")]
+mod view;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -67,12 +69,22 @@ speculum render scenes/concave-mirror.json -o concave.png --curved ray-cast"
     /// List the GPU adapters `render` can use, on Vulkan and on GL.
     #[command(after_help = "Example:\n  speculum adapters")]
     Adapters,
+    /// Show the scene live in a window: panels, plan tree, overlays,
+    /// bird's-eye inset, hot reload, screenshots.
+    #[cfg(feature = "view")]
+    #[command(after_help = view::HELP)]
+    View(view::ViewArgs),
 }
 
 impl Command {
     /// Whether the command starts a GPU driver.
     fn uses_gpu(&self) -> bool {
-        matches!(self, Command::Render(_) | Command::Adapters)
+        match self {
+            Command::Render(_) | Command::Adapters => true,
+            #[cfg(feature = "view")]
+            Command::View(_) => true,
+            _ => false,
+        }
     }
 }
 
@@ -226,6 +238,8 @@ fn main() -> ExitCode {
         Command::Trace(args) => trace_cmd::run(args, quiet),
         Command::Diagram(args) => diagram_cmd::run(args, quiet),
         Command::Adapters => adapters_cmd::run(),
+        #[cfg(feature = "view")]
+        Command::View(args) => view::run(args, quiet),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,8 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, ValueEnum};
 use speculum_wgpu::{
-    Backend, ClipMethod, ContextOptions, CurvedMethod, CurvedOptions, GpuContext, RenderOptions,
-    Renderer, Technique, render_scene_curved,
+    Backend, ClipMethod, ContextOptions, CurvedMethod, CurvedOptions, GpuContext, Overlay,
+    RenderOptions, Renderer, Technique, render_scene_curved,
 };
 
 use crate::error::CliError;
@@ -54,10 +54,23 @@ pub(crate) struct RenderArgs {
     /// (radius, larger half side).
     #[arg(long, default_value_t = CurvedOptions::default().max_edge)]
     max_edge: f32,
+    /// A debug view drawn by the passes: `depth` colours each pixel by the
+    /// reflection depth of the pass that drew it (0 grey, 1 blue, 2 green,
+    /// 3 yellow, 4 orange, 5 red, 6 magenta, 7 cyan, 8 and deeper white).
+    #[arg(long, value_enum, default_value = "none")]
+    overlay: OverlayArg,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum CurvedArg {
+enum OverlayArg {
+    /// The image.
+    None,
+    /// The depth of the pass that drew each pixel, in false colours.
+    Depth,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub(crate) enum CurvedArg {
     /// Virtual vertices where they apply (stencil technique, one convex sphere mirror or water
     /// surface, no planar mirrors), ray casting elsewhere.
     Auto,
@@ -68,7 +81,7 @@ enum CurvedArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum TechniqueArg {
+pub(crate) enum TechniqueArg {
     /// Recursive stencil masking.
     Stencil,
     /// Each reflection rendered to a texture and projected onto its mirror.
@@ -82,7 +95,7 @@ enum TechniqueArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum BackendArg {
+pub(crate) enum BackendArg {
     /// Vulkan, or GL when there is no Vulkan adapter (or WGPU_BACKEND's choice).
     Auto,
     /// Vulkan.
@@ -92,20 +105,55 @@ enum BackendArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-enum ClipArg {
+pub(crate) enum ClipArg {
     /// Lengyel's oblique near plane.
     Oblique,
     /// Hardware clip distances (CLIP_DISTANCES).
     ClipDistances,
 }
 
-pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
-    if args.msaa != 1 && args.msaa != 4 {
-        return Err(CliError(format!(
-            "--msaa must be 1 or 4, got {}",
-            args.msaa
-        )));
+impl TechniqueArg {
+    pub(crate) fn to_technique(self) -> Technique {
+        match self {
+            TechniqueArg::Stencil => Technique::Stencil,
+            TechniqueArg::Texture => Technique::Texture,
+            TechniqueArg::Background => Technique::Background,
+            TechniqueArg::ClipPlanes => Technique::ClipPlanes,
+            TechniqueArg::StencilFirst => Technique::StencilFirst,
+        }
     }
+}
+
+impl BackendArg {
+    /// The backend; `Auto` is `WGPU_BACKEND`'s choice.
+    pub(crate) fn to_backend(self) -> Result<Backend, CliError> {
+        match self {
+            BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string())),
+            BackendArg::Vulkan => Ok(Backend::Vulkan),
+            BackendArg::Gl => Ok(Backend::Gl),
+        }
+    }
+}
+
+/// `--msaa` is 1 or 4.
+pub(crate) fn check_msaa(msaa: u32) -> Result<(), CliError> {
+    if msaa != 1 && msaa != 4 {
+        return Err(CliError(format!("--msaa must be 1 or 4, got {msaa}")));
+    }
+    Ok(())
+}
+
+/// Writes `image` as `speculum render` does: 8-bit RGB, the alpha dropped.
+pub(crate) fn write_image(
+    path: &std::path::Path,
+    image: &speculum_wgpu::Image,
+) -> Result<(), CliError> {
+    speculum_scene::write_rgb8_png(path, image.width(), image.height(), &image.to_rgb())
+        .map_err(|e| CliError(e.to_string()))
+}
+
+pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
+    check_msaa(args.msaa)?;
     check_output(&args.output)?;
     args.overrides.check()?;
     if !(args.max_edge.is_finite() && args.max_edge > 0.0) {
@@ -115,24 +163,14 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
         )));
     }
     let scene = load_scene(args.scene.as_ref())?;
-    let backend = match args.backend {
-        BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string()))?,
-        BackendArg::Vulkan => Backend::Vulkan,
-        BackendArg::Gl => Backend::Gl,
-    };
+    let backend = args.backend.to_backend()?;
     let ctx = GpuContext::new(&ContextOptions {
         backend,
         ..ContextOptions::default()
     })
     .map_err(|e| CliError(e.to_string()))?;
     let options = RenderOptions {
-        technique: match args.technique {
-            TechniqueArg::Stencil => Technique::Stencil,
-            TechniqueArg::Texture => Technique::Texture,
-            TechniqueArg::Background => Technique::Background,
-            TechniqueArg::ClipPlanes => Technique::ClipPlanes,
-            TechniqueArg::StencilFirst => Technique::StencilFirst,
-        },
+        technique: args.technique.to_technique(),
         width: args.overrides.width,
         height: args.overrides.height,
         max_bounces: args.overrides.max_bounces,
@@ -147,6 +185,10 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
         // One frame: nothing earlier to learn from.
         occlusion_queries: false,
         profile: args.profile,
+        overlay: match args.overlay {
+            OverlayArg::None => Overlay::None,
+            OverlayArg::Depth => Overlay::Depth,
+        },
     };
     let curved = CurvedOptions {
         max_edge: args.max_edge,
@@ -177,8 +219,7 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
         }
     }
     let image = &out.image;
-    speculum_scene::write_rgb8_png(&args.output, image.width(), image.height(), &image.to_rgb())
-        .map_err(|e| CliError(e.to_string()))?;
+    write_image(&args.output, image)?;
     let passes = if out.passes == 1 { "pass" } else { "passes" };
     report_written(
         quiet,

@@ -38,7 +38,7 @@ use crate::gpu::formats::{DepthOrder, is_color_target_format};
 use crate::gpu::occlusion::OcclusionQueries;
 use crate::gpu::profiler::GpuProfiler;
 use crate::gpu::uniform_array::UniformArray;
-use crate::options::{ClipMethod, RenderOptions, Technique};
+use crate::options::{ClipMethod, Overlay, RenderOptions, Technique};
 use crate::prepare::virtual_vertex::{CurvedChoice, choose};
 use crate::prepared::PreparedScene;
 use crate::technique::frame::{Frame, PassQueries};
@@ -96,6 +96,9 @@ pub struct FrameReport {
     /// when it was last marked, with their subtrees
     /// ([`crate::RenderOptions::occlusion_queries`]); 0 without them.
     pub skipped: usize,
+    /// The plan the frame drew: its passes (mirror path, view, scissor,
+    /// stencil reference, pixels, weight) and what was pruned.
+    pub plan: Plan,
 }
 
 /// The renderer's own textures of a frame: depth-stencil and, with MSAA,
@@ -323,6 +326,7 @@ pub(crate) fn draw(
         &plan,
         clip_distances,
         clip_sets.as_ref().map(|c| c.sets.as_slice()),
+        options.overlay,
     )?;
     let curved_slots = match vv_surface {
         Some(surface) => {
@@ -377,6 +381,7 @@ pub(crate) fn draw(
         width,
         height,
         queries: queries.as_ref(),
+        overlay: options.overlay,
     };
     if options.technique == Technique::Background {
         background::check(&plan)?;
@@ -410,7 +415,7 @@ pub(crate) fn draw(
         // Times of an earlier frame that were never read.
         p.discard();
     }
-    let [r, g, b] = prepared.drawables.background;
+    let [r, g, b] = frame.background_of(&plan.passes()[0]);
     let clear = wgpu::Color {
         r: f64::from(r),
         g: f64::from(g),
@@ -502,6 +507,7 @@ pub(crate) fn draw(
         meshes_uploaded,
         timed: profiler.is_some(),
         skipped,
+        plan,
     })
 }
 
@@ -639,6 +645,7 @@ fn pass_blocks(
     plan: &Plan,
     clip_distances: bool,
     clip_sets: Option<&[Option<Vec<Vec4>>]>,
+    overlay: Overlay,
 ) -> Result<Vec<PassUniforms>, GpuError> {
     let d = &prepared.drawables;
     let camera_projection = plan.camera().projection;
@@ -659,6 +666,10 @@ fn pass_blocks(
             PassUniforms::new(pass.view, projection, clip_plane, &d.shading)
                 .with_background(d.background)
                 .with_eye(pass.eye, pass.depth())
+                .with_overlay(
+                    overlay.for_pass(pass.id, pass.depth()),
+                    overlay.for_children(&pass.children, pass.depth()),
+                )
         })
         .collect();
     if let Some(sets) = clip_sets {

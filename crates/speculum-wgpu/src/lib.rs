@@ -51,9 +51,9 @@
 //! | [`draw::state`], [`draw::pipeline`], [`draw::shaders`] | [`PipelineKey`] / [`DrawState`], the [`PipelineCache`], the WGSL sources |
 //! | [`draw::blocks`], [`draw::shading`] | [`PassUniforms`], [`ObjectUniforms`]; the scene's [`Shading`] checked |
 //! | [`draw::gpu_scene`], [`draw::recorder`] | the uploaded [`GpuScene`]; [`Recorder`]: the draw operations of a render pass |
-//! | [`gpu::context`], [`gpu::formats`] | [`GpuContext`] (backend choice, `WGPU_BACKEND`, features), [`DepthOrder`], colour formats |
+//! | [`gpu::context`], [`gpu::formats`] | [`GpuContext`] (backend choice, `WGPU_BACKEND`, features; headless or [`GpuContext::for_window`]), [`DepthOrder`], colour formats |
 //! | [`gpu::target`], [`gpu::uniform_array`], [`gpu::profiler`], [`gpu::created`] | [`RenderTarget`] and [`Image`] readback, [`UniformArray`], [`GpuProfiler`], [`Created`] |
-//! | [`options`], [`camera`], [`error`] | [`Technique`], [`RenderOptions`], [`CurvedOptions`]; [`FrameCamera`], [`CameraMatrices`]; [`GpuError`] |
+//! | [`options`], [`camera`], [`error`] | [`Technique`], [`RenderOptions`], [`Overlay`] (the depth and isolation views), [`CurvedOptions`]; [`FrameCamera`], [`CameraMatrices`]; [`GpuError`] |
 //! | [`testing`] | GPU tests that skip loudly, or fail under `SPECULUM_REQUIRE_GPU=1` |
 //!
 //! # Example
@@ -177,13 +177,13 @@ pub use draw::shading::validate as validate_shading;
 pub use draw::state::{BlendMode, CullMode, DrawState, PipelineKey, ShaderKind, StencilMode};
 pub use error::{GpuError, INSTALL_HINT};
 pub use frame::{FrameReport, FrameTarget};
-pub use gpu::context::{Backend, Capabilities, ContextOptions, GpuContext};
+pub use gpu::context::{Backend, Capabilities, ContextOptions, GpuContext, WindowContext};
 pub use gpu::created::Created;
 pub use gpu::formats::{COLOR_FORMAT, DEPTH_STENCIL_FORMAT, DepthOrder, is_color_target_format};
 pub use gpu::profiler::{GpuProfiler, PassTiming};
 pub use gpu::target::{Image, RenderTarget, read_texture};
 pub use gpu::uniform_array::UniformArray;
-pub use options::{ClipMethod, CurvedMethod, CurvedOptions, RenderOptions, Technique};
+pub use options::{ClipMethod, CurvedMethod, CurvedOptions, Overlay, RenderOptions, Technique};
 pub use prepare::bounds::Bounds;
 pub use prepare::drawables::{Detail, MirrorDrawable, SceneDrawables};
 pub use prepare::layout::DrawableLayout;

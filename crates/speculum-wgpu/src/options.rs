@@ -4,7 +4,9 @@
 //! ```text
 //! Technique       stencil | texture | background | clip-planes | stencil-first
 //! ClipMethod      oblique near plane | hardware clip distance
-//! RenderOptions   technique, size overrides, max_bounces, msaa, clip, cull, scissor, profile
+//! RenderOptions   technique, size overrides, max_bounces, msaa, clip, cull, scissor, occlusion,
+//!                 occlusion queries, profile, overlay
+//! Overlay         the depth false colours, or one pass isolated
 //! CurvedOptions   how sphere mirrors and water are drawn, given when a scene is prepared:
 //!                 the method, the refinement of virtual vertices (max_edge), mesh hierarchies
 //!                 for ray casting
@@ -102,6 +104,113 @@ pub struct RenderOptions {
     pub occlusion_queries: bool,
     /// Collect GPU timings (where the adapter has timestamp queries).
     pub profile: bool,
+    /// A debug view drawn by the passes themselves ([`Overlay`]); none by
+    /// default.
+    pub overlay: Overlay,
+}
+
+/// A debug view of a frame, drawn by the renderer's own passes (the same
+/// stencil, depth, clipping and scissor as the image), not painted after.
+///
+/// ```text
+/// None         the image
+/// Depth        every colour a pass draws itself (objects, back faces, fills, mirrors without
+///              a reflection, shiny surfaces) replaced by Overlay::depth_color(its depth), the
+///              weights of reflections made 1: each pixel shows the depth of the pass that
+///              drew it (the stencil technique's stencil value there)
+/// Isolate(id)  pass `id` as in the image, every other pass's own colours times
+///              Overlay::DIM (the weights of reflections unchanged)
+/// ```
+///
+/// Curved surfaces drawn by virtual vertices are left as they are (they
+/// are not passes of the plan); ray-cast ones take their pass's colour.
+///
+/// ```
+/// use speculum_wgpu::Overlay;
+/// assert_eq!(Overlay::depth_color(0), [0.4, 0.4, 0.4]);
+/// assert_ne!(Overlay::depth_color(1), Overlay::depth_color(2));
+/// // Depths past the palette share its last colour.
+/// assert_eq!(Overlay::depth_color(99), Overlay::depth_color(Overlay::PALETTE.len() - 1));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum Overlay {
+    /// The image.
+    #[default]
+    None,
+    /// Each pixel in the false colour of the depth of the pass that drew it.
+    Depth,
+    /// Pass `id` of the frame's plan as in the image, the others dimmed (an
+    /// id the plan does not have dims every pass).
+    Isolate(usize),
+}
+
+impl Overlay {
+    /// The false colours of depths 0, 1, 2, ... (linear RGB, each channel a
+    /// multiple of 0.2, so exactly `51 k` in 8 bits); deeper passes share
+    /// the last.
+    pub const PALETTE: [[f32; 3]; 9] = [
+        [0.4, 0.4, 0.4],
+        [0.2, 0.4, 1.0],
+        [0.2, 0.8, 0.2],
+        [1.0, 0.8, 0.0],
+        [1.0, 0.4, 0.0],
+        [0.8, 0.0, 0.0],
+        [0.8, 0.2, 0.8],
+        [0.0, 0.8, 0.8],
+        [1.0, 1.0, 1.0],
+    ];
+
+    /// What the passes other than the isolated one keep of their colours.
+    pub const DIM: f32 = 0.2;
+
+    /// The false colour of reflection depth `depth`.
+    pub fn depth_color(depth: usize) -> [f32; 3] {
+        Self::PALETTE[depth.min(Self::PALETTE.len() - 1)]
+    }
+
+    /// `(colour, amount, dim)` of the colours pass `id` at `depth` draws
+    /// ([`crate::PassUniforms::with_overlay`]).
+    pub fn for_pass(self, id: usize, depth: usize) -> ([f32; 3], f32, f32) {
+        match self {
+            Overlay::None => ([0.0; 3], 0.0, 1.0),
+            Overlay::Depth => (Self::depth_color(depth), 1.0, 1.0),
+            Overlay::Isolate(chosen) if chosen == id => ([0.0; 3], 0.0, 1.0),
+            Overlay::Isolate(_) => ([0.0; 3], 0.0, Self::DIM),
+        }
+    }
+
+    /// `(colour, amount, dim)` of the background fills a pass at `depth`
+    /// with children `children` draws for them before they draw (the
+    /// children's depth; under isolation undimmed when the isolated pass is
+    /// one of them, so its siblings' fills are then undimmed too).
+    pub fn for_children(self, children: &[usize], depth: usize) -> ([f32; 3], f32, f32) {
+        match self {
+            Overlay::None => ([0.0; 3], 0.0, 1.0),
+            Overlay::Depth => (Self::depth_color(depth + 1), 1.0, 1.0),
+            Overlay::Isolate(chosen) if children.contains(&chosen) => ([0.0; 3], 0.0, 1.0),
+            Overlay::Isolate(_) => ([0.0; 3], 0.0, Self::DIM),
+        }
+    }
+
+    /// `color` drawn by pass `id` at `depth` under the overlay, as the
+    /// shaders compute it: `mix(color, overlay colour, amount) * dim`;
+    /// `color` itself without an overlay.
+    pub fn apply(self, id: usize, depth: usize, color: [f32; 3]) -> [f32; 3] {
+        let (o, amount, dim) = self.for_pass(id, depth);
+        if amount == 0.0 && dim == 1.0 {
+            return color;
+        }
+        [0, 1, 2].map(|c| (color[c] * (1.0 - amount) + o[c] * amount) * dim)
+    }
+
+    /// The name used in messages and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Overlay::None => "none",
+            Overlay::Depth => "depth",
+            Overlay::Isolate(_) => "isolate",
+        }
+    }
 }
 
 impl Default for RenderOptions {
@@ -118,6 +227,7 @@ impl Default for RenderOptions {
             occlusion: true,
             occlusion_queries: false,
             profile: false,
+            overlay: Overlay::None,
         }
     }
 }

@@ -103,7 +103,9 @@ impl PreparedScene {
             .iter()
             .map(|m| m.surface.clone())
             .collect();
-        let mut gpu = GpuScene::upload_with_surfaces(ctx, layouts, &objects, &mirrors, &surfaces)?;
+        let fills = layout.window(0)..layout.window(layout.mirrors);
+        let mut gpu =
+            GpuScene::upload_with_fills(ctx, layouts, &objects, &mirrors, &surfaces, fills)?;
         if let Some(slots) = &slots {
             gpu.set_ray_cast_scene(ctx, layouts, slots)?;
         }

@@ -45,6 +45,18 @@ pub struct PassUniforms {
     /// w how many reflections lie before the pass (its depth): the ray-cast
     /// curved surfaces (module `raycast`) start their rays here.
     pub eye: [f32; 4],
+    /// The debug overlay ([`crate::Overlay`]): a false colour in xyz and in
+    /// w how much of it replaces the colours the pass draws itself (the
+    /// weights of its reflections become neutral as much); zero: none.
+    pub overlay: [f32; 4],
+    /// x: the factor of the colours the pass draws itself (1; less for a
+    /// pass dimmed around an isolated one); y: the factor of the background
+    /// fills it draws for its children.
+    pub dim: [f32; 4],
+    /// The overlay of the background fills the pass draws for its children
+    /// (their windows, before they draw): a false colour in xyz, in w how
+    /// much of it replaces the background.
+    pub fill: [f32; 4],
 }
 
 impl PassUniforms {
@@ -75,7 +87,24 @@ impl PassUniforms {
             extra_clip: [Self::NO_CLIP.to_array(); Self::EXTRA_CLIP_PLANES],
             curved: [[0.0; 4]; 3],
             eye: [0.0; 4],
+            overlay: [0.0; 4],
+            dim: [1.0; 4],
+            fill: [0.0; 4],
         }
+    }
+
+    /// The same block under an overlay: `own` = (colour, amount, dim) of
+    /// what the pass draws (the colour replacing `amount`, 0 to 1, then
+    /// everything times `dim`), `fills` the same for the background fills
+    /// it draws for its children ([`crate::Overlay::for_pass`],
+    /// [`crate::Overlay::for_children`]).
+    pub fn with_overlay(mut self, own: ([f32; 3], f32, f32), fills: ([f32; 3], f32, f32)) -> Self {
+        let (color, amount, dim) = own;
+        self.overlay = [color[0], color[1], color[2], amount];
+        let (fill, fill_amount, fill_dim) = fills;
+        self.fill = [fill[0], fill[1], fill[2], fill_amount];
+        self.dim = [dim, fill_dim, 1.0, 1.0];
+        self
     }
 
     /// The same block with the pass's `eye` and `depth` (reflections
@@ -125,7 +154,9 @@ impl PassUniforms {
 /// surface         a shiny mirror's surface: rgb its base colour (colour surfaces),
 ///                 w its weight 1 - mix (0: no surface)
 /// uv_u, uv_v      u = dot(uv_u.xyz, p) + uv_u.w, v likewise (speculum_scene::Surface)
-/// flags           x: 1 when the base is the surface texture (group 2 binding 2)
+/// flags           x: 1 when the base is the surface texture (group 2 binding 2);
+///                 y: 1 when `color` is the weight of a reflection, 2 when it fills a
+///                 reflection's window with the background
 /// ```
 #[repr(C)]
 #[derive(Debug, Clone, Copy, PartialEq, bytemuck::Pod, bytemuck::Zeroable)]
@@ -141,7 +172,9 @@ pub struct ObjectUniforms {
     pub uv_u: [f32; 4],
     /// The surface's `v` as an affine form of the world point.
     pub uv_v: [f32; 4],
-    /// x: 1 when the surface's base is its texture, 0 otherwise.
+    /// x: 1 when the surface's base is its texture, 0 otherwise; y: 1 when
+    /// `color` is the weight of a reflection (neutral under the depth
+    /// overlay, [`crate::Overlay::Depth`]).
     pub flags: [u32; 4],
 }
 
@@ -168,7 +201,20 @@ impl ObjectUniforms {
         self.surface = [rgb[0], rgb[1], rgb[2], 1.0 - surface.mix];
         self.uv_u = surface.uv_u.to_array();
         self.uv_v = surface.uv_v.to_array();
-        self.flags = [textured, 0, 0, 0];
+        self.flags[0] = textured;
+        self
+    }
+
+    /// The same block marked as the weight of a reflection (`flags.y`).
+    pub fn as_weight(mut self) -> Self {
+        self.flags[1] = 1;
+        self
+    }
+
+    /// The same block marked as a window fill (`flags.y`): drawn for a
+    /// child pass by its parent, overlaid as the child's fills.
+    pub fn as_window_fill(mut self) -> Self {
+        self.flags[1] = 2;
         self
     }
 }
@@ -181,9 +227,9 @@ mod tests {
     fn blocks_match_the_wgsl_layout_sizes() {
         // WGSL uniform layout: two mat4x4<f32> (64 bytes each), four
         // 16-byte vectors, array<vec4<f32>, 7> (112 bytes), then
-        // array<vec4<f32>, 3> (48 bytes), one vec4<f32> = 368 bytes;
+        // array<vec4<f32>, 3> (48 bytes), four vec4<f32> = 416 bytes;
         // ObjectUniforms is five vec4<f32> and one vec4<u32> = 96 bytes.
-        assert_eq!(core::mem::size_of::<PassUniforms>(), 368);
+        assert_eq!(core::mem::size_of::<PassUniforms>(), 416);
         assert_eq!(core::mem::size_of::<ObjectUniforms>(), 96);
     }
 }

@@ -83,7 +83,10 @@ impl GpuScene {
     /// Uploads `objects` then `mirrors`; `surfaces[m]` (where present) is
     /// the shiny surface of mirror drawable `m`, drawn by
     /// [`crate::Recorder::draw_mirror_surface`] and
-    /// [`crate::Recorder::draw_textured_mirror`].
+    /// [`crate::Recorder::draw_textured_mirror`]. The first
+    /// `surfaces.len()` mirror drawables are the weights of reflections
+    /// (what the depth overlay, [`crate::Overlay::Depth`], makes neutral);
+    /// the others are flat colours.
     ///
     /// # Errors
     ///
@@ -97,6 +100,32 @@ impl GpuScene {
         mirrors: &[DrawObject],
         surfaces: &[Option<Surface>],
     ) -> Result<GpuScene, GpuError> {
+        Self::upload_with_fills(ctx, layouts, objects, mirrors, surfaces, 0..0)
+    }
+
+    /// [`GpuScene::upload_with_surfaces`], with the mirror drawables
+    /// `window_fills` marked as window fills: background-coloured polygons
+    /// a parent pass draws for a child (overlaid as the child's fills by
+    /// [`crate::Overlay`]).
+    ///
+    /// # Errors
+    ///
+    /// Those of [`GpuScene::upload_with_surfaces`], and
+    /// [`GpuError::InvalidInput`] for a range past the mirror drawables.
+    pub fn upload_with_fills(
+        ctx: &GpuContext,
+        layouts: &Layouts,
+        objects: &[DrawObject],
+        mirrors: &[DrawObject],
+        surfaces: &[Option<Surface>],
+        window_fills: core::ops::Range<usize>,
+    ) -> Result<GpuScene, GpuError> {
+        if window_fills.end > mirrors.len() {
+            return Err(GpuError::InvalidInput {
+                what: "window_fills".into(),
+                reason: format!("{window_fills:?} for {} mirror drawables", mirrors.len()),
+            });
+        }
         if surfaces.len() > mirrors.len() {
             return Err(GpuError::InvalidInput {
                 what: "surfaces".into(),
@@ -114,7 +143,13 @@ impl GpuScene {
             .map(|o| ObjectUniforms::new(o.color))
             .collect();
         let mut colors = colors;
+        for m in window_fills {
+            let block = &mut colors[objects.len() + m];
+            *block = block.as_window_fill();
+        }
         for (m, surface) in surfaces.iter().enumerate() {
+            let block = &mut colors[objects.len() + m];
+            *block = block.as_weight();
             if let Some(surface) = surface {
                 if !(surface.uv_u.is_finite() && surface.uv_v.is_finite()) {
                     return Err(GpuError::InvalidInput {

@@ -292,7 +292,7 @@ impl PipelineCache {
             ShaderKind::Scene => ("vs_scene", "fs_scene"),
             ShaderKind::Mirror => ("vs_scene", "fs_mirror"),
             ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
-            ShaderKind::MirrorAtFar(_) => ("vs_far", "fs_depth_reset"),
+            ShaderKind::MirrorAtFar(_) => ("vs_far", "fs_far_fill"),
             ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
             ShaderKind::Surface => ("vs_surface", "fs_surface"),
             ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),

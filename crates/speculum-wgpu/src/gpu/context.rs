@@ -1,4 +1,5 @@
-//! The GPU context: instance, adapter, device and queue, created headless.
+//! The GPU context: instance, adapter, device and queue, created headless
+//! or for a window ([`GpuContext::for_window`]).
 //!
 //! ```text
 //! backend choice      Backend::Vulkan | Backend::Gl | Backend::Auto (primary native API, then GL)
@@ -185,6 +186,46 @@ impl Capabilities {
     }
 }
 
+/// The instance descriptor for `backends`, with wgpu's debug flags and
+/// backend options from the environment.
+fn instance_descriptor(
+    backends: wgpu::Backends,
+    mut desc: wgpu::InstanceDescriptor,
+) -> wgpu::InstanceDescriptor {
+    desc.backends = backends;
+    desc.flags = wgpu::InstanceFlags::from_build_config().with_env();
+    desc.backend_options = wgpu::BackendOptions::from_env_or_default();
+    desc
+}
+
+/// The adapter this crate asks for: high performance, no fallback, able to
+/// present to `surface` when given.
+fn adapter_request<'a>(
+    surface: Option<&'a wgpu::Surface<'a>>,
+) -> wgpu::RequestAdapterOptions<'a, 'a> {
+    wgpu::RequestAdapterOptions {
+        power_preference: wgpu::PowerPreference::HighPerformance,
+        force_fallback_adapter: false,
+        compatible_surface: surface,
+        apply_limit_buckets: false,
+    }
+}
+
+/// A context that presents to a window ([`GpuContext::for_window`]), with
+/// what a window needs besides: the instance (to make the surface again
+/// when it is lost) and the adapter (the surface's capabilities).
+#[derive(Debug)]
+pub struct WindowContext {
+    /// The device and queue.
+    pub ctx: GpuContext,
+    /// The instance the surface was made by.
+    pub instance: wgpu::Instance,
+    /// The adapter of the device.
+    pub adapter: wgpu::Adapter,
+    /// The window's surface, not yet configured.
+    pub surface: wgpu::Surface<'static>,
+}
+
 /// A device and queue, with what they can do.
 ///
 /// Cloning is cheap (wgpu handles are reference counted).
@@ -216,34 +257,76 @@ impl GpuContext {
     /// Creates a headless context.
     pub async fn new_async(options: &ContextOptions) -> Result<GpuContext, GpuError> {
         let mut failures = Vec::new();
-        let mut found = None;
         for &backends in options.backend.attempts() {
-            let mut desc = wgpu::InstanceDescriptor::new_without_display_handle();
-            desc.backends = backends;
-            desc.flags = wgpu::InstanceFlags::from_build_config().with_env();
-            desc.backend_options = wgpu::BackendOptions::from_env_or_default();
-            let instance = wgpu::Instance::new(desc);
-            let request = wgpu::RequestAdapterOptions {
-                power_preference: wgpu::PowerPreference::HighPerformance,
-                force_fallback_adapter: false,
-                compatible_surface: None,
-                apply_limit_buckets: false,
+            let instance = wgpu::Instance::new(instance_descriptor(
+                backends,
+                wgpu::InstanceDescriptor::new_without_display_handle(),
+            ));
+            match instance.request_adapter(&adapter_request(None)).await {
+                Ok(adapter) => return Self::open(&adapter, options).await,
+                Err(e) => failures.push(format!("{backends:?}: {e}")),
+            }
+        }
+        Err(GpuError::NoAdapter {
+            backend: options.backend.name().to_owned(),
+            details: failures.join("; "),
+        })
+    }
+
+    /// Creates a context that presents to a window: for each backend the
+    /// options allow (as [`GpuContext::new`] tries them), an instance with
+    /// the window's display, a surface of `window`, and an adapter that can
+    /// present to it. Returns the context with the instance, adapter and
+    /// surface (not yet configured) it was made from, blocking until the
+    /// device is ready.
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::NoAdapter`] naming each backend tried and why (no
+    /// surface, or no adapter compatible with it), and the device errors
+    /// of [`GpuContext::new`].
+    pub fn for_window<W>(options: &ContextOptions, window: W) -> Result<WindowContext, GpuError>
+    where
+        W: wgpu::WindowHandle + wgpu::wgt::WgpuHasDisplayHandle + Clone + 'static,
+    {
+        let mut failures = Vec::new();
+        for &backends in options.backend.attempts() {
+            let instance = wgpu::Instance::new(instance_descriptor(
+                backends,
+                wgpu::InstanceDescriptor::new_with_display_handle(Box::new(window.clone())),
+            ));
+            let surface = match instance.create_surface(window.clone()) {
+                Ok(surface) => surface,
+                Err(e) => {
+                    failures.push(format!("{backends:?}: no surface: {e}"));
+                    continue;
+                }
             };
-            match instance.request_adapter(&request).await {
+            match pollster::block_on(instance.request_adapter(&adapter_request(Some(&surface)))) {
                 Ok(adapter) => {
-                    found = Some(adapter);
-                    break;
+                    let ctx = pollster::block_on(Self::open(&adapter, options))?;
+                    return Ok(WindowContext {
+                        ctx,
+                        instance,
+                        adapter,
+                        surface,
+                    });
                 }
                 Err(e) => failures.push(format!("{backends:?}: {e}")),
             }
         }
-        let Some(adapter) = found else {
-            return Err(GpuError::NoAdapter {
-                backend: options.backend.name().to_owned(),
-                details: failures.join("; "),
-            });
-        };
+        Err(GpuError::NoAdapter {
+            backend: options.backend.name().to_owned(),
+            details: failures.join("; "),
+        })
+    }
 
+    /// The device of `adapter` with the features the options ask for and
+    /// the adapter has, wgpu's uncaptured errors recorded.
+    async fn open(
+        adapter: &wgpu::Adapter,
+        options: &ContextOptions,
+    ) -> Result<GpuContext, GpuError> {
         let available = adapter.features();
         let mut wanted = wgpu::Features::empty();
         if options.clip_distances {
@@ -281,7 +364,7 @@ impl GpuContext {
         }));
 
         Ok(GpuContext {
-            capabilities: Capabilities::of_device(&device, Some(&adapter)),
+            capabilities: Capabilities::of_device(&device, Some(adapter)),
             adapter_info: Some(adapter.get_info()),
             device,
             queue,

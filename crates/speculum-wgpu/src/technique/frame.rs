@@ -18,6 +18,7 @@ use speculum::plan::{Pass, Plan};
 use speculum::{Containment, ScissorRect};
 
 use crate::gpu::formats::DepthOrder;
+use crate::options::Overlay;
 use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::layout::DrawableLayout;
 
@@ -37,6 +38,8 @@ pub(crate) struct Frame<'a> {
     pub(crate) height: u32,
     /// The frame's occlusion queries, when on (stencil technique only).
     pub(crate) queries: Option<&'a PassQueries>,
+    /// The frame's debug overlay.
+    pub(crate) overlay: Overlay,
 }
 
 /// A frame's occlusion queries ([`crate::RenderOptions::occlusion_queries`]),
@@ -77,6 +80,13 @@ impl PassQueries {
 }
 
 impl Frame<'_> {
+    /// The background colour pass `pass` starts from (cleared to, where a
+    /// technique clears), under the frame's overlay.
+    pub(crate) fn background_of(&self, pass: &Pass) -> [f32; 3] {
+        self.overlay
+            .apply(pass.id, pass.depth(), self.drawables.background)
+    }
+
     /// The whole image.
     pub(crate) fn full_rect(&self) -> ScissorRect {
         ScissorRect::full(UVec2::new(self.width, self.height))

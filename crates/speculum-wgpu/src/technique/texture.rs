@@ -194,7 +194,7 @@ fn render_children(
         let pass_target = PassTarget {
             color: slot
                 .target
-                .color_attachment(wgpu::LoadOp::Clear(background(frame))),
+                .color_attachment(wgpu::LoadOp::Clear(background(frame, child))),
             depth_stencil: slot.target.depth_stencil_attachment(
                 wgpu::LoadOp::Clear(frame.depth.far()),
                 wgpu::LoadOp::Clear(0),
@@ -287,8 +287,9 @@ fn binding(
     Ok(group)
 }
 
-fn background(frame: &Frame<'_>) -> wgpu::Color {
-    let [r, g, b] = frame.drawables.background;
+/// The clear colour of pass `pass`'s texture: its background (overlaid).
+fn background(frame: &Frame<'_>, pass: &speculum::plan::Pass) -> wgpu::Color {
+    let [r, g, b] = frame.background_of(pass);
     wgpu::Color {
         r: f64::from(r),
         g: f64::from(g),

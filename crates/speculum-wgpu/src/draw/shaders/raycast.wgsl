@@ -503,7 +503,7 @@ fn fs_raycast(
     let p = eye + d * hit.t;
     let clip = pass_u.projection * (pass_u.view * vec4<f32>(p, 1.0));
     var out: RayCastFragment;
-    out.color = vec4<f32>(shade_path(hit, eye, d, u32(pass_u.eye.w + 0.5)), 1.0);
+    out.color = vec4<f32>(overlaid(shade_path(hit, eye, d, u32(pass_u.eye.w + 0.5))), 1.0);
     out.depth = clamp(clip.z / clip.w, 0.0, 1.0);
     return out;
 }

@@ -27,6 +27,16 @@ struct PassUniforms {
     // xyz: the pass's eye (a reflection pass's virtual eye); w: how many
     // reflections lie before the pass (raycast.wgsl).
     eye: vec4<f32>,
+    // The debug overlay (crate::Overlay): rgb a false colour, w how much of
+    // it replaces what the pass draws (0: none, 1: all); the weight of a
+    // reflection becomes 1 - w + w * 1 (the child shows through unchanged).
+    overlay: vec4<f32>,
+    // x: the factor of everything the pass draws itself (1, or below 1 for
+    // a pass dimmed around an isolated one); y: the factor of the
+    // background fills it draws for its children.
+    dim: vec4<f32>,
+    // The overlay of those fills: rgb a false colour, w how much of it.
+    fill: vec4<f32>,
 };
 
 struct ObjectUniforms {
@@ -43,7 +53,9 @@ struct ObjectUniforms {
     // world point p of the mirror.
     uv_u: vec4<f32>,
     uv_v: vec4<f32>,
-    // x: 1 when the base is `surface_texture`.
+    // x: 1 when the base is `surface_texture`; y: 1 when `color` is the
+    // weight of a reflection (the overlay makes it neutral), 2 when it fills
+    // a child's window with the background (overlaid as the child's).
     flags: vec4<u32>,
 };
 
@@ -89,9 +101,27 @@ fn shade_factor(normal: vec3<f32>) -> f32 {
     return shade;
 }
 
+// A colour the pass draws itself, under the pass's overlay: unchanged
+// without one (mix(c, o, 0) * 1 = c exactly).
+fn overlaid(c: vec3<f32>) -> vec3<f32> {
+    return mix(c, pass_u.overlay.rgb, pass_u.overlay.w) * pass_u.dim.x;
+}
+
+// A background fill the pass draws for a child, under the overlay of
+// its children's fills.
+fn overlaid_fill(c: vec3<f32>) -> vec3<f32> {
+    return mix(c, pass_u.fill.rgb, pass_u.fill.w) * pass_u.dim.y;
+}
+
+// The weight of a reflection under the overlay: 1 where the overlay is
+// full, so the child's false colours show through unchanged.
+fn overlaid_weight(weight: vec3<f32>) -> vec3<f32> {
+    return mix(weight, vec3<f32>(1.0), pass_u.overlay.w);
+}
+
 @fragment
 fn fs_scene(in: SceneIn) -> @location(0) vec4<f32> {
-    return vec4<f32>(object_u.color.rgb * shade_factor(in.normal), 1.0);
+    return vec4<f32>(overlaid(object_u.color.rgb * shade_factor(in.normal)), 1.0);
 }
 
 // Mirror polygons: a flat colour, `color` on the front (counter-clockwise
@@ -99,9 +129,15 @@ fn fs_scene(in: SceneIn) -> @location(0) vec4<f32> {
 @fragment
 fn fs_mirror(@builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
     if front {
-        return vec4<f32>(object_u.color.rgb, 1.0);
+        if object_u.flags.y == 1u {
+            return vec4<f32>(overlaid_weight(object_u.color.rgb), 1.0);
+        }
+        if object_u.flags.y == 2u {
+            return vec4<f32>(overlaid_fill(object_u.color.rgb), 1.0);
+        }
+        return vec4<f32>(overlaid(object_u.color.rgb), 1.0);
     }
-    return vec4<f32>(object_u.back_color.rgb, 1.0);
+    return vec4<f32>(overlaid(object_u.back_color.rgb), 1.0);
 }
 
 // The full-screen triangle (-1,-1), (3,-1), (-1,3) at the far depth.
@@ -127,7 +163,14 @@ fn vs_far(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> @
 // with colour writes on it is the region fill: the pass's background.
 @fragment
 fn fs_depth_reset() -> @location(0) vec4<f32> {
-    return vec4<f32>(pass_u.background.rgb, 1.0);
+    return vec4<f32>(overlaid(pass_u.background.rgb), 1.0);
+}
+
+// The same over a child's mirror, drawn by its parent: the child's
+// background, overlaid as the parent's fills for its children.
+@fragment
+fn fs_far_fill() -> @location(0) vec4<f32> {
+    return vec4<f32>(overlaid_fill(pass_u.background.rgb), 1.0);
 }
 
 // Projected-texture mirrors: the mirror polygon drawn with the reflection
@@ -180,7 +223,8 @@ fn fs_textured(
     let uv = tex.xy / tex.w;
     let texel = clamp(vec2<i32>(floor(uv * vec2<f32>(size))), vec2<i32>(0, 0), size - vec2<i32>(1, 1));
     let c = textureLoad(reflection, texel, 0);
-    return vec4<f32>(c.rgb * object_u.color.rgb + weighted_surface(world, normal), 1.0);
+    let surface = (1.0 - pass_u.overlay.w) * pass_u.dim.x * weighted_surface(world, normal);
+    return vec4<f32>(c.rgb * overlaid_weight(object_u.color.rgb) + surface, 1.0);
 }
 
 // Shiny mirrors: the mirror's own surface, shaded like an object with the
@@ -254,7 +298,8 @@ fn fs_surface(
     @location(1) world: vec3<f32>,
 ) -> @location(0) vec4<f32> {
     if front {
-        return vec4<f32>(weighted_surface(world, normal), 1.0);
+        let weight = (1.0 - pass_u.overlay.w) * pass_u.dim.x;
+        return vec4<f32>(weight * weighted_surface(world, normal), 1.0);
     }
-    return vec4<f32>(object_u.back_color.rgb, 1.0);
+    return vec4<f32>(overlaid(object_u.back_color.rgb), 1.0);
 }

@@ -1,0 +1,227 @@
+//! What the viewer shows, apart from the window: the scene (the last one
+//! that loaded), the error of the last reload, the options of the panels
+//! and the camera.
+
+use std::path::PathBuf;
+
+use speculum::glam::Vec3;
+use speculum_scene::{Light, Scene, Shading};
+use speculum_wgpu::{
+    ClipMethod, CurvedMethod, CurvedOptions, FrameCamera, GpuError, Overlay, RenderOptions,
+    Technique,
+};
+
+use crate::error::CliError;
+use crate::view::ViewArgs;
+use crate::view::camera_control::{Fly, Orbit, Pose};
+
+/// The camera controller in use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Controller {
+    Orbit(Orbit),
+    Fly(Fly),
+}
+
+impl Controller {
+    pub(crate) fn pose(&self) -> Pose {
+        match self {
+            Controller::Orbit(o) => o.pose(),
+            Controller::Fly(f) => f.pose(),
+        }
+    }
+
+    /// The other controller, where this one is.
+    pub(crate) fn switched(&self) -> Controller {
+        match self {
+            Controller::Orbit(o) => Controller::Fly(Fly::from_orbit(o)),
+            Controller::Fly(f) => Controller::Orbit(Orbit::from_fly(f)),
+        }
+    }
+
+    pub(crate) fn reset(&mut self) {
+        match self {
+            Controller::Orbit(o) => o.reset(),
+            Controller::Fly(f) => f.reset(),
+        }
+    }
+
+    pub(crate) fn name(&self) -> &'static str {
+        match self {
+            Controller::Orbit(_) => "orbit",
+            Controller::Fly(_) => "fly",
+        }
+    }
+}
+
+/// The options the panels change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Settings {
+    pub(crate) technique: Technique,
+    pub(crate) clip: ClipMethod,
+    pub(crate) max_bounces: Option<u32>,
+    pub(crate) msaa: u32,
+    pub(crate) cull: bool,
+    pub(crate) scissor: bool,
+    pub(crate) curved: CurvedMethod,
+    pub(crate) overlay: Overlay,
+    /// Outline every pass's scissor rectangle, labelled with its id.
+    pub(crate) outlines: bool,
+    /// Time the frame's render passes (where the adapter can).
+    pub(crate) profile: bool,
+    /// Lambert instead of the scene's unlit shading (or unlit instead of
+    /// its Lambert); `None`: the scene's own.
+    pub(crate) shading: Option<Shading>,
+}
+
+/// The light of the shading switch when the scene has none.
+pub(crate) const DEFAULT_LIGHT: Light = Light {
+    direction_to_light: Vec3::new(0.3, 1.0, 0.5),
+    ambient: 0.3,
+};
+
+/// The scene and what is shown of it.
+pub(crate) struct Session {
+    /// The scene file; `None` for the built-in demo.
+    pub(crate) path: Option<PathBuf>,
+    /// The last scene that loaded.
+    pub(crate) scene: Scene,
+    /// The error of the last reload, as `speculum render` prints it.
+    pub(crate) error: Option<String>,
+    /// How many reloads were tried.
+    pub(crate) reloads: u64,
+    pub(crate) settings: Settings,
+    pub(crate) controller: Controller,
+    /// The 3D view's size.
+    pub(crate) size: (u32, u32),
+    /// Whether `--size` set it (a reload keeps it).
+    fixed_size: bool,
+}
+
+/// The pose of a scene's camera.
+pub(crate) fn scene_pose(scene: &Scene) -> Pose {
+    Pose {
+        eye: scene.camera.eye,
+        target: scene.camera.target,
+        up: scene.camera.up,
+    }
+}
+
+impl Session {
+    /// Loads the scene of `args` (its warnings on stderr, as `render`).
+    pub(crate) fn open(args: &ViewArgs, size: Option<(u32, u32)>) -> Result<Session, CliError> {
+        let scene = crate::load_scene(args.scene.as_ref())?;
+        Ok(Session {
+            path: args.scene.clone(),
+            size: size.unwrap_or((scene.camera.width, scene.camera.height)),
+            fixed_size: size.is_some(),
+            controller: Controller::Orbit(Orbit::new(scene_pose(&scene))),
+            scene,
+            error: None,
+            reloads: 0,
+            settings: Settings {
+                technique: args.technique.to_technique(),
+                clip: ClipMethod::ObliqueNearPlane,
+                max_bounces: args.max_bounces,
+                msaa: args.msaa,
+                cull: true,
+                scissor: true,
+                curved: CurvedMethod::Auto,
+                overlay: Overlay::None,
+                outlines: false,
+                profile: false,
+                shading: None,
+            },
+        })
+    }
+
+    /// Reads the scene file again. A scene that loads replaces the shown
+    /// one (the camera moves to its camera block only if that changed);
+    /// one that does not is kept and the error shown. Returns whether the
+    /// scene changed.
+    pub(crate) fn reload(&mut self) -> bool {
+        let Some(path) = &self.path else {
+            return false;
+        };
+        self.reloads += 1;
+        match Scene::load(path) {
+            Ok(scene) => {
+                for warning in scene.warnings() {
+                    eprintln!("warning: {warning}");
+                }
+                if scene.camera != self.scene.camera {
+                    self.controller = Controller::Orbit(Orbit::new(scene_pose(&scene)));
+                    if !self.fixed_size {
+                        self.size = (scene.camera.width, scene.camera.height);
+                    }
+                }
+                self.scene = scene;
+                self.error = None;
+                true
+            }
+            Err(e) => {
+                // In the window, and on stderr as `speculum render` prints it.
+                let message = format!("error: {}", CliError::from(e));
+                eprintln!("{message}");
+                self.error = Some(message);
+                false
+            }
+        }
+    }
+
+    /// The scene as drawn now: the scene file's, with the camera at the
+    /// controller's pose and the view's size, and the shading switch.
+    pub(crate) fn shown_scene(&self) -> Scene {
+        let mut scene = self.scene.clone();
+        let pose = self.controller.pose();
+        scene.camera.eye = pose.eye;
+        scene.camera.target = pose.target;
+        scene.camera.up = pose.up;
+        scene.camera.width = self.size.0;
+        scene.camera.height = self.size.1;
+        if let Some(shading) = self.settings.shading {
+            scene.shading = shading;
+        }
+        scene
+    }
+
+    /// The camera of the frame.
+    pub(crate) fn frame_camera(&self) -> Result<FrameCamera, GpuError> {
+        let pose = self.controller.pose();
+        let c = &self.scene.camera;
+        FrameCamera::look_at(pose.eye, pose.target, pose.up, c.fov_y_deg, c.near, c.far)
+    }
+
+    /// The options of a frame drawn into the window, with the overlay.
+    pub(crate) fn frame_options(&self) -> RenderOptions {
+        RenderOptions {
+            overlay: self.settings.overlay,
+            profile: self.settings.profile,
+            ..self.image_options()
+        }
+    }
+
+    /// The options `speculum render` would be given for the image shown:
+    /// no overlay, no timing, the view's size.
+    pub(crate) fn image_options(&self) -> RenderOptions {
+        let s = &self.settings;
+        RenderOptions {
+            technique: s.technique,
+            width: Some(self.size.0),
+            height: Some(self.size.1),
+            max_bounces: s.max_bounces,
+            msaa: s.msaa,
+            clip: s.clip,
+            cull: s.cull,
+            scissor: s.scissor,
+            ..RenderOptions::default()
+        }
+    }
+
+    /// How curved surfaces are drawn.
+    pub(crate) fn curved_options(&self) -> CurvedOptions {
+        CurvedOptions {
+            method: self.settings.curved,
+            ..CurvedOptions::default()
+        }
+    }
+}

@@ -1,0 +1,186 @@
+//! Hot reload: the scene file and the meshes and textures it names,
+//! watched with `notify`.
+//!
+//! The folders holding the files are watched (not the files), so that an
+//! editor that saves by writing a new file and renaming it over the old
+//! one is seen too; events for other files in those folders are ignored.
+//! The viewer waits [`SETTLE`] after the last event before it reloads, so a
+//! save in several writes reloads once.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::Duration;
+
+use notify::Watcher as _;
+
+/// How long after the last change a reload waits.
+pub(crate) const SETTLE: Duration = Duration::from_millis(150);
+
+/// The files a scene file names, besides itself: every `path` (meshes) and
+/// `texture` (mirror surfaces) string anywhere in `text`, resolved against
+/// the scene file's folder. Text that is not JSON names nothing.
+pub(crate) fn named_files(scene: &Path, text: &str) -> Vec<PathBuf> {
+    let folder = scene.parent().unwrap_or(Path::new("."));
+    let mut found = Vec::new();
+    if let Ok(value) = serde_json::from_str::<serde_json::Value>(text) {
+        collect(&value, folder, &mut found);
+    }
+    found
+}
+
+fn collect(value: &serde_json::Value, folder: &Path, found: &mut Vec<PathBuf>) {
+    match value {
+        serde_json::Value::Object(map) => {
+            for (key, v) in map {
+                match (key.as_str(), v) {
+                    ("path" | "texture", serde_json::Value::String(s)) => {
+                        found.push(folder.join(s))
+                    }
+                    _ => collect(v, folder, found),
+                }
+            }
+        }
+        serde_json::Value::Array(items) => {
+            for v in items {
+                collect(v, folder, found);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// A path made absolute (against the current folder) without touching the
+/// file system beyond its folder: the file may not exist yet.
+fn absolute(path: &Path) -> PathBuf {
+    let folder = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let folder = folder
+        .canonicalize()
+        .unwrap_or_else(|_| folder.to_path_buf());
+    match path.file_name() {
+        Some(name) => folder.join(name),
+        None => folder,
+    }
+}
+
+/// Watches a set of files.
+pub(crate) struct Watcher {
+    inner: notify::RecommendedWatcher,
+    events: mpsc::Receiver<notify::Result<notify::Event>>,
+    files: BTreeSet<PathBuf>,
+    folders: BTreeSet<PathBuf>,
+}
+
+impl Watcher {
+    /// A watcher of nothing yet.
+    pub(crate) fn new() -> Result<Watcher, String> {
+        let (tx, events) = mpsc::channel();
+        let inner = notify::recommended_watcher(move |event| {
+            let _ = tx.send(event);
+        })
+        .map_err(|e| format!("cannot watch files: {e}"))?;
+        Ok(Watcher {
+            inner,
+            events,
+            files: BTreeSet::new(),
+            folders: BTreeSet::new(),
+        })
+    }
+
+    /// Watches exactly `files` from now on. Returns the folders that could
+    /// not be watched, with why.
+    pub(crate) fn watch(&mut self, files: &[PathBuf]) -> Vec<String> {
+        self.files = files.iter().map(|f| absolute(f)).collect();
+        let wanted: BTreeSet<PathBuf> = self
+            .files
+            .iter()
+            .filter_map(|f| f.parent().map(Path::to_path_buf))
+            .collect();
+        for gone in self.folders.difference(&wanted) {
+            let _ = self.inner.unwatch(gone);
+        }
+        let mut failures = Vec::new();
+        let mut watched = BTreeSet::new();
+        for folder in &wanted {
+            if self.folders.contains(folder) {
+                watched.insert(folder.clone());
+                continue;
+            }
+            match self
+                .inner
+                .watch(folder, notify::RecursiveMode::NonRecursive)
+            {
+                Ok(()) => {
+                    watched.insert(folder.clone());
+                }
+                Err(e) => failures.push(format!("cannot watch {}: {e}", folder.display())),
+            }
+        }
+        self.folders = watched;
+        failures
+    }
+
+    /// Whether a watched file changed since the last call (events for
+    /// other files are dropped).
+    pub(crate) fn changed(&self) -> bool {
+        let mut changed = false;
+        while let Ok(event) = self.events.try_recv() {
+            let Ok(event) = event else {
+                // The watcher lost track (e.g. an overflow): reload to be sure.
+                changed = true;
+                continue;
+            };
+            if matches!(event.kind, notify::EventKind::Access(_)) {
+                continue;
+            }
+            changed |= event
+                .paths
+                .iter()
+                .any(|p| self.files.contains(&absolute(p)));
+        }
+        changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn named_files_are_every_path_and_texture_resolved_against_the_scene_folder() {
+        let text = r#"{"objects": [{"kind": "mesh", "path": "models/a.obj"}, {"kind": "box"}],
+                       "mirrors": [{"surface": {"texture": "t.png"}}], "path": 3}"#;
+        assert_eq!(
+            named_files(Path::new("/s/scene.json"), text),
+            vec![PathBuf::from("/s/models/a.obj"), PathBuf::from("/s/t.png")]
+        );
+        assert!(named_files(Path::new("/s/scene.json"), "{ not json").is_empty());
+    }
+
+    #[test]
+    fn a_change_of_a_watched_file_is_seen_and_others_are_not() {
+        let dir = tempfile::tempdir().unwrap();
+        let watched = dir.path().join("scene.json");
+        let other = dir.path().join("other.txt");
+        std::fs::write(&watched, "1").unwrap();
+        let mut w = Watcher::new().unwrap();
+        assert!(w.watch(std::slice::from_ref(&watched)).is_empty());
+        let seen = |w: &Watcher| {
+            // Events arrive from the watcher's thread: poll for a while.
+            (0..40).any(|_| {
+                std::thread::sleep(Duration::from_millis(50));
+                w.changed()
+            })
+        };
+        std::fs::write(&other, "x").unwrap();
+        assert!(!seen(&w));
+        // A save by rename, as editors do.
+        let temp = dir.path().join(".scene.json.tmp");
+        std::fs::write(&temp, "2").unwrap();
+        std::fs::rename(&temp, &watched).unwrap();
+        assert!(seen(&w));
+    }
+}

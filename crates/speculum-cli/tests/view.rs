@@ -1,0 +1,554 @@
+//! `speculum view` end to end: a real window on an X server (Xvfb) and a
+//! real driver (Mesa: Vulkan on lavapipe, GL on llvmpipe), driven by its
+//! `--script` steps, checked against `speculum render`, the reference
+//! tracer and a camera worked out here.
+//!
+//! Which drivers present to an Xvfb window is found at run time and
+//! printed; each test runs on every backend that can. Without Xvfb (or
+//! with no backend able to present) the tests are skipped loudly, and
+//! fail under `SPECULUM_REQUIRE_GPU=1` (as CI sets, after installing
+//! Debian's `xvfb`).
+#![cfg(feature = "view")]
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::sync::OnceLock;
+use std::time::{Duration, Instant};
+
+use speculum::glam::{Quat, Vec3};
+
+const BIN: &str = env!("CARGO_BIN_EXE_speculum");
+
+fn repo(path: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(path)
+}
+
+fn required() -> bool {
+    std::env::var("SPECULUM_REQUIRE_GPU").is_ok_and(|v| v.trim() == "1")
+}
+
+/// The X server of these tests, started once; its display, or why not.
+fn display() -> Result<String, String> {
+    static SERVER: OnceLock<Result<String, String>> = OnceLock::new();
+    SERVER
+        .get_or_init(|| {
+            for n in 90..110 {
+                let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
+                if socket.exists() || Path::new(&format!("/tmp/.X{n}-lock")).exists() {
+                    continue;
+                }
+                let child: Child = Command::new("Xvfb")
+                    .args([
+                        format!(":{n}"),
+                        "-screen".into(),
+                        "0".into(),
+                        "1600x1000x24".into(),
+                    ])
+                    .args(["-nolisten", "tcp"])
+                    .stdout(Stdio::null())
+                    .stderr(Stdio::null())
+                    .spawn()
+                    .map_err(|e| format!("cannot start Xvfb: {e}"))?;
+                // Left running: the test process's end takes it down
+                // (Xvfb exits when its parent's session closes in CI; a
+                // stray one holds only its display number).
+                std::mem::forget(child);
+                let start = Instant::now();
+                while start.elapsed() < Duration::from_secs(10) {
+                    if socket.exists() {
+                        return Ok(format!(":{n}"));
+                    }
+                    std::thread::sleep(Duration::from_millis(50));
+                }
+                return Err("Xvfb did not start within 10 s".into());
+            }
+            Err("no free X display number in :90..:110".into())
+        })
+        .clone()
+}
+
+/// A private runtime folder for the drivers.
+fn runtime_dir() -> &'static Path {
+    static DIR: OnceLock<tempfile::TempDir> = OnceLock::new();
+    DIR.get_or_init(|| tempfile::tempdir().unwrap()).path()
+}
+
+fn speculum(display: &str) -> Command {
+    let mut c = Command::new(BIN);
+    c.env("DISPLAY", display)
+        .env_remove("WAYLAND_DISPLAY")
+        .env("XDG_RUNTIME_DIR", runtime_dir())
+        .env("LIBGL_ALWAYS_SOFTWARE", "1")
+        .env("WGPU_DEBUG", "0");
+    c
+}
+
+/// Runs `speculum view ARGS --script` with `script` in `dir`.
+fn view(display: &str, dir: &Path, backend: &str, args: &[&str], script: &str) -> Output {
+    let path = dir.join("steps.txt");
+    std::fs::write(&path, script).unwrap();
+    speculum(display)
+        .current_dir(dir)
+        .arg("view")
+        .args(args)
+        .args(["--backend", backend, "--script"])
+        .arg(&path)
+        .output()
+        .unwrap()
+}
+
+/// The backends whose driver presents to an Xvfb window here, found once
+/// by opening the demo and quitting.
+fn backends() -> Vec<(&'static str, String)> {
+    static FOUND: OnceLock<Vec<(&'static str, String)>> = OnceLock::new();
+    let found = FOUND.get_or_init(|| {
+        let display = match display() {
+            Ok(d) => d,
+            Err(e) => {
+                assert!(!required(), "SPECULUM_REQUIRE_GPU=1 but {e}");
+                eprintln!("SKIPPED: the `speculum view` tests need Xvfb: {e}");
+                return Vec::new();
+            }
+        };
+        let dir = tempfile::tempdir().unwrap();
+        let mut found = Vec::new();
+        for backend in ["vulkan", "gl"] {
+            let out = view(
+                &display,
+                dir.path(),
+                backend,
+                &["--size", "64", "48"],
+                "wait 2\nquit\n",
+            );
+            if out.status.success() {
+                eprintln!("`speculum view` presents to an Xvfb window on {backend}");
+                found.push((backend, display.clone()));
+            } else {
+                eprintln!(
+                    "NOTE: `speculum view --backend {backend}` cannot present to an Xvfb window \
+                     here: {}",
+                    String::from_utf8_lossy(&out.stderr).trim()
+                );
+            }
+        }
+        assert!(
+            !(found.is_empty() && required()),
+            "SPECULUM_REQUIRE_GPU=1 but no backend presents to an Xvfb window"
+        );
+        if found.is_empty() {
+            eprintln!("SKIPPED: no backend presents to an Xvfb window");
+        }
+        found
+    });
+    found.clone()
+}
+
+fn check(out: &Output, what: &str) {
+    assert!(
+        out.status.success(),
+        "{what}: exit {:?}\nstderr:\n{}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+/// `speculum render ARGS -o OUT` on `backend`.
+fn render(display: &str, backend: &str, args: &[&str], out: &Path) {
+    let o = speculum(display)
+        .arg("render")
+        .args(args)
+        .args(["--backend", backend, "--quiet", "-o"])
+        .arg(out)
+        .output()
+        .unwrap();
+    check(&o, "speculum render");
+}
+
+/// A PNG's size and RGB pixels.
+fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
+    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let pixels = buf[..info.buffer_size()]
+        .chunks_exact(channels)
+        .map(|c| [c[0], c[1], c[2]])
+        .collect();
+    (info.width, info.height, pixels)
+}
+
+/// Pixels of `want` whose 8 neighbours are all within 3 levels of it:
+/// away from silhouettes, defined from `want` alone.
+fn non_edge(w: u32, h: u32, want: &[[u8; 3]]) -> Vec<bool> {
+    let at = |x: i64, y: i64| (y * i64::from(w) + x) as usize;
+    (0..i64::from(h))
+        .flat_map(|y| (0..i64::from(w)).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            (-1..=1).all(|dy| {
+                (-1..=1).all(|dx| {
+                    let (nx, ny) = (x + dx, y + dy);
+                    nx < 0
+                        || ny < 0
+                        || nx >= i64::from(w)
+                        || ny >= i64::from(h)
+                        || (0..3).all(|c| want[at(nx, ny)][c].abs_diff(want[at(x, y)][c]) <= 3)
+                })
+            })
+        })
+        .collect()
+}
+
+/// The fraction of `want`'s non-edge pixels where `got` is within 3 levels.
+fn agreement(got: &Path, want: &Path) -> f64 {
+    let (w, h, a) = read_png(got);
+    let (w2, h2, b) = read_png(want);
+    assert_eq!((w, h), (w2, h2), "{} and {}", got.display(), want.display());
+    let mask = non_edge(w, h, &b);
+    let (mut n, mut ok) = (0usize, 0usize);
+    for ((p, q), m) in a.iter().zip(&b).zip(&mask) {
+        if *m {
+            n += 1;
+            ok += usize::from((0..3).all(|c| p[c].abs_diff(q[c]) <= 3));
+        }
+    }
+    ok as f64 / n as f64
+}
+
+fn same_pixels(a: &Path, b: &Path) -> bool {
+    read_png(a) == read_png(b)
+}
+
+#[test]
+fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit() {
+    let scene = repo("scenes/mirror-room.json");
+    let scene_arg = scene.to_str().unwrap();
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let out = view(
+            &display,
+            d,
+            backend,
+            &[scene_arg, "--size", "320", "200"],
+            "wait 3\nscreenshot start.png\ncapture start-window.png\n\
+             set technique texture\nwait 2\nscreenshot texture.png\ncapture texture-window.png\n\
+             set technique stencil\nset max-bounces 1\nwait 2\nscreenshot one-bounce.png\n\
+             set max-bounces 3\ndrag 100 100 150 80\nwait 2\nscreenshot orbit.png\n\
+             capture orbit-window.png\nquit\n",
+        );
+        check(&out, "speculum view");
+        let size = ["--width", "320", "--height", "200"];
+        let rendered = d.join("render.png");
+        render(
+            &display,
+            backend,
+            &[&[scene_arg][..], &size].concat(),
+            &rendered,
+        );
+        // The screenshot is `render`'s image, pixel for pixel; the window
+        // itself shows it on at least 99.5 % of the non-edge pixels.
+        assert!(
+            same_pixels(&d.join("start.png"), &rendered),
+            "{backend}: screenshot != render"
+        );
+        let shown = agreement(&d.join("start-window.png"), &rendered);
+        assert!(
+            shown >= 0.995,
+            "{backend}: the window shows render's image on {shown}"
+        );
+        // Another technique: the same image.
+        let tex = d.join("render-texture.png");
+        render(
+            &display,
+            backend,
+            &[&[scene_arg, "--technique", "texture"][..], &size].concat(),
+            &tex,
+        );
+        assert!(
+            same_pixels(&d.join("texture.png"), &tex),
+            "{backend}: texture screenshot"
+        );
+        let equal = agreement(&d.join("texture-window.png"), &rendered);
+        assert!(
+            equal >= 0.995,
+            "{backend}: switching the technique changed the window: {equal}"
+        );
+        // Max bounces: as `render --max-bounces`, and not the 3-bounce image.
+        let one = d.join("render-one.png");
+        render(
+            &display,
+            backend,
+            &[&[scene_arg, "--max-bounces", "1"][..], &size].concat(),
+            &one,
+        );
+        assert!(
+            same_pixels(&d.join("one-bounce.png"), &one),
+            "{backend}: max bounces 1"
+        );
+        assert!(
+            !same_pixels(&one, &rendered),
+            "max bounces 1 must differ from 3"
+        );
+        // The orbit drag by (50, -20) pixels: yaw -0.5 rad about up through
+        // the target, then pitch -0.2 rad (the eye lowered), worked out here
+        // by rotations rather than by the controller's own formulas.
+        let camera = orbit_camera(&scene, -0.5, -0.2);
+        let moved = d.join("moved.json");
+        let mut value: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
+        value["camera"]["eye"] = serde_json::json!(camera.to_array());
+        std::fs::write(&moved, value.to_string()).unwrap();
+        let orbit_render = d.join("render-orbit.png");
+        render(
+            &display,
+            backend,
+            &[&[moved.to_str().unwrap()][..], &size].concat(),
+            &orbit_render,
+        );
+        let orbit = agreement(&d.join("orbit.png"), &orbit_render);
+        assert!(
+            orbit >= 0.995,
+            "{backend}: the orbit drag's image agrees on {orbit}"
+        );
+        assert!(
+            !same_pixels(&d.join("orbit.png"), &rendered),
+            "the drag moved nothing"
+        );
+        let window = agreement(&d.join("orbit-window.png"), &orbit_render);
+        assert!(
+            window >= 0.995,
+            "{backend}: the window after the drag agrees on {window}"
+        );
+    }
+}
+
+/// The eye of `scene`'s camera turned about the vertical through the
+/// target by `yaw`, then about the horizontal axis perpendicular to the
+/// view by `pitch` (negative: lowered), at the same distance.
+fn orbit_camera(scene: &Path, yaw: f32, pitch: f32) -> Vec3 {
+    let value: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(scene).unwrap()).unwrap();
+    let v = |k: &str| {
+        let a = &value["camera"][k];
+        Vec3::new(
+            a[0].as_f64().unwrap() as f32,
+            a[1].as_f64().unwrap() as f32,
+            a[2].as_f64().unwrap() as f32,
+        )
+    };
+    let (eye, target) = (v("eye"), v("target"));
+    let offset = Quat::from_axis_angle(Vec3::Y, yaw) * (eye - target);
+    // Raising the pitch turns the offset towards +Y about offset x Y.
+    let axis = offset.cross(Vec3::Y).normalize();
+    target + Quat::from_axis_angle(axis, pitch) * offset
+}
+
+#[test]
+fn edits_of_the_scene_file_reload_and_a_broken_edit_keeps_the_last_image() {
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let scene = d.join("room.json");
+        std::fs::copy(repo("scenes/mirror-room.json"), &scene).unwrap();
+        let text = std::fs::read_to_string(&scene).unwrap();
+        let old = "\"color\":[0.5,0.6,0.8]";
+        assert!(text.contains(old));
+        let out = view(
+            &display,
+            d,
+            backend,
+            &["room.json", "--size", "160", "120"],
+            "wait 2\nscreenshot a.png\n\
+             replace room.json \"[0.5,0.6,0.8]\" \"[0.9,0.1,0.1]\"\nwait 2\nexpect-ok\nscreenshot b.png\n\
+             replace room.json \"\\\"max_bounces\\\": 3\" \"\\\"max_bounces\\\": \\\"three\\\"\"\n\
+             wait 2\nexpect-error \"max_bounces\"\nscreenshot c.png\ncapture c-window.png\n\
+             replace room.json \"\\\"three\\\"\" \"2\"\nwait 2\nexpect-ok\nscreenshot d.png\nquit\n",
+        );
+        check(&out, "speculum view with edits");
+        let size = ["--width", "160", "--height", "120"];
+        // The colour edit shows, as `render` draws the edited file.
+        let edited = d.join("edited.json");
+        std::fs::write(&edited, text.replace(old, "\"color\":[0.9,0.1,0.1]")).unwrap();
+        let want_b = d.join("render-b.png");
+        render(
+            &display,
+            backend,
+            &[&[edited.to_str().unwrap()][..], &size].concat(),
+            &want_b,
+        );
+        assert!(
+            same_pixels(&d.join("b.png"), &want_b),
+            "{backend}: the colour edit"
+        );
+        assert!(
+            !same_pixels(&d.join("a.png"), &d.join("b.png")),
+            "the edit changed nothing"
+        );
+        // The broken edit: the last good image stays, and the message is
+        // the one `render` prints for that file.
+        assert!(
+            same_pixels(&d.join("c.png"), &d.join("b.png")),
+            "{backend}: kept image"
+        );
+        let broken = d.join("broken.json");
+        std::fs::write(
+            &broken,
+            text.replace(old, "\"color\":[0.9,0.1,0.1]")
+                .replace("\"max_bounces\": 3", "\"max_bounces\": \"three\""),
+        )
+        .unwrap();
+        let o = speculum(&display)
+            .current_dir(d)
+            .args(["render", "broken.json", "-o", "x.png"])
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        let render_error = String::from_utf8_lossy(&o.stderr).replace("broken.json", "room.json");
+        let view_error = String::from_utf8_lossy(&out.stderr);
+        let line = render_error
+            .lines()
+            .find(|l| l.starts_with("error:"))
+            .unwrap();
+        assert!(
+            view_error.lines().any(|l| l == line),
+            "{backend}: the viewer did not report `{line}`; it said:\n{view_error}"
+        );
+        // The fix recovers: max_bounces 2 now, as `render` draws it.
+        let fixed = d.join("fixed.json");
+        std::fs::write(
+            &fixed,
+            text.replace(old, "\"color\":[0.9,0.1,0.1]")
+                .replace("\"max_bounces\": 3", "\"max_bounces\": 2"),
+        )
+        .unwrap();
+        let want_d = d.join("render-d.png");
+        render(
+            &display,
+            backend,
+            &[&[fixed.to_str().unwrap()][..], &size].concat(),
+            &want_d,
+        );
+        assert!(
+            same_pixels(&d.join("d.png"), &want_d),
+            "{backend}: the fixed edit"
+        );
+    }
+}
+
+#[test]
+fn the_depth_overlay_in_the_window_shows_the_depth_the_tracer_reaches() {
+    let scene_path = repo("scenes/corridor.json");
+    let mut scene = speculum_scene::Scene::load(&scene_path).unwrap();
+    let (w, h) = (200u32, 150u32);
+    scene.camera.width = w;
+    scene.camera.height = h;
+    let tracer = speculum_scene::Tracer::new(&scene);
+    let keys: Vec<(usize, String)> = (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            let t = tracer.trace_pixel(x, y);
+            (
+                t.bounces.len(),
+                format!(
+                    "{:?} {:?}",
+                    t.stop,
+                    t.bounces.iter().map(|b| b.surface).collect::<Vec<_>>()
+                ),
+            )
+        })
+        .collect();
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let out = view(
+            &display,
+            d,
+            backend,
+            &[scene_path.to_str().unwrap(), "--size", "200", "150"],
+            "wait 2\nset overlay depth\nwait 2\ncapture depth.png\nkey O\nwait 2\ncapture plain.png\nquit\n",
+        );
+        check(&out, "speculum view --overlay");
+        let (_, _, pixels) = read_png(&d.join("depth.png"));
+        let at = |x: i64, y: i64| (y * i64::from(w) + x) as usize;
+        let (mut n, mut ok) = (0usize, 0usize);
+        let mut depths = std::collections::BTreeSet::new();
+        for y in 1..i64::from(h) - 1 {
+            for x in 1..i64::from(w) - 1 {
+                let key = &keys[at(x, y)];
+                let edge =
+                    (-1..=1).any(|dy| (-1..=1).any(|dx| keys[at(x + dx, y + dy)].1 != key.1));
+                if edge {
+                    continue;
+                }
+                n += 1;
+                let c = speculum_wgpu::Overlay::depth_color(key.0);
+                let want = c.map(|v| (v * 255.0).round() as u8);
+                if pixels[at(x, y)] == want {
+                    ok += 1;
+                    depths.insert(key.0);
+                }
+            }
+        }
+        let fraction = ok as f64 / n as f64;
+        assert!(
+            fraction >= 0.995,
+            "{backend}: the window's depth overlay shows the traced depth on {fraction} of {n}"
+        );
+        assert!(depths.len() >= 3, "{backend}: depths shown {depths:?}");
+        // O turned the overlay off again.
+        assert!(!same_pixels(&d.join("depth.png"), &d.join("plain.png")));
+    }
+}
+
+#[test]
+fn a_failing_step_exits_1_naming_its_line_and_a_bad_script_never_opens() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("s.txt");
+    std::fs::write(&path, "wait 1\nfly away\n").unwrap();
+    let o = Command::new(BIN)
+        .args(["view", "--script"])
+        .arg(&path)
+        .env("DISPLAY", ":0")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("s.txt:2: unknown step `fly`"), "{err}");
+    for (backend, display) in backends() {
+        let out = view(
+            &display,
+            dir.path(),
+            backend,
+            &["--size", "64", "48"],
+            "wait 1\nexpect-error \"anything\"\nquit\n",
+        );
+        assert_eq!(out.status.code(), Some(1), "{backend}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("steps.txt:2: expected an error with `anything`, got none"),
+            "{err}"
+        );
+    }
+}
+
+#[test]
+fn without_a_display_the_viewer_says_what_is_missing() {
+    let o = Command::new(BIN)
+        .arg("view")
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no display"), "{err}");
+    assert!(
+        err.contains("`speculum render` and `speculum trace` work without one"),
+        "{err}"
+    );
+}
