@@ -239,7 +239,8 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
              set technique texture\nwait 2\nscreenshot texture.png\ncapture texture-window.png\n\
              set technique stencil\nset max-bounces 1\nwait 2\nscreenshot one-bounce.png\n\
              set max-bounces 3\ndrag 100 100 150 80\nwait 2\nscreenshot orbit.png\n\
-             capture orbit-window.png\nquit\n",
+             capture orbit-window.png\nresize 900 700\nwait 5\ncapture resized-window.png\n\
+             capture-window whole.png\nquit\n",
         );
         check(&out, "speculum view");
         let size = ["--width", "320", "--height", "200"];
@@ -323,6 +324,15 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
         assert!(
             window >= 0.995,
             "{backend}: the window after the drag agrees on {window}"
+        );
+        // A resized window still shows the view as drawn.
+        let resized = agreement(&d.join("resized-window.png"), &orbit_render);
+        assert!(resized >= 0.995, "{backend}: after a resize the window agrees on {resized}");
+        let (ww, wh, _) = read_png(&d.join("whole.png"));
+        assert_eq!((ww, wh), (900, 700), "{backend}: the window was not resized");
+        eprintln!(
+            "{backend}: window vs render {shown}, texture technique {equal}, orbit {orbit}, \
+             window after the drag {window}, after a resize {resized}"
         );
     }
 }

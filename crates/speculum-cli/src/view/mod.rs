@@ -59,6 +59,7 @@ with spaces in double quotes (\\\" and \\\\ inside). Pixels are the 3D view's,
   hold NAME N             hold a key for N frames (W, A, S, D, Q, E fly)
   drag X0 Y0 X1 Y1 [pan]  drag with the left button (orbit / look), or pan
   scroll N                N wheel notches (positive: closer)
+  resize W H              ask for a W x H window (the 3D view keeps its size)
   set NAME VALUE          technique stencil|texture|background|clip-planes|stencil-first,
                           max-bounces N, msaa 1|4, overlay none|depth|isolate:ID,
                           controller orbit|fly, cull on|off, scissor on|off,

@@ -19,6 +19,7 @@ pub(crate) enum Step {
         pan: bool,
     },
     Scroll(f32),
+    Resize(u32, u32),
     Set(String, String),
     Screenshot(PathBuf),
     Capture(PathBuf),
@@ -122,6 +123,10 @@ impl Script {
                 "scroll" => {
                     arity(1)?;
                     Step::Scroll(number(&rest[0])?)
+                }
+                "resize" => {
+                    arity(2)?;
+                    Step::Resize(count(&rest[0])?, count(&rest[1])?)
                 }
                 "set" => {
                     arity(2)?;
@@ -231,6 +236,7 @@ hold W 10
 drag 10 20 110 20
 drag 0 0 5 5 pan   # pan
 scroll -2.5
+resize 800 600
 set technique texture
 screenshot out/a.png
 capture "with space.png"
@@ -260,6 +266,7 @@ quit
                     pan: true
                 },
                 Step::Scroll(-2.5),
+                Step::Resize(800, 600),
                 Step::Set("technique".into(), "texture".into()),
                 Step::Screenshot("out/a.png".into()),
                 Step::Capture("with space.png".into()),

@@ -656,6 +656,13 @@ impl App {
                 }
             }
             Step::Scroll(n) => self.on_scroll(n),
+            Step::Resize(w, h) => {
+                if let Some(g) = &self.gpu {
+                    let _ = g
+                        .window
+                        .request_inner_size(winit::dpi::PhysicalSize::new(w.max(1), h.max(1)));
+                }
+            }
             Step::Set(name, value) => self.set(&name, &value)?,
             Step::Screenshot(path) => {
                 crate::check_output(&path)?;
