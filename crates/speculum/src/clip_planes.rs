@@ -11,6 +11,8 @@
 //!                                                    m is drawn as geometry of P)
 //!   S(C)     = { plane through e, w_i, w_i+1, facing W's centroid : each edge of W }
 //!            + { pi }                              (the mirror plane: what lies beyond it)
+//! magnifying mirror (offset t, C.magnify): W + t n instead of W, pi moved by t (C.clip_plane):
+//!   C's view maps x to M x = R x + t n, and M w = w + t n on the mirror (module `magnify`)
 //! ```
 //!
 //! Why `W` and not the parent's planes reflected into the child: a point `x`
@@ -148,7 +150,10 @@ pub fn child_clip_planes(
 /// The clip planes of every pass of `plan`, indexed by pass id: pass 0 has
 /// none; a mirror pass gets [`child_clip_planes`] of its parent's set, its
 /// eye, its mirror (`mirrors[pass.mirror()]`, world space) and its
-/// `clip_plane`. `None` for a pass whose window is empty (nothing to draw)
+/// `clip_plane`; for a magnifying mirror the window, clipped by the
+/// parent's planes, is moved by `pass.magnify` along the normal
+/// ([`magnified_window_point`](crate::magnified_window_point)), into the
+/// clip plane. `None` for a pass whose window is empty (nothing to draw)
 /// or whose mirror index has no polygon in `mirrors`; a child of such a
 /// pass is `None` too. The count of a set may exceed
 /// [`MAX_CLIP_DISTANCES`]: the caller decides what to do with it.
@@ -160,8 +165,16 @@ pub fn plan_clip_planes(plan: &Plan, mirrors: &[&[Vec3]]) -> Vec<Option<Vec<Vec4
             (None, _, _) => Some(Vec::new()),
             (Some(parent), Some(m), Some(plane)) if parent < id => {
                 match (sets[parent].as_deref(), mirrors.get(m)) {
-                    (Some(parent_set), Some(polygon)) => {
+                    (Some(parent_set), Some(polygon)) if pass.magnify == 0.0 => {
                         child_clip_planes(parent_set, pass.eye, polygon, &plane)
+                    }
+                    (Some(parent_set), Some(polygon)) => {
+                        let mirror = pass.mirror_plane().unwrap_or(plane);
+                        let window: Vec<Vec3> = clip_polygon_to_planes(polygon, parent_set)
+                            .into_iter()
+                            .map(|w| crate::magnified_window_point(w, &mirror, pass.magnify))
+                            .collect();
+                        portal_clip_planes(pass.eye, &window, &plane)
                     }
                     _ => None,
                 }

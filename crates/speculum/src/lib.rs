@@ -11,6 +11,8 @@
 //! - [`scissor_rect`], [`screen_polygon`]: a mirror's pixels, clipped in
 //!   homogeneous space.
 //! - [`projective_texture_matrix`]: the projected-texture technique.
+//! - [`magnified_reflected_view`], [`magnified_reflected_eye`]: the lecture's
+//!   magnification trick (the reflected scene moved along the mirror's normal).
 //! - [`sphere_reflection_point`], [`refraction_virtual_vertex`],
 //!   [`paraxial_refraction_matrix`]: virtual vertices for spherical mirrors
 //!   and flat refracting interfaces (water).
@@ -143,7 +145,10 @@ pub use plan::{Budgets, Camera, Mirror, Plan};
 pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
 };
-pub use magnify::magnified_reflected_view;
+pub use magnify::{
+    magnification_plane, magnified_reflected_eye, magnified_reflected_view, magnified_window_point,
+    max_magnify,
+};
 pub use oblique::{
     ObliqueError, clip_distance_plane, mirror_clip_plane, oblique_near_plane, offset_plane,
 };

@@ -14,8 +14,9 @@ use super::region::{clip_convex, pixel_centers_covered};
 use super::{Budgets, Camera, Mirror, Pass, Plan, PlanError, Pruned};
 use crate::scissor::screen_polygon_clipped;
 use crate::{
-    PortalFrustum, ScissorRect, flips_winding, mirror_clip_plane, oblique_near_plane,
-    rect_of_points, reflect_point, reflection_matrix,
+    PortalFrustum, ScissorRect, flips_winding, magnification_plane, magnified_reflected_eye,
+    magnified_reflected_view, magnified_window_point, mirror_clip_plane, oblique_near_plane,
+    offset_plane, rect_of_points,
 };
 
 /// A pass before its final id is known.
@@ -31,6 +32,9 @@ struct Node {
     /// A bound on the rounding of `pass.region`, in pixels (computed only
     /// when there are occluders).
     region_error: f32,
+    /// The polygon the pass's rays start from: its mirror's, moved by the
+    /// magnification offset along the normal (empty for the camera).
+    window: Vec<Vec3>,
 }
 
 struct Candidate {
@@ -135,6 +139,7 @@ pub fn plan_with_occluders(
             view: camera.view,
             projection: camera.projection,
             clip_plane: None,
+            magnify: 0.0,
             flips_winding: false,
             region: vec![
                 Vec2::ZERO,
@@ -153,6 +158,7 @@ pub fn plan_with_occluders(
         inherit: sides,
         scale: camera.eye().abs().max_element().max(1.0),
         region_error: 0.0,
+        window: Vec::new(),
     };
 
     let blockers = blockers(occluders);
@@ -174,7 +180,7 @@ pub fn plan_with_occluders(
         let index = emitted.len();
         let mut occluded_mirrors = Vec::new();
         if node.pass.depth() < max_bounces {
-            let through = node.pass.mirror().and_then(|m| mirrors.get(m));
+            let through = node.pass.mirror().map(|_| node.window.as_slice());
             let viewpoint = Viewpoint::new(
                 camera, &node.pass, through, node.scale, occluders, &blockers,
             );
@@ -295,15 +301,26 @@ fn child(
     // The pass's camera. With the mirror facing the eye and on screen, the
     // oblique projection and the portal exist unless the virtual eye is
     // numerically in the mirror's plane: seen edge-on, counted as facing away.
-    let view = p.view * reflection_matrix(plane);
-    let eye = reflect_point(plane, p.eye);
-    let projection = mirror_clip_plane(view, plane)
+    // A magnifying mirror (offset t) maps x to M x = R x + t n, the
+    // reflection in the plane moved by t / 2: the pass clips at the plane
+    // moved by t, and its rays start on the polygon moved by t n (module
+    // `magnify`); for t = 0 each of these is the plain reflection's, exactly.
+    let t = mirror.magnify();
+    let view = magnified_reflected_view(p.view, plane, t);
+    let eye = magnified_reflected_eye(p.eye, plane, t);
+    let clip = offset_plane(plane, t);
+    let projection = mirror_clip_plane(view, &clip)
         .and_then(|c| {
             oblique_near_plane(camera.reflection_projection(), c, camera.depth_range).ok()
         })
         .ok_or(Reason::BackFacing)?;
-    let portal = PortalFrustum::new(eye, mirror.vertices()).ok_or(Reason::BackFacing)?;
-    let frustum = portal.intersect(&parent.inherit.reflected(plane));
+    let window: Vec<Vec3> = mirror
+        .vertices()
+        .iter()
+        .map(|&w| magnified_window_point(w, plane, t))
+        .collect();
+    let portal = PortalFrustum::new(eye, &window).ok_or(Reason::BackFacing)?;
+    let frustum = portal.intersect(&parent.inherit.reflected(&magnification_plane(plane, t)));
     let mut mirror_path = p.mirror_path.clone();
     mirror_path.push(mi);
     let depth = mirror_path.len();
@@ -319,7 +336,8 @@ fn child(
                 eye,
                 view,
                 projection,
-                clip_plane: Some(*plane),
+                clip_plane: Some(clip),
+                magnify: t,
                 flips_winding: flips_winding(depth),
                 region,
                 pixels,
@@ -334,11 +352,14 @@ fn child(
             scale: mirror
                 .vertices()
                 .iter()
+                .chain(&window)
                 .fold(parent.scale.max(eye.abs().max_element()), |s, v| {
                     s.max(v.abs().max_element())
                 })
-                .max(plane.d.abs()),
+                .max(plane.d.abs())
+                .max(clip.d.abs()),
             region_error,
+            window,
         },
     ))
 }

@@ -17,6 +17,11 @@
 //! weight            reflectance_a * reflectance_b (per channel)
 //! stencil_ref       the depth (the depth-count stencil scheme), needing
 //!                   ceil(log2(max depth + 1)) bits
+//! magnifying b      (Mirror::with_magnify, offset t): R_b becomes M_b = T(t n_b) R_b in the
+//!                   view and the eye (magnified_reflected_view, magnified_reflected_eye);
+//!                   the clip plane is b's plane moved by t (offset_plane), the portal goes
+//!                   from the eye through b's polygon moved by t n_b, the parent's frustum
+//!                   is reflected in b's plane moved by t / 2 (magnification_plane)
 //! ```
 //!
 //! A candidate child is pruned, and counted under the first reason that
@@ -252,6 +257,7 @@ pub struct Mirror {
     vertices: Vec<Vec3>,
     plane: Plane,
     reflectance: Vec3,
+    magnify: f32,
 }
 
 impl Mirror {
@@ -276,6 +282,37 @@ impl Mirror {
             vertices,
             plane,
             reflectance,
+            magnify: 0.0,
+        })
+    }
+
+    /// The same mirror with the lecture's magnification trick: its passes
+    /// see the reflected scene moved by `offset` along the normal (towards
+    /// the viewer for `offset > 0`; see [`magnified_reflected_view`](crate::magnified_reflected_view)).
+    /// 0 (the default) is a plain mirror.
+    ///
+    /// # Errors
+    ///
+    /// [`MirrorError::Magnify`] when `offset` is not finite or `|offset|`
+    /// exceeds [`max_magnify`](crate::max_magnify) of the vertices (the
+    /// polygon's extent).
+    ///
+    /// ```
+    /// use speculum::{plan::{Mirror, MirrorError}, glam::{Vec2, Vec3}};
+    /// let floor = Mirror::rectangle(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::splat(1.0),
+    ///                               Vec3::ONE).unwrap();
+    /// assert_eq!(floor.clone().with_magnify(0.5).unwrap().magnify(), 0.5);
+    /// // The extent of a 2 x 2 square is sqrt(2).
+    /// assert_eq!(floor.clone().with_magnify(1.5), Err(MirrorError::Magnify));
+    /// assert_eq!(floor.with_magnify(f32::NAN), Err(MirrorError::Magnify));
+    /// ```
+    pub fn with_magnify(self, offset: f32) -> Result<Mirror, MirrorError> {
+        if !(offset.abs() <= crate::max_magnify(&self.vertices)) {
+            return Err(MirrorError::Magnify);
+        }
+        Ok(Mirror {
+            magnify: offset,
+            ..self
         })
     }
 
@@ -327,6 +364,11 @@ impl Mirror {
     pub fn reflectance(&self) -> Vec3 {
         self.reflectance
     }
+
+    /// The magnification offset along the normal (0 for a plain mirror).
+    pub fn magnify(&self) -> f32 {
+        self.magnify
+    }
 }
 
 /// Why a [`Mirror`] could not be made.
@@ -339,6 +381,9 @@ pub enum MirrorError {
     /// [`Mirror::rectangle`]: the normal is zero, `up` is zero or parallel
     /// to it, a half size is not positive, or a number is not finite.
     Rectangle,
+    /// [`Mirror::with_magnify`]: the offset is not finite or larger than
+    /// the polygon's extent.
+    Magnify,
 }
 
 impl fmt::Display for MirrorError {
@@ -349,6 +394,10 @@ impl fmt::Display for MirrorError {
             MirrorError::Rectangle => f.write_str(
                 "a rectangle needs a non-zero normal, an up direction not parallel to it and \
                  positive half sizes, all finite",
+            ),
+            MirrorError::Magnify => f.write_str(
+                "a magnification offset must be finite and at most the mirror's extent (the \
+                 largest distance of a vertex from its centroid)",
             ),
         }
     }
@@ -394,13 +443,21 @@ pub struct Pass {
     pub mirror_path: Vec<usize>,
     /// The virtual eye in world space.
     pub eye: Vec3,
-    /// `V R_a R_b ...`: world to the pass's view space.
+    /// `V R_a R_b ...`: world to the pass's view space (each factor
+    /// `T(t n) R` for a magnifying mirror, [`crate::magnified_reflected_view`]).
     pub view: Mat4,
     /// The camera's projection with its near plane on the last mirror
     /// (oblique); the camera's projection for pass 0.
     pub projection: Mat4,
-    /// The last mirror's world plane, kept side positive (for clip distances).
+    /// The plane the pass clips at, kept side positive (for clip distances):
+    /// the last mirror's world plane, moved by [`magnify`](Self::magnify)
+    /// along its normal ([`crate::offset_plane`]); [`Pass::mirror_plane`]
+    /// is the mirror's own.
     pub clip_plane: Option<Plane>,
+    /// The last mirror's magnification offset ([`Mirror::magnify`]); 0 for
+    /// the camera and for plain mirrors. The pass's rays start on its
+    /// window moved by `magnify` along the mirror's normal.
+    pub magnify: f32,
     /// Whether front faces wind the other way (odd depth).
     pub flips_winding: bool,
     /// The pixels this pass may colour: a convex polygon in pixel coordinates.
@@ -430,6 +487,18 @@ impl Pass {
     /// The last mirror of the path.
     pub fn mirror(&self) -> Option<usize> {
         self.mirror_path.last().copied()
+    }
+
+    /// The last mirror's plane, where the parent pass draws the mirror:
+    /// [`clip_plane`](Self::clip_plane) moved back by
+    /// [`magnify`](Self::magnify) (the clip plane itself for a plain mirror).
+    pub fn mirror_plane(&self) -> Option<Plane> {
+        let plane = self.clip_plane?;
+        Some(if self.magnify == 0.0 {
+            plane
+        } else {
+            crate::offset_plane(&plane, -self.magnify)
+        })
     }
 }
 

@@ -5,7 +5,8 @@
 //! ```text
 //! parent pass P: eye E (its virtual eye), view-projection M = projection * view, and the
 //!   surface its rays start from: the near plane's rectangle for the camera, P's mirror
-//!   polygon for a reflection (what P shows is the world beyond that mirror, seen from E)
+//!   polygon for a reflection (what P shows is the world beyond that mirror, seen from E),
+//!   moved by P's magnification offset along its normal (in P's clip plane)
 //! candidate child through mirror c, window W (its region, in P's pixels)
 //!
 //! an occluder O is usable in P   when it may appear in P (not outside P's frustum)
@@ -158,7 +159,8 @@ pub(crate) struct Viewpoint<'a> {
 }
 
 impl<'a> Viewpoint<'a> {
-    /// The viewpoint of `pass` (seen through `mirror`, its last mirror;
+    /// The viewpoint of `pass` (seen through `window`, its last mirror's
+    /// polygon moved by its magnification offset, where its rays start;
     /// `None` for the camera), of scale `scale` (the largest coordinate of
     /// the virtual eyes and mirror planes along its path, at least 1), with
     /// the `blockers` (made of `occluders`) usable in it; `None` when none
@@ -166,7 +168,7 @@ impl<'a> Viewpoint<'a> {
     pub(crate) fn new(
         camera: &Camera,
         pass: &Pass,
-        mirror: Option<&Mirror>,
+        window: Option<&[Vec3]>,
         scale: f32,
         occluders: &[Occluder],
         blockers: &'a [Blocker],
@@ -178,8 +180,8 @@ impl<'a> Viewpoint<'a> {
         let rows = view_proj.transpose();
         let (r1, r2, r4) = (rows.x_axis, rows.y_axis, rows.w_axis);
         let near_rect;
-        let (start_plane, start): (Plane, &[Vec3]) = match (mirror, pass.clip_plane) {
-            (Some(m), Some(plane)) => (plane, m.vertices()),
+        let (start_plane, start): (Plane, &[Vec3]) = match (window, pass.clip_plane) {
+            (Some(w), Some(plane)) => (plane, w),
             _ => {
                 let (plane, rect) = near_plane(view_proj, camera.depth_range)?;
                 near_rect = rect;

@@ -138,7 +138,7 @@ impl core::error::Error for OrderError {}
 ///
 /// "In front" is nearer along the ray from the parent's virtual eye
 /// through the pixel centre to the children's mirror planes
-/// ([`Pass::clip_plane`]), the ray taken from the x, y and w rows of the
+/// ([`Pass::mirror_plane`]: where the parent draws them), the ray taken from the x, y and w rows of the
 /// parent's `projection * view`:
 ///
 /// ```text
@@ -297,7 +297,7 @@ impl Rays {
     /// `g = 1/t` of the child's plane as `g = k0 px + k1 py + k2` (see the
     /// module docs); `None` unless finite and facing the eye.
     fn inverse_depth(&self, child: &Pass) -> Option<[f64; 3]> {
-        let plane = child.clip_plane?;
+        let plane = child.mirror_plane()?;
         let n = D3::from_vec3(plane.normal);
         let m = D3::new(
             self.cof[0].dot(n) / self.det,
