@@ -8,6 +8,7 @@
 //! camera      plan::Camera::perspective(view, fov_y, near, far or infinity, (width, height),
 //!             depth_range): the same projection, the convention given once
 //! mirrors     plan::Mirror::new(vertices, reflectance)       (index = position in `mirrors`)
+//!             .with_magnify(magnify)
 //!             (a rectangle's vertices are plan::Mirror::rectangle's corners)
 //! occluders   plan::Occluder::aabb(center - half, center + half) per box object,
 //!             plan::Occluder::sphere(center, radius) per sphere object; meshes none
@@ -88,12 +89,17 @@ impl Scene {
         )
     }
 
-    /// The mirrors as the planner takes them, in file order. Validation
-    /// checks the same polygon rules, so this keeps every mirror.
+    /// The mirrors as the planner takes them, in file order, with their
+    /// magnification offsets. Validation checks the same polygon rules and
+    /// the same bound on `magnify`, so this keeps every mirror.
     pub fn plan_mirrors(&self) -> Vec<plan::Mirror> {
         self.mirrors
             .iter()
-            .filter_map(|m| plan::Mirror::new(m.vertices.clone(), m.reflectance).ok())
+            .filter_map(|m| {
+                plan::Mirror::new(m.vertices.clone(), m.reflectance)
+                    .and_then(|p| p.with_magnify(m.magnify))
+                    .ok()
+            })
             .collect()
     }
 

@@ -285,6 +285,12 @@ pub struct MirrorDesc {
     /// it and the reflection); a perfect mirror when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub surface: Option<SurfaceDesc>,
+    /// The lecture's magnification trick: the reflected scene moved by this
+    /// length along the normal, towards the viewer when positive (a
+    /// slightly concave look), away when negative (convex); finite, at most
+    /// the mirror's extent in size; 0 when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub magnify: Option<f32>,
 }
 
 /// The surface of a shiny mirror as written: exactly one of `color` and

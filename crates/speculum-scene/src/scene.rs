@@ -332,6 +332,10 @@ pub struct Mirror {
     pub reflectance: Vec3,
     /// The surface of a shiny mirror; `None` for a perfect mirror.
     pub surface: Option<crate::surface::Surface>,
+    /// The magnification offset `t` along `normal` (the file's `magnify`, 0
+    /// for a plain mirror): a reflected ray continues from the hit point
+    /// moved by `t * normal` (see `docs/scene-format.md`).
+    pub magnify: f32,
 }
 
 impl Mirror {

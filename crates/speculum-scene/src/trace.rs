@@ -15,7 +15,8 @@
 //!     nothing        -> background
 //!     mirror, back   -> black     (dot(dir, n) > 0: the ray comes from behind)
 //!     mirror, front  -> black if the ray already reflected max_bounces times, else
-//!                       reflectance * trace(p, dir - 2 dot(dir, n) n)   (no near/far);
+//!                       reflectance * trace(p + t n, dir - 2 dot(dir, n) n)   (no near/far),
+//!                       t the mirror's `magnify` (0: from p itself);
 //!                       a shiny mirror (with a surface) adds (1 - mix) * shade(base(p), n)
 //!                       and weighs the reflection by mix (see `surface`)
 //!     sphere mirror  -> n = (p - c) / r (outward); the reflecting side is the outside
@@ -46,6 +47,20 @@
 //! coordinate of the point `p` it leaves): a bound local to the point, so
 //! that one huge object elsewhere in the scene does not make rays skip
 //! nearby surfaces (in f64 it is still a million times the rounding error).
+//!
+//! A magnifying mirror (`magnify` t, the lecture's trick of moving the
+//! reflected scene by `t` along the normal) continues the ray from
+//! `p + t n`, not from `p`: the camera sees, beyond `p` on its ray `p + l
+//! dir` (`l > 0`), the virtual points `R x + t n` of the real points `x`,
+//! and solving `R x + t n = p + l dir` gives `x = (p + t n) + l (dir - 2
+//! dot(dir, n) n)` (`docs/math.md`, "Magnifying mirrors"). The continued
+//! ray only meets points with `s(x) >= t` (its `s` grows from `t`), so what
+//! lies in front of a magnifying mirror nearer than `t` is not reflected,
+//! and a minifying one (`t < 0`) reflects what lies up to `|t|` behind it;
+//! the ray still ignores the mirror it leaves. Each bounce applies its own
+//! mirror's `t` to the ray it continues, so the maps compose along the path.
+//! This is the tracer's own derivation in ray terms, independent of the
+//! core crate's `magnified_reflected_view`.
 //!
 //! Boxes, spheres and meshes are surfaces: a primary ray whose near plane cuts
 //! into a box sees the inside of its far wall, shaded with that wall's
@@ -111,6 +126,9 @@ pub struct Bounce {
     pub surface: SurfaceId,
     /// Where the ray met it.
     pub point: Vec3,
+    /// Where the continued ray starts: `point`, or for a magnifying planar
+    /// mirror `point + magnify * normal`.
+    pub origin: Vec3,
     /// The unit direction of the ray leaving it (reflected or refracted).
     pub direction: Vec3,
 }
@@ -120,7 +138,9 @@ pub struct Bounce {
 ///
 /// ```text
 /// path      origin, bounces[0].point, ..., bounces[k-1].point, last_hit (when Some)
-/// segment i leaves bounces[i-1].point (the origin for i = 0) along bounces[i-1].direction
+/// segment i leaves bounces[i-1].origin (the ray's origin for i = 0) along
+///           bounces[i-1].direction; bounces[i].origin = bounces[i].point except
+///           after a magnifying mirror
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Traced {
@@ -467,8 +487,8 @@ impl<'a> Tracer<'a> {
             };
             let hit = origin + dir * t;
             // The surface met, the factor on what the continued ray returns,
-            // and the continued direction.
-            let (surface, factor, next) = match what {
+            // the continued direction, and where the continued ray starts.
+            let (surface, factor, next, start) = match what {
                 HitWhat::Object { index, normal } => {
                     let color = scene.objects[index].color;
                     return (
@@ -493,7 +513,13 @@ impl<'a> Tracer<'a> {
                         mix = surface.mix;
                         gathered += weight * (1.0 - mix) * scene.shading.shade(base, mirror.normal);
                     }
-                    (surface, mix * mirror.reflectance, reflect(dir, n))
+                    // A magnifying mirror: the ray continues from p + t n.
+                    let start = if mirror.magnify == 0.0 {
+                        hit
+                    } else {
+                        hit + n * f64::from(mirror.magnify)
+                    };
+                    (surface, mix * mirror.reflectance, reflect(dir, n), start)
                 }
                 HitWhat::SphereMirror { index } => {
                     let surface = SurfaceId::SphereMirror(index);
@@ -507,7 +533,7 @@ impl<'a> Tracer<'a> {
                         return (gathered, RayStop::Back(surface), Some(hit));
                     }
                     let reflectance = scene.sphere_mirrors[index].reflectance;
-                    (surface, reflectance, reflect(dir, outward))
+                    (surface, reflectance, reflect(dir, outward), hit)
                 }
                 HitWhat::Water { index } => {
                     let water = &self.waters[index];
@@ -521,7 +547,7 @@ impl<'a> Tracer<'a> {
                         return (gathered, RayStop::TotalInternalReflection(index), Some(hit));
                     };
                     let transmittance = scene.water[index].transmittance;
-                    (SurfaceId::Water(index), transmittance, refracted)
+                    (SurfaceId::Water(index), transmittance, refracted, hit)
                 }
             };
             if bounces >= scene.max_bounces {
@@ -533,12 +559,13 @@ impl<'a> Tracer<'a> {
                 p.push(Bounce {
                     surface,
                     point: hit.as_vec3(),
+                    origin: start.as_vec3(),
                     direction: next.as_vec3(),
                 });
             }
-            origin = hit;
+            origin = start;
             dir = next;
-            t_min = SECONDARY_RAY_EPSILON * hit.abs().max_element().max(1.0);
+            t_min = SECONDARY_RAY_EPSILON * start.abs().max_element().max(1.0);
             t_max = f64::INFINITY;
             leaving = Some(surface);
         }

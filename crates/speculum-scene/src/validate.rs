@@ -526,10 +526,33 @@ fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<speculum::Plane> {
 
 fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc, base_dir: &Path) -> R<Mirror> {
     let mut mirror = resolve_mirror_shape(cx, path, m)?;
+    if let Some(t) = m.magnify {
+        mirror.magnify = resolve_magnify(cx, path, t, &mirror.vertices)?;
+    }
     if let Some(desc) = &m.surface {
         mirror.surface = Some(resolve_surface(cx, path, desc, &mirror, base_dir)?);
     }
     Ok(mirror)
+}
+
+/// `magnify`: finite, and at most the polygon's extent in size (the core's
+/// [`speculum::max_magnify`], the bound `plan::Mirror::with_magnify` keeps).
+fn resolve_magnify(cx: &Ctx, path: &str, t: f32, vertices: &[Vec3]) -> R<f32> {
+    let field = format!("{path}.magnify");
+    cx.finite(&field, t)?;
+    let limit = speculum::max_magnify(vertices);
+    if !(t.abs() <= limit) {
+        return cx.err(
+            field,
+            format!(
+                "must be at most the mirror's extent (the largest distance of a vertex from its \
+                 centroid, {}) in size, got {}",
+                fmt_num(limit),
+                fmt_num(t)
+            ),
+        );
+    }
+    Ok(t)
 }
 
 fn resolve_surface(
@@ -603,6 +626,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
                 normal: plane.normal,
                 reflectance,
                 surface: None,
+                magnify: 0.0,
             })
         }
         (None, _) => {
@@ -629,6 +653,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
                 normal: plane.normal,
                 reflectance,
                 surface: None,
+                magnify: 0.0,
             })
         }
     }

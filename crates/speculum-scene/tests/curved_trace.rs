@@ -52,8 +52,10 @@ fn centre_ray_on_a_convex_ball_comes_straight_back() {
     let Bounce {
         surface,
         point,
+        origin,
         direction,
     } = t.bounces[0];
+    assert_eq!(origin, point);
     assert_eq!(surface, SurfaceId::SphereMirror(0));
     assert_close(point, Vec3::Z);
     assert_close(direction, Vec3::Z);

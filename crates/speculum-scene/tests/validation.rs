@@ -487,3 +487,51 @@ fn huge_vectors_are_not_reported_as_zero() {
         "{msg}"
     );
 }
+
+/// `magnify`: a number, finite, at most the mirror's extent in size (the
+/// 6 x 6 floor: 3 sqrt 2 = 4.2426...; the 4 x 2.5 wall: sqrt(4 + 1.5625) =
+/// 2.3585...), on planar mirrors only.
+#[test]
+fn magnify_rules() {
+    let ok = with(valid(), "/mirrors/0/magnify", json!(0.5));
+    let s = Scene::from_json_str(&ok.to_string(), "scenes/x.json").unwrap();
+    assert_eq!((s.mirrors[0].magnify, s.mirrors[1].magnify), (0.5, 0.0));
+    let ok = with(valid(), "/mirrors/1/magnify", json!(-2.35));
+    assert!(Scene::from_json_str(&ok.to_string(), "scenes/x.json").is_ok());
+
+    rejects(
+        with(valid(), "/mirrors/1/magnify", json!(2.4)),
+        "scenes/x.json: mirrors[1].magnify: must be at most the mirror's extent (the largest \
+         distance of a vertex from its centroid, 2.3584952) in size, got 2.4",
+    );
+    rejects_at(
+        with(valid(), "/mirrors/0/magnify", json!(-4.3)),
+        "mirrors[0].magnify",
+    );
+    let text = with(valid(), "/mirrors/0/magnify", json!(7))
+        .to_string()
+        .replace("\"magnify\":7", "\"magnify\":1e39");
+    assert_eq!(
+        Scene::from_json_str(&text, "scenes/x.json")
+            .unwrap_err()
+            .to_string(),
+        "scenes/x.json: mirrors[0].magnify: must be a finite number, got inf"
+    );
+    let msg = error_of(&with(valid(), "/mirrors/0/magnify", json!("big")));
+    assert!(
+        msg.starts_with("scenes/x.json: mirrors[0].magnify: expected a number, got the string"),
+        "{msg}"
+    );
+    // A sphere mirror cannot be magnified: the field belongs to `mirrors`.
+    let mut v = valid();
+    v["objects"][1] = json!({"kind": "sphere_mirror", "center": [1.5, 0.6, 0], "radius": 0.6,
+                             "reflectance": [0.9, 0.9, 0.9], "magnify": 0.1});
+    let msg = error_of(&v);
+    assert!(
+        msg.starts_with(
+            "scenes/x.json: objects[1].magnify: unknown field `magnify` (`magnify` is a field \
+             of planar mirrors, in `mirrors`); a sphere mirror has kind, center"
+        ),
+        "{msg}"
+    );
+}
