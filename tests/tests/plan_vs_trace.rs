@@ -7,9 +7,12 @@
 //!
 //! The scenes are random (a seeded generator, so failures reproduce): two to
 //! four rectangular mirrors of random size and orientation around the
-//! origin, no objects, a camera looking at the origin from a random place.
+//! origin, no objects, a camera looking at the origin from a random place;
+//! then with objects, whose traced hits must lie in their pass's frustum;
+//! then with magnifying and minifying mirrors (random `magnify`).
 
 use serde_json::json;
+use speculum::Containment;
 use speculum::glam::Vec2;
 use speculum::plan::{Budgets, Plan};
 use speculum_scene::{PlanOptions, RayStop, Scene, Tracer};
@@ -21,7 +24,7 @@ use speculum_tests::{Rng, convex_contains, distance_to_boundary};
 /// within rounding of an edge may fall either way.
 const EDGE_MARGIN: f32 = 0.75;
 
-fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
+fn random_scene(rng: &mut Rng, objects: bool, magnify: bool) -> Option<Scene> {
     // Half the scenes are "rooms": the eye inside, mirrors around it facing
     // roughly inwards, so that they see each other and rays bounce often.
     let room = rng.unit() < 0.5;
@@ -35,7 +38,7 @@ fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
             (rng.in_cube(2.5), rng.direction())
         };
         let up = rng.direction();
-        mirrors.push(json!({
+        let mut mirror = json!({
             "center": center.to_array(), "normal": normal.to_array(), "up": up.to_array(),
             "half_size": if room {
                 [rng.range(1.0, 2.5), rng.range(1.0, 2.5)]
@@ -43,7 +46,15 @@ fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
                 [rng.range(0.4, 2.0), rng.range(0.4, 2.0)]
             },
             "reflectance": [rng.range(0.5, 1.0), rng.range(0.5, 1.0), rng.range(0.5, 1.0)],
-        }));
+        });
+        if magnify {
+            // Up to half the smaller half size either way: inside the bound
+            // (the extent), large enough to move the images by many pixels.
+            let h = &mirror["half_size"];
+            let small = h[0].as_f64().unwrap().min(h[1].as_f64().unwrap()) as f32;
+            mirror["magnify"] = json!(rng.range(-0.5, 0.5) * small);
+        }
+        mirrors.push(mirror);
     }
     let mut object_list = Vec::new();
     if objects {
@@ -156,6 +167,18 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                 traced.mirror_path,
                 pass.id
             );
+            // The pass's frustum holds what the ray ends on (portal culling
+            // is conservative), to within rounding of its planes.
+            if let (RayStop::Object(_), Some(hit)) = (traced.stop, traced.last_hit) {
+                assert!(
+                    pass.frustum.test_sphere(hit, 1e-3 * (1.0 + hit.length()))
+                        != Containment::Outside,
+                    "seed {seed}: pixel ({px}, {py}) ends on {hit} along {:?}, outside pass {}'s \
+                     frustum",
+                    traced.mirror_path,
+                    pass.id
+                );
+            }
             if traced.stop == RayStop::Background {
                 for &c in &pass.children {
                     assert!(
@@ -183,7 +206,7 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
     let mut seed = 1u64;
     while tally.scenes < 400 {
         let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, false) {
+        if let Some(scene) = random_scene(&mut rng, false, false) {
             check_scene(&scene, &mut tally, seed);
         }
         seed += 1;
@@ -222,7 +245,7 @@ fn plan_misses_nothing_with_objects() {
     let mut seed = 10_001u64;
     while tally.scenes < 60 {
         let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, true) {
+        if let Some(scene) = random_scene(&mut rng, true, false) {
             check_scene(&scene, &mut tally, seed);
         }
         seed += 1;
@@ -231,5 +254,41 @@ fn plan_misses_nothing_with_objects() {
         tally.reflected > 5_000,
         "only {} reflected pixels",
         tally.reflected
+    );
+}
+
+/// Magnifying and minifying mirrors (each with its own random `magnify`):
+/// the tracer's rays, continued from `p + t n`, still follow the passes'
+/// mirror paths and regions, and their hits lie in the passes' frusta (the
+/// portals through the moved polygons).
+#[test]
+fn plan_misses_nothing_with_magnifying_mirrors() {
+    let mut tally = Tally {
+        scenes: 0,
+        checked: 0,
+        reflected: 0,
+        deep: 0,
+    };
+    let mut seed = 20_001u64;
+    while tally.scenes < 150 {
+        let mut rng = Rng::new(seed);
+        if let Some(scene) = random_scene(&mut rng, true, true) {
+            check_scene(&scene, &mut tally, seed);
+        }
+        seed += 1;
+    }
+    eprintln!(
+        "{} scenes, {} pixels checked, {} reflected, {} two or more deep",
+        tally.scenes, tally.checked, tally.reflected, tally.deep
+    );
+    assert!(
+        tally.reflected > 10_000,
+        "only {} reflected pixels",
+        tally.reflected
+    );
+    assert!(
+        tally.deep > 500,
+        "only {} pixels two or more bounces deep",
+        tally.deep
     );
 }

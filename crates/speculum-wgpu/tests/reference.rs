@@ -13,8 +13,9 @@ const HEIGHT: u32 = 120;
 /// The scenes whose plans the background technique handles: one level of
 /// reflections, first-level mirrors apart on screen. The others must be
 /// refused with `TechniqueNotApplicable`.
-const BACKGROUND_APPLIES: [&str; 19] = [
+const BACKGROUND_APPLIES: [&str; 20] = [
     "orientation",
+    "magnify-pair",
     "behind-mirror",
     "bounce-limit",
     "floor-mirror",
@@ -217,4 +218,14 @@ scene_tests! {
     // found by review).
     a_distant_sphere_mirror_matches_the_tracer => "sphere-mirror-far-eye",
     sphere_mirrors_seeing_each_other_match_the_tracer => "two-sphere-mirrors",
+    // The lecture's magnification trick (`magnify`): a magnifying and a
+    // minifying wall mirror side by side (scenes/magnify.json, one bounce,
+    // a wall 0.9 behind the minifying one, which shows up to 0.7 behind
+    // it); a magnifying floor mirror with a minifying wall mirror at right
+    // angles (two bounces, each mirror in the other); a pair of facing
+    // magnifying mirrors three bounces deep, each bounce with its own
+    // offset.
+    magnifying_and_minifying_mirrors_match_the_tracer => "magnify-pair",
+    magnifying_mirrors_two_bounces_deep_match_the_tracer => "magnify-two-bounces",
+    facing_magnifying_mirrors_three_bounces_deep_match_the_tracer => "magnify-facing",
 }

@@ -21,7 +21,11 @@
 //! On mirror `m` a point and its reflection project to the same pixel (the
 //! reflection fixes the mirror plane), so `T_C x` is the point's screen
 //! position inside `C.scissor`: the texel whose centre is the fragment's
-//! pixel centre.
+//! pixel centre. A magnifying mirror's map `M x = R x + t n` moves the
+//! mirror's points by `t n`, so for `t != 0` the matrix is built from the
+//! parent's view instead, `T_C = projective_texture_matrix_rect(C.projection
+//! * P.view, ...)`: the same pixel (the x, y and w rows of every pass's
+//! projection are the camera's), now for the point as the parent draws it.
 //!
 //! The crop: with the rectangle `(x, y, w, h)` of a `W x H` viewport, a
 //! pixel `px = (ndc_x + 1) W / 2` is the texel `px - x`, whose NDC in the
@@ -206,8 +210,14 @@ fn render_children(
         };
         let label = format!("texture pass {c}");
         draw_pass(frame, rec, c, pass_target, &label, &grandchildren)?;
+        // The fragment's own pixel (see the module docs).
+        let view = if child.magnify == 0.0 {
+            child.view
+        } else {
+            passes[id].view
+        };
         let matrix = projective_texture_matrix_rect(
-            child.projection * child.view,
+            child.projection * view,
             viewport,
             rect,
             TextureOrigin::TopLeft,
