@@ -18,7 +18,9 @@
 //! ```
 
 use speculum::plan::{Pass, Plan, Pruned};
-use speculum::reflect_point;
+use speculum::{
+    magnification_plane, magnified_reflected_eye, magnified_window_point, reflect_point,
+};
 use speculum_scene::glam::{Vec2, Vec3};
 use speculum_scene::{Mirror, Scene};
 
@@ -100,10 +102,12 @@ pub struct PassMark {
     pub ground: Vec2,
     /// `E'`, `E''`, ... by depth ([`eye_label`]).
     pub label: String,
-    /// The mirror path by mirror names (`AB`).
+    /// The mirror path by mirror names (`AB`), with the offset of a
+    /// magnifying mirror (`A (t +0.7)`).
     pub path_label: String,
-    /// The wedge from the virtual eye through the pass's mirror; `None` when
-    /// the projected eye lies over the projected mirror.
+    /// The wedge from the virtual eye through the pass's mirror (moved by
+    /// its magnification offset along the normal, where the pass's rays
+    /// start); `None` when the projected eye lies over the projected mirror.
     pub wedge: Option<Wedge>,
     /// The parent's eye, world space.
     pub parent_eye: Vec3,
@@ -382,10 +386,23 @@ fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option
     let mirror = &scene.mirrors[mirror_index];
     let parent_eye = all.get(parent)?.eye;
     let ground = axis.ground(pass.eye);
-    let projected: Vec<Vec2> = mirror.vertices.iter().map(|v| axis.ground(*v)).collect();
-    let foot = mirror
-        .plane()
-        .map_or(mirror.centroid(), |p| p.project_point(parent_eye));
+    let plane = mirror.plane();
+    // A magnifying mirror's pass sees from its shifted eye through the
+    // mirror moved by its offset along the normal (the core's `magnify`).
+    let projected: Vec<Vec2> = mirror
+        .vertices
+        .iter()
+        .map(|v| match plane {
+            Some(p) => axis.ground(magnified_window_point(*v, &p, pass.magnify)),
+            None => axis.ground(*v),
+        })
+        .collect();
+    let foot = plane.map_or(mirror.centroid(), |p| p.project_point(parent_eye));
+    let path_label = if pass.magnify == 0.0 {
+        path_label(&pass.mirror_path)
+    } else {
+        format!("{} (t {:+})", path_label(&pass.mirror_path), pass.magnify)
+    };
     Some(PassMark {
         pass: pass.id,
         parent,
@@ -393,7 +410,7 @@ fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option
         eye: pass.eye,
         ground,
         label: eye_label(pass.depth()),
-        path_label: path_label(&pass.mirror_path),
+        path_label,
         wedge: Wedge::through(ground, &projected),
         parent_eye,
         mirror_center: mirror.centroid(),
@@ -423,7 +440,7 @@ fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<Prun
                 facing.push(PrunedMark {
                     parent: pass.id,
                     mirror: m,
-                    eye: reflect_point(plane, pass.eye),
+                    eye: magnified_reflected_eye(pass.eye, plane, scene.mirrors[m].magnify),
                 });
             } else {
                 back += 1;
@@ -436,6 +453,9 @@ fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<Prun
 fn mirrored_scene(scene: &Scene, pass: &PassMark, axis: ViewAxis) -> Option<MirroredScene> {
     let mirror = *pass.mirror_path.first()?;
     let plane = scene.mirrors.get(mirror)?.plane()?;
+    // The point map of the pass: the reflection, moved along the normal by
+    // a magnifying mirror's offset (the reflection in the half-offset plane).
+    let plane = magnification_plane(&plane, scene.mirrors[mirror].magnify);
     let map = |p: Vec3| reflect_point(&plane, p);
     let objects = scene
         .objects

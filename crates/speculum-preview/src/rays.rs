@@ -18,7 +18,7 @@
 //! and the laws of reflection and refraction.
 
 use speculum_scene::glam::{Vec2, Vec3};
-use speculum_scene::{Mirror, RayStop, Scene, SurfaceId, Tracer};
+use speculum_scene::{RayStop, Scene, SurfaceId, Tracer};
 
 /// One sample ray: its image-plane point and the polyline it follows.
 #[derive(Debug, Clone, PartialEq)]
@@ -30,6 +30,10 @@ pub struct SampleRay {
     /// The surfaces bounced off (reflected from or refracted through), in
     /// order: `points[k + 1]` lies on `surfaces[k]`.
     pub surfaces: Vec<SurfaceId>,
+    /// Where the ray leaves each bounce (`origins[k]` for `surfaces[k]`):
+    /// `points[k + 1]`, or off it by a magnifying mirror's offset along its
+    /// normal (the tracer's `Bounce::origin`).
+    pub origins: Vec<Vec3>,
     /// The planar mirrors among [`surfaces`](Self::surfaces), in order (as
     /// the tracer's `Traced::mirror_path`).
     pub mirror_path: Vec<usize>,
@@ -44,17 +48,29 @@ impl SampleRay {
     /// mirror into the mirrored scene (starting at the first hit). Empty
     /// when the ray does not begin with a planar mirror.
     pub fn unfolded(&self, scene: &Scene) -> Vec<Vec3> {
-        let plane = match self.surfaces.first() {
-            Some(&SurfaceId::Mirror(m)) => scene.mirrors.get(m).and_then(Mirror::plane),
+        let mirror = match self.surfaces.first() {
+            Some(&SurfaceId::Mirror(m)) => scene.mirrors.get(m),
             _ => None,
         };
-        let Some(plane) = plane else {
+        let Some((plane, t)) = mirror.and_then(|m| Some((m.plane()?, m.magnify))) else {
             return Vec::new();
         };
-        self.points[1..]
-            .iter()
-            .map(|&p| speculum::reflect_point(&plane, p))
-            .collect()
+        if t == 0.0 {
+            return self.points[1..]
+                .iter()
+                .map(|&p| speculum::reflect_point(&plane, p))
+                .collect();
+        }
+        // A magnifying mirror: the eye sees x at M x = R x + t n, the
+        // reflection in the half-offset plane, straight on from the hit.
+        let half = speculum::magnification_plane(&plane, t);
+        let mut unfolded = vec![self.points[1]];
+        unfolded.extend(
+            self.points[2..]
+                .iter()
+                .map(|&p| speculum::reflect_point(&half, p)),
+        );
+        unfolded
     }
 }
 
@@ -80,6 +96,7 @@ pub(crate) fn trace_samples(
             let traced = tracer.trace_primary_at(x, y);
             let mut points = vec![ray.origin];
             let mut surfaces = Vec::new();
+            let mut origins = Vec::new();
             let (mut stop, mut end) = (traced.stop, traced.last_hit);
             for bounce in &traced.bounces {
                 if surfaces.len() >= max_bounces {
@@ -89,10 +106,11 @@ pub(crate) fn trace_samples(
                 }
                 points.push(bounce.point);
                 surfaces.push(bounce.surface);
+                origins.push(bounce.origin);
             }
             // Only a ray that escaped has no end point; it kept every bounce.
             points.push(end.unwrap_or_else(|| match traced.bounces.last() {
-                Some(b) => b.point + b.direction * escape,
+                Some(b) => b.origin + b.direction * escape,
                 None => {
                     let far = cam.far / ray.direction.dot(forward);
                     ray.origin + ray.direction * far.min(escape)
@@ -109,6 +127,7 @@ pub(crate) fn trace_samples(
                 pixel: Vec2::new(x as f32, y as f32),
                 points,
                 surfaces,
+                origins,
                 mirror_path,
                 stop,
             }

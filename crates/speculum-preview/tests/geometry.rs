@@ -642,3 +642,46 @@ fn sample_rays_follow_sphere_mirrors_and_water() {
     }
     assert!(cut >= 6);
 }
+
+/// `magnify.json`: two mirrors in the plane z = -2.5 facing +z, A (x in
+/// [-1.9, -0.1]) with t = +0.7 and B (x in [0.1, 1.9]) with t = -0.7, the
+/// eye at (0, 1.3, 2.4). The plain image of the eye is at z = -5 - 2.4 =
+/// -7.4; A's shifted eye is 0.7 nearer, z = -6.7, B's 0.7 farther, z = -8.1
+/// (top view: (x, -z)). Each wedge goes from its eye through the mirror
+/// moved by t along +z: A's through z = -1.8, B's through z = -3.2.
+#[test]
+fn magnifying_mirrors_shift_their_virtual_eyes_by_hand() {
+    let scene = load("magnify.json");
+    let d = build(&scene, Mode::Plan, 9);
+    assert_eq!(d.passes.len(), 2);
+    for (p, eye_v, window_v, x0, x1, label) in [
+        (&d.passes[0], 6.7, 1.8, -1.9, -0.1, "A (t +0.7)"),
+        (&d.passes[1], 8.1, 3.2, 0.1, 1.9, "B (t -0.7)"),
+    ] {
+        assert!(
+            close(p.ground, Vec2::new(0.0, eye_v), 1e-5),
+            "{:?}",
+            p.ground
+        );
+        assert_eq!(p.path_label, label);
+        let w = p.wedge.as_ref().expect("a wedge");
+        let mut ends = [w.left, w.right];
+        ends.sort_by(|a, b| a.x.total_cmp(&b.x));
+        assert!(close(ends[0], Vec2::new(x0, window_v), 1e-5), "{ends:?}");
+        assert!(close(ends[1], Vec2::new(x1, window_v), 1e-5), "{ends:?}");
+    }
+    // A sample ray that bounces off A goes on from its hit moved by 0.7
+    // along +z, one off B from its hit moved by 0.7 along -z.
+    let mut seen = [false; 2];
+    for ray in &d.rays {
+        if let (Some(&SurfaceId::Mirror(m)), Some(origin)) =
+            (ray.surfaces.first(), ray.origins.first())
+        {
+            let t = [0.7, -0.7][m];
+            let hit = ray.points[1];
+            assert!((*origin - (hit + Vec3::Z * t)).length() < 1e-5);
+            seen[m] = true;
+        }
+    }
+    assert_eq!(seen, [true, true], "sample rays reach both mirrors");
+}

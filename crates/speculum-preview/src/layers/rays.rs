@@ -38,7 +38,28 @@ pub(crate) fn sample_rays(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
             }
         }
         let pts: Vec<Vec2> = ray.points.iter().map(|p| s.world(*p)).collect();
-        cv.stroke(&pts, RAY, 1.3, None, false);
+        if ray
+            .origins
+            .iter()
+            .zip(&ray.points[1..])
+            .all(|(o, p)| o == p)
+        {
+            cv.stroke(&pts, RAY, 1.3, None, false);
+        } else {
+            // After a magnifying mirror the ray goes on from its hit moved
+            // along the normal: each segment from where it starts, and the
+            // jump dotted.
+            for (k, end) in pts.iter().enumerate().skip(1) {
+                let start = match k {
+                    1 => pts[0],
+                    _ => s.world(ray.origins[k - 2]),
+                };
+                if k >= 2 && start != pts[k - 1] {
+                    cv.line(pts[k - 1], start, RAY, 1.0, Some([2.0, 2.0]));
+                }
+                cv.stroke(&[start, *end], RAY, 1.3, None, false);
+            }
+        }
         let bounces = pts.get(1..pts.len().saturating_sub(1)).unwrap_or(&[]);
         for p in bounces {
             cv.circle(*p, 2.2, Some(RAY), None);
