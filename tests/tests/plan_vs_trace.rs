@@ -195,18 +195,19 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
     }
 }
 
-#[test]
-fn plan_misses_nothing_and_draws_nothing_extra() {
+/// Checks `count` random scenes from seed `first` on (skipping the seeds
+/// whose scene is rejected); prints and returns the tally.
+fn check_random(first: u64, count: usize, objects: bool, magnify: bool) -> Tally {
     let mut tally = Tally {
         scenes: 0,
         checked: 0,
         reflected: 0,
         deep: 0,
     };
-    let mut seed = 1u64;
-    while tally.scenes < 400 {
+    let mut seed = first;
+    while tally.scenes < count {
         let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, false, false) {
+        if let Some(scene) = random_scene(&mut rng, objects, magnify) {
             check_scene(&scene, &mut tally, seed);
         }
         seed += 1;
@@ -215,6 +216,12 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
         "{} scenes, {} pixels checked, {} reflected, {} two or more deep",
         tally.scenes, tally.checked, tally.reflected, tally.deep
     );
+    tally
+}
+
+#[test]
+fn plan_misses_nothing_and_draws_nothing_extra() {
+    let tally = check_random(1, 400, false, false);
     // The check must have had something to check: many reflected pixels,
     // and a good number seen through two or more mirrors.
     assert!(
@@ -236,20 +243,7 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
 
 #[test]
 fn plan_misses_nothing_with_objects() {
-    let mut tally = Tally {
-        scenes: 0,
-        checked: 0,
-        reflected: 0,
-        deep: 0,
-    };
-    let mut seed = 10_001u64;
-    while tally.scenes < 60 {
-        let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, true, false) {
-            check_scene(&scene, &mut tally, seed);
-        }
-        seed += 1;
-    }
+    let tally = check_random(10_001, 60, true, false);
     assert!(
         tally.reflected > 5_000,
         "only {} reflected pixels",
@@ -263,24 +257,7 @@ fn plan_misses_nothing_with_objects() {
 /// portals through the moved polygons).
 #[test]
 fn plan_misses_nothing_with_magnifying_mirrors() {
-    let mut tally = Tally {
-        scenes: 0,
-        checked: 0,
-        reflected: 0,
-        deep: 0,
-    };
-    let mut seed = 20_001u64;
-    while tally.scenes < 150 {
-        let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, true, true) {
-            check_scene(&scene, &mut tally, seed);
-        }
-        seed += 1;
-    }
-    eprintln!(
-        "{} scenes, {} pixels checked, {} reflected, {} two or more deep",
-        tally.scenes, tally.checked, tally.reflected, tally.deep
-    );
+    let tally = check_random(20_001, 150, true, true);
     assert!(
         tally.reflected > 10_000,
         "only {} reflected pixels",

@@ -541,7 +541,7 @@ fn resolve_magnify(cx: &Ctx, path: &str, t: f32, vertices: &[Vec3]) -> R<f32> {
     let field = format!("{path}.magnify");
     cx.finite(&field, t)?;
     let limit = speculum::max_magnify(vertices);
-    if !(t.abs() <= limit) {
+    if t.abs() > limit {
         return cx.err(
             field,
             format!(

@@ -94,30 +94,32 @@ proptest! {
     }
 }
 
+/// A camera from `eye` towards `target` (up +y) with a 0.1 .. 100 depth range.
+fn camera(eye: Vec3, target: Vec3, fov_y: f32, size: UVec2) -> Camera {
+    let view = look_at(eye, target, Vec3::Y).unwrap();
+    Camera::perspective(view, fov_y, 0.1, 100.0, size, DepthRange::ZeroToOne).unwrap()
+}
+
+/// A rectangle mirror of reflectance 0.9 (up +y) with offset `t`.
+fn mirror(center: Vec3, normal: Vec3, half_size: Vec2, t: f32) -> Mirror {
+    Mirror::rectangle(center, normal, Vec3::Y, half_size, Vec3::splat(0.9))
+        .unwrap()
+        .with_magnify(t)
+        .unwrap()
+}
+
 /// The eye at (0, 1.5, 4) looking at (0, 1, -3) over a 4 x 3 wall mirror
 /// at z = -3 facing it.
 fn scene(t: f32) -> (Camera, Mirror) {
-    let view = look_at(Vec3::new(0.0, 1.5, 4.0), Vec3::new(0.0, 1.0, -3.0), Vec3::Y).unwrap();
-    let camera = Camera::perspective(
-        view,
-        1.0,
-        0.1,
-        100.0,
-        UVec2::new(160, 120),
-        DepthRange::ZeroToOne,
+    (
+        camera(
+            Vec3::new(0.0, 1.5, 4.0),
+            Vec3::new(0.0, 1.0, -3.0),
+            1.0,
+            UVec2::new(160, 120),
+        ),
+        mirror(Vec3::new(0.0, 1.5, -3.0), Vec3::Z, Vec2::new(2.0, 1.5), t),
     )
-    .unwrap();
-    let mirror = Mirror::rectangle(
-        Vec3::new(0.0, 1.5, -3.0),
-        Vec3::Z,
-        Vec3::Y,
-        Vec2::new(2.0, 1.5),
-        Vec3::splat(0.9),
-    )
-    .unwrap()
-    .with_magnify(t)
-    .unwrap();
-    (camera, mirror)
 }
 
 /// Whether the pixel-space point `q` is inside the convex `region` (either winding).
@@ -133,11 +135,11 @@ fn inside(region: &[Vec2], q: Vec2) -> bool {
 /// and its image under the pass's camera lands in front of the camera,
 /// inside the pass's pixel region.
 fn shows(camera: &Camera, pass: &Pass, x: Vec3) -> bool {
-    if !(pass.clip_plane.unwrap().signed_distance(x) >= 0.0) {
+    if pass.clip_plane.unwrap().signed_distance(x) < 0.0 {
         return false;
     }
     let clip = camera.projection * pass.view * x.extend(1.0);
-    if !(clip.w > 0.0) {
+    if clip.w <= 0.0 {
         return false;
     }
     let size = camera.viewport.as_vec2();
@@ -173,7 +175,13 @@ fn sample_points(count: usize) -> Vec<Vec3> {
 fn the_portal_goes_through_the_moved_polygon() {
     for t in [0.6f32, -0.6] {
         let (camera, mirror) = scene(t);
-        let p = plan(&camera, &[mirror.clone()], 1, &Budgets::default()).unwrap();
+        let p = plan(
+            &camera,
+            std::slice::from_ref(&mirror),
+            1,
+            &Budgets::default(),
+        )
+        .unwrap();
         assert_eq!(p.passes().len(), 2, "t = {t}");
         let pass = &p.passes()[1];
         // Eye (0, 1.5, 4), mirror z = -3: image z = -10, moved by t along +z.
@@ -248,36 +256,19 @@ fn the_offset_is_bounded_by_the_extent() {
 /// `M_1(M_0(e))` and its view `V M_0 M_1`.
 #[test]
 fn bounces_compose_along_the_path() {
-    let view = look_at(Vec3::new(0.5, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0), Vec3::Y).unwrap();
-    let camera = Camera::perspective(
-        view,
+    let camera = camera(
+        Vec3::new(0.5, 1.0, 0.0),
+        Vec3::new(0.0, 1.0, -1.0),
         1.2,
-        0.1,
-        100.0,
         UVec2::new(64, 64),
-        DepthRange::ZeroToOne,
-    )
-    .unwrap();
-    let front = Mirror::rectangle(
-        Vec3::new(0.0, 1.0, -2.0),
-        Vec3::Z,
-        Vec3::Y,
-        Vec2::splat(2.0),
-        Vec3::splat(0.9),
-    )
-    .unwrap()
-    .with_magnify(0.3)
-    .unwrap();
-    let back = Mirror::rectangle(
+    );
+    let front = mirror(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, Vec2::splat(2.0), 0.3);
+    let back = mirror(
         Vec3::new(0.0, 1.0, 2.0),
         Vec3::NEG_Z,
-        Vec3::Y,
         Vec2::splat(2.0),
-        Vec3::splat(0.9),
-    )
-    .unwrap()
-    .with_magnify(-0.2)
-    .unwrap();
+        -0.2,
+    );
     let p = plan(&camera, &[front, back], 3, &Budgets::default()).unwrap();
     let paths: Vec<_> = p.passes().iter().map(|q| q.mirror_path.clone()).collect();
     assert_eq!(paths, vec![vec![], vec![0], vec![0, 1], vec![0, 1, 0]]);

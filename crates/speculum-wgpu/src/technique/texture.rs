@@ -23,9 +23,9 @@
 //! position inside `C.scissor`: the texel whose centre is the fragment's
 //! pixel centre. A magnifying mirror's map `M x = R x + t n` moves the
 //! mirror's points by `t n`, so for `t != 0` the matrix is built from the
-//! parent's view instead, `T_C = projective_texture_matrix_rect(C.projection
-//! * P.view, ...)`: the same pixel (the x, y and w rows of every pass's
-//! projection are the camera's), now for the point as the parent draws it.
+//! parent's view instead (`C.projection * P.view`): the same pixel (the x,
+//! y and w rows of every pass's projection are the camera's), now for the
+//! point as the parent draws it.
 //!
 //! The crop: with the rectangle `(x, y, w, h)` of a `W x H` viewport, a
 //! pixel `px = (ndc_x + 1) W / 2` is the texel `px - x`, whose NDC in the
