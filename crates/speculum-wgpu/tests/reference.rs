@@ -228,4 +228,9 @@ scene_tests! {
     magnifying_and_minifying_mirrors_match_the_tracer => "magnify-pair",
     magnifying_mirrors_two_bounces_deep_match_the_tracer => "magnify-two-bounces",
     facing_magnifying_mirrors_three_bounces_deep_match_the_tracer => "magnify-facing",
+    // Two panes of one wall, the left minifying (t = -0.3: its pass keeps
+    // what lies up to 0.3 behind the wall's plane, where the right pane is
+    // seen from behind, black), the right magnifying (t = 0.3: the left
+    // pane is clipped), and a magnifying mirror behind the camera.
+    magnifying_panes_of_one_wall_match_the_tracer => "magnify-panes",
 }
