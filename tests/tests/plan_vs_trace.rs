@@ -219,6 +219,25 @@ fn check_random(first: u64, count: usize, objects: bool, magnify: bool) -> Tally
     tally
 }
 
+impl Tally {
+    /// Asserts that the check had something to check: more than
+    /// `reflected` pixels seen in a mirror and more than `deep` seen
+    /// through two or more.
+    #[track_caller]
+    fn at_least(&self, reflected: usize, deep: usize) {
+        assert!(
+            self.reflected > reflected,
+            "only {} reflected pixels",
+            self.reflected
+        );
+        assert!(
+            self.deep > deep,
+            "only {} pixels two or more bounces deep",
+            self.deep
+        );
+    }
+}
+
 #[test]
 fn plan_misses_nothing_and_draws_nothing_extra() {
     let tally = check_random(1, 400, false, false);
@@ -229,26 +248,12 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
         "checked only {} pixels",
         tally.checked
     );
-    assert!(
-        tally.reflected > 20_000,
-        "only {} reflected pixels",
-        tally.reflected
-    );
-    assert!(
-        tally.deep > 1_000,
-        "only {} pixels two or more bounces deep",
-        tally.deep
-    );
+    tally.at_least(20_000, 1_000);
 }
 
 #[test]
 fn plan_misses_nothing_with_objects() {
-    let tally = check_random(10_001, 60, true, false);
-    assert!(
-        tally.reflected > 5_000,
-        "only {} reflected pixels",
-        tally.reflected
-    );
+    check_random(10_001, 60, true, false).at_least(5_000, 0);
 }
 
 /// Magnifying and minifying mirrors (each with its own random `magnify`):
@@ -257,15 +262,5 @@ fn plan_misses_nothing_with_objects() {
 /// portals through the moved polygons).
 #[test]
 fn plan_misses_nothing_with_magnifying_mirrors() {
-    let tally = check_random(20_001, 150, true, true);
-    assert!(
-        tally.reflected > 10_000,
-        "only {} reflected pixels",
-        tally.reflected
-    );
-    assert!(
-        tally.deep > 500,
-        "only {} pixels two or more bounces deep",
-        tally.deep
-    );
+    check_random(20_001, 150, true, true).at_least(10_000, 500);
 }

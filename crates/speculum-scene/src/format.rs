@@ -55,6 +55,14 @@
 //! ```
 //!
 //! `concave` is optional (default `false`); every other field is required.
+//!
+//! # Extension: magnifying mirrors
+//!
+//! A planar mirror may carry `"magnify": t` (a length, default 0): the
+//! lecture's trick of moving the reflected scene by `t` along the normal,
+//! towards the viewer for `t > 0`. A reflected ray starts at `p + t n`
+//! instead of the hit `p` (`docs/scene-format.md`, `docs/math.md` section
+//! 9); `|t|` is at most the mirror's extent.
 
 use serde::{Deserialize, Serialize};
 

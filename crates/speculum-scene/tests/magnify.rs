@@ -123,8 +123,7 @@ fn objects_nearer_than_the_offset_are_skipped_and_minifying_mirrors_see_behind()
 fn bounces_compose_each_with_its_own_offset() {
     let s = scene(
         r#"{
-      "camera": {"eye": [0, 0, 0], "target": [0, 0, -1], "up": [0, 1, 0],
-                 "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 3, "height": 3},
+      "camera": {"eye": [0, 0, 0], "target": [0, 0, -1], "up": [0, 1, 0], "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 3, "height": 3},
       "background": [1, 1, 1], "max_bounces": 3,
       "mirrors": [
         {"center": [0, 0, -2], "normal": [0, 0, 1], "up": [0, 1, 0], "half_size": [2, 2],

@@ -4,7 +4,8 @@
 //! example scenes. Two families: sphere mirrors (convex and concave), water
 //! and planar mirrors (the default method, and ray casting in the texture
 //! technique); and planar mirrors only, rectangles and convex polygons up to
-//! four bounces, in every technique.
+//! four bounces, in every technique, plain and (a third family) with random
+//! magnification offsets.
 //!
 //! The generator is a fixed-seed xorshift (the same scenes every run; set
 //! `SPECULUM_RANDOM_SEED` to try others). Each scene is built as JSON and
@@ -21,6 +22,7 @@ use speculum_wgpu::{CurvedMethod, CurvedOptions, RenderOptions, Renderer, Techni
 const SCENES: usize = 24;
 const DEFAULT_CURVED_SEED: u64 = 0x5eed_c0de_2026_1215;
 const DEFAULT_PLANAR_SEED: u64 = 0x91a4_a12d_2026_1215;
+const DEFAULT_MAGNIFY_SEED: u64 = 0x3a61_f1ed_2026_1217;
 const WIDTH: u32 = 64;
 const HEIGHT: u32 = 48;
 
@@ -59,7 +61,7 @@ impl Rng {
 /// rectangles facing the middle, max_bounces 0 to 4; without, 1 to 4 planar
 /// mirrors facing the middle (rectangles, triangles and regular pentagons),
 /// max_bounces 1 to 4. Unlit or lambert.
-fn scene(rng: &mut Rng, k: usize, curved: bool) -> Scene {
+fn scene(rng: &mut Rng, k: usize, curved: bool, magnify: bool) -> Scene {
     let mut objects = Vec::new();
     for _ in 0..1 + rng.below(4) {
         let at = rng.vec([-2.0, -0.5, -2.0], [2.0, 1.5, 1.0]);
@@ -159,8 +161,14 @@ fn scene(rng: &mut Rng, k: usize, curved: bool) -> Scene {
                     format!("[{}, {}, {}]", p.x, p.y, p.z)
                 })
                 .collect();
+            // The magnification trick, either way, up to half a metre.
+            let trick = if magnify {
+                format!(r#", "magnify": {}"#, rng.range(-0.5, 0.5))
+            } else {
+                String::new()
+            };
             mirrors.push(format!(
-                r#"{{"vertices": [{}], "reflectance": {reflectance}}}"#,
+                r#"{{"vertices": [{}], "reflectance": {reflectance}{trick}}}"#,
                 vertices.join(", ")
             ));
         }
@@ -211,7 +219,9 @@ fn random_curved_scenes_match_the_tracer() {
         .unwrap_or(DEFAULT_CURVED_SEED);
     eprintln!("SPECULUM_RANDOM_SEED={seed}");
     let mut rng = Rng(seed.max(1));
-    let scenes: Vec<Scene> = (0..SCENES).map(|k| scene(&mut rng, k, true)).collect();
+    let scenes: Vec<Scene> = (0..SCENES)
+        .map(|k| scene(&mut rng, k, true, false))
+        .collect();
     let curved = scenes
         .iter()
         .filter(|s| !s.sphere_mirrors.is_empty() || !s.water.is_empty())
@@ -281,13 +291,28 @@ fn random_curved_scenes_match_the_tracer() {
 
 #[test]
 fn random_planar_scenes_match_the_tracer_in_every_technique() {
+    check_planar(DEFAULT_PLANAR_SEED, false, "planar");
+}
+
+/// The same rooms with every mirror magnifying or minifying (a random
+/// `magnify` in [-0.5, 0.5]).
+#[test]
+fn random_magnifying_scenes_match_the_tracer_in_every_technique() {
+    check_planar(DEFAULT_MAGNIFY_SEED, true, "magnify");
+}
+
+/// Random planar rooms from `default_seed` (or `SPECULUM_RANDOM_SEED`),
+/// each compared with the tracer in every technique on every backend.
+fn check_planar(default_seed: u64, magnify: bool, name: &str) {
     let seed = std::env::var("SPECULUM_RANDOM_SEED")
         .ok()
         .and_then(|s| s.parse().ok())
-        .unwrap_or(DEFAULT_PLANAR_SEED);
+        .unwrap_or(default_seed);
     eprintln!("SPECULUM_RANDOM_SEED={seed}");
     let mut rng = Rng(seed.max(1));
-    let scenes: Vec<Scene> = (0..SCENES).map(|k| scene(&mut rng, k, false)).collect();
+    let scenes: Vec<Scene> = (0..SCENES)
+        .map(|k| scene(&mut rng, k, false, magnify))
+        .collect();
     // What they exercise: pixels that see a mirror, and that see one in
     // another.
     let (mut reflected, mut deeper) = (0usize, 0usize);
@@ -302,11 +327,12 @@ fn random_planar_scenes_match_the_tracer_in_every_technique() {
         }
     }
     eprintln!("pixels seeing a mirror: {reflected}, a mirror in a mirror: {deeper}");
-    // Measured 9676 and 888 with the default seed.
-    if seed == DEFAULT_PLANAR_SEED {
+    // Measured 9676 and 888 with the planar default seed, 14479 and 1381
+    // with the magnifying one.
+    if seed == default_seed {
         assert!(reflected > 5000 && deeper > 400);
     }
-    for (backend, ctx) in backends("random planar scenes") {
+    for (backend, ctx) in backends(&format!("random {name} scenes")) {
         let mut renderer = Renderer::new(&ctx).unwrap();
         for (k, scene) in scenes.iter().enumerate() {
             let reference = Reference::trace(scene);
@@ -324,7 +350,7 @@ fn random_planar_scenes_match_the_tracer_in_every_technique() {
                 match speculum_wgpu::render_scene_with(&mut renderer, scene, &options) {
                     Ok(out) => {
                         reference.check(
-                            &format!("random-planar-{k}-{backend}-{}", technique.name()),
+                            &format!("random-{name}-{k}-{backend}-{}", technique.name()),
                             &out.image,
                         );
                     }
@@ -335,11 +361,11 @@ fn random_planar_scenes_match_the_tracer_in_every_technique() {
                         if matches!(technique, Technique::Background | Technique::ClipPlanes) =>
                     {
                         eprintln!(
-                            "random-planar-{k} {backend}: {} refused: {reason}",
+                            "random-{name}-{k} {backend}: {} refused: {reason}",
                             technique.name()
                         );
                     }
-                    Err(e) => panic!("random-planar-{k} {backend} {}: {e}", technique.name()),
+                    Err(e) => panic!("random-{name}-{k} {backend} {}: {e}", technique.name()),
                 }
             }
         }

@@ -256,12 +256,8 @@ fn the_offset_is_bounded_by_the_extent() {
 /// `M_1(M_0(e))` and its view `V M_0 M_1`.
 #[test]
 fn bounces_compose_along_the_path() {
-    let camera = camera(
-        Vec3::new(0.5, 1.0, 0.0),
-        Vec3::new(0.0, 1.0, -1.0),
-        1.2,
-        UVec2::new(64, 64),
-    );
+    let (eye, target) = (Vec3::new(0.5, 1.0, 0.0), Vec3::new(0.0, 1.0, -1.0));
+    let camera = camera(eye, target, 1.2, UVec2::new(64, 64));
     let front = mirror(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, Vec2::splat(2.0), 0.3);
     let back = mirror(
         Vec3::new(0.0, 1.0, 2.0),
