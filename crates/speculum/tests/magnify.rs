@@ -13,8 +13,8 @@ use speculum::glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
 use speculum::plan::{Budgets, Camera, Mirror, Pass, plan};
 use speculum::{
     DepthRange, Plane, PortalFrustum, look_at, magnification_plane, magnified_reflected_eye,
-    magnified_reflected_view, magnified_window_point, max_magnify, offset_plane, reflect_point,
-    reflected_view,
+    magnified_reflected_view, magnified_window_point, max_magnify, offset_plane, plan_clip_planes,
+    portal_clip_planes, reflect_point, reflected_view,
 };
 
 fn camera_strategy() -> impl Strategy<Value = (Vec3, Mat4)> {
@@ -279,5 +279,54 @@ fn bounces_compose_along_the_path() {
     // The deepest view maps the eye of its pass to the origin.
     for q in p.passes() {
         assert!(q.view.transform_point3(q.eye).length() < 1e-4);
+    }
+}
+
+/// The clip-plane technique's planes of a magnified pass
+/// (`plan_clip_planes`: the cone from the eye through the moved window,
+/// closed by the offset plane) keep exactly what the pass shows: every
+/// sampled point shown is kept, every point kept clear of the planes is
+/// shown. The cone through the unmoved polygon would fail both ways.
+#[test]
+fn the_clip_planes_keep_what_the_pass_shows() {
+    for t in [0.6f32, -0.6] {
+        let (camera, mirror) = scene(t);
+        let p = plan(
+            &camera,
+            std::slice::from_ref(&mirror),
+            1,
+            &Budgets::default(),
+        )
+        .unwrap();
+        let sets = plan_clip_planes(&p, &[mirror.vertices()]);
+        let planes = sets[1].as_ref().expect("a clip-plane set");
+        assert_eq!(planes.len(), 5, "four edges and the offset plane");
+        let pass = &p.passes()[1];
+        let plain =
+            portal_clip_planes(pass.eye, mirror.vertices(), &pass.clip_plane.unwrap()).unwrap();
+        let (mut kept, mut shown, mut plain_wrong) = (0, 0, 0);
+        for x in sample_points(100_000) {
+            let sides: Vec<f32> = planes.iter().map(|q| q.dot(x.extend(1.0))).collect();
+            let is_shown = shows(&camera, pass, x);
+            let plain_kept = plain.iter().all(|q| q.dot(x.extend(1.0)) >= 0.0);
+            plain_wrong += usize::from(plain_kept != is_shown);
+            if is_shown {
+                shown += 1;
+                assert!(sides.iter().all(|&s| s >= -1e-4), "t = {t}: {x} shown, cut");
+            }
+            if sides.iter().all(|&s| s > 1e-3) {
+                kept += 1;
+                assert!(is_shown, "t = {t}: {x} kept, not shown");
+            }
+        }
+        assert!(
+            shown > 1000 && kept > 1000,
+            "t = {t}: {shown} shown, {kept} kept"
+        );
+        assert!(
+            plain_wrong > 100,
+            "t = {t}: the unmoved cone is wrong at only {plain_wrong} points"
+        );
+        eprintln!("t = {t}: the unmoved cone is wrong at {plain_wrong} of 100000 points");
     }
 }
