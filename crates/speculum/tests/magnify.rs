@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
-use speculum::plan::{Budgets, Camera, Mirror, Pass, plan};
+use speculum::plan::{Budgets, Camera, Mirror, Pass, Plan, plan};
 use speculum::{
     DepthRange, Plane, PortalFrustum, look_at, magnification_plane, magnified_reflected_eye,
     magnified_reflected_view, magnified_window_point, max_magnify, offset_plane, plan_clip_planes,
@@ -122,6 +122,19 @@ fn scene(t: f32) -> (Camera, Mirror) {
     )
 }
 
+/// [`scene`] and its one-bounce plan.
+fn planned(t: f32) -> (Camera, Mirror, Plan) {
+    let (camera, mirror) = scene(t);
+    let p = plan(
+        &camera,
+        std::slice::from_ref(&mirror),
+        1,
+        &Budgets::default(),
+    )
+    .unwrap();
+    (camera, mirror, p)
+}
+
 /// Whether the pixel-space point `q` is inside the convex `region` (either winding).
 fn inside(region: &[Vec2], q: Vec2) -> bool {
     let n = region.len();
@@ -174,14 +187,7 @@ fn sample_points(count: usize) -> Vec<Vec3> {
 #[test]
 fn the_portal_goes_through_the_moved_polygon() {
     for t in [0.6f32, -0.6] {
-        let (camera, mirror) = scene(t);
-        let p = plan(
-            &camera,
-            std::slice::from_ref(&mirror),
-            1,
-            &Budgets::default(),
-        )
-        .unwrap();
+        let (camera, mirror, p) = planned(t);
         assert_eq!(p.passes().len(), 2, "t = {t}");
         let pass = &p.passes()[1];
         // Eye (0, 1.5, 4), mirror z = -3: image z = -10, moved by t along +z.
@@ -290,14 +296,7 @@ fn bounces_compose_along_the_path() {
 #[test]
 fn the_clip_planes_keep_what_the_pass_shows() {
     for t in [0.6f32, -0.6] {
-        let (camera, mirror) = scene(t);
-        let p = plan(
-            &camera,
-            std::slice::from_ref(&mirror),
-            1,
-            &Budgets::default(),
-        )
-        .unwrap();
+        let (camera, mirror, p) = planned(t);
         let sets = plan_clip_planes(&p, &[mirror.vertices()]);
         let planes = sets[1].as_ref().expect("a clip-plane set");
         assert_eq!(planes.len(), 5, "four edges and the offset plane");
