@@ -7,9 +7,12 @@
 //!
 //! The scenes are random (a seeded generator, so failures reproduce): two to
 //! four rectangular mirrors of random size and orientation around the
-//! origin, no objects, a camera looking at the origin from a random place.
+//! origin, no objects, a camera looking at the origin from a random place;
+//! then with objects, whose traced hits must lie in their pass's frustum;
+//! then with magnifying and minifying mirrors (random `magnify`).
 
 use serde_json::json;
+use speculum::Containment;
 use speculum::glam::Vec2;
 use speculum::plan::{Budgets, Plan};
 use speculum_scene::{PlanOptions, RayStop, Scene, Tracer};
@@ -21,7 +24,7 @@ use speculum_tests::{Rng, convex_contains, distance_to_boundary};
 /// within rounding of an edge may fall either way.
 const EDGE_MARGIN: f32 = 0.75;
 
-fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
+fn random_scene(rng: &mut Rng, objects: bool, magnify: bool) -> Option<Scene> {
     // Half the scenes are "rooms": the eye inside, mirrors around it facing
     // roughly inwards, so that they see each other and rays bounce often.
     let room = rng.unit() < 0.5;
@@ -35,7 +38,7 @@ fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
             (rng.in_cube(2.5), rng.direction())
         };
         let up = rng.direction();
-        mirrors.push(json!({
+        let mut mirror = json!({
             "center": center.to_array(), "normal": normal.to_array(), "up": up.to_array(),
             "half_size": if room {
                 [rng.range(1.0, 2.5), rng.range(1.0, 2.5)]
@@ -43,7 +46,15 @@ fn random_scene(rng: &mut Rng, objects: bool) -> Option<Scene> {
                 [rng.range(0.4, 2.0), rng.range(0.4, 2.0)]
             },
             "reflectance": [rng.range(0.5, 1.0), rng.range(0.5, 1.0), rng.range(0.5, 1.0)],
-        }));
+        });
+        if magnify {
+            // Up to half the smaller half size either way: inside the bound
+            // (the extent), large enough to move the images by many pixels.
+            let h = &mirror["half_size"];
+            let small = h[0].as_f64().unwrap().min(h[1].as_f64().unwrap()) as f32;
+            mirror["magnify"] = json!(rng.range(-0.5, 0.5) * small);
+        }
+        mirrors.push(mirror);
     }
     let mut object_list = Vec::new();
     if objects {
@@ -156,6 +167,18 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                 traced.mirror_path,
                 pass.id
             );
+            // The pass's frustum holds what the ray ends on (portal culling
+            // is conservative), to within rounding of its planes.
+            if let (RayStop::Object(_), Some(hit)) = (traced.stop, traced.last_hit) {
+                assert!(
+                    pass.frustum.test_sphere(hit, 1e-3 * (1.0 + hit.length()))
+                        != Containment::Outside,
+                    "seed {seed}: pixel ({px}, {py}) ends on {hit} along {:?}, outside pass {}'s \
+                     frustum",
+                    traced.mirror_path,
+                    pass.id
+                );
+            }
             if traced.stop == RayStop::Background {
                 for &c in &pass.children {
                     assert!(
@@ -172,18 +195,19 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
     }
 }
 
-#[test]
-fn plan_misses_nothing_and_draws_nothing_extra() {
+/// Checks `count` random scenes from seed `first` on (skipping the seeds
+/// whose scene is rejected); prints and returns the tally.
+fn check_random(first: u64, count: usize, objects: bool, magnify: bool) -> Tally {
     let mut tally = Tally {
         scenes: 0,
         checked: 0,
         reflected: 0,
         deep: 0,
     };
-    let mut seed = 1u64;
-    while tally.scenes < 400 {
+    let mut seed = first;
+    while tally.scenes < count {
         let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, false) {
+        if let Some(scene) = random_scene(&mut rng, objects, magnify) {
             check_scene(&scene, &mut tally, seed);
         }
         seed += 1;
@@ -192,6 +216,31 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
         "{} scenes, {} pixels checked, {} reflected, {} two or more deep",
         tally.scenes, tally.checked, tally.reflected, tally.deep
     );
+    tally
+}
+
+impl Tally {
+    /// Asserts that the check had something to check: more than
+    /// `reflected` pixels seen in a mirror and more than `deep` seen
+    /// through two or more.
+    #[track_caller]
+    fn at_least(&self, reflected: usize, deep: usize) {
+        assert!(
+            self.reflected > reflected,
+            "only {} reflected pixels",
+            self.reflected
+        );
+        assert!(
+            self.deep > deep,
+            "only {} pixels two or more bounces deep",
+            self.deep
+        );
+    }
+}
+
+#[test]
+fn plan_misses_nothing_and_draws_nothing_extra() {
+    let tally = check_random(1, 400, false, false);
     // The check must have had something to check: many reflected pixels,
     // and a good number seen through two or more mirrors.
     assert!(
@@ -199,37 +248,19 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
         "checked only {} pixels",
         tally.checked
     );
-    assert!(
-        tally.reflected > 20_000,
-        "only {} reflected pixels",
-        tally.reflected
-    );
-    assert!(
-        tally.deep > 1_000,
-        "only {} pixels two or more bounces deep",
-        tally.deep
-    );
+    tally.at_least(20_000, 1_000);
 }
 
 #[test]
 fn plan_misses_nothing_with_objects() {
-    let mut tally = Tally {
-        scenes: 0,
-        checked: 0,
-        reflected: 0,
-        deep: 0,
-    };
-    let mut seed = 10_001u64;
-    while tally.scenes < 60 {
-        let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, true) {
-            check_scene(&scene, &mut tally, seed);
-        }
-        seed += 1;
-    }
-    assert!(
-        tally.reflected > 5_000,
-        "only {} reflected pixels",
-        tally.reflected
-    );
+    check_random(10_001, 60, true, false).at_least(5_000, 0);
+}
+
+/// Magnifying and minifying mirrors (each with its own random `magnify`):
+/// the tracer's rays, continued from `p + t n`, still follow the passes'
+/// mirror paths and regions, and their hits lie in the passes' frusta (the
+/// portals through the moved polygons).
+#[test]
+fn plan_misses_nothing_with_magnifying_mirrors() {
+    check_random(20_001, 150, true, true).at_least(10_000, 500);
 }

@@ -55,6 +55,14 @@
 //! ```
 //!
 //! `concave` is optional (default `false`); every other field is required.
+//!
+//! # Extension: magnifying mirrors
+//!
+//! A planar mirror may carry `"magnify": t` (a length, default 0): the
+//! lecture's trick of moving the reflected scene by `t` along the normal,
+//! towards the viewer for `t > 0`. A reflected ray starts at `p + t n`
+//! instead of the hit `p` (`docs/scene-format.md`, `docs/math.md` section
+//! 9); `|t|` is at most the mirror's extent.
 
 use serde::{Deserialize, Serialize};
 
@@ -285,6 +293,12 @@ pub struct MirrorDesc {
     /// it and the reflection); a perfect mirror when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub surface: Option<SurfaceDesc>,
+    /// The lecture's magnification trick: the reflected scene moved by this
+    /// length along the normal, towards the viewer when positive (a
+    /// slightly concave look), away when negative (convex); finite, at most
+    /// the mirror's extent in size; 0 when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub magnify: Option<f32>,
 }
 
 /// The surface of a shiny mirror as written: exactly one of `color` and
