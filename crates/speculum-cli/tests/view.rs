@@ -562,3 +562,38 @@ fn without_a_display_the_viewer_says_what_is_missing() {
         "{err}"
     );
 }
+
+#[test]
+fn an_edit_of_a_mesh_the_scene_names_reloads_it() {
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let scenes = repo("crates/speculum-wgpu/tests/scenes");
+        for f in ["tori.json", "torus.obj"] {
+            std::fs::copy(scenes.join(f), d.join(f)).unwrap();
+        }
+        let out = view(
+            &display,
+            d,
+            backend,
+            &["tori.json", "--size", "160", "120"],
+            "wait 2\nscreenshot a.png\n\
+             replace torus.obj \"v 0.850000 0.000000 0.000000\" \"v 1.850000 0.000000 0.000000\"\n\
+             wait 2\nexpect-ok\nscreenshot b.png\nquit\n",
+        );
+        check(&out, "speculum view with a mesh edit");
+        // `render` of the files as they are now (the edited mesh).
+        let want = d.join("render.png");
+        render(
+            &display,
+            backend,
+            &[d.join("tori.json").to_str().unwrap(), "--width", "160", "--height", "120"],
+            &want,
+        );
+        assert!(same_pixels(&d.join("b.png"), &want), "{backend}: the mesh edit");
+        assert!(
+            !same_pixels(&d.join("a.png"), &d.join("b.png")),
+            "{backend}: the mesh edit changed nothing"
+        );
+    }
+}
