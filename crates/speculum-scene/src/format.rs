@@ -15,7 +15,8 @@
 //! # Extension: meshes
 //!
 //! Besides `box` and `sphere`, an object may be a triangle mesh loaded from a
-//! Wavefront OBJ file:
+//! Wavefront OBJ file or a glTF 2.0 model (`.gltf` with its buffers, or
+//! `.glb`; chosen by the file's extension):
 //!
 //! ```json
 //! { "kind": "mesh", "path": "model.obj", "color": [0.8, 0.8, 0.8],
@@ -40,6 +41,11 @@
 //!   flat face normal `normalize((b - a) x (c - a))`. Normals, texture
 //!   coordinates and materials in the file are ignored; triangles of zero
 //!   area are dropped.
+//! - glTF: every TRIANGLES primitive of the meshes that the default scene's
+//!   nodes reach (scene 0 without a default), placed by the node transforms
+//!   before `transform`; a node whose matrix mirrors (negative determinant)
+//!   has its winding flipped, so normals stay outward. `color` may be left
+//!   out: the base colour factor of the first primitive is used.
 //!
 //! # Extension: sphere mirrors and water
 //!
@@ -133,7 +139,8 @@ pub enum ObjectKind {
     Box,
     /// Sphere: `center`, `radius`.
     Sphere,
-    /// Triangle mesh from an OBJ file: `path`, optional `transform`.
+    /// Triangle mesh from an OBJ or glTF file: `path`, optional `transform`
+    /// (and `color`, required for OBJ).
     Mesh,
     /// Spherical mirror (`"sphere_mirror"`): `center`, `radius`,
     /// `reflectance`, optional `concave`. Not an opaque object: resolved
@@ -190,7 +197,8 @@ impl ObjectKind {
 pub struct ObjectDesc {
     /// `"box"`, `"sphere"`, `"mesh"`, `"sphere_mirror"` or `"water"`.
     pub kind: ObjectKind,
-    /// Box, sphere and mesh (required): linear RGB colour in `[0, 1]`.
+    /// Box, sphere and OBJ mesh (required), glTF mesh (optional: the
+    /// model's base colour when left out): linear RGB colour in `[0, 1]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color: Option<[f32; 3]>,
     /// Box, sphere, sphere mirror and water: the centre.
@@ -202,7 +210,7 @@ pub struct ObjectDesc {
     /// Sphere and sphere mirror: the radius, positive.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius: Option<f32>,
-    /// Mesh: the OBJ file, relative to the scene file's folder.
+    /// Mesh: the OBJ, `.gltf` or `.glb` file, relative to the scene file's folder.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path: Option<String>,
     /// Mesh: model-to-world transform; identity when left out.

@@ -71,6 +71,8 @@ pub use glam;
 mod convert;
 pub mod error;
 pub mod format;
+mod gltf_file;
+mod gltf_mesh;
 pub mod image;
 pub mod limits;
 mod mesh;

@@ -15,6 +15,10 @@
 //! scene file   scene_file_bytes
 //! mesh (OBJ)   mesh_file_bytes; triangles <= mesh_triangles, counted as the
 //!              file is read (reading stops at the first triangle over)
+//! mesh (glTF)  the .gltf or .glb and each buffer file: mesh_file_bytes, and
+//!              all of them together too (buffers by their byteLength,
+//!              before one is opened); triangles <= mesh_triangles, counted
+//!              from the accessors' counts before a buffer is read
 //! texture PNG  texture_file_bytes; width, height <= texture_size, from the header
 //! a scene      triangles of all its meshes <= scene_triangles;
 //!              decoded bytes <= decoded_bytes, where a triangle costs
@@ -22,8 +26,8 @@
 //!              resolved scene keeps
 //! ```
 //!
-//! A glTF loader or a viewer's hot reload reuses the same opener with its
-//! own [`FileKind`]; [`Scene::load_with_limits`](crate::Scene::load_with_limits)
+//! The glTF loader and a viewer's hot reload reuse the same opener;
+//! [`Scene::load_with_limits`](crate::Scene::load_with_limits)
 //! takes the limits as a parameter, so that a test can make them tiny.
 //!
 //! ```
@@ -51,7 +55,7 @@ pub const MAX_IMAGE_SIZE: u32 = 8192;
 pub struct Limits {
     /// The largest scene (JSON) file, in bytes.
     pub scene_file_bytes: u64,
-    /// The largest mesh (OBJ) file, in bytes.
+    /// The largest mesh file (OBJ, or a glTF model with its buffer files), in bytes.
     pub mesh_file_bytes: u64,
     /// The largest texture (PNG) file, in bytes.
     pub texture_file_bytes: u64,
@@ -163,7 +167,7 @@ impl Default for Limits {
 pub enum FileKind {
     /// A scene (JSON) file.
     Scene,
-    /// A mesh (OBJ) file.
+    /// A mesh file: OBJ, glTF (`.gltf`, `.glb`) or a glTF buffer.
     Mesh,
     /// A texture (PNG) file.
     Texture,
@@ -184,6 +188,9 @@ impl fmt::Display for FileKind {
 pub enum Limit {
     /// The size of a file of this kind.
     FileBytes(FileKind),
+    /// The bytes of a glTF model and the buffer files it reads, together
+    /// (against [`Limits::mesh_file_bytes`]).
+    ModelBytes,
     /// A texture's width.
     TextureWidth,
     /// A texture's height.
@@ -244,6 +251,11 @@ impl fmt::Display for Exceeded {
                      bytes for a {kind}"
                 ),
             },
+            Limit::ModelBytes => write!(
+                f,
+                "the model and its buffer files are {v} bytes together, more than the limit of \
+                 {a} bytes for a mesh file"
+            ),
             Limit::TextureWidth => write!(
                 f,
                 "the texture is {v} texels wide, more than the limit of {a}"

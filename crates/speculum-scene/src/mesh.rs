@@ -1,5 +1,7 @@
-//! Loading mesh objects: a Wavefront OBJ file (via `tobj`), triangulated and
-//! moved to world space by the object's transform.
+//! Loading mesh objects: the object's transform and the world-space
+//! triangles every mesh format shares ([`MeshBuilder`]), and the Wavefront
+//! OBJ loader (via `tobj`), triangulated. glTF models are read by
+//! [`crate::gltf_mesh`] into the same builder.
 //!
 //! ```text
 //! world = translation + Rz(rz) * Ry(ry) * Rx(rx) * (scale * p)
@@ -10,7 +12,7 @@
 //! flat normal of the world-space triangle is its outward normal.
 
 use std::io::{BufReader, Read};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::glam::{Mat3, Vec3};
 use crate::limits::{Budget, Exceeded, FileError, FileKind, LimitedFile};
@@ -37,11 +39,37 @@ impl Transform {
 /// Why a mesh file was not loaded; the caller adds the field path.
 #[derive(Debug)]
 pub(crate) enum MeshError {
-    /// Refused by [`Limits::open`](crate::limits::Limits::open): not a
-    /// regular file, or over a limit (also found while reading).
-    File(FileError),
+    /// The file named (the mesh file, or a file it refers to, such as a
+    /// glTF buffer) was refused by [`Limits::open`](crate::limits::Limits::open):
+    /// not a regular file, or over a limit (also found while reading).
+    File(PathBuf, FileError),
     /// Unreadable or not a usable OBJ: the message names the file.
     Invalid(String),
+}
+
+impl MeshError {
+    /// The mesh file `file` could not be opened or read ([`Limits::open`](crate::limits::Limits::open)).
+    pub(crate) fn opening(file: &Path, error: FileError) -> MeshError {
+        match error {
+            FileError::Io { message } => MeshError::Invalid(format!(
+                "cannot open mesh file {}: {message}",
+                file.display()
+            )),
+            refused => MeshError::File(file.to_path_buf(), refused),
+        }
+    }
+
+    /// `file` over a triangle or decoded-bytes limit.
+    pub(crate) fn exceeded(file: &Path, exceeded: Exceeded) -> MeshError {
+        MeshError::File(file.to_path_buf(), FileError::Exceeded(exceeded))
+    }
+}
+
+/// Whether `file` names a glTF model (`.gltf` or `.glb`, in any case);
+/// every other file is read as OBJ.
+pub(crate) fn is_gltf(file: &Path) -> bool {
+    file.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf") || e.eq_ignore_ascii_case("glb"))
 }
 
 /// Loads an OBJ file within the limits of `budget`, and counts it there.
@@ -57,13 +85,7 @@ pub(crate) fn load_obj(
     let f = budget
         .limits
         .open(file, FileKind::Mesh)
-        .map_err(|e| match e {
-            FileError::Io { message } => MeshError::Invalid(format!(
-                "cannot open mesh file {}: {message}",
-                file.display()
-            )),
-            refused => MeshError::File(refused),
-        })?;
+        .map_err(|e| MeshError::opening(file, e))?;
     let mut reader = BufReader::new(TriangleCounter::new(f, budget));
     // Separate position, normal and texture indices (single_index: false, the
     // default): only positions are used.
@@ -79,10 +101,13 @@ pub(crate) fn load_obj(
     });
     let counter = reader.get_ref();
     if let Some(exceeded) = counter.exceeded {
-        return Err(MeshError::File(FileError::Exceeded(exceeded)));
+        return Err(MeshError::exceeded(file, exceeded));
     }
     if counter.inner.overrun() {
-        return Err(MeshError::File(counter.inner.overrun_error()));
+        return Err(MeshError::File(
+            file.to_path_buf(),
+            counter.inner.overrun_error(),
+        ));
     }
     let (models, _materials) = parsed.map_err(|e| {
         MeshError::Invalid(format!(
@@ -96,7 +121,7 @@ pub(crate) fn load_obj(
         .sum();
     budget
         .check_mesh(read, true)
-        .map_err(|e| MeshError::File(FileError::Exceeded(e)))?;
+        .map_err(|e| MeshError::exceeded(file, e))?;
     let mesh = build_mesh(file, transform, &models).map_err(MeshError::Invalid)?;
     budget.add_mesh(read);
     Ok(mesh)
@@ -104,7 +129,7 @@ pub(crate) fn load_obj(
 
 /// World-space triangles of the parsed models; the error is a message.
 fn build_mesh(file: &Path, transform: &Transform, models: &[tobj::Model]) -> Result<Mesh, String> {
-    let mut triangles = Vec::new();
+    let mut builder = MeshBuilder::new(transform);
     for model in models {
         let positions = &model.mesh.positions;
         let vertex = |i: u32| -> Option<Vec3> {
@@ -125,48 +150,91 @@ fn build_mesh(file: &Path, transform: &Transform, models: &[tobj::Model]) -> Res
                     file.display()
                 ));
             };
-            if !(a.is_finite() && b.is_finite() && c.is_finite()) {
-                return Err(format!(
-                    "mesh file {} has a non-finite vertex",
-                    file.display()
-                ));
-            }
-            let [a, b, c] = [a, b, c].map(|p| transform.apply(p));
-            if !(a.is_finite() && b.is_finite() && c.is_finite()) {
-                return Err(format!(
+            builder.push([a, b, c]).map_err(|e| match e {
+                VertexError::NonFinite => {
+                    format!("mesh file {} has a non-finite vertex", file.display())
+                }
+                VertexError::NonFiniteWorld => format!(
                     "mesh file {}: a vertex is not finite after the transform",
                     file.display()
-                ));
-            }
-            // Zero-area triangles have no normal and cover no pixel: drop them.
-            if let Some(normal) = (b - a).cross(c - a).try_normalize() {
-                triangles.push(Triangle {
-                    vertices: [a, b, c],
-                    normal,
-                });
-            }
+                ),
+            })?;
         }
     }
-    if triangles.is_empty() {
-        return Err(format!(
+    builder.finish(file).ok_or_else(|| {
+        format!(
             "mesh file {} has no triangles of non-zero area",
             file.display()
-        ));
-    }
-    let mut bounds_min = Vec3::splat(f32::INFINITY);
-    let mut bounds_max = Vec3::splat(f32::NEG_INFINITY);
-    for t in &triangles {
-        for v in t.vertices {
-            bounds_min = bounds_min.min(v);
-            bounds_max = bounds_max.max(v);
+        )
+    })
+}
+
+/// Why [`MeshBuilder::push`] refused a triangle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum VertexError {
+    /// A vertex as the file gives it is not finite.
+    NonFinite,
+    /// A vertex is not finite once transformed to world space.
+    NonFiniteWorld,
+}
+
+/// Collects a mesh's world-space triangles, the same way for every file
+/// format: the object's transform applied to each vertex, the flat normal
+/// `normalize((b - a) x (c - a))`, zero-area triangles dropped, and the
+/// bounds of what is kept.
+pub(crate) struct MeshBuilder<'t> {
+    transform: &'t Transform,
+    triangles: Vec<Triangle>,
+}
+
+impl<'t> MeshBuilder<'t> {
+    pub(crate) fn new(transform: &'t Transform) -> Self {
+        MeshBuilder {
+            transform,
+            triangles: Vec::new(),
         }
     }
-    Ok(Mesh {
-        file: file.to_path_buf(),
-        triangles,
-        bounds_min,
-        bounds_max,
-    })
+
+    /// Adds the triangle `(a, b, c)` of model space (counter-clockwise seen
+    /// from its front), moved to world space by the object's transform.
+    pub(crate) fn push(&mut self, model: [Vec3; 3]) -> Result<(), VertexError> {
+        if !model.iter().all(|p| p.is_finite()) {
+            return Err(VertexError::NonFinite);
+        }
+        let [a, b, c] = model.map(|p| self.transform.apply(p));
+        if !(a.is_finite() && b.is_finite() && c.is_finite()) {
+            return Err(VertexError::NonFiniteWorld);
+        }
+        // Zero-area triangles have no normal and cover no pixel: drop them.
+        if let Some(normal) = (b - a).cross(c - a).try_normalize() {
+            self.triangles.push(Triangle {
+                vertices: [a, b, c],
+                normal,
+            });
+        }
+        Ok(())
+    }
+
+    /// The mesh of `file`; `None` if no triangle of non-zero area was added.
+    pub(crate) fn finish(self, file: &Path) -> Option<Mesh> {
+        if self.triangles.is_empty() {
+            return None;
+        }
+        let mut bounds_min = Vec3::splat(f32::INFINITY);
+        let mut bounds_max = Vec3::splat(f32::NEG_INFINITY);
+        for t in &self.triangles {
+            for v in t.vertices {
+                bounds_min = bounds_min.min(v);
+                bounds_max = bounds_max.max(v);
+            }
+        }
+        Some(Mesh {
+            file: file.to_path_buf(),
+            triangles: self.triangles,
+            bounds_min,
+            bounds_max,
+        })
+    }
 }
 
 /// Counts the triangles of an OBJ's face lines as their bytes are read, the

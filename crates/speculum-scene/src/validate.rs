@@ -12,8 +12,10 @@
 //! - `light` required with `"lambert"`; `direction_to_light` non-zero;
 //!   `ambient` in `[0, 1]`;
 //! - objects: the fields of their kind and no others; sizes, radii and
-//!   scales positive; mesh files that exist and parse; `color` required
-//!   for box, sphere and mesh;
+//!   scales positive; mesh files (OBJ, glTF) that exist and parse, and
+//!   whose glTF primitives are triangles with in-range accessors and
+//!   indices; `color` required for box, sphere and OBJ mesh (a glTF mesh
+//!   without it takes its first primitive's base colour factor);
 //! - every file the scene names: a regular file within the
 //!   [`Limits`](crate::limits::Limits), checked before it is read or decoded;
 //! - sphere mirrors: `radius` positive, `reflectance` in `[0, 1]`;
@@ -45,8 +47,9 @@ use crate::format::{
     SurfaceDesc,
 };
 use crate::glam::{Vec2, Vec3};
+use crate::gltf_mesh::load_gltf;
 use crate::limits::{Budget, Limits, MAX_IMAGE_SIZE};
-use crate::mesh::{MeshError, Transform, load_obj};
+use crate::mesh::{MeshError, Transform, is_gltf, load_obj};
 use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape, SphereMirror, Water};
 use crate::surface::{Surface, SurfaceBase, Texture, TextureError};
 
@@ -389,17 +392,31 @@ fn resolve_object(cx: &Ctx, path: &str, o: &ObjectDesc, base_dir: &Path) -> R<Re
             (color, Shape::Sphere { center, radius })
         }
         ObjectKind::Mesh => {
-            let color = color()?;
             let file = o.path.as_deref().ok_or_else(|| missing("path"))?;
-            let transform = resolve_transform(cx, path, o)?;
             let resolved = base_dir.join(file);
+            // An OBJ has no colour of its own: the scene must give one.
+            let color = match o.color {
+                Some(_) => Some(color()?),
+                None if is_gltf(&resolved) => None,
+                None => return Err(missing("color")),
+            };
+            let transform = resolve_transform(cx, path, o)?;
             let field = format!("{path}.path");
-            let mesh = load_obj(&resolved, &transform, &mut cx.budget.borrow_mut()).map_err(
-                |e| match e {
-                    MeshError::File(e) => SceneError::refused(cx.source, &field, &resolved, e),
-                    MeshError::Invalid(m) => SceneError::invalid(cx.source, &field, m),
-                },
-            )?;
+            let budget = &mut cx.budget.borrow_mut();
+            let loaded = if is_gltf(&resolved) {
+                load_gltf(&resolved, &transform, budget).map(|g| (g.mesh, Some(g.base_color)))
+            } else {
+                load_obj(&resolved, &transform, budget).map(|mesh| (mesh, None))
+            };
+            let (mesh, model_color) = loaded.map_err(|e| match e {
+                MeshError::File(file, e) => SceneError::refused(cx.source, &field, &file, e),
+                MeshError::Invalid(m) => SceneError::invalid(cx.source, &field, m),
+            })?;
+            // The scene's colour wins over the model's.
+            let color = match (color, model_color) {
+                (Some(c), _) | (None, Some(c)) => c,
+                (None, None) => return Err(missing("color")),
+            };
             (color, Shape::Mesh(mesh))
         }
         ObjectKind::SphereMirror => {
