@@ -810,3 +810,19 @@ fn the_committed_model_is_what_the_script_writes() {
         );
     }
 }
+
+#[test]
+fn a_model_that_requires_an_extension_is_refused() {
+    // Draco-compressed (or quantized, ...) data cannot be read without the
+    // extension: the gltf crate, built with no extensions, refuses them all.
+    let mut model = plain_triangle();
+    model.doc["extensionsUsed"] = json!(["KHR_draco_mesh_compression"]);
+    model.doc["extensionsRequired"] = json!(["KHR_draco_mesh_compression"]);
+    let dir = tempfile::tempdir().unwrap();
+    let err = error(&model.write_gltf(dir.path(), "m"));
+    assert!(
+        err.contains("as glTF: extensionsRequired[0]")
+            && err.contains("KHR_draco_mesh_compression"),
+        "{err}"
+    );
+}
