@@ -451,6 +451,36 @@ fn png_rgb(path: &Path) -> Vec<u8> {
     buf
 }
 
+/// `speculum render` and `speculum trace` of the example scene `name`:
+/// the fraction of all pixels (edges included) whose channels agree within
+/// 3/255, or `None` where the test is skipped without a GPU adapter.
+fn render_matches_trace(test: &str, name: &str) -> Option<f64> {
+    let dir = tempfile::tempdir().unwrap();
+    let gpu = dir.path().join("gpu.png");
+    let cpu = dir.path().join("cpu.png");
+    let out = speculum(&["render", &scene_path(name), "-o", gpu.to_str().unwrap()]);
+    if skipped_without_gpu(test, &out) {
+        return None;
+    }
+    assert!(out.status.success(), "{name}: {}", stderr(&out));
+    let out = speculum(&["trace", &scene_path(name), "-o", cpu.to_str().unwrap()]);
+    assert!(out.status.success(), "{name}: {}", stderr(&out));
+    let (a, b) = (png_rgb(&gpu), png_rgb(&cpu));
+    assert_eq!(a.len(), b.len(), "{name}");
+    let pixels = a.len() / 3;
+    let close = a
+        .chunks_exact(3)
+        .zip(b.chunks_exact(3))
+        .filter(|(p, q)| (0..3).all(|c| p[c].abs_diff(q[c]) <= 3))
+        .count();
+    let fraction = close as f64 / pixels as f64;
+    eprintln!(
+        "{name}: {:.3}% of {pixels} pixels within 3/255",
+        100.0 * fraction
+    );
+    Some(fraction)
+}
+
 #[test]
 fn curved_scenes_render_the_picture_trace_draws() {
     // The issue's promise, as a user checks it: `render` and `trace` of a
@@ -461,37 +491,19 @@ fn curved_scenes_render_the_picture_trace_draws() {
     // mirror and the sphere among planar mirrors), so 98 % leaves room for
     // other drivers' silhouettes while a wrong reflection (tens of percent
     // of the surface) fails.
-    let dir = tempfile::tempdir().unwrap();
+    let test = "curved_scenes_render_the_picture_trace_draws";
     for name in [
         "sphere-mirror.json",
         "water.json",
         "concave-mirror.json",
         "sphere-hall.json",
     ] {
-        let gpu = dir.path().join("gpu.png");
-        let cpu = dir.path().join("cpu.png");
-        let out = speculum(&["render", &scene_path(name), "-o", gpu.to_str().unwrap()]);
-        if skipped_without_gpu("curved_scenes_render_the_picture_trace_draws", &out) {
+        let Some(fraction) = render_matches_trace(test, name) else {
             return;
-        }
-        assert!(out.status.success(), "{name}: {}", stderr(&out));
-        let out = speculum(&["trace", &scene_path(name), "-o", cpu.to_str().unwrap()]);
-        assert!(out.status.success(), "{name}: {}", stderr(&out));
-        let (a, b) = (png_rgb(&gpu), png_rgb(&cpu));
-        assert_eq!(a.len(), b.len(), "{name}");
-        let pixels = a.len() / 3;
-        let close = a
-            .chunks_exact(3)
-            .zip(b.chunks_exact(3))
-            .filter(|(p, q)| (0..3).all(|c| p[c].abs_diff(q[c]) <= 3))
-            .count();
-        let fraction = close as f64 / pixels as f64;
-        eprintln!(
-            "{name}: {:.3}% of {pixels} pixels within 3/255",
-            100.0 * fraction
-        );
+        };
         assert!(fraction >= 0.98, "{name}: only {:.3}%", 100.0 * fraction);
     }
+    let dir = tempfile::tempdir().unwrap();
     // Virtual vertices asked for where they cannot draw: a clear refusal,
     // no output; a bad --max-edge likewise.
     let bad = dir.path().join("bad.png");
@@ -507,5 +519,70 @@ fn curved_scenes_render_the_picture_trace_draws() {
         assert_eq!(out.status.code(), Some(1), "{args:?}");
         assert!(stderr(&out).contains(needle), "{args:?}: {}", stderr(&out));
         assert!(!bad.exists(), "{args:?}: no output file");
+    }
+}
+
+#[test]
+fn a_gltf_model_renders_the_picture_trace_draws() {
+    // The glTF example (a .gltf and a .glb statue between two facing
+    // mirrors, six bounces): measured 99.995 % of pixels within 3/255 on
+    // lavapipe (4 of 76800 differ, on silhouettes). 98 % as for the curved
+    // scenes: a model placed, wound or coloured differently by the two
+    // (a missing node transform, a flipped normal under lambert) changes
+    // far more than 2 % of the image.
+    let test = "a_gltf_model_renders_the_picture_trace_draws";
+    if let Some(fraction) = render_matches_trace(test, "statue-between-mirrors.json") {
+        assert!(fraction >= 0.98, "only {:.3}%", 100.0 * fraction);
+    }
+}
+
+#[test]
+fn a_bad_gltf_model_fails_every_command_naming_the_primitive() {
+    // One triangle, (0,0,0) (1,0,0) (0,1,0) as float VEC3 and u16 indices
+    // 0 1 2 (44 bytes, base64 from Python's base64 module), drawn twice:
+    // primitive 0 as TRIANGLES, primitive 1 as LINES (mode 1).
+    let dir = tempfile::tempdir().unwrap();
+    let data = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAAABAAIAAAA=";
+    let model = format!(
+        r#"{{"asset": {{"version": "2.0"}}, "scenes": [{{"nodes": [0]}}], "nodes": [{{"mesh": 0}}],
+  "meshes": [{{"name": "Tri", "primitives": [{{"attributes": {{"POSITION": 0}}, "indices": 1}},
+                                            {{"attributes": {{"POSITION": 0}}, "indices": 1, "mode": 1}}]}}],
+  "accessors": [{{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]}},
+                {{"bufferView": 1, "componentType": 5123, "count": 3, "type": "SCALAR"}}],
+  "bufferViews": [{{"buffer": 0, "byteLength": 36}}, {{"buffer": 0, "byteOffset": 36, "byteLength": 6}}],
+  "buffers": [{{"byteLength": 44, "uri": "data:application/octet-stream;base64,{data}"}}]}}"#
+    );
+    write(dir.path(), "lines.gltf", &model);
+    let scene = write(
+        dir.path(),
+        "model.json",
+        &FLOOR.replace(
+            "\"objects\": [ ",
+            "\"objects\": [ {\"kind\":\"mesh\",\"path\":\"lines.gltf\"}, ",
+        ),
+    );
+    assert!(
+        std::fs::read_to_string(&scene)
+            .unwrap()
+            .contains("lines.gltf")
+    );
+    for cmd in ["render", "trace", "plan", "diagram"] {
+        let png = dir.path().join(format!("{cmd}.png"));
+        let mut args = vec![cmd, scene.to_str().unwrap()];
+        if cmd != "plan" {
+            args.extend(["-o", png.to_str().unwrap()]);
+        }
+        let out = speculum(&args);
+        assert_eq!(out.status.code(), Some(1), "{cmd}");
+        let err = stderr(&out);
+        assert!(
+            err.contains("model.json: objects[0].path: ")
+                && err.contains(
+                    "lines.gltf: mesh 0 (\"Tri\") primitive 1: mode LINES, only TRIANGLES is \
+                     supported"
+                ),
+            "{cmd}: {err}"
+        );
+        assert!(!png.exists(), "{cmd}: no output file");
     }
 }

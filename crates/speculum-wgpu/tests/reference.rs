@@ -203,6 +203,9 @@ scene_tests! {
     // shiny textured floor mirror.
     concave_sphere_mirror_matches_the_tracer => "concave-dome",
     sphere_mirror_between_planar_mirrors_matches_the_tracer => "sphere-between-mirrors",
+    // scenes/statue-between-mirrors.json (the glTF statue, as .gltf and as
+    // .glb, between two facing mirrors, six bounces) at this test's size.
+    gltf_meshes_between_mirrors_match_the_tracer => "gltf-statue",
     water_over_a_mirror_matches_the_tracer => "water-mirror-bottom",
     // The same sphere filling the view: the planar mirrors it shows (the
     // one behind the camera in its middle) cover most of the image.
