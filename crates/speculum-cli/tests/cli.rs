@@ -37,6 +37,16 @@ fn skipped_without_gpu(test: &str, out: &Output) -> bool {
     true
 }
 
+/// `speculum CMD SCENE`, with `-o PNG` for the commands that write an image
+/// (all but `plan`).
+fn run_on(cmd: &str, scene: &Path, png: &Path) -> Output {
+    let mut args = vec![cmd, scene.to_str().unwrap()];
+    if cmd != "plan" {
+        args.extend(["-o", png.to_str().unwrap()]);
+    }
+    speculum(&args)
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
     let p = dir.join(name);
     std::fs::write(&p, text).unwrap();
@@ -369,11 +379,7 @@ fn bad_scenes_fail_cleanly_with_the_path_and_no_output() {
         let scene = write(dir.path(), name, text);
         for cmd in ["trace", "plan", "diagram"] {
             let png = dir.path().join(format!("{name}-{cmd}.png"));
-            let mut args = vec![cmd, scene.to_str().unwrap()];
-            if cmd != "plan" {
-                args.extend(["-o", png.to_str().unwrap()]);
-            }
-            let out = speculum(&args);
+            let out = run_on(cmd, &scene, &png);
             assert_eq!(out.status.code(), Some(1), "{cmd} {name}");
             let err = stderr(&out);
             assert!(
@@ -568,11 +574,7 @@ fn a_bad_gltf_model_fails_every_command_naming_the_primitive() {
     );
     for cmd in ["render", "trace", "plan", "diagram"] {
         let png = dir.path().join(format!("{cmd}.png"));
-        let mut args = vec![cmd, scene.to_str().unwrap()];
-        if cmd != "plan" {
-            args.extend(["-o", png.to_str().unwrap()]);
-        }
-        let out = speculum(&args);
+        let out = run_on(cmd, &scene, &png);
         assert_eq!(out.status.code(), Some(1), "{cmd}");
         let err = stderr(&out);
         assert!(

@@ -507,56 +507,56 @@ fn a_truncated_glb_is_refused() {
     assert!(err.contains("truncated: the chunk at byte"), "{err}");
 }
 
+/// A change to the one-triangle model.
+type Edit = fn(&mut Model);
+
+/// The error of loading the one-triangle model after `edit`, written as
+/// `m.gltf` + `m.bin`.
+fn error_after(edit: Edit) -> String {
+    let mut model = plain_triangle();
+    edit(&mut model);
+    let dir = tempfile::tempdir().unwrap();
+    error(&model.write_gltf(dir.path(), "m"))
+}
+
 #[test]
 fn accessors_and_views_past_their_buffers_are_refused() {
-    let dir = tempfile::tempdir().unwrap();
-    // Three VEC3 of 12 bytes need 36 bytes; the view gives 24.
-    let mut model = plain_triangle();
-    model.doc["bufferViews"][0]["byteLength"] = json!(24);
-    let err = error(&model.write_gltf(dir.path(), "m"));
-    assert!(
-        err.ends_with(
+    let cases: [(Edit, &str); 4] = [
+        // Three VEC3 of 12 bytes need 36 bytes; the view gives 24.
+        (
+            |m| m.doc["bufferViews"][0]["byteLength"] = json!(24),
             "m.gltf: mesh 0 (\"Tri\") primitive 0: POSITION (accessor 0): its 3 elements of 12 \
-             bytes (stride 12, from byte 0) do not fit in buffer view 0 of 24 bytes"
+             bytes (stride 12, from byte 0) do not fit in buffer view 0 of 24 bytes",
         ),
-        "{err}"
-    );
-    // The indices' view reaches past the buffer's 44 bytes.
-    let mut model = plain_triangle();
-    model.doc["bufferViews"][1]["byteOffset"] = json!(40);
-    let err = error(&model.write_gltf(dir.path(), "m"));
-    assert!(
-        err.ends_with(
+        // The indices' view reaches past the buffer's 44 bytes.
+        (
+            |m| m.doc["bufferViews"][1]["byteOffset"] = json!(40),
             "the indices (accessor 1): buffer view 1 (bytes 40 to 46 of buffer 0) does not fit \
-             in the buffer's 44 bytes"
+             in the buffer's 44 bytes",
         ),
-        "{err}"
-    );
-    // The buffer file is shorter than its byteLength.
-    let mut model = plain_triangle();
-    model.bin.truncate(30);
-    let err = error(&model.write_gltf(dir.path(), "m"));
-    assert!(
-        err.contains("m.gltf: buffer 0: the file ")
-            && err.ends_with("m.bin has 30 bytes, fewer than the buffer's byteLength of 44"),
-        "{err}"
-    );
-    // A count that is not a multiple of 3.
-    let mut model = plain_triangle();
-    model.doc["accessors"][1]["count"] = json!(2);
-    let err = error(&model.write_gltf(dir.path(), "m"));
-    assert!(
-        err.ends_with(
-            "primitive 0: has 2 indices, not a multiple of 3 (TRIANGLES takes them in threes)"
+        // The buffer file is shorter than its byteLength.
+        (
+            |m| m.bin.truncate(30),
+            "m.bin has 30 bytes, fewer than the buffer's byteLength of 44",
         ),
-        "{err}"
-    );
+        // A count that is not a multiple of 3.
+        (
+            |m| m.doc["accessors"][1]["count"] = json!(2),
+            "primitive 0: has 2 indices, not a multiple of 3 (TRIANGLES takes them in threes)",
+        ),
+    ];
+    for (edit, want) in cases {
+        let err = error_after(edit);
+        assert!(err.ends_with(want), "{err}\nwant the end {want}");
+    }
+    let err = error_after(|m| m.bin.truncate(30));
+    assert!(err.contains("m.gltf: buffer 0: the file "), "{err}");
     // An accessor index that does not exist: the gltf crate's validation
     // (which for POSITION would index out of bounds and panic; the loader
     // checks first: found by byte_flips_in_a_glb_never_panic).
-    let mut model = plain_triangle();
-    model.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(9);
-    let err = error(&model.write_gltf(dir.path(), "m"));
+    let err = error_after(|m| {
+        m.doc["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(9);
+    });
     assert!(
         err.contains("cannot parse mesh file") && err.contains("as glTF: meshes[0].primitives[0]"),
         "{err}"
