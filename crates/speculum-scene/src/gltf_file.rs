@@ -11,6 +11,8 @@
 //!              resolved against the model's folder and opened by Limits::open
 //!              anything else (a scheme such as http: or file:, an absolute
 //!              path) is refused: nothing is downloaded
+//! JSON         each `{` costs Limits::GLTF_OBJECT_BYTES of decoded_bytes,
+//!              checked before the JSON is parsed
 //! bytes        model file size + the byteLength of every buffer file read
 //!              <= mesh_file_bytes, checked before a buffer is opened; a
 //!              buffer must hold its byteLength, and no more is read
@@ -23,7 +25,7 @@
 use std::io::Read;
 use std::path::{Path, PathBuf};
 
-use crate::limits::{Budget, Exceeded, FileError, FileKind, Found, Limit};
+use crate::limits::{Budget, Exceeded, FileError, FileKind, Found, Limit, Limits};
 use crate::mesh::MeshError;
 
 /// A parsed and validated glTF document and where its buffers' bytes are.
@@ -58,8 +60,13 @@ impl GltfFile {
                 file.display()
             ))
         };
-        let root =
-            gltf::json::Root::from_slice(&bytes[json]).map_err(|e| parse_error(e.to_string()))?;
+        let json = &bytes[json];
+        // What the parsed document may take, before it is parsed.
+        let objects = json.iter().filter(|&&b| b == b'{').count() as u64;
+        budget
+            .check_transient(objects.saturating_mul(Limits::GLTF_OBJECT_BYTES))
+            .map_err(|e| MeshError::exceeded(file, e))?;
+        let root = gltf::json::Root::from_slice(json).map_err(|e| parse_error(e.to_string()))?;
         if let Some(path) = position_out_of_bounds(&root) {
             return Err(parse_error(format!("{path}: Index out of bounds")));
         }

@@ -17,8 +17,10 @@
 //!              file is read (reading stops at the first triangle over)
 //! mesh (glTF)  the .gltf or .glb and each buffer file: mesh_file_bytes, and
 //!              all of them together too (buffers by their byteLength,
-//!              before one is opened); triangles <= mesh_triangles, counted
-//!              from the accessors' counts before a buffer is read
+//!              before one is opened); its JSON's objects (each `{`) cost
+//!              GLTF_OBJECT_BYTES (512) of decoded_bytes, before it is
+//!              parsed; triangles <= mesh_triangles, counted from the
+//!              accessors' counts before a buffer is read
 //! texture PNG  texture_file_bytes; width, height <= texture_size, from the header
 //! a scene      triangles of all its meshes <= scene_triangles;
 //!              decoded bytes <= decoded_bytes, where a triangle costs
@@ -102,6 +104,15 @@ impl Limits {
 
     /// What a decoded texel costs against [`decoded_bytes`](Self::decoded_bytes): RGB, 8 bits each.
     pub const TEXEL_BYTES: u64 = 3;
+
+    /// What each `{` of a glTF model's JSON costs against
+    /// [`decoded_bytes`](Self::decoded_bytes) while the JSON is parsed (and
+    /// before): every JSON object may become a parsed glTF object, of which
+    /// the largest, a node, takes 224 bytes (`gltf-json` 1.4); twice that
+    /// leaves room for its vectors' growth. `{}` is a valid node in three
+    /// bytes of JSON (`{},`), so without this a 512 MiB file could ask for
+    /// 38 GB.
+    pub const GLTF_OBJECT_BYTES: u64 = 512;
 
     /// The byte limit of a file of `kind`.
     pub fn file_bytes(&self, kind: FileKind) -> u64 {
@@ -517,6 +528,12 @@ impl Budget {
             });
         }
         Ok(())
+    }
+
+    /// Whether `bytes` more fit for a while (memory that a loader needs
+    /// while it runs and gives back, such as a parsed glTF document).
+    pub(crate) fn check_transient(&self, bytes: u64) -> Result<(), Exceeded> {
+        self.check_bytes(bytes, Found::Exactly)
     }
 
     /// Counts a mesh that was loaded (after [`check_mesh`](Self::check_mesh)).

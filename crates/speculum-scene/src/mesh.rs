@@ -43,7 +43,7 @@ pub(crate) enum MeshError {
     /// glTF buffer) was refused by [`Limits::open`](crate::limits::Limits::open):
     /// not a regular file, or over a limit (also found while reading).
     File(PathBuf, FileError),
-    /// Unreadable or not a usable OBJ: the message names the file.
+    /// Unreadable or not a usable OBJ or glTF model: the message names the file.
     Invalid(String),
 }
 

@@ -719,6 +719,41 @@ fn huge_buffers_are_refused_by_size_before_they_are_read() {
     );
 }
 
+#[test]
+fn a_json_of_many_objects_is_refused_before_it_is_parsed() {
+    // 1000 nodes `{}` (a node without a mesh is valid): each `{` of the JSON
+    // costs Limits::GLTF_OBJECT_BYTES (512) of the decoded bytes while it is
+    // parsed. Counted here from the text written, independently.
+    let mut nodes = vec![json!({"mesh": 0})];
+    nodes.extend(std::iter::repeat_n(json!({}), 999));
+    let model = triangle_model(Value::Array(nodes));
+    let dir = tempfile::tempdir().unwrap();
+    let path = model.write_gltf(dir.path(), "m");
+    let braces = std::fs::read_to_string(&path).unwrap().matches('{').count() as u64;
+    assert!(braces > 1000, "{braces}");
+    let scene = scene_of(dir.path(), &gltf_object(&path));
+    let limits = Limits {
+        decoded_bytes: 512 * 1000,
+        ..Limits::DEFAULT
+    };
+    let (field, file, exceeded) = refusal(&scene, &limits);
+    assert_eq!((field.as_str(), file), ("objects[0].path", path));
+    assert_eq!(
+        exceeded,
+        Exceeded {
+            limit: Limit::DecodedBytes,
+            allowed: 512 * 1000,
+            found: Found::Exactly(512 * braces),
+        }
+    );
+    // With room for them (and the one triangle's 48 bytes) it loads.
+    let limits = Limits {
+        decoded_bytes: 512 * braces + 48,
+        ..Limits::DEFAULT
+    };
+    assert!(Scene::load_with_limits(&scene, &limits).is_ok());
+}
+
 #[cfg(unix)]
 #[test]
 fn dev_zero_is_refused_as_a_glb_and_as_a_buffer() {
