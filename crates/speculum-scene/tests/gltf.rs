@@ -623,6 +623,32 @@ fn refusal(scene: &Path, limits: &Limits) -> (String, PathBuf, Exceeded) {
     }
 }
 
+/// That `scene` is refused within `limits` at `objects[0].path`, naming
+/// `file`, with `limit`, its value `allowed` and `found`.
+fn assert_refused(
+    scene: &Path,
+    limits: &Limits,
+    file: &Path,
+    limit: Limit,
+    allowed: u64,
+    found: u64,
+) {
+    let (field, refused, exceeded) = refusal(scene, limits);
+    assert_eq!(
+        (field.as_str(), refused.as_path()),
+        ("objects[0].path", file)
+    );
+    let found = Found::Exactly(found);
+    assert_eq!(
+        exceeded,
+        Exceeded {
+            limit,
+            allowed,
+            found
+        }
+    );
+}
+
 #[test]
 fn triangles_are_counted_against_the_limits_before_a_buffer_is_read() {
     // Two primitives of one triangle: 2 triangles; the buffer file is not
@@ -638,16 +664,7 @@ fn triangles_are_counted_against_the_limits_before_a_buffer_is_read() {
         mesh_triangles: 1,
         ..Limits::DEFAULT
     };
-    let (field, file, exceeded) = refusal(&scene, &limits);
-    assert_eq!((field.as_str(), file), ("objects[0].path", path.clone()));
-    assert_eq!(
-        exceeded,
-        Exceeded {
-            limit: Limit::MeshTriangles,
-            allowed: 1,
-            found: Found::Exactly(2),
-        }
-    );
+    assert_refused(&scene, &limits, &path, Limit::MeshTriangles, 1, 2);
     // The same node placed twice (two nodes with the mesh) counts twice.
     let model = triangle_model(json!([{"children": [1, 2]}, {"mesh": 0}, {"mesh": 0}]));
     let path = model.write_gltf(dir.path(), "m");
@@ -681,16 +698,8 @@ fn huge_buffers_are_refused_by_size_before_they_are_read() {
         mesh_file_bytes: 1 << 20,
         ..Limits::DEFAULT
     };
-    let (field, file, exceeded) = refusal(&scene, &limits);
-    assert_eq!((field.as_str(), file), ("objects[0].path", bin));
-    assert_eq!(
-        exceeded,
-        Exceeded {
-            limit: Limit::FileBytes(FileKind::Mesh),
-            allowed: 1 << 20,
-            found: Found::Exactly(1 << 30),
-        }
-    );
+    let mesh_file = Limit::FileBytes(FileKind::Mesh);
+    assert_refused(&scene, &limits, &bin, mesh_file, 1 << 20, 1 << 30);
     // A byteLength of 4 GiB: refused before the (missing) file is opened.
     let mut model = plain_triangle();
     model.doc["buffers"][0]["byteLength"] = json!(1u64 << 32);
@@ -736,16 +745,8 @@ fn a_json_of_many_objects_is_refused_before_it_is_parsed() {
         decoded_bytes: 512 * 1000,
         ..Limits::DEFAULT
     };
-    let (field, file, exceeded) = refusal(&scene, &limits);
-    assert_eq!((field.as_str(), file), ("objects[0].path", path));
-    assert_eq!(
-        exceeded,
-        Exceeded {
-            limit: Limit::DecodedBytes,
-            allowed: 512 * 1000,
-            found: Found::Exactly(512 * braces),
-        }
-    );
+    let decoded = Limit::DecodedBytes;
+    assert_refused(&scene, &limits, &path, decoded, 512 * 1000, 512 * braces);
     // With room for them (and the one triangle's 48 bytes) it loads.
     let limits = Limits {
         decoded_bytes: 512 * braces + 48,
