@@ -15,6 +15,12 @@
 //! scene file   scene_file_bytes
 //! mesh (OBJ)   mesh_file_bytes; triangles <= mesh_triangles, counted as the
 //!              file is read (reading stops at the first triangle over)
+//! mesh (glTF)  the .gltf or .glb and each buffer file: mesh_file_bytes, and
+//!              all of them together too (buffers by their byteLength,
+//!              before one is opened); its JSON's objects (each `{`) cost
+//!              GLTF_OBJECT_BYTES (512) of decoded_bytes, before it is
+//!              parsed; triangles <= mesh_triangles, counted from the
+//!              accessors' counts before a buffer is read
 //! texture PNG  texture_file_bytes; width, height <= texture_size, from the header
 //! a scene      triangles of all its meshes <= scene_triangles;
 //!              decoded bytes <= decoded_bytes, where a triangle costs
@@ -22,8 +28,8 @@
 //!              resolved scene keeps
 //! ```
 //!
-//! A glTF loader or a viewer's hot reload reuses the same opener with its
-//! own [`FileKind`]; [`Scene::load_with_limits`](crate::Scene::load_with_limits)
+//! The glTF loader and a viewer's hot reload reuse the same opener;
+//! [`Scene::load_with_limits`](crate::Scene::load_with_limits)
 //! takes the limits as a parameter, so that a test can make them tiny.
 //!
 //! ```
@@ -51,7 +57,7 @@ pub const MAX_IMAGE_SIZE: u32 = 8192;
 pub struct Limits {
     /// The largest scene (JSON) file, in bytes.
     pub scene_file_bytes: u64,
-    /// The largest mesh (OBJ) file, in bytes.
+    /// The largest mesh file (OBJ, or a glTF model with its buffer files), in bytes.
     pub mesh_file_bytes: u64,
     /// The largest texture (PNG) file, in bytes.
     pub texture_file_bytes: u64,
@@ -98,6 +104,15 @@ impl Limits {
 
     /// What a decoded texel costs against [`decoded_bytes`](Self::decoded_bytes): RGB, 8 bits each.
     pub const TEXEL_BYTES: u64 = 3;
+
+    /// What each `{` of a glTF model's JSON costs against
+    /// [`decoded_bytes`](Self::decoded_bytes) while the JSON is parsed (and
+    /// before): every JSON object may become a parsed glTF object, of which
+    /// the largest, a node, takes 224 bytes (`gltf-json` 1.4); twice that
+    /// leaves room for its vectors' growth. `{}` is a valid node in three
+    /// bytes of JSON (`{},`), so without this a 512 MiB file could ask for
+    /// 38 GB.
+    pub const GLTF_OBJECT_BYTES: u64 = 512;
 
     /// The byte limit of a file of `kind`.
     pub fn file_bytes(&self, kind: FileKind) -> u64 {
@@ -163,7 +178,7 @@ impl Default for Limits {
 pub enum FileKind {
     /// A scene (JSON) file.
     Scene,
-    /// A mesh (OBJ) file.
+    /// A mesh file: OBJ, glTF (`.gltf`, `.glb`) or a glTF buffer.
     Mesh,
     /// A texture (PNG) file.
     Texture,
@@ -184,6 +199,9 @@ impl fmt::Display for FileKind {
 pub enum Limit {
     /// The size of a file of this kind.
     FileBytes(FileKind),
+    /// The bytes of a glTF model and the buffer files it reads, together
+    /// (against [`Limits::mesh_file_bytes`]).
+    ModelBytes,
     /// A texture's width.
     TextureWidth,
     /// A texture's height.
@@ -244,6 +262,11 @@ impl fmt::Display for Exceeded {
                      bytes for a {kind}"
                 ),
             },
+            Limit::ModelBytes => write!(
+                f,
+                "the model and its buffer files are {v} bytes together, more than the limit of \
+                 {a} bytes for a mesh file"
+            ),
             Limit::TextureWidth => write!(
                 f,
                 "the texture is {v} texels wide, more than the limit of {a}"
@@ -505,6 +528,12 @@ impl Budget {
             });
         }
         Ok(())
+    }
+
+    /// Whether `bytes` more fit for a while (memory that a loader needs
+    /// while it runs and gives back, such as a parsed glTF document).
+    pub(crate) fn check_transient(&self, bytes: u64) -> Result<(), Exceeded> {
+        self.check_bytes(bytes, Found::Exactly)
     }
 
     /// Counts a mesh that was loaded (after [`check_mesh`](Self::check_mesh)).
