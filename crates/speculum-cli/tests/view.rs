@@ -597,3 +597,31 @@ fn an_edit_of_a_mesh_the_scene_names_reloads_it() {
         );
     }
 }
+
+#[test]
+fn a_gltf_model_views_as_it_renders() {
+    let scene = repo("scenes/statue-between-mirrors.json");
+    let scene_arg = scene.to_str().unwrap();
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let out = view(
+            &display,
+            d,
+            backend,
+            &[scene_arg, "--size", "200", "150"],
+            "wait 2\nexpect-ok\nscreenshot shot.png\ncapture window.png\nquit\n",
+        );
+        check(&out, "speculum view of a glTF model");
+        let want = d.join("render.png");
+        render(
+            &display,
+            backend,
+            &[scene_arg, "--width", "200", "--height", "150"],
+            &want,
+        );
+        assert!(same_pixels(&d.join("shot.png"), &want), "{backend}: glTF screenshot");
+        let shown = agreement(&d.join("window.png"), &want);
+        assert!(shown >= 0.995, "{backend}: the window shows the glTF scene on {shown}");
+    }
+}

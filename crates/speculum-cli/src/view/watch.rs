@@ -17,16 +17,51 @@ use notify::Watcher as _;
 /// How long after the last change a reload waits.
 pub(crate) const SETTLE: Duration = Duration::from_millis(150);
 
+/// A `.gltf` model larger than this is not read for its buffer files (the
+/// loader refuses what is too large; this only bounds the watcher's work).
+const MAX_GLTF_READ: u64 = 64 << 20;
+
 /// The files a scene file names, besides itself: every `path` (meshes) and
 /// `texture` (mirror surfaces) string anywhere in `text`, resolved against
-/// the scene file's folder. Text that is not JSON names nothing.
+/// the scene file's folder, and the buffer files of the `.gltf` models
+/// among them (their relative `buffers[].uri`). Text that is not JSON
+/// names nothing.
 pub(crate) fn named_files(scene: &Path, text: &str) -> Vec<PathBuf> {
     let folder = scene.parent().unwrap_or(Path::new("."));
     let mut found = Vec::new();
     if let Ok(value) = serde_json::from_str::<serde_json::Value>(text) {
         collect(&value, folder, &mut found);
     }
+    let buffers: Vec<PathBuf> = found.iter().flat_map(|f| gltf_buffers(f)).collect();
+    found.extend(buffers);
     found
+}
+
+/// The relative buffer files of the `.gltf` model at `path` (none for
+/// other files, `data:` URIs, or a model that cannot be read).
+fn gltf_buffers(path: &Path) -> Vec<PathBuf> {
+    let is_gltf = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("gltf"));
+    let small = std::fs::metadata(path).is_ok_and(|m| m.len() <= MAX_GLTF_READ);
+    if !(is_gltf && small) {
+        return Vec::new();
+    }
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    let Ok(value) = serde_json::from_str::<serde_json::Value>(&text) else {
+        return Vec::new();
+    };
+    let folder = path.parent().unwrap_or(Path::new("."));
+    value["buffers"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(|b| b["uri"].as_str())
+        .filter(|uri| !uri.contains(':'))
+        .map(|uri| folder.join(uri))
+        .collect()
 }
 
 fn collect(value: &serde_json::Value, folder: &Path, found: &mut Vec<PathBuf>) {
@@ -158,6 +193,24 @@ mod tests {
             vec![PathBuf::from("/s/models/a.obj"), PathBuf::from("/s/t.png")]
         );
         assert!(named_files(Path::new("/s/scene.json"), "{ not json").is_empty());
+    }
+
+    #[test]
+    fn a_gltf_model_names_its_buffer_files_too() {
+        let dir = tempfile::tempdir().unwrap();
+        std::fs::create_dir(dir.path().join("m")).unwrap();
+        std::fs::write(
+            dir.path().join("m/a.gltf"),
+            r#"{"buffers": [{"uri": "a.bin", "byteLength": 4},
+                            {"uri": "data:application/octet-stream;base64,AAAA", "byteLength": 3}]}"#,
+        )
+        .unwrap();
+        let scene = dir.path().join("s.json");
+        let text = r#"{"objects": [{"kind": "mesh", "path": "m/a.gltf"}]}"#;
+        assert_eq!(
+            named_files(&scene, text),
+            vec![dir.path().join("m/a.gltf"), dir.path().join("m/a.bin")]
+        );
     }
 
     #[test]
