@@ -389,25 +389,33 @@ fn view(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, shown: &Sh
             }
             let min = rect.min + egui::vec2(s.x as f32, s.y as f32) / ppp;
             let max = min + egui::vec2(s.width as f32, s.height as f32) / ppp;
-            let c = Overlay::depth_color(pass.depth());
-            let color = egui::Color32::from_rgb(
-                (c[0] * 255.0) as u8,
-                (c[1] * 255.0) as u8,
-                (c[2] * 255.0) as u8,
-            );
+            // White with a dark edge: visible on the image and on the
+            // depth overlay's false colours alike.
+            let r = egui::Rect::from_min_max(min, max);
             painter.rect_stroke(
-                egui::Rect::from_min_max(min, max),
+                r,
                 0.0,
-                egui::Stroke::new(1.5, color),
+                egui::Stroke::new(3.0, egui::Color32::from_black_alpha(160)),
                 egui::StrokeKind::Inside,
             );
-            painter.text(
-                min + egui::vec2(3.0, 2.0),
-                egui::Align2::LEFT_TOP,
+            painter.rect_stroke(
+                r,
+                0.0,
+                egui::Stroke::new(1.0, egui::Color32::WHITE),
+                egui::StrokeKind::Inside,
+            );
+            let galley = painter.layout_no_wrap(
                 format!("#{}", pass.id),
                 egui::FontId::monospace(12.0),
-                color,
+                egui::Color32::WHITE,
             );
+            let at = min + egui::vec2(4.0, 3.0);
+            painter.rect_filled(
+                egui::Rect::from_min_size(at, galley.size()).expand(1.0),
+                2.0,
+                egui::Color32::from_black_alpha(160),
+            );
+            painter.galley(at, galley, egui::Color32::WHITE);
         }
     }
 }
