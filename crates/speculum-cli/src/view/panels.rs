@@ -74,16 +74,16 @@ pub(crate) fn show(
     shown: &Shown<'_>,
 ) -> Vec<Action> {
     let mut actions = Vec::new();
-    let mut open = state.open;
-    egui::Panel::right("speculum panels")
-        .resizable(false)
-        .exact_size(PANEL_WIDTH)
-        .show_collapsible(ui, &mut open, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                side(ui, session, state, shown, &mut actions);
+    if state.open {
+        egui::Panel::right("speculum panels")
+            .resizable(false)
+            .exact_size(PANEL_WIDTH)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    side(ui, session, state, shown, &mut actions);
+                });
             });
-        });
-    state.open = open;
+    }
     egui::CentralPanel::no_frame().show(ui, |ui| {
         view(ui, session, state, shown);
     });
