@@ -243,54 +243,50 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
              capture-window whole.png\nquit\n",
         );
         check(&out, "speculum view");
-        let size = ["--width", "320", "--height", "200"];
-        let rendered = d.join("render.png");
-        render(
-            &display,
-            backend,
-            &[&[scene_arg][..], &size].concat(),
-            &rendered,
-        );
+        // `speculum render` of `scene` at the view's size with `flags`.
+        let render_as = |name: &str, scene: &str, flags: &[&str]| {
+            let path = d.join(name);
+            let size = ["--width", "320", "--height", "200"];
+            render(
+                &display,
+                backend,
+                &[&[scene][..], &size, flags].concat(),
+                &path,
+            );
+            path
+        };
+        let same = |a: &Path, b: &Path, what: &str| {
+            assert!(
+                same_pixels(a, b),
+                "{backend}: {what}: {} != {}",
+                a.display(),
+                b.display()
+            );
+        };
+        let agrees = |got: &str, want: &Path, what: &str| {
+            let fraction = agreement(&d.join(got), want);
+            assert!(
+                fraction >= 0.995,
+                "{backend}: {what}: {got} agrees on {fraction}"
+            );
+            fraction
+        };
         // The screenshot is `render`'s image, pixel for pixel; the window
         // itself shows it on at least 99.5 % of the non-edge pixels.
-        assert!(
-            same_pixels(&d.join("start.png"), &rendered),
-            "{backend}: screenshot != render"
-        );
-        let shown = agreement(&d.join("start-window.png"), &rendered);
-        assert!(
-            shown >= 0.995,
-            "{backend}: the window shows render's image on {shown}"
-        );
+        let rendered = render_as("render.png", scene_arg, &[]);
+        same(&d.join("start.png"), &rendered, "the screenshot");
+        let shown = agrees("start-window.png", &rendered, "the window");
         // Another technique: the same image.
-        let tex = d.join("render-texture.png");
-        render(
-            &display,
-            backend,
-            &[&[scene_arg, "--technique", "texture"][..], &size].concat(),
+        let tex = render_as("render-texture.png", scene_arg, &["--technique", "texture"]);
+        same(
+            &d.join("texture.png"),
             &tex,
+            "the texture technique's screenshot",
         );
-        assert!(
-            same_pixels(&d.join("texture.png"), &tex),
-            "{backend}: texture screenshot"
-        );
-        let equal = agreement(&d.join("texture-window.png"), &rendered);
-        assert!(
-            equal >= 0.995,
-            "{backend}: switching the technique changed the window: {equal}"
-        );
+        let equal = agrees("texture-window.png", &rendered, "switching the technique");
         // Max bounces: as `render --max-bounces`, and not the 3-bounce image.
-        let one = d.join("render-one.png");
-        render(
-            &display,
-            backend,
-            &[&[scene_arg, "--max-bounces", "1"][..], &size].concat(),
-            &one,
-        );
-        assert!(
-            same_pixels(&d.join("one-bounce.png"), &one),
-            "{backend}: max bounces 1"
-        );
+        let one = render_as("render-one.png", scene_arg, &["--max-bounces", "1"]);
+        same(&d.join("one-bounce.png"), &one, "max bounces 1");
         assert!(
             !same_pixels(&one, &rendered),
             "max bounces 1 must differ from 3"
@@ -304,32 +300,25 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
             serde_json::from_str(&std::fs::read_to_string(&scene).unwrap()).unwrap();
         value["camera"]["eye"] = serde_json::json!(camera.to_array());
         std::fs::write(&moved, value.to_string()).unwrap();
-        let orbit_render = d.join("render-orbit.png");
-        render(
-            &display,
-            backend,
-            &[&[moved.to_str().unwrap()][..], &size].concat(),
-            &orbit_render,
-        );
-        let orbit = agreement(&d.join("orbit.png"), &orbit_render);
-        assert!(
-            orbit >= 0.995,
-            "{backend}: the orbit drag's image agrees on {orbit}"
-        );
+        let orbit_render = render_as("render-orbit.png", moved.to_str().unwrap(), &[]);
+        let orbit = agrees("orbit.png", &orbit_render, "the orbit drag");
         assert!(
             !same_pixels(&d.join("orbit.png"), &rendered),
             "the drag moved nothing"
         );
-        let window = agreement(&d.join("orbit-window.png"), &orbit_render);
-        assert!(
-            window >= 0.995,
-            "{backend}: the window after the drag agrees on {window}"
+        let window = agrees(
+            "orbit-window.png",
+            &orbit_render,
+            "the window after the drag",
         );
         // A resized window still shows the view as drawn.
-        let resized = agreement(&d.join("resized-window.png"), &orbit_render);
-        assert!(resized >= 0.995, "{backend}: after a resize the window agrees on {resized}");
+        let resized = agrees("resized-window.png", &orbit_render, "a resized window");
         let (ww, wh, _) = read_png(&d.join("whole.png"));
-        assert_eq!((ww, wh), (900, 700), "{backend}: the window was not resized");
+        assert_eq!(
+            (ww, wh),
+            (900, 700),
+            "{backend}: the window was not resized"
+        );
         eprintln!(
             "{backend}: window vs render {shown}, texture technique {equal}, orbit {orbit}, \
              window after the drag {window}, after a resize {resized}"
@@ -587,10 +576,19 @@ fn an_edit_of_a_mesh_the_scene_names_reloads_it() {
         render(
             &display,
             backend,
-            &[d.join("tori.json").to_str().unwrap(), "--width", "160", "--height", "120"],
+            &[
+                d.join("tori.json").to_str().unwrap(),
+                "--width",
+                "160",
+                "--height",
+                "120",
+            ],
             &want,
         );
-        assert!(same_pixels(&d.join("b.png"), &want), "{backend}: the mesh edit");
+        assert!(
+            same_pixels(&d.join("b.png"), &want),
+            "{backend}: the mesh edit"
+        );
         assert!(
             !same_pixels(&d.join("a.png"), &d.join("b.png")),
             "{backend}: the mesh edit changed nothing"
@@ -620,8 +618,14 @@ fn a_gltf_model_views_as_it_renders() {
             &[scene_arg, "--width", "200", "--height", "150"],
             &want,
         );
-        assert!(same_pixels(&d.join("shot.png"), &want), "{backend}: glTF screenshot");
+        assert!(
+            same_pixels(&d.join("shot.png"), &want),
+            "{backend}: glTF screenshot"
+        );
         let shown = agreement(&d.join("window.png"), &want);
-        assert!(shown >= 0.995, "{backend}: the window shows the glTF scene on {shown}");
+        assert!(
+            shown >= 0.995,
+            "{backend}: the window shows the glTF scene on {shown}"
+        );
     }
 }

@@ -14,7 +14,7 @@ use speculum::glam::{Quat, Vec3};
 use speculum_scene::Scene;
 use speculum_wgpu::{
     CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, GpuError, Image,
-    RenderOptions, Renderer, Technique, read_texture, render_scene, render_scene_curved,
+    RenderOptions, Renderer, read_texture, render_scene, render_scene_curved,
 };
 
 const W: u32 = 96;
@@ -38,28 +38,11 @@ fn texture(
     format: wgpu::TextureFormat,
     usage: wgpu::TextureUsages,
 ) -> wgpu::Texture {
-    ctx.device().create_texture(&wgpu::TextureDescriptor {
-        label: Some("test frame"),
-        size: wgpu::Extent3d {
-            width: W,
-            height: H,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format,
-        usage,
-        view_formats: &[],
-    })
+    common::target_texture(ctx, (W, H), format, usage)
 }
 
 fn readable(ctx: &GpuContext, format: wgpu::TextureFormat) -> wgpu::Texture {
-    texture(
-        ctx,
-        format,
-        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-    )
+    common::readable_texture(ctx, (W, H), format)
 }
 
 /// The scene's camera turned about the vertical through its target by
@@ -115,19 +98,6 @@ fn first_difference(a: &Image, b: &Image) -> Option<(u32, u32, [u8; 4], [u8; 4])
     None
 }
 
-/// The techniques the scene can be drawn with on `ctx`.
-fn techniques(ctx: &GpuContext) -> Vec<Technique> {
-    let mut all = vec![
-        Technique::Stencil,
-        Technique::Texture,
-        Technique::StencilFirst,
-    ];
-    if ctx.capabilities().clip_distances {
-        all.push(Technique::ClipPlanes);
-    }
-    all
-}
-
 #[test]
 fn frames_of_a_moving_camera_equal_render_scene_byte_for_byte() {
     // The demo scene (spheres, boxes, three mirrors, 5 bounces) and the
@@ -136,7 +106,7 @@ fn frames_of_a_moving_camera_equal_render_scene_byte_for_byte() {
     let hall = load_scene("sphere-between-mirrors", W, H);
     for (backend, ctx) in backends("frames_equal_render_scene") {
         for (name, scene) in [("demo", &demo), ("sphere-between-mirrors", &hall)] {
-            for technique in techniques(&ctx) {
+            for technique in common::nested_techniques(&ctx) {
                 for msaa in [1, 4] {
                     let options = RenderOptions {
                         technique,
@@ -174,7 +144,7 @@ fn steady_frames_create_no_gpu_objects() {
     let curved = load_scene("sphere-between-mirrors", W, H);
     for (backend, ctx) in backends("steady_frames_create_no_gpu_objects") {
         for (name, scene) in [("demo", &demo), ("sphere-between-mirrors", &curved)] {
-            for technique in techniques(&ctx) {
+            for technique in common::nested_techniques(&ctx) {
                 for msaa in [1, 4] {
                     let options = RenderOptions {
                         technique,

@@ -89,20 +89,7 @@ struct Target {
 }
 
 fn target(ctx: &GpuContext) -> Target {
-    let texture = ctx.device().create_texture(&wgpu::TextureDescriptor {
-        label: Some("occlusion query test frame"),
-        size: wgpu::Extent3d {
-            width: W,
-            height: H,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let texture = common::readable_texture(ctx, (W, H), wgpu::TextureFormat::Rgba8Unorm);
     let view = texture.create_view(&Default::default());
     Target { texture, view }
 }

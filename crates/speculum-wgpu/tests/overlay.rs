@@ -11,26 +11,11 @@ use speculum_scene::trace::SurfaceId;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::testing::backends_or_skip;
 use speculum_wgpu::{
-    FrameCamera, FrameTarget, GpuContext, Image, Overlay, RenderOptions, Renderer, Technique,
-    read_texture,
+    FrameCamera, FrameTarget, GpuContext, Image, Overlay, RenderOptions, Renderer, read_texture,
 };
 
 const W: u32 = 160;
 const H: u32 = 120;
-
-/// The techniques that draw `scene` on `ctx` (background only draws one
-/// level of mirrors apart on screen).
-fn techniques(ctx: &GpuContext) -> Vec<Technique> {
-    let mut all = vec![
-        Technique::Stencil,
-        Technique::Texture,
-        Technique::StencilFirst,
-    ];
-    if ctx.capabilities().clip_distances {
-        all.push(Technique::ClipPlanes);
-    }
-    all
-}
 
 /// One frame of `scene`'s camera: the image and the plan it drew.
 fn frame(
@@ -40,20 +25,8 @@ fn frame(
 ) -> (Image, speculum::plan::Plan) {
     let mut renderer = Renderer::new(ctx).unwrap();
     let mut prepared = renderer.prepare(scene).unwrap();
-    let texture = ctx.device().create_texture(&wgpu::TextureDescriptor {
-        label: Some("overlay test"),
-        size: wgpu::Extent3d {
-            width: scene.camera.width,
-            height: scene.camera.height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let size = (scene.camera.width, scene.camera.height);
+    let texture = common::readable_texture(ctx, size, wgpu::TextureFormat::Rgba8Unorm);
     let view = texture.create_view(&Default::default());
     let camera = FrameCamera::of_scene(&scene.camera).unwrap();
     let mut encoder = ctx
@@ -110,7 +83,7 @@ fn the_depth_overlay_shows_the_depth_the_tracer_reaches_at_each_pixel() {
             "{name}: the test needs reflections of reflections"
         );
         for (backend, ctx) in backends_or_skip("the_depth_overlay_shows_the_traced_depth") {
-            for technique in techniques(&ctx) {
+            for technique in common::nested_techniques(&ctx) {
                 let options = RenderOptions {
                     technique,
                     overlay: Overlay::Depth,
@@ -158,7 +131,7 @@ fn an_isolated_pass_is_as_drawn_and_every_other_pass_dimmed() {
     let reference = Reference::trace(&scene);
     let paths = traced_paths(&scene);
     for (backend, ctx) in backends_or_skip("an_isolated_pass_is_as_drawn") {
-        for technique in techniques(&ctx) {
+        for technique in common::nested_techniques(&ctx) {
             let plain_options = RenderOptions {
                 technique,
                 ..RenderOptions::default()

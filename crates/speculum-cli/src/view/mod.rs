@@ -144,6 +144,18 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
             "set DISPLAY for X11 or WAYLAND_DISPLAY for Wayland"
         )));
     }
-    let session = session::Session::open(args, size)?;
-    window::run(session, script, args, quiet)
+    let backend = args.backend.to_backend()?;
+    let start = session::Start {
+        technique: args.technique.to_technique(),
+        max_bounces: args.max_bounces,
+        msaa: args.msaa,
+    };
+    let session = session::Session::open(args.scene.as_ref(), size, start)?;
+    let options = window::WindowOptions {
+        backend,
+        vsync: !args.no_vsync,
+        screenshot_dir: args.screenshot_dir.clone(),
+        quiet,
+    };
+    window::run(session, script, options)
 }

@@ -133,7 +133,7 @@ fn side(
         .show(ui, |ui| overlays(ui, session, state));
     egui::CollapsingHeader::new("Plan")
         .default_open(true)
-        .show(ui, |ui| plan(ui, session, state, shown));
+        .show(ui, |ui| plan(ui, state, shown));
     egui::CollapsingHeader::new("Timing")
         .default_open(true)
         .show(ui, |ui| timing(ui, session, shown));
@@ -288,7 +288,7 @@ fn overlays(ui: &mut egui::Ui, session: &mut Session, state: &mut PanelState) {
     }
 }
 
-fn plan(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, shown: &Shown<'_>) {
+fn plan(ui: &mut egui::Ui, state: &mut PanelState, shown: &Shown<'_>) {
     let Some(plan) = shown.plan else {
         ui.label("no frame drawn yet");
         return;
@@ -312,10 +312,10 @@ fn plan(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, shown: &Sh
         shown.skipped
     ));
     ui.label("click a pass to isolate it");
-    pass_row(ui, session, state, plan, 0);
+    pass_row(ui, state, plan, 0);
 }
 
-fn pass_row(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, plan: &Plan, id: usize) {
+fn pass_row(ui: &mut egui::Ui, state: &mut PanelState, plan: &Plan, id: usize) {
     let pass = &plan.passes()[id];
     let w = pass.weight;
     let text = format!(
@@ -345,7 +345,7 @@ fn pass_row(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, plan: 
         );
         header.show_header(ui, |ui| row(ui)).body(|ui| {
             for &c in &pass.children {
-                pass_row(ui, session, state, plan, c);
+                pass_row(ui, state, plan, c);
             }
         });
     }

@@ -12,7 +12,6 @@ use speculum_wgpu::{
 };
 
 use crate::error::CliError;
-use crate::view::ViewArgs;
 use crate::view::camera_control::{Fly, Orbit, Pose};
 
 /// The camera controller in use.
@@ -73,6 +72,14 @@ pub(crate) struct Settings {
     pub(crate) shading: Option<Shading>,
 }
 
+/// The options the command line starts with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Start {
+    pub(crate) technique: Technique,
+    pub(crate) max_bounces: Option<u32>,
+    pub(crate) msaa: u32,
+}
+
 /// The light of the shading switch when the scene has none.
 pub(crate) const DEFAULT_LIGHT: Light = Light {
     direction_to_light: Vec3::new(0.3, 1.0, 0.5),
@@ -107,11 +114,17 @@ pub(crate) fn scene_pose(scene: &Scene) -> Pose {
 }
 
 impl Session {
-    /// Loads the scene of `args` (its warnings on stderr, as `render`).
-    pub(crate) fn open(args: &ViewArgs, size: Option<(u32, u32)>) -> Result<Session, CliError> {
-        let scene = crate::load_scene(args.scene.as_ref())?;
+    /// Loads the scene file at `path` (the demo without one; its warnings
+    /// on stderr, as `render`), to be drawn at `size` (the camera's
+    /// without it) with the starting options `start`.
+    pub(crate) fn open(
+        path: Option<&PathBuf>,
+        size: Option<(u32, u32)>,
+        start: Start,
+    ) -> Result<Session, CliError> {
+        let scene = crate::load_scene(path)?;
         Ok(Session {
-            path: args.scene.clone(),
+            path: path.cloned(),
             size: size.unwrap_or((scene.camera.width, scene.camera.height)),
             fixed_size: size.is_some(),
             controller: Controller::Orbit(Orbit::new(scene_pose(&scene))),
@@ -119,10 +132,10 @@ impl Session {
             error: None,
             reloads: 0,
             settings: Settings {
-                technique: args.technique.to_technique(),
+                technique: start.technique,
                 clip: ClipMethod::ObliqueNearPlane,
-                max_bounces: args.max_bounces,
-                msaa: args.msaa,
+                max_bounces: start.max_bounces,
+                msaa: start.msaa,
                 cull: true,
                 scissor: true,
                 curved: CurvedMethod::Auto,

@@ -31,7 +31,6 @@ use winit::window::{Window, WindowId};
 
 use crate::error::CliError;
 use crate::render_cmd::write_image;
-use crate::view::ViewArgs;
 use crate::view::camera_control::FlyKeys;
 use crate::view::panels::{self, Action, PanelState, Shown};
 use crate::view::scene_file;
@@ -48,8 +47,7 @@ const INSET_EVERY: Duration = Duration::from_millis(150);
 pub(crate) fn run(
     session: Session,
     script: Option<Script>,
-    args: &ViewArgs,
-    quiet: bool,
+    options: WindowOptions,
 ) -> Result<(), CliError> {
     let event_loop = EventLoop::new().map_err(|e| {
         CliError(format!(
@@ -57,11 +55,21 @@ pub(crate) fn run(
         ))
     })?;
     event_loop.set_control_flow(ControlFlow::Poll);
-    let mut app = App::new(session, script, args, quiet);
+    let mut app = App::new(session, script, options);
     event_loop
         .run_app(&mut app)
         .map_err(|e| CliError(format!("the window's event loop failed: {e}")))?;
     app.result
+}
+
+/// How the window runs, from the command line.
+pub(crate) struct WindowOptions {
+    pub(crate) backend: speculum_wgpu::Backend,
+    pub(crate) vsync: bool,
+    /// Where F12 writes its screenshots.
+    pub(crate) screenshot_dir: PathBuf,
+    /// No `wrote ...` lines.
+    pub(crate) quiet: bool,
 }
 
 /// The GPU side of the window.
@@ -165,8 +173,7 @@ struct App {
 }
 
 impl App {
-    fn new(session: Session, script: Option<Script>, args: &ViewArgs, quiet: bool) -> App {
-        let backend = args.backend.to_backend().unwrap_or_default();
+    fn new(session: Session, script: Option<Script>, options: WindowOptions) -> App {
         let mut status = String::new();
         let watcher = match &session.path {
             Some(path) => match Watcher::new() {
@@ -192,10 +199,10 @@ impl App {
                 wait: 0,
                 pending: None,
             }),
-            backend,
-            vsync: !args.no_vsync,
-            screenshot_dir: args.screenshot_dir.clone(),
-            quiet,
+            backend: options.backend,
+            vsync: options.vsync,
+            screenshot_dir: options.screenshot_dir,
+            quiet: options.quiet,
             gpu: None,
             result: Ok(()),
             input: Input::default(),

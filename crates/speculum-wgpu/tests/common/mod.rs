@@ -6,7 +6,60 @@
 pub mod reference;
 
 use speculum::glam::{Mat4, Vec3};
-use speculum_wgpu::Image;
+use speculum_wgpu::{GpuContext, Image, Technique};
+
+/// A `width` x `height` single-sample texture of `format` with `usage`,
+/// owned by the test as a program owns its frame's target.
+pub fn target_texture(
+    ctx: &GpuContext,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+    usage: wgpu::TextureUsages,
+) -> wgpu::Texture {
+    ctx.device().create_texture(&wgpu::TextureDescriptor {
+        label: Some("test frame"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage,
+        view_formats: &[],
+    })
+}
+
+/// [`target_texture`] that a frame is drawn into and read back from.
+pub fn readable_texture(
+    ctx: &GpuContext,
+    size: (u32, u32),
+    format: wgpu::TextureFormat,
+) -> wgpu::Texture {
+    target_texture(
+        ctx,
+        size,
+        format,
+        wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+    )
+}
+
+/// The techniques that draw plans of several levels on `ctx` (all but the
+/// one-level background technique; clip-planes where the adapter has clip
+/// distances).
+pub fn nested_techniques(ctx: &GpuContext) -> Vec<Technique> {
+    let mut all = vec![
+        Technique::Stencil,
+        Technique::Texture,
+        Technique::StencilFirst,
+    ];
+    if ctx.capabilities().clip_distances {
+        all.push(Technique::ClipPlanes);
+    }
+    all
+}
 
 /// Vertical field of view of every test camera: 60 degrees, so
 /// f = 1 / tan(30 deg) = sqrt(3).
