@@ -4,7 +4,11 @@
 //! tracer and a camera worked out here.
 //!
 //! Which drivers present to an Xvfb window is found at run time and
-//! printed; each test runs on every backend that can. Without Xvfb (or
+//! printed; each test runs on every backend that can. On Debian 12's Mesa
+//! (22.3, checked 2026-12-17) both do: lavapipe through Vulkan's X11 WSI
+//! (its surface can be read back, so `capture` reads the swapchain image)
+//! and llvmpipe through EGL (its surface cannot: `capture` paints the
+//! frame's panels and view again into a texture). Without Xvfb (or
 //! with no backend able to present) the tests are skipped loudly, and
 //! fail under `SPECULUM_REQUIRE_GPU=1` (as CI sets, after installing
 //! Debian's `xvfb`).
