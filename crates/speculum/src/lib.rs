@@ -83,11 +83,58 @@
 //! assert!(passes.passes()[1].flips_winding);
 //! ```
 //!
+//! ## glam versions: your glam is the core's glam
+//!
+//! The core depends on a range of glam, `>=0.32.1, <0.35`, not on one
+//! version, so that a build with a glam of that range (Bevy 0.19 has glam
+//! 0.32.1) can use that one glam for both: the core then takes and returns
+//! the user's own types, a Bevy `Vec3` in and a Bevy `Mat4` out, with no
+//! conversion. [`glam`] is re-exported: `speculum::glam` is the glam in use.
+//!
+//! ```
+//! // In a crate with `glam = "=0.32.1"` (Bevy's glam) and speculum, `glam`
+//! // below is that crate's own; here it is the one speculum was built with.
+//! use speculum::glam;
+//!
+//! // Code of the user's, in the user's glam types.
+//! fn f(m: glam::Mat4) -> glam::Mat4 {
+//!     m
+//! }
+//!
+//! // The mirror y = 1: y -> 2 - y.
+//! let r = f(speculum::reflection_matrix(
+//!     &speculum::Plane::from_point_normal(glam::Vec3::Y, glam::Vec3::Y).unwrap(),
+//! ));
+//! assert_eq!(r.transform_point3(glam::Vec3::new(3.0, 5.0, -4.0)), glam::Vec3::new(3.0, -3.0, -4.0));
+//! ```
+//!
+//! Cargo picks, for each requirement, the newest glam that meets it, so a
+//! freshly resolved `Cargo.lock` can hold two glams: the user's 0.32.1 and a
+//! 0.34 for speculum, and the call above fails to compile (`expected
+//! glam::Mat4, found a different glam::Mat4`, "two versions of crate `glam`").
+//! Move speculum down to the user's glam once, and again after each plain
+//! `cargo update`:
+//!
+//! ```text
+//! cargo update -p glam@0.34.3 --precise 0.32.1   # the 0.34.x in Cargo.lock
+//! cargo tree -d -i glam                          # prints nothing: one glam
+//! ```
+//!
+//! Each end of the range is tested: 0.32.1 by `scripts/glam-range` (with
+//! the crate `speculum-glam-check`, a user's glam 0.32.1 `Vec3` in and `Mat4`
+//! out), 0.34 by the workspace.
+//!
 //! ## Feature flags
 //!
-//! - `std` (default): use the standard library's float functions; implies `alloc`.
+//! - `std` (default): use the standard library's float functions; implies
+//!   `alloc`. Enables glam's default features, which from glam 0.33 on
+//!   include its `u32` types (`UVec2` is in this API) and `f64` types.
 //! - `libm`: use `libm` for float functions, for `no_std` targets
-//!   (`default-features = false, features = ["libm"]`).
+//!   (`default-features = false, features = ["libm"]`). With glam 0.33 or
+//!   later, enable glam's `u32` feature too (`features = ["libm", "glam/u32"]`,
+//!   or `u32` in one's own glam dependency): the core cannot name it, as
+//!   Cargo would then never pick glam 0.32, which has no such feature (it
+//!   has every type always).
 //! - `alloc`: the [`plan`] module, which allocates its pass tree.
 //!
 //! One of `std` and `libm` must be enabled.
