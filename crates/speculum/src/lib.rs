@@ -117,7 +117,7 @@
 //!
 //! ```text
 //! cargo update -p glam@0.34.3 --precise 0.32.1   # the 0.34.x in Cargo.lock
-//! cargo tree -d -i glam                          # prints nothing: one glam
+//! cargo tree -i glam                             # one glam (two: "ambiguous")
 //! ```
 //!
 //! Each end of the range is tested: 0.32.1 by `scripts/glam-range` (with
