@@ -68,6 +68,7 @@
 
 pub use glam;
 
+pub mod compare;
 mod convert;
 pub mod error;
 pub mod format;

@@ -113,8 +113,7 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
         let mut bare = room.clone();
         bare.mirrors.clear();
         let plan = room.plan(&PlanOptions::default()).expect("plans");
-        let reflected: u64 = plan.passes()[1..].iter().map(|p| p.pixels).sum();
-        let ideal = 1.0 + reflected as f64 / (f64::from(width) * f64::from(height));
+        let ideal = plan.ideal_cost_ratio();
         let texture = target(&ctx, width, height);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let camera = FrameCamera::of_scene(&room.camera).expect("camera");

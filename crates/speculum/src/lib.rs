@@ -16,6 +16,8 @@
 //! - [`sphere_reflection_point`], [`refraction_virtual_vertex`],
 //!   [`paraxial_refraction_matrix`]: virtual vertices for spherical mirrors
 //!   and flat refracting interfaces (water).
+//! - [`mesh_outline`] (feature `alloc`): the convex polygon a flat mirror
+//!   mesh of an engine's stands for.
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
 //!   reflection passes up to n bounces ([`plan::build`] from a [`Camera`]
 //!   and [`Mirror`]s, also at the root); [`plan::back_to_front`] orders
@@ -120,9 +122,19 @@
 //! cargo tree -i glam                             # one glam (two: "ambiguous")
 //! ```
 //!
-//! Each end of the range is tested: 0.32.1 by `scripts/glam-range` (with
-//! the crate `speculum-glam-check`, a user's glam 0.32.1 `Vec3` in and `Mat4`
-//! out), 0.34 by the workspace.
+//! With Bevy, the same call in Bevy's types (compiled as a doctest of the
+//! crate `speculum-bevy`, whose workspace locks glam at 0.32.1):
+//!
+//! ```text
+//! use bevy::math::{Mat4, Vec3};
+//! let r: Mat4 = speculum::reflection_matrix(
+//!     &speculum::Plane::from_point_normal(Vec3::Y, Vec3::Y).unwrap(),
+//! );
+//! ```
+//!
+//! Each end of the range is tested: 0.32.1 by the workspace, which locks
+//! it for Bevy (with the crate `speculum-glam-check`, a user's
+//! `glam = "=0.32.1"` `Vec3` in and `Mat4` out), 0.34 by `scripts/glam-range`.
 //!
 //! ## Feature flags
 //!
@@ -178,6 +190,8 @@ mod view;
 #[cfg(feature = "alloc")]
 mod clip_planes;
 #[cfg(feature = "alloc")]
+mod outline;
+#[cfg(feature = "alloc")]
 pub mod plan;
 // The planner's inputs and output, also at the root beside `look_at` and
 // `perspective`, where a user looks for a camera.
@@ -186,6 +200,8 @@ pub use clip_planes::{
     MAX_CLIP_DISTANCES, child_clip_planes, clip_polygon_to_planes, plan_clip_planes,
     portal_clip_planes,
 };
+#[cfg(feature = "alloc")]
+pub use outline::{COVERAGE_TOLERANCE, OutlineError, mesh_outline};
 #[cfg(feature = "alloc")]
 pub use plan::{Budgets, Camera, Mirror, Plan};
 

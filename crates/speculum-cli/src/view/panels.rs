@@ -301,14 +301,7 @@ fn plan(ui: &mut egui::Ui, state: &mut PanelState, shown: &Shown<'_>) {
         plan.stencil_bits()
     ));
     ui.label(format!(
-        "pruned: {} back-facing, {} outside the parent, {} too small, {} too dim, {} over \
-         budget, {} occluded; {} skipped by queries",
-        pruned.back_facing,
-        pruned.outside_parent,
-        pruned.too_small,
-        pruned.too_dim,
-        pruned.budget,
-        pruned.occluded,
+        "pruned: {pruned}; {} skipped by queries",
         shown.skipped
     ));
     ui.label("click a pass to isolate it");

@@ -531,6 +531,30 @@ impl Pruned {
     }
 }
 
+impl fmt::Display for Pruned {
+    /// Every reason with its count, for a status line:
+    ///
+    /// ```
+    /// use speculum::plan::Pruned;
+    /// let p = Pruned { back_facing: 2, too_small: 1, ..Pruned::default() };
+    /// assert_eq!(p.to_string(), "2 back-facing, 0 outside the parent, 1 too small, \
+    ///                            0 too dim, 0 over budget, 0 occluded");
+    /// ```
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{} back-facing, {} outside the parent, {} too small, {} too dim, {} over budget, \
+             {} occluded",
+            self.back_facing,
+            self.outside_parent,
+            self.too_small,
+            self.too_dim,
+            self.budget,
+            self.occluded
+        )
+    }
+}
+
 /// A plan: the passes, what was pruned, and the stencil bits needed.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Plan {
@@ -564,6 +588,28 @@ impl Plan {
     /// The camera planned for.
     pub fn camera(&self) -> &Camera {
         &self.camera
+    }
+
+    /// The plan's fragment cost against the camera alone: 1 + the pixel
+    /// centres of the reflection passes over the viewport's pixels. It is
+    /// the ideal frame-time ratio, mirrors to no mirrors, of a renderer whose
+    /// cost is the pixels it shades once each.
+    ///
+    /// ```
+    /// use speculum::{Budgets, Camera, DepthRange, Mirror, look_at, plan, glam::{UVec2, Vec2, Vec3}};
+    /// let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
+    /// let camera = Camera::perspective(view, 1.0, 0.1, 100.0, UVec2::new(64, 48),
+    ///                                  DepthRange::ZeroToOne).unwrap();
+    /// let floor = Mirror::rectangle(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::splat(3.0),
+    ///                               Vec3::splat(0.8)).unwrap();
+    /// let p = plan::build(&camera, &[floor], 1, &Budgets::default()).unwrap();
+    /// let floor_pixels = p.passes()[1].pixels as f64;
+    /// assert_eq!(p.ideal_cost_ratio(), 1.0 + floor_pixels / (64.0 * 48.0));
+    /// ```
+    pub fn ideal_cost_ratio(&self) -> f64 {
+        let reflected: u64 = self.passes.iter().skip(1).map(|p| p.pixels).sum();
+        let viewport = self.camera.viewport;
+        1.0 + reflected as f64 / (f64::from(viewport.x) * f64::from(viewport.y))
     }
 
     /// The first two children of pass `parent` whose scissor rectangles

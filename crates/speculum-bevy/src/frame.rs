@@ -1,0 +1,38 @@
+//! `SpeculumFrame`: what the plugin planned and drew this frame.
+
+use bevy::prelude::*;
+
+/// This frame's plan and what became of it, for the app to show or check.
+#[derive(Resource, Clone, Debug, Default)]
+pub struct SpeculumFrame {
+    /// The plan of this frame; `None` before the main camera has a size, or
+    /// when [`problem`](Self::problem) says why not.
+    pub plan: Option<speculum::Plan>,
+    /// Reflection passes drawn (each by a camera of its own): the plan's
+    /// passes but the main camera's.
+    pub passes_drawn: usize,
+    /// The candidate passes the planner left out, by reason.
+    pub pruned: speculum::plan::Pruned,
+    /// Objects left out of a pass because they are outside its portal
+    /// frustum, summed over the passes.
+    pub culled: usize,
+    /// Pass cameras created and despawned since the app started: they
+    /// change only when the number of passes does.
+    pub cameras_spawned: usize,
+    /// See [`cameras_spawned`](Self::cameras_spawned).
+    pub cameras_despawned: usize,
+    /// Why nothing was planned this frame, or which mirror entities were
+    /// left out and why (each named once, when it first fails).
+    pub problem: Option<String>,
+    /// Frames planned since the app started.
+    pub frames: u64,
+}
+
+impl SpeculumFrame {
+    /// [`speculum::Plan::ideal_cost_ratio`] of this frame's plan; 1 without one.
+    pub fn ideal_ratio(&self) -> f64 {
+        self.plan
+            .as_ref()
+            .map_or(1.0, speculum::Plan::ideal_cost_ratio)
+    }
+}
