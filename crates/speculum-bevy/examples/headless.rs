@@ -30,8 +30,27 @@ fn main() -> ExitCode {
     }
 }
 
+/// Whether wgpu finds an adapter on the backends Bevy will try (Bevy
+/// panics without one; this says so instead).
+fn adapter_exists() -> bool {
+    let backends = wgpu::Backends::from_env().unwrap_or(wgpu::Backends::VULKAN);
+    let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+        backends,
+        ..wgpu::InstanceDescriptor::new_without_display_handle()
+    });
+    bevy::tasks::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default())).is_ok()
+}
+
 fn run(scene_path: &str, out: &str) -> Result<String, String> {
     let scene = speculum_scene::Scene::load(scene_path).map_err(|e| e.to_string())?;
+    speculum_bevy::check_supported(&scene).map_err(|e| format!("{scene_path}: {e}"))?;
+    if !adapter_exists() {
+        return Err(
+            "no GPU adapter for Bevy (Vulkan; or set WGPU_BACKEND); `speculum render` \
+                    and `speculum trace` also draw the scene"
+                .into(),
+        );
+    }
     let report = speculum_bevy::render_scene(&scene, &speculum_bevy::HeadlessOptions::default())
         .map_err(|e| format!("{scene_path}: {e}"))?;
     let image = &report.image;

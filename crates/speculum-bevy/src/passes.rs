@@ -215,7 +215,7 @@ fn pass_view(
         layers: main_layers.union(&RenderLayers::layer(first_layer + pass - 1)),
         marker: PassCamera {
             pass,
-            frustum: p.frustum.clone(),
+            frustum: p.frustum,
         },
     }
 }
