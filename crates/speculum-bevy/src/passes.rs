@@ -276,6 +276,28 @@ fn set_material(
     }
 }
 
+/// The material of a mirror entity as the main camera sees it: updated, or
+/// made on first sight (replacing a `StandardMaterial` the entity had).
+fn set_entity_material(
+    commands: &mut Commands,
+    materials: &mut Assets<MirrorMaterial>,
+    entity: Entity,
+    material: Option<&Handle<MirrorMaterial>>,
+    params: MirrorParams,
+    reflection: Handle<Image>,
+) {
+    match material {
+        Some(handle) => set_material(materials, handle, params, reflection),
+        None => {
+            let handle = materials.add(MirrorMaterial { params, reflection });
+            commands
+                .entity(entity)
+                .remove::<MeshMaterial3d<StandardMaterial>>()
+                .insert(MeshMaterial3d(handle));
+        }
+    }
+}
+
 /// Plans this frame's passes and sets up their cameras and mirrors; see
 /// the module docs.
 #[allow(clippy::too_many_arguments)]
@@ -322,19 +344,15 @@ pub(crate) fn plan_passes(
                 weight: mirror.reflection_weight().extend(0.0),
                 surface: mirror.surface_term().extend(0.0),
             };
-            match material {
-                Some(m) => set_material(&mut materials, &m.0, params, black.clone()),
-                None => {
-                    let handle = materials.add(MirrorMaterial {
-                        params,
-                        reflection: black.clone(),
-                    });
-                    commands
-                        .entity(entity)
-                        .remove::<MeshMaterial3d<StandardMaterial>>()
-                        .insert(MeshMaterial3d(handle));
-                }
-            }
+            let material = material.map(|m| &m.0);
+            set_entity_material(
+                &mut commands,
+                &mut materials,
+                entity,
+                material,
+                params,
+                black.clone(),
+            );
         }
         return;
     };
@@ -431,16 +449,14 @@ pub(crate) fn plan_passes(
     // camera's, copies on the pass's own layer in the others.
     for (j, entry) in entries.iter().enumerate() {
         let (params, reflection) = mirror_params(&plan, 0, j, entry, &pool.slots, &black);
-        match &entry.material {
-            Some(handle) => set_material(&mut materials, handle, params, reflection),
-            None => {
-                let handle = materials.add(MirrorMaterial { params, reflection });
-                commands
-                    .entity(entry.entity)
-                    .remove::<MeshMaterial3d<StandardMaterial>>()
-                    .insert(MeshMaterial3d(handle));
-            }
-        }
+        set_entity_material(
+            &mut commands,
+            &mut materials,
+            entry.entity,
+            entry.material.as_ref(),
+            params,
+            reflection,
+        );
     }
     for pass in 1..=wanted {
         let slot = &mut pool.slots[pass - 1];
