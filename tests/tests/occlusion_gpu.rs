@@ -6,7 +6,6 @@
 //! Both backends are tried (Vulkan through lavapipe, GL through llvmpipe,
 //! here); a missing one fails under `SPECULUM_REQUIRE_GPU=1`, as in CI.
 
-use std::path::Path;
 
 use speculum_scene::Scene;
 use speculum_tests::Rng;
@@ -82,7 +81,7 @@ fn compare(backend: &str, ctx: &GpuContext, name: &str, scene: &Scene) -> (usize
 
 #[test]
 fn the_house_looks_the_same_with_occlusion_pruning() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/house.json");
+    let path = speculum_test_kit::repo("scenes/house.json");
     let mut scene = Scene::load(&path).unwrap();
     (scene.camera.width, scene.camera.height) = (320, 200);
     for (backend, ctx) in backends("the_house_looks_the_same_with_occlusion_pruning") {
@@ -123,7 +122,7 @@ fn random_buildings_look_the_same_with_occlusion_pruning() {
 /// the house plans as many passes with `occlusion` on as off.
 #[test]
 fn multisampled_frames_do_not_prune_by_occlusion() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../scenes/house.json");
+    let path = speculum_test_kit::repo("scenes/house.json");
     let mut scene = Scene::load(&path).unwrap();
     (scene.camera.width, scene.camera.height) = (160, 100);
     for (backend, ctx) in backends("multisampled_frames_do_not_prune_by_occlusion") {

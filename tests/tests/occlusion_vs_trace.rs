@@ -181,7 +181,7 @@ fn occlusion_never_prunes_a_visible_pass() {
 /// (`k` = 3, 4, 5); 24 and up are the corridor's and the floor mirror.
 #[test]
 fn the_house_loses_no_pixel_and_prunes_what_its_walls_hide() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../scenes/house.json");
+    let path = speculum_test_kit::repo("scenes/house.json");
     let scene = Scene::load(path).unwrap_or_else(|e| panic!("{e}"));
     let with = scene.plan(&PlanOptions::default()).expect("plans");
     let without = scene

@@ -183,13 +183,10 @@ fn show_stats(
             frame.culled,
             1000.0 * time.delta_secs(),
         ),
-        None => format!(
-            "no plan: {}",
-            frame
-                .problem
-                .as_deref()
-                .unwrap_or("the camera has no size yet")
-        ),
+        None => match frame.planning_problem() {
+            Some(problem) => format!("no plan: {problem}"),
+            None => "no plan: the camera has no size yet".to_string(),
+        },
     };
     for mut t in &mut text {
         if t.0 != line {

@@ -2,11 +2,13 @@
 
 use bevy::prelude::*;
 
+use crate::problem::SpeculumProblem;
+
 /// This frame's plan and what became of it, for the app to show or check.
 #[derive(Resource, Clone, Debug, Default)]
 pub struct SpeculumFrame {
     /// The plan of this frame; `None` before the main camera has a size, or
-    /// when [`problem`](Self::problem) says why not.
+    /// when [`planning_problem`](Self::planning_problem) says why not.
     pub plan: Option<speculum::Plan>,
     /// Reflection passes drawn (each by a camera of its own): the plan's
     /// passes but the main camera's.
@@ -21,9 +23,10 @@ pub struct SpeculumFrame {
     pub cameras_spawned: usize,
     /// See [`cameras_spawned`](Self::cameras_spawned).
     pub cameras_despawned: usize,
-    /// Why nothing was planned this frame, or which mirror entities were
-    /// left out and why (each named once, when it first fails).
-    pub problem: Option<String>,
+    /// This frame's problems: the mirror entities left out of the plan, and
+    /// what stopped planning (then last). The plugin logs each the first
+    /// frame it appears.
+    pub problems: Vec<SpeculumProblem>,
     /// Frames planned since the app started.
     pub frames: u64,
 }
@@ -34,5 +37,21 @@ impl SpeculumFrame {
         self.plan
             .as_ref()
             .map_or(1.0, speculum::Plan::ideal_cost_ratio)
+    }
+
+    /// Why there is no plan this frame, when a problem stopped it (`None`
+    /// with a plan, and before the main camera has a size).
+    pub fn planning_problem(&self) -> Option<&SpeculumProblem> {
+        self.problems.iter().find(|p| p.stops_planning())
+    }
+
+    /// A new frame: counted, with nothing planned, drawn or wrong yet (the
+    /// counts since the app started are kept).
+    pub(crate) fn begin(&mut self) {
+        self.frames += 1;
+        self.plan = None;
+        self.passes_drawn = 0;
+        self.pruned = speculum::plan::Pruned::default();
+        self.problems.clear();
     }
 }

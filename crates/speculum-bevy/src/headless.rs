@@ -22,29 +22,21 @@ use bevy::window::ExitCondition;
 
 use crate::frame::SpeculumFrame;
 use crate::materials::SceneObjectMaterial;
+use speculum_scene::Rgba8Image;
+
 use crate::plugin::SpeculumPlugin;
+use crate::problem::SpeculumProblem;
 use crate::settings::SpeculumSettings;
 use crate::spawn::{UnsupportedScene, check_supported, spawn_scene};
 
 /// The most frames [`render_scene`] renders before it gives up.
 pub const MAX_FRAMES: u32 = 240;
 
-/// A rendered image: 8-bit RGB, row-major, top row first.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct HeadlessImage {
-    /// Width in pixels.
-    pub width: u32,
-    /// Height in pixels.
-    pub height: u32,
-    /// `3 * width * height` bytes.
-    pub rgb: Vec<u8>,
-}
-
 /// What [`render_scene`] reports besides the image.
 #[derive(Clone, Debug)]
 pub struct HeadlessReport {
     /// The image.
-    pub image: HeadlessImage,
+    pub image: Rgba8Image,
     /// The plugin's account of the captured frame.
     pub frame: SpeculumFrame,
     /// Frames rendered until the image was steady.
@@ -61,8 +53,8 @@ pub enum HeadlessError {
         /// Frames rendered.
         frames: u32,
     },
-    /// The plugin could not plan (see [`SpeculumFrame::problem`]).
-    Planning(String),
+    /// The plugin could not plan ([`SpeculumFrame::planning_problem`]).
+    Planning(SpeculumProblem),
 }
 
 impl core::fmt::Display for HeadlessError {
@@ -230,13 +222,15 @@ impl HeadlessApp {
     ///
     /// [`HeadlessError::Planning`] when the plugin cannot plan,
     /// [`HeadlessError::NotSteady`] when the image keeps changing.
-    pub fn steady_image(&mut self) -> Result<HeadlessImage, HeadlessError> {
-        let mut previous: Option<HeadlessImage> = None;
+    pub fn steady_image(&mut self) -> Result<Rgba8Image, HeadlessError> {
+        let mut previous: Option<Rgba8Image> = None;
         for frame in 1..=MAX_FRAMES {
             self.update();
             let world = self.app.world();
             let speculum = world.resource::<SpeculumFrame>();
-            if let (None, Some(problem)) = (&speculum.plan, &speculum.problem) {
+            if speculum.plan.is_none()
+                && let Some(problem) = speculum.planning_problem()
+            {
                 return Err(HeadlessError::Planning(problem.clone()));
             }
             let captured = world
@@ -245,7 +239,7 @@ impl HeadlessApp {
                 .lock()
                 .ok()
                 .and_then(|mut c| c.take());
-            if let Some(image) = captured.and_then(|i| to_rgb(&i, self.width, self.height)) {
+            if let Some(image) = captured.and_then(|i| to_rgba8(&i, self.width, self.height)) {
                 if previous.as_ref() == Some(&image) {
                     return Ok(image);
                 }
@@ -290,21 +284,12 @@ pub fn render_scene(
     })
 }
 
-/// The RGB bytes of a read-back `Rgba8Unorm` image.
-fn to_rgb(image: &Image, width: u32, height: u32) -> Option<HeadlessImage> {
+/// A read-back `Rgba8Unorm` image as the workspace's 8-bit image, or
+/// `None` when it is not the target's size.
+fn to_rgba8(image: &Image, width: u32, height: u32) -> Option<Rgba8Image> {
     let data = image.data.as_ref()?;
-    if image.width() != width
-        || image.height() != height
-        || data.len() != 4 * (width * height) as usize
-    {
+    if image.width() != width || image.height() != height {
         return None;
     }
-    Some(HeadlessImage {
-        width,
-        height,
-        rgb: data
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect(),
-    })
+    Rgba8Image::from_rgba(width, height, data.clone())
 }

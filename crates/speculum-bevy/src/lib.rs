@@ -71,7 +71,8 @@
 //!   ([`speculum::PortalFrustum::test_aabb`]).
 //!
 //! [`SpeculumFrame`] holds the frame's plan and what was drawn, pruned and
-//! culled.
+//! culled, and the frame's problems ([`SpeculumProblem`]: what stopped
+//! planning, the mirror entities left out), each also logged once.
 //!
 //! ## Conventions and limits
 //!
@@ -109,19 +110,21 @@ mod materials;
 mod mirror;
 mod passes;
 mod plugin;
+mod problem;
 mod projection;
 mod settings;
 mod spawn;
 
 pub use frame::SpeculumFrame;
 pub use headless::{
-    HeadlessApp, HeadlessError, HeadlessImage, HeadlessOptions, HeadlessReport, MAX_FRAMES,
+    HeadlessApp, HeadlessError, HeadlessOptions, HeadlessReport, MAX_FRAMES,
     render_scene,
 };
 pub use materials::{MirrorMaterial, MirrorParams, SceneObjectMaterial, SceneObjectParams};
 pub use mirror::{Mirror, MirrorMeshError, MirrorSurface, world_mirror};
 pub use passes::{PassCamera, PassMirror, SpeculumCamera};
 pub use plugin::SpeculumPlugin;
+pub use problem::SpeculumProblem;
 pub use projection::{PassProjection, ScenePerspective};
 pub use settings::SpeculumSettings;
 pub use spawn::{

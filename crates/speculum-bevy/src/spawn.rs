@@ -112,9 +112,7 @@ fn mirror_mesh(vertices: &[Vec3], centroid: Vec3, normal: Vec3) -> Mesh {
         .map(|v| (*v - centroid).to_array())
         .collect();
     let normals = vec![normal.to_array(); vertices.len()];
-    let indices: Vec<u32> = (1..vertices.len() as u32 - 1)
-        .flat_map(|i| [0, i, i + 1])
-        .collect();
+    let indices: Vec<u32> = speculum::polygon_fan(vertices.len()).flatten().collect();
     Mesh::new(
         PrimitiveTopology::TriangleList,
         RenderAssetUsages::default(),

@@ -4,7 +4,6 @@
 
 mod common;
 
-use std::path::PathBuf;
 
 use bevy::prelude::*;
 use bevy::render::settings::Backends;
@@ -30,7 +29,7 @@ fn pass_cameras_are_kept_between_frames() {
     if !vulkan() {
         return;
     }
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/corridor.json");
+    let path = speculum_test_kit::repo("scenes/corridor.json");
     let mut scene = speculum_scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     scene.max_bounces = 3;
     let mut app = HeadlessApp::new(

@@ -1,52 +1,31 @@
 //! Bevy against speculum's reference tracer: scene files spawned into a
 //! headless Bevy app (Vulkan; no MSAA; the scene's camera and size) agree
-//! with `speculum trace` of the same scene on at least 99 % of the non-edge
-//! pixels within 3/255, at 1, 2 and 3 bounces, with mirrors that see each
-//! other. Edges come from the tracer alone (`speculum_scene::compare`).
+//! with the reference tracer by the workspace's one comparison
+//! (`speculum_test_kit::check_against`: edges from the tracer alone, 3/255
+//! on 99.5 % of the other pixels, which must be a quarter of the image at
+//! least), at 1, 2 and 3 bounces, with mirrors that see each other.
 //!
 //! Without a Vulkan adapter the tests say so and pass, unless
 //! `SPECULUM_REQUIRE_GPU=1` (as in CI), where that is a failure.
 
 mod common;
 
-use std::path::PathBuf;
-
 use common::{ONE_AT_A_TIME, vulkan};
 
 use bevy::render::settings::Backends;
-use speculum_bevy::{HeadlessImage, HeadlessOptions, render_scene};
-use speculum_scene::compare::{Reference, TOLERANCE};
+use speculum_bevy::{HeadlessOptions, render_scene};
+use speculum_scene::compare::Reference;
 use speculum_scene::{Scene, Shading};
-
-/// What the issue asks: 99 % of the non-edge pixels within 3/255.
-const REQUIRED: f64 = 0.99;
+use speculum_test_kit::{check_against, repo};
 
 fn scene(path: &str) -> Scene {
-    let file = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path);
-    Scene::load(&file).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn rgb(image: &HeadlessImage, x: u32, y: u32) -> [u8; 3] {
-    let i = 3 * (y * image.width + x) as usize;
-    [image.rgb[i], image.rgb[i + 1], image.rgb[i + 2]]
-}
-
-fn write_png(name: &str, width: u32, height: u32, rgb: &[u8]) {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/test-output");
-    if std::fs::create_dir_all(&dir).is_ok() {
-        let path = dir.join(format!("{name}.png"));
-        if speculum_scene::write_rgb8_png(&path, width, height, rgb).is_ok() {
-            eprintln!("wrote {}", path.display());
-        }
-    }
+    Scene::load(repo(path)).unwrap_or_else(|e| panic!("{e}"))
 }
 
 /// Renders `scene` with Bevy at `bounces` and compares it with the tracer;
 /// the plan must reach `min(bounces, deepest)` reflections (how deep the
 /// scene's mirrors see each other). Returns the fraction of non-edge pixels
-/// within 3/255.
+/// within the tolerance.
 fn compare(name: &str, mut scene: Scene, bounces: u32, deepest: usize) -> f64 {
     scene.max_bounces = bounces;
     let reference = Reference::trace(&scene);
@@ -58,11 +37,6 @@ fn compare(name: &str, mut scene: Scene, bounces: u32, deepest: usize) -> f64 {
         },
     )
     .unwrap_or_else(|e| panic!("{name}: {e}"));
-    let image = &report.image;
-    assert_eq!(
-        (image.width, image.height),
-        (reference.width, reference.height)
-    );
     let plan = report.frame.plan.as_ref().expect("a plan");
     // The mirrors were drawn as deep as asked.
     assert_eq!(
@@ -71,39 +45,15 @@ fn compare(name: &str, mut scene: Scene, bounces: u32, deepest: usize) -> f64 {
         "{name} at {bounces} bounces: plan depth"
     );
     assert_eq!(report.frame.passes_drawn, plan.passes().len() - 1);
-    let a = reference.agreement(|x, y| rgb(image, x, y), TOLERANCE);
     eprintln!(
-        "{name} at {bounces} bounces: {:.3} % of {} non-edge pixels within {TOLERANCE}/255 \
-         (worst {}), {} passes, {} objects culled from passes, steady after {} frames",
-        100.0 * a.fraction,
-        a.compared,
-        a.worst,
+        "{name} at {bounces} bounces: {} passes, {} objects culled from passes, steady after {} \
+         frames",
         plan.passes().len(),
         report.frame.culled,
         report.frames
     );
-    if a.fraction < REQUIRED {
-        let tag = format!("bevy-{name}-{bounces}");
-        write_png(
-            &format!("{tag}-actual"),
-            image.width,
-            image.height,
-            &image.rgb,
-        );
-        let expected: Vec<u8> = reference.rgb.iter().flatten().copied().collect();
-        write_png(
-            &format!("{tag}-expected"),
-            image.width,
-            image.height,
-            &expected,
-        );
-        panic!(
-            "{name} at {bounces} bounces: only {:.3} % of the non-edge pixels within {TOLERANCE}/255 (need {} %)",
-            100.0 * a.fraction,
-            100.0 * REQUIRED
-        );
-    }
-    a.fraction
+    let tag = format!("bevy-{name}-{bounces}");
+    check_against(&tag, &reference, &report.image).fraction
 }
 
 /// At 1, 2 and 3 bounces; the scene's mirrors see each other `deepest`

@@ -10,7 +10,7 @@
 
 use speculum_wgpu::{Backend, ContextOptions, GpuContext, INSTALL_HINT};
 
-use crate::error::CliError;
+use crate::command_prelude::CliError;
 
 pub(crate) fn run() -> Result<(), CliError> {
     let mut found = 0;

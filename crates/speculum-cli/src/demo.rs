@@ -5,8 +5,10 @@ use speculum_scene::Scene;
 
 use crate::error::CliError;
 
-/// The demo scene's JSON text.
-pub(crate) const DEMO_JSON: &str = include_str!("../../../scenes/demo.json");
+/// The demo scene's JSON text. `src/demo.json` is a link to the
+/// repository's `scenes/demo.json`, so that the published crate (which
+/// holds the linked file's text) builds without the repository.
+pub(crate) const DEMO_JSON: &str = include_str!("demo.json");
 
 /// The demo scene, parsed and validated.
 pub(crate) fn scene() -> Result<Scene, CliError> {

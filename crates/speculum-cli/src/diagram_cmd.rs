@@ -2,12 +2,10 @@
 
 use std::path::PathBuf;
 
-use clap::Args;
 use speculum_preview::{DiagramOptions, Mode, ViewAxis, render_diagram, write_png};
 use speculum_scene::PlanOptions;
 
-use crate::error::CliError;
-use crate::{check_output, load_scene, report_written};
+use crate::command_prelude::*;
 
 /// Arguments of `speculum diagram`.
 #[derive(Args)]

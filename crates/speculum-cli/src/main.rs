@@ -1,6 +1,9 @@
-//! `speculum`: render, trace, plan and diagram mirror scenes.
+//! `speculum`: render, trace, plan and diagram mirror scenes. This file
+//! only parses the command line and dispatches: what the commands share is
+//! in `command_prelude`, each command in its own `*_cmd` module.
 
 mod adapters_cmd;
+mod command_prelude;
 mod demo;
 mod diagram_cmd;
 mod error;
@@ -11,12 +14,9 @@ mod trace_cmd;
 #[cfg(feature = "view")]
 mod view;
 
-use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand, ValueEnum};
-
-use crate::error::CliError;
+use clap::{Parser, Subcommand};
 
 #[derive(Parser)]
 #[command(
@@ -86,129 +86,6 @@ impl Command {
             _ => false,
         }
     }
-}
-
-/// The one line on stderr that says what a command wrote, unless `--quiet`:
-/// `wrote demo.png (640x400, 11 passes)`.
-pub(crate) fn report_written(quiet: bool, path: &std::path::Path, what: &str) {
-    if !quiet {
-        eprintln!("wrote {} ({what})", path.display());
-    }
-}
-
-/// The depth convention, as the CLI spells it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum DepthRangeArg {
-    /// 0..1 (WebGPU, Vulkan, Direct3D, Metal).
-    ZeroToOne,
-    /// -1..1 (OpenGL).
-    NegativeOneToOne,
-    /// 1..0 (reversed 0..1 depth).
-    ReverseZ,
-}
-
-impl DepthRangeArg {
-    pub(crate) fn to_core(self) -> speculum::DepthRange {
-        match self {
-            DepthRangeArg::ZeroToOne => speculum::DepthRange::ZeroToOne,
-            DepthRangeArg::NegativeOneToOne => speculum::DepthRange::NegOneToOne,
-            DepthRangeArg::ReverseZ => speculum::DepthRange::ReverseZ,
-        }
-    }
-
-    pub(crate) fn name(self) -> &'static str {
-        match self {
-            DepthRangeArg::ZeroToOne => "zero-to-one",
-            DepthRangeArg::NegativeOneToOne => "negative-one-to-one",
-            DepthRangeArg::ReverseZ => "reverse-z",
-        }
-    }
-}
-
-/// Fails early, before any work, when `path` cannot be an output file: its
-/// folder does not exist, or it is itself a folder.
-pub(crate) fn check_output(path: &std::path::Path) -> Result<(), CliError> {
-    let shown = path.display();
-    let png = path
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
-    if !png && !path.is_dir() {
-        return Err(CliError(format!(
-            "cannot write {shown}: the output is a PNG, name it *.png"
-        )));
-    }
-    if path.is_dir() || path.as_os_str().to_string_lossy().ends_with('/') {
-        return Err(CliError(format!(
-            "cannot write {shown}: it is a folder; give a file name such as {shown}/out.png"
-        )));
-    }
-    let folder = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => std::path::Path::new("."),
-    };
-    if !folder.is_dir() {
-        return Err(CliError(format!(
-            "cannot write {shown}: the folder {} does not exist",
-            folder.display()
-        )));
-    }
-    Ok(())
-}
-
-/// The image size and bounce overrides that `render` and `trace` share.
-#[derive(clap::Args)]
-pub(crate) struct ImageOverrides {
-    /// Image width (the vertical field of view is kept).
-    #[arg(long)]
-    pub(crate) width: Option<u32>,
-    /// Image height.
-    #[arg(long)]
-    pub(crate) height: Option<u32>,
-    /// Override the scene's max_bounces.
-    #[arg(long)]
-    pub(crate) max_bounces: Option<u32>,
-}
-
-impl ImageOverrides {
-    /// `Err` naming the flag that is out of the scene format's limits.
-    pub(crate) fn check(&self) -> Result<(), CliError> {
-        check_overrides(self.max_bounces, [self.width, self.height])
-    }
-}
-
-/// Checks the command line's overrides against the scene format's limits.
-pub(crate) fn check_overrides(
-    max_bounces: Option<u32>,
-    size: [Option<u32>; 2],
-) -> Result<(), CliError> {
-    if let Some(n) = max_bounces.filter(|&n| n > speculum_scene::MAX_BOUNCES) {
-        return Err(CliError(format!(
-            "--max-bounces must be at most {}, got {n}",
-            speculum_scene::MAX_BOUNCES
-        )));
-    }
-    for (flag, v) in ["--width", "--height"].into_iter().zip(size) {
-        if let Some(v) = v.filter(|&v| v == 0 || v > speculum_scene::MAX_IMAGE_SIZE) {
-            return Err(CliError(format!(
-                "{flag} must be between 1 and {}, got {v}",
-                speculum_scene::MAX_IMAGE_SIZE
-            )));
-        }
-    }
-    Ok(())
-}
-
-/// The scene named on the command line, or the demo scene; its warnings
-/// go to stderr, each on a line starting with `warning:`.
-pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene, CliError> {
-    let scene = match path {
-        Some(p) => speculum_scene::Scene::load(p).map_err(CliError::from)?,
-        None => demo::scene()?,
-    };
-    for warning in scene.warnings() {
-        eprintln!("warning: {warning}");
-    }
-    Ok(scene)
 }
 
 fn main() -> ExitCode {

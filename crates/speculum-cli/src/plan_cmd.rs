@@ -4,14 +4,12 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
-use clap::Args;
 use serde_json::{Value, json};
 use speculum::glam::{Mat4, Vec3};
 use speculum::plan::{Budgets, Plan};
 use speculum_scene::PlanOptions;
 
-use crate::error::CliError;
-use crate::{DepthRangeArg, check_overrides, load_scene};
+use crate::command_prelude::*;
 
 /// Arguments of `speculum plan`.
 #[derive(Args)]

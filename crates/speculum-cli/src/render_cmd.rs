@@ -2,14 +2,12 @@
 
 use std::path::PathBuf;
 
-use clap::{Args, ValueEnum};
 use speculum_wgpu::{
-    Backend, ClipMethod, ContextOptions, CurvedMethod, CurvedOptions, GpuContext, Overlay,
-    RenderOptions, Renderer, Technique, render_scene_curved,
+    ClipMethod, ContextOptions, CurvedMethod, CurvedOptions, GpuContext, Overlay, RenderOptions,
+    Renderer, render_scene_curved,
 };
 
-use crate::error::CliError;
-use crate::{ImageOverrides, check_output, load_scene, report_written};
+use crate::command_prelude::*;
 
 /// Arguments of `speculum render`.
 #[derive(Args)]
@@ -81,75 +79,11 @@ pub(crate) enum CurvedArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum TechniqueArg {
-    /// Recursive stencil masking.
-    Stencil,
-    /// Each reflection rendered to a texture and projected onto its mirror.
-    Texture,
-    /// Reflected scene, mirror, background fill, scene (one level).
-    Background,
-    /// No stencil: hardware clip planes per pass, deepest passes first.
-    ClipPlanes,
-    /// Every first-level mirror marked in the stencil before any reflection.
-    StencilFirst,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum BackendArg {
-    /// Vulkan, or GL when there is no Vulkan adapter (or WGPU_BACKEND's choice).
-    Auto,
-    /// Vulkan.
-    Vulkan,
-    /// OpenGL (EGL).
-    Gl,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub(crate) enum ClipArg {
     /// Lengyel's oblique near plane.
     Oblique,
     /// Hardware clip distances (CLIP_DISTANCES).
     ClipDistances,
-}
-
-impl TechniqueArg {
-    pub(crate) fn to_technique(self) -> Technique {
-        match self {
-            TechniqueArg::Stencil => Technique::Stencil,
-            TechniqueArg::Texture => Technique::Texture,
-            TechniqueArg::Background => Technique::Background,
-            TechniqueArg::ClipPlanes => Technique::ClipPlanes,
-            TechniqueArg::StencilFirst => Technique::StencilFirst,
-        }
-    }
-}
-
-impl BackendArg {
-    /// The backend; `Auto` is `WGPU_BACKEND`'s choice.
-    pub(crate) fn to_backend(self) -> Result<Backend, CliError> {
-        match self {
-            BackendArg::Auto => Backend::from_env().map_err(|e| CliError(e.to_string())),
-            BackendArg::Vulkan => Ok(Backend::Vulkan),
-            BackendArg::Gl => Ok(Backend::Gl),
-        }
-    }
-}
-
-/// `--msaa` is 1 or 4.
-pub(crate) fn check_msaa(msaa: u32) -> Result<(), CliError> {
-    if msaa != 1 && msaa != 4 {
-        return Err(CliError(format!("--msaa must be 1 or 4, got {msaa}")));
-    }
-    Ok(())
-}
-
-/// Writes `image` as `speculum render` does: 8-bit RGB, the alpha dropped.
-pub(crate) fn write_image(
-    path: &std::path::Path,
-    image: &speculum_wgpu::Image,
-) -> Result<(), CliError> {
-    speculum_scene::write_rgb8_png(path, image.width(), image.height(), &image.to_rgb())
-        .map_err(|e| CliError(e.to_string()))
 }
 
 pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {

@@ -2,12 +2,10 @@
 
 use std::path::PathBuf;
 
-use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
 use speculum_scene::{MAX_SAMPLES, TraceOptions, Tracer};
 
-use crate::error::CliError;
-use crate::{ImageOverrides, check_output, load_scene, report_written};
+use crate::command_prelude::*;
 
 /// Arguments of `speculum trace`.
 #[derive(Args)]

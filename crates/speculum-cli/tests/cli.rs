@@ -1,41 +1,14 @@
 //! The `speculum` binary end to end: what a user types, what they get.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn speculum(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_speculum"))
-        .args(args)
-        .output()
-        .expect("run speculum")
-}
+use common::*;
 
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::path::Path;
+use std::process::Output;
 
-fn scene_path(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-/// Whether `out` failed for want of a GPU adapter, which skips `test`
-/// (and fails it under SPECULUM_REQUIRE_GPU=1).
-fn skipped_without_gpu(test: &str, out: &Output) -> bool {
-    if out.status.success() || !stderr(out).contains("no GPU adapter") {
-        return false;
-    }
-    assert!(
-        std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
-        "SPECULUM_REQUIRE_GPU=1 but: {}",
-        stderr(out)
-    );
-    eprintln!("SKIPPED {test}: {}", stderr(out));
-    true
-}
+use speculum_scene::Scene;
+use speculum_test_kit::{Reference, Rgba8Image, check_against, repo};
 
 /// `speculum CMD SCENE`, with `-o PNG` for the commands that write an image
 /// (all but `plan`).
@@ -45,12 +18,6 @@ fn run_on(cmd: &str, scene: &Path, png: &Path) -> Output {
         args.extend(["-o", png.to_str().unwrap()]);
     }
     speculum(&args)
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
 }
 
 fn png_size(path: &Path) -> (u32, u32) {
@@ -236,9 +203,8 @@ fn trace_writes_an_rgb_png() {
     // max_bounces 0: the floor mirror is black. The view axis (from the eye
     // (0, 1.6, 4.5) to the target (0, 0.4, 0)) meets y = 0 at z = -1.5,
     // inside the mirror's z range [-2, 2] and clear of the box at x < -0.4.
-    let rgb = png_rgb(&png);
-    let centre = &rgb[3 * (10 * 40 + 20)..][..3];
-    assert_eq!(centre, [0, 0, 0]);
+    let image = Rgba8Image::read_png(&png).unwrap();
+    assert_eq!(image.rgb_at(20, 10), [0, 0, 0]);
     let bad = dir.path().join("bad.png");
     let out = speculum(&["trace", "-o", bad.to_str().unwrap(), "--width", "0"]);
     assert_eq!(out.status.code(), Some(1));
@@ -261,9 +227,9 @@ fn diagram_writes_a_png() {
         "4",
     ]);
     assert!(out.status.success(), "{}", stderr(&out));
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(&png).unwrap()));
-    let info = decoder.read_info().unwrap().info().clone();
-    assert_eq!((info.width, info.height), (300, 200));
+    // A diagram is tiny-skia's RGBA PNG.
+    let diagram = Rgba8Image::read_png(&png).unwrap();
+    assert_eq!((diagram.width(), diagram.height()), (300, 200));
 }
 
 #[test]
@@ -447,56 +413,29 @@ fn huge_mirror_counts_and_bounces_finish_within_the_budget() {
     assert!(pruned > 0);
 }
 
-/// The RGB bytes of an 8-bit RGB PNG.
-fn png_rgb(path: &Path) -> Vec<u8> {
-    let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    buf.truncate(info.buffer_size());
-    buf
-}
-
-/// `speculum render` and `speculum trace` of the example scene `name`:
-/// the fraction of all pixels (edges included) whose channels agree within
-/// 3/255, or `None` where the test is skipped without a GPU adapter.
-fn render_matches_trace(test: &str, name: &str) -> Option<f64> {
+/// `speculum render` of the example scene `name` against the reference
+/// tracer, by the workspace's one comparison (speculum_test_kit): `false`
+/// where the test is skipped without a GPU adapter.
+fn render_matches_trace(test: &str, name: &str) -> bool {
     let dir = tempfile::tempdir().unwrap();
     let gpu = dir.path().join("gpu.png");
-    let cpu = dir.path().join("cpu.png");
     let out = speculum(&["render", &scene_path(name), "-o", gpu.to_str().unwrap()]);
     if skipped_without_gpu(test, &out) {
-        return None;
+        return false;
     }
     assert!(out.status.success(), "{name}: {}", stderr(&out));
-    let out = speculum(&["trace", &scene_path(name), "-o", cpu.to_str().unwrap()]);
-    assert!(out.status.success(), "{name}: {}", stderr(&out));
-    let (a, b) = (png_rgb(&gpu), png_rgb(&cpu));
-    assert_eq!(a.len(), b.len(), "{name}");
-    let pixels = a.len() / 3;
-    let close = a
-        .chunks_exact(3)
-        .zip(b.chunks_exact(3))
-        .filter(|(p, q)| (0..3).all(|c| p[c].abs_diff(q[c]) <= 3))
-        .count();
-    let fraction = close as f64 / pixels as f64;
-    eprintln!(
-        "{name}: {:.3}% of {pixels} pixels within 3/255",
-        100.0 * fraction
-    );
-    Some(fraction)
+    let scene = Scene::load(repo("scenes").join(name)).unwrap_or_else(|e| panic!("{e}"));
+    let image = Rgba8Image::read_png(&gpu).unwrap_or_else(|e| panic!("{e}"));
+    check_against(&format!("cli-{name}"), &Reference::trace(&scene), &image);
+    true
 }
 
 #[test]
 fn curved_scenes_render_the_picture_trace_draws() {
-    // The promise, as a user checks it: `render` and `trace` of a
-    // scene with a sphere mirror or water give the same picture. Every
-    // pixel is compared, edges included (the library's tests exclude
-    // them); measured 99.5 % or more within 3/255 on each scene here
-    // (virtual vertices: sphere-mirror, water; ray casting: the concave
-    // mirror and the sphere among planar mirrors), so 98 % leaves room for
-    // other drivers' silhouettes while a wrong reflection (tens of percent
-    // of the surface) fails.
+    // As a user checks it: `render` of a scene with a sphere
+    // mirror or water gives the tracer's picture (virtual vertices:
+    // sphere-mirror, water; ray casting: the concave mirror and the sphere
+    // among planar mirrors).
     let test = "curved_scenes_render_the_picture_trace_draws";
     for name in [
         "sphere-mirror.json",
@@ -504,10 +443,9 @@ fn curved_scenes_render_the_picture_trace_draws() {
         "concave-mirror.json",
         "sphere-hall.json",
     ] {
-        let Some(fraction) = render_matches_trace(test, name) else {
+        if !render_matches_trace(test, name) {
             return;
-        };
-        assert!(fraction >= 0.98, "{name}: only {:.3}%", 100.0 * fraction);
+        }
     }
     let dir = tempfile::tempdir().unwrap();
     // Virtual vertices asked for where they cannot draw: a clear refusal,
@@ -530,16 +468,14 @@ fn curved_scenes_render_the_picture_trace_draws() {
 
 #[test]
 fn a_gltf_model_renders_the_picture_trace_draws() {
-    // The glTF example (a .gltf and a .glb statue between two facing
-    // mirrors, six bounces): measured 99.995 % of pixels within 3/255 on
-    // lavapipe (4 of 76800 differ, on silhouettes). 98 % as for the curved
-    // scenes: a model placed, wound or coloured differently by the two
-    // (a missing node transform, a flipped normal under lambert) changes
-    // far more than 2 % of the image.
-    let test = "a_gltf_model_renders_the_picture_trace_draws";
-    if let Some(fraction) = render_matches_trace(test, "statue-between-mirrors.json") {
-        assert!(fraction >= 0.98, "only {:.3}%", 100.0 * fraction);
-    }
+    // The glTF example: a .gltf and a .glb statue between two facing
+    // mirrors, six bounces. A model placed, wound or coloured differently by
+    // the two (a missing node transform, a flipped normal under lambert)
+    // changes far more than the half percent the comparison allows.
+    render_matches_trace(
+        "a_gltf_model_renders_the_picture_trace_draws",
+        "statue-between-mirrors.json",
+    );
 }
 
 #[test]

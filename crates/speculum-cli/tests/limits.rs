@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// The address-space cap of each run, in KiB: the bound of 200 MB.
+/// The address-space cap of each run, in KiB: 200 MB, the most a refusal may take.
 /// A refusal needs the binary and a few pages; the cases it guards took 5 GB
 /// (the PNG) or grew without end (`/dev/zero`).
 const MEMORY_KIB: u64 = 200 * 1024;

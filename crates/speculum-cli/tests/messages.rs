@@ -3,52 +3,12 @@
 //! their own starting with `warning:`, nothing that looks like an error,
 //! Mesa's start-up noise included, however `XDG_RUNTIME_DIR` is set.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn speculum_with(args: &[&str], configure: impl FnOnce(&mut Command)) -> Output {
-    let mut command = Command::new(env!("CARGO_BIN_EXE_speculum"));
-    command.args(args);
-    configure(&mut command);
-    command.output().expect("run speculum")
-}
+use common::*;
 
-fn speculum(args: &[&str]) -> Output {
-    speculum_with(args, |_| {})
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn scene_path(name: &str) -> String {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes")
-        .join(name)
-        .display()
-        .to_string()
-}
-
-fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
-    let p = dir.join(name);
-    std::fs::write(&p, text).unwrap();
-    p
-}
-
-/// Whether `out` failed for want of a GPU adapter (a skip, or a failure
-/// under SPECULUM_REQUIRE_GPU=1).
-fn skipped_without_gpu(test: &str, out: &Output) -> bool {
-    if out.status.success() || !stderr(out).contains("no GPU adapter") {
-        return false;
-    }
-    assert!(
-        std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
-        "SPECULUM_REQUIRE_GPU=1 but: {}",
-        stderr(out)
-    );
-    eprintln!("SKIPPED {test}: {}", stderr(out));
-    true
-}
+use std::path::Path;
+use std::process::Output;
 
 /// The stderr of a successful run: exactly one `wrote PATH (DETAILS)` line,
 /// every other line a warning, none starting with `error`. Returns DETAILS.

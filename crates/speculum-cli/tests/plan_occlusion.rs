@@ -1,20 +1,11 @@
 //! `speculum plan` and occlusion: the `pruned.occluded` count of the JSON
 //! object (after the other keys) and of the tree's `pruned:` line.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn speculum(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_speculum"))
-        .args(args)
-        .output()
-        .expect("run speculum")
-}
+use common::*;
 
-fn stdout(o: &Output) -> String {
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    String::from_utf8(o.stdout.clone()).expect("UTF-8")
-}
+use speculum_test_kit::repo;
 
 /// The eye at (0, 1, 4) looking down -z with a 90-degree square view; the
 /// mirror on z = -4 (x in [-1, 1], y in [0, 2]) facing it covers the pixel
@@ -68,10 +59,7 @@ fn plan_counts_the_passes_a_wall_hides() {
 
 #[test]
 fn plan_reports_occluded_passes_in_the_house() {
-    let house = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../scenes/house.json")
-        .display()
-        .to_string();
+    let house = repo("scenes/house.json").display().to_string();
     let v: serde_json::Value =
         serde_json::from_str(&stdout(&speculum(&["plan", &house, "--json"]))).unwrap();
     let occluded = v["pruned"]["occluded"].as_u64().unwrap();

@@ -8,10 +8,12 @@
 //! (22.3, checked 2026-12-17) both do: lavapipe through Vulkan's X11 WSI
 //! (its surface can be read back, so `capture` reads the swapchain image)
 //! and llvmpipe through EGL (its surface cannot: `capture` paints the
-//! frame's panels and view again into a texture). Without Xvfb (or
-//! with no backend able to present) the tests are skipped loudly, and
-//! fail under `SPECULUM_REQUIRE_GPU=1` (as CI sets, after installing
-//! Debian's `xvfb`).
+//! frame's panels and view again into a texture). Without Xvfb, or on a
+//! backend that cannot present, the tests are skipped loudly; under
+//! `SPECULUM_REQUIRE_GPU=1` (as CI sets, after installing Debian's `xvfb`)
+//! they fail instead: every backend the GPU image tests run on (each one
+//! with an adapter, as [`speculum_wgpu::testing::backends_or_skip`] finds
+//! them) must present a window too, or every test here fails naming it.
 #![cfg(feature = "view")]
 
 use std::path::{Path, PathBuf};
@@ -28,6 +30,10 @@ fn repo(path: &str) -> PathBuf {
         .join("../..")
         .join(path)
 }
+
+/// The width of `speculum view`'s panels in pixels at one pixel a point
+/// (360 points, as `speculum view --help` says).
+const PANEL_PX: u32 = 360;
 
 fn required() -> bool {
     std::env::var("SPECULUM_REQUIRE_GPU").is_ok_and(|v| v.trim() == "1")
@@ -104,49 +110,67 @@ fn view(display: &str, dir: &Path, backend: &str, args: &[&str], script: &str) -
 }
 
 /// The backends whose driver presents to an Xvfb window here, found once
-/// by opening the demo and quitting.
+/// by opening the demo and quitting; see the module's doc for when a
+/// backend that cannot present fails the tests.
 fn backends() -> Vec<(&'static str, String)> {
-    static FOUND: OnceLock<Vec<(&'static str, String)>> = OnceLock::new();
-    let found = FOUND.get_or_init(|| {
-        let display = match display() {
-            Ok(d) => d,
-            Err(e) => {
-                assert!(!required(), "SPECULUM_REQUIRE_GPU=1 but {e}");
-                eprintln!("SKIPPED: the `speculum view` tests need Xvfb: {e}");
-                return Vec::new();
-            }
-        };
-        let dir = tempfile::tempdir().unwrap();
-        let mut found = Vec::new();
-        for backend in ["vulkan", "gl"] {
-            let out = view(
-                &display,
-                dir.path(),
-                backend,
-                &["--size", "64", "48"],
-                "wait 2\nquit\n",
-            );
-            if out.status.success() {
-                eprintln!("`speculum view` presents to an Xvfb window on {backend}");
-                found.push((backend, display.clone()));
-            } else {
-                eprintln!(
-                    "NOTE: `speculum view --backend {backend}` cannot present to an Xvfb window \
-                     here: {}",
-                    String::from_utf8_lossy(&out.stderr).trim()
-                );
-            }
+    static FOUND: OnceLock<Result<Vec<(&'static str, String)>, String>> = OnceLock::new();
+    match FOUND.get_or_init(find_backends) {
+        Ok(found) => found.clone(),
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn find_backends() -> Result<Vec<(&'static str, String)>, String> {
+    let display = match display() {
+        Ok(d) => d,
+        Err(e) if required() => return Err(format!("SPECULUM_REQUIRE_GPU=1 but {e}")),
+        Err(e) => {
+            eprintln!("SKIPPED: the `speculum view` tests need Xvfb: {e}");
+            return Ok(Vec::new());
         }
-        assert!(
-            !(found.is_empty() && required()),
-            "SPECULUM_REQUIRE_GPU=1 but no backend presents to an Xvfb window"
+    };
+    // The backends of the GPU image tests (under SPECULUM_REQUIRE_GPU=1 a
+    // backend without an adapter fails here, as it fails them).
+    let adapters: Vec<&'static str> = speculum_wgpu::testing::backends_or_skip("speculum view")
+        .into_iter()
+        .map(|(backend, _)| backend)
+        .collect();
+    let dir = tempfile::tempdir().unwrap();
+    let mut found = Vec::new();
+    let mut failed = Vec::new();
+    for backend in adapters {
+        let out = view(
+            &display,
+            dir.path(),
+            backend,
+            &["--size", "64", "48"],
+            "wait 2\nquit\n",
         );
-        if found.is_empty() {
-            eprintln!("SKIPPED: no backend presents to an Xvfb window");
+        if out.status.success() {
+            eprintln!("`speculum view` presents to an Xvfb window on {backend}");
+            found.push((backend, display.clone()));
+            continue;
         }
-        found
-    });
-    found.clone()
+        let why = String::from_utf8_lossy(&out.stderr).trim().to_owned();
+        if required() {
+            failed.push(format!(
+                "the GPU image tests run on {backend}, but `speculum view --backend {backend}` \
+                 cannot present to an Xvfb window: {why}"
+            ));
+        } else {
+            eprintln!(
+                "SKIPPED: the `speculum view` tests on {backend}: it cannot present to an Xvfb \
+                 window here: {why}"
+            );
+        }
+    }
+    if !failed.is_empty() {
+        return Err(format!("SPECULUM_REQUIRE_GPU=1 but {}", failed.join("; ")));
+    }
+    if found.is_empty() {
+        eprintln!("SKIPPED: no backend presents to an Xvfb window");
+    }
+    Ok(found)
 }
 
 fn check(out: &Output, what: &str) {
@@ -243,14 +267,16 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
              set technique texture\nwait 2\nscreenshot texture.png\ncapture texture-window.png\n\
              set technique stencil\nset max-bounces 1\nwait 2\nscreenshot one-bounce.png\n\
              set max-bounces 3\ndrag 100 100 150 80\nwait 2\nscreenshot orbit.png\n\
-             capture orbit-window.png\nresize 900 700\nwait 5\ncapture resized-window.png\n\
-             capture-window whole.png\nquit\n",
+             capture orbit-window.png\nresize 900 700\nwait 5\nscreenshot resized.png\n\
+             capture resized-window.png\ncapture-window whole.png\nkey F1\nwait 3\n\
+             screenshot no-panels.png\nquit\n",
         );
         check(&out, "speculum view");
-        // `speculum render` of `scene` at the view's size with `flags`.
-        let render_as = |name: &str, scene: &str, flags: &[&str]| {
+        // `speculum render` of `scene` at `size` with `flags`.
+        let render_at = |name: &str, scene: &str, (w, h): (u32, u32), flags: &[&str]| {
             let path = d.join(name);
-            let size = ["--width", "320", "--height", "200"];
+            let (w, h) = (w.to_string(), h.to_string());
+            let size = ["--width", w.as_str(), "--height", h.as_str()];
             render(
                 &display,
                 backend,
@@ -259,6 +285,9 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
             );
             path
         };
+        // ... at the view's starting size, `--size`.
+        let render_as =
+            |name: &str, scene: &str, flags: &[&str]| render_at(name, scene, (320, 200), flags);
         let same = |a: &Path, b: &Path, what: &str| {
             assert!(
                 same_pixels(a, b),
@@ -315,13 +344,41 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
             &orbit_render,
             "the window after the drag",
         );
-        // A resized window still shows the view as drawn.
-        let resized = agrees("resized-window.png", &orbit_render, "a resized window");
+        // A resized window: the view fills what the panels leave, and F12
+        // writes `render`'s image at that size. The panels are PANEL_PX
+        // wide on the right (`speculum view --help`; Xvfb draws a point as
+        // one pixel); F1 hides them and the view is the whole window.
         let (ww, wh, _) = read_png(&d.join("whole.png"));
         assert_eq!(
             (ww, wh),
             (900, 700),
             "{backend}: the window was not resized"
+        );
+        let filled = (900 - PANEL_PX, 700);
+        let (sw, sh, _) = read_png(&d.join("resized.png"));
+        assert_eq!(
+            (sw, sh),
+            filled,
+            "{backend}: the view does not fill the resized window beside the panels"
+        );
+        let orbit_filled = render_at("render-filled.png", moved.to_str().unwrap(), filled, &[]);
+        same(
+            &d.join("resized.png"),
+            &orbit_filled,
+            "the screenshot after a resize",
+        );
+        let resized = agrees("resized-window.png", &orbit_filled, "a resized window");
+        let (nw, nh, _) = read_png(&d.join("no-panels.png"));
+        assert_eq!(
+            (nw, nh),
+            (900, 700),
+            "{backend}: without the panels the view is not the whole window"
+        );
+        let orbit_whole = render_at("render-whole.png", moved.to_str().unwrap(), (900, 700), &[]);
+        same(
+            &d.join("no-panels.png"),
+            &orbit_whole,
+            "the screenshot without the panels",
         );
         eprintln!(
             "{backend}: window vs render {shown}, texture technique {equal}, orbit {orbit}, \

@@ -22,7 +22,7 @@ use speculum_scene::glam::{Vec2, Vec3};
 use speculum_scene::{Scene, Shape};
 
 use crate::ViewAxis;
-use crate::footprint::{convex_hull, farthest_pair, twice_area};
+use crate::footprint::{hull_of, farthest_pair, twice_area};
 
 /// At most this many reflections are drawn per sphere mirror (the first
 /// objects in file order), so that a large scene stays readable.
@@ -131,7 +131,7 @@ pub(crate) fn water_marks(scene: &Scene, axis: ViewAxis) -> Vec<WaterMark> {
         .enumerate()
         .map(|(index, w)| {
             let projected: Vec<Vec2> = w.vertices.iter().map(|v| axis.ground(*v)).collect();
-            let outline = convex_hull(projected.clone());
+            let outline = hull_of(projected.clone());
             let extent = farthest_pair(&projected)
                 .map(|[a, b]| a.distance(b))
                 .unwrap_or(0.0);

@@ -25,7 +25,7 @@ use speculum_scene::glam::{Vec2, Vec3};
 use speculum_scene::{Mirror, Scene};
 
 use crate::curved::{SphereMirrorMark, WaterMark, sphere_mirror_marks, water_marks};
-use crate::footprint::{Footprint, convex_hull, farthest_pair, twice_area};
+use crate::footprint::{Footprint, hull_of, farthest_pair, twice_area};
 use crate::label::{eye_label, mirror_label, path_label};
 use crate::projection::{PageTransform, fit_points};
 use crate::rays::{SampleRay, trace_samples};
@@ -331,7 +331,7 @@ pub(crate) const MARGIN_PX: f32 = 16.0;
 fn mirror_mark(index: usize, mirror: &Mirror, axis: ViewAxis) -> MirrorMark {
     let normal = mirror.normal;
     let projected: Vec<Vec2> = mirror.vertices.iter().map(|v| axis.ground(*v)).collect();
-    let outline = convex_hull(projected.clone());
+    let outline = hull_of(projected.clone());
     let extent = farthest_pair(&projected)
         .map(|[a, b]| a.distance(b))
         .unwrap_or(0.0);
@@ -472,7 +472,7 @@ fn mirrored_scene(scene: &Scene, pass: &PassMark, axis: ViewAxis) -> Option<Mirr
         .iter()
         .enumerate()
         .filter(|(i, _)| *i != mirror)
-        .map(|(_, m)| convex_hull(m.vertices.iter().map(|v| axis.ground(map(*v))).collect()))
+        .map(|(_, m)| hull_of(m.vertices.iter().map(|v| axis.ground(map(*v))).collect()))
         .collect();
     let projected: Vec<Vec2> = scene.mirrors[mirror]
         .vertices

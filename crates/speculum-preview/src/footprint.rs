@@ -45,7 +45,7 @@ impl Footprint {
                     );
                     axis.ground(map(*center + s * *half_extents))
                 });
-                Footprint::Polygon(convex_hull(corners.collect()))
+                Footprint::Polygon(hull_of(corners.collect()))
             }
             Shape::Sphere { center, radius } => Footprint::Circle {
                 center: axis.ground(map(*center)),
@@ -58,7 +58,7 @@ impl Footprint {
                     .flat_map(|t: &Triangle| t.vertices)
                     .map(|v| axis.ground(map(v)))
                     .collect();
-                Footprint::Polygon(convex_hull(points))
+                Footprint::Polygon(hull_of(points))
             }
         }
     }
@@ -75,36 +75,13 @@ impl Footprint {
     }
 }
 
-/// The convex hull of `points`, counter-clockwise, without collinear points
-/// (Andrew's monotone chain). Fewer than 3 distinct points come back as they
-/// are (sorted, deduplicated).
-pub fn convex_hull(mut points: Vec<Vec2>) -> Vec<Vec2> {
-    points.retain(|p| p.is_finite());
-    points.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
-    points.dedup();
-    if points.len() < 3 {
-        return points;
-    }
-    let cross = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
-    let mut hull: Vec<Vec2> = Vec::with_capacity(points.len() * 2);
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &Vec2>> = if pass == 0 {
-            Box::new(points.iter())
-        } else {
-            Box::new(points.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop(); // the last point starts the other chain
-    }
-    hull
+/// The convex hull of `points` (the core's [`speculum::convex_hull`]), as
+/// points, counter-clockwise, without collinear or non-finite points.
+pub(crate) fn hull_of(points: Vec<Vec2>) -> Vec<Vec2> {
+    speculum::convex_hull(&points, 0.0)
+        .into_iter()
+        .map(|i| points[i])
+        .collect()
 }
 
 /// Twice the signed area of a polygon (positive when counter-clockwise).

@@ -15,7 +15,7 @@
 
 use speculum_scene::glam::Vec2;
 
-use crate::footprint::convex_hull;
+use crate::footprint::hull_of;
 
 /// A 2D cone from `apex`, bounded by the rays through `right` and `left`
 /// (counter-clockwise from `right` to `left`, less than half a turn).
@@ -47,7 +47,7 @@ impl Wedge {
         if points.is_empty() || !apex.is_finite() {
             return None;
         }
-        let hull = convex_hull(points.to_vec());
+        let hull = hull_of(points.to_vec());
         if hull.len() >= 3 && inside_convex(&hull, apex) {
             return None;
         }

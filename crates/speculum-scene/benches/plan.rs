@@ -12,14 +12,13 @@
 //! ```
 
 use std::hint::black_box;
-use std::path::PathBuf;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use speculum_scene::{PlanOptions, Scene};
 
 fn bench_plan(c: &mut Criterion) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/house.json");
+    let path = speculum_test_kit::repo("scenes/house.json");
     let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let with = PlanOptions::default();
     let without = PlanOptions {

@@ -8,13 +8,12 @@
 //! ```
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use speculum_scene::{Scene, TraceOptions, Tracer};
 
 fn bench_trace(c: &mut Criterion) {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/mirror-room.json");
+    let path = speculum_test_kit::repo("scenes/mirror-room.json");
     let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let tracer = Tracer::new(&scene);
     let rays = u64::from(scene.camera.width) * u64::from(scene.camera.height);

@@ -34,6 +34,10 @@ use crate::trace::{RayStop, SurfaceId, TraceOptions, Tracer};
 pub const TOLERANCE: u8 = 3;
 /// Fraction of non-edge pixels that must be within [`TOLERANCE`].
 pub const REQUIRED_FRACTION: f64 = 0.995;
+/// The fewest non-edge pixels a comparison may rest on, as a fraction of
+/// the image's pixels: a scene whose edge mask swallows the picture proves
+/// nothing, and fails.
+pub const MIN_COMPARED_FRACTION: f64 = 0.25;
 
 /// The reference image (RGB8) and its edge mask.
 pub struct Reference {
@@ -135,8 +139,10 @@ impl Reference {
     /// let reference = Reference::trace(&scene);
     /// let agreement = reference.agreement(|_, _| [51, 102, 153], 0);
     /// assert_eq!((agreement.fraction, agreement.compared, agreement.worst), (1.0, 48, 0));
+    /// assert!(agreement.check().is_ok());
     /// let darker = reference.agreement(|_, _| [47, 102, 153], 3);
     /// assert_eq!((darker.fraction, darker.worst), (0.0, 4));
+    /// assert!(darker.check().unwrap_err().contains("0.000 % of 48"));
     /// ```
     pub fn agreement(&self, pixel: impl Fn(u32, u32) -> [u8; 3], tolerance: u8) -> Agreement {
         let (mut good, mut compared, mut worst) = (0usize, 0usize, 0u8);
@@ -161,7 +167,9 @@ impl Reference {
         Agreement {
             fraction: good as f64 / compared.max(1) as f64,
             compared,
+            pixels: self.edge.len(),
             worst,
+            tolerance,
         }
     }
 }
@@ -173,6 +181,49 @@ pub struct Agreement {
     pub fraction: f64,
     /// The number of non-edge pixels.
     pub compared: usize,
+    /// The number of pixels in the image.
+    pub pixels: usize,
     /// The largest difference in any channel at a non-edge pixel.
     pub worst: u8,
+    /// The tolerance the fraction counts within, in levels.
+    pub tolerance: u8,
+}
+
+impl Agreement {
+    /// The workspace's verdict: `Ok` when at least [`REQUIRED_FRACTION`] of
+    /// the non-edge pixels are within the tolerance and those pixels are at
+    /// least [`MIN_COMPARED_FRACTION`] of the image; otherwise the
+    /// [`summary`](Agreement::summary) and what is missing.
+    pub fn check(&self) -> Result<(), String> {
+        if (self.compared as f64) < MIN_COMPARED_FRACTION * self.pixels as f64 {
+            return Err(format!(
+                "{}: too few pixels compared (need {:.0} % of the image)",
+                self.summary(),
+                100.0 * MIN_COMPARED_FRACTION
+            ));
+        }
+        if self.fraction < REQUIRED_FRACTION {
+            return Err(format!(
+                "{}: need {:.1} % within {}/255",
+                self.summary(),
+                100.0 * REQUIRED_FRACTION,
+                self.tolerance
+            ));
+        }
+        Ok(())
+    }
+
+    /// `99.981 % of 15370 non-edge pixels (80.1 % of 19200) within 3/255
+    /// (worst 1)`.
+    pub fn summary(&self) -> String {
+        format!(
+            "{:.3} % of {} non-edge pixels ({:.1} % of {}) within {}/255 (worst {})",
+            100.0 * self.fraction,
+            self.compared,
+            100.0 * self.compared as f64 / self.pixels.max(1) as f64,
+            self.pixels,
+            self.tolerance,
+            self.worst
+        )
+    }
 }

@@ -77,6 +77,7 @@ mod gltf_mesh;
 pub mod image;
 pub mod limits;
 mod mesh;
+mod rgba8;
 pub mod scene;
 pub mod surface;
 pub mod trace;
@@ -92,6 +93,7 @@ pub use format::{
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
 pub use limits::{Limits, MAX_IMAGE_SIZE};
+pub use rgba8::Rgba8Image;
 pub use scene::{
     Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
     Triangle, Water,

@@ -298,7 +298,7 @@ fn a_mirror_facing_something_does_not_warn() {
 /// Every example scene is meant as written: no warnings.
 #[test]
 fn example_scenes_have_no_warnings() {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let dir = speculum_test_kit::repo("scenes");
     let mut count = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();

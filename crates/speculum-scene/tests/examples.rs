@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use speculum_scene::{Scene, TraceOptions, Tracer};
 
 fn scenes_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes")
+    speculum_test_kit::repo("scenes")
 }
 
 #[test]

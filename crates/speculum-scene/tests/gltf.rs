@@ -16,6 +16,7 @@ use serde_json::{Value, json};
 use speculum_scene::glam::Vec3;
 use speculum_scene::limits::{Exceeded, FileKind, Found, Limit, Limits};
 use speculum_scene::{Mesh, RayStop, Scene, SceneErrorKind, Shape, Tracer};
+use speculum_test_kit::{Need, repo, unavailable};
 
 /// A glTF document and its one binary buffer.
 #[derive(Clone)]
@@ -295,7 +296,7 @@ fn non_indexed_primitives_take_the_vertices_in_threes() {
 
 /// The committed model (scripts/make-gltf-model.py) in its two forms.
 fn statue(ext: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join(format!("../../scenes/models/statue.{ext}"))
+    repo(&format!("scenes/models/statue.{ext}"))
 }
 
 #[test]
@@ -817,18 +818,18 @@ proptest! {
 
 #[test]
 fn the_committed_model_is_what_the_script_writes() {
-    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let out = tempfile::tempdir().unwrap();
     let run = std::process::Command::new("python3")
-        .arg(root.join("scripts/make-gltf-model.py"))
+        .arg(repo("scripts/make-gltf-model.py"))
         .arg("--out")
         .arg(out.path())
         .output();
+    // CI installs python3 and requires it (.ci/run).
     let run = match run {
         Ok(run) => run,
         Err(e) => {
-            eprintln!("SKIPPED: the_committed_model_is_what_the_script_writes: no python3 ({e})");
-            return;
+            let test = "the_committed_model_is_what_the_script_writes";
+            return unavailable(Need::Python, test, format!("python3 does not run ({e})"));
         }
     };
     assert!(
@@ -838,7 +839,7 @@ fn the_committed_model_is_what_the_script_writes() {
     );
     for name in ["statue.gltf", "statue.bin", "statue.glb"] {
         let fresh = std::fs::read(out.path().join(name)).unwrap();
-        let committed = std::fs::read(root.join("scenes/models").join(name)).unwrap();
+        let committed = std::fs::read(repo("scenes/models").join(name)).unwrap();
         assert!(
             fresh == committed,
             "scenes/models/{name} differs from what scripts/make-gltf-model.py writes: run it \

@@ -6,13 +6,13 @@
 //! rectangle is `plan::Mirror::rectangle`, and a dented polygon is blamed
 //! on the same vertex by the validator and the planner.
 
-use std::path::PathBuf;
 
 use proptest::prelude::*;
 use serde_json::json;
 use speculum::{Plane, plan};
 use speculum_scene::glam::{Vec2, Vec3};
 use speculum_scene::{Mirror, Scene};
+use speculum_test_kit::repo;
 
 fn scene(mirrors: &str) -> Scene {
     let json = format!(
@@ -51,7 +51,7 @@ fn planes_by_hand() {
 /// the stored normal.
 #[test]
 fn example_scenes_share_one_plane_per_mirror() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes");
+    let dir = repo("scenes");
     let mut mirrors = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use speculum_scene::glam::{DVec3, Vec3};
 use speculum_scene::{Scene, Tracer};
+use speculum_test_kit::repo;
 
 /// Writes an 8-bit PNG (`channels` 3 or 4) into a fresh temporary folder
 /// and returns the folder.
@@ -159,7 +160,7 @@ fn bad_surfaces_are_rejected_with_their_field_paths() {
 
 #[test]
 fn the_marble_floor_example_loads_and_its_floor_shows_the_marble() {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/marble-floor.json");
+    let path = repo("scenes/marble-floor.json");
     let scene = Scene::load(&path).unwrap();
     let surface = scene.mirrors[0].surface.as_ref().unwrap();
     assert_eq!(surface.mix, 0.35);

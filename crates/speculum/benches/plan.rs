@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use speculum::glam::{UVec2, Vec3};
-use speculum::plan::{Budgets, Camera, Mirror, plan};
+use speculum::plan::{Budgets, Camera, Mirror, build};
 use speculum::{DepthRange, look_at, perspective};
 
 fn rect(c: Vec3, n: Vec3, half_w: f32, half_h: f32, reflectance: f32) -> Mirror {
@@ -43,10 +43,10 @@ fn planner(c: &mut Criterion) {
         min_weight: 0.0,
         ..Budgets::default()
     };
-    let p = plan(&cam, &pair, 64, &b).unwrap();
+    let p = build(&cam, &pair, 64, &b).unwrap();
     eprintln!("facing pair, 64 bounces: {} passes", p.passes().len());
     g.bench_function("facing_pair_64_bounces", |bn| {
-        bn.iter(|| plan(black_box(&cam), black_box(&pair), 64, &b))
+        bn.iter(|| build(black_box(&cam), black_box(&pair), 64, &b))
     });
 
     // 16 mirrors on the walls of an octagonal room (two per wall), 6 bounces, default budgets.
@@ -66,7 +66,7 @@ fn planner(c: &mut Criterion) {
         }
     }
     let cam_room = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
-    let p = plan(&cam_room, &room, 6, &Budgets::default()).unwrap();
+    let p = build(&cam_room, &room, 6, &Budgets::default()).unwrap();
     eprintln!(
         "room, 16 mirrors, 6 bounces: {} passes, max depth {}, pruned {:?}",
         p.passes().len(),
@@ -75,7 +75,7 @@ fn planner(c: &mut Criterion) {
     );
     g.bench_function("room_16_mirrors_6_bounces", |bn| {
         bn.iter(|| {
-            plan(
+            build(
                 black_box(&cam_room),
                 black_box(&room),
                 6,
@@ -98,7 +98,7 @@ fn planner(c: &mut Criterion) {
             min_weight: 0.0,
             stencil_bits: 8,
         };
-        let p = plan(&cam_room, &room, depth, &b).unwrap();
+        let p = build(&cam_room, &room, depth, &b).unwrap();
         let n = p.passes().len() as u64;
         eprintln!(
             "room at depth {depth}: {n} passes, max depth {}",
@@ -106,7 +106,7 @@ fn planner(c: &mut Criterion) {
         );
         g.throughput(Throughput::Elements(n));
         g.bench_with_input(BenchmarkId::from_parameter(depth), &depth, |bn, &d| {
-            bn.iter(|| plan(black_box(&cam_room), black_box(&room), d, &b))
+            bn.iter(|| build(black_box(&cam_room), black_box(&room), d, &b))
         });
     }
     g.finish();

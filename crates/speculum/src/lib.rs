@@ -173,6 +173,7 @@ extern crate std;
 
 pub use glam;
 
+mod aabb;
 mod camera;
 mod magnify;
 mod math;
@@ -190,6 +191,8 @@ mod view;
 #[cfg(feature = "alloc")]
 mod clip_planes;
 #[cfg(feature = "alloc")]
+mod hull;
+#[cfg(feature = "alloc")]
 mod outline;
 #[cfg(feature = "alloc")]
 pub mod plan;
@@ -201,10 +204,13 @@ pub use clip_planes::{
     portal_clip_planes,
 };
 #[cfg(feature = "alloc")]
+pub use hull::convex_hull;
+#[cfg(feature = "alloc")]
 pub use outline::{COVERAGE_TOLERANCE, OutlineError, mesh_outline};
 #[cfg(feature = "alloc")]
 pub use plan::{Budgets, Camera, Mirror, Plan};
 
+pub use aabb::transformed_aabb;
 pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
 };
@@ -218,7 +224,7 @@ pub use oblique::{
 pub use plane::{COPLANAR_TOLERANCE, Plane};
 pub use polygon::{
     CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError,
-    convex_polygon_plane, rectangle_corners,
+    convex_polygon_plane, polygon_fan, rectangle_corners,
 };
 pub use portal_frustum::{Containment, MAX_FRUSTUM_PLANES, PortalFrustum};
 pub use projective_texture::{

@@ -22,7 +22,7 @@ use core::fmt;
 
 use glam::{Vec2, Vec3};
 
-use crate::{CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE};
+use crate::{CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, convex_hull};
 
 /// How far the triangles' area may differ from their hull's, as a fraction
 /// of the hull's area (f32 rounding of a large mesh's sums stays far below).
@@ -182,7 +182,11 @@ pub fn mesh_outline(positions: &[Vec3], triangles: &[[u32; 3]]) -> Result<Vec<Ve
     // edge, a subdivided plane's; leaving them out moves the outline by at
     // most that much, its area by at most that times the perimeter.
     let on_edge = (2.0 * f32::EPSILON * magnitude).max(CONVEXITY_TOLERANCE * extent);
-    let hull = convex_hull(flat, on_edge * extent);
+    let corners: Vec<Vec2> = flat.iter().map(|&(p, _)| p).collect();
+    let hull: Vec<(Vec2, usize)> = convex_hull(&corners, on_edge * extent)
+        .into_iter()
+        .map(|k| flat[k])
+        .collect();
     let hull_area = twice_polygon_area(&hull) / 2.0;
     let mesh_area = twice_area.length() / 2.0;
     let perimeter: f32 = (0..hull.len())
@@ -197,38 +201,6 @@ pub fn mesh_outline(positions: &[Vec3], triangles: &[[u32; 3]]) -> Result<Vec<Ve
         });
     }
     Ok(hull.iter().map(|&(_, i)| positions[i]).collect())
-}
-
-/// Andrew's monotone chain: the hull counter-clockwise, dropping points
-/// within `tolerance` (a cross product, length squared) of the line of
-/// their neighbours.
-fn convex_hull(mut points: Vec<(Vec2, usize)>, tolerance: f32) -> Vec<(Vec2, usize)> {
-    points.sort_by(|a, b| a.0.x.total_cmp(&b.0.x).then(a.0.y.total_cmp(&b.0.y)));
-    points.dedup_by(|a, b| a.0 == b.0);
-    if points.len() < 3 {
-        return points;
-    }
-    let turn = |o: Vec2, a: Vec2, b: Vec2| (a - o).perp_dot(b - o);
-    let mut hull: Vec<(Vec2, usize)> = Vec::with_capacity(points.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let ordered: Vec<(Vec2, usize)> = if pass == 0 {
-            points.clone()
-        } else {
-            points.iter().rev().copied().collect()
-        };
-        for p in ordered {
-            while hull.len() >= start + 2
-                && turn(hull[hull.len() - 2].0, hull[hull.len() - 1].0, p.0) <= tolerance
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        // The last point of each chain is the first of the next.
-        hull.pop();
-    }
-    hull
 }
 
 fn twice_polygon_area(polygon: &[(Vec2, usize)]) -> f32 {

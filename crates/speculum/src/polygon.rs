@@ -272,3 +272,21 @@ fn direction(v: Vec3) -> Option<Vec3> {
     }
     (v / scale).try_normalize()
 }
+
+/// A convex polygon of `vertex_count` vertices as triangles, a fan from
+/// vertex 0, keeping the vertex order (counter-clockwise seen from the
+/// front stays counter-clockwise). Nothing for fewer than 3 vertices.
+///
+/// ```text
+/// [0, 1, 2], [0, 2, 3], ..., [0, k-2, k-1]        k = vertex_count
+/// ```
+///
+/// ```
+/// let fan: Vec<[u32; 3]> = speculum::polygon_fan(5).collect();
+/// assert_eq!(fan, [[0, 1, 2], [0, 2, 3], [0, 3, 4]]);
+/// assert_eq!(speculum::polygon_fan(2).count(), 0);
+/// ```
+pub fn polygon_fan(vertex_count: usize) -> impl Iterator<Item = [u32; 3]> {
+    let last = u32::try_from(vertex_count).unwrap_or(u32::MAX);
+    (1..last.saturating_sub(1)).map(|i| [0, i, i + 1])
+}

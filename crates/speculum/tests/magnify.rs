@@ -10,7 +10,7 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
-use speculum::plan::{Budgets, Camera, Mirror, Pass, Plan, plan};
+use speculum::plan::{Budgets, Camera, Mirror, Pass, Plan, build};
 use speculum::{
     DepthRange, Plane, PortalFrustum, look_at, magnification_plane, magnified_reflected_eye,
     magnified_reflected_view, magnified_window_point, max_magnify, offset_plane, plan_clip_planes,
@@ -125,7 +125,7 @@ fn scene(t: f32) -> (Camera, Mirror) {
 /// [`scene`] and its one-bounce plan.
 fn planned(t: f32) -> (Camera, Mirror, Plan) {
     let (camera, mirror) = scene(t);
-    let p = plan(
+    let p = build(
         &camera,
         std::slice::from_ref(&mirror),
         1,
@@ -232,7 +232,7 @@ fn the_portal_goes_through_the_moved_polygon() {
 #[test]
 fn the_oblique_near_plane_is_the_offset_plane() {
     let (camera, mirror) = scene(0.6);
-    let p = plan(&camera, &[mirror], 1, &Budgets::default()).unwrap();
+    let p = build(&camera, &[mirror], 1, &Budgets::default()).unwrap();
     let pass = &p.passes()[1];
     let depth = |x: Vec3| {
         let c: Vec4 = pass.projection * pass.view * x.extend(1.0);
@@ -271,7 +271,7 @@ fn bounces_compose_along_the_path() {
         Vec2::splat(2.0),
         -0.2,
     );
-    let p = plan(&camera, &[front, back], 3, &Budgets::default()).unwrap();
+    let p = build(&camera, &[front, back], 3, &Budgets::default()).unwrap();
     let paths: Vec<_> = p.passes().iter().map(|q| q.mirror_path.clone()).collect();
     assert_eq!(paths, vec![vec![], vec![0], vec![0, 1], vec![0, 1, 0]]);
     // By hand, along z (x and y stay): e = 0.5 ... z = 0.

@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use proptest::prelude::*;
 use speculum::glam::{Mat4, UVec2, Vec2, Vec3};
-use speculum::plan::{Budgets, Camera, Mirror, Pass, Plan, PlanError, plan};
+use speculum::plan::{Budgets, Camera, Mirror, Pass, Plan, PlanError, build};
 use speculum::{DepthRange, look_at, perspective};
 
 fn camera(eye: Vec3, target: Vec3, fov: f32, aspect: f32, size: UVec2) -> Camera {
@@ -134,7 +134,7 @@ fn corridor_pass_count_and_virtual_eyes() {
     let (l, e) = (2.0, 0.6);
     let (cam, mirrors) = corridor(l, e);
     for n in [1usize, 2, 3, 5, 8] {
-        let p = plan(&cam, &mirrors, n, &everything()).unwrap();
+        let p = build(&cam, &mirrors, n, &everything()).unwrap();
         assert_eq!(p.passes().len(), 1 + 2 * n, "n = {n}");
         assert_eq!(p.max_depth(), n);
         check_tree(&p, &[0.9, 0.9]);
@@ -181,7 +181,7 @@ fn facing_pair_seen_once_gives_n_passes() {
     let back = rect(Vec3::new(0.0, 1.0, 2.0), -Vec3::Z, Vec3::Y, 2.0, 2.0, 0.5);
     let mirrors = [front, back];
     for n in 1..=12 {
-        let p = plan(&cam, &mirrors, n, &everything()).unwrap();
+        let p = build(&cam, &mirrors, n, &everything()).unwrap();
         assert_eq!(p.passes().len(), n + 1, "n = {n}");
         let path: Vec<usize> = (0..n).map(|i| i % 2).collect();
         assert_eq!(p.passes()[n].mirror_path, path);
@@ -206,7 +206,7 @@ fn facing_pair_seen_once_gives_n_passes() {
         min_weight: 0.2,
         ..everything()
     };
-    let p = plan(&cam, &mirrors, 10, &budgets).unwrap();
+    let p = build(&cam, &mirrors, 10, &budgets).unwrap();
     assert_eq!(p.passes().len(), 3);
     assert_eq!(p.pruned().too_dim, 1);
     // Too small: no region covers 64 * 64 + 1 pixel centres.
@@ -214,7 +214,7 @@ fn facing_pair_seen_once_gives_n_passes() {
         min_pixels: 64 * 64 + 1,
         ..everything()
     };
-    let p = plan(&cam, &mirrors, 10, &budgets).unwrap();
+    let p = build(&cam, &mirrors, 10, &budgets).unwrap();
     assert_eq!(p.passes().len(), 1);
     assert_eq!((p.pruned().too_small, p.pruned().outside_parent), (1, 1));
     // Budget: 3 passes (camera included); the next candidate is cut.
@@ -222,12 +222,12 @@ fn facing_pair_seen_once_gives_n_passes() {
         max_passes: 3,
         ..everything()
     };
-    let p = plan(&cam, &mirrors, 10, &budgets).unwrap();
+    let p = build(&cam, &mirrors, 10, &budgets).unwrap();
     assert_eq!(p.passes().len(), 3);
     assert_eq!(p.pruned().budget, 1);
     // Back-facing: the same pair with the front mirror turned round.
     let turned = rect(Vec3::new(0.0, 1.0, -2.0), -Vec3::Z, Vec3::Y, 2.0, 2.0, 0.5);
-    let p = plan(&cam, &[turned, mirrors[1].clone()], 10, &everything()).unwrap();
+    let p = build(&cam, &[turned, mirrors[1].clone()], 10, &everything()).unwrap();
     assert_eq!(p.passes().len(), 1);
     assert_eq!((p.pruned().back_facing, p.pruned().outside_parent), (1, 1));
 }
@@ -240,20 +240,20 @@ fn stencil_bits_budget() {
         stencil_bits: 2,
         ..everything()
     };
-    assert_eq!(plan(&cam, &mirrors, 3, &b).unwrap().stencil_bits(), 2);
+    assert_eq!(build(&cam, &mirrors, 3, &b).unwrap().stencil_bits(), 2);
     assert_eq!(
-        plan(&cam, &mirrors, 4, &b),
+        build(&cam, &mirrors, 4, &b),
         Err(PlanError::StencilBits {
             needed: 3,
             available: 2
         })
     );
     for n in 0..20 {
-        let p = plan(&cam, &mirrors, n, &everything()).unwrap();
+        let p = build(&cam, &mirrors, n, &everything()).unwrap();
         assert_eq!(p.stencil_bits(), bits_for(n), "n = {n}");
     }
     assert_eq!(
-        plan(
+        build(
             &cam,
             &mirrors,
             3,
@@ -305,7 +305,7 @@ fn triangular_tube_all_words() {
     let mut expected = 1;
     for n in 1..=3 {
         expected += 3 * (1 << (n - 1));
-        let p = plan(&cam, &mirrors, n, &everything()).unwrap();
+        let p = build(&cam, &mirrors, n, &everything()).unwrap();
         assert_eq!(p.passes().len(), expected, "n = {n}");
         check_tree(&p, &refl);
     }
@@ -332,7 +332,7 @@ fn thousand_mirrors_thousand_bounces() {
         UVec2::new(320, 200),
     );
     let b = Budgets::default();
-    let p = plan(&cam, &mirrors, 1000, &b).unwrap();
+    let p = build(&cam, &mirrors, 1000, &b).unwrap();
     assert!(p.passes().len() <= b.max_passes);
     assert!(p.passes().len() > 100, "{}", p.passes().len());
     assert!(p.stencil_bits() <= 8);
@@ -346,7 +346,7 @@ fn thousand_mirrors_thousand_bounces() {
     for m in &mut mirrors {
         *m = Mirror::new(m.vertices().to_vec(), Vec3::ONE).unwrap();
     }
-    let p = plan(&cam, &mirrors, 1000, &b).unwrap();
+    let p = build(&cam, &mirrors, 1000, &b).unwrap();
     assert_eq!(p.passes().len(), b.max_passes);
     assert!((128..=255).contains(&p.max_depth()), "{}", p.max_depth());
     assert_eq!(p.stencil_bits(), 8);
@@ -384,7 +384,7 @@ proptest! {
         let mirrors: Vec<Mirror> = mirrors.into_iter().flatten().collect();
         let refl: Vec<f32> = mirrors.iter().map(|m| m.reflectance().x).collect();
         let b = Budgets { max_passes, min_pixels, min_weight: 0.0, stencil_bits: 8 };
-        let p = plan(&cam, &mirrors, n, &b).unwrap();
+        let p = build(&cam, &mirrors, n, &b).unwrap();
         prop_assert!(p.passes().len() <= max_passes.max(1));
         for pass in p.passes() {
             prop_assert!(pass.view.is_finite() && pass.projection.is_finite() && pass.eye.is_finite());
@@ -409,7 +409,7 @@ proptest! {
             .or_else(|| Camera::new(view, fallback, viewport, DepthRange::ZeroToOne)) else { return Ok(()) };
         let mirrors: Vec<Mirror> = mirrors.into_iter().filter_map(|v| Mirror::new(v, Vec3::ONE).ok()).collect();
         let b = Budgets { max_passes, min_pixels: 0, min_weight: w, stencil_bits: 8 };
-        if let Ok(p) = plan(&cam, &mirrors, n, &b) {
+        if let Ok(p) = build(&cam, &mirrors, n, &b) {
             for pass in p.passes() {
                 prop_assert!(pass.view.is_finite() && pass.projection.is_finite());
             }
@@ -437,7 +437,7 @@ fn reflection_passes_see_beyond_the_far_plane() {
         let proj = perspective(1.2, 1.0, 0.05, 3.0, depth).unwrap();
         let cam = Camera::new(view, proj, UVec2::new(64, 64), depth).unwrap();
         let a = rect(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, Vec3::Y, 2.0, 2.0, 0.9);
-        let p = plan(&cam, &[a], 1, &Budgets::default()).unwrap();
+        let p = build(&cam, &[a], 1, &Budgets::default()).unwrap();
         let pass = &p.passes()[1];
         assert!(close(pass.eye.z, -4.0, 1e-5));
         let c = pass.projection * pass.view * Vec3::new(0.0, 1.0, 1.0).extend(1.0);
@@ -515,7 +515,7 @@ fn overlapping_children_by_hand() {
         pane(1.5, 0.5, -2.0),
         pane(0.0, 0.5, -1.9),
     ];
-    let p = plan(&cam, &apart, 1, &everything()).unwrap();
+    let p = build(&cam, &apart, 1, &everything()).unwrap();
     assert_eq!(p.passes()[0].children.len(), 3);
     assert_eq!(p.overlapping_children(0), None);
     let wide = [
@@ -523,7 +523,7 @@ fn overlapping_children_by_hand() {
         pane(1.5, 0.5, -2.0),
         pane(0.0, 1.5, -1.9),
     ];
-    let p = plan(&cam, &wide, 1, &everything()).unwrap();
+    let p = build(&cam, &wide, 1, &everything()).unwrap();
     let (a, b) = p.overlapping_children(0).unwrap();
     let mirrors = (p.passes()[a].mirror(), p.passes()[b].mirror());
     assert_eq!(mirrors, (Some(0), Some(2)));
@@ -546,7 +546,7 @@ proptest! {
         let proj = perspective(1.2, 1.3, 0.05, 500.0, DepthRange::ZeroToOne).unwrap();
         let cam = Camera::new(view, proj, UVec2::new(96, 64), DepthRange::ZeroToOne).unwrap();
         let mirrors: Vec<Mirror> = mirrors.into_iter().flatten().collect();
-        let p = plan(&cam, &mirrors, n, &everything()).unwrap();
+        let p = build(&cam, &mirrors, n, &everything()).unwrap();
         for parent in 0..p.passes().len() {
             let children = &p.passes()[parent].children;
             let mut expected = None;

@@ -127,9 +127,9 @@ fn oblique_projections_follow_the_camera_convention() {
     }
 }
 
-/// `plan::build` is `plan::plan` under the new name: the same plan.
+/// `plan::build` between two facing walls: the passes, by hand.
 #[test]
-fn build_is_the_planner() {
+fn build_plans_two_facing_walls() {
     let cam = Camera::perspective(
         view(),
         1.0,
@@ -158,10 +158,6 @@ fn build_is_the_planner() {
         .unwrap(),
     ];
     let b = Budgets::default();
-    assert_eq!(
-        plan::build(&cam, &walls, 4, &b),
-        plan::plan(&cam, &walls, 4, &b)
-    );
     // The camera at z = 5 between two facing walls sees the far one first:
     // paths [0], [0, 1], [0, 1, 0], [0, 1, 0, 1].
     let p = plan::build(&cam, &walls, 4, &b).unwrap();

@@ -14,7 +14,7 @@
 //! centres 44.5 .. 55.5, 12 x 12 = 144 of them.
 
 use speculum::glam::{UVec2, Vec3};
-use speculum::plan::{Budgets, Camera, Mirror, Occluder, Plan, plan, plan_with_occluders};
+use speculum::plan::{Budgets, Camera, Mirror, Occluder, Plan, build, plan_with_occluders};
 use speculum::{DepthRange, look_at, perspective};
 
 fn camera() -> Camera {
@@ -70,7 +70,7 @@ fn the_mirror_alone_is_seen() {
     assert_eq!(p.pruned().occluded, 0);
     // `plan` is the same plan.
     assert_eq!(
-        plan(&camera(), &[mirror()], 1, &Budgets::default()).unwrap(),
+        build(&camera(), &[mirror()], 1, &Budgets::default()).unwrap(),
         p
     );
 }

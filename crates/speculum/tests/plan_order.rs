@@ -5,8 +5,8 @@
 use proptest::prelude::*;
 use speculum::glam::{DVec3, UVec2, Vec2, Vec3};
 use speculum::plan::{
-    Budgets, Camera, Mirror, OrderError, Plan, Sibling, back_to_front, clip_convex,
-    pixel_centers_covered, plan,
+    Budgets, Camera, Mirror, OrderError, Plan, Sibling, back_to_front, build, clip_convex,
+    pixel_centers_covered,
 };
 use speculum::{DepthRange, look_at, perspective};
 
@@ -72,14 +72,14 @@ fn parallel_walls_far_first() {
     let near = wall(-1.0, 0.5, -0.5, 0.5, -2.0);
     let far = wall(-1.0, 2.0, -1.0, 1.0, -4.0);
 
-    let p = plan(&cam, &[near.clone(), far.clone()], 1, &everything()).unwrap();
+    let p = build(&cam, &[near.clone(), far.clone()], 1, &everything()).unwrap();
     assert_eq!(paths(&p), vec![vec![], vec![0], vec![1]]);
     let overlap = clip_convex(&p.passes()[1].region, &p.passes()[2].region);
     assert_eq!(pixel_centers_covered(&overlap, u64::MAX), 26 * 26);
     // Pass 1 is the near wall, pass 2 the far one.
     assert_eq!(back_to_front(&p, 0), Ok(vec![2, 1]));
 
-    let p = plan(&cam, &[far, near], 1, &everything()).unwrap();
+    let p = build(&cam, &[far, near], 1, &everything()).unwrap();
     assert_eq!(paths(&p), vec![vec![], vec![0], vec![1]]);
     // Now pass 1 is the far wall: plan order is already back to front.
     assert_eq!(back_to_front(&p, 0), Ok(vec![1, 2]));
@@ -104,14 +104,14 @@ fn apart_siblings_keep_plan_order() {
     let cam = square_camera();
     let near = wall(-1.5, -0.5, -0.5, 0.5, -2.0);
     let far = wall(0.0, 2.0, -0.5, 0.5, -4.0);
-    let p = plan(&cam, &[near, far], 1, &everything()).unwrap();
+    let p = build(&cam, &[near, far], 1, &everything()).unwrap();
     assert_eq!(p.passes()[0].children, vec![1, 2]);
     assert_eq!(back_to_front(&p, 0), Ok(vec![1, 2]));
 
     let a = wall(-3.0, -1.5, -0.5, 0.5, -3.0);
     let b = wall(0.0, 1.5, -0.5, 0.5, -2.0);
     let c = wall(-0.5, 2.0, -1.0, 1.0, -4.0);
-    let p = plan(&cam, &[a, b, c], 1, &everything()).unwrap();
+    let p = build(&cam, &[a, b, c], 1, &everything()).unwrap();
     assert_eq!(p.passes()[0].children, vec![1, 2, 3]);
     assert_eq!(back_to_front(&p, 0), Ok(vec![1, 3, 2]));
 }
@@ -130,7 +130,7 @@ fn crossing_mirrors_are_refused() {
     let c = Vec3::new(0.0, 0.0, -3.0);
     let m0 = rect(c, Vec3::new(0.5, 0.0, 1.0), Vec3::Y, 1.0, 0.5);
     let m1 = rect(c, Vec3::new(-0.5, 0.0, 1.0), Vec3::Y, 1.0, 0.5);
-    let p = plan(&cam, &[m0, m1], 1, &everything()).unwrap();
+    let p = build(&cam, &[m0, m1], 1, &everything()).unwrap();
     assert_eq!(paths(&p), vec![vec![], vec![0], vec![1]]);
     let err = back_to_front(&p, 0).unwrap_err();
     assert_eq!(
@@ -156,7 +156,7 @@ fn crossing_mirrors_are_refused() {
         1.0,
         0.5,
     );
-    let p = plan(&cam, &[m0, m1], 1, &everything()).unwrap();
+    let p = build(&cam, &[m0, m1], 1, &everything()).unwrap();
     assert_eq!(back_to_front(&p, 0), Ok(vec![1, 2]));
 }
 
@@ -191,12 +191,12 @@ fn cyclic_overlap_is_refused() {
         }
         mirrors.push(Mirror::new(v, Vec3::ONE).unwrap());
     }
-    let p = plan(&cam, &mirrors, 1, &everything()).unwrap();
+    let p = build(&cam, &mirrors, 1, &everything()).unwrap();
     assert_eq!(p.passes()[0].children, vec![1, 2, 3]);
     // Each pair alone is ordered, the plank in front last: at P1 plank 0
     // is over plank 1, at P2 plank 1 over 2, at P0 plank 2 over 0.
     for (i, j) in [(0, 1), (1, 2), (2, 0)] {
-        let pair = plan(
+        let pair = build(
             &cam,
             &[mirrors[i].clone(), mirrors[j].clone()],
             1,
@@ -238,7 +238,7 @@ fn siblings_inside_a_reflection() {
     let big = rect(Vec3::new(0.0, 0.0, -5.0), Vec3::Z, Vec3::Y, 10.0, 10.0);
     let near = rect(Vec3::new(-0.5, 0.0, 2.0), -Vec3::Z, Vec3::Y, 2.5, 1.5);
     let far = rect(Vec3::new(2.0, 0.0, 4.0), -Vec3::Z, Vec3::Y, 3.0, 1.5);
-    let p = plan(
+    let p = build(
         &cam,
         &[big.clone(), near.clone(), far.clone()],
         3,
@@ -263,7 +263,7 @@ fn siblings_inside_a_reflection() {
     assert_eq!(back_to_front(&p, 2), Ok(vec![3]));
 
     // The mirror list the other way round: [0, 1] is now the far mirror.
-    let p = plan(&cam, &[big, far, near], 3, &everything()).unwrap();
+    let p = build(&cam, &[big, far, near], 3, &everything()).unwrap();
     assert_eq!(p.passes()[1].children, vec![2, 4]);
     assert_eq!(p.passes()[2].mirror_path, vec![0, 1]);
     assert_eq!(back_to_front(&p, 1), Ok(vec![2, 4]));
@@ -272,7 +272,7 @@ fn siblings_inside_a_reflection() {
 #[test]
 fn parent_out_of_range_is_an_error() {
     let cam = square_camera();
-    let p = plan(&cam, &[wall(-1.0, 1.0, -1.0, 1.0, -2.0)], 1, &everything()).unwrap();
+    let p = build(&cam, &[wall(-1.0, 1.0, -1.0, 1.0, -2.0)], 1, &everything()).unwrap();
     assert_eq!(p.passes().len(), 2);
     for parent in [2, 3, usize::MAX] {
         let err = back_to_front(&p, parent).unwrap_err();
@@ -433,7 +433,7 @@ fn check_pair(
     }
     let bounces = if reflected { 2 } else { 1 };
     let p =
-        plan(&camera(FOV, SIZE), &mirrors, bounces, &everything()).map_err(|e| e.to_string())?;
+        build(&camera(FOV, SIZE), &mirrors, bounces, &everything()).map_err(|e| e.to_string())?;
     let Some(parent) = p.passes().iter().position(|q| q.mirror_path == parent_path) else {
         return Ok(Outcome::Skipped);
     };

@@ -268,7 +268,8 @@ fn known_answer_paraxial_matrix() {
 /// 60 deg: sin2 = 0.86603 / 1.333 = 0.64968, cos2 = 0.76021, cos1 = 0.5 -> 0.52042
 /// ```
 ///
-/// The issue's figures (0%, about 7% at 30 degrees, about 20% at 45) hold.
+/// The figures docs/curved-and-refraction.md gives (0%, about 7% at 30
+/// degrees, about 20% at 45) hold.
 /// The angle is the eye-side angle of incidence at S (the viewing angle of
 /// the water), and the error is relative to the exact apparent depth.
 #[test]

@@ -4,12 +4,14 @@
 
 use std::sync::Mutex;
 
+use speculum_test_kit::{Need, unavailable};
+
 /// One Bevy app at a time: each starts a renderer, and 2 cores are few.
 pub static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
 /// Whether a Vulkan adapter exists (asked with Bevy's own wgpu before a
-/// test starts Bevy, which panics without one). Without one the test says
-/// so and passes, unless `SPECULUM_REQUIRE_GPU=1`.
+/// test starts Bevy, which panics without one). Without one the test skips
+/// loudly, or fails where a GPU is required (`speculum_test_kit::require`).
 pub fn vulkan() -> bool {
     let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
         backends: wgpu::Backends::VULKAN,
@@ -19,11 +21,7 @@ pub fn vulkan() -> bool {
         bevy::tasks::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions::default()))
             .is_ok();
     if !found {
-        assert!(
-            std::env::var("SPECULUM_REQUIRE_GPU").as_deref() != Ok("1"),
-            "no Vulkan adapter, and SPECULUM_REQUIRE_GPU=1"
-        );
-        eprintln!("no Vulkan adapter: the Bevy tracer comparison is skipped");
+        unavailable(Need::Gpu, "speculum-bevy's GPU tests", "no Vulkan adapter");
     }
     found
 }

@@ -10,24 +10,41 @@
 //! script            the --script steps, parsed
 //! watch             the scene file and what it names, watched (notify)
 //! session           what the viewer shows: scene, options, camera, plan, errors
-//! panels            the egui panels, the plan tree, the legend, the inset
-//! window            the winit application: surface, frames, input, screenshots
+//! panels            the egui panels, the plan tree, the legend; the 3D view's place
+//! input             pointer and keys as camera moves and actions
+//! runner            the --script steps run, one a frame, as commands
+//! surface           the window's wgpu surface: configure, resize, acquire
+//! painter           egui's context, textures and paint into the surface
+//! viewport          the 3D view: the scene prepared and drawn into its texture
+//! capture           F12 screenshots (render's path) and read back of the window
+//! inset             the bird's-eye diagram as an egui texture
+//! app               the winit application: state, event handler, the frame's steps
 //! ```
+//!
+//! Imports point down this list's dependencies: `app` uses every other
+//! module; none of them uses `app`.
 
+mod app;
 mod camera_control;
+mod capture;
+mod input;
+mod inset;
+mod painter;
 mod panels;
+mod runner;
 mod scene_file;
 mod script;
 mod session;
+mod surface;
+mod viewport;
 mod watch;
-mod window;
 
 use std::path::PathBuf;
 
 use clap::Args;
 
+use crate::command_prelude::{BackendArg, TechniqueArg, check_msaa, check_overrides};
 use crate::error::CliError;
-use crate::render_cmd::{BackendArg, TechniqueArg, check_msaa};
 
 /// `speculum view --help` after the options: keys, mouse, script steps.
 pub(crate) const HELP: &str = "\
@@ -43,12 +60,14 @@ Mouse and keys (over the 3D view):
   Tab            switch between orbit and fly      R    back to the scene's camera
   O              the reflection-depth overlay       F1   show or hide the panels
   F12            screenshot-NNN.png into --screenshot-dir: the 3D view as `speculum render`
-                 writes it for the same scene, camera, size and options
+                 writes it for the same scene, camera, options and the view's current size
 The panels: technique, clip, max bounces, MSAA, culling, scissor, curved method, shading;
 the camera block (copy, or write into the scene file); the depth overlay with its legend,
 scissor outlines, the plan as a tree (click a pass to isolate it); frame and GPU times;
 the bird's-eye diagram. An edit of the scene file (or a mesh or texture it names) reloads
 it; an edit that does not load shows its error and the last good scene stays.
+The 3D view fills the window left of the panels (360 points wide to start with; drag
+their edge to resize them, F1 hides them) and follows the window's size.
 
 Script steps (--script FILE), one per line; `#` starts a comment; arguments
 with spaces in double quotes (\\\" and \\\\ inside). Pixels are the 3D view's,
@@ -59,7 +78,7 @@ with spaces in double quotes (\\\" and \\\\ inside). Pixels are the 3D view's,
   hold NAME N             hold a key for N frames (W, A, S, D, Q, E fly)
   drag X0 Y0 X1 Y1 [pan]  drag with the left button (orbit / look), or pan
   scroll N                N wheel notches (positive: closer)
-  resize W H              ask for a W x H window (the 3D view keeps its size)
+  resize W H              ask for a W x H window (the 3D view takes what the panels leave)
   set NAME VALUE          technique stencil|texture|background|clip-planes|stencil-first,
                           max-bounces N, msaa 1|4, overlay none|depth|isolate:ID,
                           controller orbit|fly, cull on|off, scissor on|off,
@@ -92,8 +111,9 @@ pub(crate) struct ViewArgs {
     /// Override the scene's max_bounces.
     #[arg(long)]
     pub(crate) max_bounces: Option<u32>,
-    /// The 3D view's size in pixels (as `render --width W --height H`);
-    /// the scene camera's without it.
+    /// The 3D view's starting size in pixels (as `render --width W
+    /// --height H`; the window opens to hold it beside the panels, and the
+    /// view then follows the window); the scene camera's without it.
     #[arg(long, num_args = 2, value_names = ["W", "H"])]
     pub(crate) size: Option<Vec<u32>>,
     /// Draw as fast as possible instead of at the display's refresh rate.
@@ -113,7 +133,7 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
     let size = match args.size.as_deref() {
         None => None,
         Some([w, h]) => {
-            crate::check_overrides(None, [Some(*w), Some(*h)]).map_err(|e| {
+            check_overrides(None, [Some(*w), Some(*h)]).map_err(|e| {
                 CliError(
                     e.0.replace("--width", "--size W")
                         .replace("--height", "--size H"),
@@ -123,7 +143,7 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
         }
         Some(_) => return Err(CliError("--size takes a width and a height".into())),
     };
-    crate::check_overrides(args.max_bounces, [None, None])?;
+    check_overrides(args.max_bounces, [None, None])?;
     if !args.screenshot_dir.is_dir() {
         return Err(CliError(format!(
             "--screenshot-dir {}: no such folder",
@@ -151,11 +171,11 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
         msaa: args.msaa,
     };
     let session = session::Session::open(args.scene.as_ref(), size, start)?;
-    let options = window::WindowOptions {
+    let options = app::WindowOptions {
         backend,
         vsync: !args.no_vsync,
         screenshot_dir: args.screenshot_dir.clone(),
         quiet,
     };
-    window::run(session, script, options)
+    app::run(session, script, options)
 }

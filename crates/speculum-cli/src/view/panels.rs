@@ -1,6 +1,15 @@
 //! The viewer's egui panels: the options, the camera, the overlays with
 //! their legend, the plan as a tree, timings and the bird's-eye inset; and
-//! the scissor outlines over the 3D view.
+//! the 3D view, which fills what the panels leave, with the scissor
+//! outlines over it.
+//!
+//! ```text
+//! panel   on the right, PANEL_WIDTH points to start with, resizable (MIN_PANEL_WIDTH at
+//!         least); scrolls vertically; its rows wrap at its width, and the inset scrolls
+//!         sideways, so no row is cut at its edge
+//! view    the rest of the window: floor(width * ppp) x floor(height * ppp) pixels (at most
+//!         the device's largest texture), shown texel for texel at its top-left corner
+//! ```
 
 use speculum::plan::Plan;
 use speculum_preview::ViewAxis;
@@ -17,6 +26,8 @@ pub(crate) enum Action {
     WriteCamera,
     ResetCamera,
     SwitchController,
+    ToggleDepthOverlay,
+    TogglePanels,
 }
 
 /// What the panels show besides the session.
@@ -42,6 +53,10 @@ pub(crate) struct PanelState {
     pub(crate) isolated: Option<Vec<usize>>,
     /// Where the 3D view was drawn, in points.
     pub(crate) view_rect: Option<egui::Rect>,
+    /// The 3D view's size in pixels as the last layout left it.
+    pub(crate) view_size: Option<(u32, u32)>,
+    /// The largest side the view's texture may have.
+    pub(crate) max_view_side: u32,
 }
 
 impl Default for PanelState {
@@ -51,12 +66,16 @@ impl Default for PanelState {
             axis: ViewAxis::Top,
             isolated: None,
             view_rect: None,
+            view_size: None,
+            max_view_side: speculum_scene::MAX_IMAGE_SIZE,
         }
     }
 }
 
-/// The panels' width in points.
+/// The panels' width in points, until the user drags their edge.
 pub(crate) const PANEL_WIDTH: f32 = 360.0;
+/// The narrowest the panels may be dragged.
+const MIN_PANEL_WIDTH: f32 = 240.0;
 
 const TECHNIQUES: [Technique; 5] = [
     Technique::Stencil,
@@ -76,10 +95,14 @@ pub(crate) fn show(
     let mut actions = Vec::new();
     if state.open {
         egui::Panel::right("speculum panels")
-            .resizable(false)
-            .exact_size(PANEL_WIDTH)
+            .resizable(true)
+            .default_size(PANEL_WIDTH)
+            .min_size(MIN_PANEL_WIDTH)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
+                    // Rows wrap at the panel's width, in horizontal
+                    // layouts too.
+                    ui.style_mut().wrap_mode = Some(egui::TextWrapMode::Wrap);
                     side(ui, session, state, shown, &mut actions);
                 });
             });
@@ -151,7 +174,11 @@ fn side(
             });
             if let Some(inset) = shown.inset {
                 let size = inset.resolution_vec2() / ui.ctx().pixels_per_point();
-                ui.image((inset.id(), size));
+                // The diagram's legend is on its right: scroll to it.
+                egui::ScrollArea::horizontal()
+                    .id_salt("speculum inset")
+                    .scroll_bar_visibility(egui::scroll_area::ScrollBarVisibility::AlwaysVisible)
+                    .show(ui, |ui| ui.image((inset.id(), size)));
             }
         });
 }
@@ -249,6 +276,7 @@ fn camera(ui: &mut egui::Ui, session: &Session, shown: &Shown<'_>, actions: &mut
     ui.add(
         egui::TextEdit::multiline(&mut block)
             .font(egui::TextStyle::Monospace)
+            .desired_width(f32::INFINITY)
             .desired_rows(4),
     );
 }
@@ -361,13 +389,19 @@ fn timing(ui: &mut egui::Ui, session: &mut Session, shown: &Shown<'_>) {
     }
 }
 
-/// The 3D view at its exact size in pixels, and the outlines over it.
+/// The 3D view filling the space left, in whole pixels, and the outlines
+/// over it; the size it takes goes into `state.view_size`.
 fn view(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, shown: &Shown<'_>) {
     let ppp = ui.ctx().pixels_per_point();
-    let size = egui::vec2(session.size.0 as f32, session.size.1 as f32) / ppp;
+    let space = ui.available_rect_before_wrap().size() * ppp;
+    let side = |points: f32| (points.floor().max(1.0) as u32).min(state.max_view_side.max(1));
+    let pixels = (side(space.x), side(space.y));
+    state.view_size = Some(pixels);
     let Some(texture) = shown.view else {
         return;
     };
+    // The texture is this size by the time the frame is painted.
+    let size = egui::vec2(pixels.0 as f32, pixels.1 as f32) / ppp;
     let response = ui.add(egui::Image::new((texture, size)).sense(egui::Sense::hover()));
     let rect = response.rect;
     state.view_rect = Some(rect);

@@ -11,6 +11,7 @@ use speculum_wgpu::{
     Technique,
 };
 
+use crate::command_prelude::load_scene;
 use crate::error::CliError;
 use crate::view::camera_control::{Fly, Orbit, Pose};
 
@@ -98,10 +99,9 @@ pub(crate) struct Session {
     pub(crate) reloads: u64,
     pub(crate) settings: Settings,
     pub(crate) controller: Controller,
-    /// The 3D view's size.
+    /// The 3D view's size in pixels: `--size` (or the scene camera's) to
+    /// start with, then what the window's layout leaves it.
     pub(crate) size: (u32, u32),
-    /// Whether `--size` set it (a reload keeps it).
-    fixed_size: bool,
 }
 
 /// The pose of a scene's camera.
@@ -122,11 +122,10 @@ impl Session {
         size: Option<(u32, u32)>,
         start: Start,
     ) -> Result<Session, CliError> {
-        let scene = crate::load_scene(path)?;
+        let scene = load_scene(path)?;
         Ok(Session {
             path: path.cloned(),
             size: size.unwrap_or((scene.camera.width, scene.camera.height)),
-            fixed_size: size.is_some(),
             controller: Controller::Orbit(Orbit::new(scene_pose(&scene))),
             scene,
             error: None,
@@ -148,9 +147,9 @@ impl Session {
     }
 
     /// Reads the scene file again. A scene that loads replaces the shown
-    /// one (the camera moves to its camera block only if that changed);
-    /// one that does not is kept and the error shown. Returns whether the
-    /// scene changed.
+    /// one (the camera moves to its camera block only if that changed; the
+    /// view keeps the window's size); one that does not is kept and the
+    /// error shown. Returns whether the scene changed.
     pub(crate) fn reload(&mut self) -> bool {
         let Some(path) = &self.path else {
             return false;
@@ -163,9 +162,6 @@ impl Session {
                 }
                 if scene.camera != self.scene.camera {
                     self.controller = Controller::Orbit(Orbit::new(scene_pose(&scene)));
-                    if !self.fixed_size {
-                        self.size = (scene.camera.width, scene.camera.height);
-                    }
                 }
                 self.scene = scene;
                 self.error = None;

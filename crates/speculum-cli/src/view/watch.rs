@@ -10,9 +10,11 @@
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc;
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 use notify::Watcher as _;
+
+use crate::view::session::Session;
 
 /// How long after the last change a reload waits.
 pub(crate) const SETTLE: Duration = Duration::from_millis(150);
@@ -178,6 +180,64 @@ impl Watcher {
         }
         changed
     }
+}
+
+/// The session's scene file watched with what it names, and its reload
+/// once a change settled.
+pub(crate) struct SceneWatch {
+    path: PathBuf,
+    watcher: Watcher,
+    /// When the reload is due.
+    due: Option<Instant>,
+}
+
+impl SceneWatch {
+    /// Watches the scene file at `path` and the files it names: the watch
+    /// (`None` where nothing can be watched) and what to tell the user
+    /// (empty when every folder is watched).
+    pub(crate) fn new(path: &Path) -> (Option<SceneWatch>, String) {
+        match Watcher::new() {
+            Ok(mut watcher) => {
+                let status = watcher.watch(&scene_files(path)).join("; ");
+                let watch = SceneWatch {
+                    path: path.to_path_buf(),
+                    watcher,
+                    due: None,
+                };
+                (Some(watch), status)
+            }
+            Err(e) => (None, format!("no hot reload: {e}")),
+        }
+    }
+
+    /// Whether a watched file changed and the reload is still to come.
+    pub(crate) fn due(&self) -> bool {
+        self.due.is_some()
+    }
+
+    /// Reloads `session` once a watched file changed and [`SETTLE`] passed,
+    /// and watches what the scene names now: the folders that could not be
+    /// watched then, if any.
+    pub(crate) fn reload_if_due(&mut self, session: &mut Session) -> Option<String> {
+        if self.watcher.changed() {
+            self.due = Some(Instant::now() + SETTLE);
+        }
+        if self.due.is_none_or(|t| Instant::now() < t) {
+            return None;
+        }
+        self.due = None;
+        session.reload();
+        let failures = self.watcher.watch(&scene_files(&self.path));
+        (!failures.is_empty()).then(|| failures.join("; "))
+    }
+}
+
+/// The scene file and the files it names.
+fn scene_files(path: &Path) -> Vec<PathBuf> {
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    let mut files = vec![path.to_path_buf()];
+    files.extend(named_files(path, &text));
+    files
 }
 
 #[cfg(test)]

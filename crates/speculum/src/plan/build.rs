@@ -72,7 +72,7 @@ impl Ord for Candidate {
 /// [`PlanError::StencilBits`] when the plan is deeper than
 /// `budgets.stencil_bits` can count, [`PlanError::InvalidBudget`] for a
 /// zero pass budget or a non-finite weight budget.
-pub fn plan(
+pub fn build(
     camera: &Camera,
     mirrors: &[Mirror],
     max_bounces: usize,

@@ -128,9 +128,8 @@ use crate::{
 
 /// The planner's entry point under a name that does not repeat its module's:
 /// `speculum::plan::build(&camera, &mirrors, max_bounces, &budgets)`, the
-/// same function as [`plan()`].
-pub use build::plan as build;
-pub use build::{plan, plan_with_occluders};
+/// same function as [`build()`].
+pub use build::{build, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
 pub use occlusion::{OCCLUSION_MARGIN, PROJECTION_ERROR, SPACE_MARGIN};
 pub use order::{OrderError, Sibling, back_to_front};
@@ -628,7 +627,7 @@ impl Plan {
     ///
     /// ```
     /// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
-    /// use speculum::plan::{plan, Budgets, Camera, Mirror};
+    /// use speculum::plan::{build, Budgets, Camera, Mirror};
     ///
     /// let view = look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
     /// let proj = perspective(1.2, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
@@ -638,10 +637,10 @@ impl Plan {
     /// let pane = |x0: f32, x1: f32, z: f32| Mirror::new(vec![
     ///     Vec3::new(x0, 0.5, z), Vec3::new(x1, 0.5, z),
     ///     Vec3::new(x1, 1.5, z), Vec3::new(x0, 1.5, z)], Vec3::splat(0.9)).unwrap();
-    /// let apart = plan(&camera, &[pane(-2.0, -1.0, -2.0), pane(1.0, 2.0, -2.0)], 1,
+    /// let apart = build(&camera, &[pane(-2.0, -1.0, -2.0), pane(1.0, 2.0, -2.0)], 1,
     ///                  &Budgets::default()).unwrap();
     /// assert_eq!(apart.overlapping_children(0), None);
-    /// let overlapping = plan(&camera, &[pane(-2.0, -1.0, -2.0), pane(1.0, 2.0, -2.0),
+    /// let overlapping = build(&camera, &[pane(-2.0, -1.0, -2.0), pane(1.0, 2.0, -2.0),
     ///                                   pane(-1.5, 1.5, -1.9)], 1, &Budgets::default()).unwrap();
     /// let (a, b) = overlapping.overlapping_children(0).unwrap();
     /// let passes = overlapping.passes();

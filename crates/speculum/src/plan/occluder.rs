@@ -271,6 +271,9 @@ mod tests {
         // distance r^2 / d = 0.5 from the centre, radius sqrt(1 - 1/4).
         let ball = Occluder::sphere(Vec3::ZERO, 1.0).unwrap();
         let solid = ball.solid(Vec3::new(0.0, 0.0, 2.0), 0.0).unwrap();
+        // The outline is the inscribed 16-gon: every one of its corners is
+        // checked below (an empty outline would pass the loop unchecked).
+        assert_eq!(solid.points().len(), 16);
         for p in solid.points() {
             assert!(p.length() < 1.0);
             assert!((p.z - 0.5).abs() < 1e-6);

@@ -160,7 +160,7 @@ impl core::error::Error for OrderError {}
 ///
 /// ```
 /// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
-/// use speculum::plan::{back_to_front, plan, Budgets, Camera, Mirror};
+/// use speculum::plan::{back_to_front, build, Budgets, Camera, Mirror};
 ///
 /// let view = look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y).unwrap();
 /// let proj = perspective(90f32.to_radians(), 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
@@ -171,7 +171,7 @@ impl core::error::Error for OrderError {}
 ///     Mirror::new(vec![Vec3::new(x0, -h, z), Vec3::new(x1, -h, z),
 ///                      Vec3::new(x1, h, z), Vec3::new(x0, h, z)], Vec3::splat(0.9)).unwrap()
 /// };
-/// let p = plan(&camera, &[wall(-1.0, 0.5, 0.5, -2.0), wall(-1.0, 2.0, 1.0, -4.0)], 1,
+/// let p = build(&camera, &[wall(-1.0, 0.5, 0.5, -2.0), wall(-1.0, 2.0, 1.0, -4.0)], 1,
 ///              &Budgets::default()).unwrap();
 /// assert_eq!(p.passes()[0].children, vec![1, 2]);
 /// // The far wall (pass 2) first, the near one over it.

@@ -4,7 +4,6 @@
 //! polygons are convex, in pixel coordinates (top-left origin, y down), either winding
 //! clip_convex(a, b)       Sutherland-Hodgman: a clipped by each edge of b
 //! pixel centres           (x + 0.5, y + 0.5) for integer x, y, counted row by row
-//! convex_hull(points)     Andrew's monotone chain (indices into the points)
 //! eroded(a, m)            the points at least m(i) inside the line of every edge i of a
 //! grown(a, m)             a + [-m, m]^2 (Minkowski sum; contains a + disc of radius m)
 //! subtract_convex(a, b)   a minus b as convex pieces: for each edge of b in turn, the part of
@@ -15,6 +14,7 @@ use alloc::vec::Vec;
 
 use glam::Vec2;
 
+use crate::convex_hull;
 use crate::math::{ceil, floor};
 
 /// Twice the signed area (positive for counter-clockwise in a y-up frame,
@@ -122,46 +122,6 @@ fn inward_edges(poly: &[Vec2]) -> impl Iterator<Item = (usize, Vec2, f32)> + '_ 
     })
 }
 
-/// The convex hull of `points`, as indices into them, counter-clockwise in
-/// a y-up frame; collinear and repeated points dropped. Fewer than 3 when
-/// the points are all on a line (or there are fewer than 3); non-finite
-/// points are ignored.
-pub(crate) fn convex_hull(points: &[Vec2]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..points.len())
-        .filter(|&i| points[i].is_finite())
-        .collect();
-    order.sort_by(|&a, &b| {
-        let (a, b) = (points[a], points[b]);
-        a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y))
-    });
-    order.dedup_by(|a, b| points[*a] == points[*b]);
-    if order.len() < 3 {
-        return order;
-    }
-    let turn =
-        |o: usize, a: usize, b: usize| (points[a] - points[o]).perp_dot(points[b] - points[o]);
-    let mut hull: Vec<usize> = Vec::with_capacity(order.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let step = |v: usize, hull: &mut Vec<usize>| {
-            while hull.len() >= start + 2
-                && turn(hull[hull.len() - 2], hull[hull.len() - 1], v) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(v);
-        };
-        if pass == 0 {
-            order.iter().for_each(|&v| step(v, &mut hull));
-        } else {
-            order.iter().rev().for_each(|&v| step(v, &mut hull));
-        }
-        // The last point of each chain is the first of the other.
-        hull.pop();
-    }
-    hull
-}
-
 /// The convex polygon shrunk edge by edge: the points at least
 /// `margin(i)` inside the line of each edge `i` (from vertex `i` to
 /// `i + 1`). With one margin for all edges, exactly the points whose disc
@@ -198,7 +158,7 @@ pub(crate) fn grown(poly: &[Vec2], margin: f32) -> Vec<Vec2> {
             corners.push(*v + d);
         }
     }
-    convex_hull(&corners)
+    convex_hull(&corners, 0.0)
         .into_iter()
         .map(|i| corners[i])
         .collect()

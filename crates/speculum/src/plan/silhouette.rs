@@ -18,8 +18,9 @@ use alloc::vec::Vec;
 
 use glam::{Mat4, Vec2, Vec3};
 
-use super::region::{convex_hull, eroded};
+use super::region::eroded;
 use super::solid::Solid;
+use crate::convex_hull;
 
 /// The pixels whose rays surely meet `solid`, given `error(v, w)`, a bound
 /// in pixels on the rounding of vertex `v` at clip-space `w`: empty when a
@@ -48,7 +49,7 @@ pub(crate) fn silhouette(
     if !pixels.iter().all(|p| p.is_finite()) {
         return Vec::new();
     }
-    let hull = convex_hull(&pixels);
+    let hull = convex_hull(&pixels, 0.0);
     if hull.len() < 3 {
         return Vec::new();
     }

@@ -1,0 +1,293 @@
+//! Planning a frame: the main camera and the mirror entities as the core
+//! sees them, the core's plan, and from it the [`PassPlan`]
+//! ([`pass_plan`]), with no entity changed. [`plan_frame`] keeps the
+//! core's plan in [`SpeculumFrame`] and the `PassPlan` in [`FramePasses`]
+//! for the camera and mirror systems, and every problem in the frame's
+//! `problems`.
+
+use bevy::camera::visibility::RenderLayers;
+use bevy::ecs::system::SystemParam;
+use bevy::prelude::*;
+
+use super::components::{PassCamera, PassMirror, SpeculumCamera};
+use super::plan::{FramePasses, MainView, PassPlan, PlannedMirror, pass_plan};
+use crate::frame::SpeculumFrame;
+use crate::materials::MirrorMaterial;
+use crate::mirror::{Mirror, world_mirror};
+use crate::problem::{ProblemLog, SpeculumProblem};
+use crate::settings::SpeculumSettings;
+
+/// The core's plan and the plugin's.
+struct Planned {
+    plan: speculum::Plan,
+    passes: PassPlan,
+}
+
+type MainCameraItem = (
+    &'static Camera,
+    &'static GlobalTransform,
+    &'static Projection,
+    Option<&'static RenderLayers>,
+    Option<&'static Msaa>,
+    Has<SpeculumCamera>,
+);
+
+/// The app's 3D cameras, not the plugin's.
+type MainCameraFilter = (With<Camera3d>, Without<PassCamera>, Without<PassMirror>);
+
+/// A mirror entity's parts, as a query reads them.
+type MirrorItem<'a> = (
+    Entity,
+    &'a Mirror,
+    &'a Mesh3d,
+    &'a GlobalTransform,
+    Option<&'a MeshMaterial3d<MirrorMaterial>>,
+);
+
+/// What planning reads.
+#[derive(SystemParam)]
+pub(crate) struct PlanInputs<'w, 's> {
+    settings: Res<'w, SpeculumSettings>,
+    cameras: Query<'w, 's, MainCameraItem, MainCameraFilter>,
+    mirrors: Query<'w, 's, MirrorItem<'static>>,
+    meshes: Res<'w, Assets<Mesh>>,
+}
+
+/// What planning writes.
+#[derive(SystemParam)]
+pub(crate) struct PlanOutputs<'w, 's> {
+    frame: ResMut<'w, SpeculumFrame>,
+    passes: ResMut<'w, FramePasses>,
+    log: Local<'s, ProblemLog>,
+}
+
+/// Plans this frame: the core's plan into [`SpeculumFrame`], the
+/// [`PassPlan`] into [`FramePasses`], and every problem into the frame's
+/// `problems` (logged the first time).
+pub(crate) fn plan_frame(inputs: PlanInputs, mut out: PlanOutputs) {
+    let frame = &mut *out.frame;
+    frame.begin();
+    out.passes.0 = None;
+    match plan(&inputs, &mut frame.problems) {
+        Ok(Some(Planned { plan, passes })) => {
+            frame.passes_drawn = passes.views.len();
+            frame.pruned = plan.pruned();
+            frame.plan = Some(plan);
+            out.passes.0 = Some(passes);
+        }
+        Ok(None) => {}
+        Err(problem) => frame.problems.push(problem),
+    }
+    out.log.report(&frame.problems);
+}
+
+/// This frame's plans; `Ok(None)` before the main camera has a size. The
+/// mirrors left out go to `problems`.
+fn plan(
+    inputs: &PlanInputs,
+    problems: &mut Vec<SpeculumProblem>,
+) -> Result<Option<Planned>, SpeculumProblem> {
+    let cameras: Vec<_> = inputs.cameras.iter().collect();
+    let candidates: Vec<Candidate> = cameras
+        .iter()
+        .map(|c| Candidate {
+            active: c.0.is_active,
+            marked: c.5,
+        })
+        .collect();
+    let (camera, transform, projection, layers, msaa, _) = cameras[main_camera(&candidates)?];
+    let Some(viewport) = camera.physical_viewport_size() else {
+        return Ok(None);
+    };
+    let core_camera = core_camera(viewport, transform, projection)?;
+    let mut sorted: Vec<_> = inputs.mirrors.iter().collect();
+    sorted.sort_by_key(|m| m.0);
+    let mirrors = planned_mirrors(sorted, &inputs.meshes, problems);
+    let settings = &inputs.settings;
+    let plan = speculum::plan::build(
+        &core_camera,
+        &mirrors.core,
+        settings.max_bounces,
+        &settings.budgets,
+    )
+    .map_err(SpeculumProblem::Planning)?;
+    let main = MainView {
+        layers: layers.cloned().unwrap_or_default(),
+        msaa: msaa.copied().unwrap_or_default(),
+        projection: match projection {
+            Projection::Perspective(p) => p.clone(),
+            _ => PerspectiveProjection::default(),
+        },
+    };
+    let passes = pass_plan(&plan, mirrors.planned, main, settings.first_layer);
+    Ok(Some(Planned { plan, passes }))
+}
+
+/// A 3D camera the plugin may plan for.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    active: bool,
+    /// It has a [`SpeculumCamera`].
+    marked: bool,
+}
+
+/// The camera to plan for: the first active marked one, or else the only
+/// active one.
+fn main_camera(cameras: &[Candidate]) -> Result<usize, SpeculumProblem> {
+    let active: Vec<usize> = (0..cameras.len()).filter(|&i| cameras[i].active).collect();
+    if let Some(&marked) = active.iter().find(|&&i| cameras[i].marked) {
+        return Ok(marked);
+    }
+    match active.as_slice() {
+        [] => Err(SpeculumProblem::NoCamera),
+        [one] => Ok(*one),
+        many => Err(SpeculumProblem::UnmarkedCameras { active: many.len() }),
+    }
+}
+
+/// The core's camera for a Bevy camera of `viewport` pixels at
+/// `world_from_view`, in Bevy's depth convention (reversed Z).
+fn core_camera(
+    viewport: UVec2,
+    world_from_view: &GlobalTransform,
+    projection: &Projection,
+) -> Result<speculum::Camera, SpeculumProblem> {
+    let view = Mat4::from(world_from_view.affine().inverse());
+    speculum::Camera::new(
+        view,
+        projection.get_clip_from_view(),
+        viewport,
+        speculum::DepthRange::ReverseZ,
+    )
+    .ok_or(SpeculumProblem::NotPerspective)
+}
+
+/// The mirrors of a frame, the core's and the plugin's, index for index.
+struct MirrorsSeen {
+    core: Vec<speculum::Mirror>,
+    planned: Vec<PlannedMirror>,
+}
+
+/// The mirror entities whose meshes make mirrors, in the order given; those
+/// whose mesh is not loaded yet are left out silently, those whose mesh
+/// makes no mirror with a problem each.
+fn planned_mirrors<'a>(
+    items: impl IntoIterator<Item = MirrorItem<'a>>,
+    meshes: &Assets<Mesh>,
+    problems: &mut Vec<SpeculumProblem>,
+) -> MirrorsSeen {
+    let mut seen = MirrorsSeen {
+        core: Vec::new(),
+        planned: Vec::new(),
+    };
+    for (entity, mirror, mesh, world, material) in items {
+        let Some(data) = meshes.get(&mesh.0) else {
+            continue;
+        };
+        match world_mirror(data, world, mirror) {
+            Ok(m) => {
+                seen.core.push(m);
+                seen.planned.push(PlannedMirror {
+                    entity,
+                    mesh: mesh.0.clone(),
+                    transform: *world,
+                    weight: mirror.reflection_weight(),
+                    surface: mirror.surface_term(),
+                    material: material.map(|m| m.0.clone()),
+                });
+            }
+            Err(error) => problems.push(SpeculumProblem::MirrorLeftOut { entity, error }),
+        }
+    }
+    seen
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mirror::MirrorMeshError;
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).length() < 1e-4
+    }
+
+    fn candidates(flags: &[(bool, bool)]) -> Vec<Candidate> {
+        flags
+            .iter()
+            .map(|&(active, marked)| Candidate { active, marked })
+            .collect()
+    }
+
+    /// The marked active camera wins; an inactive marked one does not
+    /// count; one active camera needs no mark; none or several unmarked
+    /// are problems.
+    #[test]
+    fn main_camera_choice() {
+        let pick = |flags: &[(bool, bool)]| main_camera(&candidates(flags));
+        assert_eq!(pick(&[(true, false), (true, true)]), Ok(1));
+        assert_eq!(pick(&[(false, true), (true, false)]), Ok(1));
+        assert_eq!(
+            pick(&[(false, false), (false, false), (true, false)]),
+            Ok(2)
+        );
+        assert_eq!(pick(&[]), Err(SpeculumProblem::NoCamera));
+        assert_eq!(pick(&[(false, true)]), Err(SpeculumProblem::NoCamera));
+        assert_eq!(
+            pick(&[(true, false), (false, false), (true, false)]),
+            Err(SpeculumProblem::UnmarkedCameras { active: 2 })
+        );
+    }
+
+    /// Bevy's perspective is the core's reversed-Z camera at the camera's
+    /// place; an orthographic projection is refused.
+    #[test]
+    fn core_camera_from_bevy() {
+        let at = GlobalTransform::from(Transform::from_xyz(1.0, 2.0, 3.0));
+        let size = UVec2::new(64, 48);
+        let camera = core_camera(size, &at, &Projection::default()).unwrap();
+        assert!(
+            close(camera.eye(), Vec3::new(1.0, 2.0, 3.0)),
+            "{}",
+            camera.eye()
+        );
+        assert_eq!(camera.viewport, size);
+        let ortho = Projection::Orthographic(OrthographicProjection::default_3d());
+        assert_eq!(
+            core_camera(size, &at, &ortho).unwrap_err(),
+            SpeculumProblem::NotPerspective
+        );
+    }
+
+    /// Planning the mirror entities: one whose mesh is not loaded is left
+    /// out silently, a sphere with a problem, a plane is the core's mirror.
+    #[test]
+    fn mirror_entities_as_the_core_sees_them() {
+        let mut meshes = Assets::<Mesh>::default();
+        let plane = Mesh3d(meshes.add(Rectangle::new(2.0, 2.0)));
+        let sphere = Mesh3d(meshes.add(Sphere::new(1.0).mesh().ico(1).unwrap()));
+        let unloaded = Mesh3d(Handle::default());
+        let e = |i| Entity::from_raw_u32(i).unwrap();
+        let (mirror, world) = (Mirror::default(), GlobalTransform::from_xyz(0.0, 0.0, -2.0));
+        let mut problems = Vec::new();
+        let seen = planned_mirrors(
+            [
+                (e(1), &mirror, &unloaded, &world, None),
+                (e(2), &mirror, &sphere, &world, None),
+                (e(3), &mirror, &plane, &world, None),
+            ],
+            &meshes,
+            &mut problems,
+        );
+        assert_eq!(seen.core.len(), 1);
+        assert_eq!(seen.planned.len(), 1);
+        assert_eq!(seen.planned[0].entity, e(3));
+        // A Rectangle faces +z; moved to z = -2: the plane z + 2 = 0.
+        assert!(close(seen.core[0].plane().normal, Vec3::Z));
+        assert!((seen.core[0].plane().d - 2.0).abs() < 1e-5);
+        assert!(matches!(
+            problems.as_slice(),
+            [SpeculumProblem::MirrorLeftOut { entity, error: MirrorMeshError::Outline(_) }]
+                if *entity == e(2)
+        ));
+    }
+}

@@ -1,0 +1,319 @@
+//! From the core's plan to what the plugin draws ([`PassPlan`]), a pure
+//! conversion: each reflection pass's camera values and, for each pass and
+//! mirror, which pass's texture the mirror shows there.
+//!
+//! ```text
+//! pass p >= 1:   transform V_p^-1, projection crop_to_rect(viewport, scissor_p) P_p,
+//!                viewport scissor_p (at least 1 x 1), order -depth_p, invert_culling = flips_winding_p,
+//!                layers = the main camera's + layer first_layer + p - 1
+//! mirror j in q: the pass c = q's child through j, if any: texture_from_world = projective_texture_matrix(P_c V_c);
+//!                drawn in q >= 1 unless j is q's own mirror or occluded in q
+//! ```
+
+use bevy::camera::Viewport;
+use bevy::camera::visibility::RenderLayers;
+use bevy::math::Affine3A;
+use bevy::prelude::*;
+use speculum::TextureOrigin;
+
+use super::components::PassCamera;
+use crate::materials::MirrorMaterial;
+use crate::projection::PassProjection;
+
+/// A mirror entity in this frame's plan (its place in
+/// [`PassPlan::mirrors`] is the core's mirror index).
+#[derive(Clone, Debug)]
+pub(crate) struct PlannedMirror {
+    /// The mirror entity.
+    pub entity: Entity,
+    /// Its mesh, which its copies draw.
+    pub mesh: Handle<Mesh>,
+    /// Its world transform, which its copies take.
+    pub transform: GlobalTransform,
+    /// [`Mirror::reflection_weight`].
+    pub weight: Vec3,
+    /// [`Mirror::surface_term`].
+    pub surface: Vec3,
+    /// Its mirror material; `None` before the plugin has given it one.
+    pub material: Option<Handle<MirrorMaterial>>,
+}
+
+/// What the pass cameras take from the main camera.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct MainView {
+    /// Its render layers (the passes add one of their own).
+    pub layers: RenderLayers,
+    /// Its MSAA.
+    pub msaa: Msaa,
+    /// Its perspective, for what Bevy asks of a frustum's corners.
+    pub projection: PerspectiveProjection,
+}
+
+/// A reflection pass's camera values.
+#[derive(Clone, Debug)]
+pub(crate) struct PassView {
+    /// `-depth`: deeper passes first, as a parent samples its children.
+    pub order: isize,
+    /// The pass flips the winding.
+    pub invert_culling: bool,
+    /// The pass's scissor rectangle in its texture.
+    pub viewport: Viewport,
+    /// The planner's projection cropped to the scissor rectangle.
+    pub projection: PassProjection,
+    /// `V_p^-1`.
+    pub transform: Transform,
+    /// The same, for the frame's visibility (before propagation runs again).
+    pub global: GlobalTransform,
+    /// The main camera's layers and the pass's own.
+    pub layers: RenderLayers,
+    /// The pass and its portal frustum.
+    pub marker: PassCamera,
+}
+
+/// What a mirror shows in one pass.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct MirrorLook {
+    /// The pass seen through it (the pass's child through the mirror):
+    /// `None` past the last bounce or where the planner pruned it.
+    pub through: Option<usize>,
+    /// World to that pass's projective texture coordinates; the identity
+    /// without one.
+    pub texture_from_world: Mat4,
+    /// Whether the pass draws it: always in the main pass (the entity
+    /// itself), elsewhere unless it is the pass's own mirror (on its near
+    /// plane) or hidden at every pixel.
+    pub shown: bool,
+}
+
+impl MirrorLook {
+    /// A mirror with no pass behind it, drawn black.
+    pub(crate) const BLACK: MirrorLook = MirrorLook {
+        through: None,
+        texture_from_world: Mat4::IDENTITY,
+        shown: true,
+    };
+}
+
+/// This frame's plan as the plugin draws it.
+#[derive(Clone, Debug)]
+pub(crate) struct PassPlan {
+    /// The main camera's size: the pass textures'.
+    pub viewport: UVec2,
+    /// What the passes take from the main camera.
+    pub main: MainView,
+    /// The planned mirrors, by core mirror index.
+    pub mirrors: Vec<PlannedMirror>,
+    /// `views[p - 1]`: reflection pass `p`.
+    pub views: Vec<PassView>,
+    /// `looks[q][j]`: mirror `j` in pass `q` (0: the main camera).
+    pub looks: Vec<Vec<MirrorLook>>,
+}
+
+/// The [`PassPlan`] of this frame; `None` when nothing was planned.
+#[derive(Resource, Default)]
+pub(crate) struct FramePasses(pub Option<PassPlan>);
+
+/// What the plugin draws of `plan` (see the module docs).
+pub(crate) fn pass_plan(
+    plan: &speculum::Plan,
+    mirrors: Vec<PlannedMirror>,
+    main: MainView,
+    first_layer: usize,
+) -> PassPlan {
+    let count = plan.passes().len();
+    let views = (1..count)
+        .map(|p| pass_view(plan, p, &main, first_layer))
+        .collect();
+    let looks = (0..count)
+        .map(|q| {
+            (0..mirrors.len())
+                .map(|j| mirror_look(plan, q, j))
+                .collect()
+        })
+        .collect();
+    PassPlan {
+        viewport: plan.camera().viewport,
+        main,
+        mirrors,
+        views,
+        looks,
+    }
+}
+
+/// The camera values of reflection pass `pass` of `plan`.
+fn pass_view(plan: &speculum::Plan, pass: usize, main: &MainView, first_layer: usize) -> PassView {
+    let p = &plan.passes()[pass];
+    let rect = p.scissor;
+    let world_from_view = p.view.inverse();
+    PassView {
+        order: -(p.depth() as isize),
+        invert_culling: p.flips_winding,
+        viewport: Viewport {
+            physical_position: UVec2::new(rect.x, rect.y),
+            physical_size: UVec2::new(rect.width.max(1), rect.height.max(1)),
+            depth: 0.0..1.0,
+        },
+        projection: PassProjection {
+            clip_from_view: speculum::crop_to_rect(plan.camera().viewport, rect) * p.projection,
+            clip_plane: p.clip_plane.map_or(Vec4::ZERO, |c| c.to_vec4()),
+            main: main.projection.clone(),
+        },
+        transform: Transform::from_matrix(world_from_view),
+        global: GlobalTransform::from(Affine3A::from_mat4(world_from_view)),
+        layers: main
+            .layers
+            .union(&RenderLayers::layer(first_layer + pass - 1)),
+        marker: PassCamera {
+            pass,
+            frustum: p.frustum,
+        },
+    }
+}
+
+/// What mirror `mirror` shows in pass `pass` of `plan`.
+fn mirror_look(plan: &speculum::Plan, pass: usize, mirror: usize) -> MirrorLook {
+    let passes = plan.passes();
+    let q = &passes[pass];
+    let through = q
+        .children
+        .iter()
+        .copied()
+        .find(|&c| passes[c].mirror() == Some(mirror));
+    MirrorLook {
+        through,
+        texture_from_world: through.map_or(Mat4::IDENTITY, |c| {
+            speculum::projective_texture_matrix(
+                passes[c].projection * passes[c].view,
+                TextureOrigin::TopLeft,
+            )
+        }),
+        shown: pass == 0 || (q.mirror() != Some(mirror) && !q.occluded_mirrors.contains(&mirror)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f32::consts::FRAC_PI_2;
+
+    use super::*;
+
+    fn close(a: Vec3, b: Vec3) -> bool {
+        (a - b).length() < 1e-4
+    }
+
+    /// A 2 x 2 mirror at z = `z` facing `facing` (+z or -z), as the core's.
+    fn square(z: f32, facing: f32) -> speculum::Mirror {
+        speculum::Mirror::rectangle(
+            Vec3::new(0.0, 0.0, z),
+            Vec3::new(0.0, 0.0, facing),
+            Vec3::Y,
+            Vec2::ONE,
+            Vec3::splat(0.9),
+        )
+        .unwrap()
+    }
+
+    /// The corridor by hand: the eye at the origin looking down -z (90
+    /// degrees, 100 x 100 pixels), mirror A at z = -2 facing +z, mirror B
+    /// at z = 2 facing -z. The eye sees only A; through A it sees B, and so
+    /// on: at 3 bounces the passes are 0, [A], [A, B], [A, B, A].
+    fn corridor_plan(bounces: usize) -> speculum::Plan {
+        let view = Mat4::IDENTITY;
+        let camera = speculum::Camera::perspective(
+            view,
+            FRAC_PI_2,
+            0.1,
+            f32::INFINITY,
+            UVec2::new(100, 100),
+            speculum::DepthRange::ReverseZ,
+        )
+        .unwrap();
+        let mirrors = [square(-2.0, 1.0), square(2.0, -1.0)];
+        speculum::plan::build(&camera, &mirrors, bounces, &speculum::Budgets::default()).unwrap()
+    }
+
+    fn planned(index: u32) -> PlannedMirror {
+        PlannedMirror {
+            entity: Entity::from_raw_u32(index).unwrap(),
+            mesh: Handle::default(),
+            transform: GlobalTransform::IDENTITY,
+            weight: Vec3::splat(0.9),
+            surface: Vec3::ZERO,
+            material: None,
+        }
+    }
+
+    /// Each reflection pass's camera: its order is minus its depth, odd
+    /// depths flip the winding, it sits at the virtual eye (R_A(0) =
+    /// (0, 0, -4); R_B(R_A(0)) = 4 - (-4) = 8; R_A of that = -4 - 8 = -12)
+    /// and draws the main camera's layer 0 and its own, 16 + p - 1.
+    #[test]
+    fn pass_views_of_the_corridor() {
+        let plan = corridor_plan(3);
+        let passes = pass_plan(&plan, vec![planned(1), planned(2)], MainView::default(), 16);
+        assert_eq!(passes.viewport, UVec2::new(100, 100));
+        assert_eq!(passes.views.len(), 3);
+        for (p, eye_z) in [(1, -4.0), (2, 8.0), (3, -12.0)] {
+            let v = &passes.views[p - 1];
+            assert_eq!(v.marker.pass, p);
+            assert_eq!(v.order, -(p as isize));
+            assert_eq!(v.invert_culling, p % 2 == 1, "pass {p}");
+            let eye = Vec3::new(0.0, 0.0, eye_z);
+            assert!(
+                close(v.transform.translation, eye),
+                "pass {p}: {}",
+                v.transform.translation
+            );
+            assert!(close(v.global.translation(), eye));
+            assert_eq!(v.layers, RenderLayers::from_layers(&[0, 16 + p - 1]));
+        }
+        // A covers NDC [-0.5, 0.5] (1 unit at distance 2, tan 45 = 1):
+        // pixels 25 to 75, give or take the scissor's rounding outwards.
+        let first = &passes.views[0].viewport;
+        let (at, size) = (first.physical_position, first.physical_size);
+        assert!(at.x.abs_diff(25) <= 1 && at.y.abs_diff(25) <= 1, "{at}");
+        assert!(
+            size.x.abs_diff(50) <= 2 && size.y.abs_diff(50) <= 2,
+            "{size}"
+        );
+    }
+
+    /// Which pass each mirror shows where: the main pass sees pass 1 in A
+    /// and none in B (behind the eye); pass 1 = [A] draws B (showing pass
+    /// 2) but not its own A; pass 2 = [A, B] draws A (showing pass 3) but
+    /// not B; pass 3 = [A, B, A] draws B, black: a fourth bounce is past
+    /// the limit.
+    #[test]
+    fn mirror_looks_of_the_corridor() {
+        let plan = corridor_plan(3);
+        let passes = pass_plan(&plan, vec![planned(1), planned(2)], MainView::default(), 16);
+        let through = |q: usize| -> Vec<(Option<usize>, bool)> {
+            passes.looks[q]
+                .iter()
+                .map(|l| (l.through, l.shown))
+                .collect()
+        };
+        assert_eq!(through(0), [(Some(1), true), (None, true)]);
+        assert_eq!(through(1), [(None, false), (Some(2), true)]);
+        assert_eq!(through(2), [(Some(3), true), (None, false)]);
+        assert_eq!(through(3), [(None, false), (None, true)]);
+        assert_eq!(passes.looks[0][1].texture_from_world, Mat4::IDENTITY);
+    }
+
+    /// The main camera's look into A maps a point of A to where pass 1 drew
+    /// it. By hand: (0.5, 0.5, -2) on A reflects to (0.5, 0.5, -2) in pass
+    /// 1's view space (V = I, R_A: z -> -4 - z), NDC (0.5 / 2, 0.5 / 2) =
+    /// (0.25, 0.25) at 90 degrees, texture (0.5 + 0.125, 0.5 - 0.125) with
+    /// v down.
+    #[test]
+    fn texture_coordinates_through_a() {
+        let plan = corridor_plan(1);
+        let passes = pass_plan(&plan, vec![planned(1), planned(2)], MainView::default(), 16);
+        let t = passes.looks[0][0].texture_from_world * Vec4::new(0.5, 0.5, -2.0, 1.0);
+        let (u, v) = (t.x / t.w, t.y / t.w);
+        assert!(
+            (u - 0.625).abs() < 1e-5 && (v - 0.375).abs() < 1e-5,
+            "{u} {v}"
+        );
+    }
+}
