@@ -6,7 +6,6 @@
 //! Both backends are tried (Vulkan through lavapipe, GL through llvmpipe,
 //! here); a missing one fails under `SPECULUM_REQUIRE_GPU=1`, as in CI.
 
-
 use speculum_scene::Scene;
 use speculum_tests::Rng;
 use speculum_tests::building::random_building;

@@ -54,10 +54,13 @@ fn run(scene_path: &str, out: &str) -> Result<String, String> {
     let report = speculum_bevy::render_scene(&scene, &speculum_bevy::HeadlessOptions::default())
         .map_err(|e| format!("{scene_path}: {e}"))?;
     let image = &report.image;
-    image.write_png(out)
-        .map_err(|e| e.to_string())?;
+    image.write_png(out).map_err(|e| e.to_string())?;
     Ok(format!(
         "wrote {out} ({}x{}, {} reflection passes, {} objects culled from passes, steady after {} frames)",
-        image.width(), image.height(), report.frame.passes_drawn, report.frame.culled, report.frames
+        image.width(),
+        image.height(),
+        report.frame.passes_drawn,
+        report.frame.culled,
+        report.frames
     ))
 }

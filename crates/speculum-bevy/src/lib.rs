@@ -117,8 +117,7 @@ mod spawn;
 
 pub use frame::SpeculumFrame;
 pub use headless::{
-    HeadlessApp, HeadlessError, HeadlessOptions, HeadlessReport, MAX_FRAMES,
-    render_scene,
+    HeadlessApp, HeadlessError, HeadlessOptions, HeadlessReport, MAX_FRAMES, render_scene,
 };
 pub use materials::{MirrorMaterial, MirrorParams, SceneObjectMaterial, SceneObjectParams};
 pub use mirror::{Mirror, MirrorMeshError, MirrorSurface, world_mirror};

@@ -4,7 +4,6 @@
 
 mod common;
 
-
 use bevy::prelude::*;
 use bevy::render::settings::Backends;
 use common::{ONE_AT_A_TIME, vulkan};

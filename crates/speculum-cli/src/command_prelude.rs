@@ -136,18 +136,43 @@ pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene
     Ok(scene)
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub(crate) enum TechniqueArg {
-    /// Recursive stencil masking.
-    Stencil,
-    /// Each reflection rendered to a texture and projected onto its mirror.
-    Texture,
-    /// Reflected scene, mirror, background fill, scene (one level).
-    Background,
-    /// No stencil: hardware clip planes per pass, deepest passes first.
-    ClipPlanes,
-    /// Every first-level mirror marked in the stencil before any reflection.
-    StencilFirst,
+/// A technique on the command line: the names of [`Technique::ALL`]
+/// (`Technique::name`), each with its one-line description.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) struct TechniqueArg(pub(crate) Technique);
+
+/// Every technique as an argument, in [`Technique::ALL`]'s order.
+const TECHNIQUE_ARGS: [TechniqueArg; Technique::ALL.len()] = {
+    let mut out = [TechniqueArg(Technique::Stencil); Technique::ALL.len()];
+    let mut i = 0;
+    while i < out.len() {
+        out[i] = TechniqueArg(Technique::ALL[i]);
+        i += 1;
+    }
+    out
+};
+
+impl ValueEnum for TechniqueArg {
+    fn value_variants<'a>() -> &'a [TechniqueArg] {
+        &TECHNIQUE_ARGS
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        Some(clap::builder::PossibleValue::new(self.0.name()).help(technique_help(self.0)))
+    }
+}
+
+/// What `--help` says of each technique.
+fn technique_help(technique: Technique) -> &'static str {
+    match technique {
+        Technique::Stencil => "Recursive stencil masking",
+        Technique::Texture => "Each reflection rendered to a texture and projected onto its mirror",
+        Technique::Background => "Reflected scene, mirror, background fill, scene (one level)",
+        Technique::ClipPlanes => "No stencil: hardware clip planes per pass, deepest passes first",
+        Technique::StencilFirst => {
+            "Every first-level mirror marked in the stencil before any reflection"
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -162,13 +187,7 @@ pub(crate) enum BackendArg {
 
 impl TechniqueArg {
     pub(crate) fn to_technique(self) -> Technique {
-        match self {
-            TechniqueArg::Stencil => Technique::Stencil,
-            TechniqueArg::Texture => Technique::Texture,
-            TechniqueArg::Background => Technique::Background,
-            TechniqueArg::ClipPlanes => Technique::ClipPlanes,
-            TechniqueArg::StencilFirst => Technique::StencilFirst,
-        }
+        self.0
     }
 }
 
@@ -194,8 +213,7 @@ pub(crate) fn check_msaa(msaa: u32) -> Result<(), CliError> {
 /// Writes `image` as `speculum render` does: 8-bit RGB, the alpha dropped.
 pub(crate) fn write_image(
     path: &std::path::Path,
-    image: &speculum_wgpu::Image,
+    image: &speculum_scene::Rgba8Image,
 ) -> Result<(), CliError> {
-    speculum_scene::write_rgb8_png(path, image.width(), image.height(), &image.to_rgb())
-        .map_err(|e| CliError(e.to_string()))
+    image.write_png(path).map_err(|e| CliError(e.to_string()))
 }

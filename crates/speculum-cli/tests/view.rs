@@ -22,22 +22,17 @@ use std::sync::OnceLock;
 use std::time::{Duration, Instant};
 
 use speculum::glam::{Quat, Vec3};
+use speculum_scene::Rgba8Image;
+use speculum_scene::compare::{
+    Agreement, MIN_COMPARED_FRACTION, REQUIRED_FRACTION, Reference, TOLERANCE,
+};
+use speculum_test_kit::{Need, repo, unavailable};
 
 const BIN: &str = env!("CARGO_BIN_EXE_speculum");
-
-fn repo(path: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../..")
-        .join(path)
-}
 
 /// The width of `speculum view`'s panels in pixels at one pixel a point
 /// (360 points, as `speculum view --help` says).
 const PANEL_PX: u32 = 360;
-
-fn required() -> bool {
-    std::env::var("SPECULUM_REQUIRE_GPU").is_ok_and(|v| v.trim() == "1")
-}
 
 /// The X server of these tests, started once; its display, or why not.
 fn display() -> Result<String, String> {
@@ -123,9 +118,12 @@ fn backends() -> Vec<(&'static str, String)> {
 fn find_backends() -> Result<Vec<(&'static str, String)>, String> {
     let display = match display() {
         Ok(d) => d,
-        Err(e) if required() => return Err(format!("SPECULUM_REQUIRE_GPU=1 but {e}")),
         Err(e) => {
-            eprintln!("SKIPPED: the `speculum view` tests need Xvfb: {e}");
+            unavailable(
+                Need::Gpu,
+                "the `speculum view` tests",
+                format!("no Xvfb: {e}"),
+            );
             return Ok(Vec::new());
         }
     };
@@ -152,7 +150,7 @@ fn find_backends() -> Result<Vec<(&'static str, String)>, String> {
             continue;
         }
         let why = String::from_utf8_lossy(&out.stderr).trim().to_owned();
-        if required() {
+        if Need::Gpu.required() {
             failed.push(format!(
                 "the GPU image tests run on {backend}, but `speculum view --backend {backend}` \
                  cannot present to an Xvfb window: {why}"
@@ -168,7 +166,11 @@ fn find_backends() -> Result<Vec<(&'static str, String)>, String> {
         return Err(format!("SPECULUM_REQUIRE_GPU=1 but {}", failed.join("; ")));
     }
     if found.is_empty() {
-        eprintln!("SKIPPED: no backend presents to an Xvfb window");
+        unavailable(
+            Need::Gpu,
+            "the `speculum view` tests",
+            "no backend presents to an Xvfb window",
+        );
     }
     Ok(found)
 }
@@ -196,59 +198,52 @@ fn render(display: &str, backend: &str, args: &[&str], out: &Path) {
 
 /// A PNG's size and RGB pixels.
 fn read_png(path: &Path) -> (u32, u32, Vec<[u8; 3]>) {
-    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut decoder = png::Decoder::new(std::io::BufReader::new(file));
-    decoder.set_transformations(png::Transformations::EXPAND | png::Transformations::STRIP_16);
-    let mut reader = decoder.read_info().unwrap();
-    let mut buf = vec![0; reader.output_buffer_size().unwrap()];
-    let info = reader.next_frame(&mut buf).unwrap();
-    let channels = info.color_type.samples();
-    let pixels = buf[..info.buffer_size()]
-        .chunks_exact(channels)
-        .map(|c| [c[0], c[1], c[2]])
+    let image = Rgba8Image::read_png(path).unwrap_or_else(|e| panic!("{e}"));
+    let pixels = (0..image.height())
+        .flat_map(|y| (0..image.width()).map(move |x| (x, y)))
+        .map(|(x, y)| image.rgb_at(x, y))
         .collect();
-    (info.width, info.height, pixels)
+    (image.width(), image.height(), pixels)
 }
 
-/// Pixels of `want` whose 8 neighbours are all within 3 levels of it:
-/// away from silhouettes, defined from `want` alone.
-fn non_edge(w: u32, h: u32, want: &[[u8; 3]]) -> Vec<bool> {
-    let at = |x: i64, y: i64| (y * i64::from(w) + x) as usize;
-    (0..i64::from(h))
-        .flat_map(|y| (0..i64::from(w)).map(move |x| (x, y)))
-        .map(|(x, y)| {
-            (-1..=1).all(|dy| {
-                (-1..=1).all(|dx| {
-                    let (nx, ny) = (x + dx, y + dy);
-                    nx < 0
-                        || ny < 0
-                        || nx >= i64::from(w)
-                        || ny >= i64::from(h)
-                        || (0..3).all(|c| want[at(nx, ny)][c].abs_diff(want[at(x, y)][c]) <= 3)
-                })
-            })
-        })
-        .collect()
-}
-
-/// The fraction of `want`'s non-edge pixels where `got` is within 3 levels.
-fn agreement(got: &Path, want: &Path) -> f64 {
+/// The window's capture `got` against `render`'s image `want` of the same
+/// view, by the workspace's verdict (`Agreement::check`: the tolerance,
+/// 99.5 % and the floor on the pixels compared, reported). The reference
+/// is `want` itself: the window's camera was moved by the script, so there
+/// are no tracer keys, and the edges are `want`'s colour steps (a pixel
+/// with a neighbour more than the tolerance away, as the tracer's crease
+/// rule).
+fn agreement(got: &Path, want: &Path) -> Agreement {
     let (w, h, a) = read_png(got);
     let (w2, h2, b) = read_png(want);
     assert_eq!((w, h), (w2, h2), "{} and {}", got.display(), want.display());
-    let mask = non_edge(w, h, &b);
-    let (mut n, mut ok) = (0usize, 0usize);
-    for ((p, q), m) in a.iter().zip(&b).zip(&mask) {
-        if *m {
-            n += 1;
-            ok += usize::from((0..3).all(|c| p[c].abs_diff(q[c]) <= 3));
-        }
-    }
-    ok as f64 / n as f64
+    let at = |x: i64, y: i64| (y * i64::from(w) + x) as usize;
+    let edge = (0..i64::from(h))
+        .flat_map(|y| (0..i64::from(w)).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            (-1..=1).any(|dy| {
+                (-1..=1).any(|dx| {
+                    let (nx, ny) = (x + dx, y + dy);
+                    nx >= 0
+                        && ny >= 0
+                        && nx < i64::from(w)
+                        && ny < i64::from(h)
+                        && (0..3).any(|c| b[at(nx, ny)][c].abs_diff(b[at(x, y)][c]) > TOLERANCE)
+                })
+            })
+        })
+        .collect();
+    let reference = Reference {
+        width: w,
+        height: h,
+        rgb: b,
+        edge,
+    };
+    reference.agreement(|x, y| a[(y * w + x) as usize], TOLERANCE)
 }
 
 fn same_pixels(a: &Path, b: &Path) -> bool {
-    read_png(a) == read_png(b)
+    Rgba8Image::read_png(a).unwrap() == Rgba8Image::read_png(b).unwrap()
 }
 
 #[test]
@@ -297,12 +292,12 @@ fn the_window_shows_what_render_writes_and_follows_technique_bounces_and_orbit()
             );
         };
         let agrees = |got: &str, want: &Path, what: &str| {
-            let fraction = agreement(&d.join(got), want);
-            assert!(
-                fraction >= 0.995,
-                "{backend}: {what}: {got} agrees on {fraction}"
-            );
-            fraction
+            let agreement = agreement(&d.join(got), want);
+            eprintln!("{backend}: {what}: {got}: {}", agreement.summary());
+            if let Err(why) = agreement.check() {
+                panic!("{backend}: {what}: {got}: {why}");
+            }
+            agreement.fraction
         };
         // The screenshot is `render`'s image, pixel for pixel; the window
         // itself shows it on at least 99.5 % of the non-edge pixels.
@@ -554,9 +549,22 @@ fn the_depth_overlay_in_the_window_shows_the_depth_the_tracer_reaches() {
                 }
             }
         }
+        // The same verdict as every image comparison: the fraction, and a
+        // floor on the pixels compared (the interior less the tracer's edges).
         let fraction = ok as f64 / n as f64;
+        let pixels = (w * h) as usize;
+        eprintln!(
+            "{backend}: the depth overlay shows the traced depth on {:.3} % of {n} non-edge pixels \
+             ({:.1} % of {pixels})",
+            100.0 * fraction,
+            100.0 * n as f64 / pixels as f64
+        );
         assert!(
-            fraction >= 0.995,
+            n as f64 >= MIN_COMPARED_FRACTION * pixels as f64,
+            "{backend}: only {n} of {pixels} pixels compared"
+        );
+        assert!(
+            fraction >= REQUIRED_FRACTION,
             "{backend}: the window's depth overlay shows the traced depth on {fraction} of {n}"
         );
         assert!(depths.len() >= 3, "{backend}: depths shown {depths:?}");
@@ -684,9 +692,9 @@ fn a_gltf_model_views_as_it_renders() {
             "{backend}: glTF screenshot"
         );
         let shown = agreement(&d.join("window.png"), &want);
-        assert!(
-            shown >= 0.995,
-            "{backend}: the window shows the glTF scene on {shown}"
-        );
+        eprintln!("{backend}: the glTF scene's window: {}", shown.summary());
+        if let Err(why) = shown.check() {
+            panic!("{backend}: the window shows the glTF scene: {why}");
+        }
     }
 }

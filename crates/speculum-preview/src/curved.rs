@@ -22,7 +22,7 @@ use speculum_scene::glam::{Vec2, Vec3};
 use speculum_scene::{Scene, Shape};
 
 use crate::ViewAxis;
-use crate::footprint::{hull_of, farthest_pair, twice_area};
+use crate::footprint::{farthest_pair, hull_of, twice_area};
 
 /// At most this many reflections are drawn per sphere mirror (the first
 /// objects in file order), so that a large scene stays readable.

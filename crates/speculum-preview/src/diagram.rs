@@ -25,7 +25,7 @@ use speculum_scene::glam::{Vec2, Vec3};
 use speculum_scene::{Mirror, Scene};
 
 use crate::curved::{SphereMirrorMark, WaterMark, sphere_mirror_marks, water_marks};
-use crate::footprint::{Footprint, hull_of, farthest_pair, twice_area};
+use crate::footprint::{Footprint, farthest_pair, hull_of, twice_area};
 use crate::label::{eye_label, mirror_label, path_label};
 use crate::projection::{PageTransform, fit_points};
 use crate::rays::{SampleRay, trace_samples};

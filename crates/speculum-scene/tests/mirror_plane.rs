@@ -6,7 +6,6 @@
 //! rectangle is `plan::Mirror::rectangle`, and a dented polygon is blamed
 //! on the same vertex by the validator and the planner.
 
-
 use proptest::prelude::*;
 use serde_json::json;
 use speculum::{Plane, plan};

@@ -169,7 +169,7 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
                 .expect("camera");
             g.bench_function("mirror-room 1280x720 planning", |b| {
                 b.iter(|| {
-                    speculum::plan::plan(
+                    speculum::plan::build(
                         &plan_camera,
                         &mirrors,
                         room.max_bounces as usize,

@@ -36,7 +36,34 @@ pub enum Technique {
 }
 
 impl Technique {
-    /// The name used in messages and on the command line.
+    /// Every technique, in the order the documentation lists them.
+    ///
+    /// ```
+    /// use speculum_wgpu::Technique;
+    ///
+    /// let names: Vec<&str> = Technique::ALL.iter().map(|t| t.name()).collect();
+    /// assert_eq!(
+    ///     names,
+    ///     ["stencil", "texture", "background", "clip-planes", "stencil-first"]
+    /// );
+    /// ```
+    pub const ALL: [Technique; 5] = [
+        Technique::Stencil,
+        Technique::Texture,
+        Technique::Background,
+        Technique::ClipPlanes,
+        Technique::StencilFirst,
+    ];
+
+    /// The name used in messages and on the command line; [`str::parse`]
+    /// takes it back.
+    ///
+    /// ```
+    /// use speculum_wgpu::Technique;
+    ///
+    /// assert_eq!(Technique::ClipPlanes.name(), "clip-planes");
+    /// assert_eq!("clip-planes".parse(), Ok(Technique::ClipPlanes));
+    /// ```
     pub fn name(self) -> &'static str {
         match self {
             Technique::Stencil => "stencil",
@@ -47,6 +74,55 @@ impl Technique {
         }
     }
 }
+
+impl core::str::FromStr for Technique {
+    type Err = ParseTechniqueError;
+
+    /// The technique whose [`Technique::name`] is `s` exactly (no other
+    /// spelling, case or surrounding space).
+    ///
+    /// ```
+    /// use speculum_wgpu::Technique;
+    ///
+    /// assert_eq!("stencil-first".parse::<Technique>(), Ok(Technique::StencilFirst));
+    /// let e = "Stencil".parse::<Technique>().unwrap_err();
+    /// assert_eq!(
+    ///     e.to_string(),
+    ///     "unknown technique \"Stencil\": expected one of stencil, texture, background, \
+    ///      clip-planes, stencil-first"
+    /// );
+    /// ```
+    fn from_str(s: &str) -> Result<Technique, ParseTechniqueError> {
+        Technique::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| ParseTechniqueError {
+                value: s.to_owned(),
+            })
+    }
+}
+
+/// A string that names no [`Technique`] (see its `FromStr`).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ParseTechniqueError {
+    /// The string given.
+    pub value: String,
+}
+
+impl core::fmt::Display for ParseTechniqueError {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        write!(f, "unknown technique {:?}: expected one of ", self.value)?;
+        for (i, t) in Technique::ALL.iter().enumerate() {
+            if i > 0 {
+                f.write_str(", ")?;
+            }
+            f.write_str(t.name())?;
+        }
+        Ok(())
+    }
+}
+
+impl core::error::Error for ParseTechniqueError {}
 
 /// How reflected geometry is clipped at the mirror plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -169,7 +245,7 @@ impl Overlay {
     }
 
     /// `(colour, amount, dim)` of the colours pass `id` at `depth` draws
-    /// ([`crate::PassUniforms::with_overlay`]).
+    /// ([`crate::low_level::PassUniforms::with_overlay`]).
     pub fn for_pass(self, id: usize, depth: usize) -> ([f32; 3], f32, f32) {
         match self {
             Overlay::None => ([0.0; 3], 0.0, 1.0),
@@ -236,7 +312,7 @@ impl Default for RenderOptions {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum CurvedMethod {
     /// [`CurvedMethod::VirtualVertex`] where it applies (see
-    /// [`crate::prepare::virtual_vertex`], "Scope"), [`CurvedMethod::RayCast`]
+    /// `prepare::virtual_vertex`, "Scope"), [`CurvedMethod::RayCast`]
     /// elsewhere.
     #[default]
     Auto,
@@ -245,7 +321,7 @@ pub enum CurvedMethod {
     /// convex sphere mirror or water surface, no planar mirrors, and an
     /// adapter with clip distances; other scenes are refused.
     VirtualVertex,
-    /// [`crate::prepare::raycast`]: each pixel of the surface ray cast
+    /// `prepare::raycast`: each pixel of the surface ray cast
     /// exactly; every technique, any mix of surfaces, concave mirrors.
     RayCast,
 }
@@ -297,6 +373,48 @@ impl Default for CurvedOptions {
             max_edge: 0.25,
             method: CurvedMethod::Auto,
             mesh_hierarchy: true,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_technique_parses_from_its_name_and_nothing_else_does() {
+        // The five names as the command line documents them (DESIGN.md),
+        // written out here rather than taken from `name`.
+        let expected = [
+            ("stencil", Technique::Stencil),
+            ("texture", Technique::Texture),
+            ("background", Technique::Background),
+            ("clip-planes", Technique::ClipPlanes),
+            ("stencil-first", Technique::StencilFirst),
+        ];
+        assert_eq!(Technique::ALL, expected.map(|(_, t)| t));
+        for (name, technique) in expected {
+            assert_eq!(name.parse::<Technique>(), Ok(technique), "{name}");
+            assert_eq!(technique.name(), name);
+        }
+        for bad in [
+            "",
+            "Stencil",
+            " stencil",
+            "stencil ",
+            "clip_planes",
+            "clipplanes",
+            "stencil-",
+            "textures",
+            "none",
+        ] {
+            let e = bad.parse::<Technique>().unwrap_err();
+            assert_eq!(e.value, bad);
+            let message = e.to_string();
+            assert!(message.contains(&format!("{bad:?}")), "{message}");
+            for (name, _) in expected {
+                assert!(message.contains(name), "{message} lacks {name}");
+            }
         }
     }
 }

@@ -12,19 +12,20 @@ use speculum_scene::Scene;
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
-use crate::frame::FrameTarget;
+use crate::frame::target::FrameTarget;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::profiler::PassTiming;
-use crate::gpu::target::{Image, read_texture};
+use crate::gpu::target::read_texture;
 use crate::options::{CurvedOptions, RenderOptions};
 use crate::renderer::Renderer;
+use speculum_scene::Rgba8Image;
 
 /// A rendered image and what it cost.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RenderOutput {
     /// RGBA8, rows top to bottom.
-    pub image: Image,
+    pub image: Rgba8Image,
     /// GPU times (empty unless profiling on an adapter with timestamps).
     pub timings: Vec<PassTiming>,
     /// Passes in the plan, the camera's included.
@@ -77,7 +78,7 @@ pub fn render_scene_with(
 
 /// [`render_scene_with`] with the method for sphere mirrors and water
 /// surfaces, and the tessellation of geometry seen in them by virtual
-/// vertices, set by `curved` (see [`crate::prepare::virtual_vertex`] and [`crate::prepare::raycast`]).
+/// vertices, set by `curved` (see `prepare::virtual_vertex` and `prepare::raycast`).
 ///
 /// # Errors
 ///

@@ -21,14 +21,16 @@ use crate::draw::pipeline::PipelineCache;
 use crate::draw::recorder::{PassInputs, PassTarget, Recorder};
 use crate::draw::state::DrawState;
 use crate::error::GpuError;
-use crate::frame::{FrameReport, FrameResources, FrameTarget, PROFILED_PASSES};
+use crate::frame::resources::{FrameResources, PROFILED_PASSES};
+use crate::frame::target::{FrameReport, FrameTarget};
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::{COLOR_FORMAT, DepthOrder};
 use crate::gpu::profiler::{GpuProfiler, PassTiming};
-use crate::gpu::target::{Image, RenderTarget};
+use crate::gpu::target::RenderTarget;
 use crate::gpu::uniform_array::UniformArray;
 use crate::options::{CurvedOptions, RenderOptions};
 use crate::prepared::PreparedScene;
+use speculum_scene::Rgba8Image;
 
 /// Image size, sampling, background, shading and depth convention of a frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -301,7 +303,7 @@ impl Renderer {
         camera: &CameraMatrices,
         objects: &[DrawObject],
         settings: &FrameSettings,
-    ) -> Result<Image, GpuError> {
+    ) -> Result<Rgba8Image, GpuError> {
         camera.validate()?;
         crate::draw::shading::validate(&settings.shading)?;
         self.clear_timings();

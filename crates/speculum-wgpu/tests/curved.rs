@@ -40,6 +40,7 @@ mod common;
 use common::reference::{REQUIRED_FRACTION, Reference, TOLERANCE, backends, load_scene};
 use speculum_scene::Scene;
 use speculum_scene::trace::{RayStop, Tracer};
+use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{
     CurvedMethod, CurvedOptions, GpuError, RenderOptions, Renderer, Technique, render_scene,
     render_scene_curved,
@@ -54,7 +55,7 @@ const WORST: u8 = 8;
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 120;
 
-fn render(scene: &Scene, max_edge: f32) -> Vec<(&'static str, speculum_wgpu::Image)> {
+fn render(scene: &Scene, max_edge: f32) -> Vec<(&'static str, speculum_scene::Rgba8Image)> {
     render_with(
         scene,
         &CurvedOptions::with_max_edge(max_edge),
@@ -66,9 +67,13 @@ fn render_with(
     scene: &Scene,
     curved: &CurvedOptions,
     options: &RenderOptions,
-) -> Vec<(&'static str, speculum_wgpu::Image)> {
+) -> Vec<(&'static str, speculum_scene::Rgba8Image)> {
     backends("curved")
         .into_iter()
+        .filter(|(backend, ctx)| {
+            options.msaa != 4
+                || require_or_skip(ctx, Capability::Msaa4, &format!("curved msaa4 {backend}"))
+        })
         .map(|(backend, ctx)| {
             let mut renderer = Renderer::new(&ctx).unwrap();
             let image = render_scene_curved(&mut renderer, scene, options, curved)
@@ -381,12 +386,10 @@ const VV: &str = "virtual-vertex curved surfaces";
 
 #[test]
 fn other_techniques_refuse_virtual_vertices() {
-    for technique in [
-        Technique::Texture,
-        Technique::Background,
-        Technique::ClipPlanes,
-        Technique::StencilFirst,
-    ] {
+    for technique in Technique::ALL
+        .into_iter()
+        .filter(|&t| t != Technique::Stencil)
+    {
         let errors = refusal(&scene_from(BALL, ""), technique);
         assert_refused(&errors, VV, &["sphere mirror 0", "stencil", "ray-cast"]);
         let errors = refusal(&scene_from(POOL, ""), technique);
@@ -598,8 +601,11 @@ fn ray_cast_outlines_are_multisampled_like_other_edges() {
         })
         .collect();
     for (backend, ctx) in backends("ray-cast msaa") {
-        if !ctx.capabilities().sample_shading {
-            eprintln!("SKIPPED: {backend} has no sample-rate shading");
+        if !require_or_skip(
+            &ctx,
+            Capability::SampleShading,
+            &format!("ray-cast msaa {backend}"),
+        ) {
             continue;
         }
         let mut renderer = Renderer::new(&ctx).unwrap();

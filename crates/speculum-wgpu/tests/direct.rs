@@ -5,11 +5,11 @@ mod common;
 
 use common::*;
 use speculum::glam::Vec3;
-use speculum_wgpu::testing::test_context_or_skip;
-use speculum_wgpu::{
-    CameraMatrices, DepthOrder, DrawObject, FrameSettings, GpuError, Light, Mesh, Renderer,
-    Shading, SphereTessellation,
+use speculum_wgpu::low_level::{
+    CameraMatrices, DepthOrder, DrawObject, FrameSettings, Light, Mesh, Shading, SphereTessellation,
 };
+use speculum_wgpu::testing::{Capability, require_or_skip, test_context_or_skip};
+use speculum_wgpu::{GpuError, Renderer};
 
 const BACKGROUND: [f32; 3] = [0.2, 0.4, 0.6]; // levels 51, 102, 153 exactly
 
@@ -35,8 +35,7 @@ fn head_on(samples: u32) {
     let Some(ctx) = test_context_or_skip(&name) else {
         return;
     };
-    if samples == 4 && !ctx.capabilities().msaa4 {
-        eprintln!("SKIPPED: {name}: no 4x MSAA on {}", ctx.describe());
+    if samples == 4 && !require_or_skip(&ctx, Capability::Msaa4, &name) {
         return;
     }
     let mut renderer = Renderer::new(&ctx).unwrap();

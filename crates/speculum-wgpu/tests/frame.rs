@@ -2,7 +2,7 @@
 //! and texture the caller owns: frames equal `render_scene` of the same
 //! camera byte for byte, steady frames create no GPU object (counted by the
 //! context's creation counter), sRGB and BGRA targets store what the
-//! module docs of `speculum_wgpu::frame` say, and bad targets or a scene
+//! module docs of `src/frame/mod.rs` say, and bad targets or a scene
 //! from another device are errors, with nothing recorded.
 //!
 //! Run on Vulkan (lavapipe) and GL (llvmpipe) where they exist.
@@ -11,10 +11,12 @@ mod common;
 
 use common::reference::{backends, load_scene};
 use speculum::glam::{Quat, Vec3};
+use speculum_scene::Rgba8Image;
 use speculum_scene::Scene;
+use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{
-    CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, GpuError, Image,
-    RenderOptions, Renderer, read_texture, render_scene, render_scene_curved,
+    CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, GpuError, RenderOptions,
+    Renderer, read_texture, render_scene, render_scene_curved,
 };
 
 const W: u32 = 96;
@@ -86,7 +88,7 @@ fn draw(
     })?
 }
 
-fn first_difference(a: &Image, b: &Image) -> Option<(u32, u32, [u8; 4], [u8; 4])> {
+fn first_difference(a: &Rgba8Image, b: &Rgba8Image) -> Option<(u32, u32, [u8; 4], [u8; 4])> {
     for y in 0..a.height() {
         for x in 0..a.width() {
             let (p, q) = (a.pixel(x, y)?, b.pixel(x, y)?);
@@ -428,7 +430,15 @@ fn curved_methods_prepared_once_draw_like_render_scene() {
     let scene = load_scene("sphere-mirror", W, H);
     for (backend, ctx) in &backends("curved_methods_prepared_once") {
         for method in [CurvedMethod::Auto, CurvedMethod::RayCast] {
-            if method == CurvedMethod::Auto && !ctx.capabilities().clip_distances {
+            // Auto draws this scene by virtual vertices, which clip by
+            // clip distances (ray casting does not need them).
+            if method == CurvedMethod::Auto
+                && !require_or_skip(
+                    ctx,
+                    Capability::ClipDistances,
+                    &format!("curved_methods_prepared_once {backend} virtual vertices"),
+                )
+            {
                 continue;
             }
             let curved = CurvedOptions {

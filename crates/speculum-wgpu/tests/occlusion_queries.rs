@@ -14,10 +14,12 @@ mod common;
 
 use common::reference::backends;
 use speculum::glam::Vec3;
+use speculum_scene::Rgba8Image;
 use speculum_scene::Scene;
+use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{
-    FrameCamera, FrameReport, FrameTarget, GpuContext, GpuError, Image, PreparedScene,
-    RenderOptions, Renderer, Technique, read_texture,
+    FrameCamera, FrameReport, FrameTarget, GpuContext, GpuError, PreparedScene, RenderOptions,
+    Renderer, Technique, read_texture,
 };
 
 const W: u32 = 128;
@@ -101,7 +103,7 @@ fn frame(
     target: &Target,
     camera: &FrameCamera,
     options: &RenderOptions,
-) -> Result<(FrameReport, Image), GpuError> {
+) -> Result<(FrameReport, Rgba8Image), GpuError> {
     let ctx = renderer.context().clone();
     let report = ctx.scoped("occlusion query frame", |device| {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -122,7 +124,7 @@ fn frame(
 }
 
 /// The pixels where `a` and `b` differ.
-fn differences(a: &Image, b: &Image) -> Vec<(u32, u32, [u8; 4], [u8; 4])> {
+fn differences(a: &Rgba8Image, b: &Rgba8Image) -> Vec<(u32, u32, [u8; 4], [u8; 4])> {
     let mut out = Vec::new();
     for y in 0..a.height() {
         for x in 0..a.width() {
@@ -315,14 +317,13 @@ fn other_techniques_refuse_occlusion_queries() {
         let mut renderer = Renderer::new(&ctx).unwrap();
         let mut prepared = renderer.prepare(&scene).unwrap();
         let t = target(&ctx);
-        let mut others = vec![
-            Technique::Texture,
-            Technique::StencilFirst,
-            Technique::Background,
-        ];
-        if ctx.capabilities().clip_distances {
-            others.push(Technique::ClipPlanes);
-        }
+        // Clip-planes where the device can draw it at all: without clip
+        // distances it is refused for that first.
+        let others = Technique::ALL.into_iter().filter(|&t| {
+            t != Technique::Stencil
+                && (t != Technique::ClipPlanes
+                    || require_or_skip(&ctx, Capability::ClipDistances, "clip-planes refusal"))
+        });
         for technique in others {
             let err = frame(
                 &mut renderer,

@@ -5,8 +5,10 @@
 mod common;
 
 use common::reference::{Reference, backends, load_scene, write_png};
+use speculum_scene::Rgba8Image;
+use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{
-    Backend, ClipMethod, ContextOptions, GpuContext, GpuError, Image, RenderOptions, Technique,
+    Backend, ClipMethod, ContextOptions, GpuContext, GpuError, RenderOptions, Technique,
     render_scene,
 };
 
@@ -22,7 +24,7 @@ const SCENES: [&str; 7] = [
 
 /// Pixels where the two images differ by more than `tolerance` levels in a
 /// channel, outside the reference's edge mask (None: everywhere).
-fn differing(a: &Image, b: &Image, mask: Option<&Reference>, tolerance: u8) -> usize {
+fn differing(a: &Rgba8Image, b: &Rgba8Image, mask: Option<&Reference>, tolerance: u8) -> usize {
     let mut n = 0;
     for y in 0..a.height() {
         for x in 0..a.width() {
@@ -38,9 +40,9 @@ fn differing(a: &Image, b: &Image, mask: Option<&Reference>, tolerance: u8) -> u
     n
 }
 
-fn save_pair(name: &str, a: &Image, b: &Image) {
-    write_png(&format!("{name}-a"), a.width(), a.height(), &a.to_rgb());
-    write_png(&format!("{name}-b"), b.width(), b.height(), &b.to_rgb());
+fn save_pair(name: &str, a: &Rgba8Image, b: &Rgba8Image) {
+    write_png(&format!("{name}-a"), a);
+    write_png(&format!("{name}-b"), b);
 }
 
 #[test]
@@ -82,15 +84,66 @@ fn culling_and_scissor_do_not_change_the_image() {
     }
 }
 
+/// What each backend's adapter offers of the capabilities the tests need
+/// (printed: the table in `Capability::in_ci` comes from here); under
+/// `SPECULUM_REQUIRE_GPU=1` each one CI's adapter offers must be there.
+#[test]
+fn capabilities_of_each_backend() {
+    for (backend, ctx) in backends("capabilities") {
+        for capability in Capability::ALL {
+            eprintln!(
+                "{backend} ({}): {capability}: {}",
+                ctx.describe(),
+                capability.of(&ctx)
+            );
+            require_or_skip(&ctx, capability, &format!("capabilities {backend}"));
+        }
+    }
+}
+
+/// A real device without clip distances (asked for without them): under
+/// `SPECULUM_REQUIRE_GPU=1` the check fails, naming the backend and the
+/// capability; otherwise it is a skip (`false`).
+#[test]
+fn a_missing_capability_fails_under_require_gpu_and_skips_otherwise() {
+    for backend in [Backend::Vulkan, Backend::Gl] {
+        let options = ContextOptions {
+            backend,
+            clip_distances: false,
+            ..ContextOptions::default()
+        };
+        let Ok(ctx) = GpuContext::new(&options) else {
+            eprintln!("SKIPPED: no {} context", backend.name());
+            continue;
+        };
+        assert!(!Capability::ClipDistances.of(&ctx), "{}", backend.name());
+        let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            require_or_skip(&ctx, Capability::ClipDistances, "pretend test")
+        }));
+        if speculum_wgpu::testing::gpu_required() {
+            let message = outcome.expect_err("required and missing: a failure");
+            let message = message
+                .downcast_ref::<String>()
+                .cloned()
+                .unwrap_or_default();
+            assert!(
+                message.contains("CLIP_DISTANCES") && message.contains(backend.name()),
+                "{message}"
+            );
+        } else {
+            assert!(matches!(outcome, Ok(false)), "{}", backend.name());
+        }
+    }
+}
+
 #[test]
 fn clip_distances_and_the_oblique_near_plane_give_the_same_image() {
     for (backend, ctx) in backends("clip_distances") {
-        assert!(
-            ctx.capabilities().clip_distances || !speculum_wgpu::testing::gpu_required(),
-            "{backend}: CI adapters have CLIP_DISTANCES"
-        );
-        if !ctx.capabilities().clip_distances {
-            eprintln!("SKIPPED: {backend} lacks CLIP_DISTANCES");
+        if !require_or_skip(
+            &ctx,
+            Capability::ClipDistances,
+            &format!("clip_distances {backend}"),
+        ) {
             continue;
         }
         for (name, technique) in SCENES
@@ -139,8 +192,7 @@ fn clip_distances_and_the_oblique_near_plane_give_the_same_image() {
 #[test]
 fn msaa4_matches_the_tracer_away_from_edges() {
     for (backend, ctx) in backends("msaa4") {
-        if !ctx.capabilities().msaa4 {
-            eprintln!("SKIPPED: {backend} cannot multisample 4x");
+        if !require_or_skip(&ctx, Capability::Msaa4, &format!("msaa4 {backend}")) {
             continue;
         }
         for name in [

@@ -7,11 +7,12 @@
 mod common;
 
 use common::reference::{Reference, load_scene};
+use speculum_scene::Rgba8Image;
 use speculum_scene::trace::SurfaceId;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::testing::backends_or_skip;
 use speculum_wgpu::{
-    FrameCamera, FrameTarget, GpuContext, Image, Overlay, RenderOptions, Renderer, read_texture,
+    FrameCamera, FrameTarget, GpuContext, Overlay, RenderOptions, Renderer, read_texture,
 };
 
 const W: u32 = 160;
@@ -22,7 +23,7 @@ fn frame(
     ctx: &GpuContext,
     scene: &Scene,
     options: &RenderOptions,
-) -> (Image, speculum::plan::Plan) {
+) -> (Rgba8Image, speculum::plan::Plan) {
     let mut renderer = Renderer::new(ctx).unwrap();
     let mut prepared = renderer.prepare(scene).unwrap();
     let size = (scene.camera.width, scene.camera.height);

@@ -336,13 +336,7 @@ fn check_planar(default_seed: u64, magnify: bool, name: &str) {
         let mut renderer = Renderer::new(&ctx).unwrap();
         for (k, scene) in scenes.iter().enumerate() {
             let reference = Reference::trace(scene);
-            for technique in [
-                Technique::Stencil,
-                Technique::Texture,
-                Technique::Background,
-                Technique::ClipPlanes,
-                Technique::StencilFirst,
-            ] {
+            for technique in Technique::ALL {
                 let options = RenderOptions {
                     technique,
                     ..RenderOptions::default()

@@ -10,11 +10,13 @@ mod common;
 use common::*;
 use speculum::ScissorRect;
 use speculum::glam::{Mat4, Vec3, Vec4};
-use speculum_wgpu::testing::{has_clip_distances_or_skip, test_context_or_skip};
-use speculum_wgpu::{
-    BlendMode, CameraMatrices, CullMode, DepthOrder, DrawObject, DrawState, FrameSettings, Image,
-    Light, LoadMode, Mesh, PassUniforms, Recorder, RenderTarget, Renderer, Shading, StencilMode,
+use speculum_scene::Rgba8Image;
+use speculum_wgpu::Renderer;
+use speculum_wgpu::low_level::{
+    BlendMode, CameraMatrices, CullMode, DepthOrder, DrawObject, DrawState, FrameSettings, Light,
+    LoadMode, Mesh, PassUniforms, Recorder, RenderTarget, Shading, StencilMode,
 };
+use speculum_wgpu::testing::{Capability, require_or_skip, test_context_or_skip};
 
 const W: u32 = 40;
 const BACKGROUND: [f32; 3] = [0.2, 0.4, 0.8]; // levels 51, 102, 204
@@ -32,7 +34,7 @@ fn render(
     mirrors: &[DrawObject],
     passes: &[PassUniforms],
     body: impl FnOnce(&mut Recorder<'_>) -> Result<(), speculum_wgpu::GpuError>,
-) -> Image {
+) -> Rgba8Image {
     let ctx = renderer.context().clone();
     let target = RenderTarget::new(&ctx, W, W, 1).unwrap();
     let scene = renderer.upload_scene(objects, mirrors).unwrap();
@@ -253,7 +255,11 @@ fn clip_distance_removes_the_negative_side_of_the_pass_plane() {
     let Some(ctx) = test_context_or_skip("clip_distance_removes_the_negative_side") else {
         return;
     };
-    if !has_clip_distances_or_skip(&ctx, "clip_distance_removes_the_negative_side", false) {
+    if !require_or_skip(
+        &ctx,
+        Capability::ClipDistances,
+        "clip_distance_removes_the_negative_side",
+    ) {
         return;
     }
     let mut renderer = Renderer::new(&ctx).unwrap();

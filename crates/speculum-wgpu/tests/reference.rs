@@ -5,6 +5,7 @@
 mod common;
 
 use common::reference::{Reference, TOLERANCE, backends, load_scene};
+use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{GpuError, RenderOptions, Technique, render_scene};
 
 const WIDTH: u32 = 160;
@@ -64,25 +65,20 @@ fn compare(scene_name: &str) {
             continue;
         }
         let mut images = Vec::new();
-        for technique in [
-            Technique::Stencil,
-            Technique::Texture,
-            Technique::Background,
-            Technique::StencilFirst,
-            Technique::ClipPlanes,
-        ] {
+        // Stencil first: the others are compared with its image below.
+        for technique in Technique::ALL {
             let options = RenderOptions {
                 technique,
                 ..RenderOptions::default()
             };
             let result = render_scene(&ctx, &scene, &options);
             if technique == Technique::ClipPlanes {
-                if !ctx.capabilities().clip_distances {
+                let test = format!("{scene_name} {backend} clip-planes");
+                if !require_or_skip(&ctx, Capability::ClipDistances, &test) {
                     assert!(
                         matches!(result, Err(GpuError::MissingFeature { .. })),
-                        "{scene_name} {backend}: clip-planes without CLIP_DISTANCES must refuse"
+                        "{test}: clip-planes without CLIP_DISTANCES must refuse"
                     );
-                    eprintln!("SKIPPED: {scene_name} {backend}: no CLIP_DISTANCES");
                     continue;
                 }
                 if CLIP_PLANES_REFUSED.contains(&scene_name) {

@@ -14,15 +14,8 @@ mod common;
 use common::check_pixels;
 use common::reference::backends;
 use speculum_scene::Scene;
+use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{GpuContext, GpuError, RenderOptions, Technique, render_scene};
-
-const TECHNIQUES: [Technique; 5] = [
-    Technique::Stencil,
-    Technique::Texture,
-    Technique::Background,
-    Technique::StencilFirst,
-    Technique::ClipPlanes,
-];
 
 /// The scene with `surface` (JSON), `shading` (JSON members, may be empty),
 /// `max_bounces` and the mirror's `normal`; textures come from tests/scenes/.
@@ -42,16 +35,24 @@ fn scene(surface: &str, shading: &str, max_bounces: u32, normal_z: i32) -> Scene
 
 /// Renders with every technique that the context has; the clip-plane
 /// technique is skipped (loudly) without CLIP_DISTANCES.
-fn each_technique(name: &str, scene: &Scene, mut check: impl FnMut(&str, &speculum_wgpu::Image)) {
+fn each_technique(
+    name: &str,
+    scene: &Scene,
+    mut check: impl FnMut(&str, &speculum_scene::Rgba8Image),
+) {
     for (backend, ctx) in backends(name) {
-        for technique in TECHNIQUES {
+        for technique in Technique::ALL {
             let out = render(&ctx, scene, technique);
             match out {
+                // The skip note (or the failure under SPECULUM_REQUIRE_GPU=1)
+                // comes from require_or_skip.
                 Err(GpuError::MissingFeature { .. })
-                    if technique == Technique::ClipPlanes && !ctx.capabilities().clip_distances =>
-                {
-                    eprintln!("SKIPPED: {name} {backend} clip-planes: no CLIP_DISTANCES");
-                }
+                    if technique == Technique::ClipPlanes
+                        && !require_or_skip(
+                            &ctx,
+                            Capability::ClipDistances,
+                            &format!("{name} {backend} clip-planes"),
+                        ) => {}
                 Err(e) => panic!("{name} {backend} {technique:?}: {e}"),
                 Ok(image) => check(&format!("{name}-{backend}-{}", technique.name()), &image),
             }
@@ -63,7 +64,7 @@ fn render(
     ctx: &GpuContext,
     scene: &Scene,
     technique: Technique,
-) -> Result<speculum_wgpu::Image, GpuError> {
+) -> Result<speculum_scene::Rgba8Image, GpuError> {
     let options = RenderOptions {
         technique,
         ..RenderOptions::default()

@@ -14,7 +14,8 @@
 
 use std::path::{Path, PathBuf};
 
-use speculum_wgpu::{GpuContext, Image, Renderer, read_texture, render_scene_curved};
+use speculum_scene::Rgba8Image;
+use speculum_wgpu::{GpuContext, Renderer, read_texture, render_scene_curved};
 
 use crate::command_prelude::write_image;
 use crate::error::CliError;
@@ -113,7 +114,7 @@ pub(crate) fn write(
 }
 
 /// `region` of `image`, which it must fit in.
-fn crop(image: &Image, region: Region) -> Result<Image, CliError> {
+fn crop(image: &Rgba8Image, region: Region) -> Result<Rgba8Image, CliError> {
     let ((x0, y0), (w, h)) = (region.origin, region.size);
     if x0 + w > image.width() || y0 + h > image.height() {
         return Err(CliError(format!(
@@ -128,7 +129,7 @@ fn crop(image: &Image, region: Region) -> Result<Image, CliError> {
             rgba.extend_from_slice(&image.pixel(x, y).unwrap_or([0, 0, 0, 255]));
         }
     }
-    Image::from_rgba(w, h, rgba).ok_or_else(|| CliError("capture: bad image size".into()))
+    Rgba8Image::from_rgba(w, h, rgba).ok_or_else(|| CliError("capture: bad image size".into()))
 }
 
 #[cfg(test)]
@@ -138,7 +139,7 @@ mod tests {
     #[test]
     fn a_region_is_cropped_and_must_fit() {
         let rgba: Vec<u8> = (0..4 * 3).flat_map(|i| [i as u8, 0, 0, 255]).collect();
-        let image = Image::from_rgba(4, 3, rgba).unwrap();
+        let image = Rgba8Image::from_rgba(4, 3, rgba).unwrap();
         let region = Region {
             origin: (1, 1),
             size: (2, 2),

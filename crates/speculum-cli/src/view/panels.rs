@@ -77,14 +77,6 @@ pub(crate) const PANEL_WIDTH: f32 = 360.0;
 /// The narrowest the panels may be dragged.
 const MIN_PANEL_WIDTH: f32 = 240.0;
 
-const TECHNIQUES: [Technique; 5] = [
-    Technique::Stencil,
-    Technique::Texture,
-    Technique::Background,
-    Technique::ClipPlanes,
-    Technique::StencilFirst,
-];
-
 /// Lays out the whole window; returns the actions asked for.
 pub(crate) fn show(
     ui: &mut egui::Ui,
@@ -188,7 +180,7 @@ fn drawing(ui: &mut egui::Ui, session: &mut Session) {
     egui::ComboBox::from_label("technique")
         .selected_text(s.technique.name())
         .show_ui(ui, |ui| {
-            for t in TECHNIQUES {
+            for t in Technique::ALL {
                 ui.selectable_value(&mut s.technique, t, t.name());
             }
         });

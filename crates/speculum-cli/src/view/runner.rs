@@ -325,16 +325,9 @@ fn set(cx: Context<'_>, name: &str, value: &str) -> Result<(), CliError> {
     };
     match name {
         "technique" => {
-            s.technique = [
-                Technique::Stencil,
-                Technique::Texture,
-                Technique::Background,
-                Technique::ClipPlanes,
-                Technique::StencilFirst,
-            ]
-            .into_iter()
-            .find(|t| t.name() == value)
-            .ok_or_else(bad)?;
+            s.technique = value
+                .parse::<Technique>()
+                .map_err(|e| CliError(format!("set {name}: {e}")))?;
         }
         "max-bounces" => {
             let n: u32 = value.parse().map_err(|_| bad())?;

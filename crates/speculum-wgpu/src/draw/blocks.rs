@@ -26,7 +26,7 @@ pub struct PassUniforms {
     /// x: 0 unlit, 1 lambert.
     pub mode: [u32; 4],
     /// Linear RGB of pixels that show nothing, in xyz; written by the
-    /// region fill ([`crate::Recorder::fill_background`]).
+    /// region fill ([`crate::low_level::Recorder::fill_background`]).
     pub background: [f32; 4],
     /// Further world-space clip planes `(n, d)` (kept side positive), clip
     /// distances 1 to 7 after [`PassUniforms::clip_plane`]; unused ones are

@@ -56,9 +56,9 @@ pub struct GpuScene {
     pub(crate) color_bind_group: wgpu::BindGroup,
     /// Per mirror drawable: its surface texture (or the stand-in).
     pub(crate) surface_views: Vec<wgpu::TextureView>,
-    /// Per mirror drawable: group 2 of [`crate::ShaderKind::Surface`].
+    /// Per mirror drawable: group 2 of [`crate::low_level::ShaderKind::Surface`].
     pub(crate) surface_bind_groups: Vec<wgpu::BindGroup>,
-    /// Group 2 of [`crate::ShaderKind::RayCast`] and its buffer, once
+    /// Group 2 of [`crate::low_level::ShaderKind::RayCast`] and its buffer, once
     /// [`GpuScene::set_ray_cast_scene`] uploaded it.
     pub(crate) ray_cast_bind_group: Option<wgpu::BindGroup>,
     ray_cast_buffer: Option<wgpu::Buffer>,
@@ -82,8 +82,8 @@ impl GpuScene {
 
     /// Uploads `objects` then `mirrors`; `surfaces[m]` (where present) is
     /// the shiny surface of mirror drawable `m`, drawn by
-    /// [`crate::Recorder::draw_mirror_surface`] and
-    /// [`crate::Recorder::draw_textured_mirror`]. The first
+    /// [`crate::low_level::Recorder::draw_mirror_surface`] and
+    /// [`crate::low_level::Recorder::draw_textured_mirror`]. The first
     /// `surfaces.len()` mirror drawables are the weights of reflections
     /// (what the depth overlay, [`crate::Overlay::Depth`], makes neutral);
     /// the others are flat colours.
@@ -235,8 +235,8 @@ impl GpuScene {
         self.ctx.same_device(ctx)
     }
 
-    /// Uploads the scene buffer that [`crate::ShaderKind::RayCast`] draws
-    /// read ([`crate::prepare::raycast::scene_buffer`]).
+    /// Uploads the scene buffer that [`crate::low_level::ShaderKind::RayCast`] draws
+    /// read (`prepare::raycast::scene_buffer`).
     ///
     /// # Errors
     ///

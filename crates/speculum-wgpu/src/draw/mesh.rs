@@ -61,7 +61,7 @@ impl Mesh {
     /// A mesh from vertices and indices, checked.
     ///
     /// ```
-    /// use speculum_wgpu::{Mesh, Vertex};
+    /// use speculum_wgpu::low_level::{Mesh, Vertex};
     /// let v = |x: f32, y: f32| Vertex { position: [x, y, 0.0], normal: [0.0, 0.0, 1.0] };
     /// let tri = Mesh::new(vec![v(0.0, 0.0), v(1.0, 0.0), v(0.0, 1.0)], vec![0, 1, 2]).unwrap();
     /// assert_eq!(tri.triangle_count(), 1);
@@ -105,7 +105,7 @@ impl Mesh {
     /// reject; use [`Mesh::cuboid_checked`] for untrusted input.
     ///
     /// ```
-    /// use speculum_wgpu::Mesh;
+    /// use speculum_wgpu::low_level::Mesh;
     /// use speculum::glam::Vec3;
     /// let b = Mesh::cuboid(Vec3::ZERO, Vec3::ONE);
     /// assert_eq!((b.vertices().len(), b.triangle_count()), (24, 12));
@@ -194,7 +194,7 @@ impl Mesh {
 
     /// A convex polygon as a triangle fan from its first vertex, keeping the
     /// vertex order (counter-clockwise seen from the front stays
-    /// counter-clockwise). `normal` is stored in every vertex; the caller
+    /// counter-clockwise): the core's [`speculum::polygon_fan`]. `normal` is stored in every vertex; the caller
     /// passes the polygon's plane normal from the core (`Plane::from_polygon`).
     pub fn polygon(vertices: &[Vec3], normal: Vec3) -> Result<Mesh, GpuError> {
         if vertices.len() < 3 {
@@ -208,9 +208,7 @@ impl Mesh {
         }
         check_finite("polygon normal", normal)?;
         let verts = vertices.iter().map(|&p| Vertex::new(p, normal)).collect();
-        let indices = (1..vertices.len() as u32 - 1)
-            .flat_map(|i| [0, i, i + 1])
-            .collect();
+        let indices = speculum::polygon_fan(vertices.len()).flatten().collect();
         Ok(Mesh {
             vertices: verts,
             indices,
@@ -389,7 +387,7 @@ impl SphereTessellation {
     /// [`SphereTessellation::MAX_RINGS`].
     ///
     /// ```
-    /// use speculum_wgpu::SphereTessellation;
+    /// use speculum_wgpu::low_level::SphereTessellation;
     /// let t = SphereTessellation::for_screen_radius(100.0, 0.25);
     /// assert!(t.max_relative_inward_error() * 100.0 <= 0.25);
     /// ```
@@ -437,7 +435,7 @@ impl SphereTessellation {
     /// ```
     ///
     /// ```
-    /// use speculum_wgpu::SphereTessellation;
+    /// use speculum_wgpu::low_level::SphereTessellation;
     /// // focal 50 px, r = 1 at D = 5: 50 / sqrt(24) = 10.2 px.
     /// assert_eq!(SphereTessellation::for_sphere(1.0, 5.0, 50.0),
     ///            SphereTessellation::for_screen_radius(50.0 / 24f32.sqrt(), 0.25));
@@ -476,7 +474,7 @@ fn subdivision_count(p: [Vec3; 3], max_edge: f32) -> u32 {
 /// max_edge)`: equal counts give equal subdivided meshes.
 ///
 /// ```
-/// use speculum_wgpu::{Mesh, subdivide, subdivision_counts};
+/// use speculum_wgpu::low_level::{Mesh, subdivide, subdivision_counts};
 /// use speculum::glam::Vec3;
 /// let cube = Mesh::cuboid(Vec3::ZERO, Vec3::ONE); // diagonals 2.83
 /// assert_eq!(subdivision_counts(&cube, 1.0), vec![3; 12]);
@@ -492,7 +490,7 @@ pub fn subdivision_counts(mesh: &Mesh, max_edge: f32) -> Vec<u32> {
 /// normals interpolated and renormalised; windings kept.
 ///
 /// ```
-/// use speculum_wgpu::{Mesh, subdivide};
+/// use speculum_wgpu::low_level::{Mesh, subdivide};
 /// use speculum::glam::{Mat4, Vec3};
 /// let cube = Mesh::cuboid(Vec3::ZERO, Vec3::ONE); // faces 2 x 2, diagonals 2.83
 /// let fine = subdivide(&cube, 1.0);               // k = 3: 9 triangles each

@@ -172,7 +172,7 @@ impl Recorder<'_> {
         self.pass.set_stencil_reference(reference);
     }
 
-    /// The blend constant used by [`crate::BlendMode::ModulateConstant`].
+    /// The blend constant used by [`crate::low_level::BlendMode::ModulateConstant`].
     pub fn set_blend_constant(&mut self, rgb: [f32; 3]) {
         self.pass.set_blend_constant(wgpu::Color {
             r: f64::from(rgb[0]),
@@ -196,7 +196,7 @@ impl Recorder<'_> {
     /// Draws object `index` with `shader` (one that takes the object
     /// vertex layout: [`ShaderKind::Scene`], [`ShaderKind::SphereReflected`],
     /// [`ShaderKind::WaterRefracted`], [`ShaderKind::RayCast`], which binds
-    /// the scene buffer of [`crate::GpuScene::set_ray_cast_scene`]).
+    /// the scene buffer of [`crate::low_level::GpuScene::set_ray_cast_scene`]).
     pub fn draw_object_as(
         &mut self,
         index: usize,
@@ -254,7 +254,7 @@ impl Recorder<'_> {
 
     /// Draws mirror polygon `index` showing the reflection texture bound by
     /// `texture` (a bind group of [`crate::draw::pipeline::Layouts::texture`], see
-    /// [`crate::technique::texture`]), modulated by the mirror's
+    /// `technique::texture`), modulated by the mirror's
     /// colour.
     pub fn draw_textured_mirror(
         &mut self,
@@ -269,9 +269,9 @@ impl Recorder<'_> {
 
     /// Draws mirror polygon `index` with the Surface shader: in front
     /// `(1 - mix) * S`, its shiny surface (uploaded with
-    /// [`crate::GpuScene::upload_with_surfaces`]; zero for a mirror without
+    /// [`crate::low_level::GpuScene::upload_with_surfaces`]; zero for a mirror without
     /// one) shaded with the pass's shading, behind its back colour (black).
-    /// With [`crate::BlendMode::ModulateConstantAdd`] and the blend constant
+    /// With [`crate::low_level::BlendMode::ModulateConstantAdd`] and the blend constant
     /// `mix * reflectance` this is a shiny mirror's close step.
     pub fn draw_mirror_surface(&mut self, index: usize, state: &DrawState) -> Result<(), GpuError> {
         let drawable = self.mirror_drawable(index)?;

@@ -19,7 +19,7 @@ pub fn scene_shader_source(clip_distances: bool) -> String {
 }
 
 /// [`scene_shader_source`] with the ray-cast fragment shader run per sample
-/// (`@interpolate(perspective, sample)`): for [`crate::ShaderKind::RayCast`] into
+/// (`@interpolate(perspective, sample)`): for [`crate::low_level::ShaderKind::RayCast`] into
 /// multisampled targets on devices with sample-rate shading
 /// ([`crate::Capabilities::sample_shading`]).
 pub fn sampled_shader_source(clip_distances: bool) -> String {

@@ -19,7 +19,7 @@ use crate::error::GpuError;
 /// normalises it) and an ambient term in `[0, 1]`.
 ///
 /// ```
-/// use speculum_wgpu::{Light, Shading, validate_shading};
+/// use speculum_wgpu::low_level::{Light, Shading, validate_shading};
 /// use speculum::glam::Vec3;
 /// let lit = |d, ambient| Shading::Lambert(Light { direction_to_light: d, ambient });
 /// assert!(validate_shading(&lit(Vec3::Y, 0.25)).is_ok());

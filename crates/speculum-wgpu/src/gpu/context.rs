@@ -127,9 +127,9 @@ pub struct Capabilities {
     /// `Features::CLIP_DISTANCES` is enabled: passes can clip by a world
     /// plane in the vertex shader instead of an oblique near plane.
     pub clip_distances: bool,
-    /// `Features::TIMESTAMP_QUERY` is enabled: [`crate::GpuProfiler`] works.
+    /// `Features::TIMESTAMP_QUERY` is enabled: [`crate::low_level::GpuProfiler`] works.
     pub timestamps: bool,
-    /// 4x multisampling of [`COLOR_FORMAT`] and [`crate::DEPTH_STENCIL_FORMAT`].
+    /// 4x multisampling of [`COLOR_FORMAT`] and [`crate::low_level::DEPTH_STENCIL_FORMAT`].
     pub msaa4: bool,
     /// `Features::DEPTH32FLOAT_STENCIL8` is enabled: targets use a float
     /// depth buffer with reversed Z (near -> 1), whose relative precision
@@ -151,7 +151,7 @@ pub struct Capabilities {
 impl Capabilities {
     /// The depth-stencil format of this device's targets:
     /// `Depth32FloatStencil8` with [`float_depth`](Self::float_depth), else
-    /// [`crate::DEPTH_STENCIL_FORMAT`].
+    /// [`crate::low_level::DEPTH_STENCIL_FORMAT`].
     pub fn depth_stencil_format(&self) -> wgpu::TextureFormat {
         depth_stencil_format(self.float_depth)
     }

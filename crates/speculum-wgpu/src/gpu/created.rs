@@ -14,7 +14,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 /// [`crate::GpuContext`] (and its clones), from [`crate::GpuContext::created`].
 ///
 /// ```
-/// use speculum_wgpu::Created;
+/// use speculum_wgpu::low_level::Created;
 /// let before = Created { buffers: 2, bind_groups: 1, ..Created::default() };
 /// let after = Created { buffers: 2, bind_groups: 3, ..Created::default() };
 /// assert_eq!(after.since(&before), Created { bind_groups: 2, ..Created::default() });

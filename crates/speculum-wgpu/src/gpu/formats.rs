@@ -66,7 +66,7 @@ impl DepthOrder {
     /// reset to.
     ///
     /// ```
-    /// use speculum_wgpu::DepthOrder;
+    /// use speculum_wgpu::low_level::DepthOrder;
     /// assert_eq!(DepthOrder::Standard.far(), 1.0);
     /// assert_eq!(DepthOrder::Reversed.far(), 0.0);
     /// ```

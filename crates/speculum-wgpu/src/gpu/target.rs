@@ -7,83 +7,17 @@
 //!                 average at the end of each render pass and is what is read back
 //! depth-stencil   Depth24PlusStencil8, same sample count as the colour
 //! readback        rows padded to wgpu::COPY_BYTES_PER_ROW_ALIGNMENT (256) bytes in the
-//!                 buffer, unpadded in the Image; row 0 is the top of the image
+//!                 buffer, unpadded in the Rgba8Image (speculum_scene); row 0 is the top of the image
 //! ```
 
 use std::sync::mpsc;
+
+use speculum_scene::Rgba8Image;
 
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::uniform_array::align_up;
-
-/// An RGBA8 image, rows top to bottom, 4 bytes per pixel.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Image {
-    width: u32,
-    height: u32,
-    rgba: Vec<u8>,
-}
-
-impl Image {
-    /// An image from tightly packed RGBA bytes; `None` when the length is not
-    /// `width * height * 4`.
-    ///
-    /// ```
-    /// use speculum_wgpu::Image;
-    /// let img = Image::from_rgba(2, 1, vec![255, 0, 0, 255, 0, 0, 255, 255]).unwrap();
-    /// assert_eq!(img.pixel(1, 0), Some([0, 0, 255, 255]));
-    /// assert_eq!(img.to_rgb(), vec![255, 0, 0, 0, 0, 255]);
-    /// assert!(Image::from_rgba(2, 2, vec![0; 4]).is_none());
-    /// ```
-    pub fn from_rgba(width: u32, height: u32, rgba: Vec<u8>) -> Option<Image> {
-        let expected = (width as usize)
-            .checked_mul(height as usize)?
-            .checked_mul(4)?;
-        (rgba.len() == expected).then_some(Image {
-            width,
-            height,
-            rgba,
-        })
-    }
-
-    /// Width in pixels.
-    pub fn width(&self) -> u32 {
-        self.width
-    }
-
-    /// Height in pixels.
-    pub fn height(&self) -> u32 {
-        self.height
-    }
-
-    /// The RGBA bytes.
-    pub fn rgba(&self) -> &[u8] {
-        &self.rgba
-    }
-
-    /// The RGBA bytes, owned.
-    pub fn into_rgba(self) -> Vec<u8> {
-        self.rgba
-    }
-
-    /// Pixel `(x, y)`, `(0, 0)` the top-left; `None` outside the image.
-    pub fn pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
-        if x >= self.width || y >= self.height {
-            return None;
-        }
-        let at = (y as usize * self.width as usize + x as usize) * 4;
-        self.rgba.get(at..at + 4).map(|p| [p[0], p[1], p[2], p[3]])
-    }
-
-    /// The RGB bytes (alpha dropped), as written to an 8-bit RGB PNG.
-    pub fn to_rgb(&self) -> Vec<u8> {
-        self.rgba
-            .chunks_exact(4)
-            .flat_map(|p| [p[0], p[1], p[2]])
-            .collect()
-    }
-}
 
 /// Bytes per row in a readback buffer: `width * 4` rounded up to 256.
 pub fn padded_bytes_per_row(width: u32) -> u32 {
@@ -258,7 +192,7 @@ impl RenderTarget {
     }
 
     /// Copies the colour back to the CPU, waiting for the GPU.
-    pub fn read_image(&self, ctx: &GpuContext) -> Result<Image, GpuError> {
+    pub fn read_image(&self, ctx: &GpuContext) -> Result<Rgba8Image, GpuError> {
         read_texture(ctx, self.resolved_texture())
     }
 }
@@ -266,7 +200,7 @@ impl RenderTarget {
 /// Copies a single-sample RGBA8 or BGRA8 texture (unorm or sRGB: the
 /// stored bytes) with `COPY_SRC` back to the CPU as an RGBA image, waiting
 /// for the GPU.
-pub fn read_texture(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<Image, GpuError> {
+pub fn read_texture(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<Rgba8Image, GpuError> {
     let (width, height) = (texture.width(), texture.height());
     let bgra = matches!(
         texture.format(),
@@ -333,7 +267,7 @@ pub fn read_texture(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<Image, 
             pixel.swap(0, 2);
         }
     }
-    Image::from_rgba(width, height, rgba).ok_or_else(|| GpuError::Readback {
+    Rgba8Image::from_rgba(width, height, rgba).ok_or_else(|| GpuError::Readback {
         details: "readback buffer has the wrong size".into(),
     })
 }

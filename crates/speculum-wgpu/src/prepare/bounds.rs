@@ -34,7 +34,7 @@ impl Bounds {
     ///
     /// ```
     /// use speculum::{Containment, PortalFrustum, glam::Vec3};
-    /// use speculum_wgpu::Bounds;
+    /// use speculum_wgpu::low_level::Bounds;
     /// let window = [Vec3::new(-1.0, -1.0, 0.0), Vec3::new(1.0, -1.0, 0.0),
     ///               Vec3::new(1.0, 1.0, 0.0), Vec3::new(-1.0, 1.0, 0.0)];
     /// let f = PortalFrustum::new(Vec3::new(0.0, 0.0, 1.0), &window).unwrap();

@@ -71,7 +71,7 @@ pub struct SceneDrawables {
     /// The scene's background.
     pub background: [f32; 3],
     /// Sphere mirrors and water drawn by ray casting
-    /// ([`crate::prepare::raycast`]): their covering meshes, uploaded after
+    /// (`prepare::raycast`): their covering meshes, uploaded after
     /// `objects`, and their bounds; empty unless
     /// [`SceneDrawables::with_ray_cast_surfaces`] added them.
     pub ray_cast: Vec<DrawObject>,
@@ -279,11 +279,11 @@ impl SceneDrawables {
     }
 
     /// The same drawables with `scene`'s sphere mirrors and water surfaces
-    /// added as ray-cast surfaces ([`crate::prepare::raycast::surfaces`]).
+    /// added as ray-cast surfaces (`prepare::raycast::surfaces`).
     ///
     /// # Errors
     ///
-    /// Those of [`crate::prepare::raycast::surfaces`].
+    /// Those of `prepare::raycast::surfaces`.
     pub fn with_ray_cast_surfaces(mut self, scene: &Scene) -> Result<SceneDrawables, GpuError> {
         let (meshes, bounds) = crate::prepare::raycast::surfaces(scene)?
             .into_iter()

@@ -1,4 +1,4 @@
-//! Where each drawable of a prepared scene is in its [`crate::GpuScene`]:
+//! Where each drawable of a prepared scene is in its [`crate::low_level::GpuScene`]:
 //! the one definition of the drawable layout, so no module computes an
 //! index by hand.
 //!

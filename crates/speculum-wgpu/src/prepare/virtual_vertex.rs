@@ -13,7 +13,7 @@
 //! rasterizer interpolates linearly between vertices, so the objects drawn
 //! inside are refined copies: every triangle split into a `k x k`
 //! barycentric grid, `k = ceil(longest edge / max_edge)` (at most
-//! [`crate::MAX_SUBDIVISIONS`]), spheres re-tessellated with rings of at most
+//! [`crate::low_level::MAX_SUBDIVISIONS`]), spheres re-tessellated with rings of at most
 //! `max_edge` (at most 256 rings), where `max_edge` is
 //! [`crate::CurvedOptions::max_edge`] times the surface's size (the sphere's radius,
 //! the water rectangle's larger half side). The tests in

@@ -25,8 +25,8 @@ use speculum::plan::Plan;
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{CullMode, DrawState};
 use crate::error::GpuError;
+use crate::technique::drawing::Drawing;
 use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
-use crate::technique::frame::Frame;
 
 /// Whether the technique applies to `plan`: `Err` with the reason when it
 /// does not.
@@ -57,12 +57,12 @@ pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
 }
 
 /// Records the frame (after [`check`] passed).
-pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
-    let passes = frame.plan.passes();
+pub(crate) fn record(drawing: &Drawing<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
+    let passes = drawing.plan.passes();
     let camera = &passes[0];
     let camera_state = DrawState {
         stencil: None,
-        ..opaque_state(frame, camera)
+        ..opaque_state(drawing, camera)
     };
     for &c in &camera.children {
         let child = &passes[c];
@@ -74,30 +74,30 @@ pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), Gp
         }
         // 1 the reflected scene
         rec.use_pass(c)?;
-        rec.fill_background(frame.depth, None)?;
+        rec.fill_background(drawing.depth, None)?;
         let reflected = DrawState {
             stencil: None,
-            ..opaque_state(frame, child)
+            ..opaque_state(drawing, child)
         };
-        draw_opaque(frame, rec, child, &reflected)?;
+        draw_opaque(drawing, rec, child, &reflected)?;
         // 2 the mirror, modulating the reflection
         rec.use_pass(0)?;
-        rec.reset_depth(frame.depth, None)?;
-        draw_closing_mirror(frame, rec, m, &camera_state)?;
+        rec.reset_depth(drawing.depth, None)?;
+        draw_closing_mirror(drawing, rec, m, &camera_state)?;
     }
     rec.use_pass(0)?;
     rec.clear_scissor();
     // 3 the background, wherever no mirror wrote a depth
     rec.draw_full_screen(
-        frame.depth,
+        drawing.depth,
         &DrawState {
             cull: CullMode::None,
-            depth_compare: frame.depth.nearer_or_equal(),
+            depth_compare: drawing.depth.nearer_or_equal(),
             depth_write: false,
             ..camera_state
         },
     )?;
     // 4 the unreflected scene
-    draw_opaque(frame, rec, camera, &camera_state)?;
+    draw_opaque(drawing, rec, camera, &camera_state)?;
     Ok(())
 }

@@ -55,14 +55,30 @@
 use speculum::glam::Vec4;
 use speculum::plan::{OrderError, Plan, back_to_front};
 
+use crate::draw::blocks::PassUniforms;
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{BlendMode, CullMode, DrawState};
 use crate::error::GpuError;
+use crate::gpu::context::GpuContext;
+use crate::technique::drawing::Drawing;
 use crate::technique::draws::{draw_closing_mirror, draw_opaque};
-use crate::technique::frame::Frame;
 
 /// The technique's name in messages.
 const NAME: &str = "clip-planes";
+
+/// Whether `ctx` can draw the technique: `Err` without hardware clip
+/// distances.
+pub(crate) fn check_device(ctx: &GpuContext) -> Result<(), GpuError> {
+    if ctx.capabilities().clip_distances {
+        return Ok(());
+    }
+    Err(GpuError::MissingFeature {
+        feature: "CLIP_DISTANCES",
+        adapter: ctx.describe(),
+        alternative: "the clip-planes technique clips by hardware clip distances; use the \
+                      stencil technique (--technique stencil) instead",
+    })
+}
 
 /// The clip planes of every pass of `plan` and the back-to-front order of
 /// its children, or why the technique does not apply (see the module docs).
@@ -125,22 +141,57 @@ pub(crate) struct ClipPlan {
     pub(crate) orders: Vec<Vec<usize>>,
 }
 
-/// Records the frame (after [`plane_sets`] passed); `sets` are its result.
+/// The technique's pass blocks, from `blocks` (one per pass of `plan`):
+/// the camera's projections (with the far plane at infinity in reflection
+/// passes: only primary rays stop at `far`) and each pass's clip planes
+/// from `clip`; `Err` when a pass needs more planes than a block holds.
+pub(crate) fn blocks(
+    plan: &Plan,
+    clip: &ClipPlan,
+    blocks: &[PassUniforms],
+) -> Result<Vec<PassUniforms>, GpuError> {
+    let camera_projection = plan.camera().projection;
+    let reflection_projection = plan.camera().reflection_projection();
+    blocks
+        .iter()
+        .zip(plan.passes())
+        .zip(&clip.sets)
+        .map(|((block, pass), set)| {
+            let planes = set.as_deref().unwrap_or(&[]);
+            let projection = if pass.parent.is_some() {
+                reflection_projection
+            } else {
+                camera_projection
+            };
+            PassUniforms {
+                projection: projection.to_cols_array_2d(),
+                ..*block
+            }
+            .with_clip_planes(planes)
+            .ok_or_else(|| GpuError::TechniqueNotApplicable {
+                technique: NAME,
+                reason: format!("pass {} needs {} clip planes", pass.id, planes.len()),
+            })
+        })
+        .collect()
+}
+
+/// Records the plan (after [`plane_sets`] passed); `clip` is its result.
 pub(crate) fn record(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     clip: &ClipPlan,
 ) -> Result<(), GpuError> {
-    compose(frame, rec, clip, 0)
+    compose(drawing, rec, clip, 0)
 }
 
 /// The fixed-function state of pass `id`'s draws: clipped, no stencil.
-fn state(frame: &Frame<'_>, id: usize) -> DrawState {
-    let pass = &frame.plan.passes()[id];
+fn state(drawing: &Drawing<'_>, id: usize) -> DrawState {
+    let pass = &drawing.plan.passes()[id];
     DrawState {
         cull: CullMode::Back,
         flip_winding: pass.flips_winding,
-        depth_compare: frame.depth.nearer(),
+        depth_compare: drawing.depth.nearer(),
         depth_write: true,
         stencil: None,
         color_write: true,
@@ -150,59 +201,59 @@ fn state(frame: &Frame<'_>, id: usize) -> DrawState {
 }
 
 fn compose(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     clip: &ClipPlan,
     id: usize,
 ) -> Result<(), GpuError> {
-    let passes = frame.plan.passes();
+    let passes = drawing.plan.passes();
     let pass = &passes[id];
     let rect = if id == 0 {
-        frame.full_rect()
+        drawing.full_rect()
     } else {
-        frame.pass_rect(pass)
+        drawing.pass_rect(pass)
     };
-    let opaque = state(frame, id);
+    let opaque = state(drawing, id);
     let children: Vec<(usize, usize)> = clip.orders[id]
         .iter()
         .filter(|&&c| clip.sets[c].is_some())
         .filter_map(|&c| passes[c].mirror().map(|m| (c, m)))
         .collect();
     for &(c, m) in &children {
-        let child_rect = frame.pass_rect(&passes[c]);
+        let child_rect = drawing.pass_rect(&passes[c]);
         if !rec.set_scissor(child_rect) {
             continue;
         }
         rec.use_pass(id)?;
-        rec.reset_depth(frame.depth, None)?;
+        rec.reset_depth(drawing.depth, None)?;
         rec.draw_mirror(
-            frame.layout.window(m),
+            drawing.layout.window(m),
             &DrawState {
                 depth_compare: wgpu::CompareFunction::Always,
                 depth_write: false,
                 ..opaque
             },
         )?;
-        compose(frame, rec, clip, c)?;
+        compose(drawing, rec, clip, c)?;
         rec.set_scissor(child_rect);
         rec.use_pass(id)?;
-        rec.reset_depth(frame.depth, None)?;
-        draw_closing_mirror(frame, rec, m, &opaque)?;
+        rec.reset_depth(drawing.depth, None)?;
+        draw_closing_mirror(drawing, rec, m, &opaque)?;
     }
     if !rec.set_scissor(rect) {
         return Ok(());
     }
     rec.use_pass(id)?;
-    rec.reset_depth(frame.depth, None)?;
+    rec.reset_depth(drawing.depth, None)?;
     for &(_, m) in &children {
         rec.draw_mirror(
-            frame.layout.mirror(m),
+            drawing.layout.mirror(m),
             &DrawState {
                 color_write: false,
                 ..opaque
             },
         )?;
     }
-    draw_opaque(frame, rec, pass, &opaque)?;
+    draw_opaque(drawing, rec, pass, &opaque)?;
     Ok(())
 }

@@ -17,21 +17,21 @@ use crate::draw::recorder::Recorder;
 use crate::draw::state::{BlendMode, CullMode, DrawState, ShaderKind, StencilMode};
 use crate::error::GpuError;
 use crate::prepare::bounds::Bounds;
-use crate::technique::frame::Frame;
+use crate::technique::drawing::Drawing;
 
 /// Draws mirror `m`, which has no child pass, with `state`: black, or for
 /// a shiny mirror `(1 - mix) * S` in front and black behind (the tracer's
 /// pixel past `max_bounces`, where the reflection is black).
 pub(crate) fn draw_childless_mirror(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     m: usize,
     state: &DrawState,
 ) -> Result<(), GpuError> {
-    if frame.drawables.mirrors[m].surface.is_some() {
-        rec.draw_mirror_surface(frame.layout.mirror(m), state)
+    if drawing.drawables.mirrors[m].surface.is_some() {
+        rec.draw_mirror_surface(drawing.layout.mirror(m), state)
     } else {
-        rec.draw_mirror(frame.layout.black(m), state)
+        rec.draw_mirror(drawing.layout.black(m), state)
     }
 }
 
@@ -39,15 +39,15 @@ pub(crate) fn draw_childless_mirror(
 /// (its blend replaced): `dst * reflectance`, or for a shiny mirror
 /// `dst * (mix * reflectance) + (1 - mix) * S`.
 pub(crate) fn draw_closing_mirror(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     m: usize,
     state: &DrawState,
 ) -> Result<(), GpuError> {
-    if frame.drawables.mirrors[m].surface.is_some() {
-        rec.set_blend_constant(frame.drawables.mirrors[m].object.color);
+    if drawing.drawables.mirrors[m].surface.is_some() {
+        rec.set_blend_constant(drawing.drawables.mirrors[m].object.color);
         rec.draw_mirror_surface(
-            frame.layout.mirror(m),
+            drawing.layout.mirror(m),
             &DrawState {
                 blend: BlendMode::ModulateConstantAdd,
                 ..*state
@@ -55,7 +55,7 @@ pub(crate) fn draw_closing_mirror(
         )
     } else {
         rec.draw_mirror(
-            frame.layout.mirror(m),
+            drawing.layout.mirror(m),
             &DrawState {
                 blend: BlendMode::Modulate,
                 ..*state
@@ -70,24 +70,24 @@ pub(crate) fn draw_closing_mirror(
 /// mirrors without a child pass in black (both sides: past max_bounces,
 /// pruned, or seen from behind).
 pub(crate) fn draw_opaque(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     pass: &Pass,
     state: &DrawState,
 ) -> Result<(), GpuError> {
     let state = state.two_sided();
-    for k in frame.visible_objects(pass) {
-        rec.draw_object(frame.layout.object(k), &state)?;
+    for k in drawing.visible_objects(pass) {
+        rec.draw_object(drawing.layout.object(k), &state)?;
     }
-    let d = frame.drawables;
-    let ray_cast = if frame.ray_cast {
+    let d = drawing.drawables;
+    let ray_cast = if drawing.ray_cast {
         d.ray_cast_bounds.as_slice()
     } else {
         &[]
     };
     for (k, bounds) in ray_cast.iter().enumerate() {
         let seen = bounds.test(&pass.frustum);
-        if frame.cull && seen == Containment::Outside {
+        if drawing.cull && seen == Containment::Outside {
             continue;
         }
         // A sphere's covering mesh wholly inside the pass's frustum is cut
@@ -103,24 +103,24 @@ pub(crate) fn draw_opaque(
         } else {
             state
         };
-        rec.draw_object_as(frame.layout.ray_cast(k), ShaderKind::RayCast, &state)?;
+        rec.draw_object_as(drawing.layout.ray_cast(k), ShaderKind::RayCast, &state)?;
     }
-    for m in frame.black_mirrors(pass) {
-        draw_childless_mirror(frame, rec, m, &state)?;
+    for m in drawing.black_mirrors(pass) {
+        draw_childless_mirror(drawing, rec, m, &state)?;
     }
     Ok(())
 }
 
 /// The fixed-function state of pass `pass`'s opaque draws.
-pub(crate) fn opaque_state(frame: &Frame<'_>, pass: &Pass) -> DrawState {
+pub(crate) fn opaque_state(drawing: &Drawing<'_>, pass: &Pass) -> DrawState {
     DrawState {
         cull: CullMode::Back,
         flip_winding: pass.flips_winding,
-        depth_compare: frame.depth.nearer(),
+        depth_compare: drawing.depth.nearer(),
         depth_write: true,
         stencil: Some(StencilMode::EQUAL),
         color_write: true,
         blend: BlendMode::Replace,
-        clip_distance: frame.clip_distances && pass.parent.is_some(),
+        clip_distance: drawing.clip_distances && pass.parent.is_some(),
     }
 }

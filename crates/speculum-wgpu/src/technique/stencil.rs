@@ -31,52 +31,100 @@
 //! shaded like an object with the mirror's normal: its colour, or its
 //! texture sampled bilinearly as the tracer does (see `scene.wgsl`).
 
+use speculum::plan::Plan;
+
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{DrawState, StencilMode};
 use crate::error::GpuError;
+use crate::gpu::context::GpuContext;
+use crate::gpu::occlusion::OcclusionQueries;
+use crate::technique::drawing::{Drawing, PassQueries};
 use crate::technique::draws::{
     draw_childless_mirror, draw_closing_mirror, draw_opaque, opaque_state,
 };
-use crate::technique::frame::Frame;
+
+/// The occlusion queries of `plan`'s frame, from `results` (the newest
+/// results of earlier frames, collected here first) with the marks it
+/// records reserved: each pass hidden where its mirror passed no sample
+/// when last marked (only passes whose parent draws its content are
+/// marked); nothing hidden and nothing counted when no readback buffer is
+/// free.
+pub(crate) fn queries(
+    ctx: &GpuContext,
+    plan: &Plan,
+    results: &mut OcclusionQueries,
+) -> Result<PassQueries, GpuError> {
+    results.collect(ctx);
+    let passes = plan.passes();
+    let mut queries = PassQueries {
+        hidden: vec![false; passes.len()],
+        ..PassQueries::default()
+    };
+    let mut marks = 0;
+    // Whether a pass's content is drawn; passes are numbered depth first,
+    // so a parent comes before its children.
+    let mut content = vec![false; passes.len()];
+    for (i, pass) in passes.iter().enumerate() {
+        let Some(parent) = pass.parent else {
+            content[i] = true;
+            continue;
+        };
+        if !content[parent] {
+            continue;
+        }
+        marks += 1;
+        queries.hidden[i] = results.hidden(&pass.mirror_path);
+        content[i] = !queries.hidden[i];
+    }
+    let free = results.reserve(ctx, marks)?;
+    if !free {
+        // No readback buffer free (frames not yet submitted or still on
+        // the GPU): nothing counts this frame, so nothing is skipped on
+        // results that could not be renewed.
+        queries.hidden.iter_mut().for_each(|h| *h = false);
+    }
+    queries.counting = free;
+    Ok(queries)
+}
 
 /// Records the whole plan (pass 0 and, recursively, its children).
-pub(crate) fn record(frame: &Frame<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
-    draw_pass(frame, rec, 0, 0)
+pub(crate) fn record(drawing: &Drawing<'_>, rec: &mut Recorder<'_>) -> Result<(), GpuError> {
+    draw_pass(drawing, rec, 0, 0)
 }
 
 /// Draws pass `id` and its subtree with stencil levels `stencil_ref + offset`.
 pub(crate) fn draw_pass(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     id: usize,
     offset: u32,
 ) -> Result<(), GpuError> {
-    let passes = frame.plan.passes();
+    let passes = drawing.plan.passes();
     let pass = &passes[id];
     let level = pass.stencil_ref + offset;
     rec.use_pass(id)?;
-    if !rec.set_scissor(frame.pass_rect(pass)) {
+    if !rec.set_scissor(drawing.pass_rect(pass)) {
         return Ok(());
     }
     rec.set_stencil_reference(level);
-    let opaque = opaque_state(frame, pass);
-    draw_opaque(frame, rec, pass, &opaque)?;
+    let opaque = opaque_state(drawing, pass);
+    draw_opaque(drawing, rec, pass, &opaque)?;
     for &c in &pass.children {
         let child = &passes[c];
         let Some(m) = child.mirror() else {
             continue;
         };
-        let rect = frame.pass_rect(child);
+        let rect = drawing.pass_rect(child);
         if !rec.set_scissor(rect) {
             continue;
         }
         rec.set_stencil_reference(level);
-        let query = frame.queries.and_then(|q| q.begin(&child.mirror_path));
+        let query = drawing.queries.and_then(|q| q.begin(&child.mirror_path));
         if let Some(q) = query {
             rec.begin_occlusion_query(q);
         }
         let marked = rec.draw_mirror(
-            frame.layout.mirror(m),
+            drawing.layout.mirror(m),
             &DrawState {
                 depth_write: false,
                 stencil: Some(StencilMode::EQUAL_INCREMENT),
@@ -100,23 +148,23 @@ pub(crate) fn draw_pass(
             stencil: Some(StencilMode::EQUAL_DECREMENT),
             ..opaque
         };
-        if frame.queries.is_some_and(|q| q.hidden[c]) {
+        if drawing.queries.is_some_and(|q| q.hidden[c]) {
             // No sample of m passed when it was last marked: m is drawn as
             // a mirror without a child over what the mark covered now
             // (nothing, while it stays hidden).
-            draw_childless_mirror(frame, rec, m, &close)?;
+            draw_childless_mirror(drawing, rec, m, &close)?;
             continue;
         }
         rec.fill_mirror(
-            frame.layout.mirror(m),
-            frame.depth,
+            drawing.layout.mirror(m),
+            drawing.depth,
             Some(StencilMode::EQUAL),
         )?;
-        draw_pass(frame, rec, c, offset)?;
+        draw_pass(drawing, rec, c, offset)?;
         rec.use_pass(id)?;
         rec.set_scissor(rect);
         rec.set_stencil_reference(child.stencil_ref + offset);
-        draw_closing_mirror(frame, rec, m, &close)?;
+        draw_closing_mirror(drawing, rec, m, &close)?;
     }
     Ok(())
 }

@@ -14,20 +14,21 @@
 //!           (dst * mix * reflectance + (1 - mix) * S when shiny)
 //! ```
 
+use speculum::plan::Plan;
+
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{DrawState, StencilMode};
 use crate::error::GpuError;
+use crate::technique::drawing::Drawing;
 use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
-use crate::technique::frame::Frame;
 use crate::technique::stencil::draw_pass;
 
-/// The stencil-first variant's reference bases: first-level pass `k` (in
+/// The stencil-first variant's reference bases for `plan`: first-level pass `k` (in
 /// pass 0's child order) and its subtree use the values
 /// `base_k ..= base_k + max_depth - 1`, `base_k = 1 + k * max_depth`, so
 /// every first-level mirror has its own reference and the depth count
 /// below it never reaches another's. `Err` when 8 bits do not hold them.
-pub(crate) fn first_bases(frame: &Frame<'_>) -> Result<Vec<u32>, GpuError> {
-    let plan = frame.plan;
+pub(crate) fn first_bases(plan: &Plan) -> Result<Vec<u32>, GpuError> {
     let first = &plan.passes()[0].children;
     let depth = plan.max_depth().max(1) as u64;
     let needed = first.len() as u64 * depth;
@@ -63,26 +64,26 @@ pub(crate) fn first_bases(frame: &Frame<'_>) -> Result<Vec<u32>, GpuError> {
 ///           (dst * mix * reflectance + (1 - mix) * S when shiny)
 /// ```
 pub(crate) fn record_first(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     bases: &[u32],
 ) -> Result<(), GpuError> {
-    let passes = frame.plan.passes();
+    let passes = drawing.plan.passes();
     let camera = &passes[0];
     rec.use_pass(0)?;
     rec.clear_scissor();
     let free = DrawState {
         stencil: None,
-        ..opaque_state(frame, camera)
+        ..opaque_state(drawing, camera)
     };
-    draw_opaque(frame, rec, camera, &free)?;
+    draw_opaque(drawing, rec, camera, &free)?;
     for (&c, &base) in camera.children.iter().zip(bases) {
         let Some(m) = passes[c].mirror() else {
             continue;
         };
         rec.set_stencil_reference(base);
         rec.draw_mirror(
-            frame.layout.mirror(m),
+            drawing.layout.mirror(m),
             &DrawState {
                 stencil: Some(StencilMode::REPLACE),
                 color_write: false,
@@ -95,19 +96,19 @@ pub(crate) fn record_first(
         let Some(m) = child.mirror() else {
             continue;
         };
-        let rect = frame.pass_rect(child);
+        let rect = drawing.pass_rect(child);
         if !rec.set_scissor(rect) {
             continue;
         }
         rec.set_stencil_reference(base);
         rec.use_pass(c)?;
-        rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
-        draw_pass(frame, rec, c, base - child.stencil_ref)?;
+        rec.fill_background(drawing.depth, Some(StencilMode::EQUAL))?;
+        draw_pass(drawing, rec, c, base - child.stencil_ref)?;
         rec.use_pass(0)?;
         rec.set_scissor(rect);
         rec.set_stencil_reference(base);
         draw_closing_mirror(
-            frame,
+            drawing,
             rec,
             m,
             &DrawState {

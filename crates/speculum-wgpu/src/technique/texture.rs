@@ -35,23 +35,21 @@
 //! that is the core's [`speculum::crop_to_rect`].
 
 use speculum::glam::{Mat4, UVec2};
-use speculum::{TextureOrigin, crop_to_rect, projective_texture_matrix_rect};
+use speculum::plan::Plan;
+use speculum::{ScissorRect, TextureOrigin, crop_to_rect, projective_texture_matrix_rect};
 
 use crate::draw::blocks::PassUniforms;
-use crate::draw::gpu_scene::GpuScene;
-use crate::draw::pipeline::PipelineCache;
-use crate::draw::recorder::{PassInputs, PassTarget, Recorder};
+use crate::draw::recorder::PassTarget;
 use crate::draw::state::DrawState;
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
-use crate::gpu::profiler::GpuProfiler;
 use crate::gpu::target::RenderTarget;
-use crate::gpu::uniform_array::UniformArray;
+use crate::technique::drawing::{Drawing, pass_rect};
 use crate::technique::draws::{draw_opaque, opaque_state};
-use crate::technique::frame::Frame;
+use crate::technique::recording::Recording;
 
-/// The group-2 uniforms of [`crate::ShaderKind::TexturedMirror`], as
+/// The group-2 uniforms of [`crate::low_level::ShaderKind::TexturedMirror`], as
 /// `TextureUniforms` in `scene.wgsl`.
 #[repr(C)]
 #[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
@@ -123,34 +121,23 @@ impl TexturePool {
     }
 }
 
-/// What the technique records with.
-pub(crate) struct TextureRecording<'a> {
-    pub(crate) ctx: &'a GpuContext,
-    pub(crate) encoder: &'a mut wgpu::CommandEncoder,
-    pub(crate) pipelines: &'a mut PipelineCache,
-    pub(crate) scene: &'a GpuScene,
-    /// [`blocks`] of the frame, one per plan pass.
-    pub(crate) uniforms: &'a UniformArray,
-    pub(crate) bind_group: &'a wgpu::BindGroup,
-    pub(crate) samples: u32,
-    pub(crate) profiler: Option<&'a mut GpuProfiler>,
-}
-
 /// The technique's pass blocks: each pass's projection followed by the
-/// crop of its rectangle, so that the rectangle fills the texture's
-/// viewport.
-pub(crate) fn blocks(frame: &Frame<'_>, passes: &[PassUniforms]) -> Vec<PassUniforms> {
-    let viewport = UVec2::new(frame.width, frame.height);
-    frame
-        .plan
-        .passes()
+/// crop of its rectangle (of a `viewport`-sized image, the scissor with
+/// `scissor`), so that the rectangle fills the texture's viewport.
+pub(crate) fn blocks(
+    plan: &Plan,
+    viewport: UVec2,
+    scissor: bool,
+    passes: &[PassUniforms],
+) -> Vec<PassUniforms> {
+    plan.passes()
         .iter()
         .zip(passes)
         .map(|(pass, block)| {
             let rect = if pass.parent.is_none() {
-                Some(frame.full_rect())
+                Some(ScissorRect::full(viewport))
             } else {
-                frame.pass_rect(pass).clamped(viewport)
+                pass_rect(pass, scissor, viewport).clamped(viewport)
             };
             let mut block = *block;
             if let Some(rect) = rect {
@@ -165,42 +152,42 @@ pub(crate) fn blocks(frame: &Frame<'_>, passes: &[PassUniforms]) -> Vec<PassUnif
 /// Records the plan: every reflection into its texture, pass 0 into
 /// `target` (the whole image).
 pub(crate) fn record(
-    frame: &Frame<'_>,
-    rec: &mut TextureRecording<'_>,
+    drawing: &Drawing<'_>,
+    rec: &mut Recording<'_>,
     pool: &mut TexturePool,
     target: PassTarget<'_>,
 ) -> Result<(), GpuError> {
-    let children = render_children(frame, rec, pool, 0)?;
-    draw_pass(frame, rec, 0, target, "texture pass 0", &children)
+    let children = render_children(drawing, rec, pool, 0)?;
+    draw_pass(drawing, rec, 0, target, "texture pass 0", &children)
 }
 
 /// Renders the children of pass `id` into their textures; returns the
 /// mirror and group-2 bind group of each one drawn.
 fn render_children(
-    frame: &Frame<'_>,
-    rec: &mut TextureRecording<'_>,
+    drawing: &Drawing<'_>,
+    rec: &mut Recording<'_>,
     pool: &mut TexturePool,
     id: usize,
 ) -> Result<Vec<(usize, wgpu::BindGroup)>, GpuError> {
-    let passes = frame.plan.passes();
-    let viewport = UVec2::new(frame.width, frame.height);
+    let passes = drawing.plan.passes();
+    let viewport = UVec2::new(drawing.width, drawing.height);
     let mut out = Vec::with_capacity(passes[id].children.len());
     for &c in &passes[id].children {
         let child = &passes[c];
         let Some(m) = child.mirror() else {
             continue;
         };
-        let Some(rect) = frame.pass_rect(child).clamped(viewport) else {
+        let Some(rect) = drawing.pass_rect(child).clamped(viewport) else {
             continue;
         };
-        let grandchildren = render_children(frame, rec, pool, c)?;
+        let grandchildren = render_children(drawing, rec, pool, c)?;
         let slot = pool.slot(rec.ctx, c, rect.width, rect.height, rec.samples)?;
         let pass_target = PassTarget {
             color: slot
                 .target
-                .color_attachment(wgpu::LoadOp::Clear(background(frame, child))),
+                .color_attachment(wgpu::LoadOp::Clear(background(drawing, child))),
             depth_stencil: slot.target.depth_stencil_attachment(
-                wgpu::LoadOp::Clear(frame.depth.far()),
+                wgpu::LoadOp::Clear(drawing.depth.far()),
                 wgpu::LoadOp::Clear(0),
             ),
             format: COLOR_FORMAT,
@@ -209,7 +196,7 @@ fn render_children(
             occlusion_queries: None,
         };
         let label = format!("texture pass {c}");
-        draw_pass(frame, rec, c, pass_target, &label, &grandchildren)?;
+        draw_pass(drawing, rec, c, pass_target, &label, &grandchildren)?;
         // The fragment's own pixel (see the module docs).
         let view = if child.magnify == 0.0 {
             child.view
@@ -244,13 +231,9 @@ fn render_children(
     Ok(out)
 }
 
-/// The group-2 bind group of [`crate::ShaderKind::TexturedMirror`] for
+/// The group-2 bind group of [`crate::low_level::ShaderKind::TexturedMirror`] for
 /// mirror `m` showing `slot`'s texture: made on first use.
-fn binding(
-    rec: &TextureRecording<'_>,
-    slot: &mut Slot,
-    m: usize,
-) -> Result<wgpu::BindGroup, GpuError> {
+fn binding(rec: &Recording<'_>, slot: &mut Slot, m: usize) -> Result<wgpu::BindGroup, GpuError> {
     let scene_id = rec.scene.id();
     if let Some((_, _, group)) = slot
         .bindings
@@ -298,8 +281,8 @@ fn binding(
 }
 
 /// The clear colour of pass `pass`'s texture: its background (overlaid).
-fn background(frame: &Frame<'_>, pass: &speculum::plan::Pass) -> wgpu::Color {
-    let [r, g, b] = frame.background_of(pass);
+fn background(drawing: &Drawing<'_>, pass: &speculum::plan::Pass) -> wgpu::Color {
+    let [r, g, b] = drawing.background_of(pass);
     wgpu::Color {
         r: f64::from(r),
         g: f64::from(g),
@@ -311,41 +294,24 @@ fn background(frame: &Frame<'_>, pass: &speculum::plan::Pass) -> wgpu::Color {
 /// Draws pass `id` into `target`: its objects and black mirrors, and each
 /// child's mirror showing the child's texture.
 fn draw_pass(
-    frame: &Frame<'_>,
-    rec: &mut TextureRecording<'_>,
+    drawing: &Drawing<'_>,
+    rec: &mut Recording<'_>,
     id: usize,
     target: PassTarget<'_>,
     label: &str,
     children: &[(usize, wgpu::BindGroup)],
 ) -> Result<(), GpuError> {
-    let pass = &frame.plan.passes()[id];
-    let timestamps = rec
-        .profiler
-        .as_mut()
-        .and_then(|p| p.timestamp_writes(label));
-    let mut recorder = Recorder::begin(
-        rec.encoder,
-        target,
-        PassInputs {
-            pipelines: rec.pipelines,
-            scene: rec.scene,
-            pass_uniforms: rec.uniforms,
-            pass_bind_group: rec.bind_group,
-        },
-        timestamps,
-    );
-    let result = (|| {
+    let pass = &drawing.plan.passes()[id];
+    rec.one_pass(target, label, |recorder| {
         recorder.use_pass(id)?;
         let opaque = DrawState {
             stencil: None,
-            ..opaque_state(frame, pass)
+            ..opaque_state(drawing, pass)
         };
-        draw_opaque(frame, &mut recorder, pass, &opaque)?;
+        draw_opaque(drawing, recorder, pass, &opaque)?;
         for (m, binding) in children {
-            recorder.draw_textured_mirror(frame.layout.mirror(*m), &opaque, binding)?;
+            recorder.draw_textured_mirror(drawing.layout.mirror(*m), &opaque, binding)?;
         }
         Ok(())
-    })();
-    recorder.end();
-    result
+    })
 }

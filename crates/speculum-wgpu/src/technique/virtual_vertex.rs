@@ -26,11 +26,16 @@
 //!             stencil EQUAL 1 -> DECR (back to 0)
 //! ```
 
+use speculum::glam::Vec3;
+use speculum::plan::Plan;
+
+use crate::draw::blocks::PassUniforms;
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{BlendMode, CullMode, DrawState, ShaderKind, StencilMode};
 use crate::error::GpuError;
+use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::virtual_vertex::CurvedSurface;
-use crate::technique::frame::Frame;
+use crate::technique::drawing::Drawing;
 
 /// Where the curved draws' drawables and pass block are.
 #[derive(Debug, Clone, Copy)]
@@ -48,14 +53,43 @@ pub(crate) struct CurvedSlots {
     pub(crate) shows: bool,
 }
 
+/// The curved draws' two pass blocks (the camera's view with `surface`'s
+/// parameters for an eye at `eye`, with the camera's projection and with
+/// its far plane at infinity) appended to `blocks`, and where they are;
+/// the surface shows its reflection when `shows`.
+pub(crate) fn slots(
+    plan: &Plan,
+    drawables: &SceneDrawables,
+    eye: Vec3,
+    surface: CurvedSurface,
+    shows: bool,
+    blocks: &mut Vec<PassUniforms>,
+) -> Result<CurvedSlots, GpuError> {
+    let params = surface.params(eye)?;
+    let block = |projection| {
+        PassUniforms::new(plan.camera().view, projection, None, &drawables.shading)
+            .with_background(drawables.background)
+            .with_eye(eye, 0)
+            .with_curved(params)
+    };
+    blocks.push(block(plan.camera().projection));
+    blocks.push(block(plan.camera().reflection_projection()));
+    Ok(CurvedSlots {
+        block: blocks.len() - 2,
+        inside_block: blocks.len() - 1,
+        surface,
+        shows,
+    })
+}
+
 /// Records pass 0 and the curved surface (see the module docs).
 pub(crate) fn record(
-    frame: &Frame<'_>,
+    drawing: &Drawing<'_>,
     rec: &mut Recorder<'_>,
     slots: CurvedSlots,
 ) -> Result<(), GpuError> {
-    crate::technique::stencil::record(frame, rec)?;
-    let Some(surface) = frame.layout.curved_surface() else {
+    crate::technique::stencil::record(drawing, rec)?;
+    let Some(surface) = drawing.layout.curved_surface() else {
         return Err(GpuError::InvalidInput {
             what: "virtual-vertex frame".into(),
             reason: "the prepared scene has no virtual-vertex surface".into(),
@@ -66,7 +100,7 @@ pub(crate) fn record(
     let base = DrawState {
         cull: CullMode::None,
         flip_winding: false,
-        depth_compare: frame.depth.nearer(),
+        depth_compare: drawing.depth.nearer(),
         depth_write: true,
         stencil: None,
         color_write: true,
@@ -105,25 +139,25 @@ pub(crate) fn record(
     if !slots.shows {
         return Ok(());
     }
-    rec.fill_background(frame.depth, Some(StencilMode::EQUAL))?;
+    rec.fill_background(drawing.depth, Some(StencilMode::EQUAL))?;
     let inside = DrawState {
         stencil: Some(StencilMode::EQUAL),
         clip_distance: true,
         ..base
     };
     rec.use_pass(slots.inside_block)?;
-    for k in frame.layout.refined() {
+    for k in drawing.layout.refined() {
         rec.draw_object_as(k, shader, &inside)?;
     }
     rec.use_pass(slots.block)?;
-    rec.reset_depth(frame.depth, Some(StencilMode::EQUAL))?;
+    rec.reset_depth(drawing.depth, Some(StencilMode::EQUAL))?;
     rec.set_blend_constant(factor.to_array());
     rec.draw_mirror_as(
         surface,
         ShaderKind::Mirror,
         &DrawState {
             cull: front,
-            depth_compare: frame.depth.nearer_or_equal(),
+            depth_compare: drawing.depth.nearer_or_equal(),
             stencil: Some(StencilMode::EQUAL_DECREMENT),
             blend: BlendMode::ModulateConstant,
             ..base

@@ -6,7 +6,9 @@
 pub mod reference;
 
 use speculum::glam::{Mat4, Vec3};
-use speculum_wgpu::{GpuContext, Image, Technique};
+use speculum_scene::Rgba8Image;
+use speculum_wgpu::testing::{Capability, require_or_skip};
+use speculum_wgpu::{GpuContext, Technique};
 
 /// A `width` x `height` single-sample texture of `format` with `usage`,
 /// owned by the test as a program owns its frame's target.
@@ -48,17 +50,16 @@ pub fn readable_texture(
 
 /// The techniques that draw plans of several levels on `ctx` (all but the
 /// one-level background technique; clip-planes where the adapter has clip
-/// distances).
+/// distances, else a loud skip, or a failure under `SPECULUM_REQUIRE_GPU=1`).
 pub fn nested_techniques(ctx: &GpuContext) -> Vec<Technique> {
-    let mut all = vec![
-        Technique::Stencil,
-        Technique::Texture,
-        Technique::StencilFirst,
-    ];
-    if ctx.capabilities().clip_distances {
-        all.push(Technique::ClipPlanes);
-    }
-    all
+    Technique::ALL
+        .into_iter()
+        .filter(|&t| t != Technique::Background)
+        .filter(|&t| {
+            t != Technique::ClipPlanes
+                || require_or_skip(ctx, Capability::ClipDistances, "the clip-planes technique")
+        })
+        .collect()
 }
 
 /// Vertical field of view of every test camera: 60 degrees, so
@@ -139,23 +140,8 @@ pub fn close(got: [u8; 4], want: [u8; 3], tolerance: u8) -> bool {
 }
 
 /// Writes `image` to target/test-output/NAME-actual.png (for a failing test).
-pub fn save_actual(name: &str, image: &Image) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../target/test-output");
-    if std::fs::create_dir_all(&dir).is_err() {
-        return;
-    }
-    let path = dir.join(format!("{name}-actual.png"));
-    let Ok(file) = std::fs::File::create(&path) else {
-        return;
-    };
-    let mut encoder =
-        png::Encoder::new(std::io::BufWriter::new(file), image.width(), image.height());
-    encoder.set_color(png::ColorType::Rgb);
-    encoder.set_depth(png::BitDepth::Eight);
-    if let Ok(mut writer) = encoder.write_header() {
-        let _ = writer.write_image_data(&image.to_rgb());
-    }
-    eprintln!("wrote {}", path.display());
+pub fn save_actual(name: &str, image: &Rgba8Image) {
+    reference::write_png(&format!("{name}-actual"), image);
 }
 
 /// Checks every pixel with `expect(x, y) -> Some((rgb, tolerance))` (None:
@@ -163,7 +149,7 @@ pub fn save_actual(name: &str, image: &Image) {
 /// mismatches.
 pub fn check_pixels(
     name: &str,
-    image: &Image,
+    image: &Rgba8Image,
     expect: impl Fn(u32, u32) -> Option<([u8; 3], u8)>,
 ) -> usize {
     let mut checked = 0;

@@ -1,6 +1,10 @@
-//! What a technique draws from: one frame's plan, drawables and settings,
-//! and the questions every technique asks of them (a pass's rectangle, the
-//! objects it sees, the mirrors it draws black).
+//! What a technique draws from: a [`Drawing`], one plan with its drawables
+//! and settings, and the questions every technique asks of it (a pass's
+//! rectangle, the objects it sees, the mirrors it draws black).
+//!
+//! (Not called a frame: [`crate::frame`] is the orchestration that checks,
+//! plans, prepares the technique's inputs and records; a `Drawing` is the
+//! part of that a technique sees, and the same for every technique.)
 //!
 //! ```text
 //! pass_rect(P)         P's scissor, or the whole image without scissoring
@@ -22,8 +26,8 @@ use crate::options::Overlay;
 use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::layout::DrawableLayout;
 
-/// Everything a technique needs to draw one frame.
-pub(crate) struct Frame<'a> {
+/// Everything a technique needs to draw one plan.
+pub(crate) struct Drawing<'a> {
     pub(crate) plan: &'a Plan,
     pub(crate) drawables: &'a SceneDrawables,
     pub(crate) layout: DrawableLayout,
@@ -56,6 +60,16 @@ pub(crate) struct PassQueries {
     pub(crate) begun: RefCell<Vec<Vec<usize>>>,
 }
 
+/// The pixel rectangle `pass` draws in: its scissor with `scissor`, else
+/// the whole `viewport`.
+pub(crate) fn pass_rect(pass: &Pass, scissor: bool, viewport: UVec2) -> ScissorRect {
+    if scissor {
+        pass.scissor
+    } else {
+        ScissorRect::full(viewport)
+    }
+}
+
 impl PassQueries {
     /// The query for the mark of `path`'s mirror about to be recorded, or
     /// `None` when the frame counts nothing.
@@ -79,7 +93,7 @@ impl PassQueries {
     }
 }
 
-impl Frame<'_> {
+impl Drawing<'_> {
     /// The background colour pass `pass` starts from (cleared to, where a
     /// technique clears), under the frame's overlay.
     pub(crate) fn background_of(&self, pass: &Pass) -> [f32; 3] {
@@ -94,11 +108,7 @@ impl Frame<'_> {
 
     /// The pixel rectangle a pass draws in: its scissor, or the whole image.
     pub(crate) fn pass_rect(&self, pass: &Pass) -> ScissorRect {
-        if self.scissor {
-            pass.scissor
-        } else {
-            self.full_rect()
-        }
+        pass_rect(pass, self.scissor, UVec2::new(self.width, self.height))
     }
 
     /// The objects pass `pass` draws: all of them, or those not outside its

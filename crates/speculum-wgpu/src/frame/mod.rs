@@ -1,0 +1,429 @@
+//! One frame of a prepared scene recorded into a caller's encoder and
+//! colour target ([`crate::Renderer::draw`]): four steps, each a function,
+//! the technique chosen once (in step 3).
+//!
+//! ```text
+//! 1 check     the scene was prepared on this device; the options against the device; the
+//!             target is a live 2D single-sample RGBA8/BGRA8 (unorm or sRGB) texture with
+//!             RENDER_ATTACHMENT (check.rs)
+//! 2 plan      the camera's view, its projection for the target's aspect in the device's
+//!             depth convention (ReverseZ with float depth, else ZeroToOne), max_bounces,
+//!             default budgets; spheres and huge boxes tessellated for the plan's eyes,
+//!             uploaded again only when that changes (PreparedScene::fit_meshes)
+//! 3 inputs    one pass block per plan pass, then what the technique draws with
+//!             (TechniqueInputs): its refusals, its own blocks (the texture crop, the clip
+//!             planes, the virtual-vertex blocks), the stencil-first bases, the occlusion
+//!             queries
+//! 4 record    the blocks written into the renderer's uniform buffer (grown, with its bind
+//!             group, only when too small); the renderer's depth-stencil (and 4x colour)
+//!             textures, made again only when the target's size or format or the sample
+//!             count changes (resources.rs); the technique's render passes into the
+//!             caller's encoder; then the occlusion queries and timings resolved
+//! ```
+//!
+//! Colour: the renderer computes linear RGB. An `Rgba8Unorm` (`Bgra8Unorm`)
+//! target stores `round(clamp(c) * 255)` of it, the bytes `render_scene`
+//! returns; an sRGB target stores the sRGB encoding of the same linear
+//! colour (blending happens in linear, as the hardware decodes and encodes
+//! around it), so a window shows the colours the scene file names.
+
+mod check;
+pub(crate) mod resources;
+pub(crate) mod target;
+
+use speculum::DepthRange;
+use speculum::glam::{UVec2, Vec4};
+use speculum::plan::{self, Budgets, Plan};
+
+use crate::camera::FrameCamera;
+use crate::draw::blocks::PassUniforms;
+use crate::draw::pipeline::PipelineCache;
+use crate::error::GpuError;
+use crate::frame::check::{Checked, check};
+use crate::frame::resources::{FrameResources, PROFILED_PASSES, fit_attachments, write_uniforms};
+use crate::frame::target::{FrameReport, FrameTarget};
+use crate::gpu::context::GpuContext;
+use crate::gpu::formats::DepthOrder;
+use crate::gpu::profiler::GpuProfiler;
+use crate::options::{ClipMethod, Overlay, RenderOptions, Technique};
+use crate::prepare::drawables::SceneDrawables;
+use crate::prepared::PreparedScene;
+use crate::technique::clip_planes::ClipPlan;
+use crate::technique::drawing::{Drawing, PassQueries};
+use crate::technique::recording::Recording;
+use crate::technique::virtual_vertex::CurvedSlots;
+use crate::technique::{background, clip_planes, stencil, stencil_first, texture, virtual_vertex};
+
+/// Records one frame (see the module docs).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn draw(
+    ctx: &GpuContext,
+    pipelines: &mut PipelineCache,
+    resources: &mut FrameResources,
+    encoder: &mut wgpu::CommandEncoder,
+    prepared: &mut PreparedScene,
+    target: &FrameTarget<'_>,
+    camera: &FrameCamera,
+    options: &RenderOptions,
+) -> Result<FrameReport, GpuError> {
+    let checked = check(ctx, prepared, target, options)?;
+    let planned = plan_frame(ctx, prepared, camera, options, checked)?;
+    let (inputs, blocks) = technique_inputs(ctx, prepared, camera, options, checked, &planned)?;
+    let drawing = drawing(prepared, checked, &planned, &inputs, options);
+    record(
+        Parts {
+            ctx,
+            pipelines,
+            resources: &mut *resources,
+            encoder: &mut *encoder,
+        },
+        prepared,
+        &drawing,
+        &inputs,
+        &blocks,
+        target,
+        options,
+    )?;
+    Ok(finish(
+        encoder, prepared, resources, options, inputs, planned,
+    ))
+}
+
+/// What step 2 made: the plan, the depth order it was made for, its
+/// bounces, and whether the meshes were uploaded again for its eyes.
+struct Planned {
+    plan: Plan,
+    depth: DepthOrder,
+    max_bounces: u32,
+    meshes_uploaded: bool,
+}
+
+/// What the technique draws with besides the [`Drawing`], one variant per
+/// technique: made in step 3, before anything is recorded.
+enum TechniqueInputs {
+    /// The surface drawn by virtual vertices, and the occlusion queries.
+    Stencil {
+        curved: Option<CurvedSlots>,
+        queries: Option<PassQueries>,
+    },
+    Texture,
+    Background,
+    /// Each pass's clip planes and its children back to front.
+    ClipPlanes(ClipPlan),
+    /// The stencil reference base of each first-level pass.
+    StencilFirst {
+        bases: Vec<u32>,
+    },
+}
+
+impl TechniqueInputs {
+    /// The frame's occlusion queries, when it has them.
+    fn queries(&self) -> Option<&PassQueries> {
+        if let TechniqueInputs::Stencil { queries, .. } = self {
+            queries.as_ref()
+        } else {
+            None
+        }
+    }
+}
+
+/// The renderer's parts a frame records with, and the caller's encoder.
+struct Parts<'r> {
+    ctx: &'r GpuContext,
+    pipelines: &'r mut PipelineCache,
+    resources: &'r mut FrameResources,
+    encoder: &'r mut wgpu::CommandEncoder,
+}
+
+/// Step 2: the plan for `camera` at the target's size, and the meshes and
+/// the ray-cast bounces fitted to it.
+fn plan_frame(
+    ctx: &GpuContext,
+    prepared: &mut PreparedScene,
+    camera: &FrameCamera,
+    options: &RenderOptions,
+    checked: Checked,
+) -> Result<Planned, GpuError> {
+    let (width, height) = checked.size;
+    let (depth_range, depth) = if ctx.capabilities().float_depth {
+        (DepthRange::ReverseZ, DepthOrder::Reversed)
+    } else {
+        (DepthRange::ZeroToOne, DepthOrder::Standard)
+    };
+    let projection = camera.projection(width, height, depth_range)?;
+    let plan_camera = plan::Camera::new(
+        camera.view(),
+        projection,
+        UVec2::new(width, height),
+        depth_range,
+    )
+    .ok_or_else(|| GpuError::Plan {
+        details: plan::PlanError::InvalidCamera.to_string(),
+    })?;
+    let max_bounces = options.max_bounces.unwrap_or(prepared.scene.max_bounces);
+    let occluders: &[plan::Occluder] = if options.occlusion && options.msaa == 1 {
+        &prepared.occluders
+    } else {
+        &[]
+    };
+    let plan = plan::plan_with_occluders(
+        &plan_camera,
+        &prepared.mirrors,
+        occluders,
+        max_bounces as usize,
+        &Budgets::default(),
+    )
+    .map_err(|e| GpuError::Plan {
+        details: e.to_string(),
+    })?;
+    let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
+    let meshes_uploaded = prepared.fit_meshes(&eyes, camera.eye(), camera.fov_y_deg(), height)?;
+    if checked.ray_cast && prepared.ray_cast_bounces != max_bounces {
+        // Slot 2 of the scene buffer: (max_bounces, 0, 0, 0).
+        prepared.gpu.write_ray_cast_slot(2, [max_bounces, 0, 0, 0]);
+        prepared.ray_cast_bounces = max_bounces;
+    }
+    Ok(Planned {
+        plan,
+        depth,
+        max_bounces,
+        meshes_uploaded,
+    })
+}
+
+/// Step 3: the pass blocks and what the technique draws with (see
+/// [`TechniqueInputs`]), or why it cannot draw the plan.
+fn technique_inputs(
+    ctx: &GpuContext,
+    prepared: &mut PreparedScene,
+    camera: &FrameCamera,
+    options: &RenderOptions,
+    checked: Checked,
+    planned: &Planned,
+) -> Result<(TechniqueInputs, Vec<PassUniforms>), GpuError> {
+    let plan = &planned.plan;
+    let blocks = pass_blocks(
+        &prepared.drawables,
+        plan,
+        options.clip == ClipMethod::ClipDistances,
+        options.overlay,
+    );
+    Ok(match options.technique {
+        Technique::Stencil => {
+            let mut blocks = blocks;
+            let curved = checked
+                .virtual_vertex
+                .map(|surface| {
+                    let shows = planned.max_bounces >= 1;
+                    let d = &prepared.drawables;
+                    virtual_vertex::slots(plan, d, camera.eye(), surface, shows, &mut blocks)
+                })
+                .transpose()?;
+            let queries = options
+                .occlusion_queries
+                .then(|| stencil::queries(ctx, plan, &mut prepared.occlusion_queries))
+                .transpose()?;
+            (TechniqueInputs::Stencil { curved, queries }, blocks)
+        }
+        Technique::Texture => {
+            let viewport = UVec2::from(checked.size);
+            let blocks = texture::blocks(plan, viewport, options.scissor, &blocks);
+            (TechniqueInputs::Texture, blocks)
+        }
+        Technique::Background => {
+            background::check(plan)?;
+            (TechniqueInputs::Background, blocks)
+        }
+        Technique::ClipPlanes => {
+            clip_planes::check_device(ctx)?;
+            let polygons: Vec<&[speculum::glam::Vec3]> = prepared
+                .scene
+                .mirrors
+                .iter()
+                .map(|m| m.vertices.as_slice())
+                .collect();
+            let clip = clip_planes::plane_sets(plan, &polygons)?;
+            let blocks = clip_planes::blocks(plan, &clip, &blocks)?;
+            (TechniqueInputs::ClipPlanes(clip), blocks)
+        }
+        Technique::StencilFirst => {
+            let bases = stencil_first::first_bases(plan)?;
+            (TechniqueInputs::StencilFirst { bases }, blocks)
+        }
+    })
+}
+
+/// What every technique draws from (see [`Drawing`]).
+fn drawing<'a>(
+    prepared: &'a PreparedScene,
+    checked: Checked,
+    planned: &'a Planned,
+    inputs: &'a TechniqueInputs,
+    options: &RenderOptions,
+) -> Drawing<'a> {
+    Drawing {
+        plan: &planned.plan,
+        drawables: &prepared.drawables,
+        layout: prepared.layout,
+        depth: planned.depth,
+        clip_distances: options.clip == ClipMethod::ClipDistances,
+        ray_cast: checked.ray_cast,
+        cull: options.cull,
+        scissor: options.scissor,
+        width: checked.size.0,
+        height: checked.size.1,
+        queries: inputs.queries(),
+        overlay: options.overlay,
+    }
+}
+
+/// Step 4: writes `blocks`, fits the attachments to `target`, and records
+/// the technique's render passes.
+fn record(
+    parts: Parts<'_>,
+    prepared: &PreparedScene,
+    drawing: &Drawing<'_>,
+    inputs: &TechniqueInputs,
+    blocks: &[PassUniforms],
+    target: &FrameTarget<'_>,
+    options: &RenderOptions,
+) -> Result<(), GpuError> {
+    let Parts {
+        ctx,
+        pipelines,
+        resources,
+        encoder,
+    } = parts;
+    if options.profile && resources.profiler.is_none() {
+        resources.profiler = GpuProfiler::new(ctx, PROFILED_PASSES)?;
+    }
+    let FrameResources {
+        uniforms,
+        attachments,
+        textures,
+        profiler,
+    } = resources;
+    let (uniforms, bind_group) = write_uniforms(uniforms, ctx, pipelines, blocks)?;
+    let (width, height) = (drawing.width, drawing.height);
+    let attachments =
+        fit_attachments(attachments, ctx, width, height, target.format, options.msaa)?;
+    let mut profiler = if options.profile {
+        profiler.as_mut()
+    } else {
+        None
+    };
+    if let Some(p) = profiler.as_mut() {
+        // Times of an earlier frame that were never read.
+        p.discard();
+    }
+    let query_set = match inputs.queries() {
+        Some(q) if q.counting => prepared.occlusion_queries.query_set(),
+        _ => None,
+    };
+    let clear = drawing.background_of(&drawing.plan.passes()[0]);
+    let pass_target = attachments.pass_target(target, clear, drawing.depth, query_set);
+    let mut rec = Recording {
+        ctx,
+        encoder,
+        pipelines,
+        scene: &prepared.gpu,
+        uniforms,
+        bind_group,
+        samples: options.msaa,
+        profiler,
+    };
+    let label = format!("{} frame", options.technique.name());
+    match inputs {
+        TechniqueInputs::Stencil {
+            curved: Some(slots),
+            ..
+        } => rec.one_pass(pass_target, &label, |r| {
+            virtual_vertex::record(drawing, r, *slots)
+        }),
+        TechniqueInputs::Stencil { curved: None, .. } => {
+            rec.one_pass(pass_target, &label, |r| stencil::record(drawing, r))
+        }
+        TechniqueInputs::Texture => texture::record(drawing, &mut rec, textures, pass_target),
+        TechniqueInputs::Background => {
+            rec.one_pass(pass_target, &label, |r| background::record(drawing, r))
+        }
+        TechniqueInputs::ClipPlanes(clip) => rec.one_pass(pass_target, &label, |r| {
+            clip_planes::record(drawing, r, clip)
+        }),
+        TechniqueInputs::StencilFirst { bases } => rec.one_pass(pass_target, &label, |r| {
+            stencil_first::record_first(drawing, r, bases)
+        }),
+    }
+}
+
+/// After recording: the occlusion queries and the timings resolved into
+/// `encoder`, and the frame's report.
+fn finish(
+    encoder: &mut wgpu::CommandEncoder,
+    prepared: &mut PreparedScene,
+    resources: &mut FrameResources,
+    options: &RenderOptions,
+    inputs: TechniqueInputs,
+    planned: Planned,
+) -> FrameReport {
+    let queries = match inputs {
+        TechniqueInputs::Stencil { queries, .. } => queries,
+        _ => None,
+    };
+    let skipped = queries.as_ref().map_or(0, |q| q.skipped(&planned.plan));
+    if let Some(q) = queries.filter(|q| q.counting) {
+        prepared
+            .occlusion_queries
+            .finish(encoder, q.begun.into_inner());
+    }
+    let profiler = resources.profiler.as_mut().filter(|_| options.profile);
+    let timed = profiler.is_some();
+    if let Some(p) = profiler {
+        p.resolve(encoder);
+    }
+    let plan = planned.plan;
+    FrameReport {
+        passes: plan.passes().len(),
+        pruned: plan.pruned(),
+        max_depth: plan.max_depth(),
+        meshes_uploaded: planned.meshes_uploaded,
+        timed,
+        skipped,
+        plan,
+    }
+}
+
+/// The pass blocks of `plan` from its `drawables`: each pass's view; its
+/// oblique projection (oblique near plane) or, with `clip_distances`, the
+/// camera's reflection projection with the mirror plane as a hardware clip
+/// distance; its eye, background and `overlay` colours.
+fn pass_blocks(
+    drawables: &SceneDrawables,
+    plan: &Plan,
+    clip_distances: bool,
+    overlay: Overlay,
+) -> Vec<PassUniforms> {
+    let d = drawables;
+    // Reflection passes clipped by clip distances start from the camera's
+    // projection with its far plane at infinity: only primary rays stop at
+    // `far` (the plan's oblique projections are built from the same matrix).
+    let reflection_projection = plan.camera().reflection_projection();
+    plan.passes()
+        .iter()
+        .map(|pass| {
+            let clip_plane: Option<Vec4> = pass.clip_plane.map(|p| p.to_vec4());
+            let projection = if clip_distances && pass.parent.is_some() {
+                reflection_projection
+            } else {
+                pass.projection
+            };
+            PassUniforms::new(pass.view, projection, clip_plane, &d.shading)
+                .with_background(d.background)
+                .with_eye(pass.eye, pass.depth())
+                .with_overlay(
+                    overlay.for_pass(pass.id, pass.depth()),
+                    overlay.for_children(&pass.children, pass.depth()),
+                )
+        })
+        .collect()
+}

@@ -1,0 +1,184 @@
+//! What a renderer keeps between frames besides its pipelines: the pass
+//! uniforms, the depth-stencil (and multisampled colour) attachments, the
+//! texture technique's pool and the profiler; each made again only when it
+//! no longer fits.
+
+use crate::draw::blocks::PassUniforms;
+use crate::draw::pipeline::PipelineCache;
+use crate::draw::recorder::PassTarget;
+use crate::error::GpuError;
+use crate::frame::target::FrameTarget;
+use crate::gpu::context::GpuContext;
+use crate::gpu::formats::DepthOrder;
+use crate::gpu::profiler::GpuProfiler;
+use crate::gpu::uniform_array::UniformArray;
+use crate::technique::texture::TexturePool;
+
+/// The most passes profiled in one frame.
+pub(crate) const PROFILED_PASSES: u32 = 256;
+
+/// The renderer's own textures of a frame: depth-stencil and, with MSAA,
+/// the multisampled colour that resolves into the caller's target.
+#[derive(Debug)]
+pub(super) struct Attachments {
+    /// Width, height, colour format and samples.
+    key: (u32, u32, wgpu::TextureFormat, u32),
+    depth_stencil: wgpu::TextureView,
+    multisampled: Option<wgpu::TextureView>,
+}
+
+impl Attachments {
+    /// The frame's render pass target: the caller's `target` (through the
+    /// multisampled texture with MSAA) cleared to `clear`, the depth-stencil
+    /// to the far depth of `depth` and stencil 0, counting occlusion into
+    /// `occlusion_queries`.
+    pub(super) fn pass_target<'a>(
+        &'a self,
+        target: &FrameTarget<'a>,
+        clear: [f32; 3],
+        depth: DepthOrder,
+        occlusion_queries: Option<&'a wgpu::QuerySet>,
+    ) -> PassTarget<'a> {
+        let [r, g, b] = clear;
+        let clear = wgpu::Color {
+            r: f64::from(r),
+            g: f64::from(g),
+            b: f64::from(b),
+            a: 1.0,
+        };
+        let color = match &self.multisampled {
+            None => wgpu::RenderPassColorAttachment {
+                view: target.view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: keep(wgpu::LoadOp::Clear(clear)),
+            },
+            // The multisampled texture keeps its samples between the render
+            // passes of one frame; the caller's target gets their average.
+            Some(multisampled) => wgpu::RenderPassColorAttachment {
+                view: multisampled,
+                depth_slice: None,
+                resolve_target: Some(target.view),
+                ops: keep(wgpu::LoadOp::Clear(clear)),
+            },
+        };
+        let (width, height, format, samples) = self.key;
+        PassTarget {
+            color,
+            depth_stencil: wgpu::RenderPassDepthStencilAttachment {
+                view: &self.depth_stencil,
+                depth_ops: Some(keep(wgpu::LoadOp::Clear(depth.far()))),
+                stencil_ops: Some(keep(wgpu::LoadOp::Clear(0))),
+            },
+            format,
+            samples,
+            size: (width, height),
+            occlusion_queries,
+        }
+    }
+}
+
+/// Everything a renderer keeps between frames besides its pipelines.
+#[derive(Debug, Default)]
+pub(crate) struct FrameResources {
+    pub(super) uniforms: Option<(UniformArray, wgpu::BindGroup)>,
+    pub(super) attachments: Option<Attachments>,
+    pub(super) textures: TexturePool,
+    pub(crate) profiler: Option<GpuProfiler>,
+}
+
+/// `load`, then stored.
+fn keep<T>(load: wgpu::LoadOp<T>) -> wgpu::Operations<T> {
+    wgpu::Operations {
+        load,
+        store: wgpu::StoreOp::Store,
+    }
+}
+
+/// Writes `blocks` into the renderer's uniform buffer, made or grown (with
+/// its bind group) only when it is missing or too small.
+pub(super) fn write_uniforms<'u>(
+    uniforms: &'u mut Option<(UniformArray, wgpu::BindGroup)>,
+    ctx: &GpuContext,
+    pipelines: &PipelineCache,
+    blocks: &[PassUniforms],
+) -> Result<(&'u UniformArray, &'u wgpu::BindGroup), GpuError> {
+    let layout = &pipelines.layouts().pass;
+    let bind = |array: &UniformArray| {
+        ctx.scoped("bind pass uniforms", |_| {
+            array.bind_group(ctx, layout, "speculum pass bind group")
+        })
+    };
+    match uniforms {
+        Some((array, group)) => {
+            if array.write(ctx, blocks)? {
+                *group = bind(array)?;
+            }
+        }
+        None => {
+            let array = UniformArray::new(ctx, "speculum pass uniforms", blocks)?;
+            let group = bind(&array)?;
+            *uniforms = Some((array, group));
+        }
+    }
+    let (array, group) = uniforms.as_ref().ok_or_else(|| GpuError::InvalidInput {
+        what: "frame uniforms".into(),
+        reason: "not written".into(),
+    })?;
+    Ok((array, group))
+}
+
+/// The depth-stencil (and multisampled colour) textures for a `width` x
+/// `height` target of `format` at `samples`, made again only when one of
+/// those changes.
+pub(super) fn fit_attachments<'a>(
+    attachments: &'a mut Option<Attachments>,
+    ctx: &GpuContext,
+    width: u32,
+    height: u32,
+    format: wgpu::TextureFormat,
+    samples: u32,
+) -> Result<&'a Attachments, GpuError> {
+    let key = (width, height, format, samples);
+    if attachments.as_ref().is_none_or(|a| a.key != key) {
+        let made = ctx.scoped("create frame attachments", |_| {
+            let texture = |label, format, usage| {
+                let t = ctx.create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage,
+                    view_formats: &[],
+                });
+                ctx.create_texture_view(&t, &wgpu::TextureViewDescriptor::default())
+            };
+            Attachments {
+                key,
+                depth_stencil: texture(
+                    "speculum frame depth-stencil",
+                    ctx.capabilities().depth_stencil_format(),
+                    wgpu::TextureUsages::RENDER_ATTACHMENT,
+                ),
+                multisampled: (samples > 1).then(|| {
+                    texture(
+                        "speculum frame multisampled colour",
+                        format,
+                        wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    )
+                }),
+            }
+        })?;
+        *attachments = Some(made);
+    }
+    attachments.as_ref().ok_or_else(|| GpuError::InvalidInput {
+        what: "frame attachments".into(),
+        reason: "not made".into(),
+    })
+}
