@@ -81,7 +81,7 @@ pub fn build(
     plan_with_occluders(camera, mirrors, &[], max_bounces, budgets)
 }
 
-/// [`plan`], also pruning the candidates hidden behind `occluders`
+/// [`build`], also pruning the candidates hidden behind `occluders`
 /// (counted in [`Pruned::occluded`]): a candidate whose whole window, seen
 /// from its parent's eye, is covered at every pixel centre by occluders
 /// that lie between that eye and its mirror. It never prunes a pass that
@@ -110,7 +110,7 @@ pub fn build(
 ///
 /// # Errors
 ///
-/// As [`plan`].
+/// As [`build`].
 pub fn plan_with_occluders(
     camera: &Camera,
     mirrors: &[Mirror],
