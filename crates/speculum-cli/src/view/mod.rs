@@ -179,3 +179,18 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
     };
     app::run(session, script, options)
 }
+
+#[cfg(test)]
+mod tests {
+    /// The help's `set technique` line is the technique list itself
+    /// (`Technique::ALL`), so the two cannot drift apart.
+    #[test]
+    fn the_help_names_every_technique_in_order() {
+        let names: Vec<&str> = speculum_wgpu::Technique::ALL
+            .iter()
+            .map(|t| t.name())
+            .collect();
+        let line = format!("technique {},", names.join("|"));
+        assert!(super::HELP.contains(&line), "{line}");
+    }
+}
