@@ -49,7 +49,8 @@ impl core::fmt::Display for UnsupportedScene {
 impl std::error::Error for UnsupportedScene {}
 
 /// Checks that speculum-bevy draws everything in `scene`: planar mirrors
-/// without magnification or surface textures; no sphere mirrors or water.
+/// without magnification or surface textures; no sphere mirrors, water or
+/// portals.
 ///
 /// # Errors
 ///
@@ -65,6 +66,12 @@ pub fn check_supported(scene: &speculum_scene::Scene) -> Result<(), UnsupportedS
         return Err(UnsupportedScene {
             path: "water".into(),
             why: "refraction is not drawn here",
+        });
+    }
+    if !scene.portals.is_empty() {
+        return Err(UnsupportedScene {
+            path: "portals".into(),
+            why: "portals are not drawn here yet",
         });
     }
     for (i, mirror) in scene.mirrors.iter().enumerate() {

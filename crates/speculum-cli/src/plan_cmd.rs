@@ -6,8 +6,9 @@ use std::path::PathBuf;
 
 use serde_json::{Value, json};
 use speculum::glam::{Mat4, Vec3};
-use speculum::plan::{Budgets, Plan};
+use speculum::plan::{Budgets, Plan, Surface};
 use speculum_scene::PlanOptions;
+use speculum_scene::Scene;
 
 use crate::command_prelude::*;
 
@@ -62,7 +63,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
             .map_err(|e| CliError(format!("cannot format the plan: {e}")))?;
         println!("{text}");
     } else {
-        print!("{}", plan_tree(&plan, args.depth_range));
+        print!("{}", plan_tree(&plan, args.depth_range, &scene));
     }
     Ok(())
 }
@@ -108,6 +109,48 @@ fn mirror_legend(plan: &Plan) -> Option<String> {
     Some(format!("mirrors: {}{more}", names.join(", ")))
 }
 
+/// A portal step as the tree names it: its id in brackets, `[blue]`.
+fn portal_name(scene: &Scene, i: usize) -> String {
+    scene
+        .portals
+        .get(i)
+        .map_or_else(|| format!("[portals[{i}]]"), |p| format!("[{}]", p.id))
+}
+
+/// What the bracketed names of the tree stand for: `portals: [blue] =
+/// portals[0] (out of [orange])` for the portals the passes enter; `None`
+/// when no pass goes through a portal.
+fn portal_legend(plan: &Plan, scene: &Scene) -> Option<String> {
+    let used: std::collections::BTreeSet<usize> = plan
+        .passes()
+        .iter()
+        .flat_map(|p| p.path.iter().filter_map(|s| s.portal()))
+        .collect();
+    if used.is_empty() {
+        return None;
+    }
+    let names: Vec<String> = used
+        .iter()
+        .map(|&i| {
+            let out = scene.portals.get(i).map_or(i, |p| p.to);
+            format!(
+                "{} = portals[{i}] (out of {})",
+                portal_name(scene, i),
+                portal_name(scene, out)
+            )
+        })
+        .collect();
+    Some(format!("portals: {}", names.join(", ")))
+}
+
+/// A pass's step as the tree names it.
+fn step_name(scene: &Scene, step: Surface) -> String {
+    match step {
+        Surface::Mirror(m) => mirror_name(m),
+        Surface::Portal(i) => portal_name(scene, i),
+    }
+}
+
 /// An `f32` as the shortest decimal that reads back as the same `f32`
 /// (`1.6`, not `1.6000001430511475`).
 fn num(x: f32) -> Value {
@@ -133,9 +176,10 @@ pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
         .passes()
         .iter()
         .map(|p| {
-            json!({
+            let mut pass = json!({
                 "id": p.id,
                 "parent": p.parent,
+                "path": p.path.iter().map(ToString::to_string).collect::<Vec<_>>(),
                 "mirror_path": p.mirror_path,
                 "eye": vec3(p.eye),
                 "view": mat4(&p.view),
@@ -147,7 +191,16 @@ pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
                 },
                 "stencil_ref": p.stencil_ref,
                 "weight": vec3(p.weight),
-            })
+            });
+            // `mirror_path` only where the path is all mirrors, so that a
+            // mirror-only reader never mistakes a portal pass for a
+            // reflection.
+            if p.path.len() != p.mirror_path.len()
+                && let Some(fields) = pass.as_object_mut()
+            {
+                fields.remove("mirror_path");
+            }
+            pass
         })
         .collect();
     let pruned = plan.pruned();
@@ -168,7 +221,7 @@ pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
 }
 
 /// The readable tree.
-fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
+fn plan_tree(plan: &Plan, depth: DepthRangeArg, scene: &Scene) -> String {
     let camera = plan.camera();
     let mut out = String::new();
     let _ = writeln!(
@@ -184,14 +237,17 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg) -> String {
     if let Some(legend) = mirror_legend(plan) {
         let _ = writeln!(out, "{legend}");
     }
+    if let Some(legend) = portal_legend(plan, scene) {
+        let _ = writeln!(out, "{legend}");
+    }
     for p in plan.passes() {
         let indent = "  ".repeat(p.depth());
-        let label = if p.mirror_path.is_empty() {
+        let label = if p.path.is_empty() {
             "camera".to_string()
         } else {
-            p.mirror_path
+            p.path
                 .iter()
-                .map(|&m| mirror_name(m))
+                .map(|&s| step_name(scene, s))
                 .collect::<Vec<_>>()
                 .join(" > ")
         };

@@ -10,6 +10,8 @@
 //! mirrors     plan::Mirror::new(vertices, reflectance)       (index = position in `mirrors`)
 //!             .with_magnify(magnify)
 //!             (a rectangle's vertices are plan::Mirror::rectangle's corners)
+//! portals     plan::Portal::new(rectangle, transmittance, to)
+//!             (index = position in `portals`, `to` resolved to an index)
 //! occluders   plan::Occluder::aabb(center - half, center + half) per box object,
 //!             plan::Occluder::sphere(center, radius) per sphere object; meshes none
 //! ```
@@ -103,6 +105,16 @@ impl Scene {
             .collect()
     }
 
+    /// The portals as the planner takes them, in file order, each leading
+    /// to the index of its exit. Validation checks the same rectangle
+    /// rules, so this keeps every portal.
+    pub fn plan_portals(&self) -> Vec<plan::Portal> {
+        self.portals
+            .iter()
+            .filter_map(|p| plan::Portal::new(p.rectangle, p.transmittance, p.to).ok())
+            .collect()
+    }
+
     /// The occluders of the planner, in object order: each box and each
     /// sphere among [`Scene::objects`]. A mesh is none (its bounding box is
     /// not opaque everywhere, and nothing proves the mesh closed and
@@ -138,8 +150,8 @@ impl Scene {
             .collect()
     }
 
-    /// The reflection plan of this scene (with its occluders when
-    /// `options.occlusion`).
+    /// The plan of this scene's passes through its mirrors and portals
+    /// (with its occluders when `options.occlusion`).
     ///
     /// # Errors
     ///
@@ -166,12 +178,11 @@ impl Scene {
         } else {
             Vec::new()
         };
-        plan::plan_with_occluders(
-            &camera,
-            &self.plan_mirrors(),
-            &occluders,
-            bounces,
-            &options.budgets,
-        )
+        let world = plan::World {
+            mirrors: &self.plan_mirrors(),
+            portals: &self.plan_portals(),
+            occluders: &occluders,
+        };
+        plan::build_world(&camera, &world, bounces, &options.budgets)
     }
 }

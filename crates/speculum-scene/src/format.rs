@@ -94,6 +94,10 @@ pub struct SceneDesc {
     /// One-sided planar mirrors; empty when left out.
     #[serde(default)]
     pub mirrors: Vec<MirrorDesc>,
+    /// One-sided rectangular portals, each leading to another; empty when
+    /// left out.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub portals: Vec<PortalDesc>,
 }
 
 /// The camera of a scene file.
@@ -307,6 +311,39 @@ pub struct MirrorDesc {
     /// the mirror's extent in size; 0 when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub magnify: Option<f32>,
+}
+
+/// A portal as written: a rectangle (the mirror's rectangle form), a
+/// name, and the name of the portal a ray that enters it comes out of.
+///
+/// ```json
+/// { "id": "blue", "center": [0, 1.2, -2.99], "normal": [0, 0, 1], "up": [0, 1, 0],
+///   "half_size": [1.0, 0.9], "to": "orange", "transmittance": [0.9, 0.95, 1.0] }
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PortalDesc {
+    /// The portal's name: non-empty, unique among portals.
+    pub id: String,
+    /// The centre.
+    pub center: [f32; 3],
+    /// The normal of the side rays enter and leave by (any non-zero length).
+    pub normal: [f32; 3],
+    /// The up direction, made orthogonal to the normal.
+    pub up: [f32; 3],
+    /// Half the width (along `right = cross(up, normal)`) and half the
+    /// height, positive; the same as the exit's.
+    pub half_size: [f32; 2],
+    /// The `id` of the portal a ray entering this one comes out of (another
+    /// portal).
+    pub to: String,
+    /// Linear RGB factor in `[0, 1]` on what the continued ray returns;
+    /// `[1, 1, 1]` when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transmittance: Option<[f32; 3]>,
+    /// Not allowed: a portal is a rectangle. Read only to refuse it by name.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertices: Option<serde_json::Value>,
 }
 
 /// The surface of a shiny mirror as written: exactly one of `color` and

@@ -88,14 +88,14 @@ mod wording;
 pub use convert::PlanOptions;
 pub use error::{SceneError, SceneErrorKind};
 pub use format::{
-    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, ScaleDesc, SceneDesc, ShadingDesc,
-    SurfaceDesc, TransformDesc,
+    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, PortalDesc, ScaleDesc, SceneDesc,
+    ShadingDesc, SurfaceDesc, TransformDesc,
 };
 pub use image::{Image, ImageError, to_u8, write_rgb8_png};
 pub use limits::{Limits, MAX_IMAGE_SIZE};
 pub use rgba8::Rgba8Image;
 pub use scene::{
-    Camera, CameraBasis, Light, Mesh, Mirror, Object, Scene, Shading, Shape, SphereMirror,
+    Camera, CameraBasis, Light, Mesh, Mirror, Object, Portal, Scene, Shading, Shape, SphereMirror,
     Triangle, Water,
 };
 pub use surface::{Surface, SurfaceBase, Texture, TextureError};

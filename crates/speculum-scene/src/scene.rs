@@ -56,6 +56,9 @@ pub struct Scene {
     pub sphere_mirrors: Vec<SphereMirror>,
     /// Refracting rectangles (the file's `water` objects), in file order.
     pub water: Vec<Water>,
+    /// Portals, in file order: a portal's index is its position in the
+    /// file's `portals` array.
+    pub portals: Vec<Portal>,
 }
 
 /// A spherical mirror.
@@ -140,6 +143,39 @@ impl Water {
         } else {
             (self.ior, 1.0)
         }
+    }
+}
+
+/// A one-sided rectangular portal: a ray that hits its front at `p` along
+/// `d` continues from portal [`to`](Self::to) (see `docs/scene-format.md`):
+///
+/// ```text
+/// p' = c_B - ((p - c_A).r_A) r_B + ((p - c_A).u_A) u_B
+/// d' = -(d.r_A) r_B + (d.u_A) u_B - (d.n_A) n_B          (leaving B's front)
+/// ```
+///
+/// its colour `transmittance` times what that ray returns; the back of a
+/// portal is black.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Portal {
+    /// The file's `id`.
+    pub id: String,
+    /// Centre, unit frame (`right = cross(up, normal)`) and half sizes.
+    pub rectangle: speculum::Rectangle,
+    /// Corners, in the mirror rectangle's order, counter-clockwise seen
+    /// from the front ([`speculum::Rectangle::corners`]).
+    pub vertices: [Vec3; 4],
+    /// Linear RGB factor in `[0, 1]` on what the continued ray returns.
+    pub transmittance: Vec3,
+    /// The index in [`Scene::portals`] of the portal rays come out of (the
+    /// file's `to`, resolved; never the portal itself, of the same size).
+    pub to: usize,
+}
+
+impl Portal {
+    /// The portal's plane, front side positive.
+    pub fn plane(&self) -> speculum::Plane {
+        self.rectangle.plane()
     }
 }
 

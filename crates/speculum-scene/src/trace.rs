@@ -23,6 +23,12 @@
 //!                       (convex: dot(dir, n) < 0) or the inside (concave: dot(dir, n) > 0);
 //!                       the other side: black; else as a mirror:
 //!                       reflectance * trace(p, dir - 2 dot(dir, n) n)
+//!     portal, back   -> black     (dot(dir, n_A) > 0)
+//!     portal A, front-> black if the ray already passed max_bounces surfaces, else, B = A.to,
+//!                       q = p - c_A:
+//!                       transmittance * trace(c_B - (q.r_A) r_B + (q.u_A) u_B,
+//!                                             -(dir.r_A) r_B + (dir.u_A) u_B - (dir.n_A) n_B)
+//!                       (no near/far; the continued ray ignores B, which it leaves)
 //!     water          -> from the normal's side (dot(dir, n) < 0): n1 = 1, n2 = ior, else
 //!                       n1 = ior, n2 = 1; with f the normal facing the ray, cos_i = -dot(dir, f),
 //!                       eta = n1 / n2, k = 1 - eta^2 (1 - cos_i^2):
@@ -30,8 +36,8 @@
 //!                       transmittance * trace(p, eta dir + (eta cos_i - sqrt(k)) f)
 //! ```
 //!
-//! Every reflection (planar or sphere mirror) and every refraction (water)
-//! counts one bounce: a ray at a reflecting or refracting surface after
+//! Every reflection (planar or sphere mirror), every passage through a
+//! portal and every refraction (water) counts one bounce: a ray at a reflecting or refracting surface after
 //! `max_bounces` of them returns black ([`RayStop::BounceLimit`]); the back
 //! of a mirror and total internal reflection are black whatever the count.
 //! The sphere and the refraction formulas here are the tracer's own (ray
@@ -99,6 +105,9 @@ pub enum SurfaceId {
     SphereMirror(usize),
     /// `Scene::water[i]`.
     Water(usize),
+    /// `Scene::portals[i]`: entered (a [`Bounce`] of it continues from
+    /// its exit).
+    Portal(usize),
 }
 
 /// What ended a traced ray, for every kind of surface: the one "how a ray
@@ -127,7 +136,8 @@ pub struct Bounce {
     /// Where the ray met it.
     pub point: Vec3,
     /// Where the continued ray starts: `point`, or for a magnifying planar
-    /// mirror `point + magnify * normal`.
+    /// mirror `point + magnify * normal`, or for a portal the point of its
+    /// exit the ray leaves from.
     pub origin: Vec3,
     /// The unit direction of the ray leaving it (reflected or refracted).
     pub direction: Vec3,
@@ -140,7 +150,7 @@ pub struct Bounce {
 /// path      origin, bounces[0].point, ..., bounces[k-1].point, last_hit (when Some)
 /// segment i leaves bounces[i-1].origin (the ray's origin for i = 0) along
 ///           bounces[i-1].direction; bounces[i].origin = bounces[i].point except
-///           after a magnifying mirror
+///           after a magnifying mirror or a portal
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Traced {
@@ -237,6 +247,16 @@ struct PSphere {
     concave: bool,
 }
 
+/// A portal in f64: its rectangle, its frame and the index of its exit.
+#[derive(Debug, Clone)]
+struct PPortal {
+    polygon: PMirror,
+    center: DVec3,
+    right: DVec3,
+    up: DVec3,
+    to: usize,
+}
+
 #[derive(Debug, Clone)]
 struct PWater {
     polygon: PMirror,
@@ -249,6 +269,7 @@ enum HitWhat {
     Mirror { index: usize },
     SphereMirror { index: usize },
     Water { index: usize },
+    Portal { index: usize },
 }
 
 /// A scene prepared for tracing (converted to `f64`). Build once, trace many rays.
@@ -259,6 +280,7 @@ pub struct Tracer<'a> {
     mirrors: Vec<PMirror>,
     spheres: Vec<PSphere>,
     waters: Vec<PWater>,
+    portals: Vec<PPortal>,
     eye: DVec3,
     right: DVec3,
     up: DVec3,
@@ -363,12 +385,34 @@ impl<'a> Tracer<'a> {
                 }
             })
             .collect();
+        let portals = scene
+            .portals
+            .iter()
+            .map(|p| {
+                let vertices: Vec<DVec3> = p.vertices.iter().map(|v| v.as_dvec3()).collect();
+                for v in &vertices {
+                    scale = scale.max(v.abs().max_element());
+                }
+                let r = &p.rectangle;
+                PPortal {
+                    polygon: PMirror {
+                        vertices,
+                        normal: r.normal.as_dvec3(),
+                    },
+                    center: r.center.as_dvec3(),
+                    right: r.right.as_dvec3(),
+                    up: r.up.as_dvec3(),
+                    to: p.to,
+                }
+            })
+            .collect();
         Tracer {
             scene,
             prims,
             mirrors,
             spheres,
             waters,
+            portals,
             eye,
             right,
             up,
@@ -549,6 +593,25 @@ impl<'a> Tracer<'a> {
                     let transmittance = scene.water[index].transmittance;
                     (SurfaceId::Water(index), transmittance, refracted, hit)
                 }
+                HitWhat::Portal { index } => {
+                    let surface = SurfaceId::Portal(index);
+                    let a = &self.portals[index];
+                    let na = a.polygon.normal;
+                    if dir.dot(na) > 0.0 {
+                        return (gathered, RayStop::Back(surface), Some(hit));
+                    }
+                    // Out of the exit, at the same place turned half a
+                    // turn about the up axis.
+                    let b = &self.portals[a.to];
+                    let nb = b.polygon.normal;
+                    let q = hit - a.center;
+                    let start = b.center - q.dot(a.right) * b.right + q.dot(a.up) * b.up;
+                    let next = (-dir.dot(a.right) * b.right + dir.dot(a.up) * b.up
+                        - dir.dot(na) * nb)
+                        .normalize();
+                    let transmittance = scene.portals[index].transmittance;
+                    (surface, transmittance, next, start)
+                }
             };
             if bounces >= scene.max_bounces {
                 return (gathered, RayStop::BounceLimit(surface), Some(hit));
@@ -567,7 +630,11 @@ impl<'a> Tracer<'a> {
             dir = next;
             t_min = SECONDARY_RAY_EPSILON * start.abs().max_element().max(1.0);
             t_max = f64::INFINITY;
-            leaving = Some(surface);
+            // The continued ray leaves the surface it met, or a portal's exit.
+            leaving = Some(match surface {
+                SurfaceId::Portal(i) => SurfaceId::Portal(self.portals[i].to),
+                other => other,
+            });
         }
     }
 
@@ -626,6 +693,15 @@ impl<'a> Tracer<'a> {
             if let Some(t) = hit_polygon(o, d, &water.polygon, t_min, limit) {
                 limit = t;
                 best = Some((t, HitWhat::Water { index }));
+            }
+        }
+        for (index, portal) in self.portals.iter().enumerate() {
+            if leaving == Some(SurfaceId::Portal(index)) {
+                continue;
+            }
+            if let Some(t) = hit_polygon(o, d, &portal.polygon, t_min, limit) {
+                limit = t;
+                best = Some((t, HitWhat::Portal { index }));
             }
         }
         best

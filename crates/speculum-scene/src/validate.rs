@@ -32,7 +32,11 @@
 //!   plane's normal;
 //! - mirror `surface`: exactly one of `color` (in `[0, 1]`) and `texture`
 //!   (an 8-bit RGB or RGBA PNG that exists, relative to the scene file's
-//!   folder), `mix` in `[0, 1]`.
+//!   folder), `mix` in `[0, 1]`;
+//! - portals: the rectangle rules of mirrors, no `vertices`; `id` non-empty
+//!   and unique among portals; `to` the `id` of another portal (a near miss
+//!   is suggested), whose `half_size` is the same; `transmittance` in
+//!   `[0, 1]`.
 //!
 //! "Parallel" means the sine of the angle between the two vectors is at most
 //! [`PARALLEL_TOLERANCE`].
@@ -43,14 +47,16 @@ use std::sync::Arc;
 
 use crate::error::{SceneError, fmt_num, fmt_vec};
 use crate::format::{
-    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, ScaleDesc, SceneDesc, ShadingDesc,
-    SurfaceDesc,
+    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, PortalDesc, ScaleDesc, SceneDesc,
+    ShadingDesc, SurfaceDesc,
 };
 use crate::glam::{Vec2, Vec3};
 use crate::gltf_mesh::load_gltf;
 use crate::limits::{Budget, Limits, MAX_IMAGE_SIZE};
 use crate::mesh::{MeshError, Transform, is_gltf, load_obj};
-use crate::scene::{Camera, Light, Mirror, Object, Scene, Shading, Shape, SphereMirror, Water};
+use crate::scene::{
+    Camera, Light, Mirror, Object, Portal, Scene, Shading, Shape, SphereMirror, Water,
+};
 use crate::surface::{Surface, SurfaceBase, Texture, TextureError};
 
 /// The largest `max_bounces` a scene may ask for: the planner's work grows
@@ -197,6 +203,7 @@ impl SceneDesc {
             .enumerate()
             .map(|(i, m)| resolve_mirror(&cx, &format!("mirrors[{i}]"), m, base_dir))
             .collect::<R<Vec<_>>>()?;
+        let portals = resolve_portals(&cx, &self.portals)?;
         Ok(Scene {
             source: source.to_owned(),
             camera,
@@ -207,6 +214,7 @@ impl SceneDesc {
             mirrors,
             sphere_mirrors,
             water,
+            portals,
         })
     }
 }
@@ -676,7 +684,98 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
     }
 }
 
-/// The rectangle form shared by mirrors and water: its corners (the mirror
+/// The portals: each a rectangle, then the links by `id` (see the module
+/// docs).
+fn resolve_portals(cx: &Ctx, descs: &[PortalDesc]) -> R<Vec<Portal>> {
+    let mut portals = Vec::with_capacity(descs.len());
+    for (i, p) in descs.iter().enumerate() {
+        let path = format!("portals[{i}]");
+        if p.vertices.is_some() {
+            return cx.err(
+                format!("{path}.vertices"),
+                "a portal is a rectangle (center, normal, up, half_size); `vertices` are for \
+                 mirrors only",
+            );
+        }
+        if p.id.is_empty() {
+            return cx.err(format!("{path}.id"), "must not be empty");
+        }
+        if let Some(first) = descs[..i].iter().position(|q| q.id == p.id) {
+            return cx.err(
+                format!("{path}.id"),
+                format!("\"{}\" is already the id of portals[{first}]", p.id),
+            );
+        }
+        let center = cx.finite3(&format!("{path}.center"), p.center)?;
+        resolve_rectangle(cx, &path, center, p.normal, p.up, p.half_size)?;
+        let Some(rectangle) = speculum::Rectangle::new(
+            center,
+            Vec3::from_array(p.normal),
+            Vec3::from_array(p.up),
+            Vec2::from_array(p.half_size),
+        ) else {
+            return cx.err(path, "the rectangle's corners are not finite numbers");
+        };
+        let transmittance = match p.transmittance {
+            Some(t) => cx.color(&format!("{path}.transmittance"), t)?,
+            None => Vec3::ONE,
+        };
+        portals.push(Portal {
+            id: p.id.clone(),
+            rectangle,
+            vertices: rectangle.corners(),
+            transmittance,
+            to: 0,
+        });
+    }
+    let ids: Vec<&str> = descs.iter().map(|p| p.id.as_str()).collect();
+    for (i, p) in descs.iter().enumerate() {
+        let field = format!("portals[{i}].to");
+        let Some(to) = ids.iter().position(|id| *id == p.to) else {
+            let near = match crate::wording::nearest(&p.to, &ids) {
+                Some(near) => format!(" (did you mean \"{near}\"?)"),
+                None => String::new(),
+            };
+            let known = ids
+                .iter()
+                .map(|id| format!("\"{id}\""))
+                .collect::<Vec<_>>()
+                .join(", ");
+            return cx.err(
+                field,
+                format!(
+                    "names no portal: \"{}\"{near}; the portals are {known}",
+                    p.to
+                ),
+            );
+        };
+        if to == i {
+            return cx.err(
+                field,
+                format!(
+                    "is the portal's own id \"{}\"; a portal leads to another",
+                    p.id
+                ),
+            );
+        }
+        if descs[to].half_size != p.half_size {
+            return cx.err(
+                format!("portals[{i}].half_size"),
+                format!(
+                    "must equal the half_size of its exit portals[{to}] (\"{}\", {}): a portal \
+                     does not scale, got {}",
+                    descs[to].id,
+                    fmt_vec(&descs[to].half_size),
+                    fmt_vec(&p.half_size)
+                ),
+            );
+        }
+        portals[i].to = to;
+    }
+    Ok(portals)
+}
+
+/// The rectangle form shared by mirrors, portals and water: its corners (the mirror
 /// rule), the file's normal made unit and the corners' plane
 /// ([`Mirror::polygon_plane`]), or an error naming the field.
 fn resolve_rectangle(

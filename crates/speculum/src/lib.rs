@@ -18,10 +18,14 @@
 //!   and flat refracting interfaces (water).
 //! - [`mesh_outline`] (feature `alloc`): the convex polygon a flat mirror
 //!   mesh of an engine's stands for.
+//! - [`portal_transform`], [`portal_view`], [`portal_eye`]: portals, a
+//!   rigid motion where a mirror has a reflection.
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
-//!   reflection passes up to n bounces ([`plan::build`] from a [`Camera`]
-//!   and [`Mirror`]s, also at the root); [`plan::back_to_front`] orders
-//!   sibling passes for composing their windows without a stencil.
+//!   passes through mirrors and portals up to n surfaces deep
+//!   ([`plan::build`] from a [`plan::Camera`] and [`plan::Mirror`]s,
+//!   [`plan::build_world`] with [`plan::Portal`]s and occluders too);
+//!   [`plan::back_to_front`] orders sibling passes for composing their
+//!   windows without a stencil.
 //!
 //! The techniques are those of the lecture slides *Advanced Shading
 //! Techniques*, on reflection: planar reflectors (the stencil and
@@ -70,7 +74,8 @@
 //! The planner lists every such pass, up to n bounces (feature `alloc`):
 //!
 //! ```
-//! use speculum::{Budgets, Camera, DepthRange, Mirror, look_at, plan, glam::{UVec2, Vec2, Vec3}};
+//! use speculum::{DepthRange, look_at, plan, glam::{UVec2, Vec2, Vec3}};
+//! use speculum::plan::{Budgets, Camera, Mirror};
 //!
 //! let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::new(0.0, 0.3, 0.0), Vec3::Y).unwrap();
 //! let camera = Camera::perspective(view, 60f32.to_radians(), 0.1, 100.0, UVec2::new(640, 480),
@@ -180,6 +185,7 @@ mod math;
 mod oblique;
 mod plane;
 mod polygon;
+mod portal;
 mod portal_frustum;
 mod projective_texture;
 mod reflection;
@@ -196,8 +202,6 @@ mod hull;
 mod outline;
 #[cfg(feature = "alloc")]
 pub mod plan;
-// The planner's inputs and output, also at the root beside `look_at` and
-// `perspective`, where a user looks for a camera.
 #[cfg(feature = "alloc")]
 pub use clip_planes::{
     MAX_CLIP_DISTANCES, child_clip_planes, clip_polygon_to_planes, plan_clip_planes,
@@ -207,8 +211,6 @@ pub use clip_planes::{
 pub use hull::convex_hull;
 #[cfg(feature = "alloc")]
 pub use outline::{COVERAGE_TOLERANCE, OutlineError, mesh_outline};
-#[cfg(feature = "alloc")]
-pub use plan::{Budgets, Camera, Mirror, Plan};
 
 pub use aabb::transformed_aabb;
 pub use camera::{
@@ -223,9 +225,10 @@ pub use oblique::{
 };
 pub use plane::{COPLANAR_TOLERANCE, Plane};
 pub use polygon::{
-    CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError,
+    CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, PolygonError, Rectangle,
     convex_polygon_plane, polygon_fan, rectangle_corners,
 };
+pub use portal::{portal_eye, portal_transform, portal_view};
 pub use portal_frustum::{Containment, MAX_FRUSTUM_PLANES, PortalFrustum};
 pub use projective_texture::{
     TextureOrigin, projective_texture_matrix, projective_texture_matrix_rect,

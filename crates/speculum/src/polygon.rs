@@ -224,12 +224,95 @@ pub fn convex_polygon_plane(vertices: &[Vec3]) -> Result<Plane, PolygonError> {
     Ok(plane)
 }
 
+/// A rectangle in the scene format's rectangle form (see the module docs):
+/// its centre, its orthonormal frame and its half sizes. Mirrors, portals
+/// and water surfaces share it.
+///
+/// ```text
+/// n = normalize(normal), u = normalize(up - n dot(up, n)), r = cross(u, n)
+/// a point  center + a r + b u,  |a| <= half_size.x, |b| <= half_size.y
+/// ```
+///
+/// ```
+/// use speculum::{Rectangle, glam::{Vec2, Vec3}};
+/// let wall = Rectangle::new(Vec3::new(0.0, 1.0, -3.0), Vec3::new(0.0, 0.0, 2.0),
+///                           Vec3::new(0.0, 3.0, 0.0), Vec2::new(2.0, 1.0)).unwrap();
+/// assert_eq!((wall.normal, wall.up, wall.right), (Vec3::Z, Vec3::Y, Vec3::X));
+/// // `up` is made orthogonal to the normal.
+/// let tilted = Rectangle::new(Vec3::ZERO, Vec3::Z, Vec3::new(0.0, 1.0, 1.0), Vec2::ONE).unwrap();
+/// assert!(tilted.up.abs_diff_eq(Vec3::Y, 1e-6));
+/// assert!(Rectangle::new(Vec3::ZERO, Vec3::Y, Vec3::Y, Vec2::ONE).is_none());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Rectangle {
+    /// The centre.
+    pub center: Vec3,
+    /// `cross(up, normal)`, unit length.
+    pub right: Vec3,
+    /// The up direction made orthogonal to the normal, unit length.
+    pub up: Vec3,
+    /// The unit normal of the front side.
+    pub normal: Vec3,
+    /// Half the width (along `right`) and half the height (along `up`).
+    pub half_size: Vec2,
+}
+
+impl Rectangle {
+    /// The rectangle at `center` facing `normal`, its up side towards `up`.
+    /// `normal` and `up` may have any non-zero length; only their
+    /// directions count (they are scaled by their largest component before
+    /// normalising, so tiny and huge vectors work). `None` when `normal` is
+    /// zero, `up` is zero or parallel to it, a half size is not positive, or
+    /// anything is not finite (the corners included).
+    pub fn new(center: Vec3, normal: Vec3, up: Vec3, half_size: Vec2) -> Option<Rectangle> {
+        if !(center.is_finite() && half_size.is_finite() && half_size.min_element() > 0.0) {
+            return None;
+        }
+        let n = direction(normal)?;
+        let up = direction(up)?;
+        let u = (up - n * up.dot(n)).try_normalize()?;
+        let r = u.cross(n);
+        let rectangle = Rectangle {
+            center,
+            right: r,
+            up: u,
+            normal: n,
+            half_size,
+        };
+        rectangle
+            .corners()
+            .iter()
+            .all(|c| c.is_finite())
+            .then_some(rectangle)
+    }
+
+    /// The corners, counter-clockwise seen from the front:
+    /// `[c - r hx - u hy, c + r hx - u hy, c + r hx + u hy, c - r hx + u hy]`.
+    pub fn corners(&self) -> [Vec3; 4] {
+        let (hx, hy) = (self.right * self.half_size.x, self.up * self.half_size.y);
+        let center = self.center;
+        [
+            center - hx - hy,
+            center + hx - hy,
+            center + hx + hy,
+            center - hx + hy,
+        ]
+    }
+
+    /// The rectangle's plane, its front side (where `normal` points) positive.
+    pub fn plane(&self) -> Plane {
+        Plane {
+            normal: self.normal,
+            d: -self.normal.dot(self.center),
+        }
+    }
+}
+
 /// The corners of a rectangle (the scene format's rectangle form, see the
-/// module docs), counter-clockwise seen from the side `normal` points to.
-/// `normal` and `up` may have any non-zero length; only their directions
-/// count (they are scaled by their largest component before normalising, so
-/// tiny and huge vectors work). `None` when `normal` is zero, `up` is zero
-/// or parallel to it, a half size is not positive, or anything is not finite.
+/// module docs), counter-clockwise seen from the side `normal` points to:
+/// [`Rectangle::new`] then [`Rectangle::corners`]. `None` when `normal` is
+/// zero, `up` is zero or parallel to it, a half size is not positive, or
+/// anything is not finite.
 ///
 /// ```
 /// use speculum::{rectangle_corners, glam::{Vec2, Vec3}};
@@ -245,21 +328,7 @@ pub fn rectangle_corners(
     up: Vec3,
     half_size: Vec2,
 ) -> Option<[Vec3; 4]> {
-    if !(center.is_finite() && half_size.is_finite() && half_size.min_element() > 0.0) {
-        return None;
-    }
-    let n = direction(normal)?;
-    let up = direction(up)?;
-    let u = (up - n * up.dot(n)).try_normalize()?;
-    let r = u.cross(n);
-    let (hx, hy) = (r * half_size.x, u * half_size.y);
-    let corners = [
-        center - hx - hy,
-        center + hx - hy,
-        center + hx + hy,
-        center - hx + hy,
-    ];
-    corners.iter().all(|c| c.is_finite()).then_some(corners)
+    Rectangle::new(center, normal, up, half_size).map(|r| r.corners())
 }
 
 /// `v / |v|`, computed as `w / |w|` with `w = v / max|v_i|` so that neither

@@ -209,6 +209,35 @@ impl PortalFrustum {
         f
     }
 
+    /// The frustum moved by the rigid motion `motion` (a rotation and a
+    /// translation, as [`portal_transform`](crate::portal_transform)
+    /// makes): it contains `motion(x)` exactly when this one contains `x`.
+    /// A portal pass culls with `portal.intersect(&parent.moved(X_AB))`, as
+    /// a mirror pass does with [`reflected`](Self::reflected).
+    ///
+    /// ```text
+    /// plane (n, d), motion x -> R x + t:   (R n, d - dot(R n, t))
+    /// ```
+    ///
+    /// ```
+    /// use speculum::{PortalFrustum, glam::{Mat4, Vec3}};
+    /// let window = [Vec3::new(-0.5, -0.5, 0.0), Vec3::new(0.5, -0.5, 0.0),
+    ///               Vec3::new(0.5, 0.5, 0.0), Vec3::new(-0.5, 0.5, 0.0)];
+    /// let f = PortalFrustum::new(Vec3::new(0.0, 0.0, 1.0), &window).unwrap();
+    /// let shift = Mat4::from_translation(Vec3::new(10.0, 0.0, 0.0));
+    /// assert!(f.moved(shift).contains_point(Vec3::new(10.0, 0.0, -3.0)));
+    /// assert!(!f.moved(shift).contains_point(Vec3::new(0.0, 0.0, -3.0)));
+    /// ```
+    pub fn moved(&self, motion: Mat4) -> PortalFrustum {
+        let translation = motion.w_axis.truncate();
+        let mut f = PortalFrustum::empty();
+        for p in self.planes() {
+            let normal = motion.transform_vector3(p.truncate());
+            f.push(normal.extend(p.w - normal.dot(translation)));
+        }
+        f
+    }
+
     /// Whether `p` is inside (on or in front of every plane).
     pub fn contains_point(&self, p: Vec3) -> bool {
         let p = p.extend(1.0);

@@ -2,7 +2,8 @@
 //! anything is planned, uploaded or recorded.
 //!
 //! ```text
-//! scene     prepared on this device; max_bounces within the scene format's limit
+//! scene     prepared on this device; max_bounces within the scene format's limit; no
+//!           portals (not drawn by this renderer yet: refused, never left out)
 //! curved    how the scene's sphere mirrors and water are drawn (virtual vertices or ray
 //!           casting), and that the prepared scene can draw them so
 //! device    msaa 1 or 4 (4 where the device has it); clip distances for
@@ -53,6 +54,17 @@ pub(super) fn check(
             reason: format!(
                 "at most {} (the scene format's limit), got {n}",
                 speculum_scene::MAX_BOUNCES
+            ),
+        });
+    }
+    if let Some(first) = prepared.scene.portals.first() {
+        return Err(GpuError::TechniqueNotApplicable {
+            technique: options.technique.name(),
+            reason: format!(
+                "the scene has {} portal(s) (portals[0] \"{}\"), which speculum-wgpu does not \
+                 draw yet; `speculum trace` renders them, `speculum plan` plans their passes",
+                prepared.scene.portals.len(),
+                first.id
             ),
         });
     }

@@ -11,10 +11,11 @@ use super::bridge::blockers;
 use super::occluder::Occluder;
 use super::occlusion::{Rounding, Viewpoint};
 use super::region::{clip_convex, pixel_centers_covered};
+use super::surface::{Portal, Surface, World, check_portals};
 use super::{Budgets, Camera, Mirror, Pass, Plan, PlanError, Pruned};
 use crate::scissor::screen_polygon_clipped;
 use crate::{
-    PortalFrustum, ScissorRect, flips_winding, magnification_plane, magnified_reflected_eye,
+    Plane, PortalFrustum, ScissorRect, flips_winding, magnification_plane, magnified_reflected_eye,
     magnified_reflected_view, magnified_window_point, mirror_clip_plane, oblique_near_plane,
     offset_plane, rect_of_points,
 };
@@ -33,7 +34,8 @@ struct Node {
     /// when there are occluders).
     region_error: f32,
     /// The polygon the pass's rays start from: its mirror's, moved by the
-    /// magnification offset along the normal (empty for the camera).
+    /// magnification offset along the normal, or its exit portal's (empty
+    /// for the camera).
     window: Vec<Vec3>,
 }
 
@@ -78,7 +80,11 @@ pub fn build(
     max_bounces: usize,
     budgets: &Budgets,
 ) -> Result<Plan, PlanError> {
-    plan_with_occluders(camera, mirrors, &[], max_bounces, budgets)
+    let world = World {
+        mirrors,
+        ..World::default()
+    };
+    build_world(camera, &world, max_bounces, budgets)
 }
 
 /// [`build`], also pruning the candidates hidden behind `occluders`
@@ -118,6 +124,60 @@ pub fn plan_with_occluders(
     max_bounces: usize,
     budgets: &Budgets,
 ) -> Result<Plan, PlanError> {
+    let world = World {
+        mirrors,
+        portals: &[],
+        occluders,
+    };
+    build_world(camera, &world, max_bounces, budgets)
+}
+
+/// Plans the passes for `camera` through the mirrors and portals of
+/// `world`, pruning what its occluders hide, up to `max_bounces` surfaces
+/// deep (reflections and passages together): one tree, each pass's
+/// [`path`](Pass::path) a list of [`Surface`]s (see the
+/// [module docs](super)). With no portals it is [`plan_with_occluders`],
+/// with no occluders either [`build`].
+///
+/// ```
+/// use speculum::{DepthRange, look_at, glam::{UVec2, Vec2, Vec3}};
+/// use speculum::plan::{build_world, Budgets, Camera, Portal, Surface, World};
+///
+/// let view = look_at(Vec3::new(0.0, 1.0, 2.0), Vec3::new(0.0, 1.0, -3.0), Vec3::Y).unwrap();
+/// let camera = Camera::perspective(view, 1.2, 0.1, 100.0, UVec2::new(64, 64),
+///                                  DepthRange::ZeroToOne).unwrap();
+/// // A pair: on the wall z = -3 facing +z, and on the wall x = 3 facing -x.
+/// let portals = [
+///     Portal::rectangle(Vec3::new(0.0, 1.0, -3.0), Vec3::Z, Vec3::Y, Vec2::ONE, Vec3::ONE, 1)
+///         .unwrap(),
+///     Portal::rectangle(Vec3::new(3.0, 1.0, 0.0), Vec3::NEG_X, Vec3::Y, Vec2::ONE, Vec3::ONE, 0)
+///         .unwrap(),
+/// ];
+/// let world = World { portals: &portals, ..World::default() };
+/// let plan = build_world(&camera, &world, 2, &Budgets::default()).unwrap();
+/// let through = &plan.passes()[1];
+/// assert_eq!(through.path, vec![Surface::Portal(0)]);
+/// assert!(!through.flips_winding);
+/// // The virtual eye is behind the exit, as far as the eye is in front of the entry.
+/// assert!((through.eye - Vec3::new(8.0, 1.0, 0.0)).length() < 1e-5);
+/// ```
+///
+/// # Errors
+///
+/// As [`build`], and [`PlanError::Portal`] when a portal leads nowhere, to
+/// itself, or to a portal of another size ([`check_portals`]).
+pub fn build_world(
+    camera: &Camera,
+    world: &World,
+    max_bounces: usize,
+    budgets: &Budgets,
+) -> Result<Plan, PlanError> {
+    let World {
+        mirrors,
+        portals,
+        occluders,
+    } = *world;
+    check_portals(portals).map_err(PlanError::Portal)?;
     if budgets.max_passes == 0 || !budgets.min_weight.is_finite() {
         return Err(PlanError::InvalidBudget);
     }
@@ -134,6 +194,7 @@ pub fn plan_with_occluders(
             id: 0,
             parent: None,
             children: Vec::new(),
+            path: Vec::new(),
             mirror_path: Vec::new(),
             eye: camera.eye(),
             view: camera.view,
@@ -153,6 +214,7 @@ pub fn plan_with_occluders(
             weight: Vec3::ONE,
             frustum: full,
             occluded_mirrors: Vec::new(),
+            occluded_portals: Vec::new(),
         },
         parent: None,
         inherit: sides,
@@ -179,20 +241,33 @@ pub fn plan_with_occluders(
         }
         let index = emitted.len();
         let mut occluded_mirrors = Vec::new();
+        let mut occluded_portals = Vec::new();
         if node.pass.depth() < max_bounces {
-            let through = node.pass.mirror().map(|_| node.window.as_slice());
+            let through = node.pass.surface().map(|_| node.window.as_slice());
             let viewpoint = Viewpoint::new(
                 camera, &node.pass, through, node.scale, occluders, &blockers,
             );
-            for (mi, mirror) in mirrors.iter().enumerate() {
-                if node.pass.mirror() == Some(mi) {
-                    continue;
-                }
+            // A pass's rays leave its exit portal and never meet it again.
+            let exit = node.pass.portal().map(|p| portals[p].to());
+            let steps = mirrors
+                .iter()
+                .enumerate()
+                .filter(|&(mi, _)| node.pass.mirror() != Some(mi))
+                .map(|(mi, mirror)| Step::Mirror(mi, mirror))
+                .chain(
+                    portals
+                        .iter()
+                        .enumerate()
+                        .filter(|&(pi, _)| exit != Some(pi))
+                        .map(|(pi, portal)| Step::Portal(pi, portal, &portals[portal.to()])),
+                );
+            for step in steps {
+                let surface = step.surface();
                 match child(
                     camera,
                     &node,
                     index,
-                    (mi, mirror),
+                    step,
                     budgets,
                     (!occluders.is_empty()).then_some(&rounding),
                     viewpoint.as_ref(),
@@ -207,13 +282,17 @@ pub fn plan_with_occluders(
                     }
                     Err(Reason::Occluded) => {
                         pruned.occluded += 1;
-                        occluded_mirrors.push(mi);
+                        match surface {
+                            Surface::Mirror(i) => occluded_mirrors.push(i),
+                            Surface::Portal(i) => occluded_portals.push(i),
+                        }
                     }
                     Err(reason) => reason.count(&mut pruned),
                 }
             }
         }
         node.pass.occluded_mirrors = occluded_mirrors;
+        node.pass.occluded_portals = occluded_portals;
         emitted.push(node);
     }
 
@@ -254,30 +333,62 @@ impl Reason {
     }
 }
 
-/// The child of `parent` through mirror `mi`, or why there is none.
+/// A candidate step from a pass: a mirror, or a portal with its exit.
+#[derive(Clone, Copy)]
+enum Step<'a> {
+    Mirror(usize, &'a Mirror),
+    Portal(usize, &'a Portal, &'a Portal),
+}
+
+impl Step<'_> {
+    fn surface(self) -> Surface {
+        match self {
+            Step::Mirror(i, _) => Surface::Mirror(i),
+            Step::Portal(i, _, _) => Surface::Portal(i),
+        }
+    }
+
+    /// The polygon the parent draws, and its plane.
+    fn entry(&self) -> (&[Vec3], Plane) {
+        match self {
+            Step::Mirror(_, mirror) => (mirror.vertices(), *mirror.plane()),
+            Step::Portal(_, portal, _) => (portal.vertices(), portal.plane()),
+        }
+    }
+
+    fn factor(self) -> Vec3 {
+        match self {
+            Step::Mirror(_, mirror) => mirror.reflectance(),
+            Step::Portal(_, portal, _) => portal.transmittance(),
+        }
+    }
+}
+
+/// The child of `parent` through `step`, or why there is none.
 fn child(
     camera: &Camera,
     parent: &Node,
     parent_index: usize,
-    (mi, mirror): (usize, &Mirror),
+    step: Step,
     budgets: &Budgets,
     rounding: Option<&Rounding>,
     viewpoint: Option<&Viewpoint>,
 ) -> Result<(f32, Node), Reason> {
     let p = &parent.pass;
-    let plane = mirror.plane();
+    let (vertices, plane) = step.entry();
     let facing = plane.signed_distance(p.eye);
     if !(facing > 1e-6 * (1.0 + p.eye.length())) {
         return Err(Reason::BackFacing);
     }
-    let weight = p.weight * mirror.reflectance();
+    let weight = p.weight * step.factor();
     if !(weight.max_element() >= budgets.min_weight) {
         return Err(Reason::TooDim);
     }
-    // Mirror `mi` as drawn in the parent's pass: clipped to the front of the
-    // parent's mirror, projected with the parent's camera, inside its region.
+    // The surface as drawn in the parent's pass: clipped to the front of
+    // the parent's clip plane, projected with the parent's camera, inside
+    // its region.
     let screen = screen_polygon_clipped(
-        mirror.vertices(),
+        vertices,
         camera.projection * p.view,
         camera.viewport,
         p.clip_plane.map(|c| c.to_vec4()),
@@ -292,38 +403,65 @@ fn child(
         return Err(Reason::TooSmall);
     }
     let region_error = rounding.map_or(0.0, |r| {
-        r.window_error(camera, p, parent.scale, parent.region_error, mirror)
+        r.window_error(camera, p, parent.scale, parent.region_error, vertices)
     });
-    if viewpoint.is_some_and(|v| v.hides(&region, region_error, mirror)) {
+    if viewpoint.is_some_and(|v| v.hides(&region, region_error, vertices, &plane)) {
         return Err(Reason::Occluded);
     }
     let scissor = rect_of_points(&region, camera.viewport).ok_or(Reason::OutsideParent)?;
-    // The pass's camera. With the mirror facing the eye and on screen, the
-    // oblique projection and the portal exist unless the virtual eye is
-    // numerically in the mirror's plane: seen edge-on, counted as facing away.
-    // A magnifying mirror (offset t) maps x to M x = R x + t n, the
-    // reflection in the plane moved by t / 2: the pass clips at the plane
-    // moved by t, and its rays start on the polygon moved by t n (module
-    // `magnify`); for t = 0 each of these is the plain reflection's, exactly.
-    let t = mirror.magnify();
-    let view = magnified_reflected_view(p.view, plane, t);
-    let eye = magnified_reflected_eye(p.eye, plane, t);
-    let clip = offset_plane(plane, t);
+    // The pass's camera. With the surface facing the eye and on screen, the
+    // oblique projection and the portal frustum exist unless the virtual
+    // eye is numerically in the clip plane: seen edge-on, counted as facing
+    // away.
+    let (view, eye, clip, magnify, window, moved) = match step {
+        // A magnifying mirror (offset t) maps x to M x = R x + t n, the
+        // reflection in the plane moved by t / 2: the pass clips at the
+        // plane moved by t, and its rays start on the polygon moved by t n
+        // (module `magnify`); for t = 0 each of these is the plain
+        // reflection's, exactly.
+        Step::Mirror(_, mirror) => {
+            let t = mirror.magnify();
+            let window: Vec<Vec3> = vertices
+                .iter()
+                .map(|&w| magnified_window_point(w, &plane, t))
+                .collect();
+            (
+                magnified_reflected_view(p.view, &plane, t),
+                magnified_reflected_eye(p.eye, &plane, t),
+                offset_plane(&plane, t),
+                t,
+                window,
+                parent.inherit.reflected(&magnification_plane(&plane, t)),
+            )
+        }
+        // A portal: the rigid motion X from the entry to the exit; the pass
+        // clips at the exit, where its rays start.
+        Step::Portal(_, entry, exit) => {
+            let motion = entry.transform_to(exit);
+            (
+                p.view * exit.transform_to(entry),
+                motion.transform_point3(p.eye),
+                exit.plane(),
+                0.0,
+                exit.vertices().to_vec(),
+                parent.inherit.moved(motion),
+            )
+        }
+    };
     let projection = mirror_clip_plane(view, &clip)
         .and_then(|c| {
             oblique_near_plane(camera.reflection_projection(), c, camera.depth_range).ok()
         })
         .ok_or(Reason::BackFacing)?;
-    let window: Vec<Vec3> = mirror
-        .vertices()
-        .iter()
-        .map(|&w| magnified_window_point(w, plane, t))
-        .collect();
     let portal = PortalFrustum::new(eye, &window).ok_or(Reason::BackFacing)?;
-    let frustum = portal.intersect(&parent.inherit.reflected(&magnification_plane(plane, t)));
+    let frustum = portal.intersect(&moved);
+    let mut path = p.path.clone();
+    path.push(step.surface());
     let mut mirror_path = p.mirror_path.clone();
-    mirror_path.push(mi);
-    let depth = mirror_path.len();
+    if let Step::Mirror(mi, _) = step {
+        mirror_path.push(mi);
+    }
+    let depth = path.len();
     let value = weight.max_element() * pixels as f32;
     Ok((
         value,
@@ -332,13 +470,14 @@ fn child(
                 id: 0,
                 parent: None,
                 children: Vec::new(),
+                flips_winding: flips_winding(mirror_path.len()),
+                path,
                 mirror_path,
                 eye,
                 view,
                 projection,
                 clip_plane: Some(clip),
-                magnify: t,
-                flips_winding: flips_winding(depth),
+                magnify,
                 region,
                 pixels,
                 scissor,
@@ -346,11 +485,11 @@ fn child(
                 weight,
                 frustum,
                 occluded_mirrors: Vec::new(),
+                occluded_portals: Vec::new(),
             },
             parent: Some(parent_index),
             inherit: frustum,
-            scale: mirror
-                .vertices()
+            scale: vertices
                 .iter()
                 .chain(&window)
                 .fold(parent.scale.max(eye.abs().max_element()), |s, v| {
@@ -364,7 +503,8 @@ fn child(
     ))
 }
 
-/// Orders the emitted nodes depth-first (children by mirror index) and
+/// Orders the emitted nodes depth-first (children by surface: mirrors by
+/// index, then portals by index) and
 /// fills in ids, parents and children.
 fn depth_first(emitted: Vec<Node>) -> Vec<Pass> {
     let n = emitted.len();
@@ -375,7 +515,7 @@ fn depth_first(emitted: Vec<Node>) -> Vec<Pass> {
         }
     }
     for k in &mut kids {
-        k.sort_by_key(|&i| emitted[i].pass.mirror());
+        k.sort_by_key(|&i| emitted[i].pass.surface());
     }
     let mut order = Vec::with_capacity(n);
     let mut stack = vec![0usize];

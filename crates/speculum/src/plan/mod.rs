@@ -11,12 +11,17 @@
 //! view              V R_a R_b                   virtual eye  R_b (R_a e)
 //! projection        P with its far plane at infinity and its near plane on b
 //!                   (oblique, per DepthRange): only primary rays stop at `far`
-//! winding           flipped when the depth (path length) is odd
+//! winding           flipped when the path holds an odd number of mirrors
 //! region            b's polygon, clipped to a's front side, projected with P V R_a
 //!                   (clipped in homogeneous space), intersected with a's region
 //! weight            reflectance_a * reflectance_b (per channel)
 //! stencil_ref       the depth (the depth-count stencil scheme), needing
 //!                   ceil(log2(max depth + 1)) bits
+//! portal b          (a Portal leading to portal b'): X_b = portal_transform(b, b') in the
+//!                   place of R_b: view V R_a X_b^-1, eye X_b(R_a e), the clip plane and
+//!                   the near plane on b' (where the pass's rays start), the frustum from
+//!                   the eye through b', the region b's polygon as for a mirror, the weight
+//!                   times b's transmittance, the winding not flipped (flips count mirrors)
 //! magnifying b      (Mirror::with_magnify, offset t): R_b becomes M_b = T(t n_b) R_b in the
 //!                   view and the eye (magnified_reflected_view, magnified_reflected_eye);
 //!                   the clip plane is b's plane moved by t (offset_plane), the portal goes
@@ -44,7 +49,9 @@
 //!    candidates that were generated are counted, not their descendants.
 //!
 //! A mirror is never its own child: a planar mirror seen in itself always
-//! faces away, and these are not counted.
+//! faces away, and these are not counted. Nor is the exit of a portal
+//! pass's portal (its rays leave it, and never meet it again before
+//! something else); the entry itself may be seen again.
 //!
 //! The defaults prune nothing that changes a pixel of an 8-bit image: a
 //! pass dimmer than half a level (0.5 / 255) rounds to the black the
@@ -115,6 +122,7 @@ mod order;
 mod region;
 mod silhouette;
 mod solid;
+mod surface;
 
 use alloc::vec::Vec;
 use core::fmt;
@@ -129,11 +137,12 @@ use crate::{
 /// The planner's entry point under a name that does not repeat its module's:
 /// `speculum::plan::build(&camera, &mirrors, max_bounces, &budgets)`, the
 /// same function as [`build()`].
-pub use build::{build, plan_with_occluders};
+pub use build::{build, build_world, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
 pub use occlusion::{OCCLUSION_MARGIN, PROJECTION_ERROR, SPACE_MARGIN};
 pub use order::{OrderError, Sibling, back_to_front};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
+pub use surface::{Portal, PortalError, Surface, World, check_portals};
 
 /// The main camera of a plan.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -429,7 +438,7 @@ impl Default for Budgets {
     }
 }
 
-/// One pass of a plan: the scene drawn through a mirror path.
+/// One pass of a plan: the scene drawn through a path of mirrors and portals.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Pass {
     /// Index in [`Plan::passes`]; passes are in depth-first order, parents first.
@@ -438,26 +447,29 @@ pub struct Pass {
     pub parent: Option<usize>,
     /// The passes seen in this one, by mirror index.
     pub children: Vec<usize>,
-    /// Mirror indices from the camera outwards.
+    /// The surfaces from the camera outwards.
+    pub path: Vec<Surface>,
+    /// The mirror indices of [`path`](Self::path), in order: the whole path
+    /// when it holds no portal.
     pub mirror_path: Vec<usize>,
     /// The virtual eye in world space.
     pub eye: Vec3,
     /// `V R_a R_b ...`: world to the pass's view space (each factor
     /// `T(t n) R` for a magnifying mirror, [`crate::magnified_reflected_view`]).
     pub view: Mat4,
-    /// The camera's projection with its near plane on the last mirror
-    /// (oblique); the camera's projection for pass 0.
+    /// The camera's projection with its near plane on the last mirror (a
+    /// portal's exit) (oblique); the camera's projection for pass 0.
     pub projection: Mat4,
     /// The plane the pass clips at, kept side positive (for clip distances):
     /// the last mirror's world plane, moved by [`magnify`](Self::magnify)
     /// along its normal ([`crate::offset_plane`]); [`Pass::mirror_plane`]
-    /// is the mirror's own.
+    /// is the mirror's own. For a portal, the exit portal's plane.
     pub clip_plane: Option<Plane>,
     /// The last mirror's magnification offset ([`Mirror::magnify`]); 0 for
     /// the camera and for plain mirrors. The pass's rays start on its
     /// window moved by `magnify` along the mirror's normal.
     pub magnify: f32,
-    /// Whether front faces wind the other way (odd depth).
+    /// Whether front faces wind the other way (an odd number of mirrors on the path).
     pub flips_winding: bool,
     /// The pixels this pass may colour: a convex polygon in pixel coordinates.
     pub region: Vec<Vec2>,
@@ -467,7 +479,7 @@ pub struct Pass {
     pub scissor: ScissorRect,
     /// Stencil value of the pass's pixels in the depth-count scheme (its depth).
     pub stencil_ref: u32,
-    /// Product of the reflectances along the path.
+    /// Product of the reflectances and transmittances along the path.
     pub weight: Vec3,
     /// World-space volume whose objects can appear in this pass (conservative).
     pub frustum: PortalFrustum,
@@ -475,23 +487,37 @@ pub struct Pass {
     /// ([`Pruned::occluded`]): hidden at every pixel centre of `region`,
     /// so a renderer may leave them out of this pass altogether.
     pub occluded_mirrors: Vec<usize>,
+    /// The portals whose candidate pass in this one was pruned as occluded.
+    pub occluded_portals: Vec<usize>,
 }
 
 impl Pass {
-    /// The number of reflections (`mirror_path.len()`).
+    /// The number of surfaces (`path.len()`): reflections and passages.
     pub fn depth(&self) -> usize {
-        self.mirror_path.len()
+        self.path.len()
     }
 
-    /// The last mirror of the path.
+    /// The last surface of the path; `None` for the camera.
+    pub fn surface(&self) -> Option<Surface> {
+        self.path.last().copied()
+    }
+
+    /// The last surface of the path when it is a mirror.
     pub fn mirror(&self) -> Option<usize> {
-        self.mirror_path.last().copied()
+        self.surface().and_then(Surface::mirror)
+    }
+
+    /// The last surface of the path when it is a portal (the entry).
+    pub fn portal(&self) -> Option<usize> {
+        self.surface().and_then(Surface::portal)
     }
 
     /// The last mirror's plane, where the parent pass draws the mirror:
     /// [`clip_plane`](Self::clip_plane) moved back by
-    /// [`magnify`](Self::magnify) (the clip plane itself for a plain mirror).
+    /// [`magnify`](Self::magnify) (the clip plane itself for a plain
+    /// mirror); `None` unless the last surface is a mirror.
     pub fn mirror_plane(&self) -> Option<Plane> {
+        self.mirror()?;
         let plane = self.clip_plane?;
         Some(if self.magnify == 0.0 {
             plane
@@ -595,7 +621,8 @@ impl Plan {
     /// cost is the pixels it shades once each.
     ///
     /// ```
-    /// use speculum::{Budgets, Camera, DepthRange, Mirror, look_at, plan, glam::{UVec2, Vec2, Vec3}};
+    /// use speculum::{DepthRange, look_at, plan, glam::{UVec2, Vec2, Vec3}};
+    /// use speculum::plan::{Budgets, Camera, Mirror};
     /// let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
     /// let camera = Camera::perspective(view, 1.0, 0.1, 100.0, UVec2::new(64, 48),
     ///                                  DepthRange::ZeroToOne).unwrap();
@@ -694,6 +721,9 @@ pub enum PlanError {
     /// The camera has no view volume (its view-projection matrix has no
     /// finite frustum planes).
     InvalidCamera,
+    /// A portal leads nowhere, to itself, or to a portal of another size
+    /// ([`check_portals`]).
+    Portal(PortalError),
 }
 
 impl fmt::Display for PlanError {
@@ -708,6 +738,7 @@ impl fmt::Display for PlanError {
                 write!(f, "max_passes must be at least 1 and min_weight finite")
             }
             PlanError::InvalidCamera => write!(f, "the camera has no view volume"),
+            PlanError::Portal(e) => e.fmt(f),
         }
     }
 }

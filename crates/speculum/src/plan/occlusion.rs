@@ -6,8 +6,10 @@
 //! parent pass P: eye E (its virtual eye), view-projection M = projection * view, and the
 //!   surface its rays start from: the near plane's rectangle for the camera, P's mirror
 //!   polygon for a reflection (what P shows is the world beyond that mirror, seen from E),
-//!   moved by P's magnification offset along its normal (in P's clip plane)
-//! candidate child through mirror c, window W (its region, in P's pixels)
+//!   moved by P's magnification offset along its normal (in P's clip plane), P's exit
+//!   portal for a passage
+//! candidate child through surface c (a mirror, an entry portal), window W (its region,
+//!   in P's pixels)
 //!
 //! an occluder O is usable in P   when it may appear in P (not outside P's frustum)
 //!                                and keeps clear of the start surface by > m
@@ -53,7 +55,7 @@ use super::occluder::Occluder;
 use super::region::{grown, pixel_centers_covered, subtract_convex};
 use super::silhouette::silhouette;
 use super::solid::Solid;
-use super::{Camera, Mirror, Pass};
+use super::{Camera, Pass};
 use crate::{Containment, DepthRange, Plane, PortalFrustum};
 
 /// The least margin, in pixels, between a decided pixel centre and the
@@ -102,9 +104,10 @@ impl Rounding {
         OCCLUSION_MARGIN + PROJECTION_ERROR * self.focal * scale.max(magnitude) / w
     }
 
-    /// The rounding bound of the region of the child through `mirror` of
+    /// The rounding bound of the region of the child through the surface
+    /// `vertices` (a mirror, an entry portal) of
     /// `pass` (of scale `scale`, its own region's bound `parent`): the
-    /// larger of the parent's and that of the mirror's part on screen (cut
+    /// larger of the parent's and that of the surface's part on screen (cut
     /// to the front of the pass's mirror and to the view volume's sides),
     /// at its nearest point. Infinite when that part is empty or reaches the
     /// eye plane.
@@ -114,11 +117,11 @@ impl Rounding {
         pass: &Pass,
         scale: f32,
         parent: f32,
-        mirror: &Mirror,
+        vertices: &[Vec3],
     ) -> f32 {
         let rows = (camera.projection * pass.view).transpose();
         let (r1, r2, r4) = (rows.x_axis, rows.y_axis, rows.w_axis);
-        let mut part = Solid::polygon(mirror.vertices());
+        let mut part = Solid::polygon(vertices);
         if let Some(plane) = pass.clip_plane {
             part.cut(plane.to_vec4());
         }
@@ -133,8 +136,7 @@ impl Rounding {
         if part.is_empty() || !w.is_finite() {
             return f32::INFINITY;
         }
-        let magnitude = mirror
-            .vertices()
+        let magnitude = vertices
             .iter()
             .fold(0.0f32, |m, v| m.max(v.abs().max_element()));
         parent.max(self.error(scale, magnitude, w))
@@ -231,11 +233,18 @@ impl<'a> Viewpoint<'a> {
         })
     }
 
-    /// Whether the child through `mirror`, with window `window` (its region
+    /// Whether the child through the surface `vertices` in `plane` (a
+    /// mirror, an entry portal), with window `window` (its region
     /// in this pass's pixels, rounded by at most `window_error` pixels), is
     /// hidden at every pixel centre (see the module docs). `false` when the
     /// window covers no pixel centre.
-    pub(crate) fn hides(&self, window: &[Vec2], window_error: f32, mirror: &Mirror) -> bool {
+    pub(crate) fn hides(
+        &self,
+        window: &[Vec2],
+        window_error: f32,
+        vertices: &[Vec3],
+        plane: &Plane,
+    ) -> bool {
         if !window_error.is_finite() {
             return false;
         }
@@ -244,13 +253,13 @@ impl<'a> Viewpoint<'a> {
         if !covers(&pieces[0]) {
             return false;
         }
-        // The cone from the eye through the mirror, without its near plane
-        // (the mirror's, pushed last): an occluder outside it hides nothing.
-        let Some(cone) = PortalFrustum::new(self.eye, mirror.vertices()) else {
+        // The cone from the eye through the surface, without its near plane
+        // (the surface's, pushed last): an occluder outside it hides nothing.
+        let Some(cone) = PortalFrustum::new(self.eye, vertices) else {
             return false;
         };
         let sides = &cone.planes()[..cone.planes().len() - 1];
-        let before = mirror.plane().to_vec4();
+        let before = plane.to_vec4();
         let mut next = Vec::new();
         for &occluder in &self.occluders {
             let scale = self.scale.max(occluder.magnitude());
