@@ -9,13 +9,15 @@
 //! four rectangular mirrors of random size and orientation around the
 //! origin, no objects, a camera looking at the origin from a random place;
 //! then with objects, whose traced hits must lie in their pass's frustum;
-//! then with magnifying and minifying mirrors (random `magnify`).
+//! then with magnifying and minifying mirrors (random `magnify`); then
+//! with portal pairs among the mirrors, where the traced path of mirrors
+//! and portals must be a pass's `path`.
 
 use serde_json::json;
 use speculum::Containment;
 use speculum::glam::Vec2;
-use speculum::plan::{Budgets, Plan};
-use speculum_scene::{PlanOptions, RayStop, Scene, Tracer};
+use speculum::plan::{Budgets, Plan, Surface};
+use speculum_scene::{PlanOptions, RayStop, Scene, SurfaceId, Traced, Tracer};
 use speculum_tests::{Rng, convex_contains, distance_to_boundary};
 
 /// Pixels closer than this to a region's boundary are not checked: the
@@ -24,7 +26,21 @@ use speculum_tests::{Rng, convex_contains, distance_to_boundary};
 /// within rounding of an edge may fall either way.
 const EDGE_MARGIN: f32 = 0.75;
 
-fn random_scene(rng: &mut Rng, objects: bool, magnify: bool) -> Option<Scene> {
+/// What a random scene holds besides its mirrors.
+#[derive(Clone, Copy)]
+struct Extras {
+    objects: bool,
+    magnify: bool,
+    /// Portal pairs (each pair the same size, leading to each other).
+    portal_pairs: usize,
+}
+
+fn random_scene(rng: &mut Rng, extras: Extras) -> Option<Scene> {
+    let Extras {
+        objects,
+        magnify,
+        portal_pairs,
+    } = extras;
     // Half the scenes are "rooms": the eye inside, mirrors around it facing
     // roughly inwards, so that they see each other and rays bounce often.
     let room = rng.unit() < 0.5;
@@ -56,6 +72,24 @@ fn random_scene(rng: &mut Rng, objects: bool, magnify: bool) -> Option<Scene> {
         }
         mirrors.push(mirror);
     }
+    let mut portals = Vec::new();
+    for pair in 0..portal_pairs {
+        let half = [rng.range(0.5, 1.5), rng.range(0.5, 1.5)];
+        for end in 0..2 {
+            let (center, normal) = if room {
+                let c = rng.direction() * rng.range(2.0, 3.0);
+                (c, (-c.normalize() + rng.direction() * 0.4).normalize())
+            } else {
+                (rng.in_cube(2.5), rng.direction())
+            };
+            portals.push(json!({
+                "id": format!("{pair}{end}"), "center": center.to_array(),
+                "normal": normal.to_array(), "up": rng.direction().to_array(),
+                "half_size": half, "to": format!("{pair}{}", 1 - end),
+                "transmittance": [rng.range(0.5, 1.0), rng.range(0.5, 1.0), rng.range(0.5, 1.0)],
+            }));
+        }
+    }
     let mut object_list = Vec::new();
     if objects {
         for _ in 0..2 {
@@ -80,6 +114,7 @@ fn random_scene(rng: &mut Rng, objects: bool, magnify: bool) -> Option<Scene> {
         "max_bounces": 1 + (rng.unit() * 4.0) as u32,
         "objects": object_list,
         "mirrors": mirrors,
+        "portals": portals,
     })
     .to_string();
     // Random up vectors can be parallel to a normal, or the eye can sit
@@ -91,7 +126,10 @@ fn random_scene(rng: &mut Rng, objects: bool, magnify: bool) -> Option<Scene> {
     let near_ok = scene.mirrors.iter().all(|m| {
         m.plane()
             .is_some_and(|plane| plane.signed_distance(eye).abs() > 0.1)
-    });
+    }) && scene
+        .portals
+        .iter()
+        .all(|p| p.plane().signed_distance(eye).abs() > 0.1);
     near_ok.then_some(scene)
 }
 
@@ -113,6 +151,22 @@ struct Tally {
     checked: usize,
     reflected: usize,
     deep: usize,
+    /// Pixels whose path goes through a portal.
+    passages: usize,
+}
+
+/// The traced ray's path as the planner names it: its mirrors and portals
+/// in order.
+fn traced_path(traced: &Traced) -> Vec<Surface> {
+    traced
+        .bounces
+        .iter()
+        .filter_map(|b| match b.surface {
+            SurfaceId::Mirror(i) => Some(Surface::Mirror(i)),
+            SurfaceId::Portal(i) => Some(Surface::Portal(i)),
+            SurfaceId::SphereMirror(_) | SurfaceId::Water(_) => None,
+        })
+        .collect()
 }
 
 fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
@@ -128,7 +182,7 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                     || distance_to_boundary(&parent.region, *v) < 1e-2,
                 "seed {seed}: pass {} ({:?}) has vertex {v} outside its parent's region",
                 pass.id,
-                pass.mirror_path
+                pass.path
             );
         }
     }
@@ -144,27 +198,26 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                 continue;
             }
             let traced = tracer.trace_pixel(px, py);
+            let path = traced_path(&traced);
             tally.checked += 1;
-            if !traced.mirror_path.is_empty() {
+            if !path.is_empty() {
                 tally.reflected += 1;
             }
-            if traced.mirror_path.len() >= 2 {
+            if path.len() >= 2 {
                 tally.deep += 1;
             }
-            let pass = plan
-                .passes()
-                .iter()
-                .find(|pass| pass.mirror_path == traced.mirror_path);
+            if path.iter().any(|s| s.portal().is_some()) {
+                tally.passages += 1;
+            }
+            let pass = plan.passes().iter().find(|pass| pass.path == path);
             let Some(pass) = pass else {
                 panic!(
-                    "seed {seed}: pixel ({px}, {py}) reflects along {:?} but the plan has no such pass",
-                    traced.mirror_path
+                    "seed {seed}: pixel ({px}, {py}) goes along {path:?} but the plan has no such pass"
                 );
             };
             assert!(
                 convex_contains(&pass.region, p),
-                "seed {seed}: pixel ({px}, {py}) reflects along {:?} but lies outside pass {}'s region",
-                traced.mirror_path,
+                "seed {seed}: pixel ({px}, {py}) goes along {path:?} but lies outside pass {}'s region",
                 pass.id
             );
             // The pass's frustum holds what the ray ends on (portal culling
@@ -173,9 +226,8 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                 assert!(
                     pass.frustum.test_sphere(hit, 1e-3 * (1.0 + hit.length()))
                         != Containment::Outside,
-                    "seed {seed}: pixel ({px}, {py}) ends on {hit} along {:?}, outside pass {}'s \
+                    "seed {seed}: pixel ({px}, {py}) ends on {hit} along {path:?}, outside pass {}'s \
                      frustum",
-                    traced.mirror_path,
                     pass.id
                 );
             }
@@ -183,11 +235,10 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
                 for &c in &pass.children {
                     assert!(
                         !convex_contains(&plan.passes()[c].region, p),
-                        "seed {seed}: pixel ({px}, {py}) sees the background after {:?}, \
+                        "seed {seed}: pixel ({px}, {py}) sees the background after {path:?}, \
                          but pass {} ({:?}) claims it",
-                        traced.mirror_path,
                         c,
-                        plan.passes()[c].mirror_path
+                        plan.passes()[c].path
                     );
                 }
             }
@@ -197,24 +248,26 @@ fn check_scene(scene: &Scene, tally: &mut Tally, seed: u64) {
 
 /// Checks `count` random scenes from seed `first` on (skipping the seeds
 /// whose scene is rejected); prints and returns the tally.
-fn check_random(first: u64, count: usize, objects: bool, magnify: bool) -> Tally {
+fn check_random(first: u64, count: usize, extras: Extras) -> Tally {
     let mut tally = Tally {
         scenes: 0,
         checked: 0,
         reflected: 0,
         deep: 0,
+        passages: 0,
     };
     let mut seed = first;
     while tally.scenes < count {
         let mut rng = Rng::new(seed);
-        if let Some(scene) = random_scene(&mut rng, objects, magnify) {
+        if let Some(scene) = random_scene(&mut rng, extras) {
             check_scene(&scene, &mut tally, seed);
         }
         seed += 1;
     }
     eprintln!(
-        "{} scenes, {} pixels checked, {} reflected, {} two or more deep",
-        tally.scenes, tally.checked, tally.reflected, tally.deep
+        "{} scenes, {} pixels checked, {} reflected or passed, {} two or more deep, {} through \
+         a portal",
+        tally.scenes, tally.checked, tally.reflected, tally.deep, tally.passages
     );
     tally
 }
@@ -240,7 +293,7 @@ impl Tally {
 
 #[test]
 fn plan_misses_nothing_and_draws_nothing_extra() {
-    let tally = check_random(1, 400, false, false);
+    let tally = check_random(1, 400, MIRRORS);
     // The check must have had something to check: many reflected pixels,
     // and a good number seen through two or more mirrors.
     assert!(
@@ -253,7 +306,11 @@ fn plan_misses_nothing_and_draws_nothing_extra() {
 
 #[test]
 fn plan_misses_nothing_with_objects() {
-    check_random(10_001, 60, true, false).at_least(5_000, 0);
+    let extras = Extras {
+        objects: true,
+        ..MIRRORS
+    };
+    check_random(10_001, 60, extras).at_least(5_000, 0);
 }
 
 /// Magnifying and minifying mirrors (each with its own random `magnify`):
@@ -262,5 +319,44 @@ fn plan_misses_nothing_with_objects() {
 /// portals through the moved polygons).
 #[test]
 fn plan_misses_nothing_with_magnifying_mirrors() {
-    check_random(20_001, 150, true, true).at_least(10_000, 500);
+    let extras = Extras {
+        objects: true,
+        magnify: true,
+        ..MIRRORS
+    };
+    check_random(20_001, 150, extras).at_least(10_000, 500);
 }
+
+/// Portal pairs among the mirrors, with objects: the tracer's path of
+/// reflections and passages is the `path` of a pass whose region holds the
+/// pixel, its hits lie in that pass's frustum (through the exit), and
+/// where it ends on the background no child claims the pixel.
+#[test]
+fn plan_misses_nothing_with_portals() {
+    let extras = Extras {
+        objects: true,
+        magnify: false,
+        portal_pairs: 1,
+    };
+    let one = check_random(30_001, 100, extras);
+    one.at_least(5_000, 500);
+    let two = check_random(
+        40_001,
+        60,
+        Extras {
+            portal_pairs: 2,
+            ..extras
+        },
+    );
+    assert!(
+        one.passages + two.passages > 3_000,
+        "only {} pixels went through a portal",
+        one.passages + two.passages
+    );
+}
+
+const MIRRORS: Extras = Extras {
+    objects: false,
+    magnify: false,
+    portal_pairs: 0,
+};

@@ -8,25 +8,33 @@
 //! pass           plan pass with path [.., m]: virtual eye = Pass::eye (from the core's
 //!                planner); wedge = from the projected virtual eye through the projected
 //!                vertices of mirror m; parent line = parent's eye -> centroid of m -> eye
+//! portal pass    path [.., A] through portal A to B = A.to: virtual eye = Pass::eye
+//!                (X_AB of the parent's, behind B); wedge = through the projected vertices
+//!                of the exit B; parent line = parent's eye -> centre of A, the jump to the
+//!                centre of B, -> eye (c_B lies on the segment: X_AB(e) - c_B = R (e - c_A))
 //! mirror planes  the scene's Mirror::plane (the planner's plane of the same polygon)
 //! pruned         for each drawn pass of depth < max_bounces and each mirror m that is not
 //!                its last and not one of its children: the candidate the planner pruned;
 //!                its eye = reflect_point(plane of m, pass eye); back-facing when the pass
-//!                eye is not on the front side of m
-//! mirrored scene (Mode::Scene) every object and every other mirror mapped by
-//!                reflect_point through each first-level mirror's plane
+//!                eye is not on the front side of m; likewise each portal A that is not the
+//!                pass's exit and not one of its children, its eye X_AB(pass eye)
+//! mirrored scene (Mode::Scene) every object, every other mirror and every portal mapped
+//!                by reflect_point through each first-level mirror's plane; through a
+//!                first-level portal A (exit B): mapped by X_BA, every portal but B (which
+//!                X_BA lays onto A)
 //! ```
 
-use speculum::plan::{Pass, Plan, Pruned};
+use speculum::plan::{Pass, Plan, Pruned, Surface};
 use speculum::{
-    magnification_plane, magnified_reflected_eye, magnified_window_point, reflect_point,
+    Plane, magnification_plane, magnified_reflected_eye, magnified_window_point, reflect_point,
 };
-use speculum_scene::glam::{Vec2, Vec3};
+use speculum_scene::glam::{Mat4, Vec2, Vec3};
 use speculum_scene::{Mirror, Scene};
 
 use crate::curved::{SphereMirrorMark, WaterMark, sphere_mirror_marks, water_marks};
 use crate::footprint::{Footprint, farthest_pair, hull_of, twice_area};
-use crate::label::{eye_label, mirror_label, path_label};
+use crate::label::{eye_label, mirror_label, surface_path_label};
+use crate::portal::{PortalMark, passage, portal_marks, seen_through};
 use crate::projection::{PageTransform, fit_points};
 use crate::rays::{SampleRay, trace_samples};
 use crate::{DiagramError, DiagramOptions, Mode, ViewAxis, ViewRect, Wedge};
@@ -94,34 +102,55 @@ pub struct PassMark {
     pub pass: usize,
     /// The parent pass's index.
     pub parent: usize,
-    /// The pass's mirror path.
+    /// The surfaces from the camera outwards (the plan's [`Pass::path`]):
+    /// mirrors and portals.
+    pub path: Vec<Surface>,
+    /// The mirror indices of [`path`](Self::path), in order (the plan's
+    /// [`Pass::mirror_path`]): the whole path when it holds no portal.
     pub mirror_path: Vec<usize>,
     /// The virtual eye, world space (the plan's [`Pass::eye`]).
     pub eye: Vec3,
     /// Its ground position.
     pub ground: Vec2,
-    /// `E'`, `E''`, ... by depth ([`eye_label`]).
+    /// `E'`, `E''`, ... by depth, every surface counted ([`eye_label`]).
     pub label: String,
-    /// The mirror path by mirror names (`AB`), with the offset of a
-    /// magnifying mirror (`A (t +0.7)`).
+    /// The path by names ([`surface_path_label`]: `AB`, `A[blue]`), with
+    /// the offset of a magnifying mirror (`A (t +0.7)`).
     pub path_label: String,
-    /// The wedge from the virtual eye through the pass's mirror (moved by
-    /// its magnification offset along the normal, where the pass's rays
-    /// start); `None` when the projected eye lies over the projected mirror.
+    /// The wedge from the virtual eye through the pass's last mirror (moved
+    /// by its magnification offset along the normal, where the pass's rays
+    /// start), or through the exit of its last portal; `None` when the
+    /// projected eye lies over the projected window.
     pub wedge: Option<Wedge>,
     /// The parent's eye, world space.
     pub parent_eye: Vec3,
-    /// The centroid of the pass's mirror, world space.
-    pub mirror_center: Vec3,
-    /// The foot of the parent's eye on the mirror's plane (where the line
-    /// from the parent's eye to this eye crosses it).
-    pub foot: Vec3,
+    /// The centroid of the pass's last mirror, or the centre of the portal
+    /// it enters last, world space.
+    pub surface_center: Vec3,
+    /// For a pass whose last step is a portal: the centre of its exit,
+    /// where the parent line goes on towards the virtual eye after the jump.
+    pub exit_center: Option<Vec3>,
+    /// For a pass whose last step is a mirror: the foot of the parent's
+    /// eye on the mirror's plane (where the line from the parent's eye to
+    /// this eye crosses it); `None` after a portal.
+    pub foot: Option<Vec3>,
 }
 
 impl PassMark {
-    /// The number of reflections.
+    /// The number of surfaces on the path: reflections and passages.
     pub fn depth(&self) -> usize {
-        self.mirror_path.len()
+        self.path.len()
+    }
+
+    /// The last surface of the path.
+    pub fn surface(&self) -> Option<Surface> {
+        self.path.last().copied()
+    }
+
+    /// Whether the last step of the path is a portal (the eye lies behind
+    /// the exit, the wedge goes through the exit).
+    pub fn through_portal(&self) -> bool {
+        matches!(self.surface(), Some(Surface::Portal(_)))
     }
 }
 
@@ -130,22 +159,28 @@ impl PassMark {
 pub struct PrunedMark {
     /// The pass it would have been a child of.
     pub parent: usize,
-    /// The mirror it would have reflected in.
-    pub mirror: usize,
+    /// The mirror it would have reflected in, or the portal it would have entered.
+    pub surface: Surface,
     /// Its virtual eye, world space.
     pub eye: Vec3,
 }
 
-/// The scene mirrored through one first-level mirror ([`Mode::Scene`]).
+/// The scene as seen through one first-level mirror or portal
+/// ([`Mode::Scene`]): mirrored in the mirror, or moved by `X_BA` for a
+/// portal A with exit B.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MirroredScene {
-    /// The mirror.
-    pub mirror: usize,
-    /// The objects, mirrored.
+    /// The mirror or (entry) portal.
+    pub surface: Surface,
+    /// The objects, mapped.
     pub objects: Vec<ObjectMark>,
-    /// The other mirrors' outlines, mirrored.
+    /// The mirrors' outlines, mapped (every mirror but the one reflected in).
     pub mirrors: Vec<Vec<Vec2>>,
-    /// The eye's wedge through the mirror: the part of the mirrored scene it sees.
+    /// The portals' outlines, mapped (every portal but a passage's exit,
+    /// which lands on the entry).
+    pub portals: Vec<Vec<Vec2>>,
+    /// The eye's wedge through the mirror or the entry portal: the part of
+    /// the mapped scene it sees.
     pub window: Option<Wedge>,
 }
 
@@ -165,12 +200,14 @@ pub struct Diagram {
     pub eye: EyeMark,
     /// Every mirror of the scene.
     pub mirrors: Vec<MirrorMark>,
+    /// Every portal of the scene.
+    pub portals: Vec<PortalMark>,
     /// Every object of the scene.
     pub objects: Vec<ObjectMark>,
     /// The passes drawn: every pass but pass 0 up to the depth limit in
     /// [`Mode::Plan`], the first-level passes in the other modes, in plan order.
     pub passes: Vec<PassMark>,
-    /// Reflection passes in the plan.
+    /// Passes in the plan besides the camera's (reflections and passages).
     pub plan_passes: usize,
     /// Pruned candidates whose mirror faces their eye (drawn faintly, [`Mode::Plan`] only).
     pub pruned_facing: Vec<PrunedMark>,
@@ -197,8 +234,8 @@ impl Diagram {
     /// # Errors
     ///
     /// [`DiagramOptions::validate`]'s errors, and
-    /// [`DiagramError::PlanMismatch`] when the plan names a mirror the scene
-    /// does not have.
+    /// [`DiagramError::PlanMismatch`] when the plan names a mirror or a
+    /// portal the scene does not have.
     pub fn build(
         scene: &Scene,
         plan: &Plan,
@@ -206,11 +243,18 @@ impl Diagram {
     ) -> Result<Diagram, DiagramError> {
         options.validate()?;
         for pass in plan.passes() {
-            if let Some(&mirror) = pass.mirror_path.iter().find(|&&m| m >= scene.mirrors.len()) {
+            let missing = pass.path.iter().find(|s| match **s {
+                Surface::Mirror(m) => m >= scene.mirrors.len(),
+                Surface::Portal(p) => p >= scene.portals.len(),
+            });
+            if let Some(&surface) = missing {
                 return Err(DiagramError::PlanMismatch {
                     pass: pass.id,
-                    mirror,
-                    mirrors: scene.mirrors.len(),
+                    surface,
+                    available: match surface {
+                        Surface::Mirror(_) => scene.mirrors.len(),
+                        Surface::Portal(_) => scene.portals.len(),
+                    },
                 });
             }
         }
@@ -221,6 +265,7 @@ impl Diagram {
             .enumerate()
             .map(|(index, m)| mirror_mark(index, m, axis))
             .collect();
+        let portals = portal_marks(&scene.portals, axis);
         let objects: Vec<ObjectMark> = scene
             .objects
             .iter()
@@ -261,6 +306,7 @@ impl Diagram {
         let mut scene_points: Vec<Vec2> =
             vec![axis.ground(eye_pos), axis.ground(scene.camera.target)];
         scene_points.extend(mirrors.iter().flat_map(|m| m.outline.iter().copied()));
+        scene_points.extend(portals.iter().flat_map(|p| p.outline.iter().copied()));
         scene_points.extend(objects.iter().flat_map(|o| o.footprint.extent_points()));
         scene_points.extend(sphere_mirrors.iter().flat_map(|s| s.extent_points(axis)));
         scene_points.extend(water.iter().flat_map(|w| w.outline.iter().copied()));
@@ -279,6 +325,7 @@ impl Diagram {
                 for m in &mirrored {
                     pts.extend(m.objects.iter().flat_map(|o| o.footprint.extent_points()));
                     pts.extend(m.mirrors.iter().flatten().copied());
+                    pts.extend(m.portals.iter().flatten().copied());
                 }
                 fit_points(pts, 0.06, 0.25).unwrap_or(scene_rect)
             }
@@ -305,6 +352,7 @@ impl Diagram {
             page,
             eye,
             mirrors,
+            portals,
             objects,
             passes,
             plan_passes: all.len().saturating_sub(1),
@@ -381,31 +429,52 @@ fn eye_mark(scene: &Scene, axis: ViewAxis, reach: f32) -> EyeMark {
 }
 
 fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option<PassMark> {
-    let mirror_index = pass.mirror()?;
     let parent = pass.parent?;
-    let mirror = &scene.mirrors[mirror_index];
     let parent_eye = all.get(parent)?.eye;
     let ground = axis.ground(pass.eye);
-    let plane = mirror.plane();
-    // A magnifying mirror's pass sees from its shifted eye through the
-    // mirror moved by its offset along the normal (the core's `magnify`).
-    let projected: Vec<Vec2> = mirror
-        .vertices
-        .iter()
-        .map(|v| match plane {
-            Some(p) => axis.ground(magnified_window_point(*v, &p, pass.magnify)),
-            None => axis.ground(*v),
-        })
-        .collect();
-    let foot = plane.map_or(mirror.centroid(), |p| p.project_point(parent_eye));
+    // The window the pass looks through (where its rays start), the centre
+    // of the surface entered, the exit's centre and the foot on a mirror.
+    let (window, entry_center, exit_center, foot): (Vec<Vec3>, Vec3, Option<Vec3>, Option<Vec3>) =
+        match pass.surface()? {
+            Surface::Mirror(m) => {
+                let mirror = scene.mirrors.get(m)?;
+                let plane = mirror.plane();
+                // A magnifying mirror's pass sees from its shifted eye through
+                // the mirror moved by its offset along the normal (the core's
+                // `magnify`).
+                let window = mirror
+                    .vertices
+                    .iter()
+                    .map(|v| match plane {
+                        Some(p) => magnified_window_point(*v, &p, pass.magnify),
+                        None => *v,
+                    })
+                    .collect();
+                let foot = plane.map_or(mirror.centroid(), |p| p.project_point(parent_eye));
+                (window, mirror.centroid(), None, Some(foot))
+            }
+            Surface::Portal(a) => {
+                let entry = scene.portals.get(a)?;
+                let exit = scene.portals.get(entry.to)?;
+                (
+                    exit.vertices.to_vec(),
+                    entry.rectangle.center,
+                    Some(exit.rectangle.center),
+                    None,
+                )
+            }
+        };
+    let projected: Vec<Vec2> = window.iter().map(|v| axis.ground(*v)).collect();
+    let names = surface_path_label(&pass.path, &scene.portals);
     let path_label = if pass.magnify == 0.0 {
-        path_label(&pass.mirror_path)
+        names
     } else {
-        format!("{} (t {:+})", path_label(&pass.mirror_path), pass.magnify)
+        format!("{names} (t {:+})", pass.magnify)
     };
     Some(PassMark {
         pass: pass.id,
         parent,
+        path: pass.path.clone(),
         mirror_path: pass.mirror_path.clone(),
         eye: pass.eye,
         ground,
@@ -413,34 +482,60 @@ fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option
         path_label,
         wedge: Wedge::through(ground, &projected),
         parent_eye,
-        mirror_center: mirror.centroid(),
+        surface_center: entry_center,
+        exit_center,
         foot,
     })
 }
 
 /// The candidates the planner pruned below passes up to `max_depth - 1`
-/// deep: (those facing their eye, how many face away).
+/// deep: (those facing their eye, how many face away). The planner tries,
+/// below each pass, every mirror but the pass's last one and every portal
+/// but the pass's exit.
 fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<PrunedMark>, usize) {
     let bounces = (scene.max_bounces as usize).min(max_depth);
     let planes: Vec<_> = scene.mirrors.iter().map(Mirror::plane).collect();
     let mut facing = Vec::new();
     let mut back = 0;
     for pass in all.iter().filter(|p| p.depth() < bounces) {
-        let children: Vec<usize> = pass
+        let children: Vec<Surface> = pass
             .children
             .iter()
-            .filter_map(|&c| all.get(c)?.mirror())
+            .filter_map(|&c| all.get(c)?.surface())
             .collect();
         for (m, plane) in planes.iter().enumerate() {
-            if pass.mirror() == Some(m) || children.contains(&m) {
+            let surface = Surface::Mirror(m);
+            if pass.surface() == Some(surface) || children.contains(&surface) {
                 continue;
             }
             let Some(plane) = plane else { continue };
             if plane.signed_distance(pass.eye) > 0.0 {
                 facing.push(PrunedMark {
                     parent: pass.id,
-                    mirror: m,
+                    surface,
                     eye: magnified_reflected_eye(pass.eye, plane, scene.mirrors[m].magnify),
+                });
+            } else {
+                back += 1;
+            }
+        }
+        let exit = pass
+            .portal()
+            .and_then(|a| scene.portals.get(a))
+            .map(|a| a.to);
+        for (a, portal) in scene.portals.iter().enumerate() {
+            let surface = Surface::Portal(a);
+            if exit == Some(a) || children.contains(&surface) {
+                continue;
+            }
+            let Some(motion) = passage(&scene.portals, a) else {
+                continue;
+            };
+            if portal.plane().signed_distance(pass.eye) > 0.0 {
+                facing.push(PrunedMark {
+                    parent: pass.id,
+                    surface,
+                    eye: motion.transform_point3(pass.eye),
                 });
             } else {
                 back += 1;
@@ -450,13 +545,53 @@ fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<Prun
     (facing, back)
 }
 
+/// How a pass's scene is mapped for the eye that looks through its first surface.
+enum PointMap {
+    /// Reflected in a plane.
+    Reflect(Plane),
+    /// Moved rigidly (a portal's `X_BA`).
+    Move(Mat4),
+}
+
+impl PointMap {
+    fn apply(&self, p: Vec3) -> Vec3 {
+        match self {
+            PointMap::Reflect(plane) => reflect_point(plane, p),
+            PointMap::Move(m) => m.transform_point3(p),
+        }
+    }
+}
+
+/// The scene as the eye sees it through the first surface of `pass`: the
+/// point map (the reflection, or `X_BA`), the mirror left out, the exit
+/// portal left out, and the window polygon.
 fn mirrored_scene(scene: &Scene, pass: &PassMark, axis: ViewAxis) -> Option<MirroredScene> {
-    let mirror = *pass.mirror_path.first()?;
-    let plane = scene.mirrors.get(mirror)?.plane()?;
-    // The point map of the pass: the reflection, moved along the normal by
-    // a magnifying mirror's offset (the reflection in the half-offset plane).
-    let plane = magnification_plane(&plane, scene.mirrors[mirror].magnify);
-    let map = |p: Vec3| reflect_point(&plane, p);
+    let surface = *pass.path.first()?;
+    let (map, skip_mirror, skip_portal, window) = match surface {
+        Surface::Mirror(mirror) => {
+            let m = scene.mirrors.get(mirror)?;
+            // The reflection, moved along the normal by a magnifying
+            // mirror's offset (the reflection in the half-offset plane).
+            let plane = magnification_plane(&m.plane()?, m.magnify);
+            (
+                PointMap::Reflect(plane),
+                Some(mirror),
+                None,
+                m.vertices.to_vec(),
+            )
+        }
+        Surface::Portal(entry) => {
+            let motion = seen_through(&scene.portals, entry)?;
+            let a = &scene.portals[entry];
+            (
+                PointMap::Move(motion),
+                None,
+                Some(a.to),
+                a.vertices.to_vec(),
+            )
+        }
+    };
+    let map = |p: Vec3| map.apply(p);
     let objects = scene
         .objects
         .iter()
@@ -471,18 +606,22 @@ fn mirrored_scene(scene: &Scene, pass: &PassMark, axis: ViewAxis) -> Option<Mirr
         .mirrors
         .iter()
         .enumerate()
-        .filter(|(i, _)| *i != mirror)
+        .filter(|(i, _)| Some(*i) != skip_mirror)
         .map(|(_, m)| hull_of(m.vertices.iter().map(|v| axis.ground(map(*v))).collect()))
         .collect();
-    let projected: Vec<Vec2> = scene.mirrors[mirror]
-        .vertices
+    let portals = scene
+        .portals
         .iter()
-        .map(|v| axis.ground(*v))
+        .enumerate()
+        .filter(|(i, _)| Some(*i) != skip_portal)
+        .map(|(_, p)| hull_of(p.vertices.iter().map(|v| axis.ground(map(*v))).collect()))
         .collect();
+    let projected: Vec<Vec2> = window.iter().map(|v| axis.ground(*v)).collect();
     Some(MirroredScene {
-        mirror,
+        surface,
         objects,
         mirrors,
+        portals,
         window: Wedge::through(axis.ground(scene.camera.eye), &projected),
     })
 }

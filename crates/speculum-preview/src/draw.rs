@@ -13,7 +13,7 @@ use crate::text::Text;
 impl Diagram {
     /// Draws the diagram: its layers in order (background and grid, the
     /// mirrored scenes, pass wedges, objects, the eye's wedge, mirrors,
-    /// water and sphere mirrors, parent lines, pruned candidates, sample
+    /// portals, water and sphere mirrors, parent lines, pruned candidates, sample
     /// rays, virtual eyes, the eye, the scale bar, the legend).
     ///
     /// # Errors

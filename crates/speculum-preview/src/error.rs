@@ -3,6 +3,7 @@
 use std::fmt;
 use std::path::PathBuf;
 
+use speculum::plan::Surface;
 use speculum_scene::glam::Vec2;
 
 /// Why a diagram could not be built, drawn or written.
@@ -30,14 +31,15 @@ pub enum DiagramError {
     },
     /// A plot's axis range or tick spacing is empty or not finite.
     PlotAxis,
-    /// The plan names a mirror the scene does not have: it was made for another scene.
+    /// The plan names a mirror or a portal the scene does not have: it was
+    /// made for another scene.
     PlanMismatch {
-        /// The pass naming the mirror.
+        /// The pass naming the surface.
         pass: usize,
-        /// The mirror index it names.
-        mirror: usize,
-        /// How many mirrors the scene has.
-        mirrors: usize,
+        /// The surface it names (its index too large).
+        surface: Surface,
+        /// How many mirrors (for a mirror) or portals (for a portal) the scene has.
+        available: usize,
     },
     /// A mode name that is not `plan`, `viewpoint` or `scene`.
     UnknownMode(String),
@@ -85,13 +87,19 @@ impl fmt::Display for DiagramError {
             ),
             DiagramError::PlanMismatch {
                 pass,
-                mirror,
-                mirrors,
-            } => write!(
-                f,
-                "plan pass {pass} names mirror {mirror} but the scene has {mirrors} mirrors; \
-                 the plan was made for another scene"
-            ),
+                surface,
+                available,
+            } => {
+                let (kind, index) = match *surface {
+                    Surface::Mirror(i) => ("mirror", i),
+                    Surface::Portal(i) => ("portal", i),
+                };
+                write!(
+                    f,
+                    "plan pass {pass} names {kind} {index} but the scene has {available} {kind}s; \
+                     the plan was made for another scene"
+                )
+            }
             DiagramError::UnknownMode(s) => {
                 write!(
                     f,

@@ -1,10 +1,17 @@
-//! Names drawn on a diagram: mirrors `A, B, ..., Z, AA, AB, ...` and virtual
-//! eyes `E, E', E'', E''', E⁴, ...`.
+//! Names drawn on a diagram: mirrors `A, B, ..., Z, AA, AB, ...`, portals
+//! by their ids in brackets (`[blue]`) and virtual eyes `E, E', E'', E''', E⁴, ...`.
 //!
 //! ```text
 //! mirror index i -> bijective base 26: 0 A, 25 Z, 26 AA, 27 AB, 701 ZZ, 702 AAA
+//! portal i       -> "[" id "]"; "[portals[i]]" for an index the scene lacks
 //! eye depth n    -> "E" followed by n primes for n <= 3, else "E" and n in superscript digits
+//!                   (n counts every surface of the path: reflections and passages)
+//! path           -> the names in order: "AB", "A[blue]"; joined by "·" once a mirror
+//!                   name has more than one letter ("A·AB")
 //! ```
+
+use speculum::plan::Surface;
+use speculum_scene::Portal;
 
 /// The name of mirror `index` (its position in the scene's `mirrors` array).
 ///
@@ -51,11 +58,54 @@ pub fn eye_label(depth: usize) -> String {
     }
 }
 
+/// The name of portal `index` of `portals` (the scene's): its id in
+/// brackets, or `[portals[index]]` when there is no such portal.
+///
+/// ```
+/// use speculum_preview::portal_label;
+/// assert_eq!(portal_label(&[], 2), "[portals[2]]");
+/// ```
+pub fn portal_label(portals: &[Portal], index: usize) -> String {
+    portals
+        .get(index)
+        .map_or_else(|| format!("[portals[{index}]]"), |p| format!("[{}]", p.id))
+}
+
 /// The mirror path as mirror names: `AB` while every name is one letter,
 /// `A·AB` otherwise (so that the path stays readable).
 pub fn path_label(path: &[usize]) -> String {
-    let names: Vec<String> = path.iter().map(|&m| mirror_label(m)).collect();
-    if names.iter().all(|n| n.len() == 1) {
+    join(path.iter().map(|&m| mirror_label(m)).collect())
+}
+
+/// A path of mirrors and portals: mirrors by their letters, portals by
+/// [`portal_label`]; the same as [`path_label`] of the mirror indices for a
+/// path without portals.
+///
+/// ```
+/// use speculum::plan::Surface;
+/// use speculum_preview::{path_label, surface_path_label};
+/// let path = [Surface::Mirror(0), Surface::Mirror(1)];
+/// assert_eq!(surface_path_label(&path, &[]), path_label(&[0, 1]));
+/// assert_eq!(surface_path_label(&[Surface::Mirror(0), Surface::Portal(3)], &[]), "A[portals[3]]");
+/// // A two-letter mirror name: every name joined by a dot.
+/// assert_eq!(surface_path_label(&[Surface::Mirror(26), Surface::Portal(0)], &[]), "AA·[portals[0]]");
+/// ```
+pub fn surface_path_label(path: &[Surface], portals: &[Portal]) -> String {
+    join(
+        path.iter()
+            .map(|s| match *s {
+                Surface::Mirror(m) => mirror_label(m),
+                Surface::Portal(p) => portal_label(portals, p),
+            })
+            .collect(),
+    )
+}
+
+/// Names concatenated while every mirror name is one letter (a portal's
+/// brackets delimit it), joined by `·` otherwise.
+fn join(names: Vec<String>) -> String {
+    let short = names.iter().all(|n| n.starts_with('[') || n.len() == 1);
+    if short {
         names.concat()
     } else {
         names.join("·")

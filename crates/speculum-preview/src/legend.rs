@@ -1,6 +1,6 @@
 //! The legend panel at the right of the page: the title, the scene and
-//! view, a key to every symbol drawn, the plan's pass and pruning counts and
-//! the mirrors' reflectances.
+//! view, a key to every symbol drawn, the plan's pass and pruning counts,
+//! the mirrors' reflectances and the portals' exits and transmittances.
 //!
 //! ```text
 //! width    legend_width(page width) = floor(clamp(0.3 width, 0, 250)) px; none under 80
@@ -8,15 +8,17 @@
 //!          bottom - 8 px; the mirror list ends with "... n more" when it runs out
 //! ```
 
+use speculum::plan::Surface;
+use speculum_scene::SurfaceId;
 use speculum_scene::glam::{Vec2, Vec3};
 
 use crate::canvas::Canvas;
-use crate::diagram::legend_width;
+use crate::diagram::{PassMark, legend_width};
 use crate::label::eye_label;
 use crate::options::Mode;
 use crate::palette::{
-    GRAY, INK, PRUNED, RAY, RAY_FAINT, REFLECTION_POINT, VIRTUAL, WATER, depth_color, mirror_color,
-    with_alpha,
+    GRAY, INK, PORTAL, PRUNED, RAY, RAY_FAINT, REFLECTION_POINT, VIRTUAL, WATER, WHITE,
+    depth_color, mirror_color, with_alpha,
 };
 use crate::sheet::Sheet;
 
@@ -76,26 +78,39 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
     depths.sort_unstable();
     if d.options.mode == Mode::Scene {
         depths.clear();
-        if y < bottom {
-            let r = [
-                Vec2::new(sx - 7.0, y - 10.0),
-                Vec2::new(sx + 7.0, y - 10.0),
-                Vec2::new(sx + 7.0, y + 1.0),
-                Vec2::new(sx - 7.0, y + 1.0),
-            ];
-            cv.stroke(&r, [90, 90, 90, 200], 1.2, Some([3.0, 2.0]), true);
+        let symbol = |cv: &mut Canvas<'_>, y: f32| {
+            if y < bottom {
+                let r = [
+                    Vec2::new(sx - 7.0, y - 10.0),
+                    Vec2::new(sx + 7.0, y - 10.0),
+                    Vec2::new(sx + 7.0, y + 1.0),
+                    Vec2::new(sx - 7.0, y + 1.0),
+                ];
+                cv.stroke(&r, [90, 90, 90, 200], 1.2, Some([3.0, 2.0]), true);
+            }
+        };
+        let name = |s: Surface| match s {
+            Surface::Mirror(i) => d.mirrors.get(i).map(|m| m.label.as_str()),
+            Surface::Portal(i) => d.portals.get(i).map(|p| p.label.as_str()),
+        };
+        let names = |portal: bool| -> Vec<&str> {
+            d.mirrored
+                .iter()
+                .filter(|m| matches!(m.surface, Surface::Portal(_)) == portal)
+                .filter_map(|m| name(m.surface))
+                .collect()
+        };
+        let (mirrored, through) = (names(false), names(true));
+        if !mirrored.is_empty() || through.is_empty() {
+            symbol(cv, y);
+            let text = format!("scene mirrored in {}", mirrored.join(", "));
+            row(cv, &mut y, &text, 12.0);
         }
-        let names: Vec<&str> = d
-            .mirrored
-            .iter()
-            .map(|m| d.mirrors[m.mirror].label.as_str())
-            .collect();
-        row(
-            cv,
-            &mut y,
-            &format!("scene mirrored in {}", names.join(", ")),
-            12.0,
-        );
+        if !through.is_empty() {
+            symbol(cv, y);
+            let text = format!("scene through {}", through.join(", "));
+            row(cv, &mut y, &text, 12.0);
+        }
     }
     for (depth, n) in &depths {
         if y < bottom {
@@ -130,6 +145,52 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
         );
     }
     row(cv, &mut y, "mirror, tick: front", 12.0);
+    if !d.portals.is_empty() {
+        let col = with_alpha(PORTAL, 255);
+        if y < bottom {
+            let (a, b) = (Vec2::new(sx - 8.0, y - 4.0), Vec2::new(sx + 8.0, y - 4.0));
+            cv.line(a, b, col, 5.0, None);
+            cv.line(a, b, WHITE, 1.2, None);
+            cv.line(
+                Vec2::new(sx, y - 4.0),
+                Vec2::new(sx, y - 13.0),
+                col,
+                2.5,
+                None,
+            );
+        }
+        row(cv, &mut y, "portal [id], tick: front", 12.0);
+        if y < bottom {
+            let tip = Vec2::new(sx + 9.0, y - 4.0);
+            cv.line(
+                Vec2::new(sx - 9.0, y - 4.0),
+                tip,
+                with_alpha(PORTAL, 170),
+                1.2,
+                Some([6.0, 4.0]),
+            );
+            cv.fill(
+                &[tip, tip + Vec2::new(-9.0, 4.0), tip + Vec2::new(-9.0, -4.0)],
+                col,
+            );
+        }
+        row(cv, &mut y, "entry to its exit", 12.0);
+    }
+    if d.passes.iter().any(PassMark::through_portal) && d.options.mode != Mode::Scene {
+        if y < bottom {
+            let (c, r) = (Vec2::new(sx, y - 4.0), 6.0);
+            cv.fill(
+                &[
+                    c + Vec2::new(0.0, -r),
+                    c + Vec2::new(r, 0.0),
+                    c + Vec2::new(0.0, r),
+                    c + Vec2::new(-r, 0.0),
+                ],
+                INK,
+            );
+        }
+        row(cv, &mut y, "eye behind a portal's exit", 12.0);
+    }
     if !d.sphere_mirrors.is_empty() {
         let col = with_alpha(mirror_color(Vec3::splat(0.9)), 255);
         if y < bottom {
@@ -185,6 +246,19 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
             );
         }
         row(cv, &mut y, &format!("sample rays ({})", d.rays.len()), 12.0);
+        let jumps = d
+            .rays
+            .iter()
+            .any(|r| r.surfaces.iter().any(|s| matches!(s, SurfaceId::Portal(_))));
+        if jumps {
+            if y < bottom {
+                let (a, b) = (Vec2::new(sx - 8.0, y - 4.0), Vec2::new(sx + 8.0, y - 4.0));
+                cv.line(a, b, RAY_FAINT, 0.8, Some([1.5, 3.5]));
+                cv.circle(a, 2.2, Some(RAY), None);
+                cv.circle(b, 2.6, None, Some((RAY, 1.2, None)));
+            }
+            row(cv, &mut y, "ray's jump, entry to exit", 12.0);
+        }
         if d.options.mode != Mode::Plan {
             if y < bottom {
                 cv.line(
@@ -284,6 +358,41 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
                 11.5,
                 gray,
             );
+            y += 16.0;
+        }
+    }
+    // The portals after the mirrors (no header: the arrow names the exit),
+    // with the transmittance where it fits.
+    if !d.portals.is_empty() && y < bottom {
+        if d.mirrors.is_empty() {
+            y += 8.0;
+        }
+        for (i, p) in d.portals.iter().enumerate() {
+            if y + 16.0 >= bottom && i + 1 < d.portals.len() {
+                cv.text(
+                    &format!("... {} more", d.portals.len() - i),
+                    tx + 10.0,
+                    y,
+                    11.5,
+                    gray,
+                );
+                break;
+            }
+            if y >= bottom {
+                break;
+            }
+            cv.rect(tx + 4.0, y - 9.0, 10.0, 10.0, with_alpha(PORTAL, 255));
+            let exit = d.portals.get(p.to).map_or("?", |e| e.label.as_str());
+            let t = p.transmittance;
+            let link = format!("{} → {exit}", p.label);
+            let full = format!("{link}  t {:.2} {:.2} {:.2}", t.x, t.y, t.z);
+            let room = width as f32 - 4.0 - (tx + 20.0);
+            let text = if cv.text.width(&full, 11.5) <= room {
+                full
+            } else {
+                link
+            };
+            cv.text(&text, tx + 20.0, y, 11.5, gray);
             y += 16.0;
         }
     }

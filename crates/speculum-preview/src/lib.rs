@@ -19,6 +19,12 @@
 //!   ([`speculum_scene::Traced`]: its bounces and its last hit), so they
 //!   follow sphere mirrors and water as they follow planar mirrors, and end
 //!   the way the tracer says ([`speculum_scene::RayStop`]).
+//! - Portals are drawn too ([`PortalMark`]: a footprint in their own
+//!   colour, a tick on the front, the id, a dashed arrow from each entry to
+//!   its exit), and the plan's passes through them: the virtual eye behind
+//!   the exit (a diamond), its wedge through the exit, its path with the
+//!   portal named by id (`E''A[blue]`). Sample rays jump from the entry to
+//!   the exit, as the tracer's do.
 //! - [`Mode`]: [`Mode::Plan`] (the whole pass tree), [`Mode::Viewpoint`]
 //!   (the lecture's Figure 54: the eye mirrored behind each first-level
 //!   mirror) and [`Mode::Scene`] (Figure 55: the scene mirrored through
@@ -34,14 +40,16 @@
 //!              everything drawn plus a 6% margin, or given) is scaled
 //!              uniformly into the area left of the legend panel
 //! mirrors      named A, B, ..., Z, AA, AB, ... by index in the scene's `mirrors`
-//! virtual eyes E', E'', E''', E⁴, ... by depth, with their mirror path (E''AB)
-//!              and coloured by depth
+//! portals      named by id in brackets, [blue]
+//! virtual eyes E', E'', E''', E⁴, ... by depth (reflections and passages), with
+//!              their path (E''AB, E''A[blue]) and coloured by depth
 //! ```
 //!
 //! The virtual eyes are the plan's (the core's planner); the mirror planes
 //! are the scene's ([`speculum_scene::Mirror::plane`]); the reflection of
-//! the scene uses the core's [`speculum::reflect_point`]; the sample rays
-//! are the tracer's; nothing here re-derives them.
+//! the scene uses the core's [`speculum::reflect_point`], its motion
+//! through a portal the core's [`speculum::portal_transform`]; the sample
+//! rays are the tracer's; nothing here re-derives them.
 //!
 //! Text is DejaVu Sans (the `dejavu` crate), rasterised by ab_glyph and
 //! blended with integer arithmetic, so a diagram is the same to the pixel on
@@ -61,6 +69,7 @@
 //! palette, text   colours; the embedded font
 //! diagram         Diagram::build: everything drawn, as ground geometry
 //! rays, curved    sample rays from the tracer; sphere-mirror and water marks
+//! portal          portal marks and the portal motions X_AB, X_BA
 //! footprint, wedge, projection, label, options, error
 //!                 outlines, wedges, the page transform, names, options, errors
 //! ```
@@ -110,6 +119,7 @@ mod options;
 mod output;
 mod palette;
 mod plot;
+mod portal;
 mod projection;
 mod rays;
 mod sheet;
@@ -122,11 +132,12 @@ pub use curved::{
 pub use diagram::{Diagram, EyeMark, MirrorMark, MirroredScene, ObjectMark, PassMark, PrunedMark};
 pub use error::DiagramError;
 pub use footprint::Footprint;
-pub use label::{eye_label, mirror_label, path_label};
+pub use label::{eye_label, mirror_label, path_label, portal_label, surface_path_label};
 pub use options::{DiagramOptions, MAX_RAYS, MAX_SIZE, MIN_SIZE, Mode, ViewRect};
 pub use output::{encode_png, render_diagram, write_png};
 pub use palette::{depth_color, mirror_color};
 pub use plot::{LinePlot, Series};
+pub use portal::PortalMark;
 pub use projection::{PageTransform, ViewAxis};
 pub use rays::SampleRay;
 pub use wedge::Wedge;

@@ -115,7 +115,8 @@ pub struct DiagramOptions {
     /// camera's image and traced through their bounces (default 0, at most
     /// [`MAX_RAYS`]).
     pub rays: u32,
-    /// Draw only passes at most this many reflections deep (default: all);
+    /// Draw only passes at most this many surfaces deep (reflections and
+    /// portal passages, default: all);
     /// sample rays are followed for at most this many bounces too.
     pub depth: Option<usize>,
     /// The ground plane the diagram is projected onto (default [`ViewAxis::Top`]).

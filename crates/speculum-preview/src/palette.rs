@@ -31,6 +31,10 @@ pub(crate) const REFLECTION_POINT: [u8; 3] = [20, 50, 110];
 pub(crate) const VIRTUAL: [u8; 3] = [200, 30, 140];
 /// Mirror labels.
 pub(crate) const MIRROR_LABEL: Rgba = [20, 50, 110, 255];
+/// Portals: footprints, front ticks and the links from entry to exit.
+pub(crate) const PORTAL: [u8; 3] = [196, 92, 16];
+/// Portal labels.
+pub(crate) const PORTAL_LABEL: Rgba = [120, 50, 0, 255];
 /// Water labels.
 pub(crate) const WATER_LABEL: Rgba = [10, 80, 110, 255];
 /// Secondary text in the legend.

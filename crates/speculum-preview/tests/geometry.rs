@@ -5,6 +5,7 @@
 
 use std::path::PathBuf;
 
+use speculum::plan::Surface;
 use speculum::{Plane, reflect_point};
 use speculum_preview::glam::{Vec2, Vec3};
 use speculum_preview::{
@@ -264,7 +265,7 @@ fn pruned_candidates_match_the_plan_counts() {
     let d = build(&scene, Mode::Plan, 0);
     assert_eq!(d.pruned_facing.len(), 1);
     let q = &d.pruned_facing[0];
-    assert_eq!((q.parent, q.mirror), (0, 1));
+    assert_eq!((q.parent, q.surface), (0, Surface::Mirror(1)));
     assert!((q.eye - Vec3::new(0.6, 0.3, 2.0)).length() < 1e-5);
     assert_eq!(
         q.eye,
@@ -298,9 +299,10 @@ fn viewpoint_mode_mirrors_the_eye_through_first_level_mirrors() {
         for p in &d.passes {
             assert_eq!(p.depth(), 1, "{name}: only first-level mirrors");
             let plane = plane_of(&scene, p.mirror_path[0]);
-            assert!(plane.signed_distance(p.foot).abs() < 1e-4);
+            let foot = p.foot.expect("a mirror pass has a foot");
+            assert!(plane.signed_distance(foot).abs() < 1e-4);
             assert!(
-                ((p.parent_eye + p.eye) * 0.5 - p.foot).length() < 1e-4,
+                ((p.parent_eye + p.eye) * 0.5 - foot).length() < 1e-4,
                 "{name}"
             );
         }
@@ -316,7 +318,11 @@ fn viewpoint_mode_mirrors_the_eye_through_first_level_mirrors() {
 fn scene_mode_mirrors_the_scene_by_hand() {
     let scene = load("mirror-room.json");
     let d = build(&scene, Mode::Scene, 31);
-    let in_a = d.mirrored.iter().find(|m| m.mirror == 0).unwrap();
+    let in_a = d
+        .mirrored
+        .iter()
+        .find(|m| m.surface == Surface::Mirror(0))
+        .unwrap();
     let Footprint::Polygon(poly) = &in_a.objects[6].footprint else {
         panic!("a box")
     };
@@ -438,8 +444,8 @@ fn bad_options_and_mismatched_plans_are_errors() {
         err,
         DiagramError::PlanMismatch {
             pass: 1,
-            mirror: 0,
-            mirrors: 0
+            surface: Surface::Mirror(0),
+            available: 0
         }
     );
     assert!(err.to_string().contains("another scene"));

@@ -157,6 +157,15 @@ fn orientation() {
     check_scene("orientation.json");
 }
 
+/// A room with a pair of portals (blue on the back wall, orange on the
+/// right wall, each the other's exit) and a mirror: portal footprints and
+/// links, virtual eyes behind the exits (plain and after the mirror),
+/// rays jumping from entry to exit, the scene moved through blue.
+#[test]
+fn portal_room() {
+    check_scene("portal-room.json");
+}
+
 /// Drawing twice gives the same pixels (no hidden state, no randomness).
 #[test]
 fn drawing_is_deterministic() {

@@ -3,19 +3,20 @@
 //!
 //! ```text
 //!  1 page        background and grid                  page.rs
-//!  2 mirrored    the mirrored scenes (Mode::Scene)    scene.rs
+//!  2 mirrored    the mapped scenes (Mode::Scene)      scene.rs
 //!  3 wedges      pass wedges: fills, then edges       passes.rs
 //!  4 objects     footprints, largest first            scene.rs
 //!  5 eye wedge   the eye's view wedge                 eye.rs
 //!  6 mirrors     planar mirrors, ticks, labels        scene.rs
-//!  7 curved      water, sphere mirrors, P and V       scene.rs
-//!  8 parents     each virtual eye to its parent       passes.rs
-//!  9 pruned      pruned candidates (Mode::Plan)       passes.rs
-//! 10 rays        sample rays (and unfolded)           rays.rs
-//! 11 eyes        virtual eyes and their labels        passes.rs
-//! 12 eye         the eye                              eye.rs
-//! 13 scale bar                                        page.rs
-//! 14 legend      the panel at the right               crate::legend
+//!  7 portals     links to exits, portals, ticks, ids  portals.rs
+//!  8 curved      water, sphere mirrors, P and V       scene.rs
+//!  9 parents     each virtual eye to its parent       passes.rs
+//! 10 pruned      pruned candidates (Mode::Plan)       passes.rs
+//! 11 rays        sample rays (and unfolded)           rays.rs
+//! 12 eyes        virtual eyes and their labels        passes.rs
+//! 13 eye         the eye                              eye.rs
+//! 14 scale bar                                        page.rs
+//! 15 legend      the panel at the right               crate::legend
 //! ```
 //!
 //! A layer reads the [`Sheet`] (the diagram and its page) and draws on the
@@ -24,6 +25,7 @@
 mod eye;
 mod page;
 mod passes;
+mod portals;
 mod rays;
 mod scene;
 
@@ -35,13 +37,14 @@ use crate::sheet::Sheet;
 pub(crate) type Layer = fn(&mut Canvas<'_>, &Sheet<'_>);
 
 /// Every layer, bottom to top.
-pub(crate) const LAYERS: [Layer; 14] = [
+pub(crate) const LAYERS: [Layer; 15] = [
     page::background_and_grid,
     scene::mirrored_scenes,
     passes::wedges,
     scene::objects,
     eye::wedge,
     scene::mirrors,
+    portals::portals,
     scene::curved_surfaces,
     passes::parent_lines,
     passes::pruned,

@@ -1,15 +1,19 @@
-//! The plan's passes: the wedge each virtual eye sees through its mirror,
-//! the line from each virtual eye to its parent, the pruned candidates and
-//! the virtual eyes themselves.
+//! The plan's passes: the wedge each virtual eye sees through its mirror
+//! (or its portal's exit), the line from each virtual eye to its parent,
+//! the pruned candidates and the virtual eyes themselves.
 //!
 //! ```text
 //! wedge      filled at alpha 20 in the depth colour, then its edges: dashed from
-//!            the virtual eye to the mirror, solid beyond (all fills before any edge)
+//!            the virtual eye to the mirror (the exit), solid beyond (all fills
+//!            before any edge)
 //! parent     Mode::Plan: parent eye -> mirror centre -> eye; Mode::Viewpoint: parent
 //!            eye -> eye dashed, a dot at the foot on the mirror's plane
+//!            after a portal, both modes: parent eye -> entry centre, dotted jump to the
+//!            exit centre, -> eye (dashed in Mode::Viewpoint), dots at both centres
 //! pruned     Mode::Plan, at most 2000: a dashed grey circle at each candidate's eye
-//! eyes       a dot in the depth colour; labels (E'', and the path AB) for all when
-//!            at most 48 are drawn, else for depth 1 only
+//! eyes       a dot in the depth colour, a diamond after a portal; labels (E'', and
+//!            the path AB, A[blue]) for all when at most 48 are drawn, else for
+//!            depth 1 only
 //! ```
 
 use speculum_scene::glam::Vec2;
@@ -49,11 +53,27 @@ pub(crate) fn wedges(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
 pub(crate) fn parent_lines(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
     for p in &s.d.passes {
         let c = depth_color(p.depth());
+        if let Some(exit) = p.exit_center {
+            // Through a portal: to the entry, the jump, from the exit on.
+            let dash = match s.d.options.mode {
+                Mode::Plan => None,
+                Mode::Viewpoint => Some([5.0, 4.0]),
+                Mode::Scene => continue,
+            };
+            let (entry, exit) = (s.world(p.surface_center), s.world(exit));
+            cv.line(s.world(p.parent_eye), entry, with_alpha(c, 170), 0.9, dash);
+            cv.line(entry, exit, with_alpha(c, 150), 0.9, Some([1.5, 3.0]));
+            cv.line(exit, s.pg(p.ground), with_alpha(c, 170), 0.9, dash);
+            for at in [entry, exit] {
+                cv.circle(at, 2.5, Some(with_alpha(c, 220)), None);
+            }
+            continue;
+        }
         match s.d.options.mode {
             Mode::Plan => {
                 let pts = [
                     s.world(p.parent_eye),
-                    s.world(p.mirror_center),
+                    s.world(p.surface_center),
                     s.pg(p.ground),
                 ];
                 cv.stroke(&pts, with_alpha(c, 170), 0.9, None, false);
@@ -66,7 +86,9 @@ pub(crate) fn parent_lines(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
                     1.2,
                     Some([5.0, 4.0]),
                 );
-                cv.circle(s.world(p.foot), 2.5, Some(with_alpha(c, 220)), None);
+                if let Some(foot) = p.foot {
+                    cv.circle(s.world(foot), 2.5, Some(with_alpha(c, 220)), None);
+                }
             }
             Mode::Scene => {}
         }
@@ -94,12 +116,20 @@ pub(crate) fn virtual_eyes(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
     let label_all = eyes.len() <= 48;
     for p in eyes {
         let at = s.pg(p.ground);
-        cv.circle(
-            at,
-            4.5,
-            Some(with_alpha(depth_color(p.depth()), 255)),
-            Some((WHITE, 1.0, None)),
-        );
+        let c = with_alpha(depth_color(p.depth()), 255);
+        if p.through_portal() {
+            let r = 6.0;
+            let diamond = [
+                at + Vec2::new(0.0, -r),
+                at + Vec2::new(r, 0.0),
+                at + Vec2::new(0.0, r),
+                at + Vec2::new(-r, 0.0),
+            ];
+            cv.fill(&diamond, c);
+            cv.stroke(&diamond, WHITE, 1.0, None, true);
+        } else {
+            cv.circle(at, 4.5, Some(c), Some((WHITE, 1.0, None)));
+        }
     }
     for p in eyes {
         if label_all || p.depth() == 1 {

@@ -1,8 +1,11 @@
 //! The scene's own things: objects, planar mirrors, water and sphere
 //! mirrors, and (in [`Mode::Scene`](crate::Mode::Scene)) the scene mirrored
-//! through each first-level mirror.
+//! through each first-level mirror, or moved through each first-level
+//! portal (by `X_BA`, entry A, exit B).
 //!
 //! ```text
+//! mapped scene   the eye's window (the wedge through the mirror or entry), the objects
+//!                and mirrors dashed and faint, the portals dashed in the portal colour
 //! object         footprint filled at a third of its alpha, outlined 0.6 times darker
 //! mirror         its segment (edge-on) or outline, a tick on the reflecting side of the
 //!                page normal; facing the viewer: a dot in a circle, away: a cross
@@ -18,14 +21,15 @@ use crate::curved::{SphereMirrorMark, WaterMark};
 use crate::diagram::ObjectMark;
 use crate::footprint::{Footprint, twice_area};
 use crate::palette::{
-    MIRROR_LABEL, REFLECTION_POINT, VIRTUAL, WATER, WATER_LABEL, linear_u8, mirror_color,
+    MIRROR_LABEL, PORTAL, REFLECTION_POINT, VIRTUAL, WATER, WATER_LABEL, linear_u8, mirror_color,
     with_alpha,
 };
 use crate::sheet::Sheet;
 use crate::text::Align;
 
-/// The scene mirrored through each first-level mirror, faintly, with the
-/// eye's window through that mirror.
+/// The scene mirrored through each first-level mirror (moved through each
+/// first-level portal), faintly, with the eye's window through that
+/// mirror (entry).
 pub(crate) fn mirrored_scenes(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
     let pg = |g: Vec2| s.pg(g);
     for ms in &s.d.mirrored {
@@ -45,6 +49,16 @@ pub(crate) fn mirrored_scenes(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
             cv.stroke(
                 &pts,
                 [90, 120, 170, 120],
+                2.0,
+                Some([4.0, 3.0]),
+                pts.len() > 2,
+            );
+        }
+        for p in &ms.portals {
+            let pts: Vec<Vec2> = p.iter().map(|g| pg(*g)).collect();
+            cv.stroke(
+                &pts,
+                with_alpha(PORTAL, 130),
                 2.0,
                 Some([4.0, 3.0]),
                 pts.len() > 2,
