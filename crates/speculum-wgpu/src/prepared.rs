@@ -7,7 +7,7 @@
 //!                water and the device binds storage buffers in fragment shaders
 //! virtual vertex the objects refined for the one convex sphere mirror or water surface,
 //!                when the scene allows the method (CurvedOptions::method not RayCast)
-//! planner        the mirrors as the planner takes them
+//! planner        the mirrors and portals as the planner takes them
 //! per frame      spheres (and huge boxes) tessellated for the frame's nearest eye: the
 //!                meshes are uploaded again only when that tessellation changes
 //! ```
@@ -42,6 +42,8 @@ pub struct PreparedScene {
     pub(crate) layout: DrawableLayout,
     pub(crate) gpu: GpuScene,
     pub(crate) mirrors: Vec<plan::Mirror>,
+    /// The portals as the planner takes them.
+    pub(crate) portals: Vec<plan::Portal>,
     /// The scene's boxes as the planner's occluders (see
     /// [`crate::RenderOptions::occlusion`]).
     pub(crate) occluders: Vec<plan::Occluder>,
@@ -94,6 +96,7 @@ impl PreparedScene {
             ray_cast: drawables.ray_cast.len(),
             refined: virtual_vertex.as_ref().map_or(0, |d| d.objects.len()),
             mirrors: drawables.mirrors.len(),
+            portals: drawables.portal_exits.len(),
             curved_surface: surface.is_some(),
         };
         let (objects, mirrors) =
@@ -118,6 +121,7 @@ impl PreparedScene {
             layout,
             gpu,
             mirrors: scene.plan_mirrors(),
+            portals: scene.plan_portals(),
             occluders: scene
                 .plan_occluders()
                 .into_iter()

@@ -2,8 +2,9 @@
 //! anything is planned, uploaded or recorded.
 //!
 //! ```text
-//! scene     prepared on this device; max_bounces within the scene format's limit; no
-//!           portals (not drawn by this renderer yet: refused, never left out)
+//! scene     prepared on this device; max_bounces within the scene format's limit;
+//!           portals only without sphere mirrors and water (refused, never left out:
+//!           the curved surfaces' shaders know nothing of portals)
 //! curved    how the scene's sphere mirrors and water are drawn (virtual vertices or ray
 //!           casting), and that the prepared scene can draw them so
 //! device    msaa 1 or 4 (4 where the device has it); clip distances for
@@ -57,14 +58,21 @@ pub(super) fn check(
             ),
         });
     }
-    if let Some(first) = prepared.scene.portals.first() {
+    let scene = &prepared.scene;
+    if let Some(first) = scene.portals.first()
+        && !(scene.sphere_mirrors.is_empty() && scene.water.is_empty())
+    {
         return Err(GpuError::TechniqueNotApplicable {
             technique: options.technique.name(),
             reason: format!(
-                "the scene has {} portal(s) (portals[0] \"{}\"), which speculum-wgpu does not \
-                 draw yet; `speculum trace` renders them, `speculum plan` plans their passes",
-                prepared.scene.portals.len(),
-                first.id
+                "the scene has {} portal(s) (portals[0] \"{}\") and {} sphere mirror(s) and {} \
+                 water surface(s): speculum-wgpu draws portals with planar mirrors only (its \
+                 ray-cast and virtual-vertex curved surfaces neither pass rays through portals \
+                 nor show through them); `speculum trace` renders the scene",
+                scene.portals.len(),
+                first.id,
+                scene.sphere_mirrors.len(),
+                scene.water.len()
             ),
         });
     }

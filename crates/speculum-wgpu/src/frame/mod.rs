@@ -166,10 +166,14 @@ fn plan_frame(
     } else {
         &[]
     };
-    let plan = plan::plan_with_occluders(
-        &plan_camera,
-        &prepared.mirrors,
+    let world = plan::World {
+        mirrors: &prepared.mirrors,
+        portals: &prepared.portals,
         occluders,
+    };
+    let plan = plan::build_world(
+        &plan_camera,
+        &world,
         max_bounces as usize,
         &Budgets::default(),
     )
@@ -221,7 +225,9 @@ fn technique_inputs(
                 .transpose()?;
             let queries = options
                 .occlusion_queries
-                .then(|| stencil::queries(ctx, plan, &mut prepared.occlusion_queries))
+                .then(|| {
+                    stencil::queries(ctx, plan, &prepared.layout, &mut prepared.occlusion_queries)
+                })
                 .transpose()?;
             (TechniqueInputs::Stencil { curved, queries }, blocks)
         }
@@ -242,7 +248,7 @@ fn technique_inputs(
                 .iter()
                 .map(|m| m.vertices.as_slice())
                 .collect();
-            let clip = clip_planes::plane_sets(plan, &polygons)?;
+            let clip = clip_planes::plane_sets(plan, &polygons, &prepared.portals)?;
             let blocks = clip_planes::blocks(plan, &clip, &blocks)?;
             (TechniqueInputs::ClipPlanes(clip), blocks)
         }

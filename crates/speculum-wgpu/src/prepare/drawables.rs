@@ -10,6 +10,9 @@
 //! mirror    Mesh::polygon(vertices, normal), colour = the weight of its reflection:
 //!           reflectance, or mix * reflectance for a shiny mirror (whose surface is kept
 //!           in MirrorDrawable::surface: (1 - mix) * S is drawn by the Surface shader)
+//! portal    after the mirrors, drawn as they are: its entry rectangle, colour = its
+//!           transmittance (a portal is never shiny); its exit in
+//!           SceneDrawables::portal_exits
 //! shading   the scene's (unlit | lambert)
 //! ```
 //!
@@ -28,7 +31,9 @@ use crate::draw::mesh::{Mesh, SphereTessellation, Vertex, subdivide, subdivision
 use crate::error::GpuError;
 use crate::prepare::bounds::Bounds;
 
-/// One scene mirror as drawn.
+/// One planar surface as drawn: a scene mirror, or a portal's entry
+/// rectangle (which draws as a mirror does, with its transmittance for the
+/// reflectance and no shiny surface).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MirrorDrawable {
     /// The polygon, coloured by the weight of its reflection
@@ -64,8 +69,13 @@ pub struct SceneDrawables {
     pub object_bounds: Vec<Bounds>,
     /// What each object's mesh was built for.
     pub details: Vec<Detail>,
-    /// One per scene mirror.
+    /// One per scene mirror, then one per scene portal (its entry
+    /// rectangle): the planar surfaces, indexed as
+    /// [`crate::low_level::DrawableLayout::surface`] says.
     pub mirrors: Vec<MirrorDrawable>,
+    /// The exit (`to`) of each scene portal, whose drawables are the last
+    /// `portal_exits.len()` of [`mirrors`](Self::mirrors).
+    pub portal_exits: Vec<usize>,
     /// The scene's shading.
     pub shading: Shading,
     /// The scene's background.
@@ -265,12 +275,34 @@ impl SceneDrawables {
                 polygon: mirror.vertices.clone(),
             });
         }
+        for (i, portal) in scene.portals.iter().enumerate() {
+            let what = format!("portals[{i}]");
+            let normal = portal.rectangle.normal;
+            let plane =
+                Plane::from_point_normal(portal.rectangle.center, normal).ok_or_else(|| {
+                    GpuError::InvalidInput {
+                        what: what.clone(),
+                        reason: "degenerate rectangle".into(),
+                    }
+                })?;
+            mirrors.push(MirrorDrawable {
+                object: DrawObject {
+                    mesh: Mesh::polygon(&portal.vertices, normal).map_err(named(what))?,
+                    color: portal.transmittance.to_array(),
+                },
+                surface: None,
+                bounds: Bounds::of_points(&portal.vertices),
+                plane,
+                polygon: portal.vertices.to_vec(),
+            });
+        }
         crate::draw::shading::validate(&scene.shading)?;
         Ok(SceneDrawables {
             objects,
             object_bounds,
             details: Self::details(scene, &eyes, scene.camera.fov_y_deg, height),
             mirrors,
+            portal_exits: scene.portals.iter().map(|p| p.to).collect(),
             shading: scene.shading,
             background: scene.background.to_array(),
             ray_cast: Vec::new(),

@@ -6,13 +6,19 @@
 //! object drawables   k                            scene object k
 //!                    objects + k                  ray-cast covering mesh k (sphere mirrors, water)
 //!                    objects + ray_cast + k       virtual-vertex refined object k
-//! mirror drawables   m                            mirror m in the weight of its reflection
-//!                    mirrors + m                  mirror m in black
-//!                    2 mirrors + m                mirror m in the background colour (window fill)
+//! mirror drawables   m                            planar surface m in the weight of its
+//!                                                 reflection (transmittance for a portal)
+//!                    mirrors + m                  planar surface m in black
+//!                    2 mirrors + m                planar surface m in the background colour
+//!                                                 (window fill)
 //!                    3 mirrors                    the virtual-vertex surface, in black
+//! planar surfaces    i < mirrors - portals        scene mirror i
+//!                    mirrors - portals + i        scene portal i (its entry rectangle)
 //! ```
 
 use core::ops::Range;
+
+use speculum::plan::Surface;
 
 /// The drawable layout of a prepared scene (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -23,8 +29,10 @@ pub struct DrawableLayout {
     pub ray_cast: usize,
     /// Refined objects of the virtual-vertex method.
     pub refined: usize,
-    /// Scene mirrors.
+    /// Planar surfaces: the scene's mirrors, then its portals.
     pub mirrors: usize,
+    /// Of [`mirrors`](Self::mirrors), the portals (the last ones).
+    pub portals: usize,
     /// Whether the virtual-vertex surface is uploaded.
     pub curved_surface: bool,
 }
@@ -46,17 +54,34 @@ impl DrawableLayout {
         first..first + self.refined
     }
 
-    /// Mirror drawable of mirror `m` in the weight of its reflection.
+    /// The planar surface (the `m` of [`mirror`](Self::mirror),
+    /// [`black`](Self::black), [`window`](Self::window)) of a plan's
+    /// surface: mirror `i` is surface `i`, portal `i` comes after the
+    /// mirrors.
+    pub fn surface(&self, surface: Surface) -> usize {
+        match surface {
+            Surface::Mirror(i) => i,
+            Surface::Portal(i) => self.mirrors - self.portals + i,
+        }
+    }
+
+    /// The planar surface of each step of `path` ([`surface`](Self::surface)):
+    /// a path's key, its mirror path when it holds no portal.
+    pub fn path(&self, path: &[Surface]) -> Vec<usize> {
+        path.iter().map(|&s| self.surface(s)).collect()
+    }
+
+    /// Mirror drawable of planar surface `m` in the weight of its reflection.
     pub fn mirror(&self, m: usize) -> usize {
         m
     }
 
-    /// Mirror drawable of mirror `m` in black.
+    /// Mirror drawable of planar surface `m` in black.
     pub fn black(&self, m: usize) -> usize {
         self.mirrors + m
     }
 
-    /// Mirror drawable of mirror `m` in the background colour.
+    /// Mirror drawable of planar surface `m` in the background colour.
     pub fn window(&self, m: usize) -> usize {
         2 * self.mirrors + m
     }
@@ -91,6 +116,7 @@ mod tests {
             ray_cast: 2,
             refined: 4,
             mirrors: 2,
+            portals: 0,
             curved_surface: true,
         };
         let mut objects: Vec<usize> = (0..3).map(|k| l.object(k)).collect();
@@ -112,5 +138,21 @@ mod tests {
             .curved_surface(),
             None
         );
+    }
+
+    #[test]
+    fn portals_follow_the_mirrors() {
+        // 2 mirrors and 3 portals: surfaces 0 1 are the mirrors, 2 3 4 the
+        // portals; their black drawables start at 5.
+        let l = DrawableLayout {
+            mirrors: 5,
+            portals: 3,
+            ..DrawableLayout::default()
+        };
+        assert_eq!(l.surface(Surface::Mirror(1)), 1);
+        assert_eq!(l.surface(Surface::Portal(0)), 2);
+        assert_eq!(l.surface(Surface::Portal(2)), 4);
+        assert_eq!(l.black(l.surface(Surface::Portal(0))), 7);
+        assert_eq!(l.mirror_count(), 15);
     }
 }

@@ -1,5 +1,6 @@
 //! The lecture's background-fill technique, for one level of reflections
-//! whose mirrors do not overlap on screen.
+//! whose mirrors do not overlap on screen (a portal is one level too: its
+//! entry rectangle drawn as a mirror, with its pass's matrices).
 //!
 //! ```text
 //! for each first-level pass C (mirror m), inside C.scissor:
@@ -25,7 +26,7 @@ use speculum::plan::Plan;
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{CullMode, DrawState};
 use crate::error::GpuError;
-use crate::technique::drawing::Drawing;
+use crate::technique::drawing::{Drawing, path_name, surface_name};
 use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
 
 /// Whether the technique applies to `plan`: `Err` with the reason when it
@@ -38,19 +39,19 @@ pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
     let passes = plan.passes();
     if let Some(deep) = passes.iter().find(|p| p.depth() > 1) {
         return Err(refuse(format!(
-            "the plan has a pass {} reflections deep (mirror path {:?}) and background-fill draws \
-             one level; use the stencil or texture technique, or max_bounces 1",
+            "the plan has a pass {} surfaces deep (path {}) and background-fill draws one \
+             level; use the stencil or texture technique, or max_bounces 1",
             deep.depth(),
-            deep.mirror_path
+            path_name(deep)
         )));
     }
     if let Some((a, b)) = plan.overlapping_children(0) {
         let (ra, rb) = (passes[a].scissor, passes[b].scissor);
         return Err(refuse(format!(
-            "mirrors {} and {} overlap on screen (rectangles {ra:?} and {rb:?}); use the \
-             stencil or texture technique",
-            passes[a].mirror().unwrap_or(0),
-            passes[b].mirror().unwrap_or(0)
+            "{} and {} overlap on screen (rectangles {ra:?} and {rb:?}); use the stencil or \
+             texture technique",
+            surface_name(&passes[a]),
+            surface_name(&passes[b])
         )));
     }
     Ok(())
@@ -66,7 +67,7 @@ pub(crate) fn record(drawing: &Drawing<'_>, rec: &mut Recorder<'_>) -> Result<()
     };
     for &c in &camera.children {
         let child = &passes[c];
-        let Some(m) = child.mirror() else {
+        let Some(m) = drawing.surface(child) else {
             continue;
         };
         if !rec.set_scissor(child.scissor) {

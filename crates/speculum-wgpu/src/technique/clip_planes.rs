@@ -4,7 +4,11 @@
 //! core's [`speculum::plan_clip_planes`]); a pass's geometry therefore
 //! lands only on its window's pixels, and the passes are composed deepest
 //! first, each parent drawing its mirrors over its children's images with a
-//! multiplicative blend.
+//! multiplicative blend. A portal's pass (entry `A`, exit `B`) is clipped
+//! the same way, to the cone from its virtual eye through the part of `A`
+//! its parent sees moved onto `B` by the portal's motion (the pass draws
+//! the world near `B`), closed by `B`'s plane; its parent draws `A` as it
+//! draws a mirror, with the transmittance for the reflectance.
 //!
 //! ```text
 //! pass blocks: the pass's view, the camera's projection, its clip planes S(P)
@@ -47,20 +51,24 @@
 //!   cuts a child's mirror adds up to one edge per parent plane, so deep
 //!   passes through partly visible mirrors are the ones refused
 //!   ([`GpuError::TechniqueNotApplicable`]);
+//! - a portal's pass whose window overlaps a sibling's on screen: the
+//!   siblings' order comes from their mirror planes, and a portal's pass
+//!   has none ([`GpuError::TechniqueNotApplicable`]);
 //! - two children of one pass that overlap on screen and cross there (each
 //!   in front of the other somewhere), or siblings in front of each other in
 //!   a cycle: no back-to-front order exists
 //!   ([`GpuError::TechniqueNotApplicable`], naming the mirrors).
 
-use speculum::glam::Vec4;
-use speculum::plan::{OrderError, Plan, back_to_front};
+use speculum::Plane;
+use speculum::glam::{Vec3, Vec4};
+use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front};
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{BlendMode, CullMode, DrawState};
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
-use crate::technique::drawing::Drawing;
+use crate::technique::drawing::{Drawing, path_name, surface_name};
 use crate::technique::draws::{draw_closing_mirror, draw_opaque};
 
 /// The technique's name in messages.
@@ -82,26 +90,30 @@ pub(crate) fn check_device(ctx: &GpuContext) -> Result<(), GpuError> {
 
 /// The clip planes of every pass of `plan` and the back-to-front order of
 /// its children, or why the technique does not apply (see the module docs).
+/// `mirrors` are the polygons of the scene's mirrors, `portals` the
+/// planner's portals.
 pub(crate) fn plane_sets(
     plan: &Plan,
-    mirrors: &[&[speculum::glam::Vec3]],
+    mirrors: &[&[Vec3]],
+    portals: &[plan::Portal],
 ) -> Result<ClipPlan, GpuError> {
     let refuse = |reason: String| GpuError::TechniqueNotApplicable {
         technique: NAME,
         reason,
     };
-    let sets = speculum::plan_clip_planes(plan, mirrors);
+    let sets = pass_planes(plan, mirrors, portals);
     let passes = plan.passes();
     for (pass, set) in passes.iter().zip(&sets) {
         if let Some(set) = set
             && set.len() > speculum::MAX_CLIP_DISTANCES
         {
             return Err(refuse(format!(
-                "pass {} (mirror path {:?}) sees its mirror through a window of {} edges and \
-                 needs {} clip planes; the hardware has {} (a window of at most {} edges); \
-                 use the stencil technique or fewer bounces",
+                "pass {} (path {}) sees its {} through a window of {} edges and needs {} clip \
+                 planes; the hardware has {} (a window of at most {} edges); use the stencil \
+                 technique or fewer bounces",
                 pass.id,
-                pass.mirror_path,
+                path_name(pass),
+                surface_name(pass),
                 set.len() - 1,
                 set.len(),
                 speculum::MAX_CLIP_DISTANCES,
@@ -113,6 +125,21 @@ pub(crate) fn plane_sets(
     for pass in passes {
         let order = back_to_front(plan, pass.id).map_err(|e| {
             refuse(match e {
+                OrderError::Crossing { a, b } | OrderError::Cycle { a, b }
+                    if passes[a.pass].portal().is_some() || passes[b.pass].portal().is_some() =>
+                {
+                    format!(
+                        "{} and {} (passes {} and {}) overlap on screen inside pass {}: the \
+                         clip-planes technique orders overlapping siblings by their mirror \
+                         planes, and a portal's pass has none; use the stencil or texture \
+                         technique",
+                        surface_name(&passes[a.pass]),
+                        surface_name(&passes[b.pass]),
+                        a.pass,
+                        b.pass,
+                        pass.id
+                    )
+                }
                 OrderError::Crossing { a, b } => format!(
                     "mirrors {} and {} (passes {} and {}) overlap on screen inside pass {} and \
                      each is in front of the other somewhere there: no order composes them \
@@ -131,6 +158,79 @@ pub(crate) fn plane_sets(
         orders.push(order);
     }
     Ok(ClipPlan { sets, orders })
+}
+
+/// The clip planes of every pass of `plan`, by pass id, as the core's
+/// [`speculum::plan_clip_planes`] makes them for mirror passes; a portal
+/// pass (entry `A`, exit `B`) gets the cone from its virtual eye through
+/// `A` clipped by its parent's planes and moved onto `B` by `A`'s motion
+/// ([`plan::Portal::transform_to`]: the pass draws the world near `B`),
+/// closed by its clip plane (`B`'s plane). `None` for a pass whose window
+/// is empty, and for its subtree.
+fn pass_planes(
+    plan: &Plan,
+    mirrors: &[&[Vec3]],
+    portals: &[plan::Portal],
+) -> Vec<Option<Vec<Vec4>>> {
+    let passes = plan.passes();
+    let mut sets: Vec<Option<Vec<Vec4>>> = Vec::with_capacity(passes.len());
+    for (id, pass) in passes.iter().enumerate() {
+        let set = match (pass.parent, pass.surface(), pass.clip_plane) {
+            (None, _, _) => Some(Vec::new()),
+            (Some(parent), Some(surface), Some(plane)) if parent < id => {
+                match (sets[parent].as_deref(), surface) {
+                    (Some(parent_set), Surface::Mirror(m)) => {
+                        mirror_planes(pass, parent_set, mirrors.get(m).copied(), plane)
+                    }
+                    (Some(parent_set), Surface::Portal(p)) => {
+                        portal_planes(pass, parent_set, portals, p, plane)
+                    }
+                    (None, _) => None,
+                }
+            }
+            _ => None,
+        };
+        sets.push(set);
+    }
+    sets
+}
+
+/// A mirror pass's planes, exactly as [`speculum::plan_clip_planes`]
+/// makes them.
+fn mirror_planes(
+    pass: &Pass,
+    parent_set: &[Vec4],
+    polygon: Option<&[Vec3]>,
+    plane: Plane,
+) -> Option<Vec<Vec4>> {
+    let polygon = polygon?;
+    if pass.magnify == 0.0 {
+        return speculum::child_clip_planes(parent_set, pass.eye, polygon, &plane);
+    }
+    let mirror = pass.mirror_plane().unwrap_or(plane);
+    let window: Vec<Vec3> = speculum::clip_polygon_to_planes(polygon, parent_set)
+        .into_iter()
+        .map(|w| speculum::magnified_window_point(w, &mirror, pass.magnify))
+        .collect();
+    speculum::portal_clip_planes(pass.eye, &window, &plane)
+}
+
+/// A portal pass's planes (see [`pass_planes`]): `p` is its entry.
+fn portal_planes(
+    pass: &Pass,
+    parent_set: &[Vec4],
+    portals: &[plan::Portal],
+    p: usize,
+    exit_plane: Plane,
+) -> Option<Vec<Vec4>> {
+    let entry = portals.get(p)?;
+    let exit = portals.get(entry.to())?;
+    let motion = entry.transform_to(exit);
+    let window: Vec<Vec3> = speculum::clip_polygon_to_planes(entry.vertices(), parent_set)
+        .into_iter()
+        .map(|w| motion.transform_point3(w))
+        .collect();
+    speculum::portal_clip_planes(pass.eye, &window, &exit_plane)
 }
 
 /// What the technique draws with: each pass's clip planes (`None` for an
@@ -217,7 +317,7 @@ fn compose(
     let children: Vec<(usize, usize)> = clip.orders[id]
         .iter()
         .filter(|&&c| clip.sets[c].is_some())
-        .filter_map(|&c| passes[c].mirror().map(|m| (c, m)))
+        .filter_map(|&c| drawing.surface(&passes[c]).map(|m| (c, m)))
         .collect();
     for &(c, m) in &children {
         let child_rect = drawing.pass_rect(&passes[c]);

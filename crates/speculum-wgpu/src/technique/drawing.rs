@@ -10,15 +10,23 @@
 //! pass_rect(P)         P's scissor, or the whole image without scissoring
 //! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
 //! queries              with occlusion queries: each pass's query and whether it is hidden
-//! black_mirrors(P)     mirrors P draws opaque black: not its own mirror, not in its plane,
-//!                      without a child pass in P, not pruned as occluded in P (hidden at
-//!                      every pixel centre), not Outside P's frustum
+//! surface(P)           the planar surface P is seen through (the one its parent draws): its
+//!                      mirror, or its entry portal (DrawableLayout::surface)
+//! black_mirrors(P)     planar surfaces P draws opaque black: not its own mirror, not the
+//!                      exit portal it looks out of, not in its plane, without a child pass
+//!                      in P, not pruned as occluded in P (hidden at every pixel centre),
+//!                      not Outside P's frustum
 //! ```
+//!
+//! A portal is drawn as a mirror is: its entry rectangle marks, fills and
+//! closes over its child pass with the child's own matrices, weighted by
+//! its transmittance; without a child (at the bounce limit, pruned, or seen
+//! from behind) it is black, as the tracer's pixel there.
 
 use std::cell::RefCell;
 
 use speculum::glam::UVec2;
-use speculum::plan::{Pass, Plan};
+use speculum::plan::{Pass, Plan, Surface};
 use speculum::{Containment, ScissorRect};
 
 use crate::gpu::formats::DepthOrder;
@@ -56,7 +64,8 @@ pub(crate) struct PassQueries {
     pub(crate) hidden: Vec<bool>,
     /// Whether the render pass has a query set to count into.
     pub(crate) counting: bool,
-    /// The mirror path of each query begun, in query order.
+    /// The path of each query begun (its planar surfaces,
+    /// [`DrawableLayout::path`]), in query order.
     pub(crate) begun: RefCell<Vec<Vec<usize>>>,
 }
 
@@ -67,6 +76,25 @@ pub(crate) fn pass_rect(pass: &Pass, scissor: bool, viewport: UVec2) -> ScissorR
         pass.scissor
     } else {
         ScissorRect::full(viewport)
+    }
+}
+
+/// `pass`'s path in messages: its surfaces by the command line's names
+/// (`m0 p1`: mirror 0, then portal 1), `camera` for pass 0.
+pub(crate) fn path_name(pass: &Pass) -> String {
+    if pass.path.is_empty() {
+        return "camera".into();
+    }
+    let names: Vec<String> = pass.path.iter().map(ToString::to_string).collect();
+    names.join(" ")
+}
+
+/// The surface `pass` is seen through in messages: `mirror i` or `portal i`.
+pub(crate) fn surface_name(pass: &Pass) -> String {
+    match pass.surface() {
+        Some(Surface::Mirror(i)) => format!("mirror {i}"),
+        Some(Surface::Portal(i)) => format!("portal {i}"),
+        None => "the camera".into(),
     }
 }
 
@@ -125,18 +153,37 @@ impl Drawing<'_> {
             .map(|(k, _)| k)
     }
 
-    /// The mirrors pass `pass` draws opaque black: not its own, not in its
-    /// plane, without a child pass, and (when culling) not outside its
-    /// frustum.
+    /// The planar surface (mirror or entry portal, as
+    /// [`DrawableLayout::surface`] numbers them) that pass `pass` is seen
+    /// through; `None` for the camera.
+    pub(crate) fn surface(&self, pass: &Pass) -> Option<usize> {
+        pass.surface().map(|s| self.layout.surface(s))
+    }
+
+    /// The planar surfaces pass `pass` draws opaque black: not its own
+    /// mirror, not the exit portal it looks out of, not in its plane,
+    /// without a child pass, and (when culling) not outside its frustum.
     pub(crate) fn black_mirrors<'f>(&'f self, pass: &'f Pass) -> impl Iterator<Item = usize> + 'f {
         let passes = self.plan.passes();
         let d = self.drawables;
+        let exit = pass
+            .portal()
+            .and_then(|p| d.portal_exits.get(p))
+            .map(|&to| self.layout.surface(Surface::Portal(to)));
         (0..d.mirrors.len()).filter(move |&m| {
-            // A mirror pruned as occluded in this pass shows no pixel
+            // A surface pruned as occluded in this pass shows no pixel
             // centre of it: drawing it black would change nothing.
             if pass.mirror() == Some(m)
-                || pass.children.iter().any(|&c| passes[c].mirror() == Some(m))
+                || exit == Some(m)
+                || pass
+                    .children
+                    .iter()
+                    .any(|&c| self.surface(&passes[c]) == Some(m))
                 || pass.occluded_mirrors.contains(&m)
+                || pass
+                    .occluded_portals
+                    .iter()
+                    .any(|&p| self.layout.surface(Surface::Portal(p)) == m)
             {
                 return false;
             }

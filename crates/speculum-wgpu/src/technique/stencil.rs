@@ -38,12 +38,14 @@ use crate::draw::state::{DrawState, StencilMode};
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::occlusion::OcclusionQueries;
+use crate::prepare::layout::DrawableLayout;
 use crate::technique::drawing::{Drawing, PassQueries};
 use crate::technique::draws::{
     draw_childless_mirror, draw_closing_mirror, draw_opaque, opaque_state,
 };
 
-/// The occlusion queries of `plan`'s frame, from `results` (the newest
+/// The occlusion queries of `plan`'s frame (paths keyed by `layout`'s
+/// planar surfaces), from `results` (the newest
 /// results of earlier frames, collected here first) with the marks it
 /// records reserved: each pass hidden where its mirror passed no sample
 /// when last marked (only passes whose parent draws its content are
@@ -52,6 +54,7 @@ use crate::technique::draws::{
 pub(crate) fn queries(
     ctx: &GpuContext,
     plan: &Plan,
+    layout: &DrawableLayout,
     results: &mut OcclusionQueries,
 ) -> Result<PassQueries, GpuError> {
     results.collect(ctx);
@@ -73,7 +76,8 @@ pub(crate) fn queries(
             continue;
         }
         marks += 1;
-        queries.hidden[i] = results.hidden(&pass.mirror_path);
+        // Keyed by the path's planar surfaces, as the marks are.
+        queries.hidden[i] = results.hidden(&layout.path(&pass.path));
         content[i] = !queries.hidden[i];
     }
     let free = results.reserve(ctx, marks)?;
@@ -111,7 +115,8 @@ pub(crate) fn draw_pass(
     draw_opaque(drawing, rec, pass, &opaque)?;
     for &c in &pass.children {
         let child = &passes[c];
-        let Some(m) = child.mirror() else {
+        // Its mirror, or its entry portal: drawn the same way.
+        let Some(m) = drawing.surface(child) else {
             continue;
         };
         let rect = drawing.pass_rect(child);
@@ -119,7 +124,9 @@ pub(crate) fn draw_pass(
             continue;
         }
         rec.set_stencil_reference(level);
-        let query = drawing.queries.and_then(|q| q.begin(&child.mirror_path));
+        let query = drawing
+            .queries
+            .and_then(|q| q.begin(&drawing.layout.path(&child.path)));
         if let Some(q) = query {
             rec.begin_occlusion_query(q);
         }

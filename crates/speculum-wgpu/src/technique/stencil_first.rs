@@ -78,7 +78,7 @@ pub(crate) fn record_first(
     };
     draw_opaque(drawing, rec, camera, &free)?;
     for (&c, &base) in camera.children.iter().zip(bases) {
-        let Some(m) = passes[c].mirror() else {
+        let Some(m) = drawing.surface(&passes[c]) else {
             continue;
         };
         rec.set_stencil_reference(base);
@@ -93,7 +93,7 @@ pub(crate) fn record_first(
     }
     for (&c, &base) in camera.children.iter().zip(bases) {
         let child = &passes[c];
-        let Some(m) = child.mirror() else {
+        let Some(m) = drawing.surface(child) else {
             continue;
         };
         let rect = drawing.pass_rect(child);

@@ -174,7 +174,7 @@ fn render_children(
     let mut out = Vec::with_capacity(passes[id].children.len());
     for &c in &passes[id].children {
         let child = &passes[c];
-        let Some(m) = child.mirror() else {
+        let Some(m) = drawing.surface(child) else {
             continue;
         };
         let Some(rect) = drawing.pass_rect(child).clamped(viewport) else {
@@ -198,7 +198,7 @@ fn render_children(
         let label = format!("texture pass {c}");
         draw_pass(drawing, rec, c, pass_target, &label, &grandchildren)?;
         // The fragment's own pixel (see the module docs).
-        let view = if child.magnify == 0.0 {
+        let view = if child.magnify == 0.0 && child.portal().is_none() {
             child.view
         } else {
             passes[id].view
