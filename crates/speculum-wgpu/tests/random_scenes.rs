@@ -5,7 +5,8 @@
 //! and planar mirrors (the default method, and ray casting in the texture
 //! technique); and planar mirrors only, rectangles and convex polygons up to
 //! four bounces, in every technique, plain and (a third family) with random
-//! magnification offsets.
+//! magnification offsets; and rooms with portal pairs, portal chains and
+//! mirrors, in every technique.
 //!
 //! The generator is a fixed-seed xorshift (the same scenes every run; set
 //! `SPECULUM_RANDOM_SEED` to try others). Each scene is built as JSON and
@@ -23,6 +24,7 @@ const SCENES: usize = 24;
 const DEFAULT_CURVED_SEED: u64 = 0x5eed_c0de_2026_1215;
 const DEFAULT_PLANAR_SEED: u64 = 0x91a4_a12d_2026_1215;
 const DEFAULT_MAGNIFY_SEED: u64 = 0x3a61_f1ed_2026_1217;
+const DEFAULT_PORTAL_SEED: u64 = 0x9047_a15e_2026_1224;
 const WIDTH: u32 = 64;
 const HEIGHT: u32 = 48;
 
@@ -332,6 +334,13 @@ fn check_planar(default_seed: u64, magnify: bool, name: &str) {
     if seed == default_seed {
         assert!(reflected > 5000 && deeper > 400);
     }
+    render_every_technique(&scenes, name);
+}
+
+/// Renders each of `scenes` in every technique on every backend and
+/// compares it with the tracer; background-fill and clip-planes may refuse
+/// a plan they cannot draw, the others must not.
+fn render_every_technique(scenes: &[Scene], name: &str) {
     for (backend, ctx) in backends(&format!("random {name} scenes")) {
         let mut renderer = Renderer::new(&ctx).unwrap();
         for (k, scene) in scenes.iter().enumerate() {
@@ -364,4 +373,155 @@ fn check_planar(default_seed: u64, magnify: bool, name: &str) {
             }
         }
     }
+}
+
+/// A random room with portals: 1 to 4 boxes and spheres, one or two pairs
+/// of portals (each pair leading both ways, or, with three portals, a
+/// one-way chain a -> b -> c -> a), each on its own wall or the floor, and
+/// up to two mirrors on the walls left, max_bounces 1 to 4.
+fn portal_scene(rng: &mut Rng, k: usize) -> Scene {
+    let mut objects = Vec::new();
+    for _ in 0..1 + rng.below(4) {
+        let at = rng.vec([-2.0, -0.5, -2.0], [2.0, 1.5, 1.0]);
+        let color = rng.color();
+        if rng.below(2) == 0 {
+            let half = rng.vec([0.15; 3], [0.7; 3]);
+            objects.push(format!(
+                r#"{{"kind": "box", "center": {at}, "half_extents": {half}, "color": {color}}}"#
+            ));
+        } else {
+            let r = rng.range(0.2, 0.7);
+            objects.push(format!(
+                r#"{{"kind": "sphere", "center": {at}, "radius": {r}, "color": {color}}}"#
+            ));
+        }
+    }
+    // The walls of a 6 x 6 room and its floor, shuffled: portals take the
+    // first, mirrors the next.
+    let mut walls: Vec<([f32; 3], [f32; 3])> = vec![
+        ([-3.0, 1.0, 0.0], [1.0, 0.0, 0.0]),
+        ([3.0, 1.0, 0.0], [-1.0, 0.0, 0.0]),
+        ([0.0, 1.0, -3.0], [0.0, 0.0, 1.0]),
+        ([0.0, 1.0, 3.0], [0.0, 0.0, -1.0]),
+        ([0.0, -0.8, 0.0], [0.0, 1.0, 0.0]),
+    ];
+    for i in (1..walls.len()).rev() {
+        let j = rng.below(i as u64 + 1) as usize;
+        walls.swap(i, j);
+    }
+    let up_of = |n: [f32; 3]| {
+        if n[1] != 0.0 {
+            "[0, 0, -1]"
+        } else {
+            "[0, 1, 0]"
+        }
+    };
+    // 2 portals (a pair), 3 (a chain) or 4 (two pairs).
+    let count = 2 + rng.below(3) as usize;
+    let (w, h) = (rng.range(0.6, 1.6), rng.range(0.5, 1.2));
+    let (w2, h2) = (rng.range(0.6, 1.6), rng.range(0.5, 1.2));
+    let mut portals = Vec::new();
+    for (i, (c, n)) in walls.iter().take(count).enumerate() {
+        let to = match count {
+            3 => (i + 1) % 3,
+            _ => i ^ 1,
+        };
+        // Two pairs may differ in size; a pair (or the chain) shares one.
+        let (hw, hh) = if count == 4 && i >= 2 {
+            (w2, h2)
+        } else {
+            (w, h)
+        };
+        // Along the wall, away from its centre by up to a metre.
+        let shift = Vec3::from(*n).cross(Vec3::Y).normalize_or(Vec3::X) * rng.range(-1.0, 1.0);
+        let center = Vec3::from(*c) + shift;
+        let t = rng.vec([0.6; 3], [1.0; 3]);
+        portals.push(format!(
+            r#"{{"id": "p{i}", "center": [{}, {}, {}], "normal": {:?}, "up": {}, "half_size": [{hw}, {hh}], "to": "p{to}", "transmittance": {t}}}"#,
+            center.x,
+            center.y,
+            center.z,
+            n,
+            up_of(*n)
+        ));
+    }
+    let mut mirrors = Vec::new();
+    for (c, n) in walls.iter().skip(count).take(rng.below(3) as usize) {
+        let reflectance = rng.vec([0.5; 3], [1.0; 3]);
+        let (mw, mh) = (rng.range(1.0, 2.5), rng.range(0.6, 1.5));
+        mirrors.push(format!(
+            r#"{{"center": {c:?}, "normal": {n:?}, "up": {}, "half_size": [{mw}, {mh}], "reflectance": {reflectance}}}"#,
+            up_of(*n)
+        ));
+    }
+    let eye = rng.vec([-2.0, 0.3, -2.0], [2.0, 2.0, 2.0]);
+    let target = rng.vec([-2.5, -0.5, -2.5], [2.5, 1.5, 2.5]);
+    let fov = rng.range(40.0, 80.0);
+    let background = rng.color();
+    let bounces = 1 + rng.below(4);
+    let shading = if rng.below(2) == 0 {
+        r#""shading": "unlit""#.to_owned()
+    } else {
+        let l = rng.vec([-1.0, 0.3, -1.0], [1.0, 1.0, 1.0]);
+        let ambient = rng.range(0.1, 0.5);
+        format!(
+            r#""shading": "lambert", "light": {{"direction_to_light": {l}, "ambient": {ambient}}}"#
+        )
+    };
+    let json = format!(
+        r#"{{"camera": {{"eye": {eye}, "target": {target}, "up": [0, 1, 0], "fov_y_deg": {fov},
+              "near": 0.1, "far": 100, "width": {WIDTH}, "height": {HEIGHT}}},
+             "background": {background}, "max_bounces": {bounces}, {shading},
+             "objects": [{}], "mirrors": [{}], "portals": [{}]}}"#,
+        objects.join(", "),
+        mirrors.join(", "),
+        portals.join(", ")
+    );
+    Scene::from_json_str(&json, &format!("random-portals-{k}.json"))
+        .unwrap_or_else(|e| panic!("random portal scene {k} is invalid: {e}\n{json}"))
+}
+
+/// Random rooms with portal pairs and chains, and mirrors, in every
+/// technique on every backend.
+#[test]
+fn random_portal_scenes_match_the_tracer_in_every_technique() {
+    let seed = std::env::var("SPECULUM_RANDOM_SEED")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(DEFAULT_PORTAL_SEED);
+    eprintln!("SPECULUM_RANDOM_SEED={seed}");
+    let mut rng = Rng(seed.max(1));
+    let scenes: Vec<Scene> = (0..SCENES).map(|k| portal_scene(&mut rng, k)).collect();
+    // What they exercise: pixels through a portal, through one and a
+    // mirror on one path, and through two passages.
+    let (mut through, mut mixed, mut twice) = (0usize, 0usize, 0usize);
+    for scene in &scenes {
+        let tracer = Tracer::new(scene);
+        for y in 0..HEIGHT {
+            for x in 0..WIDTH {
+                let path = tracer.trace_pixel(x, y).bounces;
+                let passages = path
+                    .iter()
+                    .filter(|b| matches!(b.surface, SurfaceId::Portal(_)))
+                    .count();
+                through += usize::from(passages >= 1);
+                twice += usize::from(passages >= 2);
+                mixed += usize::from(
+                    passages >= 1
+                        && path
+                            .iter()
+                            .any(|b| matches!(b.surface, SurfaceId::Mirror(_))),
+                );
+            }
+        }
+    }
+    eprintln!(
+        "pixels through a portal: {through}, through a portal and a mirror: {mixed}, through \
+         two passages: {twice}"
+    );
+    // Measured 9472, 1527 and 738 with the default seed.
+    if seed == DEFAULT_PORTAL_SEED {
+        assert!(through > 5000 && mixed > 800 && twice > 400);
+    }
+    render_every_technique(&scenes, "portals");
 }

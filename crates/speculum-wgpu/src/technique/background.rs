@@ -38,20 +38,32 @@ pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
     };
     let passes = plan.passes();
     if let Some(deep) = passes.iter().find(|p| p.depth() > 1) {
+        // A path of mirrors alone is named by its mirrors, as before
+        // portals; one with a portal by its surfaces (`p0 m1`).
+        let (steps, path) = if deep.mirror_path.len() == deep.depth() {
+            ("reflections", format!("mirror path {:?}", deep.mirror_path))
+        } else {
+            ("surfaces", format!("path {}", path_name(deep)))
+        };
         return Err(refuse(format!(
-            "the plan has a pass {} surfaces deep (path {}) and background-fill draws one \
-             level; use the stencil or texture technique, or max_bounces 1",
+            "the plan has a pass {} {steps} deep ({path}) and background-fill draws one level; \
+             use the stencil or texture technique, or max_bounces 1",
             deep.depth(),
-            path_name(deep)
         )));
     }
     if let Some((a, b)) = plan.overlapping_children(0) {
         let (ra, rb) = (passes[a].scissor, passes[b].scissor);
+        let pair = match (passes[a].mirror(), passes[b].mirror()) {
+            (Some(ma), Some(mb)) => format!("mirrors {ma} and {mb}"),
+            _ => format!(
+                "{} and {}",
+                surface_name(&passes[a]),
+                surface_name(&passes[b])
+            ),
+        };
         return Err(refuse(format!(
-            "{} and {} overlap on screen (rectangles {ra:?} and {rb:?}); use the stencil or \
-             texture technique",
-            surface_name(&passes[a]),
-            surface_name(&passes[b])
+            "{pair} overlap on screen (rectangles {ra:?} and {rb:?}); use the stencil or \
+             texture technique"
         )));
     }
     Ok(())
