@@ -137,6 +137,20 @@
 //! pruned, or seen from behind) is drawn opaque black, and a pass does not
 //! draw its own mirror (it lies on the pass's near plane).
 //!
+//! Portals (the scene's `portals`) are planned with the mirrors
+//! ([`speculum::plan::build_world`]) and drawn as mirrors are, in every
+//! technique: the parent draws the portal's entry rectangle (a planar
+//! surface after the mirrors in [`low_level::DrawableLayout`], coloured by
+//! its transmittance) to mark, fill and close over the child pass, which
+//! draws the world with its own matrices (view `V * X_BA`, the oblique near
+//! plane on the exit) and skips the exit it looks out of. A portal without
+//! a child pass (past `max_bounces`, pruned, or seen from behind) is black,
+//! as the tracer's pixel there. Background-fill draws one level of them,
+//! as of mirrors; clip-planes refuses a portal's pass whose window overlaps
+//! a sibling's (its order needs a mirror plane). Scenes with portals and
+//! sphere mirrors or water are refused ([`GpuError::TechniqueNotApplicable`]):
+//! the curved surfaces' shaders do not follow rays through portals.
+//!
 //! Shiny mirrors (a `surface` in the scene: colour or texture, `mix`) work
 //! in every technique: where a plain mirror modulates its reflection by its
 //! reflectance, a shiny one blends `dst * (mix * reflectance) + (1 - mix) * S`

@@ -9,7 +9,9 @@ mod common;
 
 use common::reference::{Reference, TOLERANCE, backends, load_scene};
 use speculum_wgpu::testing::{Capability, require_or_skip};
-use speculum_wgpu::{GpuError, RenderOptions, Technique, render_scene};
+use speculum_wgpu::{
+    ClipMethod, GpuError, RenderOptions, Renderer, Technique, render_scene, render_scene_with,
+};
 
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 120;
@@ -17,8 +19,14 @@ const HEIGHT: u32 = 120;
 /// Renders `scene` with every technique on every backend and checks each
 /// image against the tracer: all of the non-edge pixels within the
 /// tolerance (the stats printed per technique and backend). With
-/// `background_applies` false, background-fill must refuse the plan.
-fn compare_scene(name: &str, scene: &speculum_scene::Scene, background_applies: bool) {
+/// `background_applies` false, background-fill must refuse the plan; with
+/// `clip_planes_applies` false, clip-planes must (naming a portal).
+fn compare_scene(
+    name: &str,
+    scene: &speculum_scene::Scene,
+    background_applies: bool,
+    clip_planes_applies: bool,
+) {
     let reference = Reference::trace(scene);
     for (backend, ctx) in backends(name) {
         for technique in Technique::ALL {
@@ -36,6 +44,17 @@ fn compare_scene(name: &str, scene: &speculum_scene::Scene, background_applies: 
                     "{test}: clip-planes without CLIP_DISTANCES must refuse"
                 );
                 continue;
+            }
+            if technique == Technique::ClipPlanes && !clip_planes_applies {
+                match result {
+                    Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
+                        eprintln!("{test}: refused: {reason}");
+                        assert!(reason.contains("portal"), "{test}: {reason}");
+                        continue;
+                    }
+                    Err(other) => panic!("{test}: failed: {other}"),
+                    Ok(out) => panic!("{test}: should refuse, rendered {} passes", out.passes),
+                }
             }
             if technique == Technique::Background && !background_applies {
                 match result {
@@ -72,7 +91,7 @@ fn compare_scene(name: &str, scene: &speculum_scene::Scene, background_applies: 
 
 fn compare(name: &str, background_applies: bool) {
     let scene = load_scene(name, WIDTH, HEIGHT);
-    compare_scene(name, &scene, background_applies);
+    compare_scene(name, &scene, background_applies, true);
 }
 
 /// Two facing portals: the room seen down a tunnel of six passages, the
@@ -123,7 +142,139 @@ fn portals_at_the_bounce_limit_are_black_like_the_tracer() {
 fn background_fill_draws_one_level_of_portals() {
     let mut scene = load_scene("portal-tunnel", WIDTH, HEIGHT);
     scene.max_bounces = 1;
-    compare_scene("portal-tunnel-one-level", &scene, true);
+    compare_scene("portal-tunnel-one-level", &scene, true, true);
+}
+
+/// A standing portal in front of a wall mirror, overlapping it on screen
+/// (its back black in the mirror): drawn by the stencil techniques and the
+/// texture technique; clip-planes, which orders overlapping siblings by
+/// their mirror planes, refuses it naming the portal.
+#[test]
+fn a_portal_in_front_of_a_mirror_matches_the_tracer_or_is_refused() {
+    let scene = load_scene("portal-before-mirror", WIDTH, HEIGHT);
+    compare_scene("portal-before-mirror", &scene, false, false);
+}
+
+/// The options that change how the passes are drawn, with portals: clip
+/// distances for the oblique near plane, 4x MSAA, no scissor, no culling,
+/// the planner's occlusion off, and occlusion queries over three frames
+/// (the later frames skip what the earlier ones found hidden), each image
+/// against the tracer (every non-edge pixel within the tolerance), in the
+/// stencil technique (and clip distances in stencil-first and texture).
+#[test]
+fn portal_scenes_match_the_tracer_with_every_drawing_option() {
+    let base = RenderOptions::default();
+    let variants: [(&str, Technique, RenderOptions); 8] = [
+        (
+            "clip-distances",
+            Technique::Stencil,
+            RenderOptions {
+                clip: ClipMethod::ClipDistances,
+                ..base
+            },
+        ),
+        (
+            "clip-distances",
+            Technique::StencilFirst,
+            RenderOptions {
+                clip: ClipMethod::ClipDistances,
+                ..base
+            },
+        ),
+        (
+            "clip-distances",
+            Technique::Texture,
+            RenderOptions {
+                clip: ClipMethod::ClipDistances,
+                ..base
+            },
+        ),
+        (
+            "msaa-4",
+            Technique::Stencil,
+            RenderOptions { msaa: 4, ..base },
+        ),
+        (
+            "msaa-4",
+            Technique::Texture,
+            RenderOptions { msaa: 4, ..base },
+        ),
+        (
+            "no-scissor",
+            Technique::Stencil,
+            RenderOptions {
+                scissor: false,
+                ..base
+            },
+        ),
+        (
+            "no-cull",
+            Technique::Stencil,
+            RenderOptions {
+                cull: false,
+                ..base
+            },
+        ),
+        (
+            "no-occlusion",
+            Technique::Stencil,
+            RenderOptions {
+                occlusion: false,
+                ..base
+            },
+        ),
+    ];
+    for name in ["portal-mirror-through", "portal-chain"] {
+        let scene = load_scene(name, WIDTH, HEIGHT);
+        let reference = Reference::trace(&scene);
+        for (backend, ctx) in backends(name) {
+            let check = |label: &str, image: &speculum_scene::Rgba8Image| {
+                let (fraction, compared, worst) = reference.stats(image, TOLERANCE);
+                eprintln!(
+                    "{name} {backend} {label}: {:.3}% of {compared} non-edge pixels within \
+                     {TOLERANCE}/255 (worst {worst})",
+                    100.0 * fraction
+                );
+                if fraction < 1.0 {
+                    reference.save(&format!("{name}-{backend}-{label}"), image);
+                }
+                assert_eq!(fraction, 1.0, "{name} {backend} {label} (worst {worst})");
+            };
+            for (label, technique, options) in &variants {
+                let label = format!("{} {label}", technique.name());
+                if options.clip == ClipMethod::ClipDistances
+                    && !require_or_skip(&ctx, Capability::ClipDistances, &label)
+                {
+                    continue;
+                }
+                if options.msaa == 4 && !ctx.capabilities().msaa4 {
+                    eprintln!("SKIPPED: {name} {backend} {label}: no 4x MSAA");
+                    continue;
+                }
+                let options = RenderOptions {
+                    technique: *technique,
+                    ..*options
+                };
+                let out = render_scene(&ctx, &scene, &options)
+                    .unwrap_or_else(|e| panic!("{name} {backend} {label}: {e}"));
+                check(&label, &out.image);
+            }
+            let mut renderer = Renderer::new(&ctx).unwrap();
+            let options = RenderOptions {
+                occlusion_queries: true,
+                occlusion: false,
+                ..base
+            };
+            for frame in 0..3 {
+                let out = render_scene_with(&mut renderer, &scene, &options)
+                    .unwrap_or_else(|e| panic!("{name} {backend} queries frame {frame}: {e}"));
+                check(
+                    &format!("stencil occlusion-queries frame {frame}"),
+                    &out.image,
+                );
+            }
+        }
+    }
 }
 
 /// A portal with a sphere mirror, or with water: refused by every
@@ -167,13 +318,14 @@ fn portals_with_curved_surfaces_are_refused() {
 /// command line's names (`p0 m0`: portal 0, then mirror 0).
 #[test]
 fn the_scenes_plan_the_passages_they_are_named_for() {
-    let cases: [(&str, &[&str]); 6] = [
+    let cases: [(&str, &[&str]); 7] = [
         ("portal-tunnel", &["p0 p0 p0 p0 p0 p0"]),
         ("portal-mirror-through", &["p0 m0", "p0 m0 p1"]),
         ("portal-in-mirror", &["m0 p1"]),
         // a -> b, then c -> a, then b -> c.
         ("portal-chain", &["p0 p2 p1", "p0 p0 p2 p1"]),
         ("portal-back", &["p0"]),
+        ("portal-before-mirror", &["m0", "p0"]),
         // Two deep at max_bounces 2: the portal and the mirror seen there
         // are black.
         ("portal-bounce-limit", &["p0 p0", "p0 m0", "m0"]),
