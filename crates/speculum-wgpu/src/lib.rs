@@ -146,8 +146,8 @@
 //! plane on the exit) and skips the exit it looks out of. A portal without
 //! a child pass (past `max_bounces`, pruned, or seen from behind) is black,
 //! as the tracer's pixel there. Background-fill draws one level of them,
-//! as of mirrors; clip-planes refuses a portal's pass whose window overlaps
-//! a sibling's (its order needs a mirror plane). Scenes with portals and
+//! as of mirrors; clip-planes orders a portal's pass among its siblings by
+//! the entry's plane. Scenes with portals and
 //! sphere mirrors or water are refused ([`GpuError::TechniqueNotApplicable`]):
 //! the curved surfaces' shaders do not follow rays through portals.
 //!

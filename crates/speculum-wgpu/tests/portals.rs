@@ -19,14 +19,8 @@ const HEIGHT: u32 = 120;
 /// Renders `scene` with every technique on every backend and checks each
 /// image against the tracer: all of the non-edge pixels within the
 /// tolerance (the stats printed per technique and backend). With
-/// `background_applies` false, background-fill must refuse the plan; with
-/// `clip_planes_applies` false, clip-planes must (naming a portal).
-fn compare_scene(
-    name: &str,
-    scene: &speculum_scene::Scene,
-    background_applies: bool,
-    clip_planes_applies: bool,
-) {
+/// `background_applies` false, background-fill must refuse the plan.
+fn compare_scene(name: &str, scene: &speculum_scene::Scene, background_applies: bool) {
     let reference = Reference::trace(scene);
     for (backend, ctx) in backends(name) {
         for technique in Technique::ALL {
@@ -44,17 +38,6 @@ fn compare_scene(
                     "{test}: clip-planes without CLIP_DISTANCES must refuse"
                 );
                 continue;
-            }
-            if technique == Technique::ClipPlanes && !clip_planes_applies {
-                match result {
-                    Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
-                        eprintln!("{test}: refused: {reason}");
-                        assert!(reason.contains("portal"), "{test}: {reason}");
-                        continue;
-                    }
-                    Err(other) => panic!("{test}: failed: {other}"),
-                    Ok(out) => panic!("{test}: should refuse, rendered {} passes", out.passes),
-                }
             }
             if technique == Technique::Background && !background_applies {
                 match result {
@@ -91,7 +74,7 @@ fn compare_scene(
 
 fn compare(name: &str, background_applies: bool) {
     let scene = load_scene(name, WIDTH, HEIGHT);
-    compare_scene(name, &scene, background_applies, true);
+    compare_scene(name, &scene, background_applies);
 }
 
 /// Two facing portals: the room seen down a tunnel of six passages, the
@@ -142,17 +125,16 @@ fn portals_at_the_bounce_limit_are_black_like_the_tracer() {
 fn background_fill_draws_one_level_of_portals() {
     let mut scene = load_scene("portal-tunnel", WIDTH, HEIGHT);
     scene.max_bounces = 1;
-    compare_scene("portal-tunnel-one-level", &scene, true, true);
+    compare_scene("portal-tunnel-one-level", &scene, true);
 }
 
 /// A standing portal in front of a wall mirror, overlapping it on screen
-/// (its back black in the mirror): drawn by the stencil techniques and the
-/// texture technique; clip-planes, which orders overlapping siblings by
-/// their mirror planes, refuses it naming the portal.
+/// (its back black in the mirror): clip-planes composes the two siblings
+/// back to front by the planes their parent draws them in (the portal's
+/// entry plane), as the stencil does by depth.
 #[test]
-fn a_portal_in_front_of_a_mirror_matches_the_tracer_or_is_refused() {
-    let scene = load_scene("portal-before-mirror", WIDTH, HEIGHT);
-    compare_scene("portal-before-mirror", &scene, false, false);
+fn a_portal_in_front_of_a_mirror_matches_the_tracer() {
+    compare("portal-before-mirror", false);
 }
 
 /// The options that change how the passes are drawn, with portals: clip

@@ -15,7 +15,8 @@
 //!
 //! frame:   clear to background; compose(0)
 //! compose(P), scissor P.scissor (the whole image for pass 0):
-//!   for each child C (mirror m), back to front (speculum::plan::back_to_front):
+//!   for each child C (mirror or portal m), back to front (speculum::plan::back_to_front_by,
+//!   by the planes the parent draws them in: a portal's entry plane):
 //!     reset    far depth over C.scissor (no colour)
 //!     window   m with P's block, S(P), in the background colour, no depth test or write:
 //!              C's window starts as C's background, over any earlier sibling behind it
@@ -51,9 +52,6 @@
 //!   cuts a child's mirror adds up to one edge per parent plane, so deep
 //!   passes through partly visible mirrors are the ones refused
 //!   ([`GpuError::TechniqueNotApplicable`]);
-//! - a portal's pass whose window overlaps a sibling's on screen: the
-//!   siblings' order comes from their mirror planes, and a portal's pass
-//!   has none ([`GpuError::TechniqueNotApplicable`]);
 //! - two children of one pass that overlap on screen and cross there (each
 //!   in front of the other somewhere), or siblings in front of each other in
 //!   a cycle: no back-to-front order exists
@@ -61,7 +59,7 @@
 
 use speculum::Plane;
 use speculum::glam::{Vec3, Vec4};
-use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front};
+use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front_by};
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::recorder::Recorder;
@@ -121,36 +119,45 @@ pub(crate) fn plane_sets(
             )));
         }
     }
+    // Where the parent draws each child: a mirror's plane, or a portal's
+    // entry plane (the pass holds its exit's).
+    let plane_of = |pass: &Pass| match pass.surface() {
+        Some(Surface::Portal(p)) => portals.get(p).map(plan::Portal::plane),
+        _ => pass.mirror_plane(),
+    };
     let mut orders = Vec::with_capacity(passes.len());
     for pass in passes {
-        let order = back_to_front(plan, pass.id).map_err(|e| {
+        let order = back_to_front_by(plan, pass.id, plane_of).map_err(|e| {
+            // Mirrors by their indices; with a portal, each by its kind.
+            let pair = |a: plan::Sibling, b: plan::Sibling| match (
+                passes[a.pass].mirror(),
+                passes[b.pass].mirror(),
+            ) {
+                (Some(ma), Some(mb)) => format!("mirrors {ma} and {mb}"),
+                _ => format!(
+                    "{} and {}",
+                    surface_name(&passes[a.pass]),
+                    surface_name(&passes[b.pass])
+                ),
+            };
             refuse(match e {
-                OrderError::Crossing { a, b } | OrderError::Cycle { a, b }
-                    if passes[a.pass].portal().is_some() || passes[b.pass].portal().is_some() =>
-                {
-                    format!(
-                        "{} and {} (passes {} and {}) overlap on screen inside pass {}: the \
-                         clip-planes technique orders overlapping siblings by their mirror \
-                         planes, and a portal's pass has none; use the stencil or texture \
-                         technique",
-                        surface_name(&passes[a.pass]),
-                        surface_name(&passes[b.pass]),
-                        a.pass,
-                        b.pass,
-                        pass.id
-                    )
-                }
                 OrderError::Crossing { a, b } => format!(
-                    "mirrors {} and {} (passes {} and {}) overlap on screen inside pass {} and \
-                     each is in front of the other somewhere there: no order composes them \
-                     without a stencil; use the stencil or texture technique",
-                    a.mirror, b.mirror, a.pass, b.pass, pass.id
+                    "{} (passes {} and {}) overlap on screen inside pass {} and each is in \
+                     front of the other somewhere there: no order composes them without a \
+                     stencil; use the stencil or texture technique",
+                    pair(a, b),
+                    a.pass,
+                    b.pass,
+                    pass.id
                 ),
                 OrderError::Cycle { a, b } => format!(
-                    "mirrors {} and {} (passes {} and {}) are in front of each other through \
-                     other siblings inside pass {}: no order composes them without a stencil; \
-                     use the stencil or texture technique",
-                    a.mirror, b.mirror, a.pass, b.pass, pass.id
+                    "{} (passes {} and {}) are in front of each other through other siblings \
+                     inside pass {}: no order composes them without a stencil; use the \
+                     stencil or texture technique",
+                    pair(a, b),
+                    a.pass,
+                    b.pass,
+                    pass.id
                 ),
                 other => other.to_string(),
             })

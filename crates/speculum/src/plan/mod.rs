@@ -140,7 +140,7 @@ use crate::{
 pub use build::{build, build_world, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
 pub use occlusion::{OCCLUSION_MARGIN, PROJECTION_ERROR, SPACE_MARGIN};
-pub use order::{OrderError, Sibling, back_to_front};
+pub use order::{OrderError, Sibling, back_to_front, back_to_front_by};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
 pub use surface::{Portal, PortalError, Surface, World, check_portals};
 

@@ -45,6 +45,7 @@ use glam::Vec2;
 
 use super::region::{clip_convex, pixel_centers_covered};
 use super::{Pass, Plan};
+use crate::Plane;
 use crate::math::D3;
 
 /// Depths closer than this, relative to the largest `1/t` over the overlap
@@ -178,6 +179,25 @@ impl core::error::Error for OrderError {}
 /// assert_eq!(back_to_front(&p, 0), Ok(vec![2, 1]));
 /// ```
 pub fn back_to_front(plan: &Plan, parent: usize) -> Result<Vec<usize>, OrderError> {
+    back_to_front_by(plan, parent, Pass::mirror_plane)
+}
+
+/// [`back_to_front`] with the plane where the parent draws each child
+/// given by `plane_of`: [`Pass::mirror_plane`] for a mirror's pass; for a
+/// portal's pass, which holds only its exit's plane, the caller's entry
+/// portal's plane ([`Portal::plane`](super::Portal::plane) of the pass's
+/// [`Pass::portal`]). A child without a plane (`None`) is ordered only
+/// against siblings it does not overlap; overlapping one it is an
+/// [`OrderError::Crossing`].
+///
+/// # Errors
+///
+/// As [`back_to_front`].
+pub fn back_to_front_by(
+    plan: &Plan,
+    parent: usize,
+    plane_of: impl Fn(&Pass) -> Option<Plane>,
+) -> Result<Vec<usize>, OrderError> {
     let passes = plan.passes();
     let parent_pass = passes.get(parent).ok_or(OrderError::ParentOutOfRange {
         parent,
@@ -191,7 +211,11 @@ pub fn back_to_front(plan: &Plan, parent: usize) -> Result<Vec<usize>, OrderErro
     let rays = Rays::new(parent_pass, plan.camera().viewport.as_vec2());
     let depths: Vec<Option<[f64; 3]>> = kids
         .iter()
-        .map(|kid| rays.as_ref().and_then(|r| r.inverse_depth(kid)))
+        .map(|kid| {
+            rays.as_ref()
+                .zip(plane_of(kid))
+                .and_then(|(r, plane)| r.inverse_depth(&plane))
+        })
         .collect();
     // after[i]: the children in front of child i somewhere (so later);
     // preds[j]: the children child j is in front of.
@@ -294,10 +318,9 @@ impl Rays {
         })
     }
 
-    /// `g = 1/t` of the child's plane as `g = k0 px + k1 py + k2` (see the
+    /// `g = 1/t` of a child's `plane` as `g = k0 px + k1 py + k2` (see the
     /// module docs); `None` unless finite and facing the eye.
-    fn inverse_depth(&self, child: &Pass) -> Option<[f64; 3]> {
-        let plane = child.mirror_plane()?;
+    fn inverse_depth(&self, plane: &Plane) -> Option<[f64; 3]> {
         let n = D3::from_vec3(plane.normal);
         let m = D3::new(
             self.cof[0].dot(n) / self.det,
