@@ -364,3 +364,73 @@ fn compose(
     draw_opaque(drawing, rec, pass, &opaque)?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scene of this crate's tests/scenes/.
+    fn scene(name: &str) -> speculum_scene::Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/scenes")
+            .join(format!("{name}.json"));
+        speculum_scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// Without portals the planes are the core's, to the bit (so a mirror
+    /// scene draws as it did before portals): plain and magnifying
+    /// mirrors, several bounces deep.
+    #[test]
+    fn mirror_passes_get_the_cores_planes_exactly() {
+        for name in ["three-mirrors", "magnify-facing", "magnify-panes"] {
+            let scene = scene(name);
+            let plan = scene
+                .plan(&speculum_scene::PlanOptions::default())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(plan.passes().len() > 2, "{name}: {}", plan.passes().len());
+            let polygons: Vec<&[Vec3]> = scene
+                .mirrors
+                .iter()
+                .map(|m| m.vertices.as_slice())
+                .collect();
+            let ours = pass_planes(&plan, &polygons, &[]);
+            let core = speculum::plan_clip_planes(&plan, &polygons);
+            let bits = |sets: &[Option<Vec<Vec4>>]| -> Vec<Option<Vec<[u32; 4]>>> {
+                sets.iter()
+                    .map(|s| {
+                        s.as_ref().map(|planes| {
+                            planes
+                                .iter()
+                                .map(|p| p.to_array().map(f32::to_bits))
+                                .collect()
+                        })
+                    })
+                    .collect()
+            };
+            assert_eq!(bits(&ours), bits(&core), "{name}");
+        }
+    }
+
+    /// A portal's pass is clipped to the cone through its entry moved onto
+    /// its exit: the planes keep the exit's centre pushed a little along
+    /// its normal (seen through the window's middle) and drop a point
+    /// behind the exit.
+    #[test]
+    fn a_portal_pass_is_clipped_to_the_cone_through_its_exit() {
+        let scene = scene("portal-tunnel");
+        let plan = scene.plan(&speculum_scene::PlanOptions::default()).unwrap();
+        let portals = scene.plan_portals();
+        let sets = pass_planes(&plan, &[], &portals);
+        let pass = &plan.passes()[1];
+        assert_eq!(pass.portal(), Some(0));
+        let planes = sets[1].as_ref().expect("the first passage has planes");
+        // The window is the whole entry rectangle: 4 edges and the exit plane.
+        assert_eq!(planes.len(), 5);
+        let exit = &scene.portals[scene.portals[0].to].rectangle;
+        let kept = |x: Vec3| planes.iter().all(|q| q.dot(x.extend(1.0)) >= 0.0);
+        assert!(kept(exit.center + 0.5 * exit.normal));
+        assert!(!kept(exit.center - 0.5 * exit.normal));
+        // Beside the exit, outside the cone from the virtual eye.
+        assert!(!kept(exit.center + 0.1 * exit.normal + 3.0 * exit.right));
+    }
+}
