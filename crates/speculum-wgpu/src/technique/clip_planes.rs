@@ -430,6 +430,11 @@ mod tests {
         let kept = |x: Vec3| planes.iter().all(|q| q.dot(x.extend(1.0)) >= 0.0);
         assert!(kept(exit.center + 0.5 * exit.normal));
         assert!(!kept(exit.center - 0.5 * exit.normal));
+        // Just past the exit near its corner (half size 1.4 x 1.0): inside
+        // the cone, which there is the exit rectangle itself.
+        let corner = exit.center + 0.02 * exit.normal;
+        assert!(kept(corner + 1.3 * exit.right + 0.9 * exit.up));
+        assert!(kept(corner - 1.3 * exit.right - 0.9 * exit.up));
         // Beside the exit, outside the cone from the virtual eye.
         assert!(!kept(exit.center + 0.1 * exit.normal + 3.0 * exit.right));
     }
