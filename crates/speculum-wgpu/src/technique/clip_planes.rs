@@ -4,14 +4,19 @@
 //! core's [`speculum::plan_clip_planes`]); a pass's geometry therefore
 //! lands only on its window's pixels, and the passes are composed deepest
 //! first, each parent drawing its mirrors over its children's images with a
-//! multiplicative blend.
+//! multiplicative blend. A portal's pass (entry `A`, exit `B`) is clipped
+//! the same way, to the cone from its virtual eye through the part of `A`
+//! its parent sees moved onto `B` by the portal's motion (the pass draws
+//! the world near `B`), closed by `B`'s plane; its parent draws `A` as it
+//! draws a mirror, with the transmittance for the reflectance.
 //!
 //! ```text
 //! pass blocks: the pass's view, the camera's projection, its clip planes S(P)
 //!
 //! frame:   clear to background; compose(0)
 //! compose(P), scissor P.scissor (the whole image for pass 0):
-//!   for each child C (mirror m), back to front (speculum::plan::back_to_front):
+//!   for each child C (mirror or portal m), back to front (speculum::plan::back_to_front_by,
+//!   by the planes the parent draws them in: a portal's entry plane):
 //!     reset    far depth over C.scissor (no colour)
 //!     window   m with P's block, S(P), in the background colour, no depth test or write:
 //!              C's window starts as C's background, over any earlier sibling behind it
@@ -52,15 +57,16 @@
 //!   a cycle: no back-to-front order exists
 //!   ([`GpuError::TechniqueNotApplicable`], naming the mirrors).
 
-use speculum::glam::Vec4;
-use speculum::plan::{OrderError, Plan, back_to_front};
+use speculum::Plane;
+use speculum::glam::{Vec3, Vec4};
+use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front_by};
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::recorder::Recorder;
 use crate::draw::state::{BlendMode, CullMode, DrawState};
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
-use crate::technique::drawing::Drawing;
+use crate::technique::drawing::{Drawing, path_name, surface_name};
 use crate::technique::draws::{draw_closing_mirror, draw_opaque};
 
 /// The technique's name in messages.
@@ -82,26 +88,30 @@ pub(crate) fn check_device(ctx: &GpuContext) -> Result<(), GpuError> {
 
 /// The clip planes of every pass of `plan` and the back-to-front order of
 /// its children, or why the technique does not apply (see the module docs).
+/// `mirrors` are the polygons of the scene's mirrors, `portals` the
+/// planner's portals.
 pub(crate) fn plane_sets(
     plan: &Plan,
-    mirrors: &[&[speculum::glam::Vec3]],
+    mirrors: &[&[Vec3]],
+    portals: &[plan::Portal],
 ) -> Result<ClipPlan, GpuError> {
     let refuse = |reason: String| GpuError::TechniqueNotApplicable {
         technique: NAME,
         reason,
     };
-    let sets = speculum::plan_clip_planes(plan, mirrors);
+    let sets = pass_planes(plan, mirrors, portals);
     let passes = plan.passes();
     for (pass, set) in passes.iter().zip(&sets) {
         if let Some(set) = set
             && set.len() > speculum::MAX_CLIP_DISTANCES
         {
             return Err(refuse(format!(
-                "pass {} (mirror path {:?}) sees its mirror through a window of {} edges and \
-                 needs {} clip planes; the hardware has {} (a window of at most {} edges); \
-                 use the stencil technique or fewer bounces",
+                "pass {} (path {}) sees its {} through a window of {} edges and needs {} clip \
+                 planes; the hardware has {} (a window of at most {} edges); use the stencil \
+                 technique or fewer bounces",
                 pass.id,
-                pass.mirror_path,
+                path_name(pass),
+                surface_name(pass),
                 set.len() - 1,
                 set.len(),
                 speculum::MAX_CLIP_DISTANCES,
@@ -109,21 +119,45 @@ pub(crate) fn plane_sets(
             )));
         }
     }
+    // Where the parent draws each child: a mirror's plane, or a portal's
+    // entry plane (the pass holds its exit's).
+    let plane_of = |pass: &Pass| match pass.surface() {
+        Some(Surface::Portal(p)) => portals.get(p).map(plan::Portal::plane),
+        _ => pass.mirror_plane(),
+    };
     let mut orders = Vec::with_capacity(passes.len());
     for pass in passes {
-        let order = back_to_front(plan, pass.id).map_err(|e| {
+        let order = back_to_front_by(plan, pass.id, plane_of).map_err(|e| {
+            // Mirrors by their indices; with a portal, each by its kind.
+            let pair = |a: plan::Sibling, b: plan::Sibling| match (
+                passes[a.pass].mirror(),
+                passes[b.pass].mirror(),
+            ) {
+                (Some(ma), Some(mb)) => format!("mirrors {ma} and {mb}"),
+                _ => format!(
+                    "{} and {}",
+                    surface_name(&passes[a.pass]),
+                    surface_name(&passes[b.pass])
+                ),
+            };
             refuse(match e {
                 OrderError::Crossing { a, b } => format!(
-                    "mirrors {} and {} (passes {} and {}) overlap on screen inside pass {} and \
-                     each is in front of the other somewhere there: no order composes them \
-                     without a stencil; use the stencil or texture technique",
-                    a.mirror, b.mirror, a.pass, b.pass, pass.id
+                    "{} (passes {} and {}) overlap on screen inside pass {} and each is in \
+                     front of the other somewhere there: no order composes them without a \
+                     stencil; use the stencil or texture technique",
+                    pair(a, b),
+                    a.pass,
+                    b.pass,
+                    pass.id
                 ),
                 OrderError::Cycle { a, b } => format!(
-                    "mirrors {} and {} (passes {} and {}) are in front of each other through \
-                     other siblings inside pass {}: no order composes them without a stencil; \
-                     use the stencil or texture technique",
-                    a.mirror, b.mirror, a.pass, b.pass, pass.id
+                    "{} (passes {} and {}) are in front of each other through other siblings \
+                     inside pass {}: no order composes them without a stencil; use the \
+                     stencil or texture technique",
+                    pair(a, b),
+                    a.pass,
+                    b.pass,
+                    pass.id
                 ),
                 other => other.to_string(),
             })
@@ -131,6 +165,79 @@ pub(crate) fn plane_sets(
         orders.push(order);
     }
     Ok(ClipPlan { sets, orders })
+}
+
+/// The clip planes of every pass of `plan`, by pass id, as the core's
+/// [`speculum::plan_clip_planes`] makes them for mirror passes; a portal
+/// pass (entry `A`, exit `B`) gets the cone from its virtual eye through
+/// `A` clipped by its parent's planes and moved onto `B` by `A`'s motion
+/// ([`plan::Portal::transform_to`]: the pass draws the world near `B`),
+/// closed by its clip plane (`B`'s plane). `None` for a pass whose window
+/// is empty, and for its subtree.
+fn pass_planes(
+    plan: &Plan,
+    mirrors: &[&[Vec3]],
+    portals: &[plan::Portal],
+) -> Vec<Option<Vec<Vec4>>> {
+    let passes = plan.passes();
+    let mut sets: Vec<Option<Vec<Vec4>>> = Vec::with_capacity(passes.len());
+    for (id, pass) in passes.iter().enumerate() {
+        let set = match (pass.parent, pass.surface(), pass.clip_plane) {
+            (None, _, _) => Some(Vec::new()),
+            (Some(parent), Some(surface), Some(plane)) if parent < id => {
+                match (sets[parent].as_deref(), surface) {
+                    (Some(parent_set), Surface::Mirror(m)) => {
+                        mirror_planes(pass, parent_set, mirrors.get(m).copied(), plane)
+                    }
+                    (Some(parent_set), Surface::Portal(p)) => {
+                        portal_planes(pass, parent_set, portals, p, plane)
+                    }
+                    (None, _) => None,
+                }
+            }
+            _ => None,
+        };
+        sets.push(set);
+    }
+    sets
+}
+
+/// A mirror pass's planes, exactly as [`speculum::plan_clip_planes`]
+/// makes them.
+fn mirror_planes(
+    pass: &Pass,
+    parent_set: &[Vec4],
+    polygon: Option<&[Vec3]>,
+    plane: Plane,
+) -> Option<Vec<Vec4>> {
+    let polygon = polygon?;
+    if pass.magnify == 0.0 {
+        return speculum::child_clip_planes(parent_set, pass.eye, polygon, &plane);
+    }
+    let mirror = pass.mirror_plane().unwrap_or(plane);
+    let window: Vec<Vec3> = speculum::clip_polygon_to_planes(polygon, parent_set)
+        .into_iter()
+        .map(|w| speculum::magnified_window_point(w, &mirror, pass.magnify))
+        .collect();
+    speculum::portal_clip_planes(pass.eye, &window, &plane)
+}
+
+/// A portal pass's planes (see [`pass_planes`]): `p` is its entry.
+fn portal_planes(
+    pass: &Pass,
+    parent_set: &[Vec4],
+    portals: &[plan::Portal],
+    p: usize,
+    exit_plane: Plane,
+) -> Option<Vec<Vec4>> {
+    let entry = portals.get(p)?;
+    let exit = portals.get(entry.to())?;
+    let motion = entry.transform_to(exit);
+    let window: Vec<Vec3> = speculum::clip_polygon_to_planes(entry.vertices(), parent_set)
+        .into_iter()
+        .map(|w| motion.transform_point3(w))
+        .collect();
+    speculum::portal_clip_planes(pass.eye, &window, &exit_plane)
 }
 
 /// What the technique draws with: each pass's clip planes (`None` for an
@@ -217,7 +324,7 @@ fn compose(
     let children: Vec<(usize, usize)> = clip.orders[id]
         .iter()
         .filter(|&&c| clip.sets[c].is_some())
-        .filter_map(|&c| passes[c].mirror().map(|m| (c, m)))
+        .filter_map(|&c| drawing.surface(&passes[c]).map(|m| (c, m)))
         .collect();
     for &(c, m) in &children {
         let child_rect = drawing.pass_rect(&passes[c]);
@@ -256,4 +363,79 @@ fn compose(
     }
     draw_opaque(drawing, rec, pass, &opaque)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A scene of this crate's tests/scenes/.
+    fn scene(name: &str) -> speculum_scene::Scene {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/scenes")
+            .join(format!("{name}.json"));
+        speculum_scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// Without portals the planes are the core's, to the bit (so a mirror
+    /// scene draws as it did before portals): plain and magnifying
+    /// mirrors, several bounces deep.
+    #[test]
+    fn mirror_passes_get_the_cores_planes_exactly() {
+        for name in ["three-mirrors", "magnify-facing", "magnify-panes"] {
+            let scene = scene(name);
+            let plan = scene
+                .plan(&speculum_scene::PlanOptions::default())
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            assert!(plan.passes().len() > 2, "{name}: {}", plan.passes().len());
+            let polygons: Vec<&[Vec3]> = scene
+                .mirrors
+                .iter()
+                .map(|m| m.vertices.as_slice())
+                .collect();
+            let ours = pass_planes(&plan, &polygons, &[]);
+            let core = speculum::plan_clip_planes(&plan, &polygons);
+            let bits = |sets: &[Option<Vec<Vec4>>]| -> Vec<Option<Vec<[u32; 4]>>> {
+                sets.iter()
+                    .map(|s| {
+                        s.as_ref().map(|planes| {
+                            planes
+                                .iter()
+                                .map(|p| p.to_array().map(f32::to_bits))
+                                .collect()
+                        })
+                    })
+                    .collect()
+            };
+            assert_eq!(bits(&ours), bits(&core), "{name}");
+        }
+    }
+
+    /// A portal's pass is clipped to the cone through its entry moved onto
+    /// its exit: the planes keep the exit's centre pushed a little along
+    /// its normal (seen through the window's middle) and drop a point
+    /// behind the exit.
+    #[test]
+    fn a_portal_pass_is_clipped_to_the_cone_through_its_exit() {
+        let scene = scene("portal-tunnel");
+        let plan = scene.plan(&speculum_scene::PlanOptions::default()).unwrap();
+        let portals = scene.plan_portals();
+        let sets = pass_planes(&plan, &[], &portals);
+        let pass = &plan.passes()[1];
+        assert_eq!(pass.portal(), Some(0));
+        let planes = sets[1].as_ref().expect("the first passage has planes");
+        // The window is the whole entry rectangle: 4 edges and the exit plane.
+        assert_eq!(planes.len(), 5);
+        let exit = &scene.portals[scene.portals[0].to].rectangle;
+        let kept = |x: Vec3| planes.iter().all(|q| q.dot(x.extend(1.0)) >= 0.0);
+        assert!(kept(exit.center + 0.5 * exit.normal));
+        assert!(!kept(exit.center - 0.5 * exit.normal));
+        // Just past the exit near its corner (half size 1.4 x 1.0): inside
+        // the cone, which there is the exit rectangle itself.
+        let corner = exit.center + 0.02 * exit.normal;
+        assert!(kept(corner + 1.3 * exit.right + 0.9 * exit.up));
+        assert!(kept(corner - 1.3 * exit.right - 0.9 * exit.up));
+        // Beside the exit, outside the cone from the virtual eye.
+        assert!(!kept(exit.center + 0.1 * exit.normal + 3.0 * exit.right));
+    }
 }
