@@ -10,7 +10,7 @@
 //! preparation and rendering) and a wait for the GPU to finish it. The
 //! baseline is the same scene with its mirrors taken out (nothing else
 //! changes: objects, camera, size). Printed beside each pair: the plan's
-//! passes and ideal cost ratio ([`speculum::Plan::ideal_cost_ratio`]).
+//! passes and ideal cost ratio ([`speculum::plan::Plan::ideal_cost_ratio`]).
 
 use std::path::PathBuf;
 use std::time::Duration;

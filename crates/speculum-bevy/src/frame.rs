@@ -9,7 +9,7 @@ use crate::problem::SpeculumProblem;
 pub struct SpeculumFrame {
     /// The plan of this frame; `None` before the main camera has a size, or
     /// when [`planning_problem`](Self::planning_problem) says why not.
-    pub plan: Option<speculum::Plan>,
+    pub plan: Option<speculum::plan::Plan>,
     /// Reflection passes drawn (each by a camera of its own): the plan's
     /// passes but the main camera's.
     pub passes_drawn: usize,
@@ -32,11 +32,11 @@ pub struct SpeculumFrame {
 }
 
 impl SpeculumFrame {
-    /// [`speculum::Plan::ideal_cost_ratio`] of this frame's plan; 1 without one.
+    /// [`speculum::plan::Plan::ideal_cost_ratio`] of this frame's plan; 1 without one.
     pub fn ideal_ratio(&self) -> f64 {
         self.plan
             .as_ref()
-            .map_or(1.0, speculum::Plan::ideal_cost_ratio)
+            .map_or(1.0, speculum::plan::Plan::ideal_cost_ratio)
     }
 
     /// Why there is no plan this frame, when a problem stopped it (`None`

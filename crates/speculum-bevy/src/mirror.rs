@@ -102,7 +102,7 @@ pub fn world_mirror(
     mesh: &Mesh,
     world_from_local: &GlobalTransform,
     mirror: &Mirror,
-) -> Result<speculum::Mirror, MirrorMeshError> {
+) -> Result<speculum::plan::Mirror, MirrorMeshError> {
     if mesh.primitive_topology() != PrimitiveTopology::TriangleList {
         return Err(MirrorMeshError::NotTriangles);
     }
@@ -124,6 +124,6 @@ pub fn world_mirror(
         .map_err(|e| MirrorMeshError::Outline(e.to_string()))?;
     // The planner's weight of the reflection (for pruning dim passes) is
     // what the mirror multiplies the reflected colour by.
-    speculum::Mirror::new(outline, mirror.reflection_weight())
+    speculum::plan::Mirror::new(outline, mirror.reflection_weight())
         .map_err(|e| MirrorMeshError::Outline(e.to_string()))
 }

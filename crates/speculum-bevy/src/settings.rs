@@ -14,9 +14,9 @@ pub struct SpeculumSettings {
     /// Reflections a ray may make (0: mirrors show black).
     pub max_bounces: usize,
     /// The pass budget, the minimum pixels and weight of a pass
-    /// ([`speculum::Budgets`]; `stencil_bits` is not used by this
+    /// ([`speculum::plan::Budgets`]; `stencil_bits` is not used by this
     /// technique, which draws no stencil, but bounds the depth all the same).
-    pub budgets: speculum::Budgets,
+    pub budgets: speculum::plan::Budgets,
     /// The first of the render layers the plugin gives its reflection
     /// passes, one each: layers `first_layer ..= first_layer +
     /// budgets.max_passes`. Keep the app's own layers below it.
@@ -28,7 +28,7 @@ impl Default for SpeculumSettings {
     fn default() -> SpeculumSettings {
         SpeculumSettings {
             max_bounces: 2,
-            budgets: speculum::Budgets::default(),
+            budgets: speculum::plan::Budgets::default(),
             first_layer: 16,
         }
     }

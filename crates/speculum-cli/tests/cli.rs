@@ -524,3 +524,41 @@ fn a_bad_gltf_model_fails_every_command_naming_the_primitive() {
         assert!(!png.exists(), "{cmd}: no output file");
     }
 }
+
+/// With portals: every pass has a `"path"` of `"m<i>"` / `"p<i>"`, and
+/// `"mirror_path"` only where the path is all mirrors. The tunnel's path of
+/// k passages through portal 0 is `["p0", ..., "p0"]`, and the tree names
+/// the steps by the portals' ids.
+#[test]
+fn plan_json_names_portal_steps() {
+    let out = speculum(&["plan", &scene_path("portal-tunnel.json"), "--json"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("one JSON object");
+    let passes = v["passes"].as_array().unwrap();
+    assert_eq!(passes.len(), 7);
+    for (k, p) in passes.iter().enumerate() {
+        assert_eq!(p["path"], serde_json::json!(vec!["p0"; k]), "pass {k}");
+        assert_eq!(p["flips_winding"], false);
+        if k == 0 {
+            assert_eq!(p["mirror_path"], serde_json::json!([]));
+        } else {
+            assert!(p.get("mirror_path").is_none(), "pass {k}: {p}");
+        }
+    }
+    // A mirror-only plan keeps mirror_path, and its path says the same.
+    let out = speculum(&["plan", &scene_path("corridor.json"), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for p in v["passes"].as_array().unwrap() {
+        let mirrors: Vec<String> = p["mirror_path"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|m| format!("m{}", m.as_u64().unwrap()))
+            .collect();
+        assert_eq!(p["path"], serde_json::json!(mirrors));
+    }
+    let out = speculum(&["plan", &scene_path("portal-tunnel.json")]);
+    let tree = String::from_utf8(out.stdout).unwrap();
+    assert!(tree.contains("portals: [near] = portals[0] (out of [far])"), "{tree}");
+    assert!(tree.contains("#2 [near] > [near]  eye"), "{tree}");
+}

@@ -19,7 +19,7 @@ use crate::settings::SpeculumSettings;
 
 /// The core's plan and the plugin's.
 struct Planned {
-    plan: speculum::Plan,
+    plan: speculum::plan::Plan,
     passes: PassPlan,
 }
 
@@ -151,9 +151,9 @@ fn core_camera(
     viewport: UVec2,
     world_from_view: &GlobalTransform,
     projection: &Projection,
-) -> Result<speculum::Camera, SpeculumProblem> {
+) -> Result<speculum::plan::Camera, SpeculumProblem> {
     let view = Mat4::from(world_from_view.affine().inverse());
-    speculum::Camera::new(
+    speculum::plan::Camera::new(
         view,
         projection.get_clip_from_view(),
         viewport,
@@ -164,7 +164,7 @@ fn core_camera(
 
 /// The mirrors of a frame, the core's and the plugin's, index for index.
 struct MirrorsSeen {
-    core: Vec<speculum::Mirror>,
+    core: Vec<speculum::plan::Mirror>,
     planned: Vec<PlannedMirror>,
 }
 

@@ -115,7 +115,7 @@ pub(crate) struct FramePasses(pub Option<PassPlan>);
 
 /// What the plugin draws of `plan` (see the module docs).
 pub(crate) fn pass_plan(
-    plan: &speculum::Plan,
+    plan: &speculum::plan::Plan,
     mirrors: Vec<PlannedMirror>,
     main: MainView,
     first_layer: usize,
@@ -141,7 +141,7 @@ pub(crate) fn pass_plan(
 }
 
 /// The camera values of reflection pass `pass` of `plan`.
-fn pass_view(plan: &speculum::Plan, pass: usize, main: &MainView, first_layer: usize) -> PassView {
+fn pass_view(plan: &speculum::plan::Plan, pass: usize, main: &MainView, first_layer: usize) -> PassView {
     let p = &plan.passes()[pass];
     let rect = p.scissor;
     let world_from_view = p.view.inverse();
@@ -171,7 +171,7 @@ fn pass_view(plan: &speculum::Plan, pass: usize, main: &MainView, first_layer: u
 }
 
 /// What mirror `mirror` shows in pass `pass` of `plan`.
-fn mirror_look(plan: &speculum::Plan, pass: usize, mirror: usize) -> MirrorLook {
+fn mirror_look(plan: &speculum::plan::Plan, pass: usize, mirror: usize) -> MirrorLook {
     let passes = plan.passes();
     let q = &passes[pass];
     let through = q
@@ -202,8 +202,8 @@ mod tests {
     }
 
     /// A 2 x 2 mirror at z = `z` facing `facing` (+z or -z), as the core's.
-    fn square(z: f32, facing: f32) -> speculum::Mirror {
-        speculum::Mirror::rectangle(
+    fn square(z: f32, facing: f32) -> speculum::plan::Mirror {
+        speculum::plan::Mirror::rectangle(
             Vec3::new(0.0, 0.0, z),
             Vec3::new(0.0, 0.0, facing),
             Vec3::Y,
@@ -217,9 +217,9 @@ mod tests {
     /// degrees, 100 x 100 pixels), mirror A at z = -2 facing +z, mirror B
     /// at z = 2 facing -z. The eye sees only A; through A it sees B, and so
     /// on: at 3 bounces the passes are 0, [A], [A, B], [A, B, A].
-    fn corridor_plan(bounces: usize) -> speculum::Plan {
+    fn corridor_plan(bounces: usize) -> speculum::plan::Plan {
         let view = Mat4::IDENTITY;
-        let camera = speculum::Camera::perspective(
+        let camera = speculum::plan::Camera::perspective(
             view,
             FRAC_PI_2,
             0.1,
@@ -229,7 +229,7 @@ mod tests {
         )
         .unwrap();
         let mirrors = [square(-2.0, 1.0), square(2.0, -1.0)];
-        speculum::plan::build(&camera, &mirrors, bounces, &speculum::Budgets::default()).unwrap()
+        speculum::plan::build(&camera, &mirrors, bounces, &speculum::plan::Budgets::default()).unwrap()
     }
 
     fn planned(index: u32) -> PlannedMirror {
