@@ -559,6 +559,9 @@ fn plan_json_names_portal_steps() {
     }
     let out = speculum(&["plan", &scene_path("portal-tunnel.json")]);
     let tree = String::from_utf8(out.stdout).unwrap();
-    assert!(tree.contains("portals: [near] = portals[0] (out of [far])"), "{tree}");
+    assert!(
+        tree.contains("portals: [near] = portals[0] (out of [far])"),
+        "{tree}"
+    );
     assert!(tree.contains("#2 [near] > [near]  eye"), "{tree}");
 }

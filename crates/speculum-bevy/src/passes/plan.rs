@@ -141,7 +141,12 @@ pub(crate) fn pass_plan(
 }
 
 /// The camera values of reflection pass `pass` of `plan`.
-fn pass_view(plan: &speculum::plan::Plan, pass: usize, main: &MainView, first_layer: usize) -> PassView {
+fn pass_view(
+    plan: &speculum::plan::Plan,
+    pass: usize,
+    main: &MainView,
+    first_layer: usize,
+) -> PassView {
     let p = &plan.passes()[pass];
     let rect = p.scissor;
     let world_from_view = p.view.inverse();
@@ -229,7 +234,13 @@ mod tests {
         )
         .unwrap();
         let mirrors = [square(-2.0, 1.0), square(2.0, -1.0)];
-        speculum::plan::build(&camera, &mirrors, bounces, &speculum::plan::Budgets::default()).unwrap()
+        speculum::plan::build(
+            &camera,
+            &mirrors,
+            bounces,
+            &speculum::plan::Budgets::default(),
+        )
+        .unwrap()
     }
 
     fn planned(index: u32) -> PlannedMirror {
