@@ -12,7 +12,7 @@
 //!                (X_AB of the parent's, behind B); wedge = through the projected vertices
 //!                of the exit B; parent line = parent's eye -> centre of A, the jump to the
 //!                centre of B, -> eye (c_B lies on the segment: X_AB(e) - c_B = R (e - c_A))
-//! mirror planes  the scene's Mirror::plane (the planner's plane of the same polygon)
+//! mirror planes  the scene's SceneMirror::plane (the planner's plane of the same polygon)
 //! pruned         for each drawn pass of depth < max_bounces and each mirror m that is not
 //!                its last and not one of its children: the candidate the planner pruned;
 //!                its eye = reflect_point(plane of m, pass eye); back-facing when the pass
@@ -29,7 +29,7 @@ use speculum::{
     Plane, magnification_plane, magnified_reflected_eye, magnified_window_point, reflect_point,
 };
 use speculum_scene::glam::{Mat4, Vec2, Vec3};
-use speculum_scene::{Mirror, Scene};
+use speculum_scene::{Scene, SceneMirror};
 
 use crate::curved::{SphereMirrorMark, WaterMark, sphere_mirror_marks, water_marks};
 use crate::footprint::{Footprint, farthest_pair, hull_of, twice_area};
@@ -376,7 +376,7 @@ impl Diagram {
 /// The margin around the drawing area, in pixels.
 pub(crate) const MARGIN_PX: f32 = 16.0;
 
-fn mirror_mark(index: usize, mirror: &Mirror, axis: ViewAxis) -> MirrorMark {
+fn mirror_mark(index: usize, mirror: &SceneMirror, axis: ViewAxis) -> MirrorMark {
     let normal = mirror.normal;
     let projected: Vec<Vec2> = mirror.vertices.iter().map(|v| axis.ground(*v)).collect();
     let outline = hull_of(projected.clone());
@@ -494,7 +494,7 @@ fn pass_mark(scene: &Scene, all: &[Pass], pass: &Pass, axis: ViewAxis) -> Option
 /// but the pass's exit.
 fn pruned_candidates(scene: &Scene, all: &[Pass], max_depth: usize) -> (Vec<PrunedMark>, usize) {
     let bounces = (scene.max_bounces as usize).min(max_depth);
-    let planes: Vec<_> = scene.mirrors.iter().map(Mirror::plane).collect();
+    let planes: Vec<_> = scene.mirrors.iter().map(SceneMirror::plane).collect();
     let mut facing = Vec::new();
     let mut back = 0;
     for pass in all.iter().filter(|p| p.depth() < bounces) {

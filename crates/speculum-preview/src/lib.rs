@@ -46,7 +46,7 @@
 //! ```
 //!
 //! The virtual eyes are the plan's (the core's planner); the mirror planes
-//! are the scene's ([`speculum_scene::Mirror::plane`]); the reflection of
+//! are the scene's ([`speculum_scene::SceneMirror::plane`]); the reflection of
 //! the scene uses the core's [`speculum::reflect_point`], its motion
 //! through a portal the core's [`speculum::portal_transform`]; the sample
 //! rays are the tracer's; nothing here re-derives them.

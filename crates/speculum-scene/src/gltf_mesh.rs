@@ -33,7 +33,7 @@ use crate::glam::{Mat4, Vec3};
 use crate::gltf_file::GltfFile;
 use crate::limits::Budget;
 use crate::mesh::{MeshBuilder, MeshError, Transform, VertexError};
-use crate::scene::Mesh;
+use crate::scene::MeshFile;
 
 use gltf::accessor::{DataType, Dimensions};
 use gltf::mesh::Mode;
@@ -42,7 +42,7 @@ use gltf::mesh::Mode;
 #[derive(Debug)]
 pub(crate) struct GltfMesh {
     /// The world-space triangles.
-    pub mesh: Mesh,
+    pub mesh: MeshFile,
     /// The base colour factor of its first primitive's material (RGB, linear).
     pub base_color: Vec3,
 }

@@ -1,4 +1,4 @@
-//! [`Image`]: a linear RGB `f32` image, its 8-bit conversion and an atomic
+//! [`LinearImage`]: a linear RGB `f32` image, its 8-bit conversion and an atomic
 //! PNG writer.
 //!
 //! ```text
@@ -18,16 +18,16 @@ use crate::glam::Vec3;
 
 /// A linear RGB image, row-major from the top-left pixel.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Image {
+pub struct LinearImage {
     width: u32,
     height: u32,
     pixels: Vec<Vec3>,
 }
 
-impl Image {
+impl LinearImage {
     /// A black image.
-    pub fn new(width: u32, height: u32) -> Image {
-        Image {
+    pub fn new(width: u32, height: u32) -> LinearImage {
+        LinearImage {
             width,
             height,
             pixels: vec![Vec3::ZERO; width as usize * height as usize],
@@ -36,8 +36,8 @@ impl Image {
 
     /// An image from its pixels, row-major from the top-left; `None` if the
     /// count is not `width * height`.
-    pub fn from_pixels(width: u32, height: u32, pixels: Vec<Vec3>) -> Option<Image> {
-        (pixels.len() == width as usize * height as usize).then_some(Image {
+    pub fn from_pixels(width: u32, height: u32, pixels: Vec<Vec3>) -> Option<LinearImage> {
+        (pixels.len() == width as usize * height as usize).then_some(LinearImage {
             width,
             height,
             pixels,
@@ -73,8 +73,8 @@ impl Image {
     /// Interleaved 8-bit RGB, `round(clamp(c, 0, 1) * 255)` per component.
     ///
     /// ```
-    /// # use speculum_scene::{Image, glam::Vec3};
-    /// let img = Image::from_pixels(2, 1, vec![Vec3::new(0.5, 1.5, -1.0), Vec3::new(0.2, 0.0, 1.0)]).unwrap();
+    /// # use speculum_scene::{LinearImage, glam::Vec3};
+    /// let img = LinearImage::from_pixels(2, 1, vec![Vec3::new(0.5, 1.5, -1.0), Vec3::new(0.2, 0.0, 1.0)]).unwrap();
     /// // 0.5 * 255 = 127.5 -> 128; 0.2 * 255 = 51.
     /// assert_eq!(img.to_rgb8(), vec![128, 255, 0, 51, 0, 255]);
     /// ```

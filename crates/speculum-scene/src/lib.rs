@@ -27,7 +27,7 @@
 //!   bounces, how they ended ([`RayStop`]) and where ([`Traced::last_hit`]),
 //!   and multi-threaded rendering ([`TraceOptions`]) with optional
 //!   supersampling;
-//! - [`Image`]: linear RGB `f32` pixels, 8-bit conversion
+//! - [`LinearImage`]: linear RGB `f32` pixels, 8-bit conversion
 //!   `round(clamp(c, 0, 1) * 255)`, atomic PNG writing.
 //!
 //! # Conventions
@@ -91,12 +91,12 @@ pub use format::{
     CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, PortalDesc, ScaleDesc, SceneDesc,
     ShadingDesc, SurfaceDesc, TransformDesc,
 };
-pub use image::{Image, ImageError, to_u8, write_rgb8_png};
+pub use image::{ImageError, LinearImage, to_u8, write_rgb8_png};
 pub use limits::{Limits, MAX_IMAGE_SIZE};
 pub use rgba8::Rgba8Image;
 pub use scene::{
-    Camera, CameraBasis, Light, Mesh, Mirror, Object, Portal, Scene, Shading, Shape, SphereMirror,
-    Triangle, Water,
+    CameraBasis, Light, MeshFile, Object, Portal, Scene, SceneCamera, SceneMirror, Shading, Shape,
+    SphereMirror, Triangle, Water,
 };
 pub use surface::{Surface, SurfaceBase, Texture, TextureError};
 pub use trace::{

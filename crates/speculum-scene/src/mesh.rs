@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 
 use crate::glam::{Mat3, Vec3};
 use crate::limits::{Budget, Exceeded, FileError, FileKind, LimitedFile};
-use crate::scene::{Mesh, Triangle};
+use crate::scene::{MeshFile, Triangle};
 
 /// A validated model-to-world transform.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -81,7 +81,7 @@ pub(crate) fn load_obj(
     file: &Path,
     transform: &Transform,
     budget: &mut Budget,
-) -> Result<Mesh, MeshError> {
+) -> Result<MeshFile, MeshError> {
     let f = budget
         .limits
         .open(file, FileKind::Mesh)
@@ -128,7 +128,11 @@ pub(crate) fn load_obj(
 }
 
 /// World-space triangles of the parsed models; the error is a message.
-fn build_mesh(file: &Path, transform: &Transform, models: &[tobj::Model]) -> Result<Mesh, String> {
+fn build_mesh(
+    file: &Path,
+    transform: &Transform,
+    models: &[tobj::Model],
+) -> Result<MeshFile, String> {
     let mut builder = MeshBuilder::new(transform);
     for model in models {
         let positions = &model.mesh.positions;
@@ -216,7 +220,7 @@ impl<'t> MeshBuilder<'t> {
     }
 
     /// The mesh of `file`; `None` if no triangle of non-zero area was added.
-    pub(crate) fn finish(self, file: &Path) -> Option<Mesh> {
+    pub(crate) fn finish(self, file: &Path) -> Option<MeshFile> {
         if self.triangles.is_empty() {
             return None;
         }
@@ -228,7 +232,7 @@ impl<'t> MeshBuilder<'t> {
                 bounds_max = bounds_max.max(v);
             }
         }
-        Some(Mesh {
+        Some(MeshFile {
             file: file.to_path_buf(),
             triangles: self.triangles,
             bounds_min,

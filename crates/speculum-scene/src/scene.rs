@@ -9,7 +9,7 @@
 //!     up      = cross(right, forward)           // cross(right, up) = -forward
 //! mirrors: vertices in world space, counter-clockwise seen from the front
 //!     (the side `normal` points to); `normal` is unit length.
-//! mirror plane (Mirror::plane, Mirror::polygon_plane): the core's
+//! mirror plane (Mirror::plane, SceneMirror::polygon_plane): the core's
 //!     speculum::convex_polygon_plane of the vertices: Newell's normal, through the
 //!     centroid, front side the one the vertices run counter-clockwise from; the
 //!     planner's plan::Mirror::plane is the same plane, and `normal` is its normal.
@@ -40,7 +40,7 @@ pub struct Scene {
     /// Where the scene came from (file name or other source name), for messages.
     pub source: String,
     /// The camera.
-    pub camera: Camera,
+    pub camera: SceneCamera,
     /// Linear RGB colour of a ray that hits nothing.
     pub background: Vec3,
     /// How many mirror reflections a ray may make.
@@ -51,7 +51,7 @@ pub struct Scene {
     /// `sphere_mirror` and `water` entries are not among them.
     pub objects: Vec<Object>,
     /// Mirrors, in file order: a mirror's index is its position in the file's `mirrors` array.
-    pub mirrors: Vec<Mirror>,
+    pub mirrors: Vec<SceneMirror>,
     /// Spherical mirrors (the file's `sphere_mirror` objects), in file order.
     pub sphere_mirrors: Vec<SphereMirror>,
     /// Refracting rectangles (the file's `water` objects), in file order.
@@ -181,7 +181,7 @@ impl Portal {
 
 /// The camera, as given in the file (validated).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Camera {
+pub struct SceneCamera {
     /// Position of the eye.
     pub eye: Vec3,
     /// The point looked at; differs from `eye`.
@@ -211,7 +211,7 @@ pub struct CameraBasis {
     pub forward: Vec3,
 }
 
-impl Camera {
+impl SceneCamera {
     /// The vertical field of view in radians.
     pub fn fov_y(&self) -> f32 {
         self.fov_y_deg.to_radians()
@@ -307,7 +307,7 @@ pub enum Shape {
         radius: f32,
     },
     /// A triangle mesh.
-    Mesh(Mesh),
+    Mesh(MeshFile),
 }
 
 impl Shape {
@@ -329,7 +329,7 @@ impl Shape {
 
 /// A triangle mesh loaded from a file, in world space.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Mesh {
+pub struct MeshFile {
     /// The file it was loaded from (resolved path).
     pub file: PathBuf,
     /// The triangles, at least one; none has zero area.
@@ -354,7 +354,7 @@ const _: () = assert!(core::mem::size_of::<Triangle>() as u64 == Limits::TRIANGL
 
 /// A one-sided planar mirror with its geometry resolved.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Mirror {
+pub struct SceneMirror {
     /// World-space vertices of a convex planar polygon (3 to 16),
     /// counter-clockwise seen from the front (the side `normal` points to).
     /// A rectangle's corners come in the order
@@ -374,14 +374,14 @@ pub struct Mirror {
     pub magnify: f32,
 }
 
-impl Mirror {
+impl SceneMirror {
     /// The average of the vertices (a point inside a convex polygon).
     pub fn centroid(&self) -> Vec3 {
         let sum: Vec3 = self.vertices.iter().copied().sum();
         sum / self.vertices.len().max(1) as f32
     }
 
-    /// The mirror's plane, front side reflecting: [`Mirror::polygon_plane`]
+    /// The mirror's plane, front side reflecting: [`SceneMirror::polygon_plane`]
     /// of its vertices, the one definition that validation, the planner
     /// (its `plan::Mirror::plane`), the renderers and the diagrams share.
     /// `None` only for a hand-built mirror whose vertices are not a convex
@@ -401,7 +401,7 @@ impl Mirror {
     /// assert_eq!(plane.signed_distance(scene.camera.eye), 8.0);
     /// ```
     pub fn plane(&self) -> Option<speculum::Plane> {
-        Mirror::polygon_plane(&self.vertices).ok()
+        SceneMirror::polygon_plane(&self.vertices).ok()
     }
 
     /// The plane of a mirror polygon, checked as validation checks it: the
@@ -422,12 +422,12 @@ impl Mirror {
     /// finite vertices.
     ///
     /// ```
-    /// # use speculum_scene::{Mirror, glam::Vec3};
+    /// # use speculum_scene::{SceneMirror, glam::Vec3};
     /// // A floor triangle, counter-clockwise seen from above: y = 1 facing up.
     /// let tri = [Vec3::new(0.0, 1.0, 0.0), Vec3::new(1.0, 1.0, 1.0), Vec3::new(1.0, 1.0, -1.0)];
-    /// let plane = Mirror::polygon_plane(&tri).unwrap();
+    /// let plane = SceneMirror::polygon_plane(&tri).unwrap();
     /// assert_eq!((plane.normal, plane.d), (Vec3::Y, -1.0));
-    /// assert!(Mirror::polygon_plane(&tri[..2]).is_err());
+    /// assert!(SceneMirror::polygon_plane(&tri[..2]).is_err());
     /// ```
     pub fn polygon_plane(vertices: &[Vec3]) -> Result<speculum::Plane, speculum::PolygonError> {
         speculum::convex_polygon_plane(vertices)
@@ -449,9 +449,9 @@ impl Mirror {
     /// (or anything is non-finite).
     ///
     /// ```
-    /// # use speculum_scene::{Mirror, glam::{Vec2, Vec3}};
+    /// # use speculum_scene::{SceneMirror, glam::{Vec2, Vec3}};
     /// // A floor mirror facing +y, "up" towards -z: right = cross(-z, +y) = +x.
-    /// let c = Mirror::rectangle_corners(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::new(2.0, 1.0)).unwrap();
+    /// let c = SceneMirror::rectangle_corners(Vec3::ZERO, Vec3::Y, Vec3::NEG_Z, Vec2::new(2.0, 1.0)).unwrap();
     /// assert_eq!(c[0], Vec3::new(-2.0, 0.0, 1.0));
     /// assert_eq!(c[2], Vec3::new(2.0, 0.0, -1.0));
     /// ```

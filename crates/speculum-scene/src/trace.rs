@@ -77,7 +77,7 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use rayon::prelude::*;
 
 use crate::glam::{DVec3, Vec3};
-use crate::image::Image;
+use crate::image::LinearImage;
 use crate::scene::{Scene, Shape};
 
 /// The start offset of secondary rays, relative to the largest coordinate
@@ -708,7 +708,7 @@ impl<'a> Tracer<'a> {
     }
 
     /// Renders the scene's camera image.
-    pub fn render(&self, options: &TraceOptions) -> Image {
+    pub fn render(&self, options: &TraceOptions) -> LinearImage {
         self.render_with_progress(options, &|_, _| {})
     }
 
@@ -718,7 +718,7 @@ impl<'a> Tracer<'a> {
         &self,
         options: &TraceOptions,
         progress: &(dyn Fn(u32, u32) + Sync),
-    ) -> Image {
+    ) -> LinearImage {
         let cam = &self.scene.camera;
         let (w, h) = (cam.width, cam.height);
         let n = options.samples.clamp(1, MAX_SAMPLES);
@@ -754,7 +754,7 @@ impl<'a> Tracer<'a> {
                     .for_each(|(y, row)| do_row(y, row));
             }
         }
-        Image::from_pixels(w, h, pixels).unwrap_or_else(|| Image::new(w, h))
+        LinearImage::from_pixels(w, h, pixels).unwrap_or_else(|| LinearImage::new(w, h))
     }
 }
 
@@ -947,6 +947,6 @@ pub fn primary_ray(scene: &Scene, px: u32, py: u32) -> Ray {
 }
 
 /// Renders `scene` (see [`Tracer::render`]).
-pub fn render(scene: &Scene, options: &TraceOptions) -> Image {
+pub fn render(scene: &Scene, options: &TraceOptions) -> LinearImage {
     Tracer::new(scene).render(options)
 }

@@ -24,7 +24,7 @@
 //!   `transmittance` in `[0, 1]`;
 //! - mirrors: exactly one of the two forms; rectangle normal non-zero, `up`
 //!   not parallel to it, `half_size` positive; polygon (or the rectangle's
-//!   corners) planar and convex, as [`Mirror::polygon_plane`] (the core's
+//!   corners) planar and convex, as [`SceneMirror::polygon_plane`] (the core's
 //!   `speculum::convex_polygon_plane`) checks it (at most
 //!   `speculum::MAX_POLYGON_VERTICES` vertices, tolerances
 //!   `speculum::PLANARITY_TOLERANCE` and `speculum::CONVEXITY_TOLERANCE`),
@@ -55,7 +55,7 @@ use crate::gltf_mesh::load_gltf;
 use crate::limits::{Budget, Limits, MAX_IMAGE_SIZE};
 use crate::mesh::{MeshError, Transform, is_gltf, load_obj};
 use crate::scene::{
-    Camera, Light, Mirror, Object, Portal, Scene, Shading, Shape, SphereMirror, Water,
+    Light, Object, Portal, Scene, SceneCamera, SceneMirror, Shading, Shape, SphereMirror, Water,
 };
 use crate::surface::{Surface, SurfaceBase, Texture, TextureError};
 
@@ -219,7 +219,7 @@ impl SceneDesc {
     }
 }
 
-fn resolve_camera(cx: &Ctx, c: &CameraDesc) -> R<Camera> {
+fn resolve_camera(cx: &Ctx, c: &CameraDesc) -> R<SceneCamera> {
     let eye = cx.finite3("camera.eye", c.eye)?;
     let target = cx.finite3("camera.target", c.target)?;
     let up_unit = cx.nonzero("camera.up", c.up)?;
@@ -290,7 +290,7 @@ fn resolve_camera(cx: &Ctx, c: &CameraDesc) -> R<Camera> {
             );
         }
     }
-    Ok(Camera {
+    Ok(SceneCamera {
         eye,
         target,
         up: Vec3::from_array(c.up),
@@ -500,7 +500,7 @@ fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
     })
 }
 
-/// A mirror polygon, checked by [`Mirror::polygon_plane`] (the core's
+/// A mirror polygon, checked by [`SceneMirror::polygon_plane`] (the core's
 /// `speculum::convex_polygon_plane`, the planner's own check, so that it
 /// takes every mirror and mirror indices stay the file's): its plane, or an
 /// error at the vertex to blame (`speculum::PolygonError::vertex`, the one
@@ -508,7 +508,7 @@ fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
 fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<speculum::Plane> {
     use speculum::PolygonError as E;
     let n = points.len();
-    let err = match Mirror::polygon_plane(points) {
+    let err = match SceneMirror::polygon_plane(points) {
         Ok(plane) => return Ok(plane),
         Err(err) => err,
     };
@@ -549,7 +549,7 @@ fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<speculum::Plane> {
     }
 }
 
-fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc, base_dir: &Path) -> R<Mirror> {
+fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc, base_dir: &Path) -> R<SceneMirror> {
     let mut mirror = resolve_mirror_shape(cx, path, m)?;
     if let Some(t) = m.magnify {
         mirror.magnify = resolve_magnify(cx, path, t, &mirror.vertices)?;
@@ -584,7 +584,7 @@ fn resolve_surface(
     cx: &Ctx,
     path: &str,
     s: &SurfaceDesc,
-    mirror: &Mirror,
+    mirror: &SceneMirror,
     base_dir: &Path,
 ) -> R<Surface> {
     let spath = format!("{path}.surface");
@@ -618,7 +618,7 @@ fn resolve_surface(
     }
 }
 
-fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
+fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<SceneMirror> {
     let reflectance = cx.color(&format!("{path}.reflectance"), m.reflectance)?;
     let rect_fields = [
         ("center", m.center.is_some()),
@@ -646,7 +646,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
                 points.push(cx.finite3(&format!("{vpath}[{i}]"), *v)?);
             }
             let plane = check_polygon(cx, &vpath, &points)?;
-            Ok(Mirror {
+            Ok(SceneMirror {
                 vertices: points,
                 normal: plane.normal,
                 reflectance,
@@ -673,7 +673,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<Mirror> {
             };
             let center = cx.finite3(&format!("{path}.center"), c)?;
             let (corners, _, plane) = resolve_rectangle(cx, path, center, nrm, up, hs)?;
-            Ok(Mirror {
+            Ok(SceneMirror {
                 vertices: corners.to_vec(),
                 normal: plane.normal,
                 reflectance,
@@ -777,7 +777,7 @@ fn resolve_portals(cx: &Ctx, descs: &[PortalDesc]) -> R<Vec<Portal>> {
 
 /// The rectangle form shared by mirrors, portals and water: its corners (the mirror
 /// rule), the file's normal made unit and the corners' plane
-/// ([`Mirror::polygon_plane`]), or an error naming the field.
+/// ([`SceneMirror::polygon_plane`]), or an error naming the field.
 fn resolve_rectangle(
     cx: &Ctx,
     path: &str,
@@ -810,7 +810,7 @@ fn resolve_rectangle(
     }
     // The file's normal and up as written: speculum::rectangle_corners makes
     // them unit robustly, as plan::Mirror::rectangle does for a library user.
-    let Some(corners) = Mirror::rectangle_corners(
+    let Some(corners) = SceneMirror::rectangle_corners(
         center,
         Vec3::from_array(nrm),
         Vec3::from_array(up),

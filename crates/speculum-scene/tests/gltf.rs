@@ -15,7 +15,7 @@ use proptest::prelude::*;
 use serde_json::{Value, json};
 use speculum_scene::glam::Vec3;
 use speculum_scene::limits::{Exceeded, FileKind, Found, Limit, Limits};
-use speculum_scene::{Mesh, RayStop, Scene, SceneErrorKind, Shape, Tracer};
+use speculum_scene::{MeshFile, RayStop, Scene, SceneErrorKind, Shape, Tracer};
 use speculum_test_kit::{Need, repo, unavailable};
 
 /// A glTF document and its one binary buffer.
@@ -164,14 +164,14 @@ fn load(model: &Path) -> Result<Scene, speculum_scene::SceneError> {
     Scene::load(scene_of(dir, &gltf_object(model)))
 }
 
-fn mesh_of(scene: &Scene) -> &Mesh {
+fn mesh_of(scene: &Scene) -> &MeshFile {
     match &scene.objects[0].shape {
         Shape::Mesh(mesh) => mesh,
         other => panic!("not a mesh: {other:?}"),
     }
 }
 
-fn load_mesh(model: &Path) -> Mesh {
+fn load_mesh(model: &Path) -> MeshFile {
     mesh_of(&load(model).unwrap_or_else(|e| panic!("{e}"))).clone()
 }
 

@@ -1,4 +1,4 @@
-//! `Mirror::plane`: the one mirror plane of the workspace. It is the
+//! `SceneMirror::plane`: the one mirror plane of the workspace. It is the
 //! planner's plane of the same polygon, its normal is the mirror's stored
 //! `normal`, and it agrees with planes computed here independently (from the
 //! file's normal, from three vertices).
@@ -10,7 +10,7 @@ use proptest::prelude::*;
 use serde_json::json;
 use speculum::{Plane, plan};
 use speculum_scene::glam::{Vec2, Vec3};
-use speculum_scene::{Mirror, Scene};
+use speculum_scene::{Scene, SceneMirror};
 use speculum_test_kit::repo;
 
 fn scene(mirrors: &str) -> Scene {
@@ -97,7 +97,7 @@ fn degenerate_mirrors_have_no_plane() {
     m.vertices = vec![Vec3::ZERO, Vec3::X, Vec3::new(f32::NAN, 1.0, 0.0)];
     assert_eq!(m.plane(), None);
     assert_eq!(
-        Mirror::polygon_plane(&[Vec3::ZERO, Vec3::X]),
+        SceneMirror::polygon_plane(&[Vec3::ZERO, Vec3::X]),
         Err(speculum::PolygonError::TooFewVertices)
     );
 }

@@ -1,7 +1,7 @@
 //! The PNG writer: 8-bit RGB, atomic.
 
 use speculum_scene::glam::Vec3;
-use speculum_scene::{Image, write_rgb8_png};
+use speculum_scene::{LinearImage, write_rgb8_png};
 
 fn decode(path: &std::path::Path) -> (u32, u32, png::ColorType, Vec<u8>) {
     let decoder = png::Decoder::new(std::io::BufReader::new(std::fs::File::open(path).unwrap()));
@@ -26,7 +26,7 @@ fn writes_rgb8_and_replaces_atomically() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out.png");
     // (0.5, 1.2, NaN) -> 128, 255, 0; (0.1, 0.9, -1) -> round(25.5) = 26, round(229.5) = 230, 0.
-    let img = Image::from_pixels(
+    let img = LinearImage::from_pixels(
         2,
         1,
         vec![Vec3::new(0.5, 1.2, f32::NAN), Vec3::new(0.1, 0.9, -1.0)],
@@ -37,7 +37,7 @@ fn writes_rgb8_and_replaces_atomically() {
     assert_eq!((w, h, color), (2, 1, png::ColorType::Rgb));
     assert_eq!(data, vec![128, 255, 0, 26, 230, 0]);
     // Overwriting replaces the file; no temporary file is left over.
-    Image::new(3, 2).write_png(&out).unwrap();
+    LinearImage::new(3, 2).write_png(&out).unwrap();
     assert_eq!(decode(&out).3, vec![0; 18]);
     assert_eq!(entries(dir.path()), vec!["out.png".to_owned()]);
 }
@@ -52,13 +52,13 @@ fn failures_leave_nothing_behind() {
     // Empty image.
     assert!(write_rgb8_png(&out, 0, 2, &[]).is_err());
     // Missing folder.
-    let err = Image::new(1, 1)
+    let err = LinearImage::new(1, 1)
         .write_png(dir.path().join("no/such/dir/out.png"))
         .unwrap_err();
     assert!(err.to_string().starts_with("cannot write "), "{err}");
     assert!(entries(dir.path()).is_empty());
     // An existing file survives a failed write.
-    Image::new(1, 1).write_png(&out).unwrap();
+    LinearImage::new(1, 1).write_png(&out).unwrap();
     assert!(write_rgb8_png(&out, 2, 2, &[0; 5]).is_err());
     assert_eq!(decode(&out).3, vec![0, 0, 0]);
     assert_eq!(entries(dir.path()), vec!["out.png".to_owned()]);

@@ -93,7 +93,7 @@ impl FrameCamera {
     /// # Errors
     ///
     /// As [`FrameCamera::look_at`] (only for a hand-built scene).
-    pub fn of_scene(camera: &speculum_scene::Camera) -> Result<FrameCamera, GpuError> {
+    pub fn of_scene(camera: &speculum_scene::SceneCamera) -> Result<FrameCamera, GpuError> {
         Self::look_at(
             camera.eye,
             camera.target,

@@ -1,12 +1,16 @@
 //! The planner: two facing mirrors at 64 bounces, 16 mirrors around a room
-//! at 6 bounces, and the time per emitted pass at depths 4, 8 and 16.
+//! at 6 bounces, and the time per emitted pass at depths 4, 8 and 16; with
+//! portals, the time per emitted pass of a tunnel of two facing portals at
+//! 12 passages and of a room with 4 portal pairs and 4 mirrors at 4
+//! surfaces, against the mirror room's at depth 4 in the same run.
 
 use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use speculum::glam::Vec2;
 use speculum::glam::{UVec2, Vec3};
-use speculum::plan::{Budgets, Camera, Mirror, build};
+use speculum::plan::{Budgets, Camera, Mirror, Portal, World, build, build_world};
 use speculum::{DepthRange, look_at, perspective};
 
 fn rect(c: Vec3, n: Vec3, half_w: f32, half_h: f32, reflectance: f32) -> Mirror {
@@ -112,5 +116,107 @@ fn planner(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, planner);
+/// A portal on the rectangle at `c` facing `n`, `up` +y, leading to `to`.
+fn portal(c: Vec3, n: Vec3, half: Vec2, to: usize) -> Portal {
+    Portal::rectangle(c, n, Vec3::Y, half, Vec3::splat(0.97), to).unwrap()
+}
+
+fn portals(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plan_portals_per_pass");
+    g.measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500))
+        .sample_size(20);
+    let everything = Budgets {
+        max_passes: 256,
+        min_pixels: 1,
+        min_weight: 0.0,
+        stencil_bits: 8,
+    };
+    // The baseline: the mirror room of `plan_per_pass` at depth 4.
+    let mut room = Vec::new();
+    for i in 0..8 {
+        let a = i as f32 * core::f32::consts::TAU / 8.0;
+        let out = Vec3::new(a.cos(), 0.0, a.sin());
+        let side = Vec3::Y.cross(out).normalize();
+        for s in [-1.0, 1.0] {
+            room.push(rect(
+                out * 5.0 + side * s * 1.0 + Vec3::Y * 1.5,
+                -out,
+                0.9,
+                1.2,
+                0.8,
+            ));
+        }
+    }
+    let cam_room = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
+    let p = build(&cam_room, &room, 4, &everything).unwrap();
+    g.throughput(Throughput::Elements(p.passes().len() as u64));
+    g.bench_function("baseline_mirror_room_depth_4", |bn| {
+        bn.iter(|| build(black_box(&cam_room), black_box(&room), 4, &everything))
+    });
+
+    // Two facing portals 6 apart, the eye between them looking at one: a
+    // tunnel of 12 passages.
+    let tunnel = [
+        portal(Vec3::new(0.0, 1.0, -3.0), Vec3::Z, Vec2::splat(1.5), 1),
+        portal(Vec3::new(0.0, 1.0, 3.0), Vec3::NEG_Z, Vec2::splat(1.5), 0),
+    ];
+    let cam = camera(Vec3::new(0.3, 1.2, 1.0), Vec3::new(0.0, 1.0, -3.0));
+    let world = World {
+        portals: &tunnel,
+        ..World::default()
+    };
+    let p = build_world(&cam, &world, 12, &everything).unwrap();
+    eprintln!("portal tunnel, 12 passages: {} passes", p.passes().len());
+    g.throughput(Throughput::Elements(p.passes().len() as u64));
+    g.bench_function("tunnel_12_passages", |bn| {
+        bn.iter(|| build_world(black_box(&cam), black_box(&world), 12, &everything))
+    });
+
+    // The octagonal room's eight walls: on four, a portal pair's ends (each
+    // pair on opposite walls); on the other four, a mirror.
+    let mut pairs = Vec::new();
+    let mut mirrors = Vec::new();
+    for i in 0..8 {
+        let a = i as f32 * core::f32::consts::TAU / 8.0;
+        let out = Vec3::new(a.cos(), 0.0, a.sin());
+        let c = out * 5.0 + Vec3::Y * 1.5;
+        if i % 2 == 0 {
+            // Walls 0, 2, 4, 6: two portal ends each, side by side.
+            let side = Vec3::Y.cross(out).normalize();
+            for s in [-1.0f32, 1.0] {
+                pairs.push((c + side * s * 1.0, -out));
+            }
+        } else {
+            mirrors.push(rect(c, -out, 1.8, 1.2, 0.8));
+        }
+    }
+    // 8 portal ends, 2 per wall: end e leads to end (e + 4) mod 8, on the
+    // opposite wall (and back): 4 pairs.
+    let ends: Vec<Portal> = (0..8)
+        .map(|e| {
+            let (c, n) = pairs[e];
+            portal(c, n, Vec2::new(0.9, 1.2), (e + 4) % 8)
+        })
+        .collect();
+    let world = World {
+        mirrors: &mirrors,
+        portals: &ends,
+        ..World::default()
+    };
+    let p = build_world(&cam_room, &world, 4, &everything).unwrap();
+    eprintln!(
+        "room, 4 portal pairs and 4 mirrors, 4 surfaces: {} passes, max depth {}, pruned {:?}",
+        p.passes().len(),
+        p.max_depth(),
+        p.pruned()
+    );
+    g.throughput(Throughput::Elements(p.passes().len() as u64));
+    g.bench_function("room_4_pairs_4_mirrors_depth_4", |bn| {
+        bn.iter(|| build_world(black_box(&cam_room), black_box(&world), 4, &everything))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, planner, portals);
 criterion_main!(benches);

@@ -30,9 +30,16 @@ use glam::{Mat3, Mat4, Vec3};
 use crate::Rectangle;
 
 /// The rigid motion `X_AB` taking a ray that enters `entry` to where it
-/// leaves `exit` (see the [module docs](self)): `entry`'s centre to
-/// `exit`'s, its right to `exit`'s left, its up to `exit`'s up, its normal
-/// to the opposite of `exit`'s. For rectangles of the same size it maps
+/// leaves `exit`: `entry`'s centre to `exit`'s, its right to `exit`'s left,
+/// its up to `exit`'s up, its normal to the opposite of `exit`'s.
+///
+/// ```text
+/// X_AB(x) = c_B + R (x - c_A)        R = [-r_B, u_B, -n_B] [r_A, u_A, n_A]^T,  det R = +1
+/// a ray at p along d into A's front leaves B's front at X_AB(p) along R d
+/// the pass through A: view V X_BA, virtual eye X_AB(e), near plane on B
+/// ```
+///
+/// (derived in `docs/math.md`, section 10). For rectangles of the same size it maps
 /// `entry`'s corners onto `exit`'s, corner 0 to 1, 1 to 0, 2 to 3 and 3 to 2
 /// ([`Rectangle::corners`]).
 ///

@@ -11,7 +11,7 @@
 //!         the device's largest texture), shown texel for texel at its top-left corner
 //! ```
 
-use speculum::plan::Plan;
+use speculum::plan::{Plan, Surface};
 use speculum_preview::ViewAxis;
 use speculum_scene::Shading;
 use speculum_wgpu::{ClipMethod, CurvedMethod, Overlay, PassTiming, Technique};
@@ -48,9 +48,9 @@ pub(crate) struct Shown<'a> {
 pub(crate) struct PanelState {
     pub(crate) open: bool,
     pub(crate) axis: ViewAxis,
-    /// The mirror path of the isolated pass (kept across frames, whose
-    /// pass ids may change).
-    pub(crate) isolated: Option<Vec<usize>>,
+    /// The path (mirrors and portals) of the isolated pass (kept across
+    /// frames, whose pass ids may change).
+    pub(crate) isolated: Option<Vec<Surface>>,
     /// Where the 3D view was drawn, in points.
     pub(crate) view_rect: Option<egui::Rect>,
     /// The 3D view's size in pixels as the last layout left it.
@@ -331,17 +331,24 @@ fn plan(ui: &mut egui::Ui, state: &mut PanelState, shown: &Shown<'_>) {
 fn pass_row(ui: &mut egui::Ui, state: &mut PanelState, plan: &Plan, id: usize) {
     let pass = &plan.passes()[id];
     let w = pass.weight;
+    let path: Vec<String> = pass.path.iter().map(ToString::to_string).collect();
     let text = format!(
-        "#{} {:?}  {} px  w ({:.2}, {:.2}, {:.2})  stencil {}",
-        pass.id, pass.mirror_path, pass.pixels, w.x, w.y, w.z, pass.stencil_ref
+        "#{} [{}]  {} px  w ({:.2}, {:.2}, {:.2})  stencil {}",
+        pass.id,
+        path.join(", "),
+        pass.pixels,
+        w.x,
+        w.y,
+        w.z,
+        pass.stencil_ref
     );
-    let selected = state.isolated.as_deref() == Some(pass.mirror_path.as_slice());
+    let selected = state.isolated.as_deref() == Some(pass.path.as_slice());
     let mut row = |ui: &mut egui::Ui| {
         if ui.selectable_label(selected, text.clone()).clicked() {
             state.isolated = if selected {
                 None
             } else {
-                Some(pass.mirror_path.clone())
+                Some(pass.path.clone())
             };
         }
     };
@@ -353,7 +360,7 @@ fn pass_row(ui: &mut egui::Ui, state: &mut PanelState, plan: &Plan, id: usize) {
     } else {
         let header = egui::collapsing_header::CollapsingState::load_with_default_open(
             ui.ctx(),
-            ui.make_persistent_id(("pass", &pass.mirror_path)),
+            ui.make_persistent_id(("pass", &pass.path)),
             true,
         );
         header.show_header(ui, |ui| row(ui)).body(|ui| {

@@ -355,7 +355,7 @@ fn set(cx: Context<'_>, name: &str, value: &str) -> Result<(), CliError> {
                     let path = cx
                         .plan
                         .and_then(|p| p.passes().get(id))
-                        .map(|p| p.mirror_path.clone())
+                        .map(|p| p.path.clone())
                         .ok_or_else(|| CliError(format!("set overlay: no pass {id}")))?;
                     cx.panels.isolated = Some(path);
                 }

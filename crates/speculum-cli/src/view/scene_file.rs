@@ -6,7 +6,7 @@
 use std::io::Write;
 use std::path::Path;
 
-use speculum_scene::Camera;
+use speculum_scene::SceneCamera;
 
 use crate::error::CliError;
 use crate::view::camera_control::Pose;
@@ -19,7 +19,7 @@ use crate::view::camera_control::Pose;
 /// {"eye": [0, 1.5, 6], "target": [0, 1, 0], "up": [0, 1, 0], "fov_y_deg": 50,
 ///  "near": 0.1, "far": 100, "width": 640, "height": 400}
 /// ```
-pub(crate) fn camera_block(camera: &Camera, pose: &Pose, size: (u32, u32)) -> String {
+pub(crate) fn camera_block(camera: &SceneCamera, pose: &Pose, size: (u32, u32)) -> String {
     let v = |v: speculum::glam::Vec3| format!("[{}, {}, {}]", v.x, v.y, v.z);
     format!(
         "{{\n    \"eye\": {},\n    \"target\": {},\n    \"up\": {},\n    \"fov_y_deg\": {},\n    \
@@ -203,7 +203,7 @@ mod tests {
 
     #[test]
     fn the_block_reads_back_as_the_same_camera() {
-        let camera = Camera {
+        let camera = SceneCamera {
             eye: Vec3::new(0.0, 1.0, 5.0),
             target: Vec3::new(0.0, 1.0, 0.0),
             up: Vec3::Y,

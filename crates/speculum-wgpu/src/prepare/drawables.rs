@@ -43,7 +43,7 @@ pub struct MirrorDrawable {
     pub surface: Option<Surface>,
     /// The polygon's bounds.
     pub bounds: Bounds,
-    /// Its plane, front side positive ([`speculum_scene::Mirror::plane`]).
+    /// Its plane, front side positive ([`speculum_scene::SceneMirror::plane`]).
     pub plane: Plane,
     /// Its vertices, counter-clockwise seen from the front.
     pub polygon: Vec<Vec3>,

@@ -160,13 +160,13 @@ impl App {
     }
 
     /// The overlay of this frame: the isolated pass found again in the
-    /// last frame's plan by its mirror path.
+    /// last frame's plan by its path.
     fn overlay(&self) -> Overlay {
         match &self.panels.isolated {
             Some(path) => Overlay::Isolate(
                 self.report
                     .as_ref()
-                    .and_then(|r| r.plan.passes().iter().find(|p| &p.mirror_path == path))
+                    .and_then(|r| r.plan.passes().iter().find(|p| &p.path == path))
                     .map_or(usize::MAX, |p| p.id),
             ),
             None => self.session.settings.overlay,
