@@ -31,6 +31,26 @@ fn camera(eye: Vec3, target: Vec3) -> Camera {
     Camera::new(view, proj, UVec2::new(1280, 720), DepthRange::ZeroToOne).unwrap()
 }
 
+/// 16 mirrors on the walls of an octagonal room of radius 5, two per wall.
+fn octagon_room() -> Vec<Mirror> {
+    let mut room = Vec::new();
+    for i in 0..8 {
+        let a = i as f32 * core::f32::consts::TAU / 8.0;
+        let out = Vec3::new(a.cos(), 0.0, a.sin());
+        let side = Vec3::Y.cross(out).normalize();
+        for s in [-1.0, 1.0] {
+            room.push(rect(
+                out * 5.0 + side * s * 1.0 + Vec3::Y * 1.5,
+                -out,
+                0.9,
+                1.2,
+                0.8,
+            ));
+        }
+    }
+    room
+}
+
 fn planner(c: &mut Criterion) {
     let mut g = c.benchmark_group("plan");
     g.measurement_time(Duration::from_secs(2))
@@ -54,21 +74,7 @@ fn planner(c: &mut Criterion) {
     });
 
     // 16 mirrors on the walls of an octagonal room (two per wall), 6 bounces, default budgets.
-    let mut room = Vec::new();
-    for i in 0..8 {
-        let a = i as f32 * core::f32::consts::TAU / 8.0;
-        let out = Vec3::new(a.cos(), 0.0, a.sin());
-        let side = Vec3::Y.cross(out).normalize();
-        for s in [-1.0, 1.0] {
-            room.push(rect(
-                out * 5.0 + side * s * 1.0 + Vec3::Y * 1.5,
-                -out,
-                0.9,
-                1.2,
-                0.8,
-            ));
-        }
-    }
+    let room = octagon_room();
     let cam_room = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
     let p = build(&cam_room, &room, 6, &Budgets::default()).unwrap();
     eprintln!(
@@ -133,21 +139,7 @@ fn portals(c: &mut Criterion) {
         stencil_bits: 8,
     };
     // The baseline: the mirror room of `plan_per_pass` at depth 4.
-    let mut room = Vec::new();
-    for i in 0..8 {
-        let a = i as f32 * core::f32::consts::TAU / 8.0;
-        let out = Vec3::new(a.cos(), 0.0, a.sin());
-        let side = Vec3::Y.cross(out).normalize();
-        for s in [-1.0, 1.0] {
-            room.push(rect(
-                out * 5.0 + side * s * 1.0 + Vec3::Y * 1.5,
-                -out,
-                0.9,
-                1.2,
-                0.8,
-            ));
-        }
-    }
+    let room = octagon_room();
     let cam_room = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
     let p = build(&cam_room, &room, 4, &everything).unwrap();
     g.throughput(Throughput::Elements(p.passes().len() as u64));

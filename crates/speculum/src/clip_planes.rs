@@ -34,7 +34,7 @@ use alloc::vec::Vec;
 use glam::{Vec3, Vec4};
 
 use crate::Plane;
-use crate::plan::Plan;
+use crate::plan::{self, Pass, Plan, Surface};
 
 /// The most clip distances a pass may use: wgpu's limit for
 /// `Features::CLIP_DISTANCES`.
@@ -158,25 +158,41 @@ pub fn child_clip_planes(
 /// pass is `None` too. The count of a set may exceed
 /// [`MAX_CLIP_DISTANCES`]: the caller decides what to do with it.
 pub fn plan_clip_planes(plan: &Plan, mirrors: &[&[Vec3]]) -> Vec<Option<Vec<Vec4>>> {
+    plan_clip_planes_with_portals(plan, mirrors, &[])
+}
+
+/// [`plan_clip_planes`] for a plan through mirrors and portals: a portal
+/// pass (entry `A`, exit `B`, [`plan::Portal`]) gets the cone from its
+/// virtual eye through `A`, clipped by its parent's planes and moved onto
+/// `B` by `A`'s motion ([`plan::Portal::transform_to`]: the pass draws the
+/// world near `B`), closed by its clip plane (`B`'s plane).
+///
+/// ```text
+/// mirror pass   portal_clip_planes(eye, clip(mirror, parent), clip_plane)
+/// portal pass   portal_clip_planes(eye, X_AB clip(A, parent), B's plane)
+/// ```
+///
+/// `None` for a pass whose window is empty, whose surface index has no
+/// polygon or portal here, and for its subtree.
+pub fn plan_clip_planes_with_portals(
+    plan: &Plan,
+    mirrors: &[&[Vec3]],
+    portals: &[plan::Portal],
+) -> Vec<Option<Vec<Vec4>>> {
     let passes = plan.passes();
     let mut sets: Vec<Option<Vec<Vec4>>> = Vec::with_capacity(passes.len());
     for (id, pass) in passes.iter().enumerate() {
-        let set = match (pass.parent, pass.mirror(), pass.clip_plane) {
+        let set = match (pass.parent, pass.surface(), pass.clip_plane) {
             (None, _, _) => Some(Vec::new()),
-            (Some(parent), Some(m), Some(plane)) if parent < id => {
-                match (sets[parent].as_deref(), mirrors.get(m)) {
-                    (Some(parent_set), Some(polygon)) if pass.magnify == 0.0 => {
-                        child_clip_planes(parent_set, pass.eye, polygon, &plane)
+            (Some(parent), Some(surface), Some(plane)) if parent < id => {
+                match (sets[parent].as_deref(), surface) {
+                    (Some(parent_set), Surface::Mirror(m)) => {
+                        mirror_planes(pass, parent_set, mirrors.get(m).copied(), plane)
                     }
-                    (Some(parent_set), Some(polygon)) => {
-                        let mirror = pass.mirror_plane().unwrap_or(plane);
-                        let window: Vec<Vec3> = clip_polygon_to_planes(polygon, parent_set)
-                            .into_iter()
-                            .map(|w| crate::magnified_window_point(w, &mirror, pass.magnify))
-                            .collect();
-                        portal_clip_planes(pass.eye, &window, &plane)
+                    (Some(parent_set), Surface::Portal(p)) => {
+                        portal_planes(pass, parent_set, portals, p, plane)
                     }
-                    _ => None,
+                    (None, _) => None,
                 }
             }
             _ => None,
@@ -184,4 +200,42 @@ pub fn plan_clip_planes(plan: &Plan, mirrors: &[&[Vec3]]) -> Vec<Option<Vec<Vec4
         sets.push(set);
     }
     sets
+}
+
+/// A mirror pass's planes (see [`plan_clip_planes`]).
+fn mirror_planes(
+    pass: &Pass,
+    parent_set: &[Vec4],
+    polygon: Option<&[Vec3]>,
+    plane: Plane,
+) -> Option<Vec<Vec4>> {
+    let polygon = polygon?;
+    if pass.magnify == 0.0 {
+        return child_clip_planes(parent_set, pass.eye, polygon, &plane);
+    }
+    let mirror = pass.mirror_plane().unwrap_or(plane);
+    let window: Vec<Vec3> = clip_polygon_to_planes(polygon, parent_set)
+        .into_iter()
+        .map(|w| crate::magnified_window_point(w, &mirror, pass.magnify))
+        .collect();
+    portal_clip_planes(pass.eye, &window, &plane)
+}
+
+/// A portal pass's planes (see [`plan_clip_planes_with_portals`]): `p` is
+/// its entry.
+fn portal_planes(
+    pass: &Pass,
+    parent_set: &[Vec4],
+    portals: &[plan::Portal],
+    p: usize,
+    exit_plane: Plane,
+) -> Option<Vec<Vec4>> {
+    let entry = portals.get(p)?;
+    let exit = portals.get(entry.to())?;
+    let motion = entry.transform_to(exit);
+    let window: Vec<Vec3> = clip_polygon_to_planes(entry.vertices(), parent_set)
+        .into_iter()
+        .map(|w| motion.transform_point3(w))
+        .collect();
+    portal_clip_planes(pass.eye, &window, &exit_plane)
 }

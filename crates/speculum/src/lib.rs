@@ -205,7 +205,7 @@ pub mod plan;
 #[cfg(feature = "alloc")]
 pub use clip_planes::{
     MAX_CLIP_DISTANCES, child_clip_planes, clip_polygon_to_planes, plan_clip_planes,
-    portal_clip_planes,
+    plan_clip_planes_with_portals, portal_clip_planes,
 };
 #[cfg(feature = "alloc")]
 pub use hull::convex_hull;

@@ -57,7 +57,6 @@
 //!   a cycle: no back-to-front order exists
 //!   ([`GpuError::TechniqueNotApplicable`], naming the mirrors).
 
-use speculum::Plane;
 use speculum::glam::{Vec3, Vec4};
 use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front_by};
 
@@ -167,77 +166,14 @@ pub(crate) fn plane_sets(
     Ok(ClipPlan { sets, orders })
 }
 
-/// The clip planes of every pass of `plan`, by pass id, as the core's
-/// [`speculum::plan_clip_planes`] makes them for mirror passes; a portal
-/// pass (entry `A`, exit `B`) gets the cone from its virtual eye through
-/// `A` clipped by its parent's planes and moved onto `B` by `A`'s motion
-/// ([`plan::Portal::transform_to`]: the pass draws the world near `B`),
-/// closed by its clip plane (`B`'s plane). `None` for a pass whose window
-/// is empty, and for its subtree.
+/// The clip planes of every pass of `plan`, by pass id: the core's
+/// [`speculum::plan_clip_planes_with_portals`].
 fn pass_planes(
     plan: &Plan,
     mirrors: &[&[Vec3]],
     portals: &[plan::Portal],
 ) -> Vec<Option<Vec<Vec4>>> {
-    let passes = plan.passes();
-    let mut sets: Vec<Option<Vec<Vec4>>> = Vec::with_capacity(passes.len());
-    for (id, pass) in passes.iter().enumerate() {
-        let set = match (pass.parent, pass.surface(), pass.clip_plane) {
-            (None, _, _) => Some(Vec::new()),
-            (Some(parent), Some(surface), Some(plane)) if parent < id => {
-                match (sets[parent].as_deref(), surface) {
-                    (Some(parent_set), Surface::Mirror(m)) => {
-                        mirror_planes(pass, parent_set, mirrors.get(m).copied(), plane)
-                    }
-                    (Some(parent_set), Surface::Portal(p)) => {
-                        portal_planes(pass, parent_set, portals, p, plane)
-                    }
-                    (None, _) => None,
-                }
-            }
-            _ => None,
-        };
-        sets.push(set);
-    }
-    sets
-}
-
-/// A mirror pass's planes, exactly as [`speculum::plan_clip_planes`]
-/// makes them.
-fn mirror_planes(
-    pass: &Pass,
-    parent_set: &[Vec4],
-    polygon: Option<&[Vec3]>,
-    plane: Plane,
-) -> Option<Vec<Vec4>> {
-    let polygon = polygon?;
-    if pass.magnify == 0.0 {
-        return speculum::child_clip_planes(parent_set, pass.eye, polygon, &plane);
-    }
-    let mirror = pass.mirror_plane().unwrap_or(plane);
-    let window: Vec<Vec3> = speculum::clip_polygon_to_planes(polygon, parent_set)
-        .into_iter()
-        .map(|w| speculum::magnified_window_point(w, &mirror, pass.magnify))
-        .collect();
-    speculum::portal_clip_planes(pass.eye, &window, &plane)
-}
-
-/// A portal pass's planes (see [`pass_planes`]): `p` is its entry.
-fn portal_planes(
-    pass: &Pass,
-    parent_set: &[Vec4],
-    portals: &[plan::Portal],
-    p: usize,
-    exit_plane: Plane,
-) -> Option<Vec<Vec4>> {
-    let entry = portals.get(p)?;
-    let exit = portals.get(entry.to())?;
-    let motion = entry.transform_to(exit);
-    let window: Vec<Vec3> = speculum::clip_polygon_to_planes(entry.vertices(), parent_set)
-        .into_iter()
-        .map(|w| motion.transform_point3(w))
-        .collect();
-    speculum::portal_clip_planes(pass.eye, &window, &exit_plane)
+    speculum::plan_clip_planes_with_portals(plan, mirrors, portals)
 }
 
 /// What the technique draws with: each pass's clip planes (`None` for an
