@@ -129,3 +129,7 @@ pub use settings::SpeculumSettings;
 pub use spawn::{
     SPHERE_SUBDIVISIONS, SpawnedScene, UnsupportedScene, check_supported, spawn_scene,
 };
+/// The scene crate that [`spawn_scene`] and [`render_scene`] take (scene
+/// files, the reference tracer, the comparison with it), re-exported so
+/// that an app needs no dependency line of its own for it.
+pub use speculum_scene;

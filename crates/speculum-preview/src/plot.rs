@@ -98,33 +98,29 @@ impl LinePlot {
         };
         let grey = [210, 210, 210, 255];
         let ink = [40, 40, 40, 255];
-        let mut x = x0;
-        while x <= x1 + 1e-3 * xt {
+        for x in ticks(x0, x1, xt) {
             line(&mut page, &[(px(x), top), (px(x), bottom)], grey, 1.0);
             text.draw(
                 &mut page,
-                &format!("{x}"),
+                &tick_label(x, xt),
                 px(x),
                 bottom + 18.0,
                 12.0,
                 Align::Center,
                 ink,
             );
-            x += xt;
         }
-        let mut y = y0;
-        while y <= y1 + 1e-3 * yt {
+        for y in ticks(y0, y1, yt) {
             line(&mut page, &[(left, py(y)), (right, py(y))], grey, 1.0);
             text.draw(
                 &mut page,
-                &format!("{y}"),
+                &tick_label(y, yt),
                 left - 6.0,
                 py(y) + 4.0,
                 12.0,
                 Align::Right,
                 ink,
             );
-            y += yt;
         }
         line(
             &mut page,
@@ -197,5 +193,39 @@ impl LinePlot {
             text.draw(&mut page, &s.label, left + 46.0, ly, 12.0, Align::Left, ink);
         }
         Ok(page)
+    }
+}
+
+/// The ticks from `start` to `end` every `step`, each computed from its
+/// index (not by adding steps up, which drifts in `f32`).
+fn ticks(start: f32, end: f32, step: f32) -> impl Iterator<Item = f32> {
+    let n = ((end - start) / step + 1e-3).floor().max(0.0) as u32;
+    (0..=n).map(move |i| start + i as f32 * step)
+}
+
+/// A tick's label with as many decimals as its `step` has (at most 6):
+/// `1.3` for a step of 0.1, `2` for a step of 2, `0.25` for 0.25.
+fn tick_label(value: f32, step: f32) -> String {
+    let decimals = (0..6)
+        .find(|&d| {
+            let scaled = f64::from(step) * 10f64.powi(d);
+            (scaled - scaled.round()).abs() < 1e-3 * scaled.max(1.0)
+        })
+        .unwrap_or(6) as usize;
+    format!("{value:.decimals$}")
+}
+
+#[cfg(test)]
+mod tick_tests {
+    use super::{tick_label, ticks};
+
+    #[test]
+    fn ticks_do_not_drift_and_labels_keep_the_steps_decimals() {
+        let ys: Vec<String> = ticks(0.8, 2.6, 0.1).map(|y| tick_label(y, 0.1)).collect();
+        assert_eq!(ys.len(), 19);
+        assert_eq!((ys[1].as_str(), ys[18].as_str()), ("0.9", "2.6"));
+        let xs: Vec<String> = ticks(0.0, 12.0, 2.0).map(|x| tick_label(x, 2.0)).collect();
+        assert_eq!(xs, ["0", "2", "4", "6", "8", "10", "12"]);
+        assert_eq!(tick_label(0.75, 0.25), "0.75");
     }
 }

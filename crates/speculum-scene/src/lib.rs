@@ -66,7 +66,7 @@
 //!
 //! None. The crate needs `std` (files, threads).
 
-pub use glam;
+pub use speculum::glam;
 
 pub mod compare;
 mod convert;

@@ -7,7 +7,8 @@
 //! require   a missing GPU adapter, backend capability, X server or python3: a loud
 //!           "SKIPPED: ..." line, or a failure where CI requires it (SPECULUM_REQUIRE_GPU=1,
 //!           SPECULUM_REQUIRE_PYTHON=1)
-//! paths     repo("scenes/demo.json"), output_dir() = target/test-output/
+//! paths     repo("scenes/demo.json"), scene_fixture(crate, name) (the crate's tests/scenes/ or
+//!           scenes/), output_dir() = target/test-output/
 //! compare   an Rgba8Image against the tracer (speculum_scene::compare): the verdict
 //!           Agreement::check, the figures printed, actual / expected / difference PNGs
 //!           written on failure
@@ -20,7 +21,7 @@ pub mod paths;
 pub mod require;
 
 pub use compare::{check_against, save_comparison};
-pub use paths::{output_dir, repo};
+pub use paths::{output_dir, repo, scene_fixture};
 pub use require::{Need, unavailable};
 pub use speculum_scene::Rgba8Image;
 pub use speculum_scene::compare::{Agreement, Reference};

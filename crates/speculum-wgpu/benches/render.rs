@@ -12,6 +12,9 @@
 //!                printed beside a measured one; the demo at 1280x720 (frames per second =
 //!                1 / time); and the parts of a frame: planning alone, planning and recording
 //!                without submitting
+//! portal_depth   prepared frames of scenes/portal-tunnel.json at 1280x720 with max_bounces
+//!                0, 1, 2, 4, 6, 8 and 12, each beside its ideal ratio and its time measured
+//!                against depth 0; written to target/portal-depth.csv for the plot
 //! occlusion      prepared frames of scenes/house.json at 1280x720 with occlusion pruning,
 //!                without it, and of the house with only the mirrors the tracer sees; a
 //!                60-frame walk through the house with and without pruning and occlusion
@@ -44,10 +47,12 @@ use speculum_wgpu::{
 const WIDTH: u32 = 320;
 const HEIGHT: u32 = 240;
 
+/// Frame pairs of the alternating measurements.
+const PAIRS: usize = 61;
+
 fn scene(name: &str) -> Scene {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/scenes")
-        .join(format!("{name}.json"));
+    let path =
+        speculum_test_kit::scene_fixture(std::path::Path::new(env!("CARGO_MANIFEST_DIR")), name);
     let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     scene.camera.width = WIDTH;
     scene.camera.height = HEIGHT;
@@ -117,17 +122,19 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
         let texture = target(&ctx, width, height);
         let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
         let camera = FrameCamera::of_scene(&room.camera).expect("camera");
-        let mut times = Vec::new();
-        for (label, s) in [
-            ("mirror-room", &room),
-            ("mirror-room without mirrors", &bare),
-        ] {
-            let mut prepared = renderer.prepare(s).expect("prepares");
+        let mut prepared: Vec<PreparedScene> = [&room, &bare]
+            .iter()
+            .map(|s| renderer.prepare(s).expect("prepares"))
+            .collect();
+        for (label, prepared) in ["mirror-room", "mirror-room without mirrors"]
+            .into_iter()
+            .zip(&mut prepared)
+        {
             g.bench_function(format!("{label} {width}x{height}"), |b| {
                 b.iter(|| {
                     prepared_frame(
                         renderer,
-                        &mut prepared,
+                        prepared,
                         &view,
                         &camera,
                         &RenderOptions::default(),
@@ -135,30 +142,18 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
                     )
                 })
             });
-            // A quick measured ratio to print beside the ideal one (the
-            // criterion figures above are the ones to quote).
-            let mut samples: Vec<f64> = (0..15)
-                .map(|_| {
-                    let t = std::time::Instant::now();
-                    prepared_frame(
-                        renderer,
-                        &mut prepared,
-                        &view,
-                        &camera,
-                        &RenderOptions::default(),
-                        true,
-                    );
-                    t.elapsed().as_secs_f64()
-                })
-                .collect();
-            samples.sort_by(f64::total_cmp);
-            times.push(samples[samples.len() / 2]);
         }
+        let measured = {
+            let [a, b] = &mut prepared[..] else {
+                unreachable!("two scenes")
+            };
+            alternating_ratio(renderer, a, b, &view, &camera)
+        };
         eprintln!(
-            "frame {width}x{height}: {} passes, ideal ratio {ideal:.3}, measured (median of 15) \
-             {:.3}",
+            "frame {width}x{height}: {} passes, ideal ratio {ideal:.3}, measured (median of \
+             {PAIRS} alternating pairs) {measured:.3}, {:.2} x the ideal",
             plan.passes().len(),
-            times[0] / times[1]
+            measured / ideal
         );
         if width == 1280 {
             // The parts of a mirror-room frame: the plan alone, and the plan
@@ -215,6 +210,129 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
         })
     });
     g.finish();
+}
+
+/// The frame time of `a` over that of `b`, measured frame against frame,
+/// the two alternating so that the machine's load drifts out of it: the
+/// median over [`PAIRS`] pairs (criterion's figures are measured one
+/// bench after the other).
+fn alternating_ratio(
+    renderer: &mut Renderer,
+    a: &mut PreparedScene,
+    b: &mut PreparedScene,
+    view: &wgpu::TextureView,
+    camera: &FrameCamera,
+) -> f64 {
+    let time = |renderer: &mut Renderer, prepared: &mut PreparedScene| {
+        let t = std::time::Instant::now();
+        prepared_frame(
+            renderer,
+            prepared,
+            view,
+            camera,
+            &RenderOptions::default(),
+            true,
+        );
+        t.elapsed().as_secs_f64()
+    };
+    // Every other pair in the other order, so that neither frame is
+    // always the one drawn right after the other.
+    let mut ratios: Vec<f64> = (0..PAIRS)
+        .map(|i| {
+            if i % 2 == 0 {
+                let ta = time(renderer, a);
+                ta / time(renderer, b)
+            } else {
+                let tb = time(renderer, b);
+                time(renderer, a) / tb
+            }
+        })
+        .collect();
+    ratios.sort_by(f64::total_cmp);
+    ratios[ratios.len() / 2]
+}
+
+/// The `portal_depth` group (see the module docs): the tunnel's frame at
+/// each recursion depth beside its ideal ratio; the figures are also
+/// written to `target/portal-depth.csv` for
+/// `cargo run -p speculum-preview --example frame_cost_plot`.
+fn portal_depth_group(c: &mut Criterion, renderer: &mut Renderer) {
+    let ctx = renderer.context().clone();
+    let (width, height) = (1280, 720);
+    let mut tunnel = Scene::load(
+        PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/portal-tunnel.json"),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    tunnel.camera.width = width;
+    tunnel.camera.height = height;
+    let texture = target(&ctx, width, height);
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let camera = FrameCamera::of_scene(&tunnel.camera).expect("camera");
+    let at_depth = |depth: u32| {
+        let mut s = tunnel.clone();
+        s.max_bounces = depth;
+        s
+    };
+    let mut flat = renderer.prepare(&at_depth(0)).expect("prepares");
+    let mut g = c.benchmark_group("portal_depth");
+    let mut figures = Vec::new();
+    for depth in [0, 1, 2, 4, 6, 8, 12] {
+        let scene = at_depth(depth);
+        let plan = scene.plan(&PlanOptions::default()).expect("plans");
+        let ideal = plan.ideal_cost_ratio();
+        let mut prepared = renderer.prepare(&scene).expect("prepares");
+        let id = format!("tunnel depth {depth:2} 1280x720");
+        g.bench_function(&id, |b| {
+            b.iter(|| {
+                prepared_frame(
+                    renderer,
+                    &mut prepared,
+                    &view,
+                    &camera,
+                    &RenderOptions::default(),
+                    true,
+                )
+            })
+        });
+        let alternating = alternating_ratio(renderer, &mut prepared, &mut flat, &view, &camera);
+        eprintln!(
+            "tunnel depth {depth:2}: {} passes, ideal ratio {ideal:.3}, measured against depth \
+             0 (median of {PAIRS} alternating pairs) {alternating:.3}, {:.2} x the ideal",
+            plan.passes().len(),
+            alternating / ideal
+        );
+        figures.push((depth, plan.passes().len(), ideal, alternating, id));
+    }
+    g.finish();
+    // Criterion's medians, from the estimates it has just written.
+    let criterion_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/criterion");
+    let median_ms = |id: &str| -> Option<f64> {
+        let path = criterion_dir
+            .join("portal_depth")
+            .join(id)
+            .join("new/estimates.json");
+        let json: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+        Some(json["median"]["point_estimate"].as_f64()? / 1e6)
+    };
+    let flat_ms = median_ms(&figures[0].4);
+    let mut rows =
+        vec!["depth,passes,ideal_ratio,alternating_ratio,criterion_ms,criterion_ratio".to_string()];
+    for (depth, passes, ideal, alternating, id) in &figures {
+        let (ms, ratio) = match (median_ms(id), flat_ms) {
+            (Some(ms), Some(flat)) => (format!("{ms:.3}"), format!("{:.4}", ms / flat)),
+            _ => (String::new(), String::new()),
+        };
+        eprintln!("tunnel depth {depth:2}: criterion median {ms} ms, {ratio} x depth 0");
+        rows.push(format!(
+            "{depth},{passes},{ideal:.4},{alternating:.4},{ms},{ratio}"
+        ));
+    }
+    let csv = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/portal-depth.csv");
+    match std::fs::write(&csv, rows.join("\n") + "\n") {
+        Ok(()) => eprintln!("wrote {}", csv.display()),
+        Err(e) => eprintln!("could not write {}: {e}", csv.display()),
+    }
 }
 
 /// The `occlusion` group (see the module docs).
@@ -343,6 +461,7 @@ fn bench(c: &mut Criterion) {
         eprintln!("adapter: {}", renderer.context().describe());
         frame_group(c, &mut renderer);
         occlusion_group(c, &mut renderer);
+        portal_depth_group(c, &mut renderer);
         let frame = |renderer: &mut Renderer, scene: &Scene, options: &RenderOptions| {
             render_scene_with(renderer, scene, options).expect("frame renders")
         };

@@ -215,7 +215,9 @@ pub mod low_level {
     pub use crate::gpu::target::RenderTarget;
     pub use crate::gpu::uniform_array::UniformArray;
     pub use crate::prepare::bounds::Bounds;
-    pub use crate::prepare::drawables::{Detail, MirrorDrawable, SceneDrawables};
+    pub use crate::prepare::drawables::{
+        Detail, LOD_RINGS, MirrorDrawable, SceneDrawables, SphereLod,
+    };
     pub use crate::prepare::layout::DrawableLayout;
     pub use crate::renderer::{FrameSettings, LoadMode};
     pub use crate::technique::texture::TexturePool;

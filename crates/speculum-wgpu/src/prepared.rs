@@ -95,6 +95,7 @@ impl PreparedScene {
             objects: drawables.objects.len(),
             ray_cast: drawables.ray_cast.len(),
             refined: virtual_vertex.as_ref().map_or(0, |d| d.objects.len()),
+            lods: drawables.sphere_lods.len(),
             mirrors: drawables.mirrors.len(),
             portals: drawables.portal_exits.len(),
             curved_surface: surface.is_some(),
@@ -207,6 +208,7 @@ fn upload_lists(
         .iter()
         .chain(&drawables.ray_cast)
         .chain(virtual_vertex.iter().flat_map(|d| d.objects.iter()))
+        .chain(drawables.sphere_lods.iter().map(|l| &l.object_mesh))
         .cloned()
         .collect();
     let mirrors = drawables

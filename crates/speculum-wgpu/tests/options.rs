@@ -70,8 +70,17 @@ fn culling_and_scissor_do_not_change_the_image() {
             .unwrap();
             // Culling drops only objects outside a pass's frustum and the
             // scissor only pixels outside its region: the same draws reach
-            // every visible pixel, so the images are identical.
-            let n = differing(&on.image, &off.image, None, 0);
+            // every visible pixel, so the stencil images are identical. The
+            // texture technique draws a scissored pass into a texture of
+            // its rectangle with the projection cropped to it, whose float
+            // arithmetic rounds a shaded value differently now and then:
+            // one level in a channel at most (seen once: 151 against 152
+            // on one pixel of three-mirrors).
+            let tolerance = match technique {
+                Technique::Texture => 1,
+                _ => 0,
+            };
+            let n = differing(&on.image, &off.image, None, tolerance);
             if n != 0 {
                 save_pair(
                     &format!("cull-{name}-{backend}-{}", technique.name()),

@@ -10,7 +10,7 @@
 //! The box is the tightest axis-aligned box around the transformed local
 //! box (it holds every point the local box holds, transformed).
 
-use glam::{Mat4, Vec3};
+use crate::glam::{Mat4, Vec3};
 
 /// The axis-aligned box around the box `[min, max]` transformed by the
 /// affine `matrix`: the componentwise minimum and maximum of its eight

@@ -22,7 +22,7 @@
 //! | 0    0  -1   0 |
 //! ```
 
-use glam::{Mat4, Vec3, Vec4};
+use crate::glam::{Mat4, Vec3, Vec4};
 
 use crate::math::tan;
 

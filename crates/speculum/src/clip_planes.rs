@@ -30,8 +30,8 @@
 //! of at most 7 edges: a mirror of up to 7 vertices seen whole, at any
 //! depth, and fewer where a parent's window cuts it.
 
+use crate::glam::{Vec3, Vec4};
 use alloc::vec::Vec;
-use glam::{Vec3, Vec4};
 
 use crate::Plane;
 use crate::plan::{self, Pass, Plan, Surface};

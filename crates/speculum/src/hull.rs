@@ -16,7 +16,7 @@
 
 use alloc::vec::Vec;
 
-use glam::Vec2;
+use crate::glam::Vec2;
 
 /// The convex hull of `points`, as indices into them, counter-clockwise in
 /// a y-up frame (see the module docs for the order and `tolerance`).

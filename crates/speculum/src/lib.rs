@@ -92,18 +92,33 @@
 //!
 //! ## glam versions: your glam is the core's glam
 //!
-//! The core depends on a range of glam, `>=0.32.1, <0.35`, not on one
-//! version, so that a build with a glam of that range (Bevy 0.19 has glam
-//! 0.32.1) can use that one glam for both: the core then takes and returns
-//! the user's own types, a Bevy `Vec3` in and a Bevy `Mat4` out, with no
-//! conversion. [`glam`] is re-exported: `speculum::glam` is the glam in use.
+//! The core's API is in glam's types, and `speculum::glam` is the glam it
+//! was built with: glam 0.34 by default, or an older one by a feature.
+//!
+//! | feature | `speculum::glam` | who turns it on |
+//! |---|---|---|
+//! | (none: the default) | glam 0.34, the newest | |
+//! | `glam-0-33` | glam 0.33 | a user of glam 0.33 |
+//! | `glam-0-32` | glam 0.32 (0.32.1 is Bevy 0.19's) | `speculum-bevy`; a user of glam 0.32, or of Bevy without the plugin |
+//!
+//! When a build turns on more than one, the oldest wins (an older glam is
+//! only ever asked for on purpose). So an app with `bevy`, `speculum-bevy`
+//! and a plain `speculum` in its manifest, resolved fresh, has one glam for
+//! Bevy and the core, and passes Bevy's own `Vec3` into the core and gets
+//! Bevy's `Mat4` back with no conversion and no step of its own. A user of
+//! the newest glam writes nothing: `glam = "0.34"` and `speculum` share it.
+//!
+//! Why features and not a range of glam versions: Cargo picks the newest
+//! release for each requirement on its own, so a range gives a fresh Bevy
+//! app a glam 0.34 for the core beside Bevy's 0.32.1 (two glams: `expected
+//! glam::Mat4, found a different glam::Mat4`). Each glam is a dependency of
+//! its own minor version (no two can resolve to the same release); glam
+//! 0.34 is always built, and an older one only when its feature is on.
 //!
 //! ```
-//! // In a crate with `glam = "=0.32.1"` (Bevy's glam) and speculum, `glam`
-//! // below is that crate's own; here it is the one speculum was built with.
 //! use speculum::glam;
 //!
-//! // Code of the user's, in the user's glam types.
+//! // Code of the user's, in the user's glam types (with Bevy: bevy::math).
 //! fn f(m: glam::Mat4) -> glam::Mat4 {
 //!     m
 //! }
@@ -115,20 +130,9 @@
 //! assert_eq!(r.transform_point3(glam::Vec3::new(3.0, 5.0, -4.0)), glam::Vec3::new(3.0, -3.0, -4.0));
 //! ```
 //!
-//! Cargo picks, for each requirement, the newest glam that meets it, so a
-//! freshly resolved `Cargo.lock` can hold two glams: the user's 0.32.1 and a
-//! 0.34 for speculum, and the call above fails to compile (`expected
-//! glam::Mat4, found a different glam::Mat4`, "two versions of crate `glam`").
-//! Move speculum down to the user's glam once, and again after each plain
-//! `cargo update`:
-//!
-//! ```text
-//! cargo update -p glam@0.34.3 --precise 0.32.1   # the 0.34.x in Cargo.lock
-//! cargo tree -i glam                             # one glam (two: "ambiguous")
-//! ```
-//!
-//! With Bevy, the same call in Bevy's types (compiled as a doctest of the
-//! crate `speculum-bevy`, whose workspace locks glam at 0.32.1):
+//! With Bevy, the same call in Bevy's types (compiled as a doctest of
+//! `speculum-bevy`, and by CI in a fresh app outside the workspace that has
+//! only the dependency lines of `speculum-bevy`'s README):
 //!
 //! ```text
 //! use bevy::math::{Mat4, Vec3};
@@ -137,22 +141,22 @@
 //! );
 //! ```
 //!
-//! Each end of the range is tested: 0.32.1 by the workspace, which locks
-//! it for Bevy (with the crate `speculum-glam-check`, a user's
-//! `glam = "=0.32.1"` `Vec3` in and `Mat4` out), 0.34 by `scripts/glam-range`.
+//! Each glam is tested: 0.32.1 by the workspace (the crate
+//! `speculum-glam-check`, a user's `glam = "=0.32.1"` `Vec3` in and `Mat4`
+//! out, turns `glam-0-32` on, as speculum-bevy does), 0.34 and 0.33 by
+//! `scripts/glam-range` (the core alone, by default and with `glam-0-33`).
 //!
 //! ## Feature flags
 //!
 //! - `std` (default): use the standard library's float functions; implies
-//!   `alloc`. Enables glam's default features, which from glam 0.33 on
-//!   include its `u32` types (`UVec2` is in this API) and `f64` types.
+//!   `alloc`. Enables glam's default features (its `std`, its integer and
+//!   `f64` types).
 //! - `libm`: use `libm` for float functions, for `no_std` targets
-//!   (`default-features = false, features = ["libm"]`). With glam 0.33 or
-//!   later, enable glam's `u32` feature too (`features = ["libm", "glam/u32"]`,
-//!   or `u32` in one's own glam dependency): the core cannot name it, as
-//!   Cargo would then never pick glam 0.32, which has no such feature (it
-//!   has every type always).
+//!   (`default-features = false, features = ["libm"]`); turns on glam's
+//!   `libm` and `u32` (`UVec2` is in this API).
 //! - `alloc`: the [`plan`] module, which allocates its pass tree.
+//! - `glam-0-32`, `glam-0-33`: the API in glam 0.32's (Bevy 0.19's) or
+//!   0.33's types instead of glam 0.34's; see "glam versions" above.
 //!
 //! One of `std` and `libm` must be enabled.
 //!
@@ -176,7 +180,15 @@ extern crate alloc;
 #[cfg(feature = "std")]
 extern crate std;
 
+// `speculum::glam`, the glam the API is in (see "glam versions"): the
+// oldest glam feature turned on, else glam 0.34. Every module names it as
+// `crate::glam`.
+#[cfg(not(any(feature = "glam-0-32", feature = "glam-0-33")))]
 pub use glam;
+#[cfg(feature = "glam-0-32")]
+pub use glam_0_32 as glam;
+#[cfg(all(feature = "glam-0-33", not(feature = "glam-0-32")))]
+pub use glam_0_33 as glam;
 
 mod aabb;
 mod camera;
@@ -249,3 +261,30 @@ pub use sphere_mirror::{
     SphereError, SphereMirrorView, SphereReflection, SphereSide, sphere_reflection_point,
 };
 pub use view::{flips_winding, reflected_eye, reflected_view, reflected_view_proper};
+
+#[cfg(test)]
+mod glam_version {
+    // `speculum::glam` is the oldest glam turned on: these compile only if
+    // the types are the same (`glam` is 0.34's crate, `glam_0_33` and
+    // `glam_0_32` the older ones').
+    #[cfg(not(any(feature = "glam-0-32", feature = "glam-0-33")))]
+    #[test]
+    fn the_default_is_glam_0_34() {
+        let v: ::glam::Vec3 = crate::glam::Vec3::X;
+        assert_eq!(v.x, 1.0);
+    }
+
+    #[cfg(all(feature = "glam-0-33", not(feature = "glam-0-32")))]
+    #[test]
+    fn glam_0_33_is_the_apis() {
+        let v: glam_0_33::Vec3 = crate::glam::Vec3::X;
+        assert_eq!(v.x, 1.0);
+    }
+
+    #[cfg(feature = "glam-0-32")]
+    #[test]
+    fn glam_0_32_wins() {
+        let v: glam_0_32::Vec3 = crate::glam::Vec3::X;
+        assert_eq!(v.x, 1.0);
+    }
+}

@@ -29,7 +29,7 @@
 //! `w` of `P` is, mapped back by `M`, the ray from `e'` through `M w = w + t n`
 //! (see `docs/math.md`, "Magnifying mirrors").
 
-use glam::{Mat4, Vec3};
+use crate::glam::{Mat4, Vec3};
 
 use crate::{Plane, offset_plane, reflect_point, reflected_view};
 

@@ -81,11 +81,11 @@ impl D3 {
     pub const fn new(x: f64, y: f64, z: f64) -> D3 {
         D3 { x, y, z }
     }
-    pub fn from_vec3(v: glam::Vec3) -> D3 {
+    pub fn from_vec3(v: crate::glam::Vec3) -> D3 {
         D3::new(v.x as f64, v.y as f64, v.z as f64)
     }
-    pub fn to_vec3(self) -> glam::Vec3 {
-        glam::Vec3::new(self.x as f32, self.y as f32, self.z as f32)
+    pub fn to_vec3(self) -> crate::glam::Vec3 {
+        crate::glam::Vec3::new(self.x as f32, self.y as f32, self.z as f32)
     }
     pub fn dot(self, o: D3) -> f64 {
         self.x * o.x + self.y * o.y + self.z * o.z

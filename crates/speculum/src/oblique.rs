@@ -31,7 +31,7 @@
 
 use core::fmt;
 
-use glam::{Mat4, Vec4};
+use crate::glam::{Mat4, Vec4};
 
 use crate::{DepthRange, Plane, math::abs};
 
@@ -121,7 +121,7 @@ pub fn oblique_near_plane(
         return Err(ObliqueError::NotPerspective);
     }
     let cp = clip_plane_view;
-    if !cp.is_finite() || cp.truncate() == glam::Vec3::ZERO {
+    if !cp.is_finite() || cp.truncate() == crate::glam::Vec3::ZERO {
         return Err(ObliqueError::InvalidPlane);
     }
     // No normalisation: both tests below are sign tests and the new row

@@ -20,7 +20,7 @@
 use alloc::vec::Vec;
 use core::fmt;
 
-use glam::{Vec2, Vec3};
+use crate::glam::{Vec2, Vec3};
 
 use crate::{CONVEXITY_TOLERANCE, MAX_POLYGON_VERTICES, PLANARITY_TOLERANCE, convex_hull};
 

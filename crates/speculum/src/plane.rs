@@ -8,7 +8,7 @@
 //! contains points:  |s(v)| <= COPLANAR_TOLERANCE * max(1, max_i max|v_i coordinate|)  for every v_i
 //! ```
 
-use glam::{Mat4, Vec3, Vec4};
+use crate::glam::{Mat4, Vec3, Vec4};
 
 use crate::math::sqrt;
 

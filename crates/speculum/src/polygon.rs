@@ -25,7 +25,7 @@
 
 use core::fmt;
 
-use glam::{Vec2, Vec3};
+use crate::glam::{Vec2, Vec3};
 
 use crate::Plane;
 

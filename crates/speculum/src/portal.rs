@@ -25,7 +25,7 @@
 //! with view `V X_BA`, and its eye, the point that view maps to the
 //! origin, is `X_AB(e)`.
 
-use glam::{Mat3, Mat4, Vec3};
+use crate::glam::{Mat3, Mat4, Vec3};
 
 use crate::Rectangle;
 

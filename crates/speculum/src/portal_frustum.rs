@@ -19,7 +19,7 @@
 //! parent viewer sees through the mirror. Everything here is fixed-size, no
 //! allocation.
 
-use glam::{Mat4, Vec3, Vec4};
+use crate::glam::{Mat4, Vec3, Vec4};
 
 use crate::{DepthRange, Plane, reflect_plane};
 

@@ -19,7 +19,7 @@
 //! camera's screen position of the point: the texture lines up with the
 //! screen.
 
-use glam::{Mat4, UVec2, Vec4};
+use crate::glam::{Mat4, UVec2, Vec4};
 
 use crate::ScissorRect;
 

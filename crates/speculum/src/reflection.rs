@@ -11,7 +11,7 @@
 //! A chain of m reflections has determinant (-1)^m.
 //! ```
 
-use glam::{Affine3A, Mat3, Mat4, Vec3, Vec4};
+use crate::glam::{Affine3A, Mat3, Mat4, Vec3, Vec4};
 
 use crate::Plane;
 

@@ -46,7 +46,7 @@
 
 use core::fmt;
 
-use glam::{Mat4, Vec3, Vec4};
+use crate::glam::{Mat4, Vec3, Vec4};
 
 use crate::Plane;
 use crate::math::{D3, abs64, asin, cos, sin, sqrt, sqrt64};

@@ -24,7 +24,7 @@
 //! the opposite side of the screen. Depth is not clipped: the footprint
 //! includes parts nearer than the near plane, which only makes it larger.
 
-use glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
+use crate::glam::{Mat4, UVec2, Vec2, Vec3, Vec4};
 
 use crate::MAX_POLYGON_VERTICES;
 use crate::math::{ceil, floor};

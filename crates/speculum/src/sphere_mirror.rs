@@ -65,7 +65,7 @@
 
 use core::fmt;
 
-use glam::Vec3;
+use crate::glam::Vec3;
 
 use crate::math::{D3, abs64, sqrt64};
 

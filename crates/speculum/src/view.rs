@@ -22,7 +22,7 @@
 //! again) or, for a reflection texture, by sampling at `u -> 1 - u` (three.js's
 //! Reflector does this).
 
-use glam::{Mat4, Vec3, Vec4};
+use crate::glam::{Mat4, Vec3, Vec4};
 
 use crate::{Plane, reflect_point, reflection_matrix};
 

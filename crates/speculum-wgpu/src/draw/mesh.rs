@@ -453,6 +453,36 @@ impl SphereTessellation {
             t
         }
     }
+
+    /// The nearest eye distance (from the centre) at which this
+    /// tessellation of a sphere of `radius` meets [`SPHERE_TOLERANCE_PX`]
+    /// on an image of focal length `focal_px`: from there on,
+    /// [`SphereTessellation::for_sphere`] asks for no more rings. The
+    /// inverse of `for_sphere` for a level of detail.
+    ///
+    /// ```text
+    /// e(rings) R <= tolerance  <=>  R <= R_max = tolerance / e
+    /// R = focal r / sqrt(D^2 - r^2) <= R_max  <=>  D >= r sqrt(1 + (focal / R_max)^2)
+    /// ```
+    ///
+    /// ```
+    /// use speculum_wgpu::low_level::SphereTessellation;
+    /// let coarse = SphereTessellation { segments: 16, rings: 8 };
+    /// let d = coarse.nearest_distance(1.0, 500.0);
+    /// assert!(SphereTessellation::for_sphere(1.0, d, 500.0).rings <= 8);
+    /// assert!(SphereTessellation::for_sphere(1.0, 0.9 * d, 500.0).rings > 8);
+    /// ```
+    pub fn nearest_distance(&self, radius: f32, focal_px: f32) -> f32 {
+        let e = self.max_relative_inward_error();
+        if e <= 0.0 {
+            return 1.05 * radius;
+        }
+        let r_max = f64::from(SPHERE_TOLERANCE_PX) / e;
+        let d = f64::from(radius) * (1.0 + (f64::from(focal_px) / r_max).powi(2)).sqrt();
+        // Rounded up a little: at the returned distance the f32 arithmetic
+        // of for_sphere must still be within the tolerance.
+        ((d * (1.0 + 1e-5)) as f32).max(1.05 * radius)
+    }
 }
 
 /// The grid size [`subdivide`] splits triangle `p` into:

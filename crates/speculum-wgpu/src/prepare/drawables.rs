@@ -6,6 +6,8 @@
 //! box       Mesh::cuboid(center, half_extents), faces split when huge   bounds: its AABB
 //! sphere    Mesh::uv_sphere, tessellated for its largest on-screen radius over the
 //!           eyes it is seen from (SphereTessellation::for_sphere)        bounds: its sphere
+//!           in a scene with mirrors or portals, also at LOD_RINGS rings (SphereLod), for
+//!           the passes whose eyes are far enough for them
 //! mesh      one flat-shaded triangle per scene triangle                  bounds: its AABB
 //! mirror    Mesh::polygon(vertices, normal), colour = the weight of its reflection:
 //!           reflectance, or mix * reflectance for a shiny mirror (whose surface is kept
@@ -60,6 +62,29 @@ pub enum Detail {
     Split(Vec<u32>),
 }
 
+/// The rings of the coarser tessellations a sphere object is also uploaded
+/// with (segments twice as many), for the passes that see it from far
+/// enough: most reflection passes see a sphere from a virtual eye farther
+/// than the camera (and a portal tunnel's deep passes, from very far), and
+/// on a software rasteriser every triangle drawn in a pass costs its
+/// vertex shading and set-up whatever its size on screen.
+pub const LOD_RINGS: [u32; 4] = [8, 16, 32, 64];
+
+/// A sphere object at one of [`LOD_RINGS`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct SphereLod {
+    /// The scene object.
+    pub object: usize,
+    /// Its tessellation.
+    pub tessellation: SphereTessellation,
+    /// The nearest eye distance from the sphere's centre at which it meets
+    /// the silhouette tolerance
+    /// ([`SphereTessellation::nearest_distance`]).
+    pub nearest: f32,
+    /// The mesh, in the object's colour.
+    pub object_mesh: DrawObject,
+}
+
 /// A scene ready to upload: objects and mirrors in the scene's order.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneDrawables {
@@ -87,6 +112,10 @@ pub struct SceneDrawables {
     pub ray_cast: Vec<DrawObject>,
     /// The culling volume of each of `ray_cast`.
     pub ray_cast_bounds: Vec<Bounds>,
+    /// The coarser tessellations of the sphere objects, [`LOD_RINGS`]
+    /// each, coarsest first, in object order (none without mirrors and
+    /// portals: pass 0 always draws the finest).
+    pub sphere_lods: Vec<SphereLod>,
 }
 
 /// The focal length in pixels of `scene`'s camera on an image `height`
@@ -297,6 +326,30 @@ impl SceneDrawables {
             });
         }
         crate::draw::shading::validate(&scene.shading)?;
+        let mut sphere_lods = Vec::new();
+        if !(scene.mirrors.is_empty() && scene.portals.is_empty()) {
+            for (k, object) in scene.objects.iter().enumerate() {
+                let Shape::Sphere { center, radius } = &object.shape else {
+                    continue;
+                };
+                for rings in LOD_RINGS {
+                    let tessellation = SphereTessellation {
+                        segments: 2 * rings,
+                        rings,
+                    };
+                    sphere_lods.push(SphereLod {
+                        object: k,
+                        tessellation,
+                        nearest: tessellation.nearest_distance(*radius, focal),
+                        object_mesh: DrawObject {
+                            mesh: Mesh::uv_sphere(*center, *radius, tessellation)
+                                .map_err(named(format!("objects[{k}]")))?,
+                            color: object.color.to_array(),
+                        },
+                    });
+                }
+            }
+        }
         Ok(SceneDrawables {
             objects,
             object_bounds,
@@ -307,7 +360,27 @@ impl SceneDrawables {
             background: scene.background.to_array(),
             ray_cast: Vec::new(),
             ray_cast_bounds: Vec::new(),
+            sphere_lods,
         })
+    }
+
+    /// The drawable to draw object `k` with from `eye`: the coarsest of its
+    /// [`sphere_lods`](Self::sphere_lods) that is coarser than its own mesh
+    /// and meets the silhouette tolerance from there (`Some(j)`: LOD `j`),
+    /// else `None` (its own mesh).
+    pub fn lod_for(&self, k: usize, eye: Vec3) -> Option<usize> {
+        let (Some(Detail::Sphere(finest)), Bounds::Sphere { center, .. }) =
+            (self.details.get(k), self.object_bounds.get(k)?)
+        else {
+            return None;
+        };
+        let first = self.sphere_lods.partition_point(|l| l.object < k);
+        let distance = eye.distance(*center);
+        self.sphere_lods[first..]
+            .iter()
+            .take_while(|l| l.object == k)
+            .position(|l| l.tessellation.rings < finest.rings && distance >= l.nearest)
+            .map(|j| first + j)
     }
 
     /// The same drawables with `scene`'s sphere mirrors and water surfaces
@@ -344,6 +417,60 @@ mod tests {
             "adapter-test.json",
         )
         .unwrap()
+    }
+
+    #[test]
+    fn a_sphere_is_drawn_at_the_coarsest_level_that_meets_the_tolerance_from_each_eye() {
+        // 2000 px high, 90 degrees: focal 1000 px. Tessellated for an eye
+        // 1.5 from the unit sphere, it has far more than 64 rings; from each
+        // eye distance the level chosen must be one for_sphere accepts there
+        // (as many rings as it asks or more), and no coarser level of the
+        // ladder may be.
+        let near_eye = Vec3::new(0.0, 0.0, 1.5);
+        let d = SceneDrawables::new(&scene(), &[near_eye], 2000).unwrap();
+        let Detail::Sphere(finest) = d.details[1] else {
+            panic!("object 1 is the sphere");
+        };
+        assert!(finest.rings > 64, "{finest:?}");
+        assert_eq!(d.sphere_lods.len(), LOD_RINGS.len());
+        assert_eq!(d.lod_for(0, near_eye), None, "a box has no levels");
+        let mut seen = Vec::new();
+        for i in 0..200 {
+            let distance = 1.5 * 1.04f32.powi(i);
+            let required = SphereTessellation::for_sphere(1.0, distance, 1000.0).rings;
+            let eye = Vec3::new(0.0, distance, 0.0);
+            let fits = |rings: u32| rings >= required && rings < finest.rings;
+            match d.lod_for(1, eye) {
+                Some(j) => {
+                    let rings = d.sphere_lods[j].tessellation.rings;
+                    assert!(fits(rings), "{rings} rings at {distance}, {required} asked");
+                    assert!(
+                        LOD_RINGS.iter().all(|&r| r >= rings || !fits(r)),
+                        "a coarser level fits at {distance}"
+                    );
+                    seen.push(rings);
+                }
+                None => assert!(
+                    !LOD_RINGS.iter().any(|&r| fits(r)),
+                    "a level fits at {distance} ({required} rings asked) but none was chosen"
+                ),
+            }
+        }
+        seen.dedup();
+        assert_eq!(
+            seen,
+            vec![64, 32, 16, 8],
+            "every level is used on the way out"
+        );
+        // Without mirrors or portals nothing but pass 0 draws: no levels.
+        let mut bare = scene();
+        bare.mirrors.clear();
+        assert!(
+            SceneDrawables::new(&bare, &[], 2000)
+                .unwrap()
+                .sphere_lods
+                .is_empty()
+        );
     }
 
     #[test]

@@ -6,6 +6,8 @@
 //! object drawables   k                            scene object k
 //!                    objects + k                  ray-cast covering mesh k (sphere mirrors, water)
 //!                    objects + ray_cast + k       virtual-vertex refined object k
+//!                    objects + ray_cast + refined + j   sphere level of detail j
+//!                                                 (SceneDrawables::sphere_lods)
 //! mirror drawables   m                            planar surface m in the weight of its
 //!                                                 reflection (transmittance for a portal)
 //!                    mirrors + m                  planar surface m in black
@@ -29,6 +31,8 @@ pub struct DrawableLayout {
     pub ray_cast: usize,
     /// Refined objects of the virtual-vertex method.
     pub refined: usize,
+    /// Sphere levels of detail.
+    pub lods: usize,
     /// Planar surfaces: the scene's mirrors, then its portals.
     pub mirrors: usize,
     /// Of [`mirrors`](Self::mirrors), the portals (the last ones).
@@ -52,6 +56,11 @@ impl DrawableLayout {
     pub fn refined(&self) -> Range<usize> {
         let first = self.objects + self.ray_cast;
         first..first + self.refined
+    }
+
+    /// Object drawable of sphere level of detail `j`.
+    pub fn lod(&self, j: usize) -> usize {
+        self.objects + self.ray_cast + self.refined + j
     }
 
     /// The planar surface (the `m` of [`mirror`](Self::mirror),
@@ -93,7 +102,7 @@ impl DrawableLayout {
 
     /// Number of object drawables.
     pub fn object_count(&self) -> usize {
-        self.objects + self.ray_cast + self.refined
+        self.objects + self.ray_cast + self.refined + self.lods
     }
 
     /// Number of mirror drawables.
@@ -108,13 +117,15 @@ mod tests {
 
     #[test]
     fn every_drawable_has_one_slot() {
-        // 3 objects, 2 ray-cast covers, 4 refined; 2 mirrors and the surface:
-        // objects 0..3, covers 3..5, refined 5..9; mirrors 0 1, black 2 3,
-        // windows 4 5, surface 6.
+        // 3 objects, 2 ray-cast covers, 4 refined, 2 levels of detail; 2
+        // mirrors and the surface: objects 0..3, covers 3..5, refined 5..9,
+        // levels of detail 9 10; mirrors 0 1, black 2 3, windows 4 5,
+        // surface 6.
         let l = DrawableLayout {
             objects: 3,
             ray_cast: 2,
             refined: 4,
+            lods: 2,
             mirrors: 2,
             portals: 0,
             curved_surface: true,
@@ -122,8 +133,9 @@ mod tests {
         let mut objects: Vec<usize> = (0..3).map(|k| l.object(k)).collect();
         objects.extend((0..2).map(|k| l.ray_cast(k)));
         objects.extend(l.refined());
-        assert_eq!(objects, (0..9).collect::<Vec<_>>());
-        assert_eq!(l.object_count(), 9);
+        objects.extend((0..2).map(|j| l.lod(j)));
+        assert_eq!(objects, (0..11).collect::<Vec<_>>());
+        assert_eq!(l.object_count(), 11);
         let mut mirrors: Vec<usize> = (0..2).map(|m| l.mirror(m)).collect();
         mirrors.extend((0..2).map(|m| l.black(m)));
         mirrors.extend((0..2).map(|m| l.window(m)));

@@ -77,7 +77,14 @@ pub(crate) fn draw_opaque(
 ) -> Result<(), GpuError> {
     let state = state.two_sided();
     for k in drawing.visible_objects(pass) {
-        rec.draw_object(drawing.layout.object(k), &state)?;
+        // A sphere seen from far enough (most reflection passes' eyes are
+        // farther than the camera) at a coarser level of detail that still
+        // meets the silhouette tolerance there.
+        let drawable = match drawing.drawables.lod_for(k, pass.eye) {
+            Some(j) => drawing.layout.lod(j),
+            None => drawing.layout.object(k),
+        };
+        rec.draw_object(drawable, &state)?;
     }
     let d = drawing.drawables;
     let ray_cast = if drawing.ray_cast {

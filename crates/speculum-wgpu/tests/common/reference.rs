@@ -9,20 +9,13 @@ use speculum_scene::{Rgba8Image, Scene, compare};
 // this module uses them).
 #[allow(unused_imports)]
 pub use speculum_scene::compare::{REQUIRED_FRACTION, TOLERANCE};
-use speculum_test_kit::{check_against, output_dir, repo, save_comparison};
+use speculum_test_kit::{check_against, output_dir, save_comparison, scene_fixture};
 
 /// A scene from this crate's tests/scenes/, or, for the fixtures it shares
 /// with the examples (corridor, floor-mirror, mirror-room, orientation),
 /// from the repository's scenes/; resized to `width` x `height`.
 pub fn load_scene(name: &str, width: u32, height: u32) -> Scene {
-    let own = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests/scenes")
-        .join(format!("{name}.json"));
-    let path = if own.is_file() {
-        own
-    } else {
-        repo("scenes").join(format!("{name}.json"))
-    };
+    let path = scene_fixture(std::path::Path::new(env!("CARGO_MANIFEST_DIR")), name);
     let mut scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     scene.camera.width = width;
     scene.camera.height = height;

@@ -19,7 +19,7 @@
 
 use alloc::vec::Vec;
 
-use glam::Vec3;
+use crate::glam::Vec3;
 
 use super::occluder::{Occluder, OccluderShape};
 

@@ -5,7 +5,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 use core::cmp::Ordering;
 
-use glam::{Vec2, Vec3};
+use crate::glam::{Vec2, Vec3};
 
 use super::bridge::blockers;
 use super::occluder::Occluder;

@@ -127,7 +127,7 @@ mod surface;
 use alloc::vec::Vec;
 use core::fmt;
 
-use glam::{Mat4, UVec2, Vec2, Vec3};
+use crate::glam::{Mat4, UVec2, Vec2, Vec3};
 
 use crate::{
     DepthRange, Plane, PolygonError, PortalFrustum, ScissorRect, convex_polygon_plane,

@@ -12,7 +12,7 @@
 //! sphere seen from an eye outside it, the disc its outline touches
 //! (a 16-gon inscribed in that circle, so inside the ball).
 
-use glam::{Vec3, Vec4};
+use crate::glam::{Vec3, Vec4};
 
 use super::solid::Solid;
 use crate::Plane;

@@ -48,7 +48,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use crate::glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::bridge::Blocker;
 use super::occluder::Occluder;

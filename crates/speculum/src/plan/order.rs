@@ -41,7 +41,7 @@ use alloc::vec;
 use alloc::vec::Vec;
 use core::fmt;
 
-use glam::Vec2;
+use crate::glam::Vec2;
 
 use super::region::{clip_convex, pixel_centers_covered};
 use super::{Pass, Plan};

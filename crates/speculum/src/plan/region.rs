@@ -12,7 +12,7 @@
 
 use alloc::vec::Vec;
 
-use glam::Vec2;
+use crate::glam::Vec2;
 
 use crate::convex_hull;
 use crate::math::{ceil, floor};

@@ -16,7 +16,7 @@
 
 use alloc::vec::Vec;
 
-use glam::{Mat4, Vec2, Vec3};
+use crate::glam::{Mat4, Vec2, Vec3};
 
 use super::region::eroded;
 use super::solid::Solid;

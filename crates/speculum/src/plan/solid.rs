@@ -14,7 +14,7 @@
 
 use alloc::vec::Vec;
 
-use glam::{Vec3, Vec4};
+use crate::glam::{Vec3, Vec4};
 
 /// A convex solid (or a convex polygon, a solid with one face).
 #[derive(Clone, Debug, Default)]

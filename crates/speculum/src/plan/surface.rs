@@ -9,7 +9,7 @@
 
 use core::fmt;
 
-use glam::{Mat4, Vec2, Vec3};
+use crate::glam::{Mat4, Vec2, Vec3};
 
 use super::{Mirror, Occluder};
 use crate::{Plane, Rectangle, portal_transform};
