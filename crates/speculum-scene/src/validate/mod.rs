@@ -45,107 +45,31 @@ use std::cell::RefCell;
 use std::path::Path;
 use std::sync::Arc;
 
+mod context;
+mod portals;
+mod shape;
+
 use crate::error::{SceneError, fmt_num, fmt_vec};
 use crate::format::{
-    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, PortalDesc, ScaleDesc, SceneDesc,
-    ShadingDesc, SurfaceDesc,
+    CameraDesc, LightDesc, MirrorDesc, ObjectDesc, ObjectKind, ScaleDesc, SceneDesc, ShadingDesc,
+    SurfaceDesc,
 };
-use crate::glam::{Vec2, Vec3};
+use crate::glam::Vec3;
 use crate::gltf_mesh::load_gltf;
 use crate::limits::{Budget, Limits, MAX_IMAGE_SIZE};
 use crate::mesh::{MeshError, Transform, is_gltf, load_obj};
 use crate::scene::{
-    Light, Object, Portal, Scene, SceneCamera, SceneMirror, Shading, Shape, SphereMirror, Water,
+    Light, Object, Scene, SceneCamera, SceneMirror, Shading, Shape, SphereMirror, Water,
 };
 use crate::surface::{Surface, SurfaceBase, Texture, TextureError};
+pub use context::PARALLEL_TOLERANCE;
+use context::{Ctx, R, sin_angle};
+use portals::resolve_portals;
+use shape::{check_polygon, resolve_rectangle};
 
 /// The largest `max_bounces` a scene may ask for: the planner's work grows
 /// exponentially with it, and the tracer's linearly.
 pub const MAX_BOUNCES: u32 = 1024;
-
-/// Two directions count as parallel when the sine of their angle is at most this.
-pub const PARALLEL_TOLERANCE: f32 = 1e-6;
-
-type R<T> = Result<T, SceneError>;
-
-struct Ctx<'a> {
-    source: &'a str,
-    /// What the meshes and textures loaded so far cost against the limits.
-    budget: RefCell<Budget>,
-}
-
-impl Ctx<'_> {
-    fn err<T>(&self, path: impl Into<String>, message: impl Into<String>) -> R<T> {
-        Err(SceneError::invalid(self.source, path, message))
-    }
-
-    fn finite3(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
-        if v.iter().all(|c| c.is_finite()) {
-            Ok(Vec3::from_array(v))
-        } else {
-            self.err(path, format!("must be finite numbers, got {}", fmt_vec(&v)))
-        }
-    }
-
-    fn finite(&self, path: &str, v: f32) -> R<f32> {
-        if v.is_finite() {
-            Ok(v)
-        } else {
-            self.err(path, format!("must be a finite number, got {}", fmt_num(v)))
-        }
-    }
-
-    fn color(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
-        let c = self.finite3(path, v)?;
-        if v.iter().all(|c| (0.0..=1.0).contains(c)) {
-            Ok(c)
-        } else {
-            self.err(
-                path,
-                format!("colour components must be in [0, 1], got {}", fmt_vec(&v)),
-            )
-        }
-    }
-
-    fn unit_fraction(&self, path: &str, v: f32) -> R<f32> {
-        self.finite(path, v)?;
-        if (0.0..=1.0).contains(&v) {
-            Ok(v)
-        } else {
-            self.err(path, format!("must be in [0, 1], got {}", fmt_num(v)))
-        }
-    }
-
-    fn positive3(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
-        let p = self.finite3(path, v)?;
-        if v.iter().all(|c| *c > 0.0) {
-            Ok(p)
-        } else {
-            self.err(path, format!("must be positive, got {}", fmt_vec(&v)))
-        }
-    }
-
-    fn nonzero(&self, path: &str, v: [f32; 3]) -> R<Vec3> {
-        let p = self.finite3(path, v)?;
-        // In f64: the squared length of a finite f32 vector near 1e38 would
-        // overflow f32 and read as zero.
-        match unit_f64(p) {
-            Some(n) => Ok(n),
-            None => self.err(path, format!("must not be zero, got {}", fmt_vec(&v))),
-        }
-    }
-}
-
-/// `v / |v|` computed in f64, so that neither tiny nor huge finite f32
-/// vectors under- or overflow; `None` for the zero vector.
-fn unit_f64(v: Vec3) -> Option<Vec3> {
-    v.as_dvec3().try_normalize().map(|n| n.as_vec3())
-}
-
-/// Sine of the angle between two unit vectors.
-fn sin_angle(a: Vec3, b: Vec3) -> f32 {
-    a.cross(b).length()
-}
 
 impl SceneDesc {
     /// Validates the description and resolves its geometry. Mesh paths are
@@ -500,55 +424,6 @@ fn resolve_transform(cx: &Ctx, path: &str, o: &ObjectDesc) -> R<Transform> {
     })
 }
 
-/// A mirror polygon, checked by [`SceneMirror::polygon_plane`] (the core's
-/// `speculum::convex_polygon_plane`, the planner's own check, so that it
-/// takes every mirror and mirror indices stay the file's): its plane, or an
-/// error at the vertex to blame (`speculum::PolygonError::vertex`, the one
-/// the planner's message names).
-fn check_polygon(cx: &Ctx, vpath: &str, points: &[Vec3]) -> R<speculum::Plane> {
-    use speculum::PolygonError as E;
-    let n = points.len();
-    let err = match SceneMirror::polygon_plane(points) {
-        Ok(plane) => return Ok(plane),
-        Err(err) => err,
-    };
-    let message = match err {
-        E::TooFewVertices => format!("a polygon needs at least 3 vertices, got {n}"),
-        E::TooManyVertices => format!(
-            "a polygon may have at most {} vertices, got {n}",
-            speculum::MAX_POLYGON_VERTICES
-        ),
-        E::NonFinite { .. } => "must be finite numbers".to_owned(),
-        E::Degenerate => {
-            "the polygon has (almost) no area: its vertices coincide or lie on one line".to_owned()
-        }
-        E::NonPlanar { .. } => format!(
-            "the polygon is not planar: this vertex is off the plane of the others by more than \
-             {:e} x the polygon's size",
-            speculum::PLANARITY_TOLERANCE
-        ),
-        E::NonConvex {
-            vertex,
-            edge,
-            index,
-        } if vertex != edge => format!(
-            "the polygon is not convex: the corner at this vertex turns the wrong way (vertex \
-             {index} lies outside the edge from vertex {edge} to this one; the vertices must run \
-             counter-clockwise around a convex polygon, seen from its reflecting side)"
-        ),
-        E::NonConvex { vertex, index, .. } => format!(
-            "the polygon is not convex: it winds around more than once (vertex {index} lies \
-             outside the edge from this vertex to vertex {})",
-            (vertex + 1) % n
-        ),
-    };
-    // The vertex the core blames, the one the planner's message names.
-    match err.vertex() {
-        Some(i) => cx.err(format!("{vpath}[{i}]"), message),
-        None => cx.err(vpath, message),
-    }
-}
-
 fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc, base_dir: &Path) -> R<SceneMirror> {
     let mut mirror = resolve_mirror_shape(cx, path, m)?;
     if let Some(t) = m.magnify {
@@ -682,142 +557,4 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<SceneMirror> 
             })
         }
     }
-}
-
-/// The portals: each a rectangle, then the links by `id` (see the module
-/// docs).
-fn resolve_portals(cx: &Ctx, descs: &[PortalDesc]) -> R<Vec<Portal>> {
-    let mut portals = Vec::with_capacity(descs.len());
-    for (i, p) in descs.iter().enumerate() {
-        let path = format!("portals[{i}]");
-        if p.vertices.is_some() {
-            return cx.err(
-                format!("{path}.vertices"),
-                "a portal is a rectangle (center, normal, up, half_size); `vertices` are for \
-                 mirrors only",
-            );
-        }
-        if p.id.is_empty() {
-            return cx.err(format!("{path}.id"), "must not be empty");
-        }
-        if let Some(first) = descs[..i].iter().position(|q| q.id == p.id) {
-            return cx.err(
-                format!("{path}.id"),
-                format!("\"{}\" is already the id of portals[{first}]", p.id),
-            );
-        }
-        let center = cx.finite3(&format!("{path}.center"), p.center)?;
-        resolve_rectangle(cx, &path, center, p.normal, p.up, p.half_size)?;
-        let Some(rectangle) = speculum::Rectangle::new(
-            center,
-            Vec3::from_array(p.normal),
-            Vec3::from_array(p.up),
-            Vec2::from_array(p.half_size),
-        ) else {
-            return cx.err(path, "the rectangle's corners are not finite numbers");
-        };
-        let transmittance = match p.transmittance {
-            Some(t) => cx.color(&format!("{path}.transmittance"), t)?,
-            None => Vec3::ONE,
-        };
-        portals.push(Portal {
-            id: p.id.clone(),
-            rectangle,
-            vertices: rectangle.corners(),
-            transmittance,
-            to: 0,
-        });
-    }
-    let ids: Vec<&str> = descs.iter().map(|p| p.id.as_str()).collect();
-    for (i, p) in descs.iter().enumerate() {
-        let field = format!("portals[{i}].to");
-        let Some(to) = ids.iter().position(|id| *id == p.to) else {
-            let near = match crate::wording::nearest(&p.to, &ids) {
-                Some(near) => format!(" (did you mean \"{near}\"?)"),
-                None => String::new(),
-            };
-            let known = ids
-                .iter()
-                .map(|id| format!("\"{id}\""))
-                .collect::<Vec<_>>()
-                .join(", ");
-            return cx.err(
-                field,
-                format!(
-                    "names no portal: \"{}\"{near}; the portals are {known}",
-                    p.to
-                ),
-            );
-        };
-        if to == i {
-            return cx.err(
-                field,
-                format!(
-                    "is the portal's own id \"{}\"; a portal leads to another",
-                    p.id
-                ),
-            );
-        }
-        if descs[to].half_size != p.half_size {
-            return cx.err(
-                format!("portals[{i}].half_size"),
-                format!(
-                    "must equal the half_size of its exit portals[{to}] (\"{}\", {}): a portal \
-                     does not scale, got {}",
-                    descs[to].id,
-                    fmt_vec(&descs[to].half_size),
-                    fmt_vec(&p.half_size)
-                ),
-            );
-        }
-        portals[i].to = to;
-    }
-    Ok(portals)
-}
-
-/// The rectangle form shared by mirrors, portals and water: its corners (the mirror
-/// rule), the file's normal made unit and the corners' plane
-/// ([`SceneMirror::polygon_plane`]), or an error naming the field.
-fn resolve_rectangle(
-    cx: &Ctx,
-    path: &str,
-    center: Vec3,
-    nrm: [f32; 3],
-    up: [f32; 3],
-    hs: [f32; 2],
-) -> R<([Vec3; 4], Vec3, speculum::Plane)> {
-    let normal = cx.nonzero(&format!("{path}.normal"), nrm)?;
-    let up_unit = cx.nonzero(&format!("{path}.up"), up)?;
-    if sin_angle(normal, up_unit) <= PARALLEL_TOLERANCE {
-        return cx.err(
-            format!("{path}.up"),
-            format!(
-                "must not be parallel to the normal, got up {} and normal {}",
-                fmt_vec(&up),
-                fmt_vec(&nrm)
-            ),
-        );
-    }
-    let hpath = format!("{path}.half_size");
-    if !hs.iter().all(|c| c.is_finite()) {
-        return cx.err(
-            hpath,
-            format!("must be finite numbers, got {}", fmt_vec(&hs)),
-        );
-    }
-    if !hs.iter().all(|c| *c > 0.0) {
-        return cx.err(hpath, format!("must be positive, got {}", fmt_vec(&hs)));
-    }
-    // The file's normal and up as written: speculum::rectangle_corners makes
-    // them unit robustly, as plan::Mirror::rectangle does for a library user.
-    let Some(corners) = SceneMirror::rectangle_corners(
-        center,
-        Vec3::from_array(nrm),
-        Vec3::from_array(up),
-        Vec2::from_array(hs),
-    ) else {
-        return cx.err(path, "the rectangle's corners are not finite numbers");
-    };
-    let plane = check_polygon(cx, path, &corners)?;
-    Ok((corners, normal, plane))
 }
