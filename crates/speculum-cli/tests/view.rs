@@ -16,10 +16,9 @@
 //! them) must present a window too, or every test here fails naming it.
 #![cfg(feature = "view")]
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+use std::path::Path;
+use std::process::{Command, Output};
 use std::sync::OnceLock;
-use std::time::{Duration, Instant};
 
 use speculum::glam::{Quat, Vec3};
 use speculum_scene::Rgba8Image;
@@ -34,44 +33,9 @@ const BIN: &str = env!("CARGO_BIN_EXE_speculum");
 /// (360 points, as `speculum view --help` says).
 const PANEL_PX: u32 = 360;
 
-/// The X server of these tests, started once; its display, or why not.
+/// The X server of these tests (`speculum_test_kit::xvfb`).
 fn display() -> Result<String, String> {
-    static SERVER: OnceLock<Result<String, String>> = OnceLock::new();
-    SERVER
-        .get_or_init(|| {
-            for n in 90..110 {
-                let socket = PathBuf::from(format!("/tmp/.X11-unix/X{n}"));
-                if socket.exists() || Path::new(&format!("/tmp/.X{n}-lock")).exists() {
-                    continue;
-                }
-                let child: Child = Command::new("Xvfb")
-                    .args([
-                        format!(":{n}"),
-                        "-screen".into(),
-                        "0".into(),
-                        "1600x1000x24".into(),
-                    ])
-                    .args(["-nolisten", "tcp"])
-                    .stdout(Stdio::null())
-                    .stderr(Stdio::null())
-                    .spawn()
-                    .map_err(|e| format!("cannot start Xvfb: {e}"))?;
-                // Left running: the test process's end takes it down
-                // (Xvfb exits when its parent's session closes in CI; a
-                // stray one holds only its display number).
-                std::mem::forget(child);
-                let start = Instant::now();
-                while start.elapsed() < Duration::from_secs(10) {
-                    if socket.exists() {
-                        return Ok(format!(":{n}"));
-                    }
-                    std::thread::sleep(Duration::from_millis(50));
-                }
-                return Err("Xvfb did not start within 10 s".into());
-            }
-            Err("no free X display number in :90..:110".into())
-        })
-        .clone()
+    speculum_test_kit::xvfb::display()
 }
 
 /// A private runtime folder for the drivers.

@@ -9,6 +9,7 @@
 //!           SPECULUM_REQUIRE_PYTHON=1)
 //! paths     repo("scenes/demo.json"), scene_fixture(crate, name) (the crate's tests/scenes/ or
 //!           scenes/), output_dir() = target/test-output/
+//! xvfb      display(): an X server (Xvfb) for the tests that open real windows
 //! compare   an Rgba8Image against the tracer (speculum_scene::compare): the verdict
 //!           Agreement::check, the figures printed, actual / expected / difference PNGs
 //!           written on failure
@@ -19,6 +20,7 @@
 pub mod compare;
 pub mod paths;
 pub mod require;
+pub mod xvfb;
 
 pub use compare::{check_against, save_comparison};
 pub use paths::{output_dir, repo, scene_fixture};

@@ -274,6 +274,7 @@ fn portal_depth_group(c: &mut Criterion, renderer: &mut Renderer) {
         s
     };
     let mut flat = renderer.prepare(&at_depth(0)).expect("prepares");
+    let started = std::time::SystemTime::now();
     let mut g = c.benchmark_group("portal_depth");
     let mut figures = Vec::new();
     for depth in [0, 1, 2, 4, 6, 8, 12] {
@@ -304,13 +305,22 @@ fn portal_depth_group(c: &mut Criterion, renderer: &mut Renderer) {
         figures.push((depth, plan.passes().len(), ideal, alternating, id));
     }
     g.finish();
-    // Criterion's medians, from the estimates it has just written.
-    let criterion_dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/criterion");
+    // Criterion's medians, from the estimates it has just written (none
+    // when a filter left the group's benches out: an older run's file is
+    // not read).
+    let target = std::env::var_os("CARGO_TARGET_DIR").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target"),
+        PathBuf::from,
+    );
     let median_ms = |id: &str| -> Option<f64> {
-        let path = criterion_dir
-            .join("portal_depth")
+        let path = target
+            .join("criterion/portal_depth")
             .join(id)
             .join("new/estimates.json");
+        let written = std::fs::metadata(&path).and_then(|m| m.modified()).ok()?;
+        if written < started {
+            return None;
+        }
         let json: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
         Some(json["median"]["point_estimate"].as_f64()? / 1e6)
@@ -328,7 +338,7 @@ fn portal_depth_group(c: &mut Criterion, renderer: &mut Renderer) {
             "{depth},{passes},{ideal:.4},{alternating:.4},{ms},{ratio}"
         ));
     }
-    let csv = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../target/portal-depth.csv");
+    let csv = target.join("portal-depth.csv");
     match std::fs::write(&csv, rows.join("\n") + "\n") {
         Ok(()) => eprintln!("wrote {}", csv.display()),
         Err(e) => eprintln!("could not write {}: {e}", csv.display()),

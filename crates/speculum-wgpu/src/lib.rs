@@ -201,7 +201,7 @@ pub mod low_level {
     pub use crate::draw::gpu_scene::{DrawObject, GpuScene, MeshRange};
     pub use crate::draw::mesh::{
         FULLSCREEN_TRIANGLE, MAX_SPHERE_RINGS, MAX_SUBDIVISIONS, Mesh, SPHERE_TOLERANCE_PX,
-        SphereTessellation, Vertex, subdivide, subdivision_counts,
+        SphereTessellation, Vertex, nearest_distance_for_error, subdivide, subdivision_counts,
     };
     pub use crate::draw::pipeline::{Layouts, PipelineCache};
     pub use crate::draw::recorder::{PassInputs, PassTarget, Recorder};

@@ -103,10 +103,16 @@
 //!
 //! When a build turns on more than one, the oldest wins (an older glam is
 //! only ever asked for on purpose). So an app with `bevy`, `speculum-bevy`
-//! and a plain `speculum` in its manifest, resolved fresh, has one glam for
-//! Bevy and the core, and passes Bevy's own `Vec3` into the core and gets
-//! Bevy's `Mat4` back with no conversion and no step of its own. A user of
-//! the newest glam writes nothing: `glam = "0.34"` and `speculum` share it.
+//! and a plain `speculum` in its manifest, resolved fresh, has one glam in
+//! the API of Bevy and the core, and passes Bevy's own `Vec3` into the core
+//! and gets Bevy's `Mat4` back with no conversion and no step of its own. A
+//! user of the newest glam writes nothing: `glam = "0.34"` and `speculum`
+//! share it.
+//!
+//! The features are not additive: turning on an older glam changes the
+//! types of the API for the whole build. A library built on speculum should
+//! therefore name the core's glam only as `speculum::glam` (never a glam of
+//! its own), so that it compiles whichever glam the app's build picks.
 //!
 //! Why features and not a range of glam versions: Cargo picks the newest
 //! release for each requirement on its own, so a range gives a fresh Bevy
@@ -141,10 +147,11 @@
 //! );
 //! ```
 //!
-//! Each glam is tested: 0.32.1 by the workspace (the crate
-//! `speculum-glam-check`, a user's `glam = "=0.32.1"` `Vec3` in and `Mat4`
-//! out, turns `glam-0-32` on, as speculum-bevy does), 0.34 and 0.33 by
-//! `scripts/glam-range` (the core alone, by default and with `glam-0-33`).
+//! Each glam is tested: 0.34 by the workspace's tests, 0.33 and 0.32 by
+//! `scripts/glam-range` (the core's own tests with `glam-0-33` and with
+//! `glam-0-32`), and 0.32.1 in a user's types by the crate
+//! `speculum-glam-check` (a user's `glam = "=0.32.1"` `Vec3` in and `Mat4`
+//! out) and by speculum-bevy's tests.
 //!
 //! ## Feature flags
 //!

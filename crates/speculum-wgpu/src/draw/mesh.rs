@@ -412,6 +412,20 @@ impl SphereTessellation {
     }
 }
 
+/// [`SphereTessellation::nearest_distance`] for a tessellation whose
+/// [`SphereTessellation::max_relative_inward_error`] is `error` (computed
+/// once, so that the distance can follow the frame's focal length).
+pub fn nearest_distance_for_error(error: f64, radius: f32, focal_px: f32) -> f32 {
+    if error <= 0.0 {
+        return 1.05 * radius;
+    }
+    let r_max = f64::from(SPHERE_TOLERANCE_PX) / error;
+    let d = f64::from(radius) * (1.0 + (f64::from(focal_px) / r_max).powi(2)).sqrt();
+    // Rounded up a little: at the returned distance the f32 arithmetic of
+    // for_sphere must still be within the tolerance.
+    ((d * (1.0 + 1e-5)) as f32).max(1.05 * radius)
+}
+
 /// The most grid cells along a triangle's side when refining it.
 pub const MAX_SUBDIVISIONS: u32 = 128;
 
@@ -473,15 +487,7 @@ impl SphereTessellation {
     /// assert!(SphereTessellation::for_sphere(1.0, 0.9 * d, 500.0).rings > 8);
     /// ```
     pub fn nearest_distance(&self, radius: f32, focal_px: f32) -> f32 {
-        let e = self.max_relative_inward_error();
-        if e <= 0.0 {
-            return 1.05 * radius;
-        }
-        let r_max = f64::from(SPHERE_TOLERANCE_PX) / e;
-        let d = f64::from(radius) * (1.0 + (f64::from(focal_px) / r_max).powi(2)).sqrt();
-        // Rounded up a little: at the returned distance the f32 arithmetic
-        // of for_sphere must still be within the tolerance.
-        ((d * (1.0 + 1e-5)) as f32).max(1.05 * radius)
+        nearest_distance_for_error(self.max_relative_inward_error(), radius, focal_px)
     }
 }
 

@@ -29,7 +29,9 @@ use speculum::glam::Vec3;
 use speculum_scene::{Scene, Shading, Shape, Surface};
 
 use crate::draw::gpu_scene::DrawObject;
-use crate::draw::mesh::{Mesh, SphereTessellation, Vertex, subdivide, subdivision_counts};
+use crate::draw::mesh::{
+    Mesh, SphereTessellation, Vertex, nearest_distance_for_error, subdivide, subdivision_counts,
+};
 use crate::error::GpuError;
 use crate::prepare::bounds::Bounds;
 
@@ -77,10 +79,13 @@ pub struct SphereLod {
     pub object: usize,
     /// Its tessellation.
     pub tessellation: SphereTessellation,
-    /// The nearest eye distance from the sphere's centre at which it meets
-    /// the silhouette tolerance
-    /// ([`SphereTessellation::nearest_distance`]).
-    pub nearest: f32,
+    /// The sphere's radius.
+    pub radius: f32,
+    /// The tessellation's [`SphereTessellation::max_relative_inward_error`]:
+    /// with the frame's focal length, the nearest eye distance at which it
+    /// meets the silhouette tolerance
+    /// ([`crate::low_level::nearest_distance_for_error`]).
+    pub relative_error: f64,
     /// The mesh, in the object's colour.
     pub object_mesh: DrawObject,
 }
@@ -340,7 +345,8 @@ impl SceneDrawables {
                     sphere_lods.push(SphereLod {
                         object: k,
                         tessellation,
-                        nearest: tessellation.nearest_distance(*radius, focal),
+                        radius: *radius,
+                        relative_error: tessellation.max_relative_inward_error(),
                         object_mesh: DrawObject {
                             mesh: Mesh::uv_sphere(*center, *radius, tessellation)
                                 .map_err(named(format!("objects[{k}]")))?,
@@ -364,11 +370,14 @@ impl SceneDrawables {
         })
     }
 
-    /// The drawable to draw object `k` with from `eye`: the coarsest of its
+    /// The drawable to draw object `k` with from `eye` on an image of focal
+    /// length `focal_px` pixels: the coarsest of its
     /// [`sphere_lods`](Self::sphere_lods) that is coarser than its own mesh
     /// and meets the silhouette tolerance from there (`Some(j)`: LOD `j`),
-    /// else `None` (its own mesh).
-    pub fn lod_for(&self, k: usize, eye: Vec3) -> Option<usize> {
+    /// else `None` (its own mesh). The focal length is the frame's, not the
+    /// one the meshes were built for: a zoom that keeps the meshes changes
+    /// which level is fine enough.
+    pub fn lod_for(&self, k: usize, eye: Vec3, focal_px: f32) -> Option<usize> {
         let (Some(Detail::Sphere(finest)), Bounds::Sphere { center, .. }) =
             (self.details.get(k), self.object_bounds.get(k)?)
         else {
@@ -379,7 +388,10 @@ impl SceneDrawables {
         self.sphere_lods[first..]
             .iter()
             .take_while(|l| l.object == k)
-            .position(|l| l.tessellation.rings < finest.rings && distance >= l.nearest)
+            .position(|l| {
+                l.tessellation.rings < finest.rings
+                    && distance >= nearest_distance_for_error(l.relative_error, l.radius, focal_px)
+            })
             .map(|j| first + j)
     }
 
@@ -433,14 +445,14 @@ mod tests {
         };
         assert!(finest.rings > 64, "{finest:?}");
         assert_eq!(d.sphere_lods.len(), LOD_RINGS.len());
-        assert_eq!(d.lod_for(0, near_eye), None, "a box has no levels");
+        assert_eq!(d.lod_for(0, near_eye, 1000.0), None, "a box has no levels");
         let mut seen = Vec::new();
         for i in 0..200 {
             let distance = 1.5 * 1.04f32.powi(i);
             let required = SphereTessellation::for_sphere(1.0, distance, 1000.0).rings;
             let eye = Vec3::new(0.0, distance, 0.0);
             let fits = |rings: u32| rings >= required && rings < finest.rings;
-            match d.lod_for(1, eye) {
+            match d.lod_for(1, eye, 1000.0) {
                 Some(j) => {
                     let rings = d.sphere_lods[j].tessellation.rings;
                     assert!(fits(rings), "{rings} rings at {distance}, {required} asked");
@@ -461,6 +473,27 @@ mod tests {
             seen,
             vec![64, 32, 16, 8],
             "every level is used on the way out"
+        );
+        // The same meshes zoomed in 4 x (focal 4000 px): where 8 rings just
+        // did at 1000 px, the zoom asks for more, and the level chosen
+        // follows the frame's focal length, not the one the meshes were
+        // built for.
+        let coarsest = SphereTessellation {
+            segments: 16,
+            rings: 8,
+        };
+        let eye = Vec3::new(0.0, coarsest.nearest_distance(1.0, 1000.0), 0.0);
+        let at = |focal: f32| {
+            d.lod_for(1, eye, focal)
+                .map(|j| d.sphere_lods[j].tessellation.rings)
+        };
+        assert_eq!(at(1000.0), Some(8));
+        let asked = SphereTessellation::for_sphere(1.0, eye.length(), 4000.0).rings;
+        assert!(asked > 8, "{asked}");
+        let zoomed = at(4000.0);
+        assert!(
+            zoomed.is_some_and(|r| r >= asked && r > 8),
+            "{zoomed:?}, {asked} asked"
         );
         // Without mirrors or portals nothing but pass 0 draws: no levels.
         let mut bare = scene();

@@ -8,6 +8,8 @@
 //!
 //! ```text
 //! pass_rect(P)         P's scissor, or the whole image without scissoring
+//! focal_px()           the frame's focal length in pixels (what the spheres' levels of detail
+//!                      are chosen for)
 //! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
 //! queries              with occlusion queries: each pass's query and whether it is hidden
 //! surface(P)           the planar surface P is seen through (the one its parent draws): its
@@ -122,6 +124,15 @@ impl PassQueries {
 }
 
 impl Drawing<'_> {
+    /// The frame's focal length in pixels: `height / 2` times the camera
+    /// projection's `y` scale (`1 / tan(fov_y / 2)`; every pass's projection
+    /// keeps it, the oblique near plane changes only the depth row).
+    pub(crate) fn focal_px(&self) -> f32 {
+        self.plan.passes().first().map_or(0.0, |camera| {
+            camera.projection.y_axis.y * 0.5 * self.height as f32
+        })
+    }
+
     /// The background colour pass `pass` starts from (cleared to, where a
     /// technique clears), under the frame's overlay.
     pub(crate) fn background_of(&self, pass: &Pass) -> [f32; 3] {

@@ -80,7 +80,7 @@ pub(crate) fn draw_opaque(
         // A sphere seen from far enough (most reflection passes' eyes are
         // farther than the camera) at a coarser level of detail that still
         // meets the silhouette tolerance there.
-        let drawable = match drawing.drawables.lod_for(k, pass.eye) {
+        let drawable = match drawing.drawables.lod_for(k, pass.eye, drawing.focal_px()) {
             Some(j) => drawing.layout.lod(j),
             None => drawing.layout.object(k),
         };
