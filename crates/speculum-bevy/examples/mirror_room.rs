@@ -2,13 +2,15 @@
 //! number of bounces, and the plugin's account of each frame on screen.
 //!
 //! ```text
-//! cargo run --release -p speculum-bevy --example mirror_room [SCENE.json]
+//! cargo run --release -p speculum-bevy --example mirror_room [SCENE.json] [--bare] [--screenshot FILE]
 //! ```
 //!
 //! Drag with the left button to orbit the scene's target, scroll to move
 //! closer; 0 to 9 set the number of bounces, + and - change it. Without a
 //! scene file, `scenes/mirror-room.json`. `--screenshot FILE` writes the
-//! window after 30 frames and exits. Colours: Bevy's window is sRGB,
+//! window after 30 frames and exits; `--bare` leaves out the frame's account
+//! (the window then shows what `render_scene` renders, sRGB-encoded:
+//! `tests/window.rs` compares the two). Colours: Bevy's window is sRGB,
 //! so the scene's linear colours are shown sRGB-encoded (lighter than the
 //! PNGs of `speculum render`, which store them as they are).
 
@@ -29,6 +31,10 @@ use speculum_bevy::{
 #[derive(Resource)]
 struct SceneFile(speculum_scene::Scene);
 
+/// `--bare`: the scene alone, without the frame's account on screen.
+#[derive(Resource)]
+struct Bare(bool);
+
 /// The orbit camera's state: the point it turns around and its distance.
 #[derive(Component)]
 struct Orbit {
@@ -41,14 +47,17 @@ struct Stats;
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    // The scene: the first argument that is neither a flag nor the file
+    // after `--screenshot`.
     let path = args
         .iter()
-        .take_while(|a| *a != "--screenshot")
-        .next()
-        .cloned()
+        .enumerate()
+        .find(|(i, a)| !a.starts_with("--") && (*i == 0 || args[i - 1] != "--screenshot"))
+        .map(|(_, a)| a.clone())
         .unwrap_or_else(|| {
             concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes/mirror-room.json").into()
         });
+    let bare = args.iter().any(|a| a == "--bare");
     let scene = match speculum_scene::Scene::load(&path) {
         Ok(scene) => scene,
         Err(e) => {
@@ -72,6 +81,7 @@ fn main() -> ExitCode {
     }))
     .add_plugins(SpeculumPlugin)
     .insert_resource(SceneFile(scene))
+    .insert_resource(Bare(bare))
     .add_systems(Startup, setup)
     .add_systems(Update, (orbit, bounce_keys, show_stats));
     screenshot::run(app, &args)
@@ -83,6 +93,7 @@ fn setup(
     mut materials: ResMut<Assets<SceneObjectMaterial>>,
     settings: Res<SpeculumSettings>,
     scene: Res<SceneFile>,
+    bare: Res<Bare>,
 ) {
     let scene = &scene.0;
     // check_supported passed in main.
@@ -99,6 +110,9 @@ fn setup(
         target: scene.camera.target,
         distance: (scene.camera.eye - scene.camera.target).length(),
     });
+    if bare.0 {
+        return;
+    }
     commands.spawn((
         Text::new(""),
         TextFont {
