@@ -13,7 +13,11 @@ pub struct SpeculumFrame {
     /// Reflection passes drawn (each by a camera of its own): the plan's
     /// passes but the main camera's.
     pub passes_drawn: usize,
-    /// The candidate passes the planner left out, by reason.
+    /// Of [`passes_drawn`](Self::passes_drawn), those seen through a
+    /// portal (the others through a mirror).
+    pub portal_passes: usize,
+    /// The candidate passes the planner left out, by reason (those hidden
+    /// behind [`Occluder`](crate::Occluder)s in `occluded`).
     pub pruned: speculum::plan::Pruned,
     /// Objects left out of a pass because they are outside its portal
     /// frustum, summed over the passes.
@@ -23,7 +27,8 @@ pub struct SpeculumFrame {
     pub cameras_spawned: usize,
     /// See [`cameras_spawned`](Self::cameras_spawned).
     pub cameras_despawned: usize,
-    /// This frame's problems: the mirror entities left out of the plan, and
+    /// This frame's problems: the mirror, portal and occluder entities left
+    /// out of the plan, and
     /// what stopped planning (then last). The plugin logs each the first
     /// frame it appears.
     pub problems: Vec<SpeculumProblem>,
@@ -51,6 +56,7 @@ impl SpeculumFrame {
         self.frames += 1;
         self.plan = None;
         self.passes_drawn = 0;
+        self.portal_passes = 0;
         self.pruned = speculum::plan::Pruned::default();
         self.problems.clear();
     }

@@ -1,8 +1,9 @@
 //! # speculum-bevy
 //!
-//! Recursive planar mirrors in Bevy 0.19, planned by speculum's core:
-//! mirrors that see mirrors up to `max_bounces`, passes pruned when they
-//! are too small, too dim or over budget, and objects left out of a pass
+//! Recursive planar mirrors and portals in Bevy 0.19, planned by
+//! speculum's core: mirrors and portals that see each other up to
+//! `max_bounces`, passes pruned when they are too small, too dim, over
+//! budget or hidden behind [`Occluder`]s, and objects left out of a pass
 //! when they are outside its portal frustum.
 //!
 //! ```no_run
@@ -42,14 +43,58 @@
 //! }
 //! ```
 //!
+//! ## Portals and occluders
+//!
+//! A [`Portal`] on a flat rectangle mesh shows, on its front, what the
+//! front of the portal entity it leads to looks out on (the scene format's
+//! portals); portals and mirrors see each other, a passage counting as a
+//! bounce. An [`Occluder`] (the world box of an axis-aligned cuboid's
+//! mesh, or a box or ball given in world space) lets the planner leave out
+//! the passes hidden behind it; the image is the same, with fewer passes.
+//!
+//! ```no_run
+//! use bevy::prelude::*;
+//! use speculum_bevy::{Occluder, Portal};
+//!
+//! fn setup(mut commands: Commands, mut meshes: ResMut<Assets<Mesh>>) {
+//!     // A door on the wall z = -3 facing +z, and one on the wall x = 3
+//!     // facing -x: each leads to the other (a Rectangle faces +z, its up
+//!     // side is the entity's +y).
+//!     let door = meshes.add(Rectangle::new(1.0, 2.0));
+//!     let blue = commands
+//!         .spawn((Mesh3d(door.clone()), Transform::from_xyz(0.0, 1.0, -3.0)))
+//!         .id();
+//!     let orange = commands
+//!         .spawn((
+//!             Mesh3d(door),
+//!             Transform::from_xyz(3.0, 1.0, 0.0)
+//!                 .with_rotation(Quat::from_rotation_y(-std::f32::consts::FRAC_PI_2)),
+//!         ))
+//!         .id();
+//!     commands.entity(blue).insert(Portal::new(orange));
+//!     commands.entity(orange).insert(Portal {
+//!         to: blue,
+//!         transmittance: Vec3::new(1.0, 0.8, 0.6),
+//!     });
+//!     // A wall: passes behind it are not drawn.
+//!     commands.spawn((
+//!         Mesh3d(meshes.add(Cuboid::new(4.0, 3.0, 0.2))),
+//!         Transform::from_xyz(0.0, 1.5, 1.0),
+//!         Occluder::MeshBounds,
+//!     ));
+//! }
+//! ```
+//!
 //! ## How it draws
 //!
 //! The projected-texture technique, every frame, in `PostUpdate` (after
 //! transforms propagate, before Bevy computes camera matrices):
 //!
-//! - The main camera (the [`SpeculumCamera`], or the one active 3D camera)
-//!   and the world polygons of the [`Mirror`] entities' meshes
-//!   ([`speculum::mesh_outline`]) go to [`speculum::plan::build`] with the
+//! - The main camera (the [`SpeculumCamera`], or the one active 3D camera),
+//!   the world polygons of the [`Mirror`] entities' meshes
+//!   ([`speculum::mesh_outline`]), the world rectangles of the [`Portal`]
+//!   entities' meshes ([`world_portal`]) and the [`Occluder`]s' world boxes
+//!   and balls go to [`speculum::plan::build_world`] with the
 //!   [`SpeculumSettings`], in Bevy's depth convention
 //!   ([`speculum::DepthRange::ReverseZ`], infinite far).
 //! - Each reflection pass gets a camera of its own ([`PassCamera`]), kept
@@ -66,13 +111,19 @@
 //!   shows its own deeper pass: the mirror entity itself in the main camera,
 //!   a copy ([`PassMirror`]) on the pass's layer in reflection passes. Past
 //!   the last bounce, or where the pass was pruned, the reflection is black.
+//! - A portal is drawn as a mirror is, over the pass through it weighted by
+//!   its transmittance (that pass's camera looks out of the exit, the exit
+//!   plane its oblique near plane, and the exit hidden in it); black without
+//!   a pass (past the last bounce, pruned, or seen from behind).
 //! - After Bevy's visibility check, each pass camera keeps only the meshes
 //!   whose world box meets the pass's portal frustum
 //!   ([`speculum::PortalFrustum::test_aabb`]).
 //!
-//! [`SpeculumFrame`] holds the frame's plan and what was drawn, pruned and
-//! culled, and the frame's problems ([`SpeculumProblem`]: what stopped
-//! planning, the mirror entities left out), each also logged once.
+//! [`SpeculumFrame`] holds the frame's plan and what was drawn (the passes
+//! through portals among them), pruned (hidden behind occluders among
+//! them) and culled, and the frame's problems ([`SpeculumProblem`]: what
+//! stopped planning, the mirror, portal and occluder entities left out,
+//! each named), each also logged once.
 //!
 //! ## Conventions and limits
 //!
@@ -99,8 +150,9 @@
 //!
 //! ## Speculum scene files
 //!
-//! [`spawn_scene`] spawns a [`speculum_scene::Scene`] (camera, boxes,
-//! spheres, meshes, planar mirrors, background), and [`render_scene`]
+//! [`spawn_scene`] spawns a [`speculum_scene::Scene`] (camera, boxes and
+//! spheres, which are also its occluders, as for `speculum plan`, meshes,
+//! planar mirrors, portals, background), and [`render_scene`]
 //! renders one without a window into 8-bit RGB with the scene format's
 //! pixel rule.
 
@@ -108,8 +160,10 @@ mod frame;
 mod headless;
 mod materials;
 mod mirror;
+mod occluder;
 mod passes;
 mod plugin;
+mod portal;
 mod problem;
 mod projection;
 mod settings;
@@ -121,8 +175,10 @@ pub use headless::{
 };
 pub use materials::{MirrorMaterial, MirrorParams, SceneObjectMaterial, SceneObjectParams};
 pub use mirror::{Mirror, MirrorMeshError, MirrorSurface, world_mirror};
+pub use occluder::{Occluder, OccluderError};
 pub use passes::{PassCamera, PassMirror, SpeculumCamera};
 pub use plugin::SpeculumPlugin;
+pub use portal::{Portal, PortalMeshError, world_portal};
 pub use problem::SpeculumProblem;
 pub use projection::{PassProjection, ScenePerspective};
 pub use settings::SpeculumSettings;

@@ -103,6 +103,20 @@ pub fn world_mirror(
     world_from_local: &GlobalTransform,
     mirror: &Mirror,
 ) -> Result<speculum::plan::Mirror, MirrorMeshError> {
+    let outline = world_outline(mesh, world_from_local)?;
+    // The planner's weight of the reflection (for pruning dim passes) is
+    // what the mirror multiplies the reflected colour by.
+    speculum::plan::Mirror::new(outline, mirror.reflection_weight())
+        .map_err(|e| MirrorMeshError::Outline(e.to_string()))
+}
+
+/// The convex outline of a flat mesh in world space under
+/// `world_from_local`, counter-clockwise seen from the front
+/// ([`speculum::mesh_outline`]).
+pub(crate) fn world_outline(
+    mesh: &Mesh,
+    world_from_local: &GlobalTransform,
+) -> Result<Vec<Vec3>, MirrorMeshError> {
     if mesh.primitive_topology() != PrimitiveTopology::TriangleList {
         return Err(MirrorMeshError::NotTriangles);
     }
@@ -120,10 +134,6 @@ pub fn world_mirror(
         None => (0..positions.len() as u32).collect(),
     };
     let triangles: Vec<[u32; 3]> = flat.chunks_exact(3).map(|t| [t[0], t[1], t[2]]).collect();
-    let outline = speculum::mesh_outline(&positions, &triangles)
-        .map_err(|e| MirrorMeshError::Outline(e.to_string()))?;
-    // The planner's weight of the reflection (for pruning dim passes) is
-    // what the mirror multiplies the reflected colour by.
-    speculum::plan::Mirror::new(outline, mirror.reflection_weight())
+    speculum::mesh_outline(&positions, &triangles)
         .map_err(|e| MirrorMeshError::Outline(e.to_string()))
 }

@@ -7,9 +7,11 @@ use crate::materials::MaterialsPlugin;
 use crate::passes::PassesPlugin;
 use crate::settings::SpeculumSettings;
 
-/// Recursive planar mirrors: add it, put a [`Mirror`](crate::Mirror) on
-/// entities with flat convex meshes, and each frame the plugin plans the
-/// reflection passes of the main camera and draws them (see the crate
+/// Recursive planar mirrors and portals: add it, put a
+/// [`Mirror`](crate::Mirror) on entities with flat convex meshes, a
+/// [`Portal`](crate::Portal) on flat rectangles, an
+/// [`Occluder`](crate::Occluder) on opaque boxes, and each frame the plugin
+/// plans the passes of the main camera and draws them (see the crate
 /// docs). Keeps a [`SpeculumSettings`] the app inserted before it.
 pub struct SpeculumPlugin;
 

@@ -9,6 +9,8 @@ use std::collections::HashSet;
 use bevy::prelude::*;
 
 use crate::mirror::MirrorMeshError;
+use crate::occluder::OccluderError;
+use crate::portal::PortalMeshError;
 
 /// Why the plugin planned nothing this frame, or left a mirror out.
 #[derive(Clone, Debug, PartialEq)]
@@ -33,13 +35,34 @@ pub enum SpeculumProblem {
         /// What is wrong with its mesh.
         error: MirrorMeshError,
     },
+    /// A [`Portal`](crate::Portal) entity makes no portal: it is left out
+    /// of the plan (drawn black), and so are the portals that lead to it.
+    PortalLeftOut {
+        /// The portal entity.
+        entity: Entity,
+        /// What is wrong with it.
+        error: PortalMeshError,
+    },
+    /// An [`Occluder`](crate::Occluder) entity makes no occluder: it is
+    /// left out of the plan (which then prunes less, never wrongly).
+    OccluderLeftOut {
+        /// The occluder entity.
+        entity: Entity,
+        /// What is wrong with it.
+        error: OccluderError,
+    },
 }
 
 impl SpeculumProblem {
     /// Whether the problem keeps the whole frame from being planned (the
-    /// others leave one mirror out).
+    /// others leave one entity out).
     pub fn stops_planning(&self) -> bool {
-        !matches!(self, SpeculumProblem::MirrorLeftOut { .. })
+        !matches!(
+            self,
+            SpeculumProblem::MirrorLeftOut { .. }
+                | SpeculumProblem::PortalLeftOut { .. }
+                | SpeculumProblem::OccluderLeftOut { .. }
+        )
     }
 }
 
@@ -59,6 +82,12 @@ impl core::fmt::Display for SpeculumProblem {
             SpeculumProblem::MirrorLeftOut { entity, error } => {
                 write!(f, "mirror entity {entity} is left out: {error}")
             }
+            SpeculumProblem::PortalLeftOut { entity, error } => {
+                write!(f, "portal entity {entity} is left out: {error}")
+            }
+            SpeculumProblem::OccluderLeftOut { entity, error } => {
+                write!(f, "occluder entity {entity} is left out: {error}")
+            }
         }
     }
 }
@@ -68,6 +97,8 @@ impl std::error::Error for SpeculumProblem {
         match self {
             SpeculumProblem::Planning(e) => Some(e),
             SpeculumProblem::MirrorLeftOut { error, .. } => Some(error),
+            SpeculumProblem::PortalLeftOut { error, .. } => Some(error),
+            SpeculumProblem::OccluderLeftOut { error, .. } => Some(error),
             _ => None,
         }
     }
@@ -119,10 +150,21 @@ mod tests {
         assert_eq!(log.report(&[]), 0);
     }
 
-    /// A mirror left out still leaves a plan; every other problem stops it.
+    /// A mirror or an occluder left out still leaves a plan; every other
+    /// problem stops it.
     #[test]
     fn which_problems_stop_planning() {
         assert!(!left_out(1).stops_planning());
+        let occluder = SpeculumProblem::OccluderLeftOut {
+            entity: Entity::from_raw_u32(2).unwrap(),
+            error: OccluderError::NoVolume,
+        };
+        assert!(!occluder.stops_planning());
+        assert!(
+            occluder
+                .to_string()
+                .ends_with("is left out: the occluder's world box is flat or not finite")
+        );
         for stopping in [
             SpeculumProblem::NoCamera,
             SpeculumProblem::UnmarkedCameras { active: 2 },

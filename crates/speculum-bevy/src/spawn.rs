@@ -10,7 +10,9 @@ use speculum_scene::surface::SurfaceBase;
 
 use crate::materials::SceneObjectMaterial;
 use crate::mirror::{Mirror, MirrorSurface};
+use crate::occluder::Occluder;
 use crate::passes::SpeculumCamera;
+use crate::portal::Portal;
 use crate::projection::ScenePerspective;
 use crate::settings::SpeculumSettings;
 
@@ -28,6 +30,8 @@ pub struct SpawnedScene {
     pub objects: Vec<Entity>,
     /// One entity per planar mirror, in the scene's order.
     pub mirrors: Vec<Entity>,
+    /// One entity per portal, in the scene's order.
+    pub portals: Vec<Entity>,
 }
 
 /// A part of a scene this crate does not draw, named by its path in the
@@ -49,8 +53,8 @@ impl core::fmt::Display for UnsupportedScene {
 impl std::error::Error for UnsupportedScene {}
 
 /// Checks that speculum-bevy draws everything in `scene`: planar mirrors
-/// without magnification or surface textures; no sphere mirrors, water or
-/// portals.
+/// without magnification or surface textures, and portals; no sphere
+/// mirrors or water.
 ///
 /// # Errors
 ///
@@ -66,12 +70,6 @@ pub fn check_supported(scene: &speculum_scene::Scene) -> Result<(), UnsupportedS
         return Err(UnsupportedScene {
             path: "water".into(),
             why: "refraction is not drawn here",
-        });
-    }
-    if !scene.portals.is_empty() {
-        return Err(UnsupportedScene {
-            path: "portals".into(),
-            why: "portals are not drawn here yet",
         });
     }
     for (i, mirror) in scene.mirrors.iter().enumerate() {
@@ -129,13 +127,49 @@ fn mirror_mesh(vertices: &[Vec3], centroid: Vec3, normal: Vec3) -> Mesh {
     .with_inserted_indices(Indices::U32(indices))
 }
 
+/// The scene's portals as [`Portal`] entities: a `Rectangle` mesh of the
+/// portal's size placed in its frame (`+x` right, `+y` up, `+z` the
+/// normal), so that the plugin finds the scene's rectangle again, up side
+/// included.
+fn spawn_portals(
+    commands: &mut Commands,
+    meshes: &mut Assets<Mesh>,
+    scene: &speculum_scene::Scene,
+) -> Vec<Entity> {
+    let portals: Vec<Entity> = scene
+        .portals
+        .iter()
+        .map(|_| commands.spawn_empty().id())
+        .collect();
+    for (portal, &entity) in scene.portals.iter().zip(&portals) {
+        let r = &portal.rectangle;
+        let size = 2.0 * r.half_size;
+        commands.entity(entity).insert((
+            Mesh3d(meshes.add(Rectangle::new(size.x, size.y))),
+            Transform::from_translation(r.center)
+                .with_rotation(Quat::from_mat3(&Mat3::from_cols(r.right, r.up, r.normal))),
+            Portal {
+                // A validated scene's `to` is another portal; a hand-built
+                // one's out of range leads nowhere (a problem, no panic).
+                to: portals.get(portal.to).copied().unwrap_or(entity),
+                transmittance: portal.transmittance,
+            },
+            Name::new(format!("speculum portal {}", portal.id)),
+        ));
+    }
+    portals
+}
+
 /// Spawns `scene`: its camera (a [`SpeculumCamera`] with the scene's pose,
 /// field of view, near and far planes as a [`ScenePerspective`], HDR, no
 /// tonemapping or dithering, so that colours are the scene's linear
 /// values), its objects (boxes, icospheres of [`SPHERE_SUBDIVISIONS`],
-/// meshes) with [`SceneObjectMaterial`]s under the scene's shading, its
+/// meshes) with [`SceneObjectMaterial`]s under the scene's shading (each
+/// box and sphere an [`Occluder`] of its own shape, as
+/// [`Scene::plan_occluders`](speculum_scene::Scene::plan_occluders) makes
+/// them for `speculum plan`), its
 /// mirrors as [`Mirror`] entities (a surface colour shaded as the scene
-/// format shades it), the background as the [`ClearColor`] and its
+/// format shades it), its portals as [`Portal`] entities, the background as the [`ClearColor`] and its
 /// `max_bounces` in the [`SpeculumSettings`] (other settings kept).
 ///
 /// # Errors
@@ -213,15 +247,18 @@ pub fn spawn_scene(
                 Transform::IDENTITY,
             ),
         };
-        objects.push(
-            commands
-                .spawn((
-                    Mesh3d(meshes.add(mesh)),
-                    MeshMaterial3d(material),
-                    transform,
-                ))
-                .id(),
-        );
+        let mut entity = commands.spawn((
+            Mesh3d(meshes.add(mesh)),
+            MeshMaterial3d(material),
+            transform,
+        ));
+        // The occluders of `speculum plan` (Scene::plan_occluders): each
+        // box and sphere, as the scene gives it (a sphere's ball, not its
+        // mesh's box).
+        if let Some(occluder) = object.shape.plan_occluder() {
+            entity.insert(Occluder::World(occluder));
+        }
+        objects.push(entity.id());
     }
 
     let mut mirrors = Vec::with_capacity(scene.mirrors.len());
@@ -247,9 +284,11 @@ pub fn spawn_scene(
                 .id(),
         );
     }
+    let portals = spawn_portals(commands, meshes, scene);
     Ok(SpawnedScene {
         camera,
         objects,
         mirrors,
+        portals,
     })
 }

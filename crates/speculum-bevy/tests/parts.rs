@@ -1,5 +1,6 @@
 //! The plugin's parts without a GPU: a mirror entity's world polygon, the
-//! weights of a shiny mirror, the projections.
+//! weights of a shiny mirror, the projections, a scene's portals and
+//! occluders as `spawn_scene` makes them.
 
 use std::f32::consts::FRAC_PI_2;
 
@@ -130,4 +131,63 @@ fn scene_perspective_is_the_cores() {
         speculum::perspective(1.0, 3.0, 0.1, 50.0, speculum::DepthRange::ReverseZ).unwrap()
     );
     assert_eq!(p.far(), 50.0);
+}
+
+/// `spawn_scene` on a bare world: each of the scene's portals is a
+/// `Portal` entity leading to the entity of its `to`, with its
+/// transmittance, whose mesh makes the scene's rectangle again (up side
+/// included); each box and sphere is an `Occluder`, as many as
+/// `Scene::plan_occluders` gives, with the same shapes.
+#[test]
+fn scene_portals_and_occluders_spawned() {
+    use bevy::ecs::system::RunSystemOnce;
+    use speculum_bevy::{Occluder, Portal, SceneObjectMaterial, spawn_scene, world_portal};
+
+    for path in ["scenes/portals.json", "scenes/house.json"] {
+        let scene = speculum_scene::Scene::load(speculum_test_kit::repo(path))
+            .unwrap_or_else(|e| panic!("{e}"));
+        let mut world = World::new();
+        world.init_resource::<Assets<Mesh>>();
+        world.init_resource::<Assets<SceneObjectMaterial>>();
+        let s = scene.clone();
+        let spawned = world
+            .run_system_once(
+                move |mut commands: Commands,
+                      mut meshes: ResMut<Assets<Mesh>>,
+                      mut materials: ResMut<Assets<SceneObjectMaterial>>| {
+                    spawn_scene(&mut commands, &mut meshes, &mut materials, None, &s)
+                },
+            )
+            .unwrap()
+            .unwrap();
+        assert_eq!(spawned.portals.len(), scene.portals.len());
+        for (i, (&entity, portal)) in spawned.portals.iter().zip(&scene.portals).enumerate() {
+            let p = world.get::<Portal>(entity).unwrap();
+            assert_eq!(p.to, spawned.portals[portal.to], "{path}: portals[{i}]");
+            assert_eq!(p.transmittance, portal.transmittance);
+            let mesh = world
+                .resource::<Assets<Mesh>>()
+                .get(&world.get::<Mesh3d>(entity).unwrap().0)
+                .unwrap();
+            let at = GlobalTransform::from(*world.get::<Transform>(entity).unwrap());
+            let r = world_portal(mesh, &at).unwrap();
+            let want = &portal.rectangle;
+            assert!(close(r.center, want.center), "{path}: portals[{i}]");
+            assert!(close(r.normal, want.normal) && close(r.up, want.up));
+            assert!((r.half_size - want.half_size).length() < 1e-5);
+        }
+        // In object order.
+        let occluders: Vec<Occluder> = spawned
+            .objects
+            .iter()
+            .filter_map(|&e| world.get::<Occluder>(e).copied())
+            .collect();
+        let all = world.query::<&Occluder>().iter(&world).count();
+        assert_eq!(all, occluders.len(), "{path}: only objects are occluders");
+        let want = scene.plan_occluders();
+        assert_eq!(occluders.len(), want.len(), "{path}");
+        for (got, want) in occluders.iter().zip(&want) {
+            assert_eq!(*got, Occluder::World(*want), "{path}");
+        }
+    }
 }

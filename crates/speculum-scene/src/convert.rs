@@ -23,6 +23,33 @@ use speculum::{DepthRange, look_at, perspective, perspective_infinite};
 use crate::Scene;
 use crate::scene::Shape;
 
+impl Shape {
+    /// The planner's occluder for this object ([`Scene::plan_occluders`]
+    /// takes one per object that has one): a box is its box, a sphere its
+    /// ball, a mesh none.
+    ///
+    /// ```
+    /// use speculum_scene::{Shape, glam::Vec3};
+    /// let wall = Shape::Box {
+    ///     center: Vec3::new(0.0, 1.0, 0.0),
+    ///     half_extents: Vec3::new(2.0, 1.0, 0.1),
+    /// };
+    /// assert_eq!(wall.plan_occluder().unwrap().bounds(),
+    ///            (Vec3::new(-2.0, 0.0, -0.1), Vec3::new(2.0, 2.0, 0.1)));
+    /// ```
+    pub fn plan_occluder(&self) -> Option<plan::Occluder> {
+        match self {
+            // The same f32 corners as the tracer's boxes.
+            Shape::Box {
+                center,
+                half_extents,
+            } => plan::Occluder::aabb(*center - *half_extents, *center + *half_extents),
+            Shape::Sphere { center, radius } => plan::Occluder::sphere(*center, *radius),
+            Shape::Mesh(_) => None,
+        }
+    }
+}
+
 /// How to plan a scene's reflection passes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanOptions {
@@ -138,15 +165,7 @@ impl Scene {
     pub fn plan_occluders(&self) -> Vec<plan::Occluder> {
         self.objects
             .iter()
-            .filter_map(|o| match &o.shape {
-                // The same f32 corners as the tracer's boxes.
-                Shape::Box {
-                    center,
-                    half_extents,
-                } => plan::Occluder::aabb(*center - *half_extents, *center + *half_extents),
-                Shape::Sphere { center, radius } => plan::Occluder::sphere(*center, *radius),
-                Shape::Mesh(_) => None,
-            })
+            .filter_map(|o| o.shape.plan_occluder())
             .collect()
     }
 

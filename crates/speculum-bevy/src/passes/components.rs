@@ -19,10 +19,10 @@ pub struct PassCamera {
     pub(crate) frustum: PortalFrustum,
 }
 
-/// A copy of a mirror entity drawn in one reflection pass, with the
-/// material of that mirror as that pass sees it.
+/// A copy of a mirror or portal entity drawn in one reflection pass, with
+/// the material of that surface as that pass sees it.
 #[derive(Component, Clone, Copy, Debug)]
 pub struct PassMirror {
-    /// The mirror entity it stands for.
+    /// The mirror or portal entity it stands for.
     pub mirror: Entity,
 }

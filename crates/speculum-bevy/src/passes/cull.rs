@@ -1,6 +1,6 @@
 //! Portal culling, after Bevy's visibility check: each pass camera keeps
 //! the meshes whose world box meets its pass's portal frustum, and none of
-//! the mirror entities (their copies stand in for them).
+//! the mirror and portal entities (their copies stand in for them).
 
 use std::any::TypeId;
 
@@ -13,17 +13,27 @@ use speculum::{Containment, PortalFrustum};
 use super::components::PassCamera;
 use crate::frame::SpeculumFrame;
 use crate::mirror::Mirror;
+use crate::portal::Portal;
+
+/// A mesh a pass may draw: its local box, its place, and whether it is a
+/// mirror or portal entity.
+type ObjectItem = (
+    Option<&'static Aabb>,
+    &'static GlobalTransform,
+    Has<Mirror>,
+    Has<Portal>,
+);
 
 /// What culling reads and changes.
 #[derive(SystemParam)]
 pub(crate) struct PassCulling<'w, 's> {
     frame: ResMut<'w, SpeculumFrame>,
     cameras: Query<'w, 's, (&'static PassCamera, &'static mut VisibleEntities)>,
-    objects: Query<'w, 's, (Option<&'static Aabb>, &'static GlobalTransform, Has<Mirror>)>,
+    objects: Query<'w, 's, ObjectItem>,
 }
 
 /// Leaves out of each pass camera's visible meshes those outside its
-/// portal frustum, and the mirror entities; counts the first in
+/// portal frustum, and the mirror and portal entities; counts the first in
 /// [`SpeculumFrame::culled`].
 pub(crate) fn cull_passes(p: PassCulling) {
     let PassCulling {
@@ -37,8 +47,8 @@ pub(crate) fn cull_passes(p: PassCulling) {
         list.retain(|&entity| {
             let seen = objects
                 .get(entity)
-                .map_or(Seen::Kept, |(aabb, world, is_mirror)| {
-                    seen_in_pass(&pass.frustum, aabb, world, is_mirror)
+                .map_or(Seen::Kept, |(aabb, world, mirror, portal)| {
+                    seen_in_pass(&pass.frustum, aabb, world, mirror || portal)
                 });
             culled += usize::from(seen == Seen::Outside);
             seen == Seen::Kept
@@ -52,7 +62,7 @@ pub(crate) fn cull_passes(p: PassCulling) {
 pub(crate) enum Seen {
     /// Drawn: its box meets the frustum, or it has no box to test.
     Kept,
-    /// Not drawn: a mirror entity (its copy is).
+    /// Not drawn: a mirror or portal entity (its copy is).
     Mirror,
     /// Not drawn: its box is outside the frustum.
     Outside,

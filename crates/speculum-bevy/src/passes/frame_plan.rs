@@ -3,17 +3,22 @@
 //! ([`pass_plan`]), with no entity changed. [`plan_frame`] keeps the
 //! core's plan in [`SpeculumFrame`] and the `PassPlan` in [`FramePasses`]
 //! for the camera and mirror systems, and every problem in the frame's
-//! `problems`.
+//! `problems`. The portal entities' links are checked in
+//! [`portal_links`](super::portal_links).
 
+use bevy::camera::primitives::{Aabb, MeshAabb};
 use bevy::camera::visibility::RenderLayers;
 use bevy::ecs::system::SystemParam;
 use bevy::prelude::*;
+use speculum::plan::Surface;
 
 use super::components::{PassCamera, PassMirror, SpeculumCamera};
 use super::plan::{FramePasses, MainView, PassPlan, PlannedMirror, pass_plan};
+use super::portal_links::{PortalItem, planned_portals};
 use crate::frame::SpeculumFrame;
 use crate::materials::MirrorMaterial;
 use crate::mirror::{Mirror, world_mirror};
+use crate::occluder::Occluder;
 use crate::problem::{ProblemLog, SpeculumProblem};
 use crate::settings::SpeculumSettings;
 
@@ -44,12 +49,23 @@ type MirrorItem<'a> = (
     Option<&'a MeshMaterial3d<MirrorMaterial>>,
 );
 
+/// An occluder entity's parts, as a query reads them.
+type OccluderItem<'a> = (
+    Entity,
+    &'a Occluder,
+    Option<&'a Aabb>,
+    Option<&'a Mesh3d>,
+    &'a GlobalTransform,
+);
+
 /// What planning reads.
 #[derive(SystemParam)]
 pub(crate) struct PlanInputs<'w, 's> {
     settings: Res<'w, SpeculumSettings>,
     cameras: Query<'w, 's, MainCameraItem, MainCameraFilter>,
     mirrors: Query<'w, 's, MirrorItem<'static>>,
+    portals: Query<'w, 's, PortalItem<'static>>,
+    occluders: Query<'w, 's, OccluderItem<'static>>,
     meshes: Res<'w, Assets<Mesh>>,
 }
 
@@ -71,6 +87,11 @@ pub(crate) fn plan_frame(inputs: PlanInputs, mut out: PlanOutputs) {
     match plan(&inputs, &mut frame.problems) {
         Ok(Some(Planned { plan, passes })) => {
             frame.passes_drawn = passes.views.len();
+            frame.portal_passes = plan
+                .passes()
+                .iter()
+                .filter(|p| p.portal().is_some())
+                .count();
             frame.pruned = plan.pruned();
             frame.plan = Some(plan);
             out.passes.0 = Some(passes);
@@ -102,11 +123,22 @@ fn plan(
     let core_camera = core_camera(viewport, transform, projection)?;
     let mut sorted: Vec<_> = inputs.mirrors.iter().collect();
     sorted.sort_by_key(|m| m.0);
-    let mirrors = planned_mirrors(sorted, &inputs.meshes, problems);
+    let mut mirrors = planned_mirrors(sorted, &inputs.meshes, problems);
+    let mut sorted: Vec<_> = inputs.portals.iter().collect();
+    sorted.sort_by_key(|p| p.0);
+    let portals = planned_portals(sorted, &inputs.meshes, problems);
+    let mut sorted: Vec<_> = inputs.occluders.iter().collect();
+    sorted.sort_by_key(|o| o.0);
+    let occluders = world_occluders(sorted, &inputs.meshes, problems);
     let settings = &inputs.settings;
-    let plan = speculum::plan::build(
+    let world = speculum::plan::World {
+        mirrors: &mirrors.core,
+        portals: &portals.core,
+        occluders: &occluders,
+    };
+    let plan = speculum::plan::build_world(
         &core_camera,
-        &mirrors.core,
+        &world,
         settings.max_bounces,
         &settings.budgets,
     )
@@ -119,6 +151,7 @@ fn plan(
             _ => PerspectiveProjection::default(),
         },
     };
+    mirrors.planned.extend(portals.planned);
     let passes = pass_plan(&plan, mirrors.planned, main, settings.first_layer);
     Ok(Some(Planned { plan, passes }))
 }
@@ -186,15 +219,18 @@ fn planned_mirrors<'a>(
         };
         match world_mirror(data, world, mirror) {
             Ok(m) => {
-                seen.core.push(m);
                 seen.planned.push(PlannedMirror {
                     entity,
+                    surface: Surface::Mirror(seen.core.len()),
+                    exit: None,
+                    polygon: m.vertices().to_vec(),
                     mesh: mesh.0.clone(),
                     transform: *world,
                     weight: mirror.reflection_weight(),
-                    surface: mirror.surface_term(),
+                    surface_term: mirror.surface_term(),
                     material: material.map(|m| m.0.clone()),
                 });
+                seen.core.push(m);
             }
             Err(error) => problems.push(SpeculumProblem::MirrorLeftOut { entity, error }),
         }
@@ -202,10 +238,41 @@ fn planned_mirrors<'a>(
     seen
 }
 
+/// The core's occluders of the occluder entities, in the order given.
+/// A mesh's bounds are Bevy's [`Aabb`] when it has been computed, else the
+/// mesh's own; an entity whose mesh is not loaded yet is left out
+/// silently, one that makes no occluder with a problem.
+fn world_occluders<'a>(
+    items: impl IntoIterator<Item = OccluderItem<'a>>,
+    meshes: &Assets<Mesh>,
+    problems: &mut Vec<SpeculumProblem>,
+) -> Vec<speculum::plan::Occluder> {
+    let mut occluders = Vec::new();
+    for (entity, occluder, aabb, mesh, world) in items {
+        let computed;
+        let local = match (occluder, aabb, mesh) {
+            (Occluder::MeshBounds, None, Some(mesh)) => {
+                let Some(data) = meshes.get(&mesh.0) else {
+                    continue;
+                };
+                computed = data.compute_aabb();
+                computed.as_ref()
+            }
+            _ => aabb,
+        };
+        match occluder.world_occluder(local, world) {
+            Ok(o) => occluders.push(o),
+            Err(error) => problems.push(SpeculumProblem::OccluderLeftOut { entity, error }),
+        }
+    }
+    occluders
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::mirror::MirrorMeshError;
+    use crate::occluder::OccluderError;
 
     fn close(a: Vec3, b: Vec3) -> bool {
         (a - b).length() < 1e-4
@@ -289,5 +356,54 @@ mod tests {
             [SpeculumProblem::MirrorLeftOut { entity, error: MirrorMeshError::Outline(_) }]
                 if *entity == e(2)
         ));
+    }
+
+    /// The occluder entities as the core sees them: a 2 x 2 x 2 cube moved
+    /// to (0, 1, -3) is the box [-1, 1] x [0, 2] x [-4, -2] from its mesh
+    /// (no `Aabb` yet) or its `Aabb`; a given ball is itself wherever the
+    /// entity is; an unloaded mesh is left out silently, a plane (flat)
+    /// and an entity with no mesh with a problem each.
+    #[test]
+    fn occluder_entities_as_the_core_sees_them() {
+        let mut meshes = Assets::<Mesh>::default();
+        let cube = Mesh3d(meshes.add(Cuboid::new(2.0, 2.0, 2.0)));
+        let plane = Mesh3d(meshes.add(Plane3d::default().mesh().size(2.0, 2.0)));
+        let unloaded = Mesh3d(Handle::default());
+        let e = |i| Entity::from_raw_u32(i).unwrap();
+        let world = GlobalTransform::from_xyz(0.0, 1.0, -3.0);
+        let cube_box = Aabb::from_min_max(Vec3::splat(-1.0), Vec3::splat(1.0));
+        let ball = speculum::plan::Occluder::sphere(Vec3::new(5.0, 0.0, 0.0), 0.5).unwrap();
+        let (bounds, given) = (Occluder::MeshBounds, Occluder::World(ball));
+        let mut problems = Vec::new();
+        let seen = world_occluders(
+            [
+                (e(1), &bounds, None, Some(&cube), &world),
+                (e(2), &bounds, Some(&cube_box), None, &world),
+                (e(3), &given, None, None, &world),
+                (e(4), &bounds, None, Some(&unloaded), &world),
+                (e(5), &bounds, None, Some(&plane), &world),
+                (e(6), &bounds, None, None, &world),
+            ],
+            &meshes,
+            &mut problems,
+        );
+        let expected = (Vec3::new(-1.0, 0.0, -4.0), Vec3::new(1.0, 2.0, -2.0));
+        assert_eq!(seen.len(), 3);
+        assert_eq!(seen[0].bounds(), expected);
+        assert_eq!(seen[1].bounds(), expected);
+        assert_eq!(seen[2], ball);
+        assert_eq!(
+            problems,
+            [
+                SpeculumProblem::OccluderLeftOut {
+                    entity: e(5),
+                    error: OccluderError::NoVolume
+                },
+                SpeculumProblem::OccluderLeftOut {
+                    entity: e(6),
+                    error: OccluderError::NoBounds
+                },
+            ]
+        );
     }
 }

@@ -15,11 +15,18 @@ use super::plan::{FramePasses, MirrorLook, PassPlan, PlannedMirror};
 use super::pool::{MirrorCopy, PassPool, Slot, copies_match};
 use crate::materials::{MirrorMaterial, MirrorParams};
 use crate::mirror::Mirror;
+use crate::portal::Portal;
 use crate::settings::SpeculumSettings;
 
 type MirrorEntityItem = (
     Entity,
     &'static Mirror,
+    Option<&'static MeshMaterial3d<MirrorMaterial>>,
+);
+
+type PortalEntityItem = (
+    Entity,
+    &'static Portal,
     Option<&'static MeshMaterial3d<MirrorMaterial>>,
 );
 
@@ -30,8 +37,14 @@ type CopyItem = (
     &'static mut Visibility,
 );
 
-/// The mirror copies (disjoint from the mirrors and the pass cameras).
-type CopyFilter = (With<PassMirror>, Without<Mirror>, Without<PassCamera>);
+/// The mirror copies (disjoint from the mirrors, the portals and the pass
+/// cameras).
+type CopyFilter = (
+    With<PassMirror>,
+    Without<Mirror>,
+    Without<Portal>,
+    Without<PassCamera>,
+);
 
 /// What the mirrors' system reads and changes.
 #[derive(SystemParam)]
@@ -43,6 +56,7 @@ pub(crate) struct PassMirrors<'w, 's> {
     images: ResMut<'w, Assets<Image>>,
     materials: ResMut<'w, Assets<MirrorMaterial>>,
     mirrors: Query<'w, 's, MirrorEntityItem, (With<Mesh3d>, With<GlobalTransform>)>,
+    portals: Query<'w, 's, PortalEntityItem, (With<Mesh3d>, With<GlobalTransform>)>,
     copies: Query<'w, 's, CopyItem, CopyFilter>,
 }
 
@@ -57,6 +71,7 @@ pub(crate) fn sync_mirrors(p: PassMirrors) {
         mut images,
         mut materials,
         mirrors,
+        portals,
         mut copies,
     } = p;
     let pool = &mut *pool;
@@ -65,12 +80,16 @@ pub(crate) fn sync_mirrors(p: PassMirrors) {
         .get_or_insert_with(|| images.add(black_image()))
         .clone();
     let Some(passes) = passes.0.as_ref() else {
-        for (entity, mirror, material) in &mirrors {
-            let params = mirror_params(
-                &MirrorLook::BLACK,
-                mirror.reflection_weight(),
-                mirror.surface_term(),
+        let surfaces = mirrors
+            .iter()
+            .map(|(e, m, h)| (e, m.reflection_weight(), m.surface_term(), h))
+            .chain(
+                portals
+                    .iter()
+                    .map(|(e, p, h)| (e, p.transmittance, Vec3::ZERO, h)),
             );
+        for (entity, weight, surface, material) in surfaces {
+            let params = mirror_params(&MirrorLook::BLACK, weight, surface);
             let material = material.map(|m| &m.0);
             set_entity_material(
                 &mut commands,
@@ -91,7 +110,7 @@ pub(crate) fn sync_mirrors(p: PassMirrors) {
             &mut materials,
             mirror.entity,
             mirror.material.as_ref(),
-            mirror_params(look, mirror.weight, mirror.surface),
+            mirror_params(look, mirror.weight, mirror.surface_term),
             reflection(look, &pool.slots, &black),
         );
     }
@@ -117,7 +136,7 @@ pub(crate) fn sync_mirrors(p: PassMirrors) {
             .zip(&passes.looks[pass])
             .zip(&slot.mirrors)
         {
-            let params = mirror_params(look, mirror.weight, mirror.surface);
+            let params = mirror_params(look, mirror.weight, mirror.surface_term);
             set_material(
                 &mut materials,
                 &copy.material,

@@ -2,20 +2,23 @@
 //!
 //! ```text
 //! PostUpdate, after transform propagation, before Bevy's camera update:
-//!   PassSystems::Plan      frame_plan::plan_frame     speculum::plan::build(main camera, mirrors) into
+//!   PassSystems::Plan      frame_plan::plan_frame     speculum::plan::build_world(main camera, mirrors,
+//!                                                     portals, occluders) into
 //!                                                     SpeculumFrame::plan; what each pass draws into
 //!                                                     plan::FramePasses (no entity changed)
 //!   PassSystems::Cameras   cameras::sync_pass_cameras one camera and texture per reflection pass, spawned
 //!                                                     and despawned only when the number of passes changes
-//!   PassSystems::Mirrors   mirrors::sync_mirrors      the mirror entities' materials (the main camera's view),
-//!                                                     per pass a copy of each mirror on the pass's layer
+//!   PassSystems::Mirrors   mirrors::sync_mirrors      the mirror and portal entities' materials (the main
+//!                                                     camera's view), per pass a copy of each on the pass's layer
 //! PostUpdate, after Bevy's visibility check:
 //!   PassSystems::Cull      cull::cull_passes          each pass camera keeps the meshes whose world box meets
-//!                                                     its portal frustum, and none of the mirror entities
+//!                                                     its portal frustum, and none of the mirror and portal
+//!                                                     entities
 //! ```
 //!
 //! [`plan`] is the pure conversion from the core's plan to the
-//! [`plan::PassPlan`], [`components`] holds the components, [`pool`] what
+//! [`plan::PassPlan`], [`portal_links`] checks the portal entities' links
+//! for the plan, [`components`] holds the components, [`pool`] what
 //! is kept across frames; the systems talk through [`plan::FramePasses`]
 //! and the pool. Each system's parameters are one `SystemParam` bundle.
 
@@ -26,6 +29,7 @@ mod frame_plan;
 mod mirrors;
 mod plan;
 mod pool;
+mod portal_links;
 #[cfg(test)]
 mod tests;
 

@@ -6,34 +6,49 @@
 //! pass p >= 1:   transform V_p^-1, projection crop_to_rect(viewport, scissor_p) P_p,
 //!                viewport scissor_p (at least 1 x 1), order -depth_p, invert_culling = flips_winding_p,
 //!                layers = the main camera's + layer first_layer + p - 1
-//! mirror j in q: the pass c = q's child through j, if any: texture_from_world = projective_texture_matrix(P_c V_c);
-//!                drawn in q >= 1 unless j is q's own mirror or occluded in q
+//! surface j in q: the pass c = q's child through j (a mirror, or a portal entered there), if any:
+//!                texture_from_world = projective_texture_matrix(P_c V_c) for a mirror,
+//!                projective_texture_matrix(P_c V_q) for a portal (the same pixel: the x, y and w
+//!                rows of every pass's projection are the camera's, and V_c X = V_q on the entry);
+//!                drawn in q >= 1 unless j is q's own mirror, the exit portal q looks out of,
+//!                in q's clip plane (Plane::contains_points), or occluded in q
 //! ```
+//!
+//! The surfaces are the mirrors, then the portals: [`PassPlan::mirrors`]
+//! holds both, each with its [`Surface`].
 
 use bevy::camera::Viewport;
 use bevy::camera::visibility::RenderLayers;
 use bevy::math::Affine3A;
 use bevy::prelude::*;
 use speculum::TextureOrigin;
+use speculum::plan::Surface;
 
 use super::components::PassCamera;
 use crate::materials::MirrorMaterial;
 use crate::projection::PassProjection;
 
-/// A mirror entity in this frame's plan (its place in
-/// [`PassPlan::mirrors`] is the core's mirror index).
+/// A mirror or portal entity in this frame's plan (drawn alike: a
+/// surface over a pass's texture, weighted).
 #[derive(Clone, Debug)]
 pub(crate) struct PlannedMirror {
-    /// The mirror entity.
+    /// The mirror or portal entity.
     pub entity: Entity,
+    /// Which surface of the core's plan it is.
+    pub surface: Surface,
+    /// For a portal, the portal it leads to.
+    pub exit: Option<Surface>,
+    /// Its world polygon, as the core's (for the surfaces in a pass's
+    /// near plane).
+    pub polygon: Vec<Vec3>,
     /// Its mesh, which its copies draw.
     pub mesh: Handle<Mesh>,
     /// Its world transform, which its copies take.
     pub transform: GlobalTransform,
-    /// [`Mirror::reflection_weight`].
+    /// [`Mirror::reflection_weight`], or a portal's transmittance.
     pub weight: Vec3,
-    /// [`Mirror::surface_term`].
-    pub surface: Vec3,
+    /// [`Mirror::surface_term`]; zero for a portal.
+    pub surface_term: Vec3,
     /// Its mirror material; `None` before the plugin has given it one.
     pub material: Option<Handle<MirrorMaterial>>,
 }
@@ -101,11 +116,12 @@ pub(crate) struct PassPlan {
     pub viewport: UVec2,
     /// What the passes take from the main camera.
     pub main: MainView,
-    /// The planned mirrors, by core mirror index.
+    /// The planned mirrors by core mirror index, then the planned portals
+    /// by core portal index.
     pub mirrors: Vec<PlannedMirror>,
     /// `views[p - 1]`: reflection pass `p`.
     pub views: Vec<PassView>,
-    /// `looks[q][j]`: mirror `j` in pass `q` (0: the main camera).
+    /// `looks[q][j]`: surface `mirrors[j]` in pass `q` (0: the main camera).
     pub looks: Vec<Vec<MirrorLook>>,
 }
 
@@ -126,8 +142,10 @@ pub(crate) fn pass_plan(
         .collect();
     let looks = (0..count)
         .map(|q| {
-            (0..mirrors.len())
-                .map(|j| mirror_look(plan, q, j))
+            let exit = looks_out_of(plan, q, &mirrors);
+            mirrors
+                .iter()
+                .map(|m| mirror_look(plan, q, m, exit))
                 .collect()
         })
         .collect();
@@ -175,25 +193,57 @@ fn pass_view(
     }
 }
 
-/// What mirror `mirror` shows in pass `pass` of `plan`.
-fn mirror_look(plan: &speculum::plan::Plan, pass: usize, mirror: usize) -> MirrorLook {
+/// What surface `mirror` shows in pass `pass` of `plan`.
+fn mirror_look(
+    plan: &speculum::plan::Plan,
+    pass: usize,
+    mirror: &PlannedMirror,
+    exit: Option<Surface>,
+) -> MirrorLook {
     let passes = plan.passes();
     let q = &passes[pass];
+    let surface = mirror.surface;
     let through = q
         .children
         .iter()
         .copied()
-        .find(|&c| passes[c].mirror() == Some(mirror));
+        .find(|&c| passes[c].surface() == Some(surface));
+    let occluded = match surface {
+        Surface::Mirror(j) => q.occluded_mirrors.contains(&j),
+        Surface::Portal(i) => q.occluded_portals.contains(&i),
+    };
     MirrorLook {
         through,
         texture_from_world: through.map_or(Mat4::IDENTITY, |c| {
-            speculum::projective_texture_matrix(
-                passes[c].projection * passes[c].view,
-                TextureOrigin::TopLeft,
-            )
+            // A portal's child sees the entry's points where the exit
+            // is: the pixel is the parent's (see the module docs).
+            let view = match surface {
+                Surface::Mirror(_) => passes[c].view,
+                Surface::Portal(_) => q.view,
+            };
+            speculum::projective_texture_matrix(passes[c].projection * view, TextureOrigin::TopLeft)
         }),
-        shown: pass == 0 || (q.mirror() != Some(mirror) && !q.occluded_mirrors.contains(&mirror)),
+        shown: pass == 0
+            || !(q.mirror() == surface.mirror() && surface.mirror().is_some()
+                || exit == Some(surface)
+                || q.clip_plane
+                    .is_some_and(|plane| plane.contains_points(&mirror.polygon))
+                || occluded),
     }
+}
+
+/// The exit portal pass `pass` looks out of, when it is a portal pass
+/// ([`PlannedMirror::exit`] of its entry).
+fn looks_out_of(
+    plan: &speculum::plan::Plan,
+    pass: usize,
+    mirrors: &[PlannedMirror],
+) -> Option<Surface> {
+    let entry = plan.passes()[pass].portal()?;
+    mirrors
+        .iter()
+        .find(|m| m.surface == Surface::Portal(entry))
+        .and_then(|m| m.exit)
 }
 
 #[cfg(test)]
@@ -246,10 +296,13 @@ mod tests {
     fn planned(index: u32) -> PlannedMirror {
         PlannedMirror {
             entity: Entity::from_raw_u32(index).unwrap(),
+            surface: Surface::Mirror(index as usize - 1),
+            exit: None,
+            polygon: Vec::new(),
             mesh: Handle::default(),
             transform: GlobalTransform::IDENTITY,
             weight: Vec3::splat(0.9),
-            surface: Vec3::ZERO,
+            surface_term: Vec3::ZERO,
             material: None,
         }
     }
@@ -326,5 +379,71 @@ mod tests {
             (u - 0.625).abs() < 1e-5 && (v - 0.375).abs() < 1e-5,
             "{u} {v}"
         );
+    }
+
+    /// The corridor's squares as portals, A (z = -2, facing +z) leading to
+    /// B (z = 2, facing -z) and back, at 2 bounces: passes 0, [A], [A, A]
+    /// (through A the eye comes out of B going -z and sees A again). The
+    /// main camera's look into A maps (0.5, 0.5, -2) to the pixel the main
+    /// camera sees it at, as for a mirror: (0.625, 0.375) (pass 1's own
+    /// view, its eye at z = 4, would put it at 0.5 / 6 of the half width:
+    /// u = 0.5 + 0.0417). Pass 1 hides its copy of B (the exit it looks out
+    /// of, in its near plane) and shows A, which shows pass 2.
+    #[test]
+    fn portal_looks_of_the_corridor() {
+        let view = Mat4::IDENTITY;
+        let camera = speculum::plan::Camera::perspective(
+            view,
+            FRAC_PI_2,
+            0.1,
+            f32::INFINITY,
+            UVec2::new(100, 100),
+            speculum::DepthRange::ReverseZ,
+        )
+        .unwrap();
+        let portal = |z: f32, facing: f32, to| {
+            speculum::plan::Portal::rectangle(
+                Vec3::new(0.0, 0.0, z),
+                Vec3::new(0.0, 0.0, facing),
+                Vec3::Y,
+                Vec2::ONE,
+                Vec3::ONE,
+                to,
+            )
+            .unwrap()
+        };
+        let portals = [portal(-2.0, 1.0, 1), portal(2.0, -1.0, 0)];
+        let world = speculum::plan::World {
+            portals: &portals,
+            ..speculum::plan::World::default()
+        };
+        let plan =
+            speculum::plan::build_world(&camera, &world, 2, &speculum::plan::Budgets::default())
+                .unwrap();
+        let surfaces = (0..2)
+            .map(|i| PlannedMirror {
+                surface: Surface::Portal(i),
+                exit: Some(Surface::Portal(1 - i)),
+                polygon: portals[i].vertices().to_vec(),
+                ..planned(i as u32 + 1)
+            })
+            .collect();
+        let passes = pass_plan(&plan, surfaces, MainView::default(), 16);
+        assert_eq!(passes.views.len(), 2);
+        let t = passes.looks[0][0].texture_from_world * Vec4::new(0.5, 0.5, -2.0, 1.0);
+        let (u, v) = (t.x / t.w, t.y / t.w);
+        assert!(
+            (u - 0.625).abs() < 1e-5 && (v - 0.375).abs() < 1e-5,
+            "{u} {v}"
+        );
+        let through = |q: usize| -> Vec<(Option<usize>, bool)> {
+            passes.looks[q]
+                .iter()
+                .map(|l| (l.through, l.shown))
+                .collect()
+        };
+        assert_eq!(through(0), [(Some(1), true), (None, true)]);
+        assert_eq!(through(1), [(Some(2), true), (None, false)]);
+        assert_eq!(through(2), [(None, true), (None, false)]);
     }
 }

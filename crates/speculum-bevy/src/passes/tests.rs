@@ -18,6 +18,7 @@ use super::pool::PassPool;
 use crate::frame::SpeculumFrame;
 use crate::materials::MirrorMaterial;
 use crate::mirror::Mirror;
+use crate::portal::{Portal, PortalMeshError};
 use crate::problem::SpeculumProblem;
 use crate::settings::SpeculumSettings;
 
@@ -226,5 +227,150 @@ fn problems_and_no_plan() {
         matches!(f.problems.as_slice(), [SpeculumProblem::MirrorLeftOut { entity, .. }] if *entity == ball),
         "{:?}",
         f.problems
+    );
+}
+
+/// The corridor's two squares as portals instead, A leading to B and B to
+/// A, A's transmittance a quarter off: through A the camera comes out of
+/// B's front going -z, so pass 1's eye is as far behind B (z = 2 + 2) as
+/// the camera is in front of A, and it sees A again (a tunnel): at three
+/// bounces the passes are 0, [A], [A, A], [A, A, A], eyes at z = 4,
+/// 4 + (4 + 2) = 10, 10 + 12 = 22 (each 2 behind B plus the eye's distance
+/// to A). A shows pass 1 to the main camera with its transmittance; each
+/// pass hides its copy of B (the exit it looks out of) and shows A's.
+#[test]
+fn portals_make_passes_and_copies() {
+    let (mut world, [a, b]) = corridor(3);
+    for e in [a, b] {
+        world.entity_mut(e).remove::<Mirror>();
+    }
+    let transmittance = Vec3::new(0.75, 0.75, 1.0);
+    world.entity_mut(a).insert(Portal {
+        to: b,
+        transmittance,
+    });
+    world.entity_mut(b).insert(Portal::new(a));
+    let f = frame(&mut world);
+    assert!(f.problems.is_empty(), "{:?}", f.problems);
+    assert_eq!((f.passes_drawn, f.portal_passes), (3, 3));
+    let eyes: Vec<Vec3> = pass_cameras(&mut world)
+        .iter()
+        .map(|&(_, e)| world.get::<Transform>(e).unwrap().translation)
+        .collect();
+    for (eye, z) in eyes.iter().zip([4.0, 8.0, 12.0]) {
+        assert!((*eye - Vec3::new(0.0, 0.0, z)).length() < 1e-4, "{eye}");
+    }
+    let handle = &world.get::<MeshMaterial3d<MirrorMaterial>>(a).unwrap().0;
+    let in_a = world
+        .resource::<Assets<MirrorMaterial>>()
+        .get(handle)
+        .unwrap()
+        .clone();
+    let slot_image = world.resource::<PassPool>().slots[0].image.clone();
+    assert_eq!(in_a.reflection, slot_image);
+    assert_eq!(in_a.params.weight, transmittance.extend(1.0));
+    let mut copies: Vec<_> = world
+        .query::<(&PassMirror, &RenderLayers, &Visibility)>()
+        .iter(&world)
+        .map(|(c, l, v)| (l.iter().next().unwrap(), c.mirror == b, *v))
+        .collect();
+    copies.sort_by_key(|(l, is_b, _)| (*l, *is_b));
+    let (hidden, shown) = (Visibility::Hidden, Visibility::Inherited);
+    assert_eq!(
+        copies,
+        [
+            (16, false, shown),
+            (16, true, hidden),
+            (17, false, shown),
+            (17, true, hidden),
+            (18, false, shown),
+            (18, true, hidden),
+        ]
+    );
+}
+
+/// Bad portals are problems naming the entity, and the rest is planned: a
+/// portal leading to a mirror, one leading to itself, a hexagon, one
+/// leading to the hexagon, and a pair of different sizes (both sides); the
+/// corridor's mirrors still make their passes.
+#[test]
+fn bad_portals_are_named() {
+    let (mut world, _) = corridor(1);
+    let (mirror, square, hexagon, big) = {
+        let mirror = world
+            .query_filtered::<Entity, With<Mirror>>()
+            .iter(&world)
+            .next()
+            .unwrap();
+        let mut meshes = world.resource_mut::<Assets<Mesh>>();
+        (
+            mirror,
+            meshes.add(Rectangle::new(1.0, 1.0)),
+            meshes.add(RegularPolygon::new(1.0, 6)),
+            meshes.add(Rectangle::new(2.0, 1.0)),
+        )
+    };
+    let spawn = |world: &mut World, mesh: &Handle<Mesh>, x: f32| {
+        let t = Transform::from_xyz(x, 5.0, -10.0);
+        world
+            .spawn((Mesh3d(mesh.clone()), t, GlobalTransform::from(t)))
+            .id()
+    };
+    let to_mirror = spawn(&mut world, &square, 0.0);
+    let to_itself = spawn(&mut world, &square, 2.0);
+    let six = spawn(&mut world, &hexagon, 4.0);
+    let to_six = spawn(&mut world, &square, 6.0);
+    let small = spawn(&mut world, &square, 8.0);
+    let large = spawn(&mut world, &big, 10.0);
+    for (e, to) in [
+        (to_mirror, mirror),
+        (to_itself, to_itself),
+        (six, to_mirror),
+        (to_six, six),
+        (small, large),
+        (large, small),
+    ] {
+        world.entity_mut(e).insert(Portal::new(to));
+    }
+    let f = frame(&mut world);
+    assert_eq!(f.passes_drawn, 1, "the mirrors are planned");
+    let problem = |entity| {
+        f.problems
+            .iter()
+            .find_map(|p| match p {
+                SpeculumProblem::PortalLeftOut { entity: e, error } if *e == entity => {
+                    Some(error.clone())
+                }
+                _ => None,
+            })
+            .unwrap_or_else(|| panic!("no problem for {entity}: {:?}", f.problems))
+    };
+    assert_eq!(
+        problem(to_mirror),
+        PortalMeshError::ExitNotPortal { exit: mirror }
+    );
+    assert_eq!(problem(to_itself), PortalMeshError::ExitIsEntry);
+    assert_eq!(problem(six), PortalMeshError::NotRectangle { corners: 6 });
+    assert_eq!(
+        problem(to_six),
+        PortalMeshError::ExitNotPortal { exit: six }
+    );
+    assert!(matches!(
+        problem(small),
+        PortalMeshError::SizesDiffer { exit, .. } if exit == large
+    ));
+    assert!(matches!(
+        problem(large),
+        PortalMeshError::SizesDiffer { exit, .. } if exit == small
+    ));
+    assert_eq!(f.problems.len(), 6, "{:?}", f.problems);
+    let message = SpeculumProblem::PortalLeftOut {
+        entity: to_itself,
+        error: PortalMeshError::ExitIsEntry,
+    }
+    .to_string();
+    assert_eq!(
+        message,
+        format!("portal entity {to_itself} is left out: its `to` is the portal itself")
     );
 }
