@@ -5,11 +5,8 @@
 mod common;
 
 use bevy::prelude::*;
-use bevy::render::settings::Backends;
-use common::{ONE_AT_A_TIME, vulkan};
-use speculum_bevy::{
-    HeadlessApp, HeadlessOptions, PassCamera, SpeculumCamera, SpeculumFrame, SpeculumSettings,
-};
+use common::{ONE_AT_A_TIME, on_vulkan, vulkan};
+use speculum_bevy::{HeadlessApp, PassCamera, SpeculumCamera, SpeculumFrame, SpeculumSettings};
 
 fn frame(app: &mut HeadlessApp) -> SpeculumFrame {
     app.world_mut().resource::<SpeculumFrame>().clone()
@@ -31,14 +28,7 @@ fn pass_cameras_are_kept_between_frames() {
     let path = speculum_test_kit::repo("scenes/corridor.json");
     let mut scene = speculum_scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     scene.max_bounces = 3;
-    let mut app = HeadlessApp::new(
-        &scene,
-        &HeadlessOptions {
-            backends: Some(Backends::VULKAN),
-            ..HeadlessOptions::default()
-        },
-    )
-    .unwrap();
+    let mut app = HeadlessApp::new(&scene, &on_vulkan()).unwrap();
     app.steady_image().unwrap();
     let first = frame(&mut app);
     assert_eq!(first.passes_drawn, 3, "two facing mirrors, three bounces");

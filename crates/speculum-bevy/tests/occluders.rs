@@ -8,11 +8,9 @@
 
 mod common;
 
-use common::{ONE_AT_A_TIME, vulkan};
+use common::{ONE_AT_A_TIME, render_on_vulkan, vulkan};
 
-use bevy::render::settings::Backends;
 use speculum::DepthRange;
-use speculum_bevy::{HeadlessOptions, render_scene};
 use speculum_scene::compare::Reference;
 use speculum_scene::{PlanOptions, Scene};
 use speculum_test_kit::{check_against, repo};
@@ -46,14 +44,7 @@ fn house_passes_hidden_by_walls() {
     assert!(walled.pruned().occluded > 0, "{:?}", walled.pruned());
     assert!(walled.passes().len() < open.passes().len());
 
-    let report = render_scene(
-        &scene,
-        &HeadlessOptions {
-            backends: Some(Backends::VULKAN),
-            ..HeadlessOptions::default()
-        },
-    )
-    .unwrap_or_else(|e| panic!("house: {e}"));
+    let report = render_on_vulkan("house", &scene);
     let frame = &report.frame;
     let plan = frame.plan.as_ref().expect("a plan");
     eprintln!(

@@ -10,11 +10,10 @@
 
 mod common;
 
-use common::{ONE_AT_A_TIME, vulkan};
+use common::{ONE_AT_A_TIME, render_on_vulkan, vulkan};
 
-use bevy::render::settings::Backends;
 use speculum::DepthRange;
-use speculum_bevy::{HeadlessOptions, check_supported, render_scene};
+use speculum_bevy::check_supported;
 use speculum_scene::compare::Reference;
 use speculum_scene::{PlanOptions, Scene};
 use speculum_test_kit::{check_against, repo};
@@ -39,14 +38,7 @@ fn compare(path: &str, shrink: u32) {
         .iter()
         .filter(|p| p.portal().is_some())
         .count();
-    let report = render_scene(
-        &scene,
-        &HeadlessOptions {
-            backends: Some(Backends::VULKAN),
-            ..HeadlessOptions::default()
-        },
-    )
-    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let report = render_on_vulkan(name, &scene);
     let frame = &report.frame;
     let plan = frame.plan.as_ref().expect("a plan");
     eprintln!(

@@ -10,10 +10,8 @@
 
 mod common;
 
-use common::{ONE_AT_A_TIME, vulkan};
+use common::{ONE_AT_A_TIME, render_on_vulkan, vulkan};
 
-use bevy::render::settings::Backends;
-use speculum_bevy::{HeadlessOptions, render_scene};
 use speculum_scene::compare::Reference;
 use speculum_scene::{Scene, Shading};
 use speculum_test_kit::{check_against, repo};
@@ -29,14 +27,7 @@ fn scene(path: &str) -> Scene {
 fn compare(name: &str, mut scene: Scene, bounces: u32, deepest: usize) -> f64 {
     scene.max_bounces = bounces;
     let reference = Reference::trace(&scene);
-    let report = render_scene(
-        &scene,
-        &HeadlessOptions {
-            backends: Some(Backends::VULKAN),
-            ..HeadlessOptions::default()
-        },
-    )
-    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let report = render_on_vulkan(name, &scene);
     let plan = report.frame.plan.as_ref().expect("a plan");
     // The mirrors were drawn as deep as asked.
     assert_eq!(

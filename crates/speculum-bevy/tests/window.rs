@@ -18,9 +18,7 @@ use std::path::PathBuf;
 use std::process::Command;
 use std::time::{Duration, Instant};
 
-use bevy::render::settings::Backends;
-use common::{ONE_AT_A_TIME, vulkan};
-use speculum_bevy::{HeadlessOptions, render_scene};
+use common::{ONE_AT_A_TIME, render_on_vulkan, vulkan};
 use speculum_scene::compare::{Reference, TOLERANCE};
 use speculum_scene::{Rgba8Image, Scene};
 use speculum_test_kit::{Need, repo, unavailable};
@@ -128,14 +126,7 @@ fn the_mirror_room_window_shows_the_headless_image() {
         "{name}: the window is not the scene's size"
     );
 
-    let headless = render_scene(
-        &scene,
-        &HeadlessOptions {
-            backends: Some(Backends::VULKAN),
-            ..HeadlessOptions::default()
-        },
-    )
-    .unwrap_or_else(|e| panic!("{name}: {e}"));
+    let headless = render_on_vulkan(name, &scene);
     // The headless image against the window, edges from the tracer.
     let traced = Reference::trace(&scene);
     let reference = Reference {

@@ -78,6 +78,30 @@ fn target(ctx: &GpuContext, width: u32, height: u32) -> wgpu::Texture {
     })
 }
 
+/// A criterion bench `id` of `prepared`'s frames ([`prepared_frame`],
+/// default options, submitted).
+fn bench_prepared(
+    g: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    id: impl Into<String>,
+    renderer: &mut Renderer,
+    prepared: &mut PreparedScene,
+    view: &wgpu::TextureView,
+    camera: &FrameCamera,
+) {
+    g.bench_function(id.into(), |b| {
+        b.iter(|| {
+            prepared_frame(
+                renderer,
+                prepared,
+                view,
+                camera,
+                &RenderOptions::default(),
+                true,
+            )
+        })
+    });
+}
+
 /// One prepared frame: draw, submit, wait for the device.
 fn prepared_frame(
     renderer: &mut Renderer,
@@ -130,18 +154,14 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
             .into_iter()
             .zip(&mut prepared)
         {
-            g.bench_function(format!("{label} {width}x{height}"), |b| {
-                b.iter(|| {
-                    prepared_frame(
-                        renderer,
-                        prepared,
-                        &view,
-                        &camera,
-                        &RenderOptions::default(),
-                        true,
-                    )
-                })
-            });
+            bench_prepared(
+                &mut g,
+                format!("{label} {width}x{height}"),
+                renderer,
+                prepared,
+                &view,
+                &camera,
+            );
         }
         let measured = {
             let [a, b] = &mut prepared[..] else {
@@ -197,18 +217,14 @@ fn frame_group(c: &mut Criterion, renderer: &mut Renderer) {
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
     let camera = FrameCamera::of_scene(&demo.camera).expect("camera");
     let mut prepared = renderer.prepare(&demo).expect("prepares");
-    g.bench_function("demo 1280x720", |b| {
-        b.iter(|| {
-            prepared_frame(
-                renderer,
-                &mut prepared,
-                &view,
-                &camera,
-                &RenderOptions::default(),
-                true,
-            )
-        })
-    });
+    bench_prepared(
+        &mut g,
+        "demo 1280x720",
+        renderer,
+        &mut prepared,
+        &view,
+        &camera,
+    );
     g.finish();
 }
 
@@ -283,18 +299,7 @@ fn portal_depth_group(c: &mut Criterion, renderer: &mut Renderer) {
         let ideal = plan.ideal_cost_ratio();
         let mut prepared = renderer.prepare(&scene).expect("prepares");
         let id = format!("tunnel depth {depth:2} 1280x720");
-        g.bench_function(&id, |b| {
-            b.iter(|| {
-                prepared_frame(
-                    renderer,
-                    &mut prepared,
-                    &view,
-                    &camera,
-                    &RenderOptions::default(),
-                    true,
-                )
-            })
-        });
+        bench_prepared(&mut g, &id, renderer, &mut prepared, &view, &camera);
         let alternating = alternating_ratio(renderer, &mut prepared, &mut flat, &view, &camera);
         eprintln!(
             "tunnel depth {depth:2}: {} passes, ideal ratio {ideal:.3}, measured against depth \

@@ -268,21 +268,26 @@ mod tests {
         .unwrap()
     }
 
-    /// The corridor by hand: the eye at the origin looking down -z (90
-    /// degrees, 100 x 100 pixels), mirror A at z = -2 facing +z, mirror B
-    /// at z = 2 facing -z. The eye sees only A; through A it sees B, and so
-    /// on: at 3 bounces the passes are 0, [A], [A, B], [A, B, A].
-    fn corridor_plan(bounces: usize) -> speculum::plan::Plan {
-        let view = Mat4::IDENTITY;
-        let camera = speculum::plan::Camera::perspective(
-            view,
+    /// The corridors' camera: at the origin looking down -z, 90 degrees,
+    /// 100 x 100 pixels, reverse Z.
+    fn corridor_camera() -> speculum::plan::Camera {
+        speculum::plan::Camera::perspective(
+            Mat4::IDENTITY,
             FRAC_PI_2,
             0.1,
             f32::INFINITY,
             UVec2::new(100, 100),
             speculum::DepthRange::ReverseZ,
         )
-        .unwrap();
+        .unwrap()
+    }
+
+    /// The corridor by hand: the eye at the origin looking down -z (90
+    /// degrees, 100 x 100 pixels), mirror A at z = -2 facing +z, mirror B
+    /// at z = 2 facing -z. The eye sees only A; through A it sees B, and so
+    /// on: at 3 bounces the passes are 0, [A], [A, B], [A, B, A].
+    fn corridor_plan(bounces: usize) -> speculum::plan::Plan {
+        let camera = corridor_camera();
         let mirrors = [square(-2.0, 1.0), square(2.0, -1.0)];
         speculum::plan::build(
             &camera,
@@ -391,16 +396,7 @@ mod tests {
     /// of, in its near plane) and shows A, which shows pass 2.
     #[test]
     fn portal_looks_of_the_corridor() {
-        let view = Mat4::IDENTITY;
-        let camera = speculum::plan::Camera::perspective(
-            view,
-            FRAC_PI_2,
-            0.1,
-            f32::INFINITY,
-            UVec2::new(100, 100),
-            speculum::DepthRange::ReverseZ,
-        )
-        .unwrap();
+        let camera = corridor_camera();
         let portal = |z: f32, facing: f32, to| {
             speculum::plan::Portal::rectangle(
                 Vec3::new(0.0, 0.0, z),
