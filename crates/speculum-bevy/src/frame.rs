@@ -27,6 +27,10 @@ pub struct SpeculumFrame {
     pub cameras_spawned: usize,
     /// See [`cameras_spawned`](Self::cameras_spawned).
     pub cameras_despawned: usize,
+    /// Pass textures made again since the app started, for a pass whose
+    /// scissor rectangle changed size past its texture's rounding (each
+    /// texture is its pass's scissor rectangle, rounded up).
+    pub textures_resized: usize,
     /// This frame's problems: the mirror, portal and occluder entities left
     /// out of the plan, and
     /// what stopped planning (then last). The plugin logs each the first

@@ -101,13 +101,16 @@
 //!   between frames and spawned or despawned only when the number of passes
 //!   changes: the pass's view as its transform, the planner's oblique
 //!   projection cropped to the pass's scissor rectangle as a custom
-//!   projection ([`PassProjection`]) over a viewport of that rectangle in a
-//!   texture the main camera's size (`Rgba16Float`), culling inverted on odd
-//!   depth, deepest passes first (camera order `-depth`), and its own
-//!   render layer.
+//!   projection ([`PassProjection`]) into a texture (`Rgba16Float`) that
+//!   holds only that rectangle (its sides rounded up to a step of a quarter
+//!   of their power of two, so that a rectangle changing by a few pixels
+//!   keeps its texture; [`SpeculumFrame::textures_resized`] counts the
+//!   times it changed), culling inverted on odd depth, deepest passes first
+//!   (camera order `-depth`), and its own render layer.
 //! - A mirror in pass `q` is drawn with a [`MirrorMaterial`] that samples
 //!   the texture of `q`'s child through that mirror with
-//!   [`speculum::projective_texture_matrix`], so a mirror seen in a mirror
+//!   [`speculum::projective_texture_matrix_rect`] (scaled to the
+//!   rectangle's share of its texture), so a mirror seen in a mirror
 //!   shows its own deeper pass: the mirror entity itself in the main camera,
 //!   a copy ([`PassMirror`]) on the pass's layer in reflection passes. Past
 //!   the last bounce, or where the pass was pruned, the reflection is black.

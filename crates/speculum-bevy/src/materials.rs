@@ -49,7 +49,8 @@ fn two_sided(descriptor: &mut RenderPipelineDescriptor, mesh_key: MeshPipelineKe
 #[derive(Clone, Copy, Debug, Default, PartialEq, ShaderType)]
 pub struct MirrorParams {
     /// World position to the child pass's projective texture coordinates
-    /// ([`speculum::projective_texture_matrix`] of its `P V`).
+    /// ([`speculum::projective_texture_matrix_rect`] of its `P V` and
+    /// scissor rectangle, scaled to the rectangle's share of the texture).
     pub texture_from_world: Mat4,
     /// `rgb`: `mix * reflectance`; `w`: 1 where the mirror has a pass, 0
     /// where its reflection is black (past the last bounce, or pruned).

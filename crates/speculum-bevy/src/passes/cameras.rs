@@ -1,9 +1,11 @@
 //! The pass cameras' lifecycle: one camera and one texture per reflection
 //! pass, spawned and despawned only when the number of passes changes, and
-//! every frame given their pass's values from the [`PassPlan`].
+//! every frame given their pass's values from the [`PassPlan`]; a texture
+//! is the size of its pass's scissor rectangle, rounded up
+//! ([`super::plan::texture_size`]), made again only when that size changes.
 
 use bevy::camera::visibility::RenderLayers;
-use bevy::camera::{Hdr, RenderTarget};
+use bevy::camera::{CameraOutputMode, Hdr, RenderTarget};
 use bevy::core_pipeline::tonemapping::{DebandDither, Tonemapping};
 use bevy::ecs::query::QueryItem;
 use bevy::ecs::system::SystemParam;
@@ -60,7 +62,6 @@ pub(crate) fn sync_pass_cameras(p: PassCameras) {
         despawn_slots(&mut commands, &mut images, pool, 0, &mut frame);
         return;
     };
-    resize_images(&mut images, pool, passes.viewport);
     let changes = SlotChanges::new(pool.slots.len(), passes.views.len());
     despawn_slots(
         &mut commands,
@@ -70,39 +71,37 @@ pub(crate) fn sync_pass_cameras(p: PassCameras) {
         &mut frame,
     );
     for index in changes.kept() {
-        if let Ok(camera) = cameras.get_mut(pool.slots[index].camera) {
-            update_camera(camera, &passes.views[index], passes.main.msaa);
+        let (slot, view) = (&mut pool.slots[index], &passes.views[index]);
+        if slot.size != view.texture_size {
+            // The handle stays, so the camera and the materials keep it.
+            let _ = images.insert(slot.image.id(), pass_image(view.texture_size));
+            slot.size = view.texture_size;
+            frame.textures_resized += 1;
+        }
+        if let Ok(camera) = cameras.get_mut(slot.camera) {
+            update_camera(camera, view, passes.main.msaa);
         }
     }
     for index in changes.spawn {
-        let image = images.add(pass_image(passes.viewport));
+        let size = passes.views[index].texture_size;
+        let image = images.add(pass_image(size));
         let camera = spawn_camera(&mut commands, passes, index + 1, image.clone());
         pool.slots.push(Slot {
             camera,
             image,
+            size,
             mirrors: Vec::new(),
         });
         frame.cameras_spawned += 1;
     }
 }
 
-/// A pass's colour texture: the main camera's size, linear half floats
-/// (no 8-bit rounding between bounces), sampled texel for texel.
+/// A pass's colour texture of `size` texels: linear half floats (no
+/// 8-bit rounding between bounces), sampled texel for texel.
 fn pass_image(size: UVec2) -> Image {
     let mut image = Image::new_target_texture(size.x, size.y, TextureFormat::Rgba16Float, None);
     image.sampler = ImageSampler::nearest();
     image
-}
-
-/// The slots' textures at the main camera's size.
-fn resize_images(images: &mut Assets<Image>, pool: &mut PassPool, viewport: UVec2) {
-    if pool.viewport != viewport {
-        for slot in &pool.slots {
-            // The handle stays, so the cameras and materials keep it.
-            let _ = images.insert(slot.image.id(), pass_image(viewport));
-        }
-        pool.viewport = viewport;
-    }
 }
 
 /// Despawns the slots from `keep` on.
@@ -136,6 +135,12 @@ fn spawn_camera(
                 order: view.order,
                 invert_culling: view.invert_culling,
                 viewport: Some(view.viewport.clone()),
+                // The pass is copied into its texture inside its viewport,
+                // the only texels a mirror samples: no clear of the rest.
+                output_mode: CameraOutputMode::Write {
+                    blend_state: None,
+                    clear_color: ClearColorConfig::None,
+                },
                 ..Camera::default()
             },
             RenderTarget::Image(image.into()),

@@ -312,6 +312,7 @@ mod tests {
             .map(|i| Slot {
                 camera: Entity::from_raw_u32(i as u32 + 1).unwrap(),
                 image: images.add(black_image()),
+                size: UVec2::ONE,
                 mirrors: Vec::new(),
             })
             .collect()

@@ -3,13 +3,15 @@
 //! mirror, which pass's texture the mirror shows there.
 //!
 //! ```text
-//! pass p >= 1:   transform V_p^-1, projection crop_to_rect(viewport, scissor_p) P_p,
-//!                viewport scissor_p (at least 1 x 1), order -depth_p, invert_culling = flips_winding_p,
-//!                layers = the main camera's + layer first_layer + p - 1
+//! pass p >= 1:   transform V_p^-1, projection crop_to_rect(viewport, s_p) P_p with s_p = scissor_p
+//!                (at least 1 x 1), drawn into a texture of texture_size(s_p) at its top-left corner
+//!                (viewport (0, 0, s_p.width, s_p.height)), order -depth_p,
+//!                invert_culling = flips_winding_p, layers = the main camera's + layer first_layer + p - 1
 //! surface j in q: the pass c = q's child through j (a mirror, or a portal entered there), if any:
-//!                texture_from_world = projective_texture_matrix(P_c V_c) for a mirror,
-//!                projective_texture_matrix(P_c V_q) for a portal (the same pixel: the x, y and w
-//!                rows of every pass's projection are the camera's, and V_c X = V_q on the entry);
+//!                texture_from_world = S_c projective_texture_matrix_rect(P_c V_c, viewport, s_c) for a
+//!                mirror, P_c V_q for a portal (the same pixel: the x, y and w rows of every pass's
+//!                projection are the camera's, and V_c X = V_q on the entry); S_c scales the
+//!                rectangle's [0, 1] to its share of the texture, s_c / texture_size(s_c);
 //!                drawn in q >= 1 unless j is q's own mirror, the exit portal q looks out of,
 //!                in q's clip plane (Plane::contains_points), or occluded in q
 //! ```
@@ -21,8 +23,8 @@ use bevy::camera::Viewport;
 use bevy::camera::visibility::RenderLayers;
 use bevy::math::Affine3A;
 use bevy::prelude::*;
-use speculum::TextureOrigin;
 use speculum::plan::Surface;
+use speculum::{ScissorRect, TextureOrigin};
 
 use super::components::PassCamera;
 use crate::materials::MirrorMaterial;
@@ -71,8 +73,10 @@ pub(crate) struct PassView {
     pub order: isize,
     /// The pass flips the winding.
     pub invert_culling: bool,
-    /// The pass's scissor rectangle in its texture.
+    /// The pass's scissor rectangle, at its texture's top-left corner.
     pub viewport: Viewport,
+    /// Its texture's size ([`texture_size`] of the scissor rectangle).
+    pub texture_size: UVec2,
     /// The planner's projection cropped to the scissor rectangle.
     pub projection: PassProjection,
     /// `V_p^-1`.
@@ -112,8 +116,6 @@ impl MirrorLook {
 /// This frame's plan as the plugin draws it.
 #[derive(Clone, Debug)]
 pub(crate) struct PassPlan {
-    /// The main camera's size: the pass textures'.
-    pub viewport: UVec2,
     /// What the passes take from the main camera.
     pub main: MainView,
     /// The planned mirrors by core mirror index, then the planned portals
@@ -150,7 +152,6 @@ pub(crate) fn pass_plan(
         })
         .collect();
     PassPlan {
-        viewport: plan.camera().viewport,
         main,
         mirrors,
         views,
@@ -166,16 +167,17 @@ fn pass_view(
     first_layer: usize,
 ) -> PassView {
     let p = &plan.passes()[pass];
-    let rect = p.scissor;
+    let rect = drawn_rect(p.scissor);
     let world_from_view = p.view.inverse();
     PassView {
         order: -(p.depth() as isize),
         invert_culling: p.flips_winding,
         viewport: Viewport {
-            physical_position: UVec2::new(rect.x, rect.y),
-            physical_size: UVec2::new(rect.width.max(1), rect.height.max(1)),
+            physical_position: UVec2::ZERO,
+            physical_size: UVec2::new(rect.width, rect.height),
             depth: 0.0..1.0,
         },
+        texture_size: texture_size(rect, plan.camera().viewport),
         projection: PassProjection {
             clip_from_view: speculum::crop_to_rect(plan.camera().viewport, rect) * p.projection,
             clip_plane: p.clip_plane.map_or(Vec4::ZERO, |c| c.to_vec4()),
@@ -221,7 +223,11 @@ fn mirror_look(
                 Surface::Mirror(_) => passes[c].view,
                 Surface::Portal(_) => q.view,
             };
-            speculum::projective_texture_matrix(passes[c].projection * view, TextureOrigin::TopLeft)
+            texture_matrix(
+                passes[c].projection * view,
+                plan.camera().viewport,
+                passes[c].scissor,
+            )
         }),
         shown: pass == 0
             || !(q.mirror() == surface.mirror() && surface.mirror().is_some()
@@ -230,6 +236,47 @@ fn mirror_look(
                     .is_some_and(|plane| plane.contains_points(&mirror.polygon))
                 || occluded),
     }
+}
+
+/// The rectangle a pass with scissor rectangle `scissor` draws: at least
+/// one pixel each way (as [`speculum::crop_to_rect`] takes an empty one).
+fn drawn_rect(scissor: ScissorRect) -> ScissorRect {
+    ScissorRect {
+        width: scissor.width.max(1),
+        height: scissor.height.max(1),
+        ..scissor
+    }
+}
+
+/// The size of the texture a pass with scissor rectangle `rect` draws
+/// into: each side rounded up to a step of a quarter of its power of two
+/// (16 pixels up to 64), so that a rectangle that grows or shrinks by a few
+/// pixels keeps its texture, and no larger than the viewport's side (nor
+/// smaller than the rectangle's). At most 25 % more pixels than the
+/// rectangle each way.
+///
+/// ```text
+/// n <= 64: step 16;   n > 64: step 2^(floor(log2 n) - 2)   (65 -> 80, 256 -> 256, 257 -> 320)
+/// ```
+pub(crate) fn texture_size(rect: ScissorRect, viewport: UVec2) -> UVec2 {
+    let side = |n: u32, max: u32| {
+        let n = n.max(1);
+        let step = if n <= 64 { 16 } else { 1 << (n.ilog2() - 2) };
+        n.div_ceil(step).saturating_mul(step).min(max.max(n))
+    };
+    UVec2::new(side(rect.width, viewport.x), side(rect.height, viewport.y))
+}
+
+/// World to the texture coordinates of a pass drawn with `view_proj` into
+/// its scissor rectangle `scissor` of a `viewport`-sized image, the
+/// rectangle at the top-left corner of a [`texture_size`] texture.
+fn texture_matrix(view_proj: Mat4, viewport: UVec2, scissor: ScissorRect) -> Mat4 {
+    let rect = drawn_rect(scissor);
+    let size = texture_size(rect, viewport).as_vec2();
+    let share = Vec3::new(rect.width as f32 / size.x, rect.height as f32 / size.y, 1.0);
+    // `None` only for an empty viewport, which a plan's camera never has.
+    speculum::projective_texture_matrix_rect(view_proj, viewport, rect, TextureOrigin::TopLeft)
+        .map_or(Mat4::IDENTITY, |in_rect| Mat4::from_scale(share) * in_rect)
 }
 
 /// The exit portal pass `pass` looks out of, when it is a portal pass
@@ -320,7 +367,6 @@ mod tests {
     fn pass_views_of_the_corridor() {
         let plan = corridor_plan(3);
         let passes = pass_plan(&plan, vec![planned(1), planned(2)], MainView::default(), 16);
-        assert_eq!(passes.viewport, UVec2::new(100, 100));
         assert_eq!(passes.views.len(), 3);
         for (p, eye_z) in [(1, -4.0), (2, 8.0), (3, -12.0)] {
             let v = &passes.views[p - 1];
@@ -337,14 +383,64 @@ mod tests {
             assert_eq!(v.layers, RenderLayers::from_layers(&[0, 16 + p - 1]));
         }
         // A covers NDC [-0.5, 0.5] (1 unit at distance 2, tan 45 = 1):
-        // pixels 25 to 75, give or take the scissor's rounding outwards.
-        let first = &passes.views[0].viewport;
-        let (at, size) = (first.physical_position, first.physical_size);
-        assert!(at.x.abs_diff(25) <= 1 && at.y.abs_diff(25) <= 1, "{at}");
+        // pixels 25 to 75, give or take the scissor's rounding outwards;
+        // the pass draws them at its texture's corner, a texture of 64 x 64
+        // (50 rounded up to a step of 16).
+        let scissor = plan.passes()[1].scissor;
+        assert!(scissor.x.abs_diff(25) <= 1 && scissor.y.abs_diff(25) <= 1);
+        let first = &passes.views[0];
+        let size = first.viewport.physical_size;
+        assert_eq!(first.viewport.physical_position, UVec2::ZERO);
+        assert_eq!(size, UVec2::new(scissor.width, scissor.height));
         assert!(
             size.x.abs_diff(50) <= 2 && size.y.abs_diff(50) <= 2,
             "{size}"
         );
+        assert_eq!(first.texture_size, UVec2::new(64, 64));
+    }
+
+    /// Texture sides by hand: steps of 16 up to 64, then a quarter of the
+    /// power of two below; never past the viewport, never below the side.
+    #[test]
+    fn texture_sizes() {
+        let side = |n: u32, max: u32| {
+            let rect = ScissorRect {
+                x: 0,
+                y: 0,
+                width: n,
+                height: 1,
+            };
+            texture_size(rect, UVec2::new(max, 1000)).x
+        };
+        for (n, want) in [
+            (0, 16),
+            (1, 16),
+            (16, 16),
+            (17, 32),
+            (50, 64),
+            (64, 64),
+            (65, 80),
+            (129, 160),
+            (256, 256),
+            (257, 320),
+            (1000, 1024),
+        ] {
+            assert_eq!(side(n, 4096), want, "side {n}");
+        }
+        assert_eq!(side(719, 720), 720, "the viewport's side caps it");
+        assert_eq!(side(1280, 1280), 1280);
+        assert_eq!(side(300, 200), 300, "never below the rectangle");
+        for n in 1..3000 {
+            let t = side(n, 4096);
+            assert!(t >= n && t <= n + n / 4 + 16, "{n} -> {t}");
+        }
+    }
+
+    /// The texel a pass with scissor `scissor` drew screen pixel `p` at,
+    /// in its texture's [0, 1] coordinates (the rectangle at the corner).
+    fn texel(scissor: ScissorRect, viewport: UVec2, p: Vec2) -> Vec2 {
+        let size = texture_size(scissor, viewport).as_vec2();
+        (p - Vec2::new(scissor.x as f32, scissor.y as f32)) / size
     }
 
     /// Which pass each mirror shows where: the main pass sees pass 1 in A
@@ -372,27 +468,30 @@ mod tests {
     /// The main camera's look into A maps a point of A to where pass 1 drew
     /// it. By hand: (0.5, 0.5, -2) on A reflects to (0.5, 0.5, -2) in pass
     /// 1's view space (V = I, R_A: z -> -4 - z), NDC (0.5 / 2, 0.5 / 2) =
-    /// (0.25, 0.25) at 90 degrees, texture (0.5 + 0.125, 0.5 - 0.125) with
-    /// v down.
+    /// (0.25, 0.25) at 90 degrees, screen pixel (62.5, 37.5) with y down;
+    /// in pass 1's texture that pixel is at its scissor's corner plus
+    /// (62.5 - x, 37.5 - y).
     #[test]
     fn texture_coordinates_through_a() {
         let plan = corridor_plan(1);
         let passes = pass_plan(&plan, vec![planned(1), planned(2)], MainView::default(), 16);
         let t = passes.looks[0][0].texture_from_world * Vec4::new(0.5, 0.5, -2.0, 1.0);
-        let (u, v) = (t.x / t.w, t.y / t.w);
-        assert!(
-            (u - 0.625).abs() < 1e-5 && (v - 0.375).abs() < 1e-5,
-            "{u} {v}"
+        let want = texel(
+            plan.passes()[1].scissor,
+            plan.camera().viewport,
+            Vec2::new(62.5, 37.5),
         );
+        let got = Vec2::new(t.x / t.w, t.y / t.w);
+        assert!((got - want).abs().max_element() < 1e-5, "{got} {want}");
     }
 
     /// The corridor's squares as portals, A (z = -2, facing +z) leading to
     /// B (z = 2, facing -z) and back, at 2 bounces: passes 0, [A], [A, A]
     /// (through A the eye comes out of B going -z and sees A again). The
     /// main camera's look into A maps (0.5, 0.5, -2) to the pixel the main
-    /// camera sees it at, as for a mirror: (0.625, 0.375) (pass 1's own
+    /// camera sees it at, as for a mirror: pixel (62.5, 37.5) (pass 1's own
     /// view, its eye at z = 4, would put it at 0.5 / 6 of the half width:
-    /// u = 0.5 + 0.0417). Pass 1 hides its copy of B (the exit it looks out
+    /// pixel 54.2). Pass 1 hides its copy of B (the exit it looks out
     /// of, in its near plane) and shows A, which shows pass 2.
     #[test]
     fn portal_looks_of_the_corridor() {
@@ -427,11 +526,13 @@ mod tests {
         let passes = pass_plan(&plan, surfaces, MainView::default(), 16);
         assert_eq!(passes.views.len(), 2);
         let t = passes.looks[0][0].texture_from_world * Vec4::new(0.5, 0.5, -2.0, 1.0);
-        let (u, v) = (t.x / t.w, t.y / t.w);
-        assert!(
-            (u - 0.625).abs() < 1e-5 && (v - 0.375).abs() < 1e-5,
-            "{u} {v}"
+        let want = texel(
+            plan.passes()[1].scissor,
+            plan.camera().viewport,
+            Vec2::new(62.5, 37.5),
         );
+        let got = Vec2::new(t.x / t.w, t.y / t.w);
+        assert!((got - want).abs().max_element() < 1e-5, "{got} {want}");
         let through = |q: usize| -> Vec<(Option<usize>, bool)> {
             passes.looks[q]
                 .iter()

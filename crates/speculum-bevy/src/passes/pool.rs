@@ -1,6 +1,6 @@
 //! What the plugin keeps across frames: one slot per reflection pass (its
-//! camera, its texture, its mirror copies), the size of the textures, and
-//! the black image of a mirror without a pass.
+//! camera, its texture and the texture's size, its mirror copies), and the
+//! black image of a mirror without a pass.
 
 use std::ops::Range;
 
@@ -13,8 +13,6 @@ use crate::materials::MirrorMaterial;
 pub(crate) struct PassPool {
     /// Slot `i` draws pass `i + 1`.
     pub slots: Vec<Slot>,
-    /// The size of the slots' textures.
-    pub viewport: UVec2,
     /// The reflection of a mirror without a pass, made once.
     pub black: Option<Handle<Image>>,
 }
@@ -25,6 +23,8 @@ pub(crate) struct Slot {
     pub camera: Entity,
     /// The camera's colour target.
     pub image: Handle<Image>,
+    /// Its size.
+    pub size: UVec2,
     /// The mirrors drawn in the pass, in the plan's mirror order.
     pub mirrors: Vec<MirrorCopy>,
 }

@@ -128,6 +128,47 @@ fn cameras_follow_the_number_of_passes() {
     assert_eq!(f.frames, 4);
 }
 
+/// The size of pass `pass`'s texture and its handle.
+fn pass_texture(world: &World, pass: usize) -> (UVec2, AssetId<Image>) {
+    let id = world.resource::<PassPool>().slots[pass - 1].image.id();
+    let image = world
+        .resource::<Assets<Image>>()
+        .get(id)
+        .expect("the pass's texture");
+    (image.size(), id)
+}
+
+/// Each pass texture is its scissor rectangle rounded up. By hand: at 45
+/// degrees (tan 22.5 = 0.414) A's half width 1 at distance 2 is 1.21 of
+/// the half view, so the pass covers all 64 x 64 pixels; moved to 8 away it
+/// is 0.30 of it, about 19.3 pixels across (20 with the scissor's
+/// rounding out), a 32 x 32 texture, made again under the same handle; at
+/// 8.2 away (18.9 pixels) it stays.
+#[test]
+fn textures_follow_the_scissor() {
+    let (mut world, [a, _]) = corridor(1);
+    let f = frame(&mut world);
+    let (size, first) = pass_texture(&world, 1);
+    assert_eq!((size, f.textures_resized), (UVec2::new(64, 64), 0));
+    for (z, resized) in [(-8.0, 1), (-8.2, 1)] {
+        let t = Transform::from_xyz(0.0, 0.0, z);
+        world.entity_mut(a).insert((t, GlobalTransform::from(t)));
+        let f = frame(&mut world);
+        let scissor = f.plan.as_ref().unwrap().passes()[1].scissor;
+        assert!(
+            (19..=21).contains(&scissor.width) && (19..=21).contains(&scissor.height),
+            "{scissor:?}"
+        );
+        assert_eq!(
+            pass_texture(&world, 1),
+            (UVec2::new(32, 32), first),
+            "at {z}"
+        );
+        assert_eq!(f.textures_resized, resized, "at {z}");
+        assert_eq!(f.cameras_spawned, 1);
+    }
+}
+
 /// At two bounces (passes 0, [A], [A, B]): A shows pass 1's texture to the
 /// main camera, B (no pass: behind the eye) is black; each reflection pass
 /// has a copy of both mirrors on its own layer (16, 17), its own mirror
