@@ -2,7 +2,10 @@
 //! at 6 bounces, and the time per emitted pass at depths 4, 8 and 16; with
 //! portals, the time per emitted pass of a tunnel of two facing portals at
 //! 12 passages and of a room with 4 portal pairs and 4 mirrors at 4
-//! surfaces, against the mirror room's at depth 4 in the same run.
+//! surfaces, against the mirror room's at depth 4 in the same run; and
+//! stereo planning (`plan_stereo`): for each scene, one eye's mono plan
+//! and the pair's stereo plan (IPD 0.064), one after the other in the same
+//! run, so their ratio is the pair's cost over one eye's.
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -10,7 +13,7 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use speculum::glam::Vec2;
 use speculum::glam::{UVec2, Vec3};
-use speculum::plan::{Budgets, Camera, Mirror, Portal, World, build, build_world};
+use speculum::plan::{Budgets, Camera, Eye, Mirror, Occluder, Portal, World, build, build_world};
 use speculum::{DepthRange, look_at, perspective};
 
 fn rect(c: Vec3, n: Vec3, half_w: f32, half_h: f32, reflectance: f32) -> Mirror {
@@ -122,9 +125,49 @@ fn planner(c: &mut Criterion) {
     g.finish();
 }
 
+/// Nothing pruned but the pass budget (256 passes).
+fn everything() -> Budgets {
+    Budgets {
+        max_passes: 256,
+        min_pixels: 1,
+        min_weight: 0.0,
+        stencil_bits: 8,
+    }
+}
+
 /// A portal on the rectangle at `c` facing `n`, `up` +y, leading to `to`.
 fn portal(c: Vec3, n: Vec3, half: Vec2, to: usize) -> Portal {
     Portal::rectangle(c, n, Vec3::Y, half, Vec3::splat(0.97), to).unwrap()
+}
+
+/// The octagonal room's eight walls: on four, a portal pair's ends (each
+/// pair on opposite walls); on the other four, a mirror.
+fn portal_room() -> (Vec<Mirror>, Vec<Portal>) {
+    let mut pairs = Vec::new();
+    let mut mirrors = Vec::new();
+    for i in 0..8 {
+        let a = i as f32 * core::f32::consts::TAU / 8.0;
+        let out = Vec3::new(a.cos(), 0.0, a.sin());
+        let c = out * 5.0 + Vec3::Y * 1.5;
+        if i % 2 == 0 {
+            // Walls 0, 2, 4, 6: two portal ends each, side by side.
+            let side = Vec3::Y.cross(out).normalize();
+            for s in [-1.0f32, 1.0] {
+                pairs.push((c + side * s * 1.0, -out));
+            }
+        } else {
+            mirrors.push(rect(c, -out, 1.8, 1.2, 0.8));
+        }
+    }
+    // 8 portal ends, 2 per wall: end e leads to end (e + 4) mod 8, on the
+    // opposite wall (and back): 4 pairs.
+    let ends: Vec<Portal> = (0..8)
+        .map(|e| {
+            let (c, n) = pairs[e];
+            portal(c, n, Vec2::new(0.9, 1.2), (e + 4) % 8)
+        })
+        .collect();
+    (mirrors, ends)
 }
 
 fn portals(c: &mut Criterion) {
@@ -132,12 +175,7 @@ fn portals(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(2))
         .warm_up_time(Duration::from_millis(500))
         .sample_size(20);
-    let everything = Budgets {
-        max_passes: 256,
-        min_pixels: 1,
-        min_weight: 0.0,
-        stencil_bits: 8,
-    };
+    let everything = everything();
     // The baseline: the mirror room of `plan_per_pass` at depth 4.
     let room = octagon_room();
     let cam_room = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
@@ -165,32 +203,7 @@ fn portals(c: &mut Criterion) {
         bn.iter(|| build_world(black_box(&cam), black_box(&world), 12, &everything))
     });
 
-    // The octagonal room's eight walls: on four, a portal pair's ends (each
-    // pair on opposite walls); on the other four, a mirror.
-    let mut pairs = Vec::new();
-    let mut mirrors = Vec::new();
-    for i in 0..8 {
-        let a = i as f32 * core::f32::consts::TAU / 8.0;
-        let out = Vec3::new(a.cos(), 0.0, a.sin());
-        let c = out * 5.0 + Vec3::Y * 1.5;
-        if i % 2 == 0 {
-            // Walls 0, 2, 4, 6: two portal ends each, side by side.
-            let side = Vec3::Y.cross(out).normalize();
-            for s in [-1.0f32, 1.0] {
-                pairs.push((c + side * s * 1.0, -out));
-            }
-        } else {
-            mirrors.push(rect(c, -out, 1.8, 1.2, 0.8));
-        }
-    }
-    // 8 portal ends, 2 per wall: end e leads to end (e + 4) mod 8, on the
-    // opposite wall (and back): 4 pairs.
-    let ends: Vec<Portal> = (0..8)
-        .map(|e| {
-            let (c, n) = pairs[e];
-            portal(c, n, Vec2::new(0.9, 1.2), (e + 4) % 8)
-        })
-        .collect();
+    let (mirrors, ends) = portal_room();
     let world = World {
         mirrors: &mirrors,
         portals: &ends,
@@ -210,5 +223,114 @@ fn portals(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, planner, portals);
+/// Mono against stereo, scene by scene: `plan_stereo/<scene>/mono` plans
+/// the left eye alone, `plan_stereo/<scene>/stereo` both eyes of the same
+/// head (IPD 0.064).
+fn stereo(c: &mut Criterion) {
+    let mut g = c.benchmark_group("plan_stereo");
+    g.measurement_time(Duration::from_secs(2))
+        .warm_up_time(Duration::from_millis(500))
+        .sample_size(20);
+    let everything = everything();
+    let pair = vec![
+        rect(Vec3::new(0.0, 1.0, -2.0), Vec3::Z, 2.0, 2.0, 0.99),
+        rect(Vec3::new(0.0, 1.0, 2.0), -Vec3::Z, 2.0, 2.0, 0.99),
+    ];
+    let room = octagon_room();
+    let (portal_mirrors, ends) = portal_room();
+    // Four pillars in the octagonal room, between the eye and some mirrors.
+    let pillars: Vec<Occluder> = (0..4)
+        .map(|i| {
+            let a = (i as f32 + 0.5) * core::f32::consts::TAU / 4.0;
+            let c = Vec3::new(a.cos(), 0.0, a.sin()) * 2.5;
+            Occluder::aabb(c - Vec3::new(0.3, 0.0, 0.3), c + Vec3::new(0.3, 3.0, 0.3)).unwrap()
+        })
+        .collect();
+    let pair_cam = camera(Vec3::new(0.3, 1.2, 0.5), Vec3::new(0.0, 1.0, -2.0));
+    let room_cam = camera(Vec3::new(0.5, 1.6, 0.3), Vec3::new(-3.0, 1.4, -4.0));
+    let no_dim = Budgets {
+        min_weight: 0.0,
+        ..Budgets::default()
+    };
+    let scenes: [(&str, Camera, World, usize, Budgets); 5] = [
+        (
+            "facing_pair_64_bounces",
+            pair_cam,
+            World {
+                mirrors: &pair,
+                ..World::default()
+            },
+            64,
+            no_dim,
+        ),
+        (
+            "room_16_mirrors_6_bounces",
+            room_cam,
+            World {
+                mirrors: &room,
+                ..World::default()
+            },
+            6,
+            Budgets::default(),
+        ),
+        (
+            "room_16_mirrors_depth_4_256_passes",
+            room_cam,
+            World {
+                mirrors: &room,
+                ..World::default()
+            },
+            4,
+            everything,
+        ),
+        (
+            "room_4_pairs_4_mirrors_depth_4",
+            room_cam,
+            World {
+                mirrors: &portal_mirrors,
+                portals: &ends,
+                ..World::default()
+            },
+            4,
+            everything,
+        ),
+        (
+            "room_16_mirrors_4_pillars_6_bounces",
+            room_cam,
+            World {
+                mirrors: &room,
+                occluders: &pillars,
+                ..World::default()
+            },
+            6,
+            Budgets::default(),
+        ),
+    ];
+    for (name, head, world, bounces, budgets) in scenes {
+        let eyes = head.stereo_pair(0.064).unwrap();
+        let mono = build_world(&eyes[Eye::Left], &world, bounces, &budgets).unwrap();
+        let pair = build_world(&eyes, &world, bounces, &budgets).unwrap();
+        eprintln!(
+            "{name}: left eye {} passes, pair {} passes",
+            mono.passes().len(),
+            pair.passes().len()
+        );
+        g.bench_function(BenchmarkId::new(name, "mono"), |bn| {
+            bn.iter(|| {
+                build_world(
+                    black_box(&eyes[Eye::Left]),
+                    black_box(&world),
+                    bounces,
+                    &budgets,
+                )
+            })
+        });
+        g.bench_function(BenchmarkId::new(name, "stereo"), |bn| {
+            bn.iter(|| build_world(black_box(&eyes), black_box(&world), bounces, &budgets))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, planner, portals, stereo);
 criterion_main!(benches);

@@ -23,7 +23,9 @@
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
 //!   passes through mirrors and portals up to n surfaces deep
 //!   ([`plan::build`] from a [`plan::Camera`] and [`plan::Mirror`]s,
-//!   [`plan::build_world`] with [`plan::Portal`]s and occluders too);
+//!   [`plan::build_world`] with [`plan::Portal`]s and occluders too,
+//!   and of a pair of cameras for a headset's two eyes in one tree, a
+//!   [`plan::StereoPlan`]);
 //!   [`plan::back_to_front`] orders sibling passes for composing their
 //!   windows without a stencil.
 //!

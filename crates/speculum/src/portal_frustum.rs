@@ -150,7 +150,7 @@ impl PortalFrustum {
         (f.len >= 5).then_some(f)
     }
 
-    fn empty() -> PortalFrustum {
+    pub(crate) fn empty() -> PortalFrustum {
         PortalFrustum {
             planes: [Vec4::ZERO; MAX_FRUSTUM_PLANES],
             len: 0,

@@ -227,6 +227,30 @@ pub(crate) fn screen_polygon_clipped(
     viewport: UVec2,
     world_plane: Option<Vec4>,
 ) -> Option<ScreenPolygon> {
+    let clip_plane = match world_plane {
+        Some(wp) => Some(clip_space_plane(view_proj, wp)?),
+        None => None,
+    };
+    screen_polygon_clip_space(points, view_proj, viewport, clip_plane)
+}
+
+/// The world plane `wp` in the clip space of `view_proj`: with `c = M x`,
+/// `dot(p, x) = dot(M^-T p, c)`. `None` when not finite. A caller that
+/// clips many polygons by one plane makes it once for
+/// [`screen_polygon_clip_space`].
+pub(crate) fn clip_space_plane(view_proj: Mat4, wp: Vec4) -> Option<Vec4> {
+    let cp = view_proj.inverse().transpose() * wp;
+    cp.is_finite().then_some(cp)
+}
+
+/// [`screen_polygon_clipped`] with its plane already in clip space
+/// ([`clip_space_plane`]).
+pub(crate) fn screen_polygon_clip_space(
+    points: &[Vec3],
+    view_proj: Mat4,
+    viewport: UVec2,
+    clip_plane: Option<Vec4>,
+) -> Option<ScreenPolygon> {
     if points.len() < 3 || points.len() > MAX_POLYGON_VERTICES + 1 || !view_proj.is_finite() {
         return None;
     }
@@ -248,31 +272,20 @@ pub(crate) fn screen_polygon_clipped(
         (Vec4::new(0.0, 1.0, 0.0, 1.0), 0.0),
         (Vec4::new(0.0, -1.0, 0.0, 1.0), 0.0),
     ];
-    if let Some(wp) = world_plane {
-        // The plane in clip space: c = M x, so dot(p, x) = dot(M^-T p, c).
-        let cp = view_proj.inverse().transpose() * wp;
-        if !cp.is_finite() {
-            return None;
-        }
-        len = clip_against(&a[..len], &mut b, |c| cp.dot(c))?;
-        if len < 3 {
-            return None;
-        }
-        core::mem::swap(&mut a, &mut b);
+    // Ping-pong between the two buffers by reference.
+    let (mut cur, mut next) = (&mut a, &mut b);
+    if let Some(cp) = clip_plane {
+        len = clip_step(&mut cur, &mut next, len, |c| cp.dot(c))?;
     }
     for (plane, offset) in planes {
-        len = clip_against(&a[..len], &mut b, |c| plane.dot(c) - offset)?;
-        if len < 3 {
-            return None;
-        }
-        core::mem::swap(&mut a, &mut b);
+        len = clip_step(&mut cur, &mut next, len, |c| plane.dot(c) - offset)?;
     }
     let size = viewport.as_vec2();
     let mut out = ScreenPolygon {
         points: [Vec2::ZERO; MAX_CLIPPED_VERTICES],
         len,
     };
-    for (o, c) in out.points.iter_mut().zip(&a[..len]) {
+    for (o, c) in out.points.iter_mut().zip(&cur[..len]) {
         // The clip keeps the exact polygon inside [-1, 1]^2; the clamp only
         // removes rounding, which the divide amplifies for vertices made
         // where an edge crosses w = W_MIN (NDC off by a few percent there).
@@ -283,6 +296,24 @@ pub(crate) fn screen_polygon_clipped(
         }
     }
     Some(out)
+}
+
+/// Clips the first `len` vertices of `cur` to `dist >= 0` into `next` and
+/// swaps the two; `None` when fewer than 3 vertices are left (or the
+/// outline overflows). A plane that keeps every vertex changes nothing:
+/// it is skipped.
+fn clip_step<'b>(
+    cur: &mut &'b mut [Vec4; MAX_CLIPPED_VERTICES],
+    next: &mut &'b mut [Vec4; MAX_CLIPPED_VERTICES],
+    len: usize,
+    dist: impl Fn(Vec4) -> f32,
+) -> Option<usize> {
+    if cur[..len].iter().all(|c| dist(*c) >= 0.0) {
+        return Some(len);
+    }
+    let n = clip_against(&cur[..len], next, dist)?;
+    core::mem::swap(cur, next);
+    (n >= 3).then_some(n)
 }
 
 /// One Sutherland-Hodgman step: the part of `input` where `dist >= 0`.

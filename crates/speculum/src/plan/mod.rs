@@ -94,6 +94,16 @@
 //! one generates at most `k - 1` candidates), not with the `k (k-1)^(n-1)`
 //! paths it could have explored.
 //!
+//! # Stereo
+//!
+//! [`build_world`] (and [`build`], [`plan_with_occluders`]) of a pair of
+//! cameras `[left, right]` plans one tree for two eyes
+//! ([`Camera::stereo_pair`] makes a headset's pair): each [`StereoPass`]
+//! holds its [`PassCommon`] fields once and an [`EyeView`] per eye that
+//! sees it. A pass exists where either eye sees it; each eye's share is
+//! that eye's mono plan's pass, to the bit, wherever the mono plan has it
+//! (see [`StereoPlan`]).
+//!
 //! ```
 //! use speculum::{DepthRange, look_at, glam::{UVec2, Vec2, Vec3}};
 //! use speculum::plan::{self, Budgets, Camera, Mirror};
@@ -116,13 +126,18 @@
 
 mod bridge;
 mod build;
+mod child;
+mod node;
 mod occluder;
 mod occlusion;
 mod order;
 mod region;
+mod share;
 mod silhouette;
 mod solid;
+mod stereo;
 mod surface;
+mod tree;
 
 use alloc::vec::Vec;
 use core::fmt;
@@ -137,11 +152,13 @@ use crate::{
 /// The planner's entry point under a name that does not repeat its module's:
 /// `speculum::plan::build(&camera, &mirrors, max_bounces, &budgets)`, the
 /// same function as [`build()`].
-pub use build::{build, build_world, plan_with_occluders};
+pub use build::{Views, build, build_world, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
 pub use occlusion::{OCCLUSION_MARGIN, PROJECTION_ERROR, SPACE_MARGIN};
 pub use order::{OrderError, Sibling, back_to_front, back_to_front_by};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
+pub use share::{EyeView, PassCommon};
+pub use stereo::{Eye, StereoPass, StereoPlan};
 pub use surface::{Portal, PortalError, Surface, World, check_portals};
 
 /// The main camera of a plan.
@@ -517,14 +534,20 @@ impl Pass {
     /// [`magnify`](Self::magnify) (the clip plane itself for a plain
     /// mirror); `None` unless the last surface is a mirror.
     pub fn mirror_plane(&self) -> Option<Plane> {
-        self.mirror()?;
-        let plane = self.clip_plane?;
-        Some(if self.magnify == 0.0 {
-            plane
-        } else {
-            crate::offset_plane(&plane, -self.magnify)
-        })
+        mirror_plane(self.mirror(), self.clip_plane, self.magnify)
     }
+}
+
+/// The own plane of the last mirror `mirror` of a pass (`None` when the
+/// last surface is no mirror): `clip_plane` moved back by `magnify`.
+fn mirror_plane(mirror: Option<usize>, clip_plane: Option<Plane>, magnify: f32) -> Option<Plane> {
+    mirror?;
+    let plane = clip_plane?;
+    Some(if magnify == 0.0 {
+        plane
+    } else {
+        crate::offset_plane(&plane, -magnify)
+    })
 }
 
 /// How many candidate passes were pruned, by reason (see the module docs).
@@ -724,6 +747,20 @@ pub enum PlanError {
     /// A portal leads nowhere, to itself, or to a portal of another size
     /// ([`check_portals`]).
     Portal(PortalError),
+    /// A stereo plan's two cameras have viewports of different sizes.
+    ViewportsDiffer {
+        /// The left camera's viewport.
+        left: UVec2,
+        /// The right camera's viewport.
+        right: UVec2,
+    },
+    /// A stereo plan's two cameras have different depth conventions.
+    DepthRangesDiffer {
+        /// The left camera's.
+        left: DepthRange,
+        /// The right camera's.
+        right: DepthRange,
+    },
 }
 
 impl fmt::Display for PlanError {
@@ -739,6 +776,16 @@ impl fmt::Display for PlanError {
             }
             PlanError::InvalidCamera => write!(f, "the camera has no view volume"),
             PlanError::Portal(e) => e.fmt(f),
+            PlanError::ViewportsDiffer { left, right } => write!(
+                f,
+                "the two eyes' viewports differ: {}x{} (left) and {}x{} (right); a stereo plan \
+                 needs one pixel size",
+                left.x, left.y, right.x, right.y
+            ),
+            PlanError::DepthRangesDiffer { left, right } => write!(
+                f,
+                "the two eyes' depth ranges differ: {left:?} (left) and {right:?} (right)"
+            ),
         }
     }
 }

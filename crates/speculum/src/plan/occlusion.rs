@@ -50,12 +50,12 @@ use alloc::vec::Vec;
 
 use crate::glam::{Mat4, Vec2, Vec3, Vec4};
 
+use super::Camera;
 use super::bridge::Blocker;
 use super::occluder::Occluder;
 use super::region::{grown, pixel_centers_covered, subtract_convex};
 use super::silhouette::silhouette;
 use super::solid::Solid;
-use super::{Camera, Pass};
 use crate::{Containment, DepthRange, Plane, PortalFrustum};
 
 /// The least margin, in pixels, between a decided pixel centre and the
@@ -105,24 +105,25 @@ impl Rounding {
     }
 
     /// The rounding bound of the region of the child through the surface
-    /// `vertices` (a mirror, an entry portal) of
-    /// `pass` (of scale `scale`, its own region's bound `parent`): the
+    /// `vertices` (a mirror, an entry portal) of a pass (its
+    /// view-projection `view_proj`, its clip plane `clip_plane`, of scale
+    /// `scale`, its own region's bound `parent`): the
     /// larger of the parent's and that of the surface's part on screen (cut
     /// to the front of the pass's mirror and to the view volume's sides),
     /// at its nearest point. Infinite when that part is empty or reaches the
     /// eye plane.
     pub(crate) fn window_error(
         &self,
-        camera: &Camera,
-        pass: &Pass,
+        view_proj: Mat4,
+        clip_plane: Option<Plane>,
         scale: f32,
         parent: f32,
         vertices: &[Vec3],
     ) -> f32 {
-        let rows = (camera.projection * pass.view).transpose();
+        let rows = view_proj.transpose();
         let (r1, r2, r4) = (rows.x_axis, rows.y_axis, rows.w_axis);
         let mut part = Solid::polygon(vertices);
-        if let Some(plane) = pass.clip_plane {
+        if let Some(plane) = clip_plane {
             part.cut(plane.to_vec4());
         }
         for q in [r4 - r1, r4 + r1, r4 - r2, r4 + r2] {
@@ -143,6 +144,19 @@ impl Rounding {
     }
 }
 
+/// What the occlusion test reads of one eye's pass.
+#[derive(Clone, Copy)]
+pub(crate) struct PassFrame<'p> {
+    /// The camera's projection times the pass's view.
+    pub(crate) view_proj: Mat4,
+    /// The virtual eye.
+    pub(crate) eye: Vec3,
+    /// The pass's frustum.
+    pub(crate) frustum: &'p PortalFrustum,
+    /// The pass's clip plane (`None` for the camera).
+    pub(crate) clip_plane: Option<Plane>,
+}
+
 /// A parent pass as the occlusion test sees it.
 pub(crate) struct Viewpoint<'a> {
     eye: Vec3,
@@ -161,7 +175,9 @@ pub(crate) struct Viewpoint<'a> {
 }
 
 impl<'a> Viewpoint<'a> {
-    /// The viewpoint of `pass` (seen through `window`, its last mirror's
+    /// The viewpoint of a pass of `camera` (its view-projection
+    /// `view_proj`, virtual eye `eye`, frustum `frustum` and clip plane
+    /// `clip_plane`, seen through `window`, its last mirror's
     /// polygon moved by its magnification offset, where its rays start;
     /// `None` for the camera), of scale `scale` (the largest coordinate of
     /// the virtual eyes and mirror planes along its path, at least 1), with
@@ -169,7 +185,7 @@ impl<'a> Viewpoint<'a> {
     /// is usable (or the pass's matrices are degenerate).
     pub(crate) fn new(
         camera: &Camera,
-        pass: &Pass,
+        pass: PassFrame<'_>,
         window: Option<&[Vec3]>,
         scale: f32,
         occluders: &[Occluder],
@@ -178,7 +194,7 @@ impl<'a> Viewpoint<'a> {
         if blockers.is_empty() {
             return None;
         }
-        let view_proj = camera.projection * pass.view;
+        let view_proj = pass.view_proj;
         let rows = view_proj.transpose();
         let (r1, r2, r4) = (rows.x_axis, rows.y_axis, rows.w_axis);
         let near_rect;

@@ -10,6 +10,7 @@
 //!                         what is left of a outside that edge, then what is inside it goes on
 //! ```
 
+use alloc::vec;
 use alloc::vec::Vec;
 
 use crate::glam::Vec2;
@@ -236,38 +237,167 @@ pub fn pixel_centers_covered(poly: &[Vec2], limit: u64) -> u64 {
     // Rows whose centre y = row + 0.5 lies in [lo, hi].
     let first = ceil(lo - 0.5).max(-1.0e7);
     let last = floor(hi - 0.5).min(1.0e7);
+    if !(last >= first) {
+        return 0;
+    }
+    let rows = (last - first) as usize + 1;
+    if rows > MAX_SPAN_ROWS {
+        return count_row_by_row(poly, first, last, limit);
+    }
+    // Edge by edge: each edge meets the rows of its own height only, so a
+    // convex polygon costs about two edge evaluations a row instead of one
+    // per edge. The rows tried are one wider each side than the edge's
+    // (the rounding of `y - 0.5`); the test of `crossing` decides, as row
+    // by row, and the minimum and maximum do not depend on the order.
+    let mut spans = vec![(f32::INFINITY, f32::NEG_INFINITY); rows];
+    for (i, a) in poly.iter().enumerate() {
+        let b = poly[(i + 1) % poly.len()];
+        let (elo, ehi) = (a.y.min(b.y), a.y.max(b.y));
+        let mut row = (ceil_exact(elo - 0.5) - 1.0).max(first);
+        let end = (floor_exact(ehi - 0.5) + 1.0).min(last);
+        while row <= end {
+            if let Some((x0, x1)) = crossing(*a, b, row + 0.5) {
+                let span = &mut spans[(row - first) as usize];
+                span.0 = span.0.min(x0);
+                span.1 = span.1.max(x1);
+            }
+            row += 1.0;
+        }
+    }
+    let mut count = 0u64;
+    for &(x0, x1) in &spans {
+        if add_row(&mut count, x0, x1, limit) {
+            return count;
+        }
+    }
+    count
+}
+
+/// Adds the centres of the row `[x0, x1]` to `count`; whether the count
+/// has reached `limit` (checked only when the row holds a centre).
+fn add_row(count: &mut u64, x0: f32, x1: f32, limit: u64) -> bool {
+    let n = centers_between(x0, x1);
+    if n == 0 {
+        return false;
+    }
+    *count = count.saturating_add(n);
+    *count >= limit
+}
+
+/// Above this many rows (polygons far beyond any viewport), the count
+/// goes row by row and keeps no spans.
+const MAX_SPAN_ROWS: usize = 1 << 14;
+
+/// Where the edge from `a` to `b` meets the row at height `y`, as an
+/// interval (both ends, for a horizontal edge in that row); `None` when it
+/// does not reach it.
+fn crossing(a: Vec2, b: Vec2, y: f32) -> Option<(f32, f32)> {
+    let (ya, yb) = (a.y, b.y);
+    if !((ya <= y && y <= yb) || (yb <= y && y <= ya)) {
+        return None;
+    }
+    Some(if ya == yb {
+        (a.x.min(b.x), a.x.max(b.x))
+    } else {
+        let x = a.x + (b.x - a.x) * (y - ya) / (yb - ya);
+        (x, x)
+    })
+}
+
+/// The pixel centres `c + 0.5` of one row with `x0 <= c + 0.5 <= x1`.
+fn centers_between(x0: f32, x1: f32) -> u64 {
+    if !(x1 >= x0) {
+        return 0;
+    }
+    let c0 = ceil_exact(x0 - 0.5);
+    let c1 = floor_exact(x1 - 0.5);
+    if c1 >= c0 {
+        // Saturating: a polygon far beyond any viewport can span more
+        // centres than a u64 counts.
+        ((c1 - c0) as u64).saturating_add(1)
+    } else {
+        0
+    }
+}
+
+/// [`pixel_centers_covered`] one row at a time over every edge, for the
+/// rows `first..=last`: the definition the span count above follows.
+fn count_row_by_row(poly: &[Vec2], first: f32, last: f32, limit: u64) -> u64 {
     let mut count = 0u64;
     let mut row = first;
     while row <= last {
         let y = row + 0.5;
         let (mut x0, mut x1) = (f32::INFINITY, f32::NEG_INFINITY);
         for (i, a) in poly.iter().enumerate() {
-            let b = poly[(i + 1) % poly.len()];
-            let (ya, yb) = (a.y, b.y);
-            if (ya <= y && y <= yb) || (yb <= y && y <= ya) {
-                if ya == yb {
-                    x0 = x0.min(a.x.min(b.x));
-                    x1 = x1.max(a.x.max(b.x));
-                } else {
-                    let x = a.x + (b.x - a.x) * (y - ya) / (yb - ya);
-                    x0 = x0.min(x);
-                    x1 = x1.max(x);
-                }
+            if let Some((lo, hi)) = crossing(*a, poly[(i + 1) % poly.len()], y) {
+                x0 = x0.min(lo);
+                x1 = x1.max(hi);
             }
         }
-        if x1 >= x0 {
-            let c0 = ceil(x0 - 0.5);
-            let c1 = floor(x1 - 0.5);
-            if c1 >= c0 {
-                // Saturating: a polygon far beyond any viewport can span more
-                // centres than a u64 counts.
-                count = count.saturating_add(((c1 - c0) as u64).saturating_add(1));
-                if count >= limit {
-                    return count;
-                }
-            }
+        if add_row(&mut count, x0, x1, limit) {
+            return count;
         }
         row += 1.0;
     }
     count
+}
+
+/// `floor(v)` for every finite `v` without a library call (which `floor`
+/// is without SSE4.1): values of 2^23 and more are integers already. The
+/// sign of a zero result may differ, which no count sees.
+fn floor_exact(v: f32) -> f32 {
+    if !(v.abs() < 8_388_608.0) {
+        return v;
+    }
+    let t = v as i32 as f32;
+    if t > v { t - 1.0 } else { t }
+}
+
+/// `ceil(v)` as [`floor_exact`] makes `floor(v)`.
+fn ceil_exact(v: f32) -> f32 {
+    if !(v.abs() < 8_388_608.0) {
+        return v;
+    }
+    let t = v as i32 as f32;
+    if t < v { t + 1.0 } else { t }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// The span count is the row-by-row count, exactly: random convex
+        /// polygons (hulls of random points, some on the pixel grid).
+        #[test]
+        fn spans_count_what_rows_count(
+            points in proptest::collection::vec((-40.0f32..140.0, -40.0f32..140.0), 3..12),
+            grid in any::<bool>(),
+            limit in prop_oneof![Just(u64::MAX), 0u64..500],
+        ) {
+            let points: Vec<Vec2> = points
+                .into_iter()
+                .map(|(x, y)| {
+                    let p = Vec2::new(x, y);
+                    if grid { (p * 2.0).round() * 0.5 } else { p }
+                })
+                .collect();
+            let hull: Vec<Vec2> = convex_hull(&points, 0.0).into_iter().map(|i| points[i]).collect();
+            let (lo, hi) = hull.iter().fold((f32::INFINITY, f32::NEG_INFINITY), |(l, h), p| (l.min(p.y), h.max(p.y)));
+            let (first, last) = (ceil(lo - 0.5), floor(hi - 0.5));
+            let expected = if hull.len() < 3 || !(last >= first) {
+                0
+            } else {
+                count_row_by_row(&hull, first, last, limit)
+            };
+            prop_assert_eq!(pixel_centers_covered(&hull, limit), expected);
+        }
+
+        #[test]
+        fn exact_floor_and_ceil(v in prop_oneof![-1.0e9f32..1.0e9, -4.0f32..4.0, (-20i32..20).prop_map(|i| i as f32 * 0.5)]) {
+            prop_assert_eq!(floor_exact(v), v.floor());
+            prop_assert_eq!(ceil_exact(v), v.ceil());
+        }
+    }
 }
