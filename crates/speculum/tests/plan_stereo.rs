@@ -456,6 +456,40 @@ fn occluders_judge_each_eye() {
     assert_eq!(stereo.passes()[0].common.occluded_mirrors, vec![0]);
 }
 
+/// The mirror of `a_mirror_facing_one_eye` (plane x = 0, facing the left
+/// eye, z in [-3, -1]) behind the slab x in [-0.3, -0.2] (y in [-1, 1], z
+/// in [-2.5, -0.3]): every ray from the left eye (-0.5, 0, 0) to the
+/// mirror crosses x in [-0.3, -0.2] at t in [0.4, 0.6], where z is in
+/// [-1.8, -0.4] and |y| <= 0.3, inside the slab. The left eye's mono plan
+/// prunes it as occluded, the right's as back-facing. The pair prunes it
+/// once, as back-facing: occluded only when hidden in every eye, so it is
+/// not listed in `occluded_mirrors` (the right eye may see its back).
+#[test]
+fn hidden_in_one_eye_and_facing_away_from_the_other() {
+    let eyes = wide_eyes();
+    let side = Mirror::rectangle(
+        Vec3::new(0.0, 0.0, -2.0),
+        Vec3::NEG_X,
+        Vec3::Y,
+        Vec2::new(1.0, 0.5),
+        Vec3::splat(0.9),
+    )
+    .unwrap();
+    let mirrors = [side];
+    let slab = [Occluder::aabb(Vec3::new(-0.3, -1.0, -2.5), Vec3::new(-0.2, 1.0, -0.3)).unwrap()];
+    let b = Budgets::default();
+    let left = plan_with_occluders(&eyes[Eye::Left], &mirrors, &slab, 1, &b).unwrap();
+    assert_eq!((left.passes().len(), left.pruned().occluded), (1, 1));
+    assert_eq!(left.passes()[0].occluded_mirrors, vec![0]);
+    let right = plan_with_occluders(&eyes[Eye::Right], &mirrors, &slab, 1, &b).unwrap();
+    assert_eq!((right.passes().len(), right.pruned().back_facing), (1, 1));
+    let stereo = plan_with_occluders(&eyes, &mirrors, &slab, 1, &b).unwrap();
+    assert_eq!(stereo.passes().len(), 1);
+    assert_eq!(stereo.pruned().back_facing, 1);
+    assert_eq!(stereo.pruned().total(), 1);
+    assert!(stereo.passes()[0].common.occluded_mirrors.is_empty());
+}
+
 /// The usual pair: eyes IPD apart along the camera's right vector, the
 /// view axes parallel (the same rotation), the same projection.
 #[test]

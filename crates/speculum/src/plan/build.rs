@@ -94,7 +94,8 @@ pub fn build<V: Views>(
 /// that lie between that eye and its mirror. It never prunes a pass that
 /// shows a pixel, so a renderer draws the same image from either plan (see
 /// the [module docs](super#occlusion)). For a pair of eyes, a candidate is
-/// pruned as occluded when it is hidden in each eye that sees it.
+/// pruned as occluded when it is hidden in every eye that sees its
+/// parent.
 ///
 /// ```
 /// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};

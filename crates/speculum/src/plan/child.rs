@@ -11,7 +11,9 @@
 //! an eye's share                                         Some when it passes 1 to 7, a region
 //!                                                        under min_pixels included (which
 //!                                                        skips 5: hidden or not, it is small)
-//! counted reason                                         the furthest stage any eye reached
+//! counted reason                                         occluded when hidden in every eye that
+//!                                                        has a share of the parent, else the
+//!                                                        furthest stage of the other eyes
 //! ```
 //!
 //! With one eye this is the mono planner's test, step for step: the
@@ -41,8 +43,8 @@ use crate::{
     offset_plane, rect_of_points,
 };
 
-/// How far a candidate got in one eye, in the order of the tests; the
-/// furthest over the eyes is the reason counted.
+/// How far a candidate got in one eye, in the order of the tests (see
+/// `verdict` for the reason counted).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
 pub(crate) enum Stage {
     /// The surface does not face the eye's virtual eye.
@@ -244,18 +246,21 @@ pub(crate) fn child<const N: usize>(
         return Err(Stage::TooDim);
     }
     let clip_plane = parent.common.clip_plane;
-    let mut furthest = Stage::TooDim;
+    // Each eye's stage, for the eyes that have a share of the parent.
+    let mut stages: [Option<Stage>; N] =
+        array::from_fn(|i| parent.eyes[i].as_ref().map(|_| Stage::BackFacing));
     let mut looks: [Option<Look>; N] = array::from_fn(|i| {
         let p = parent.eyes[i].as_ref().filter(|_| facing[i])?;
         let frame = frames[i].as_ref()?;
         let look = look(&eyes[i], frame, p, clip_plane, vertices, &plane, budgets);
-        look.map_err(|stage| furthest = furthest.max(stage)).ok()
+        stages[i] = Some(
+            look.as_ref()
+                .map_or_else(|&stage| stage, |_| Stage::TooSmall),
+        );
+        look.ok()
     });
     if !looks.iter().flatten().any(|l| l.large) {
-        if looks.iter().flatten().next().is_some() {
-            furthest = furthest.max(Stage::TooSmall);
-        }
-        return Err(furthest);
+        return Err(verdict(&stages));
     }
     let through = Through::new(step, vertices, plane);
     let mut large = false;
@@ -265,10 +270,13 @@ pub(crate) fn child<const N: usize>(
         let is_large = look.large;
         let child = eye_child(&eyes[i], frame, p, clip_plane, look, &through, vertices);
         large |= is_large && child.is_ok();
-        child.map_err(|stage| furthest = furthest.max(stage)).ok()
+        if let Err(stage) = child {
+            stages[i] = Some(stage);
+        }
+        child.ok()
     });
     if !large {
-        return Err(furthest);
+        return Err(verdict(&stages));
     }
     let pixels: u64 = children.iter().flatten().map(|e| e.share.pixels).sum();
     let mut path = parent.common.path.clone();
@@ -301,6 +309,17 @@ pub(crate) fn child<const N: usize>(
             window: through.window,
         },
     ))
+}
+
+/// The reason a candidate no eye keeps is pruned for, from each eye's
+/// stage (`None` for an eye without a share of the parent): occluded when
+/// it is hidden in every eye, else the furthest stage of the eyes in
+/// which it is not hidden (a share that passed every test but was too
+/// small counts as too small).
+fn verdict(stages: &[Option<Stage>]) -> Stage {
+    let mut shown = stages.iter().flatten().filter(|&&s| s != Stage::Occluded);
+    let first = shown.next();
+    first.map_or(Stage::Occluded, |&s| shown.fold(s, |a, &b| a.max(b)))
 }
 
 /// One eye's region of the surface `vertices` (in `plane`) as drawn in

@@ -121,8 +121,9 @@ impl StereoPass {
 ///                            nothing of the pass
 /// a pass exists     where either eye sees its surface (facing it, a non-empty region in
 ///                   the parent's share, at least min_pixels pixel centres, not hidden)
-/// pruned            when no eye keeps it, under the furthest reason any eye reached
-///                   (back_facing < too_dim < outside_parent < too_small < occluded)
+/// pruned            when no eye keeps it, once: as occluded when it is hidden in every
+///                   eye, else under the furthest reason an eye in which it is not hidden
+///                   reached (back_facing < too_dim < outside_parent < too_small)
 /// max_passes        counts passes, once for both eyes
 /// min_pixels        per eye: a pass is kept when one eye's region covers that many
 /// value             largest weight channel x (left pixels + right pixels)
