@@ -136,6 +136,23 @@ pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene
     Ok(scene)
 }
 
+/// [`load_scene`] for the GPU commands (`render`, `view`): a scene the GPU
+/// renderer does not draw (a glossy mirror) is refused here, before a GPU
+/// or a window is opened, with the scene's name and the renderer's reason
+/// (`speculum_wgpu::check_scene`).
+pub(crate) fn load_gpu_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene, CliError> {
+    let scene = load_scene(path)?;
+    check_gpu_scene(&scene)?;
+    Ok(scene)
+}
+
+/// `speculum_wgpu::check_scene`, its message prefixed with the scene's
+/// name as a scene error's is: `scenes/glossy.json: mirrors[0]: roughness
+/// 0.2 is not drawn by the GPU renderer yet; ...`.
+pub(crate) fn check_gpu_scene(scene: &speculum_scene::Scene) -> Result<(), CliError> {
+    speculum_wgpu::check_scene(scene).map_err(|e| CliError(format!("{}: {e}", scene.source)))
+}
+
 /// A technique on the command line: the names of [`Technique::ALL`]
 /// (`Technique::name`), each with its one-line description.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

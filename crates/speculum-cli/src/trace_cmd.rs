@@ -3,7 +3,7 @@
 use std::path::PathBuf;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use speculum_scene::{MAX_SAMPLES, TraceOptions, Tracer};
+use speculum_scene::{DEFAULT_ROUGH_SAMPLES, MAX_ROUGH_SAMPLES, MAX_SAMPLES, TraceOptions, Tracer};
 
 use crate::command_prelude::*;
 
@@ -18,6 +18,16 @@ pub(crate) struct TraceArgs {
     /// Supersampling: N x N rays per pixel, averaged (anti-aliased reference).
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=MAX_SAMPLES as i64))]
     samples: u32,
+    /// Glossy mirrors (roughness > 0): the paths that estimate a pixel
+    /// whose ray meets one, spread over the N x N grid (the default keeps
+    /// scenes/glossy.json within 1/255 of converged). Pixels that meet none
+    /// take one ray per grid point.
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_ROUGH_SAMPLES,
+          value_parser = clap::value_parser!(u32).range(1..=i64::from(MAX_ROUGH_SAMPLES)))]
+    rough_samples: u32,
+    /// The seed of the glossy paths: the same seed gives the same image.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
     /// The same overrides as `render`.
     #[command(flatten)]
     overrides: ImageOverrides,
@@ -41,6 +51,8 @@ pub(crate) fn run(args: &TraceArgs, quiet: bool) -> Result<(), CliError> {
     let options = TraceOptions {
         samples: args.samples,
         parallel: true,
+        rough_samples: args.rough_samples,
+        seed: args.seed,
     };
     let image = tracer.render_with_progress(&options, &|_, _| bar.inc(1));
     bar.finish_and_clear();
@@ -48,11 +60,20 @@ pub(crate) fn run(args: &TraceArgs, quiet: bool) -> Result<(), CliError> {
         .write_png(&args.output)
         .map_err(|e| CliError(e.to_string()))?;
     let rays = args.samples * args.samples;
+    let glossy = if scene.mirrors.iter().any(|m| m.roughness > 0.0) {
+        let paths = args.rough_samples.div_ceil(rays) * rays;
+        format!(
+            ", {paths} paths per pixel on glossy mirrors (seed {})",
+            args.seed
+        )
+    } else {
+        String::new()
+    };
     report_written(
         quiet,
         &args.output,
         &format!(
-            "{}x{}, CPU reference, {rays} {} per pixel",
+            "{}x{}, CPU reference, {rays} {} per pixel{glossy}",
             image.width(),
             image.height(),
             if rays == 1 { "ray" } else { "rays" }

@@ -25,6 +25,7 @@ fn bench_trace(c: &mut Criterion) {
         let options = TraceOptions {
             samples: 1,
             parallel: false,
+            ..TraceOptions::default()
         };
         b.iter(|| black_box(tracer.render(black_box(&options))));
     });
@@ -34,6 +35,7 @@ fn bench_trace(c: &mut Criterion) {
             let options = TraceOptions {
                 samples: 1,
                 parallel: true,
+                ..TraceOptions::default()
             };
             b.iter(|| black_box(tracer.render(black_box(&options))));
         },

@@ -58,6 +58,7 @@ impl Reference {
         let image = tracer.render(&TraceOptions {
             samples: 1,
             parallel: true,
+            ..TraceOptions::default()
         });
         let (w, h) = (image.width(), image.height());
         let rgb: Vec<[u8; 3]> = image

@@ -69,6 +69,14 @@
 //! towards the viewer for `t > 0`. A reflected ray starts at `p + t n`
 //! instead of the hit `p` (`docs/scene-format.md`, `docs/math.md` section
 //! 9); `|t|` is at most the mirror's extent.
+//!
+//! # Extension: glossy mirrors
+//!
+//! A planar mirror may carry `"roughness": r` in `[0, 1]` (default 0, a
+//! perfect mirror): its reflection is the GGX microfacet lobe of
+//! `alpha = r^2` (Fresnel 1, Smith `G1(l) G1(v)`), times `reflectance`
+//! (`docs/scene-format.md`, "Glossy mirrors"; the math is the core's
+//! `speculum::Ggx`). Sphere mirrors, water and portals have no roughness.
 
 use serde::{Deserialize, Serialize};
 
@@ -311,6 +319,10 @@ pub struct MirrorDesc {
     /// the mirror's extent in size; 0 when left out.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub magnify: Option<f32>,
+    /// A glossy mirror: the GGX microfacet roughness in `[0, 1]`
+    /// (`alpha = roughness^2`); 0 (a perfect mirror) when left out.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub roughness: Option<f32>,
 }
 
 /// A portal as written: a rectangle (the mirror's rectangle form), a

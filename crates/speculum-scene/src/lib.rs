@@ -26,7 +26,8 @@
 //! - [`trace`]: the reference ray tracer ([`Tracer`]), single rays with their
 //!   bounces, how they ended ([`RayStop`]) and where ([`Traced::last_hit`]),
 //!   and multi-threaded rendering ([`TraceOptions`]) with optional
-//!   supersampling;
+//!   supersampling and glossy mirrors (GGX `roughness`) estimated by
+//!   deterministic visible-normal sampling;
 //! - [`LinearImage`]: linear RGB `f32` pixels, 8-bit conversion
 //!   `round(clamp(c, 0, 1) * 255)`, atomic PNG writing.
 //!
@@ -100,8 +101,8 @@ pub use scene::{
 };
 pub use surface::{Surface, SurfaceBase, Texture, TextureError};
 pub use trace::{
-    Bounce, MAX_SAMPLES, Ray, RayStop, SECONDARY_RAY_EPSILON, SurfaceId, TraceOptions, Traced,
-    Tracer,
+    Bounce, DEFAULT_ROUGH_SAMPLES, MAX_ROUGH_SAMPLES, MAX_SAMPLES, Ray, RayStop,
+    SECONDARY_RAY_EPSILON, SurfaceId, TraceOptions, Traced, Tracer,
 };
 pub use validate::{MAX_BOUNCES, PARALLEL_TOLERANCE};
 pub use warning::SceneWarning;

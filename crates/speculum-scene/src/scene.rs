@@ -372,9 +372,32 @@ pub struct SceneMirror {
     /// for a plain mirror): a reflected ray continues from the hit point
     /// moved by `t * normal` (see `docs/scene-format.md`).
     pub magnify: f32,
+    /// The GGX roughness in `[0, 1]` (the file's `roughness`, 0 for a
+    /// perfect mirror): a glossy mirror reflects the lobe of
+    /// `alpha = roughness^2` (see [`SceneMirror::lobe`] and
+    /// `docs/scene-format.md`).
+    pub roughness: f32,
 }
 
 impl SceneMirror {
+    /// The mirror's GGX lobe (the core's [`speculum::Ggx`] of `alpha =
+    /// roughness^2`), `None` for a perfect mirror (roughness 0).
+    ///
+    /// ```
+    /// # use speculum_scene::Scene;
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 1, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 4, "height": 3},
+    ///   "background": [0, 0, 0], "max_bounces": 1,
+    ///   "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
+    ///                "half_size": [2, 2], "reflectance": [1, 1, 1], "roughness": 0.5}] }"#,
+    ///   "doc.json").unwrap();
+    /// assert_eq!(scene.mirrors[0].lobe().map(|g| g.alpha()), Some(0.25));
+    /// ```
+    pub fn lobe(&self) -> Option<speculum::Ggx> {
+        speculum::Ggx::from_roughness(f64::from(self.roughness))
+    }
+
     /// The average of the vertices (a point inside a convex polygon).
     pub fn centroid(&self) -> Vec3 {
         let sum: Vec3 = self.vertices.iter().copied().sum();

@@ -27,9 +27,8 @@ fn takes(name: &str) -> Option<&'static str> {
         | "reflectance" | "transmittance" | "direction_to_light" | "translation"
         | "rotation_deg" => "an array of 3 numbers",
         "half_size" => "an array of 2 numbers",
-        "fov_y_deg" | "near" | "far" | "radius" | "ior" | "ambient" | "mix" | "magnify" => {
-            "a number"
-        }
+        "fov_y_deg" | "near" | "far" | "radius" | "ior" | "ambient" | "mix" | "magnify"
+        | "roughness" => "a number",
         "width" | "height" | "max_bounces" => "a whole number",
         "vertices" => "an array of 3 to 16 vertices, each an array of 3 numbers",
         "objects" => "an array of objects",
@@ -173,6 +172,12 @@ fn unknown_field(path: &str, field: &str, expected: &str, document: Option<&Valu
         // say where the field belongs rather than suggest a look-alike.
         _ if object.is_some() && field == "magnify" => {
             " (`magnify` is a field of planar mirrors, in `mirrors`)".to_owned()
+        }
+        // Only planar mirrors are glossy.
+        _ if object.is_some() && field == "roughness" => {
+            " (`roughness` is a field of planar mirrors, in `mirrors`: sphere mirrors and water \
+             are perfectly smooth)"
+                .to_owned()
         }
         Some(near) => format!(" (did you mean `{near}`?)"),
         None => String::new(),

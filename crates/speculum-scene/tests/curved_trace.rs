@@ -306,6 +306,7 @@ fn render_matches_trace_pixel() {
     let image = tracer.render(&TraceOptions {
         samples: 1,
         parallel: false,
+        ..TraceOptions::default()
     });
     for y in 0..5 {
         for x in 0..5 {

@@ -19,8 +19,13 @@ fn every_example_scene_loads_and_traces() {
         let scene = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
         count += 1;
         // Rendering at the file's size must give finite colours in [0, 1]
-        // (all colours and reflectances are in [0, 1], and so is the lambert factor).
-        let image = Tracer::new(&scene).render(&TraceOptions::default());
+        // (all colours and reflectances are in [0, 1], and so is the lambert factor,
+        // and a glossy mirror's weights G1 are in [0, 1]). Glossy pixels take 16
+        // paths here, not the default's: the bounds hold for any number.
+        let image = Tracer::new(&scene).render(&TraceOptions {
+            rough_samples: 16,
+            ..TraceOptions::default()
+        });
         assert_eq!(
             (image.width(), image.height()),
             (scene.camera.width, scene.camera.height)

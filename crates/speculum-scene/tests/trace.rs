@@ -350,12 +350,14 @@ fn supersampling_averages_in_linear_space() {
     let aa = t.render(&TraceOptions {
         samples: 2,
         parallel: false,
+        ..TraceOptions::default()
     });
     assert_close(aa.get(0, 0).unwrap(), Vec3::new(0.5, 0.0, 0.5));
     // samples = 4: sx = -0.75, -0.25, 0.25, 0.75: again half and half.
     let aa4 = t.render(&TraceOptions {
         samples: 4,
         parallel: true,
+        ..TraceOptions::default()
     });
     assert_close(aa4.get(0, 0).unwrap(), Vec3::new(0.5, 0.0, 0.5));
 }
@@ -375,6 +377,7 @@ fn parallel_and_sequential_renders_agree_and_report_progress() {
     let seq = t.render(&TraceOptions {
         samples: 1,
         parallel: false,
+        ..TraceOptions::default()
     });
     assert_eq!(par, seq);
     assert_eq!(calls.load(Ordering::Relaxed), 8);

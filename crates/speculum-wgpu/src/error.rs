@@ -87,6 +87,14 @@ pub enum GpuError {
     /// A [`crate::PreparedScene`] drawn by a renderer on another device
     /// than the one it was prepared on.
     ForeignScene,
+    /// The scene asks for something this renderer does not draw yet (a
+    /// glossy mirror's `roughness`); `what` names the scene's field.
+    Unsupported {
+        /// Which part of the scene, for example `"mirrors[2]"`.
+        what: String,
+        /// What it asks for and what draws it instead.
+        reason: String,
+    },
     /// Input geometry or parameters are not usable; `what` names the field.
     InvalidInput {
         /// Which input, for example `"objects[2].mesh.indices[7]"`.
@@ -154,7 +162,9 @@ impl fmt::Display for GpuError {
                 "the scene was prepared on another device than the renderer's: prepare it with \
                  this renderer"
             ),
-            GpuError::InvalidInput { what, reason } => write!(f, "{what}: {reason}"),
+            GpuError::Unsupported { what, reason } | GpuError::InvalidInput { what, reason } => {
+                write!(f, "{what}: {reason}")
+            }
         }
     }
 }
@@ -178,5 +188,31 @@ mod tests {
         );
         assert!(text.contains("speculum trace"), "{text}");
         assert!(text.contains("`vulkan`"), "{text}");
+    }
+
+    #[test]
+    fn a_glossy_mirror_is_refused_by_name_before_anything_is_uploaded() {
+        use speculum_scene::Scene;
+        let scene = Scene::from_json_str(
+            r#"{
+  "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+             "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 8, "height": 6},
+  "background": [0, 0, 0], "max_bounces": 2,
+  "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
+               "half_size": [2, 2], "reflectance": [1, 1, 1]},
+              {"center": [0, 1, -2], "normal": [0, 0, 1], "up": [0, 1, 0],
+               "half_size": [1, 1], "reflectance": [1, 1, 1], "roughness": 0.2}] }"#,
+            "glossy.json",
+        )
+        .unwrap();
+        let err = crate::check_scene(&scene).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            "mirrors[1]: roughness 0.2 is not drawn by the GPU renderer yet; `speculum trace` \
+             renders glossy mirrors"
+        );
+        let mut sharp = scene.clone();
+        sharp.mirrors[1].roughness = 0.0;
+        assert_eq!(crate::check_scene(&sharp), Ok(()));
     }
 }

@@ -151,6 +151,11 @@
 //! sphere mirrors or water are refused ([`GpuError::TechniqueNotApplicable`]):
 //! the curved surfaces' shaders do not follow rays through portals.
 //!
+//! Glossy mirrors (a mirror's `roughness > 0`) are not drawn yet: the
+//! renderer refuses such a scene when it takes it ([`check_scene`], called
+//! by [`Renderer::prepare`]) with [`GpuError::Unsupported`] naming the
+//! mirror; the reference tracer draws them.
+//!
 //! Shiny mirrors (a `surface` in the scene: colour or texture, `mix`) work
 //! in every technique: where a plain mirror modulates its reflection by its
 //! reflectance, a shiny one blends `dst * (mix * reflectance) + (1 - mix) * S`
@@ -186,7 +191,7 @@ pub use gpu::target::read_texture;
 pub use options::{
     ClipMethod, CurvedMethod, CurvedOptions, Overlay, ParseTechniqueError, RenderOptions, Technique,
 };
-pub use prepared::PreparedScene;
+pub use prepared::{PreparedScene, check_scene};
 pub use render::{RenderOutput, render_scene, render_scene_curved, render_scene_with};
 pub use renderer::Renderer;
 

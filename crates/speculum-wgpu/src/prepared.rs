@@ -28,6 +28,35 @@ use crate::prepare::layout::DrawableLayout;
 use crate::prepare::raycast::scene_buffer;
 use crate::prepare::virtual_vertex::{CurvedDraws, candidate, prepare as refine};
 
+/// Refuses what the renderer does not draw yet, before anything is
+/// uploaded: a glossy mirror (`roughness > 0`; the reference tracer,
+/// `speculum trace`, defines and draws it), named by its index. Called by
+/// [`crate::Renderer::prepare`], so `render_scene*` and every frame refuse
+/// such a scene too; programs (the viewer) call it to refuse a scene before
+/// they open a window.
+///
+/// # Errors
+///
+/// [`GpuError::Unsupported`] naming the first glossy mirror.
+pub fn check_scene(scene: &Scene) -> Result<(), GpuError> {
+    match scene
+        .mirrors
+        .iter()
+        .enumerate()
+        .find(|(_, m)| m.roughness > 0.0)
+    {
+        Some((i, m)) => Err(GpuError::Unsupported {
+            what: format!("mirrors[{i}]"),
+            reason: format!(
+                "roughness {} is not drawn by the GPU renderer yet; `speculum trace` renders \
+                 glossy mirrors",
+                m.roughness
+            ),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// A scene on the GPU, drawn by [`crate::Renderer::draw`] as often as
 /// wanted, from any camera.
 #[derive(Debug)]
@@ -66,6 +95,7 @@ impl PreparedScene {
         scene: &Scene,
         curved: &CurvedOptions,
     ) -> Result<PreparedScene, GpuError> {
+        check_scene(scene)?;
         let height = scene.camera.height;
         let mut drawables = SceneDrawables::new(scene, &[], height)?;
         let has_curved = !(scene.sphere_mirrors.is_empty() && scene.water.is_empty());

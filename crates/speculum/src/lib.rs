@@ -20,6 +20,9 @@
 //!   mesh of an engine's stands for.
 //! - [`portal_transform`], [`portal_view`], [`portal_eye`]: portals, a
 //!   rigid motion where a mirror has a reflection.
+//! - [`Ggx`]: the GGX microfacet lobe of a rough (glossy) mirror: its
+//!   normal distribution, Smith masking, and visible-normal sampling with
+//!   the estimator's weight, the math of a mirror's `roughness`.
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
 //!   passes through mirrors and portals up to n surfaces deep
 //!   ([`plan::build`] from a [`plan::Camera`] and [`plan::Mirror`]s,
@@ -199,6 +202,7 @@ pub use glam_0_33 as glam;
 
 mod aabb;
 mod camera;
+mod ggx;
 mod magnify;
 mod math;
 mod oblique;
@@ -235,6 +239,7 @@ pub use aabb::transformed_aabb;
 pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
 };
+pub use ggx::{Ggx, GgxSample, ggx_reflect};
 pub use magnify::{
     magnification_plane, magnified_reflected_eye, magnified_reflected_view, magnified_window_point,
     max_magnify,

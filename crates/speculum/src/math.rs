@@ -26,6 +26,12 @@ mod imp {
     pub fn sqrt64(x: f64) -> f64 {
         x.sqrt()
     }
+    pub fn sin64(x: f64) -> f64 {
+        x.sin()
+    }
+    pub fn cos64(x: f64) -> f64 {
+        x.cos()
+    }
 }
 
 #[cfg(all(not(feature = "std"), feature = "libm"))]
@@ -54,9 +60,15 @@ mod imp {
     pub fn sqrt64(x: f64) -> f64 {
         libm::sqrt(x)
     }
+    pub fn sin64(x: f64) -> f64 {
+        libm::sin(x)
+    }
+    pub fn cos64(x: f64) -> f64 {
+        libm::cos(x)
+    }
 }
 
-pub(crate) use imp::{asin, ceil, cos, floor, sin, sqrt, sqrt64, tan};
+pub(crate) use imp::{asin, ceil, cos, cos64, floor, sin, sin64, sqrt, sqrt64, tan};
 
 /// `|x|` without `std`.
 pub(crate) fn abs(x: f32) -> f32 {
@@ -80,6 +92,12 @@ pub(crate) struct D3 {
 impl D3 {
     pub const fn new(x: f64, y: f64, z: f64) -> D3 {
         D3 { x, y, z }
+    }
+    pub const fn from_array(a: [f64; 3]) -> D3 {
+        D3::new(a[0], a[1], a[2])
+    }
+    pub const fn to_array(self) -> [f64; 3] {
+        [self.x, self.y, self.z]
     }
     pub fn from_vec3(v: crate::glam::Vec3) -> D3 {
         D3::new(v.x as f64, v.y as f64, v.z as f64)

@@ -154,6 +154,14 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
         Some(path) => Some(script::Script::load(path)?),
         None => None,
     };
+    let start = session::Start {
+        technique: args.technique.to_technique(),
+        max_bounces: args.max_bounces,
+        msaa: args.msaa,
+    };
+    // Before the display: a scene that cannot be shown is refused the
+    // same way with or without a window.
+    let session = session::Session::open(args.scene.as_ref(), size, start)?;
     let display = ["DISPLAY", "WAYLAND_DISPLAY"]
         .iter()
         .any(|v| std::env::var_os(v).is_some_and(|v| !v.is_empty()));
@@ -165,12 +173,6 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
         )));
     }
     let backend = args.backend.to_backend()?;
-    let start = session::Start {
-        technique: args.technique.to_technique(),
-        max_bounces: args.max_bounces,
-        msaa: args.msaa,
-    };
-    let session = session::Session::open(args.scene.as_ref(), size, start)?;
     let options = app::WindowOptions {
         backend,
         vsync: !args.no_vsync,

@@ -11,7 +11,7 @@ use speculum_wgpu::{
     Technique,
 };
 
-use crate::command_prelude::load_scene;
+use crate::command_prelude::{check_gpu_scene, load_gpu_scene};
 use crate::error::CliError;
 use crate::view::camera_control::{Fly, Orbit, Pose};
 
@@ -122,7 +122,7 @@ impl Session {
         size: Option<(u32, u32)>,
         start: Start,
     ) -> Result<Session, CliError> {
-        let scene = load_scene(path)?;
+        let scene = load_gpu_scene(path)?;
         Ok(Session {
             path: path.cloned(),
             size: size.unwrap_or((scene.camera.width, scene.camera.height)),
@@ -155,7 +155,11 @@ impl Session {
             return false;
         };
         self.reloads += 1;
-        match Scene::load(path) {
+        let loaded = Scene::load(path).map_err(CliError::from).and_then(|scene| {
+            check_gpu_scene(&scene)?;
+            Ok(scene)
+        });
+        match loaded {
             Ok(scene) => {
                 for warning in scene.warnings() {
                     eprintln!("warning: {warning}");
@@ -169,7 +173,7 @@ impl Session {
             }
             Err(e) => {
                 // In the window, and on stderr as `speculum render` prints it.
-                let message = format!("error: {}", CliError::from(e));
+                let message = format!("error: {e}");
                 eprintln!("{message}");
                 self.error = Some(message);
                 false

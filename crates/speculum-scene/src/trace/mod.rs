@@ -18,7 +18,10 @@
 //!                       reflectance * trace(p + t n, dir - 2 dot(dir, n) n)   (no near/far),
 //!                       t the mirror's `magnify` (0: from p itself);
 //!                       a shiny mirror (with a surface) adds (1 - mix) * shade(base(p), n)
-//!                       and weighs the reflection by mix (see `surface`)
+//!                       and weighs the reflection by mix (see `surface`);
+//!                       a glossy mirror (roughness > 0) reflects about a visible normal
+//!                       m ~ D_v (GGX, alpha = roughness^2) instead of n, its result times
+//!                       G1(l) (black when l points below the mirror): see Glossy mirrors
 //!     sphere mirror  -> n = (p - c) / r (outward); the reflecting side is the outside
 //!                       (convex: dot(dir, n) < 0) or the inside (concave: dot(dir, n) > 0);
 //!                       the other side: black; else as a mirror:
@@ -68,6 +71,29 @@
 //! This is the tracer's own derivation in ray terms, independent of the
 //! core crate's `magnified_reflected_view`.
 //!
+//! # Glossy mirrors
+//!
+//! A mirror with `roughness > 0` reflects the GGX lobe of `alpha =
+//! roughness^2` (Fresnel 1, Smith `G1(l) G1(v)`; the core's
+//! [`speculum::Ggx`]): a pixel is `∫ f(l, v) L(l) cos(theta_l) dω_l` times
+//! `reflectance`, estimated by [`Tracer::render`] as the mean over
+//! [`TraceOptions::rough_samples`] paths of `G1(l) L(l)` for `l` reflected
+//! about a visible normal drawn by Heitz's (2018) sampler
+//! ([`speculum::Ggx::sample_reflection`]). The points it draws from are
+//! a shifted Hammersley set per pixel (then randomly permuted for deeper
+//! glossy bounces): a function of [`TraceOptions::seed`] and the pixel only,
+//! so an image does not depend on the threads. Each scattered ray counts one
+//! bounce; a path may meet any number of glossy and sharp mirrors within
+//! `max_bounces`. A pixel whose rays meet no glossy mirror is traced with one
+//! ray per grid point, exactly as without them (roughness 0 is today's mirror
+//! to the bit).
+//!
+//! The single-ray queries ([`Tracer::trace_ray`], [`Tracer::trace_pixel`],
+//! [`Tracer::trace_primary_at`]) follow one path: at a glossy mirror the
+//! lobe's axis, the perfect reflection, so their path is the planner's
+//! (the passes do not depend on roughness) and their colour is that of the
+//! sharp mirror, not the glossy estimate.
+//!
 //! Boxes, spheres and meshes are surfaces: a primary ray whose near plane cuts
 //! into a box sees the inside of its far wall, shaded with that wall's
 //! outward normal. Mesh triangles are two-sided, with their flat CCW normal.
@@ -77,6 +103,8 @@ use std::sync::atomic::{AtomicU32, Ordering};
 use rayon::prelude::*;
 
 mod geometry;
+mod glossy;
+mod sampler;
 
 use crate::glam::{DVec3, Vec3};
 use crate::image::LinearImage;
@@ -85,6 +113,9 @@ use geometry::{
     PMirror, PPortal, PSphere, PWater, Prim, Tri, hit_box, hit_mesh, hit_polygon, hit_sphere,
     reflect, refract,
 };
+use glossy::{Scatter, scatter_glossy};
+use sampler::PathSampler;
+use speculum::Ggx;
 
 /// The start offset of secondary rays, relative to the largest coordinate
 /// of the point they leave (at least 1).
@@ -92,6 +123,15 @@ pub const SECONDARY_RAY_EPSILON: f64 = 1e-7;
 
 /// The largest supersampling grid [`TraceOptions::samples`] may ask for.
 pub const MAX_SAMPLES: u32 = 64;
+
+/// The paths a pixel that meets a glossy mirror is estimated with by
+/// default ([`TraceOptions::rough_samples`]): enough that the pixels of
+/// `scenes/glossy.json` are within 1/255 of the converged value (see
+/// "Glossy mirrors" in `docs/scene-format.md` for the measurement).
+pub const DEFAULT_ROUGH_SAMPLES: u32 = 4096;
+
+/// The most paths [`TraceOptions::rough_samples`] may ask for.
+pub const MAX_ROUGH_SAMPLES: u32 = 1 << 20;
 
 /// A ray: an origin and a unit direction.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -203,7 +243,18 @@ pub struct TraceOptions {
     /// centres only. Clamped to `1..=MAX_SAMPLES`.
     pub samples: u32,
     /// Trace rows on all cores (rayon) rather than on the calling thread.
+    /// The image is the same either way.
     pub parallel: bool,
+    /// Glossy mirrors: the paths a pixel is estimated with when its ray
+    /// meets a mirror with `roughness > 0` (spread over the
+    /// `samples x samples` grid: `ceil(rough_samples / samples^2)` paths
+    /// at each of its points that meets one). Pixels that meet none take
+    /// one ray per grid point, as without glossy mirrors. Clamped to
+    /// `1..=MAX_ROUGH_SAMPLES`.
+    pub rough_samples: u32,
+    /// The seed of the glossy paths' points: the same seed gives the same
+    /// image, whatever the threads.
+    pub seed: u64,
 }
 
 impl Default for TraceOptions {
@@ -211,6 +262,8 @@ impl Default for TraceOptions {
         TraceOptions {
             samples: 1,
             parallel: true,
+            rough_samples: DEFAULT_ROUGH_SAMPLES,
+            seed: 0,
         }
     }
 }
@@ -230,6 +283,8 @@ pub struct Tracer<'a> {
     scene: &'a Scene,
     prims: Vec<Prim>,
     mirrors: Vec<PMirror>,
+    /// Each mirror's GGX lobe; `None` for a perfect mirror.
+    lobes: Vec<Option<Ggx>>,
     spheres: Vec<PSphere>,
     waters: Vec<PWater>,
     portals: Vec<PPortal>,
@@ -362,6 +417,7 @@ impl<'a> Tracer<'a> {
             scene,
             prims,
             mirrors,
+            lobes: scene.mirrors.iter().map(|m| m.lobe()).collect(),
             spheres,
             waters,
             portals,
@@ -422,8 +478,13 @@ impl<'a> Tracer<'a> {
     /// [`primary_ray_at`](Self::primary_ray_at)), with near/far clipping.
     pub fn trace_primary_at(&self, x: f64, y: f64) -> Traced {
         let mut bounces = Vec::new();
-        let (color, stop, hit) =
-            self.trace_from(self.eye, self.primary_dir(x, y), true, Some(&mut bounces));
+        let (color, stop, hit) = self.trace_from(
+            self.eye,
+            self.primary_dir(x, y),
+            true,
+            Some(&mut bounces),
+            &mut Scatter::Axis { met: false },
+        );
         Traced::new(color, stop, hit, bounces)
     }
 
@@ -433,18 +494,39 @@ impl<'a> Tracer<'a> {
     pub fn trace_ray(&self, origin: Vec3, direction: Vec3) -> Traced {
         let mut bounces = Vec::new();
         let (color, stop, hit) = match direction.as_dvec3().try_normalize() {
-            Some(d) if origin.is_finite() => {
-                self.trace_from(origin.as_dvec3(), d, false, Some(&mut bounces))
-            }
+            Some(d) if origin.is_finite() => self.trace_from(
+                origin.as_dvec3(),
+                d,
+                false,
+                Some(&mut bounces),
+                &mut Scatter::Axis { met: false },
+            ),
             _ => (self.scene.background, RayStop::Background, None),
         };
         Traced::new(color, stop, hit, bounces)
     }
 
-    /// The colour of a primary ray through `(x, y)`, without recording the path.
-    fn sample(&self, x: f64, y: f64) -> Vec3 {
-        self.trace_from(self.eye, self.primary_dir(x, y), true, None)
-            .0
+    /// The colour of a primary ray through `(x, y)`, without recording the
+    /// path: the ray's colour, or where it meets a glossy mirror the mean of
+    /// `paths` paths drawn for sub-pixel sample `sub` of pixel `pixel`.
+    fn sample(&self, x: f64, y: f64, pixel: (u32, u32, u32), paths: u32, seed: u64) -> Vec3 {
+        let dir = self.primary_dir(x, y);
+        let mut axis = Scatter::Axis { met: false };
+        let color = self.trace_from(self.eye, dir, true, None, &mut axis).0;
+        if matches!(axis, Scatter::Axis { met: false }) {
+            return color;
+        }
+        let (px, py, sub) = pixel;
+        let mut sum = DVec3::ZERO;
+        for i in 0..paths {
+            let sampler = PathSampler::new(seed, px, py, sub, i, paths);
+            let mut scatter = Scatter::Sampled(sampler);
+            sum += self
+                .trace_from(self.eye, dir, true, None, &mut scatter)
+                .0
+                .as_dvec3();
+        }
+        (sum / f64::from(paths)).as_vec3()
     }
 
     /// The colour, what ended the ray and where (`None`: it escaped).
@@ -454,6 +536,7 @@ impl<'a> Tracer<'a> {
         mut dir: DVec3,
         primary: bool,
         mut path: Option<&mut Vec<Bounce>>,
+        scatter: &mut Scatter,
     ) -> (Vec3, RayStop, Option<DVec3>) {
         let scene = self.scene;
         let (mut t_min, mut t_max) = if primary {
@@ -515,7 +598,28 @@ impl<'a> Tracer<'a> {
                     } else {
                         hit + n * f64::from(mirror.magnify)
                     };
-                    (surface, mix * mirror.reflectance, reflect(dir, n), start)
+                    let (next, lobe_weight) = match self.lobes[index] {
+                        None => (reflect(dir, n), None),
+                        Some(lobe) => match scatter {
+                            Scatter::Axis { met } => {
+                                *met = true;
+                                (reflect(dir, n), None)
+                            }
+                            Scatter::Sampled(sampler) => {
+                                match scatter_glossy(&lobe, dir, n, sampler.next_2d()) {
+                                    Some((next, weight)) => (next, Some(weight)),
+                                    // Reflected below the surface: black. Only
+                                    // `sample` draws paths, and it keeps only the colour.
+                                    None => return (gathered, RayStop::Back(surface), Some(hit)),
+                                }
+                            }
+                        },
+                    };
+                    let factor = match lobe_weight {
+                        None => mix * mirror.reflectance,
+                        Some(w) => mix * mirror.reflectance * w as f32,
+                    };
+                    (surface, factor, next, start)
                 }
                 HitWhat::SphereMirror { index } => {
                     let surface = SurfaceId::SphereMirror(index);
@@ -676,6 +780,10 @@ impl<'a> Tracer<'a> {
         let n = options.samples.clamp(1, MAX_SAMPLES);
         let inv = 1.0 / f64::from(n);
         let norm = 1.0 / (n * n) as f32;
+        let paths = options
+            .rough_samples
+            .clamp(1, MAX_ROUGH_SAMPLES)
+            .div_ceil(n * n);
         let done = AtomicU32::new(0);
         let mut pixels = vec![Vec3::ZERO; w as usize * h as usize];
         let do_row = |y: usize, row: &mut [Vec3]| {
@@ -685,7 +793,8 @@ impl<'a> Tracer<'a> {
                     for i in 0..n {
                         let sx = x as f64 + (f64::from(i) + 0.5) * inv;
                         let sy = y as f64 + (f64::from(j) + 0.5) * inv;
-                        sum += self.sample(sx, sy);
+                        let pixel = (x as u32, y as u32, j * n + i);
+                        sum += self.sample(sx, sy, pixel, paths, options.seed);
                     }
                 }
                 *out = sum * norm;

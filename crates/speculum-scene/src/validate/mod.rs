@@ -29,7 +29,7 @@
 //!   `speculum::MAX_POLYGON_VERTICES` vertices, tolerances
 //!   `speculum::PLANARITY_TOLERANCE` and `speculum::CONVEXITY_TOLERANCE`),
 //!   so that the planner keeps every mirror; the mirror's `normal` is that
-//!   plane's normal;
+//!   plane's normal; `roughness` in `[0, 1]` (planar mirrors only);
 //! - mirror `surface`: exactly one of `color` (in `[0, 1]`) and `texture`
 //!   (an 8-bit RGB or RGBA PNG that exists, relative to the scene file's
 //!   folder), `mix` in `[0, 1]`;
@@ -429,6 +429,9 @@ fn resolve_mirror(cx: &Ctx, path: &str, m: &MirrorDesc, base_dir: &Path) -> R<Sc
     if let Some(t) = m.magnify {
         mirror.magnify = resolve_magnify(cx, path, t, &mirror.vertices)?;
     }
+    if let Some(r) = m.roughness {
+        mirror.roughness = cx.unit_fraction(&format!("{path}.roughness"), r)?;
+    }
     if let Some(desc) = &m.surface {
         mirror.surface = Some(resolve_surface(cx, path, desc, &mirror, base_dir)?);
     }
@@ -527,6 +530,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<SceneMirror> 
                 reflectance,
                 surface: None,
                 magnify: 0.0,
+                roughness: 0.0,
             })
         }
         (None, _) => {
@@ -554,6 +558,7 @@ fn resolve_mirror_shape(cx: &Ctx, path: &str, m: &MirrorDesc) -> R<SceneMirror> 
                 reflectance,
                 surface: None,
                 magnify: 0.0,
+                roughness: 0.0,
             })
         }
     }
