@@ -3,19 +3,7 @@
 //! mirror's `roughness` (Fresnel 1, so the only colour is the mirror's
 //! reflectance).
 //!
-//! ```text
-//! local frame   z = the macro-surface normal; directions are unit and point away from the
-//!               surface (v towards the viewer, l towards what is reflected); f64
-//! alpha         roughness^2 (0 < alpha <= 1)
-//! D(m)          alpha^2 / (pi cos^4 tm (alpha^2 + tan^2 tm)^2)
-//!             = alpha^2 / (pi (m.z^2 (alpha^2 - 1) + 1)^2)           m.z > 0, else 0
-//! G1(v)         2 / (1 + sqrt(1 + alpha^2 tan^2 tv)),  tan^2 tv = (1 - v.z^2) / v.z^2;  0 for v.z <= 0
-//! G2(l, v)      G1(l) G1(v)                                         (separable Smith)
-//! f(l, v)       D(h) G2(l, v) / (4 l.z v.z),  h = normalize(l + v)   (the BRDF, Fresnel 1)
-//! D_v(m)        G1(v) max(0, v.m) D(m) / v.z                        (visible normals, Heitz 2014)
-//! sampling      m ~ D_v (Heitz 2018), l = 2 (v.m) m - v,  pdf(l) = D_v(m) / (4 v.m)
-//! weight        f(l, v) l.z / pdf(l) = G2(l, v) / G1(v) = G1(l)     (0 where l.z <= 0)
-//! ```
+//! The formulas, in the local frame of the mirror, are on [`Ggx`].
 //!
 //! `∫ D(m) m.z dω = 1` over the hemisphere (the microfacets' projected area
 //! is the macro surface's), and `∫ D_v(m) dω = 1` for every `v` above the
@@ -26,7 +14,21 @@ use crate::math::{D3, cos64, sin64, sqrt64};
 use core::f64::consts::PI;
 
 /// A GGX (Trowbridge-Reitz) distribution of microfacet normals with
-/// isotropic width `alpha` (see the [module docs](self) for the formulas).
+/// isotropic width `alpha`:
+///
+/// ```text
+/// local frame   z = the macro-surface normal; directions are unit and point away from the
+///               surface (v towards the viewer, l towards what is reflected); f64
+/// alpha         roughness^2 (0 < alpha <= 1)
+/// D(m)          alpha^2 / (pi cos^4 tm (alpha^2 + tan^2 tm)^2)
+///             = alpha^2 / (pi (m.z^2 (alpha^2 - 1) + 1)^2)           m.z > 0, else 0
+/// G1(v)         2 / (1 + sqrt(1 + alpha^2 tan^2 tv)),  tan^2 tv = (1 - v.z^2) / v.z^2;  0 for v.z <= 0
+/// G2(l, v)      G1(l) G1(v)                                         (separable Smith)
+/// f(l, v)       D(h) G2(l, v) / (4 l.z v.z),  h = normalize(l + v)   (the BRDF, Fresnel 1)
+/// D_v(m)        G1(v) max(0, v.m) D(m) / v.z                        (visible normals, Heitz 2014)
+/// sampling      m ~ D_v (Heitz 2018), l = 2 (v.m) m - v,  pdf(l) = D_v(m) / (4 v.m)
+/// weight        f(l, v) l.z / pdf(l) = G2(l, v) / G1(v) = G1(l)     (0 where l.z <= 0)
+/// ```
 ///
 /// # Guarantees
 ///
