@@ -53,8 +53,8 @@ impl core::fmt::Display for UnsupportedScene {
 impl std::error::Error for UnsupportedScene {}
 
 /// Checks that speculum-bevy draws everything in `scene`: planar mirrors
-/// without magnification or surface textures, and portals; no sphere
-/// mirrors or water.
+/// without magnification, roughness or surface textures, and portals; no
+/// sphere mirrors or water.
 ///
 /// # Errors
 ///
@@ -77,6 +77,12 @@ pub fn check_supported(scene: &speculum_scene::Scene) -> Result<(), UnsupportedS
             return Err(UnsupportedScene {
                 path: format!("mirrors[{i}].magnify"),
                 why: "magnifying mirrors are not drawn here",
+            });
+        }
+        if mirror.roughness > 0.0 {
+            return Err(UnsupportedScene {
+                path: format!("mirrors[{i}].roughness"),
+                why: "glossy (rough) mirrors are not drawn here; `speculum trace` renders them",
             });
         }
         if let Some(surface) = &mirror.surface
@@ -291,4 +297,30 @@ pub fn spawn_scene(
         mirrors,
         portals,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `scenes/glossy.json` has a rough floor (its first mirror, 0.2): it is
+    /// named; with every roughness set to 0 the scene is drawn.
+    #[test]
+    fn glossy_mirrors_are_refused_by_name() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenes/glossy.json");
+        let mut scene = speculum_scene::Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let first = scene
+            .mirrors
+            .iter()
+            .position(|m| m.roughness > 0.0)
+            .expect("a rough mirror in glossy.json");
+        let err = check_supported(&scene).unwrap_err();
+        assert_eq!(err.path, format!("mirrors[{first}].roughness"));
+        assert!(err.to_string().contains("glossy"), "{err}");
+        for mirror in &mut scene.mirrors {
+            mirror.roughness = 0.0;
+        }
+        assert_eq!(check_supported(&scene), Ok(()));
+    }
 }
