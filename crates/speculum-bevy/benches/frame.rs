@@ -36,7 +36,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use speculum_bevy::{HeadlessApp, HeadlessOptions, SpeculumFrame, SpeculumSettings};
 
 /// Frame pairs of each alternating measurement.
-const PAIRS: usize = 41;
+const PAIRS: usize = 81;
 
 /// The scenes measured, by file name in `scenes/`.
 const SCENES: [&str; 2] = ["mirror-room", "house"];
