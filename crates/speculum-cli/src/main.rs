@@ -53,7 +53,7 @@ speculum render scenes/concave-mirror.json -o concave.png --curved ray-cast"
     Render(render_cmd::RenderArgs),
     /// Print the plan of reflection passes.
     #[command(
-        after_help = "Examples:\n  speculum plan\n  speculum plan scenes/mirror-room.json --json --depth-range reverse-z"
+        after_help = "Examples:\n  speculum plan\n  speculum plan scenes/mirror-room.json --json --depth-range reverse-z\n  speculum plan scenes/mirror-room.json --stereo 0.064"
     )]
     Plan(plan_cmd::PlanArgs),
     /// Render the reference image with the CPU ray tracer.

@@ -1,16 +1,20 @@
 //! `speculum plan`: the reflection passes as a tree, or as the JSON object
-//! of DESIGN.md.
+//! of DESIGN.md; with `--stereo IPD`, the shared tree of a headset's two
+//! eyes (`stereo`).
+
+mod format;
+mod stereo;
 
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
 use serde_json::{Value, json};
-use speculum::glam::{Mat4, Vec3};
-use speculum::plan::{Budgets, Plan, Surface};
+use speculum::plan::{Budgets, Plan};
 use speculum_scene::PlanOptions;
 use speculum_scene::Scene;
 
 use crate::command_prelude::*;
+use format::{EyeFields, mirror_legend, object, path_fields, path_label, portal_legend, vec3};
 
 /// Arguments of `speculum plan`.
 #[derive(Args)]
@@ -38,6 +42,21 @@ pub(crate) struct PlanArgs {
     /// Keep the passes the scene's boxes and spheres hide (no occlusion pruning).
     #[arg(long)]
     no_occlusion: bool,
+    /// Plan a headset's two eyes, IPD metres apart along the camera's right
+    /// vector, as one tree: each pass with both eyes' pixels and scissors.
+    #[arg(
+        long,
+        value_name = "IPD",
+        allow_negative_numbers = true,
+        value_parser = stereo::parse_ipd,
+        long_help = "Plan a headset's two eyes as one tree: the left eye at eye - r IPD/2 \
+looking at target - r IPD/2, the right at +, r the camera's right vector, IPD in metres \
+(a finite number, 0 or more). Each pass shows both eyes' pixels and scissor rectangles \
+(`-` where an eye sees nothing of it); with --json, each pass has `eyes`: [left, right], \
+each eye's eye, view, projection, scissor, pixels and region as the mono JSON names them, \
+or null (docs/planner.md, \"speculum plan --stereo\")."
+    )]
+    stereo: Option<f32>,
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
@@ -57,6 +76,9 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
         },
         occlusion: !args.no_occlusion,
     };
+    if let Some(ipd) = args.stereo {
+        return stereo::run(&scene, &options, ipd, args.json, args.depth_range);
+    }
     let plan = scene.plan(&options)?;
     if args.json {
         let text = serde_json::to_string_pretty(&plan_json(&plan, args.depth_range))
@@ -68,107 +90,6 @@ pub(crate) fn run(args: &PlanArgs) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Mirror `i` as the diagrams name it: A, B, ..., Z, AA, AB, ...
-pub(crate) fn mirror_name(mut i: usize) -> String {
-    let mut name = String::new();
-    loop {
-        name.insert(0, (b'A' + (i % 26) as u8) as char);
-        if i < 26 {
-            return name;
-        }
-        i = i / 26 - 1;
-    }
-}
-
-/// What the letters of the tree stand for, once: `mirrors: A = mirrors[0],
-/// B = mirrors[1]` for the mirrors the passes use (the first few when
-/// there are many); `None` when the plan has no reflection.
-fn mirror_legend(plan: &Plan) -> Option<String> {
-    const SHOWN: usize = 6;
-    let used: std::collections::BTreeSet<usize> = plan
-        .passes()
-        .iter()
-        .flat_map(|p| p.mirror_path.iter().copied())
-        .collect();
-    if used.is_empty() {
-        return None;
-    }
-    let names: Vec<String> = used
-        .iter()
-        .take(SHOWN)
-        .map(|&m| format!("{} = mirrors[{m}]", mirror_name(m)))
-        .collect();
-    let more = if used.len() > SHOWN {
-        format!(
-            ", ... ({} mirrors; A to Z, then AA, AB, ... by position in the scene's `mirrors`)",
-            used.len()
-        )
-    } else {
-        String::new()
-    };
-    Some(format!("mirrors: {}{more}", names.join(", ")))
-}
-
-/// A portal step as the tree names it: its id in brackets, `[blue]`.
-fn portal_name(scene: &Scene, i: usize) -> String {
-    scene
-        .portals
-        .get(i)
-        .map_or_else(|| format!("[portals[{i}]]"), |p| format!("[{}]", p.id))
-}
-
-/// What the bracketed names of the tree stand for: `portals: [blue] =
-/// portals[0] (out of [orange])` for the portals the passes enter; `None`
-/// when no pass goes through a portal.
-fn portal_legend(plan: &Plan, scene: &Scene) -> Option<String> {
-    let used: std::collections::BTreeSet<usize> = plan
-        .passes()
-        .iter()
-        .flat_map(|p| p.path.iter().filter_map(|s| s.portal()))
-        .collect();
-    if used.is_empty() {
-        return None;
-    }
-    let names: Vec<String> = used
-        .iter()
-        .map(|&i| {
-            let out = scene.portals.get(i).map_or(i, |p| p.to);
-            format!(
-                "{} = portals[{i}] (out of {})",
-                portal_name(scene, i),
-                portal_name(scene, out)
-            )
-        })
-        .collect();
-    Some(format!("portals: {}", names.join(", ")))
-}
-
-/// A pass's step as the tree names it.
-fn step_name(scene: &Scene, step: Surface) -> String {
-    match step {
-        Surface::Mirror(m) => mirror_name(m),
-        Surface::Portal(i) => portal_name(scene, i),
-    }
-}
-
-/// An `f32` as the shortest decimal that reads back as the same `f32`
-/// (`1.6`, not `1.6000001430511475`).
-fn num(x: f32) -> Value {
-    x.to_string()
-        .parse::<f64>()
-        .ok()
-        .and_then(serde_json::Number::from_f64)
-        .map_or(Value::Null, Value::Number)
-}
-
-fn vec3(v: Vec3) -> Value {
-    Value::Array(v.to_array().into_iter().map(num).collect())
-}
-
-fn mat4(m: &Mat4) -> Value {
-    Value::Array(m.to_cols_array().into_iter().map(num).collect())
-}
-
 /// The `plan --json` object of DESIGN.md.
 pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
     let camera = plan.camera();
@@ -176,47 +97,31 @@ pub(crate) fn plan_json(plan: &Plan, depth: DepthRangeArg) -> Value {
         .passes()
         .iter()
         .map(|p| {
-            let mut pass = json!({
-                "id": p.id,
-                "parent": p.parent,
-                "path": p.path.iter().map(ToString::to_string).collect::<Vec<_>>(),
-                "mirror_path": p.mirror_path,
-                "eye": vec3(p.eye),
-                "view": mat4(&p.view),
-                "projection": mat4(&p.projection),
-                "flips_winding": p.flips_winding,
-                "scissor": {
-                    "x": p.scissor.x, "y": p.scissor.y,
-                    "width": p.scissor.width, "height": p.scissor.height
-                },
-                "stencil_ref": p.stencil_ref,
-                "weight": vec3(p.weight),
-            });
-            // `mirror_path` only where the path is all mirrors, so that a
-            // mirror-only reader never mistakes a portal pass for a
-            // reflection.
-            if p.path.len() != p.mirror_path.len()
-                && let Some(fields) = pass.as_object_mut()
-            {
-                fields.remove("mirror_path");
+            let (matrices, pixels) = EyeFields {
+                eye: p.eye,
+                view: &p.view,
+                projection: &p.projection,
+                scissor: &p.scissor,
+                pixels: p.pixels,
+                region: &p.region,
             }
-            pass
+            .json();
+            let mut fields = vec![("id", json!(p.id)), ("parent", json!(p.parent))];
+            fields.extend(path_fields(&p.path, &p.mirror_path));
+            fields.extend(matrices);
+            fields.push(("flips_winding", json!(p.flips_winding)));
+            fields.extend(pixels);
+            fields.push(("stencil_ref", json!(p.stencil_ref)));
+            fields.push(("weight", vec3(p.weight)));
+            object(fields)
         })
         .collect();
-    let pruned = plan.pruned();
     json!({
         "depth_range": depth.name(),
         "viewport": [camera.viewport.x, camera.viewport.y],
         "stencil_bits": plan.stencil_bits(),
         "passes": passes,
-        "pruned": {
-            "back_facing": pruned.back_facing,
-            "outside_parent": pruned.outside_parent,
-            "too_small": pruned.too_small,
-            "too_dim": pruned.too_dim,
-            "budget": pruned.budget,
-            "occluded": pruned.occluded,
-        },
+        "pruned": format::pruned(&plan.pruned()),
     })
 }
 
@@ -234,23 +139,16 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg, scene: &Scene) -> String {
         camera.viewport.y,
         depth.name()
     );
-    if let Some(legend) = mirror_legend(plan) {
+    let paths = || plan.passes().iter().map(|p| p.path.as_slice());
+    if let Some(legend) = mirror_legend(paths()) {
         let _ = writeln!(out, "{legend}");
     }
-    if let Some(legend) = portal_legend(plan, scene) {
+    if let Some(legend) = portal_legend(paths(), scene) {
         let _ = writeln!(out, "{legend}");
     }
     for p in plan.passes() {
         let indent = "  ".repeat(p.depth());
-        let label = if p.path.is_empty() {
-            "camera".to_string()
-        } else {
-            p.path
-                .iter()
-                .map(|&s| step_name(scene, s))
-                .collect::<Vec<_>>()
-                .join(" > ")
-        };
+        let label = path_label(scene, &p.path);
         let _ = writeln!(
             out,
             "{indent}#{id} {label}  eye ({:.2}, {:.2}, {:.2})  scissor {}x{} at ({}, {})  {} px  stencil {}  weight ({:.3}, {:.3}, {:.3}){}",
@@ -274,11 +172,6 @@ fn plan_tree(plan: &Plan, depth: DepthRangeArg, scene: &Scene) -> String {
             id = p.id,
         );
     }
-    let pr = plan.pruned();
-    let _ = writeln!(
-        out,
-        "pruned: {} back-facing, {} outside parent, {} too small, {} too dim, {} over budget, {} occluded",
-        pr.back_facing, pr.outside_parent, pr.too_small, pr.too_dim, pr.budget, pr.occluded
-    );
+    let _ = writeln!(out, "{}", format::pruned_line(&plan.pruned()));
     out
 }
