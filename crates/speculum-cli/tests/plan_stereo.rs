@@ -118,8 +118,8 @@ fn a_mirror_only_the_left_eye_sees() {
         left["scissor"]
     );
     // Pass 0 is both cameras, the whole viewport each.
-    for eye in 0..2 {
-        assert_eq!(ps[0]["eyes"][eye]["pixels"], 100 * 100);
+    for share in ps[0]["eyes"].as_array().unwrap() {
+        assert_eq!(share["pixels"], 100 * 100);
     }
     // The tree shows the right eye's missing share as `-`.
     let text = stdout(&speculum(&["plan", scene, "--stereo", "1"]));

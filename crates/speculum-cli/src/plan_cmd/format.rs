@@ -141,7 +141,7 @@ pub(crate) fn region(points: &[Vec2]) -> Value {
 /// The `"path"` and (for an all-mirror path) `"mirror_path"` of a pass.
 /// `mirror_path` only where the path is all mirrors, so that a
 /// mirror-only reader never mistakes a portal pass for a reflection.
-pub(crate) fn path_fields(path: &[Surface], mirror_path: &[usize]) -> Vec<(&'static str, Value)> {
+pub(crate) fn path_fields(path: &[Surface], mirror_path: &[usize]) -> Fields {
     let mut fields = vec![(
         "path",
         json!(path.iter().map(ToString::to_string).collect::<Vec<_>>()),
@@ -163,6 +163,9 @@ pub(crate) fn pruned(pr: &Pruned) -> Value {
     })
 }
 
+/// Named JSON fields, in order.
+pub(crate) type Fields = Vec<(&'static str, Value)>;
+
 /// One eye's fields of a pass, in the order the mono JSON has them:
 /// `eye`, `view`, `projection`, then `scissor`, `pixels`, `region`.
 pub(crate) struct EyeFields<'a> {
@@ -178,7 +181,7 @@ impl EyeFields<'_> {
     /// The matrices (`eye`, `view`, `projection`) and the pixels
     /// (`scissor`, `pixels`, `region`), apart: the mono JSON puts
     /// `flips_winding` between them.
-    pub(crate) fn json(&self) -> (Vec<(&'static str, Value)>, Vec<(&'static str, Value)>) {
+    pub(crate) fn json(&self) -> (Fields, Fields) {
         (
             vec![
                 ("eye", vec3(self.eye)),
