@@ -436,6 +436,15 @@ mod tests {
         }
     }
 
+    /// The main camera's look into its first surface maps `point` to where
+    /// pass 1 drew screen pixel `pixel`.
+    fn assert_texel(passes: &PassPlan, plan: &speculum::plan::Plan, point: Vec3, pixel: Vec2) {
+        let t = passes.looks[0][0].texture_from_world * point.extend(1.0);
+        let want = texel(plan.passes()[1].scissor, plan.camera().viewport, pixel);
+        let got = Vec2::new(t.x / t.w, t.y / t.w);
+        assert!((got - want).abs().max_element() < 1e-5, "{got} {want}");
+    }
+
     /// The texel a pass with scissor `scissor` drew screen pixel `p` at,
     /// in its texture's [0, 1] coordinates (the rectangle at the corner).
     fn texel(scissor: ScissorRect, viewport: UVec2, p: Vec2) -> Vec2 {
@@ -475,14 +484,12 @@ mod tests {
     fn texture_coordinates_through_a() {
         let plan = corridor_plan(1);
         let passes = pass_plan(&plan, vec![planned(1), planned(2)], MainView::default(), 16);
-        let t = passes.looks[0][0].texture_from_world * Vec4::new(0.5, 0.5, -2.0, 1.0);
-        let want = texel(
-            plan.passes()[1].scissor,
-            plan.camera().viewport,
+        assert_texel(
+            &passes,
+            &plan,
+            Vec3::new(0.5, 0.5, -2.0),
             Vec2::new(62.5, 37.5),
         );
-        let got = Vec2::new(t.x / t.w, t.y / t.w);
-        assert!((got - want).abs().max_element() < 1e-5, "{got} {want}");
     }
 
     /// The corridor's squares as portals, A (z = -2, facing +z) leading to
@@ -525,14 +532,12 @@ mod tests {
             .collect();
         let passes = pass_plan(&plan, surfaces, MainView::default(), 16);
         assert_eq!(passes.views.len(), 2);
-        let t = passes.looks[0][0].texture_from_world * Vec4::new(0.5, 0.5, -2.0, 1.0);
-        let want = texel(
-            plan.passes()[1].scissor,
-            plan.camera().viewport,
+        assert_texel(
+            &passes,
+            &plan,
+            Vec3::new(0.5, 0.5, -2.0),
             Vec2::new(62.5, 37.5),
         );
-        let got = Vec2::new(t.x / t.w, t.y / t.w);
-        assert!((got - want).abs().max_element() < 1e-5, "{got} {want}");
         let through = |q: usize| -> Vec<(Option<usize>, bool)> {
             passes.looks[q]
                 .iter()
