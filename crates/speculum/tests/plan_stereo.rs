@@ -378,20 +378,26 @@ fn a_pass_too_small_in_one_eye_is_kept_for_the_other() {
     assert_eq!(stereo.pruned().total(), 1);
 }
 
-/// A mirror in the plane x = 0 facing -x (the left eye's side), at depth
-/// 1 to 3: it faces the left eye (signed distance 0.5) and turns its back
-/// on the right one (-0.5). The left virtual eye is (0.5, 0, 0).
-#[test]
-fn a_mirror_facing_one_eye() {
-    let eyes = wide_eyes();
-    let side = Mirror::rectangle(
+/// The side mirror of the one-eye tests: in the plane x = 0 facing -x, 1
+/// by 0.5 (half sizes) around (0, 0, -2).
+fn side_mirror() -> Mirror {
+    Mirror::rectangle(
         Vec3::new(0.0, 0.0, -2.0),
         Vec3::NEG_X,
         Vec3::Y,
         Vec2::new(1.0, 0.5),
         Vec3::splat(0.9),
     )
-    .unwrap();
+    .unwrap()
+}
+
+/// A mirror in the plane x = 0 facing -x (the left eye's side), at depth
+/// 1 to 3: it faces the left eye (signed distance 0.5) and turns its back
+/// on the right one (-0.5). The left virtual eye is (0.5, 0, 0).
+#[test]
+fn a_mirror_facing_one_eye() {
+    let eyes = wide_eyes();
+    let side = side_mirror();
     let mirrors = [side];
     let b = Budgets::default();
     let right = build(&eyes[Eye::Right], &mirrors, 1, &b).unwrap();
@@ -467,14 +473,7 @@ fn occluders_judge_each_eye() {
 #[test]
 fn hidden_in_one_eye_and_facing_away_from_the_other() {
     let eyes = wide_eyes();
-    let side = Mirror::rectangle(
-        Vec3::new(0.0, 0.0, -2.0),
-        Vec3::NEG_X,
-        Vec3::Y,
-        Vec2::new(1.0, 0.5),
-        Vec3::splat(0.9),
-    )
-    .unwrap();
+    let side = side_mirror();
     let mirrors = [side];
     let slab = [Occluder::aabb(Vec3::new(-0.3, -1.0, -2.5), Vec3::new(-0.2, 1.0, -0.3)).unwrap()];
     let b = Budgets::default();
