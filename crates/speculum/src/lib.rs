@@ -22,7 +22,9 @@
 //!   rigid motion where a mirror has a reflection.
 //! - [`Ggx`]: the GGX microfacet lobe of a rough (glossy) mirror: its
 //!   normal distribution, Smith masking, and visible-normal sampling with
-//!   the estimator's weight, the math of a mirror's `roughness`.
+//!   the estimator's weight, the math of a mirror's `roughness`;
+//!   [`glossy_tap`]: where a renderer reads its reflected pass's image for
+//!   each GGX direction to draw a rough mirror (distance- and view-dependent).
 //! - [`plan`] (feature `alloc`): the interreflection planner, the tree of
 //!   passes through mirrors and portals up to n surfaces deep
 //!   ([`plan::build`] from a [`plan::Camera`] and [`plan::Mirror`]s,
@@ -205,6 +207,7 @@ pub use glam_0_33 as glam;
 mod aabb;
 mod camera;
 mod ggx;
+mod glossy_filter;
 mod magnify;
 mod math;
 mod oblique;
@@ -242,6 +245,7 @@ pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
 };
 pub use ggx::{Ggx, GgxSample, ggx_reflect};
+pub use glossy_filter::{GlossyTap, glossy_tap, hammersley, tangent_frame};
 pub use magnify::{
     magnification_plane, magnified_reflected_eye, magnified_reflected_view, magnified_window_point,
     max_magnify,
