@@ -137,20 +137,35 @@ pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene
 }
 
 /// [`load_scene`] for the GPU commands (`render`, `view`): a scene the GPU
-/// renderer does not draw (a glossy mirror) is refused here, before a GPU
-/// or a window is opened, with the scene's name and the renderer's reason
-/// (`speculum_wgpu::check_scene`).
-pub(crate) fn load_gpu_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene, CliError> {
+/// renderer does not draw with `technique` at `msaa` samples (a glossy
+/// mirror, drawn by the texture technique only) is refused here, before a
+/// GPU or a window is opened, with the scene's name and the renderer's
+/// reason (`speculum_wgpu::check_scene_for`).
+pub(crate) fn load_gpu_scene(
+    path: Option<&PathBuf>,
+    technique: Technique,
+    msaa: u32,
+) -> Result<speculum_scene::Scene, CliError> {
     let scene = load_scene(path)?;
-    check_gpu_scene(&scene)?;
+    check_gpu_scene(&scene, technique, msaa)?;
     Ok(scene)
 }
 
-/// `speculum_wgpu::check_scene`, its message prefixed with the scene's
-/// name as a scene error's is: `scenes/glossy.json: mirrors[0]: roughness
-/// 0.2 is not drawn by the GPU renderer yet; ...`.
-pub(crate) fn check_gpu_scene(scene: &speculum_scene::Scene) -> Result<(), CliError> {
-    speculum_wgpu::check_scene(scene).map_err(|e| CliError(format!("{}: {e}", scene.source)))
+/// `speculum_wgpu::check_scene_for`, its message prefixed with the scene's
+/// name as a scene error's is: `scenes/glossy.json: the `stencil`
+/// technique cannot render this scene: mirrors[0] is glossy ...`.
+pub(crate) fn check_gpu_scene(
+    scene: &speculum_scene::Scene,
+    technique: Technique,
+    msaa: u32,
+) -> Result<(), CliError> {
+    let options = speculum_wgpu::RenderOptions {
+        technique,
+        msaa,
+        ..speculum_wgpu::RenderOptions::default()
+    };
+    speculum_wgpu::check_scene_for(scene, &options)
+        .map_err(|e| CliError(format!("{}: {e}", scene.source)))
 }
 
 /// A technique on the command line: the names of [`Technique::ALL`]

@@ -96,7 +96,11 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
             args.max_edge
         )));
     }
-    let scene = load_gpu_scene(args.scene.as_ref())?;
+    let scene = load_gpu_scene(
+        args.scene.as_ref(),
+        args.technique.to_technique(),
+        args.msaa,
+    )?;
     let backend = args.backend.to_backend()?;
     let ctx = GpuContext::new(&ContextOptions {
         backend,

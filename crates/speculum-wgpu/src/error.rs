@@ -191,7 +191,7 @@ mod tests {
     }
 
     #[test]
-    fn a_glossy_mirror_is_refused_by_name_before_anything_is_uploaded() {
+    fn a_glossy_mirror_is_refused_by_name_by_the_techniques_that_do_not_draw_it() {
         use speculum_scene::Scene;
         let scene = Scene::from_json_str(
             r#"{
@@ -205,14 +205,32 @@ mod tests {
             "glossy.json",
         )
         .unwrap();
-        let err = crate::check_scene(&scene).unwrap_err();
+        // Every technique takes the scene (the texture technique draws it);
+        // the others refuse it by name, before anything is uploaded.
+        assert_eq!(crate::check_scene(&scene), Ok(()));
+        let stencil = crate::RenderOptions::default();
+        let err = crate::check_scene_for(&scene, &stencil).unwrap_err();
         assert_eq!(
             err.to_string(),
-            "mirrors[1]: roughness 0.2 is not drawn by the GPU renderer yet; `speculum trace` \
-             renders glossy mirrors"
+            "the `stencil` technique cannot render this scene: mirrors[1] is glossy (roughness \
+             0.2): glossy mirrors are drawn by the texture technique (`--technique texture`, \
+             Technique::Texture), which filters each reflection by the mirror's GGX lobe; \
+             `speculum trace` renders them exactly"
+        );
+        let texture = crate::RenderOptions {
+            technique: crate::Technique::Texture,
+            ..stencil
+        };
+        assert_eq!(crate::check_scene_for(&scene, &texture), Ok(()));
+        let msaa = crate::RenderOptions { msaa: 4, ..texture };
+        assert!(
+            crate::check_scene_for(&scene, &msaa)
+                .unwrap_err()
+                .to_string()
+                .contains("msaa 1 only")
         );
         let mut sharp = scene.clone();
         sharp.mirrors[1].roughness = 0.0;
-        assert_eq!(crate::check_scene(&sharp), Ok(()));
+        assert_eq!(crate::check_scene_for(&sharp, &stencil), Ok(()));
     }
 }

@@ -191,7 +191,7 @@ pub use gpu::target::read_texture;
 pub use options::{
     ClipMethod, CurvedMethod, CurvedOptions, Overlay, ParseTechniqueError, RenderOptions, Technique,
 };
-pub use prepared::{PreparedScene, check_scene};
+pub use prepared::{PreparedScene, check_scene, check_scene_for};
 pub use render::{RenderOutput, render_scene, render_scene_curved, render_scene_with};
 pub use renderer::Renderer;
 
@@ -219,6 +219,8 @@ pub mod low_level {
     pub use crate::gpu::profiler::GpuProfiler;
     pub use crate::gpu::target::RenderTarget;
     pub use crate::gpu::uniform_array::UniformArray;
+    #[doc(hidden)]
+    pub use crate::options::GlossyFilter;
     pub use crate::prepare::bounds::Bounds;
     pub use crate::prepare::drawables::{
         Detail, LOD_RINGS, MirrorDrawable, SceneDrawables, SphereLod,

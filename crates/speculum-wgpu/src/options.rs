@@ -289,6 +289,25 @@ impl Overlay {
     }
 }
 
+/// How the texture technique filters a glossy mirror's reflection: a
+/// switch for measuring the filter (`examples/glossy_error.rs`), set on a
+/// prepared scene with [`crate::PreparedScene::set_glossy_filter`].
+#[doc(hidden)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum GlossyFilter {
+    /// The GGX lobe, widened by the reflected distance and the angle of
+    /// view (`glossy.wgsl`, [`speculum::glossy_tap`]).
+    #[default]
+    Lobe,
+    /// The usual approach: a disc of this radius in pixels, the same at
+    /// every pixel, unweighted.
+    FixedRadius(f32),
+    /// Not an image: each glossy mirror pixel's red is the lobe's RMS
+    /// radius in pixels divided by 64 (clamped to 1), the width a fixed
+    /// blur is matched to.
+    Width,
+}
+
 impl Default for RenderOptions {
     fn default() -> Self {
         RenderOptions {

@@ -22,39 +22,53 @@ use crate::draw::mesh::SphereTessellation;
 use crate::draw::pipeline::Layouts;
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
-use crate::options::{CurvedMethod, CurvedOptions};
+use crate::options::{CurvedMethod, CurvedOptions, GlossyFilter, RenderOptions};
 use crate::prepare::drawables::{SceneDrawables, focal_px, focal_px_of};
 use crate::prepare::layout::DrawableLayout;
 use crate::prepare::raycast::scene_buffer;
 use crate::prepare::virtual_vertex::{CurvedDraws, candidate, prepare as refine};
 
-/// Refuses what the renderer does not draw yet, before anything is
-/// uploaded: a glossy mirror (`roughness > 0`; the reference tracer,
-/// `speculum trace`, defines and draws it), named by its index. Called by
+/// Refuses what the renderer does not draw, before anything is uploaded,
+/// whatever the technique: nothing at present (a glossy mirror,
+/// `roughness > 0`, is drawn by the texture technique; see
+/// [`check_scene_for`], which also checks the technique). Called by
 /// [`crate::Renderer::prepare`], so `render_scene*` and every frame refuse
 /// such a scene too; programs (the viewer) call it to refuse a scene before
 /// they open a window.
 ///
 /// # Errors
 ///
-/// [`GpuError::Unsupported`] naming the first glossy mirror.
-pub fn check_scene(scene: &Scene) -> Result<(), GpuError> {
-    match scene
-        .mirrors
-        .iter()
-        .enumerate()
-        .find(|(_, m)| m.roughness > 0.0)
-    {
-        Some((i, m)) => Err(GpuError::Unsupported {
-            what: format!("mirrors[{i}]"),
-            reason: format!(
-                "roughness {} is not drawn by the GPU renderer yet; `speculum trace` renders \
-                 glossy mirrors",
-                m.roughness
-            ),
-        }),
-        None => Ok(()),
-    }
+/// None at present; [`GpuError::Unsupported`] naming the part of the scene
+/// for what no technique draws.
+pub fn check_scene(_scene: &Scene) -> Result<(), GpuError> {
+    Ok(())
+}
+
+/// [`check_scene`], and what `options` cannot draw of `scene` (checked
+/// again by every frame): glossy mirrors are drawn by
+/// [`crate::Technique::Texture`] only, with `msaa` 1, and not when they
+/// magnify. A program calls it to refuse a scene before it opens a GPU or
+/// a window.
+///
+/// ```
+/// use speculum_wgpu::{GpuError, RenderOptions, Technique, check_scene_for};
+/// let json = include_str!("../../../scenes/glossy.json");
+/// let scene = speculum_scene::Scene::from_json_str(json, "glossy.json").unwrap();
+/// assert_eq!(scene.mirrors[0].roughness, 0.2);
+/// let stencil = RenderOptions::default();
+/// assert!(matches!(check_scene_for(&scene, &stencil), Err(GpuError::TechniqueNotApplicable { .. })));
+/// let texture = RenderOptions { technique: Technique::Texture, ..stencil };
+/// assert_eq!(check_scene_for(&scene, &texture), Ok(()));
+/// ```
+///
+/// # Errors
+///
+/// [`GpuError::TechniqueNotApplicable`] naming the first glossy mirror for
+/// another technique or `msaa` 4, [`GpuError::Unsupported`] for a
+/// magnifying glossy mirror, and those of [`check_scene`].
+pub fn check_scene_for(scene: &Scene, options: &RenderOptions) -> Result<(), GpuError> {
+    check_scene(scene)?;
+    crate::technique::glossy::check(scene, options)
 }
 
 /// A scene on the GPU, drawn by [`crate::Renderer::draw`] as often as
@@ -85,6 +99,8 @@ pub struct PreparedScene {
     pub(crate) ray_cast_bounces: u32,
     /// The eyes and height the meshes were last built for.
     height: u32,
+    /// How its glossy mirrors are filtered ([`PreparedScene::set_glossy_filter`]).
+    pub(crate) glossy_filter: GlossyFilter,
 }
 
 impl PreparedScene {
@@ -162,7 +178,15 @@ impl PreparedScene {
             ray_cast_error,
             ray_cast_bounces: scene.max_bounces,
             height,
+            glossy_filter: GlossyFilter::default(),
         })
+    }
+
+    /// Sets how the texture technique filters this scene's glossy mirrors
+    /// (a switch for measuring the filter; the GGX lobe by default).
+    #[doc(hidden)]
+    pub fn set_glossy_filter(&mut self, filter: GlossyFilter) {
+        self.glossy_filter = filter;
     }
 
     /// The scene.

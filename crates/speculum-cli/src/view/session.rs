@@ -122,7 +122,7 @@ impl Session {
         size: Option<(u32, u32)>,
         start: Start,
     ) -> Result<Session, CliError> {
-        let scene = load_gpu_scene(path)?;
+        let scene = load_gpu_scene(path, start.technique, start.msaa)?;
         Ok(Session {
             path: path.cloned(),
             size: size.unwrap_or((scene.camera.width, scene.camera.height)),
@@ -156,7 +156,7 @@ impl Session {
         };
         self.reloads += 1;
         let loaded = Scene::load(path).map_err(CliError::from).and_then(|scene| {
-            check_gpu_scene(&scene)?;
+            check_gpu_scene(&scene, self.settings.technique, self.settings.msaa)?;
             Ok(scene)
         });
         match loaded {

@@ -13,7 +13,9 @@
 //! drawable block, both with dynamic offsets (see [`crate::draw::blocks`]);
 //! group 2 holds textures: for [`ShaderKind::TexturedMirror`] the
 //! reflection (binding 0), its matrix and size (1) and the mirror's surface texture
-//! (2), for [`ShaderKind::Surface`] the surface texture (binding 2) alone.
+//! (2), for [`ShaderKind::GlossyMirror`] the reflection (0), the surface texture
+//! (2), the filter's uniforms (4) and the reflection's depth (5), for
+//! [`ShaderKind::Surface`] the surface texture (binding 2) alone.
 
 use std::collections::HashMap;
 
@@ -34,6 +36,10 @@ pub struct Layouts {
     /// Group 2 of [`ShaderKind::TexturedMirror`]: the reflection texture,
     /// its projective texture matrix and the mirror's surface texture.
     pub texture: wgpu::BindGroupLayout,
+    /// Group 2 of [`ShaderKind::GlossyMirror`]: the reflection texture (0),
+    /// the mirror's surface texture (2), the filter's uniforms (4,
+    /// `GlossyUniforms` in `glossy.wgsl`) and the reflection's depth (5).
+    pub glossy: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::Surface`]: the surface texture at binding 2.
     pub surface: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::RayCast`]: the scene buffer at binding 3
@@ -44,6 +50,7 @@ pub struct Layouts {
     pipeline: wgpu::PipelineLayout,
     world_pipeline: Option<wgpu::PipelineLayout>,
     textured_pipeline: wgpu::PipelineLayout,
+    glossy_pipeline: wgpu::PipelineLayout,
     surface_pipeline: wgpu::PipelineLayout,
 }
 
@@ -106,6 +113,26 @@ impl Layouts {
                 texture_entry(2),
             ],
         });
+        let glossy = ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("speculum glossy mirror layout"),
+            entries: &[
+                texture_entry(0),
+                texture_entry(2),
+                wgpu::BindGroupLayoutEntry {
+                    binding: 4,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: wgpu::BufferSize::new(160),
+                    },
+                    count: None,
+                },
+                // The depth aspect as an unfilterable float texture (WebGPU
+                // allows it): naga's GLSL backend loads from no depth texture.
+                texture_entry(5),
+            ],
+        });
         let surface = ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("speculum surface texture layout"),
             entries: &[texture_entry(2)],
@@ -142,15 +169,22 @@ impl Layouts {
             bind_group_layouts: &[Some(&pass), Some(&object), Some(&texture)],
             immediate_size: 0,
         });
+        let glossy_pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("speculum glossy mirror pipeline layout"),
+            bind_group_layouts: &[Some(&pass), Some(&object), Some(&glossy)],
+            immediate_size: 0,
+        });
         Layouts {
             pass,
             object,
             texture,
+            glossy,
             surface,
             world,
             pipeline,
             world_pipeline,
             textured_pipeline,
+            glossy_pipeline,
             surface_pipeline,
         }
     }
@@ -294,6 +328,7 @@ impl PipelineCache {
             ShaderKind::DepthReset(_) => ("vs_fullscreen", "fs_depth_reset"),
             ShaderKind::MirrorAtFar(_) => ("vs_far", "fs_far_fill"),
             ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
+            ShaderKind::GlossyMirror => ("vs_glossy", "fs_glossy"),
             ShaderKind::Surface => ("vs_surface", "fs_surface"),
             ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),
             ShaderKind::WaterRefracted => ("vs_water_refracted", "fs_scene"),
@@ -302,6 +337,7 @@ impl PipelineCache {
         };
         let layout = match key.shader {
             ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
+            ShaderKind::GlossyMirror => &self.layouts.glossy_pipeline,
             ShaderKind::Surface => &self.layouts.surface_pipeline,
             ShaderKind::RayCast => self
                 .layouts

@@ -267,6 +267,21 @@ impl Recorder<'_> {
         self.draw_drawable(drawable, ShaderKind::TexturedMirror, state)
     }
 
+    /// Draws mirror polygon `index` as a glossy mirror
+    /// ([`ShaderKind::GlossyMirror`]) with `texture` as group 2 (the
+    /// reflection's colour and depth, the mirror's surface, the filter's
+    /// uniforms: `Layouts::glossy`).
+    pub fn draw_glossy_mirror(
+        &mut self,
+        index: usize,
+        state: &DrawState,
+        texture: &wgpu::BindGroup,
+    ) -> Result<(), GpuError> {
+        let drawable = self.mirror_drawable(index)?;
+        self.pass.set_bind_group(2, texture, &[]);
+        self.draw_drawable(drawable, ShaderKind::GlossyMirror, state)
+    }
+
     /// Draws mirror polygon `index` with the Surface shader: in front
     /// `(1 - mix) * S`, its shiny surface (uploaded with
     /// [`crate::low_level::GpuScene::upload_with_surfaces`]; zero for a mirror without

@@ -1,8 +1,8 @@
 //! The WGSL sources, assembled from the shader files beside this module.
 //!
 //! ```text
-//! scene.wgsl + raycast.wgsl                always (objects, mirrors, depth reset, textures,
-//!                                          surfaces, ray casting)
+//! scene.wgsl + raycast.wgsl + glossy.wgsl  always (objects, mirrors, depth reset, textures,
+//!                                          surfaces, ray casting, glossy mirrors)
 //! + curved.wgsl                            with hardware clip distances (virtual vertices)
 //! //!CLIP_* markers                        the clip-distance outputs, or nothing
 //! //!SAMPLE_AT                             per-sample interpolation of the ray-cast shader
@@ -11,6 +11,7 @@
 const SCENE_WGSL: &str = include_str!("shaders/scene.wgsl");
 const CURVED_WGSL: &str = include_str!("shaders/curved.wgsl");
 const RAYCAST_WGSL: &str = include_str!("shaders/raycast.wgsl");
+const GLOSSY_WGSL: &str = include_str!("shaders/glossy.wgsl");
 
 /// The WGSL source, with or without hardware clip distances (the curved
 /// draws' entry points, `curved.wgsl`, only with them).
@@ -42,7 +43,7 @@ pub(crate) fn shader_source(clip_distances: bool, sampled: bool) -> String {
     } else {
         ""
     };
-    let mut source = [SCENE_WGSL, RAYCAST_WGSL]
+    let mut source = [SCENE_WGSL, RAYCAST_WGSL, GLOSSY_WGSL]
         .concat()
         .replace("//!CLIP_ENABLE", enable)
         .replace("//!CLIP_MEMBER", member)
@@ -95,6 +96,8 @@ mod tests {
                 "fs_surface",
                 "vs_raycast",
                 "fs_raycast",
+                "vs_glossy",
+                "fs_glossy",
             ] {
                 assert!(
                     module.entry_points.iter().any(|e| e.name == entry),

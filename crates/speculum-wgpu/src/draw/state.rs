@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! shader      Scene (lit objects) | Mirror (flat polygon colour) | DepthReset (full screen, far depth)
-//!             | TexturedMirror (reflection texture + surface) | Surface (a shiny mirror's own surface)
+//!             | TexturedMirror (reflection texture + surface) | GlossyMirror (the same, filtered by
+//!             the GGX lobe) | Surface (a shiny mirror's own surface)
 //!             | SphereReflected | WaterRefracted | WaterMask (virtual vertices) | RayCast
 //! raster      cull none/back; front face Ccw, or Cw when the pass's view mirrors the world
 //!             (odd number of reflections: det(view) < 0)
@@ -37,6 +38,11 @@ pub enum ShaderKind {
     /// the drawable's colour (its reflectance), plus the mirror's weighted
     /// surface `(1 - mix) * S` (zero for a plain mirror).
     TexturedMirror,
+    /// A glossy mirror (`roughness > 0`): as [`ShaderKind::TexturedMirror`]
+    /// with the reflection filtered by the mirror's GGX lobe, widened by
+    /// the distance read from the reflection's depth (`glossy.wgsl`,
+    /// [`speculum::glossy_tap`]). Group 2 is `Layouts::glossy`.
+    GlossyMirror,
     /// A shiny mirror's own surface: `(1 - mix) * S` in front (`S` its base
     /// colour or bilinear texture sample, shaded like an object with the
     /// mirror's normal), `back_color` behind. The texture is group 2,

@@ -280,6 +280,7 @@ fn drawing<'a>(
         height: checked.size.1,
         queries: inputs.queries(),
         overlay: options.overlay,
+        glossy: prepared.glossy_filter,
     }
 }
 
@@ -349,7 +350,9 @@ fn record(
         TechniqueInputs::Stencil { curved: None, .. } => {
             rec.one_pass(pass_target, &label, |r| stencil::record(drawing, r))
         }
-        TechniqueInputs::Texture => texture::record(drawing, &mut rec, textures, pass_target),
+        TechniqueInputs::Texture => {
+            texture::record(drawing, &mut rec, textures, blocks, pass_target)
+        }
         TechniqueInputs::Background => {
             rec.one_pass(pass_target, &label, |r| background::record(drawing, r))
         }

@@ -5,7 +5,8 @@
 //!                 no sRGB encoding
 //! MSAA            1 or 4 samples; with 4, a single-sample resolve texture receives the
 //!                 average at the end of each render pass and is what is read back
-//! depth-stencil   Depth24PlusStencil8, same sample count as the colour
+//! depth-stencil   Depth24PlusStencil8, same sample count as the colour; with
+//!                 RenderTarget::with_sampled_depth also bindable (its depth aspect) for reading
 //! readback        rows padded to wgpu::COPY_BYTES_PER_ROW_ALIGNMENT (256) bytes in the
 //!                 buffer, unpadded in the Rgba8Image (speculum_scene); row 0 is the top of the image
 //! ```
@@ -49,6 +50,8 @@ pub struct RenderTarget {
     color_view: wgpu::TextureView,
     resolve: Option<(wgpu::Texture, wgpu::TextureView)>,
     depth_stencil_view: wgpu::TextureView,
+    /// The depth aspect alone, for binding ([`RenderTarget::with_sampled_depth`]).
+    depth_view: Option<wgpu::TextureView>,
 }
 
 impl RenderTarget {
@@ -58,6 +61,28 @@ impl RenderTarget {
         width: u32,
         height: u32,
         samples: u32,
+    ) -> Result<RenderTarget, GpuError> {
+        Self::build(ctx, width, height, samples, false)
+    }
+
+    /// [`RenderTarget::new`] whose depth can also be bound as a texture
+    /// ([`RenderTarget::depth_view`]): the glossy mirrors of the texture
+    /// technique read their reflection's depth.
+    pub fn with_sampled_depth(
+        ctx: &GpuContext,
+        width: u32,
+        height: u32,
+        samples: u32,
+    ) -> Result<RenderTarget, GpuError> {
+        Self::build(ctx, width, height, samples, true)
+    }
+
+    fn build(
+        ctx: &GpuContext,
+        width: u32,
+        height: u32,
+        samples: u32,
+        sampled_depth: bool,
     ) -> Result<RenderTarget, GpuError> {
         let caps = ctx.capabilities();
         let max = caps.max_texture_side;
@@ -109,12 +134,27 @@ impl RenderTarget {
             };
             let resolve = (samples > 1)
                 .then(|| texture("speculum resolved colour target", COLOR_FORMAT, 1, readable));
-            let (_depth, depth_stencil_view) = texture(
+            let depth_usage = if sampled_depth {
+                wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING
+            } else {
+                wgpu::TextureUsages::RENDER_ATTACHMENT
+            };
+            let (depth, depth_stencil_view) = texture(
                 "speculum depth-stencil target",
                 ctx.capabilities().depth_stencil_format(),
                 samples,
-                wgpu::TextureUsages::RENDER_ATTACHMENT,
+                depth_usage,
             );
+            let depth_view = sampled_depth.then(|| {
+                ctx.create_texture_view(
+                    &depth,
+                    &wgpu::TextureViewDescriptor {
+                        label: Some("speculum depth target, depth aspect"),
+                        aspect: wgpu::TextureAspect::DepthOnly,
+                        ..Default::default()
+                    },
+                )
+            });
             RenderTarget {
                 width,
                 height,
@@ -123,6 +163,7 @@ impl RenderTarget {
                 color_view,
                 resolve,
                 depth_stencil_view,
+                depth_view,
             }
         })
     }
@@ -178,6 +219,12 @@ impl RenderTarget {
                 store: wgpu::StoreOp::Store,
             }),
         }
+    }
+
+    /// The depth aspect of the depth-stencil texture, for binding; `None`
+    /// unless made by [`RenderTarget::with_sampled_depth`].
+    pub fn depth_view(&self) -> Option<&wgpu::TextureView> {
+        self.depth_view.as_ref()
     }
 
     /// A view of [`RenderTarget::resolved_texture`].

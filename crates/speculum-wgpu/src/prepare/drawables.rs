@@ -51,6 +51,8 @@ pub struct MirrorDrawable {
     pub plane: Plane,
     /// Its vertices, counter-clockwise seen from the front.
     pub polygon: Vec<Vec3>,
+    /// Its `roughness` (0 for a perfect mirror and for a portal).
+    pub roughness: f32,
 }
 
 /// What of an object's mesh depends on the eyes it is seen from.
@@ -307,6 +309,7 @@ impl SceneDrawables {
                 bounds: Bounds::of_points(&mirror.vertices),
                 plane,
                 polygon: mirror.vertices.clone(),
+                roughness: mirror.roughness,
             });
         }
         for (i, portal) in scene.portals.iter().enumerate() {
@@ -328,6 +331,7 @@ impl SceneDrawables {
                 bounds: Bounds::of_points(&portal.vertices),
                 plane,
                 polygon: portal.vertices.to_vec(),
+                roughness: 0.0,
             });
         }
         crate::draw::shading::validate(&scene.shading)?;

@@ -32,7 +32,7 @@ use speculum::plan::{Pass, Plan, Surface};
 use speculum::{Containment, ScissorRect};
 
 use crate::gpu::formats::DepthOrder;
-use crate::options::Overlay;
+use crate::options::{GlossyFilter, Overlay};
 use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::layout::DrawableLayout;
 
@@ -54,6 +54,8 @@ pub(crate) struct Drawing<'a> {
     pub(crate) queries: Option<&'a PassQueries>,
     /// The frame's debug overlay.
     pub(crate) overlay: Overlay,
+    /// How glossy mirrors are filtered (the texture technique).
+    pub(crate) glossy: GlossyFilter,
 }
 
 /// A frame's occlusion queries ([`crate::RenderOptions::occlusion_queries`]),

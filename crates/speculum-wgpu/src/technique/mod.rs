@@ -9,6 +9,7 @@ pub mod background;
 pub mod clip_planes;
 pub mod drawing;
 pub mod draws;
+pub mod glossy;
 pub mod recording;
 pub mod stencil;
 pub mod stencil_first;

@@ -18,6 +18,9 @@
 //!     T_C = projective_texture_matrix_rect(C.projection * C.view, viewport, C.scissor)
 //! ```
 //!
+//! A glossy mirror (`roughness > 0`) is drawn the same way from its child's
+//! texture and depth, filtered by its GGX lobe ([`crate::technique::glossy`]).
+//!
 //! On mirror `m` a point and its reflection project to the same pixel (the
 //! reflection fixes the mirror plane), so `T_C x` is the point's screen
 //! position inside `C.scissor`: the texel whose centre is the fragment's
@@ -47,6 +50,7 @@ use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::target::RenderTarget;
 use crate::technique::drawing::{Drawing, pass_rect};
 use crate::technique::draws::{draw_opaque, opaque_state};
+use crate::technique::glossy::{self, GlossyUniforms};
 use crate::technique::recording::Recording;
 
 /// The group-2 uniforms of [`crate::low_level::ShaderKind::TexturedMirror`], as
@@ -65,6 +69,18 @@ struct Slot {
     uniforms: wgpu::Buffer,
     /// Group 2 bind groups of this texture, by (scene, mirror).
     bindings: Vec<(u64, usize, wgpu::BindGroup)>,
+    /// The glossy filter's uniforms, made when a glossy mirror first shows
+    /// this texture, and its bind groups by (scene, mirror).
+    glossy: Option<wgpu::Buffer>,
+    glossy_bindings: Vec<(u64, usize, wgpu::BindGroup)>,
+}
+
+/// A child's mirror as its parent draws it: with its texture's group 2,
+/// sharp or glossy.
+struct ChildMirror {
+    mirror: usize,
+    binding: wgpu::BindGroup,
+    glossy: bool,
 }
 
 /// The technique's textures, one per plan pass (by pass id), reused by the
@@ -97,7 +113,8 @@ impl TexturePool {
             let (w, h) = self.slots[id].as_ref().map_or((width, height), |s| {
                 (s.target.width().max(width), s.target.height().max(height))
             });
-            let target = RenderTarget::new(ctx, w, h, samples)?;
+            // Its depth is read by glossy mirrors.
+            let target = RenderTarget::with_sampled_depth(ctx, w, h, samples)?;
             let uniforms = ctx.scoped("create texture uniforms", |_| {
                 ctx.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("speculum reflection texture uniforms"),
@@ -110,6 +127,8 @@ impl TexturePool {
                 target,
                 uniforms,
                 bindings: Vec::new(),
+                glossy: None,
+                glossy_bindings: Vec::new(),
             });
         }
         self.slots[id]
@@ -150,14 +169,16 @@ pub(crate) fn blocks(
 }
 
 /// Records the plan: every reflection into its texture, pass 0 into
-/// `target` (the whole image).
+/// `target` (the whole image). `blocks` are the pass blocks of [`blocks`]
+/// (a glossy mirror unprojects its child's depth with them).
 pub(crate) fn record(
     drawing: &Drawing<'_>,
     rec: &mut Recording<'_>,
     pool: &mut TexturePool,
+    blocks: &[PassUniforms],
     target: PassTarget<'_>,
 ) -> Result<(), GpuError> {
-    let children = render_children(drawing, rec, pool, 0)?;
+    let children = render_children(drawing, rec, pool, blocks, 0)?;
     draw_pass(drawing, rec, 0, target, "texture pass 0", &children)
 }
 
@@ -167,8 +188,9 @@ fn render_children(
     drawing: &Drawing<'_>,
     rec: &mut Recording<'_>,
     pool: &mut TexturePool,
+    blocks: &[PassUniforms],
     id: usize,
-) -> Result<Vec<(usize, wgpu::BindGroup)>, GpuError> {
+) -> Result<Vec<ChildMirror>, GpuError> {
     let passes = drawing.plan.passes();
     let viewport = UVec2::new(drawing.width, drawing.height);
     let mut out = Vec::with_capacity(passes[id].children.len());
@@ -180,7 +202,7 @@ fn render_children(
         let Some(rect) = drawing.pass_rect(child).clamped(viewport) else {
             continue;
         };
-        let grandchildren = render_children(drawing, rec, pool, c)?;
+        let grandchildren = render_children(drawing, rec, pool, blocks, c)?;
         let slot = pool.slot(rec.ctx, c, rect.width, rect.height, rec.samples)?;
         let pass_target = PassTarget {
             color: slot
@@ -226,9 +248,77 @@ fn render_children(
         rec.ctx
             .queue()
             .write_buffer(&slot.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        out.push((m, binding(rec, slot, m)?));
+        let roughness = drawing
+            .drawables
+            .mirrors
+            .get(m)
+            .map_or(0.0, |d| d.roughness);
+        let child_mirror = if roughness > 0.0 {
+            let block = blocks.get(c).ok_or_else(|| GpuError::InvalidInput {
+                what: format!("pass {c}"),
+                reason: "has no pass block".into(),
+            })?;
+            let clip =
+                Mat4::from_cols_array_2d(&block.projection) * Mat4::from_cols_array_2d(&block.view);
+            let far = drawing.depth.far();
+            let size = (rect.width, rect.height);
+            let uniforms = GlossyUniforms::new(matrix, clip, far, roughness, drawing.glossy, size)
+                .ok_or_else(|| GpuError::InvalidInput {
+                    what: format!("pass {c} projection"),
+                    reason: "has no inverse".into(),
+                })?;
+            ChildMirror {
+                mirror: m,
+                binding: glossy_binding(rec, slot, m, &uniforms)?,
+                glossy: true,
+            }
+        } else {
+            ChildMirror {
+                mirror: m,
+                binding: binding(rec, slot, m)?,
+                glossy: false,
+            }
+        };
+        out.push(child_mirror);
     }
     Ok(out)
+}
+
+/// [`binding`] for a glossy mirror: writes `uniforms` to the slot's glossy
+/// buffer (made on first use), the group of
+/// [`crate::low_level::ShaderKind::GlossyMirror`].
+fn glossy_binding(
+    rec: &Recording<'_>,
+    slot: &mut Slot,
+    m: usize,
+    uniforms: &GlossyUniforms,
+) -> Result<wgpu::BindGroup, GpuError> {
+    if slot.glossy.is_none() {
+        slot.glossy = Some(glossy::uniform_buffer(rec.ctx)?);
+    }
+    let Some(buffer) = slot.glossy.as_ref() else {
+        return Err(GpuError::InvalidInput {
+            what: "glossy uniforms".into(),
+            reason: "not made".into(),
+        });
+    };
+    rec.ctx
+        .queue()
+        .write_buffer(buffer, 0, bytemuck::bytes_of(uniforms));
+    let scene_id = rec.scene.id();
+    if let Some((_, _, group)) = slot
+        .glossy_bindings
+        .iter()
+        .find(|(s, mirror, _)| *s == scene_id && *mirror == m)
+    {
+        return Ok(group.clone());
+    }
+    let group = glossy::bind_group(rec, &slot.target, buffer, m)?;
+    if slot.glossy_bindings.len() >= 64 {
+        slot.glossy_bindings.remove(0);
+    }
+    slot.glossy_bindings.push((scene_id, m, group.clone()));
+    Ok(group)
 }
 
 /// The group-2 bind group of [`crate::low_level::ShaderKind::TexturedMirror`] for
@@ -299,7 +389,7 @@ fn draw_pass(
     id: usize,
     target: PassTarget<'_>,
     label: &str,
-    children: &[(usize, wgpu::BindGroup)],
+    children: &[ChildMirror],
 ) -> Result<(), GpuError> {
     let pass = &drawing.plan.passes()[id];
     rec.one_pass(target, label, |recorder| {
@@ -309,8 +399,13 @@ fn draw_pass(
             ..opaque_state(drawing, pass)
         };
         draw_opaque(drawing, recorder, pass, &opaque)?;
-        for (m, binding) in children {
-            recorder.draw_textured_mirror(drawing.layout.mirror(*m), &opaque, binding)?;
+        for child in children {
+            let index = drawing.layout.mirror(child.mirror);
+            if child.glossy {
+                recorder.draw_glossy_mirror(index, &opaque, &child.binding)?;
+            } else {
+                recorder.draw_textured_mirror(index, &opaque, &child.binding)?;
+            }
         }
         Ok(())
     })

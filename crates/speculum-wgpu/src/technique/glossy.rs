@@ -1,0 +1,228 @@
+//! Glossy mirrors (`roughness > 0`) in the texture technique: the mirror
+//! reads its reflection's colour and depth and filters them by its GGX
+//! lobe (`glossy.wgsl`; the same filter in f64 is the core's
+//! [`speculum::glossy_tap`], with its formulas).
+//!
+//! ```text
+//! per mirror fragment x (N = GLOSSY_TAPS taps, u_i the Hammersley set):
+//!   s   = 1 / |p - x|, p = unproject(the reflection's depth at x's texel); 0 at the far depth
+//!   l_i = reflect(v, m_i), m_i ~ VNDF(v, u_i), alpha = roughness^2;  w_i = G1(l_i)
+//!   c   = reflectance * sum_i w_i bilinear(T (s x + l_i, s)) / N + (1 - mix) * S
+//! T         = projective_texture_matrix_rect(C.projection * C.view, viewport, C.scissor)
+//! unproject = (crop(C.scissor) * C's block projection * C.view)^-1    NDC -> world
+//! ```
+//!
+//! What this module adds to [`crate::technique::texture`]: the check of
+//! which scenes and options it draws, the filter's uniforms and its bind
+//! group (the reflection's colour, the mirror's surface, the uniforms and
+//! the reflection's depth aspect).
+
+use speculum::glam::{DMat4, Mat4};
+use speculum_scene::Scene;
+
+use crate::error::GpuError;
+use crate::gpu::context::GpuContext;
+use crate::gpu::target::RenderTarget;
+use crate::options::{GlossyFilter, RenderOptions, Technique};
+use crate::technique::recording::Recording;
+
+/// Taps per glossy mirror fragment: the Hammersley set's size.
+pub(crate) const GLOSSY_TAPS: u32 = 64;
+
+/// `GlossyUniforms` in `glossy.wgsl`.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, bytemuck::Pod, bytemuck::Zeroable)]
+pub(crate) struct GlossyUniforms {
+    matrix: [f32; 16],
+    unproject: [f32; 16],
+    params: [f32; 4],
+    size: [u32; 4],
+}
+
+impl GlossyUniforms {
+    /// The uniforms of a mirror of `roughness` showing a `width` x `height`
+    /// reflection: `matrix` takes world points to its texture coordinates,
+    /// `clip` (the projection and view it was drawn with) world points to its
+    /// clip space, `far` is its cleared depth. `None` when `clip` has no
+    /// inverse.
+    pub(crate) fn new(
+        matrix: Mat4,
+        clip: Mat4,
+        far: f32,
+        roughness: f32,
+        filter: GlossyFilter,
+        (width, height): (u32, u32),
+    ) -> Option<GlossyUniforms> {
+        let clip = DMat4::from_cols_array(&clip.to_cols_array().map(f64::from));
+        if !(clip.determinant().abs() > 0.0) {
+            return None;
+        }
+        let unproject = clip.inverse().as_mat4();
+        if !unproject.is_finite() {
+            return None;
+        }
+        let (mode, radius) = match filter {
+            GlossyFilter::Lobe => (0.0, 0.0),
+            GlossyFilter::FixedRadius(r) => (1.0, r),
+            GlossyFilter::Width => (2.0, 0.0),
+        };
+        Some(GlossyUniforms {
+            matrix: matrix.to_cols_array(),
+            unproject: unproject.to_cols_array(),
+            params: [roughness * roughness, radius, far, mode],
+            size: [width, height, GLOSSY_TAPS, 0],
+        })
+    }
+}
+
+/// Refuses the glossy mirrors that `options` do not draw: every technique
+/// but [`Technique::Texture`], multisampling (the filter reads a
+/// single-sample depth), and magnifying glossy mirrors (their scattered
+/// rays start off the mirror). Each refusal names the first such mirror.
+///
+/// # Errors
+///
+/// [`GpuError::TechniqueNotApplicable`] for the technique or the sample
+/// count, [`GpuError::Unsupported`] for a magnifying glossy mirror.
+pub(crate) fn check(scene: &Scene, options: &RenderOptions) -> Result<(), GpuError> {
+    let Some((i, m)) = scene
+        .mirrors
+        .iter()
+        .enumerate()
+        .find(|(_, m)| m.roughness > 0.0)
+    else {
+        return Ok(());
+    };
+    if options.technique != Technique::Texture {
+        return Err(GpuError::TechniqueNotApplicable {
+            technique: options.technique.name(),
+            reason: format!(
+                "mirrors[{i}] is glossy (roughness {}): glossy mirrors are drawn by the texture \
+                 technique (`--technique texture`, Technique::Texture), which filters each \
+                 reflection by the mirror's GGX lobe; `speculum trace` renders them exactly",
+                m.roughness
+            ),
+        });
+    }
+    if options.msaa != 1 {
+        return Err(GpuError::TechniqueNotApplicable {
+            technique: options.technique.name(),
+            reason: format!(
+                "mirrors[{i}] is glossy (roughness {}): glossy mirrors are drawn with msaa 1 only \
+                 (the filter reads the reflection's single-sample depth), got {}",
+                m.roughness, options.msaa
+            ),
+        });
+    }
+    if let Some((j, m)) = scene
+        .mirrors
+        .iter()
+        .enumerate()
+        .find(|(_, m)| m.roughness > 0.0 && m.magnify != 0.0)
+    {
+        return Err(GpuError::Unsupported {
+            what: format!("mirrors[{j}]"),
+            reason: format!(
+                "a magnifying glossy mirror (magnify {}, roughness {}) is not drawn by the GPU \
+                 renderer; `speculum trace` renders it",
+                m.magnify, m.roughness
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The uniform buffer of one reflection's glossy filter.
+pub(crate) fn uniform_buffer(ctx: &GpuContext) -> Result<wgpu::Buffer, GpuError> {
+    ctx.scoped("create glossy uniforms", |_| {
+        ctx.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("speculum glossy mirror uniforms"),
+            size: core::mem::size_of::<GlossyUniforms>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    })
+}
+
+/// The group-2 bind group of [`crate::low_level::ShaderKind::GlossyMirror`]:
+/// `target`'s colour and depth, `uniforms`, and mirror `m`'s surface.
+pub(crate) fn bind_group(
+    rec: &Recording<'_>,
+    target: &RenderTarget,
+    uniforms: &wgpu::Buffer,
+    m: usize,
+) -> Result<wgpu::BindGroup, GpuError> {
+    let surface = rec
+        .scene
+        .surface_views
+        .get(m)
+        .ok_or_else(|| GpuError::InvalidInput {
+            what: format!("mirror {m}"),
+            reason: format!("the scene has {} mirrors", rec.scene.mirror_count()),
+        })?;
+    let depth = target.depth_view().ok_or_else(|| GpuError::InvalidInput {
+        what: format!("mirror {m}'s reflection"),
+        reason: "its depth cannot be bound".into(),
+    })?;
+    let layouts = rec.pipelines.layouts();
+    rec.ctx.scoped("create glossy mirror binding", |_| {
+        rec.ctx.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("speculum glossy mirror bind group"),
+            layout: &layouts.glossy,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(target.resolved_view()),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: wgpu::BindingResource::TextureView(surface),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 4,
+                    resource: uniforms.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 5,
+                    resource: wgpu::BindingResource::TextureView(depth),
+                },
+            ],
+        })
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_uniforms_match_the_shader_layout() {
+        // 2 mat4 + 2 vec4 = 160 bytes (the layout's min_binding_size).
+        assert_eq!(core::mem::size_of::<GlossyUniforms>(), 160);
+    }
+
+    #[test]
+    fn the_unprojection_inverts_the_clip_matrix() {
+        use speculum::glam::Vec3;
+        use speculum::{DepthRange, look_at, perspective};
+        let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
+        let clip = perspective(1.0, 1.5, 0.1, 100.0, DepthRange::ZeroToOne).unwrap() * view;
+        let u = GlossyUniforms::new(Mat4::IDENTITY, clip, 1.0, 0.5, GlossyFilter::Lobe, (8, 4))
+            .unwrap();
+        let back = Mat4::from_cols_array(&u.unproject) * clip;
+        assert!(back.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{back}");
+        assert_eq!(u.params, [0.25, 0.0, 1.0, 0.0]);
+        assert_eq!(u.size, [8, 4, GLOSSY_TAPS, 0]);
+        assert!(
+            GlossyUniforms::new(
+                Mat4::IDENTITY,
+                Mat4::ZERO,
+                1.0,
+                0.5,
+                GlossyFilter::Lobe,
+                (8, 4)
+            )
+            .is_none()
+        );
+    }
+}
