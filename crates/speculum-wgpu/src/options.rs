@@ -302,9 +302,9 @@ pub enum GlossyFilter {
     /// The usual approach: a disc of this radius in pixels, the same at
     /// every pixel, unweighted.
     FixedRadius(f32),
-    /// Not an image: each glossy mirror pixel's red is the lobe's RMS
-    /// radius in pixels divided by 64 (clamped to 1), the width a fixed
-    /// blur is matched to.
+    /// Not an image: each glossy mirror pixel's red is the lobe's width,
+    /// the weighted mean distance of its taps from the pixel in pixels,
+    /// divided by 64 (clamped to 1): what a fixed blur is matched to.
     Width,
 }
 

@@ -15,7 +15,8 @@
 // The fixed-radius blur (params.w = 1), for measuring the lobe against the
 // usual approach: N points of a disc of radius params.y texels around x's
 // texel, weight 1. params.w = 2 writes the lobe's width instead: the
-// weighted RMS distance of the taps from x's texel, in texels / 64, in red.
+// weighted mean distance of the taps (clamped to the rectangle, as they
+// are read) from x's texel, in texels / 64, in red.
 struct GlossyUniforms {
     // World point -> projective texture coordinates (u, v, _, q) of the
     // reflection's rectangle, as TextureUniforms::matrix.
@@ -154,7 +155,7 @@ fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @
         let vl = vec3<f32>(dot(v, t), dot(v, b), max(dot(v, n), 1e-4));
         let s = glossy_inv_distance(world, texel);
         let fallback = glossy_bilinear(centre);
-        var width2 = 0.0;
+        var width = 0.0;
         var weights = 0.0;
         for (var i = 0u; i < count; i++) {
             let u = vec2<f32>((f32(i) + 0.5) / f32(count), f32(reverseBits(i)) * 2.3283064e-10);
@@ -170,15 +171,14 @@ fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @
                 sum += w * glossy_bilinear(tap.xy);
                 let size = vec2<f32>(glossy_u.size.xy);
                 let d = clamp(tap.xy, vec2<f32>(0.5), size - 0.5) - centre;
-                width2 += w * dot(d, d);
+                width += w * length(d);
             } else {
                 sum += w * fallback;
             }
             weights += w;
         }
         if mode == 2u {
-            let width = sqrt(width2 / max(weights, 1e-6));
-            return vec4<f32>(min(width / 64.0, 1.0), 0.0, 0.0, 1.0);
+            return vec4<f32>(min(width / max(weights, 1e-6) / 64.0, 1.0), 0.0, 0.0, 1.0);
         }
     }
     let c = sum / f32(count);
