@@ -1,13 +1,41 @@
 //! Glossy mirrors on the command line: `trace` draws them (its paths and
-//! seed flags), `render` and `view` refuse them by name before opening a
-//! GPU or a window, and write nothing.
+//! seed flags), `render --technique texture` draws them on the GPU, and
+//! `render` and `view` with another technique refuse them by name before
+//! opening a GPU or a window, and write nothing.
 
 mod common;
 
-use common::{scene_path, speculum, speculum_with, stderr};
+use common::{scene_path, skipped_without_gpu, speculum, speculum_with, stderr};
 
-const REFUSAL: &str = "glossy.json: mirrors[0]: roughness 0.2 is not drawn by the GPU renderer \
-                       yet; `speculum trace` renders glossy mirrors";
+const REFUSAL: &str = "glossy.json: the `stencil` technique cannot render this scene: mirrors[0] \
+                       is glossy (roughness 0.2): glossy mirrors are drawn by the texture \
+                       technique (`--technique texture`, Technique::Texture)";
+
+#[test]
+fn render_draws_a_glossy_mirror_with_the_texture_technique() {
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("out.png");
+    let out = speculum(&[
+        "render",
+        &scene_path("glossy.json"),
+        "--technique",
+        "texture",
+        "--width",
+        "64",
+        "--height",
+        "48",
+        "-o",
+        png.to_str().unwrap(),
+    ]);
+    if skipped_without_gpu(
+        "render_draws_a_glossy_mirror_with_the_texture_technique",
+        &out,
+    ) {
+        return;
+    }
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(png.exists());
+}
 
 #[test]
 fn render_refuses_a_glossy_mirror_by_name_and_writes_nothing() {

@@ -24,6 +24,8 @@
 //!                and at 1.0, vs the same scene without the sphere mirror
 //! stencil_first  the default stencil order vs stencil-first vs clip-planes (mirror-room and
 //!                three-mirrors; the images are asserted equal away from edges first)
+//! glossy         prepared texture-technique frames of floor-mirror at 1280x720 with its
+//!                mirror sharp and at roughness 0.2 (64 GGX taps per mirror pixel)
 //! ```
 //!
 //! Each iteration renders a whole frame and reads it back (the renderer
@@ -129,6 +131,32 @@ fn prepared_frame(
         ctx.wait_idle().expect("device finishes");
     }
     report
+}
+
+/// The `glossy` group (see the module docs).
+fn glossy_group(c: &mut Criterion, renderer: &mut Renderer) {
+    let (width, height) = (1280, 720);
+    let ctx = renderer.context().clone();
+    let texture = target(&ctx, width, height);
+    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+    let options = RenderOptions {
+        technique: Technique::Texture,
+        ..RenderOptions::default()
+    };
+    let mut g = c.benchmark_group("glossy");
+    for roughness in [0.0, 0.2] {
+        let mut s = scene("floor-mirror");
+        s.camera.width = width;
+        s.camera.height = height;
+        s.mirrors[0].roughness = roughness;
+        let camera = FrameCamera::of_scene(&s.camera).expect("camera");
+        let mut prepared = renderer.prepare(&s).expect("scene prepares");
+        let label = format!("floor-mirror 1280x720 texture, roughness {roughness}");
+        g.bench_function(label, |b| {
+            b.iter(|| prepared_frame(renderer, &mut prepared, &view, &camera, &options, true))
+        });
+    }
+    g.finish();
 }
 
 /// The `frame` group (see the module docs).
@@ -474,6 +502,7 @@ fn bench(c: &mut Criterion) {
     let floor = scene("floor-mirror");
     if let Some(mut renderer) = renderer {
         eprintln!("adapter: {}", renderer.context().describe());
+        glossy_group(c, &mut renderer);
         frame_group(c, &mut renderer);
         occlusion_group(c, &mut renderer);
         portal_depth_group(c, &mut renderer);

@@ -151,10 +151,15 @@
 //! sphere mirrors or water are refused ([`GpuError::TechniqueNotApplicable`]):
 //! the curved surfaces' shaders do not follow rays through portals.
 //!
-//! Glossy mirrors (a mirror's `roughness > 0`) are not drawn yet: the
-//! renderer refuses such a scene when it takes it ([`check_scene`], called
-//! by [`Renderer::prepare`]) with [`GpuError::Unsupported`] naming the
-//! mirror; the reference tracer draws them.
+//! Glossy mirrors (a mirror's `roughness > 0`) are drawn by the texture
+//! technique: the mirror reads its reflection's texture and depth and
+//! averages 64 GGX directions (visible normals, weight `G1`), each read
+//! where the reflected ray meets what the pass drew, so the blur widens
+//! with the distance to the reflected surface and stretches at grazing
+//! angles ([`speculum::glossy_tap`]; error against the tracer in
+//! docs/techniques.md, "Glossy mirrors"). The other techniques, and
+//! `msaa` 4, refuse them by name ([`check_scene_for`], checked by every
+//! frame: [`GpuError::TechniqueNotApplicable`]).
 //!
 //! Shiny mirrors (a `surface` in the scene: colour or texture, `mix`) work
 //! in every technique: where a plain mirror modulates its reflection by its

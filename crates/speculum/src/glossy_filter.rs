@@ -13,14 +13,19 @@
 //! m_i      Ggx::sample_vndf(v_local, u_i), in world space
 //! l_i      2 (v.m_i) m_i - v;   w_i = G1(l_i)  (0 where l_i.n <= 0)
 //! tap_i    the homogeneous point (s x + l_i, s): the point x + t l_i, the direction l_i at infinity
-//! colour   reflectance * sum_i w_i c(T tap_i) / N, T the matrix that takes a world point to
+//! s_i      1 / the distance from x to what the reflected pass drew at T tap_i's pixel
+//! tap'_i   (s_i x + l_i, s_i): glossy_tap with s_i, one step towards where the ray along
+//!          l_i meets what the pass drew
+//! colour   reflectance * sum_i w_i c(T tap'_i) / N, T the matrix that takes a world point to
 //!          where the reflected pass draws it (projective_texture_matrix_rect), c that image
 //! ```
 //!
 //! This is the tracer's estimator (mean of `G1(l) L(l)` over visible
 //! normals, see [`Ggx`]) with one approximation: the ray along `l_i` is
-//! taken to meet what lies at the distance `t` of the central one, and
-//! what is there is what the reflected pass drew at that point's pixel.
+//! taken to meet what the reflected pass drew at the distance found by one
+//! step from the central ray's (a ray that passes by a near object's edge
+//! and goes on to the far background reads the background, not the
+//! object), and what is there is what the pass drew at that point's pixel.
 //! So the footprint widens with `t` (a rough floor shows the foot of a post
 //! sharp and its top blurred), and with the angle of view (at grazing
 //! angles the lobe stretches along the plane of incidence: a tilt `d` of

@@ -3,6 +3,7 @@
 
 #![allow(dead_code)]
 
+pub mod glossy;
 pub mod reference;
 
 use speculum::glam::{Mat4, Vec3};

@@ -9,7 +9,10 @@
 //       from its depth); 0 where that texel kept the cleared far depth (the background)
 //   for i in 0..N: u_i = ((i + 1/2) / N, reverseBits(i) / 2^32), m_i ~ VNDF(v, u_i),
 //       l_i = reflect(v, m_i), w_i = G1(l_i) (0 below the mirror),
-//       c_i = bilinear texel at glossy_u.matrix * (s x + l_i, s)
+//       q_i = glossy_u.matrix * (s x + l_i, s)       the first guess: at x's distance
+//       s_i = 1 / distance to what the pass drew at q_i's texel (as s)
+//       c_i = bilinear texel at glossy_u.matrix * (s_i x + l_i, s_i)   one step towards
+//             where the ray along l_i meets what the pass drew
 //   colour = reflectance * sum_i w_i c_i / N + (1 - mix) * S
 //
 // The fixed-radius blur (params.w = 1), for measuring the lobe against the
@@ -166,7 +169,17 @@ fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @
             }
             let w = glossy_g1(ll, alpha);
             let l = t * ll.x + b * ll.y + n * ll.z;
-            let tap = glossy_texel(vec4<f32>(s * world + l, s));
+            var tap = glossy_texel(vec4<f32>(s * world + l, s));
+            if tap.ok {
+                // One step towards where the ray along l meets what the
+                // pass drew: the distance read at the first guess's texel.
+                let at = clamp(vec2<i32>(floor(tap.xy)), vec2<i32>(0, 0), isize - vec2<i32>(1, 1));
+                let si = glossy_inv_distance(world, at);
+                let refined = glossy_texel(vec4<f32>(si * world + l, si));
+                if refined.ok {
+                    tap = refined;
+                }
+            }
             if tap.ok {
                 sum += w * glossy_bilinear(tap.xy);
                 let size = vec2<f32>(glossy_u.size.xy);

@@ -1,0 +1,128 @@
+//! Glossy mirrors on the GPU: the texture technique against the converged
+//! tracer on the mirrors' pixels (the measure of `examples/glossy_error.rs`
+//! and of the table in docs/techniques.md, "Glossy mirrors"), on Vulkan and
+//! GL; the other techniques refuse them by name.
+
+mod common;
+
+use common::glossy::{mirror_error, mirror_mask, render_glossy, trace_glossy};
+use common::reference::write_png;
+use common::reference::{backends, load_scene};
+use speculum_wgpu::low_level::GlossyFilter;
+use speculum_wgpu::{GpuError, RenderOptions, Technique, render_scene};
+
+/// `scenes/glossy.json` at 160 x 120 as in the gallery: a floor of
+/// roughness 0.2, a wall mirror of 0.05 that the floor also reflects.
+fn gallery_scene() -> speculum_scene::Scene {
+    load_scene("glossy", 160, 120)
+}
+
+/// The reference's paths per glossy pixel: against 4096 (seed 1) the
+/// 1024-path image of this scene with both mirrors at roughness 0.2
+/// differs on the mirror pixels by 0.07 levels on average (59.5 dB), by 1
+/// level at most (docs/techniques.md, "Glossy mirrors"): far below the
+/// margins below.
+const PATHS: u32 = 1024;
+
+/// The bound on the mirror pixels' PSNR. Measured on this scene
+/// (lavapipe and llvmpipe, Mesa 22.3.6): the lobe filter gives 43.3 dB on
+/// Vulkan and on GL; a fixed-radius disc of the lobe's mean width gives
+/// 29.1 dB, a sharp mirror (no filter) 31.5 dB. 40 dB leaves 3.3 dB for
+/// other drivers' rounding and fails both of those by 8 dB or more.
+const MIN_PSNR: f64 = 40.0;
+
+/// The bound on the mirror pixels' mean absolute error in 8-bit levels
+/// (measured 0.94 with the lobe; 4.50 with the fixed disc and 2.38 sharp).
+const MAX_MAE: f64 = 1.5;
+
+#[test]
+fn a_glossy_floor_and_wall_match_the_tracer_on_their_pixels() {
+    let scene = gallery_scene();
+    let reference = trace_glossy(&scene, PATHS);
+    let mask = mirror_mask(&scene);
+    assert!(mask.iter().filter(|m| **m).count() > 8000);
+    for (backend, ctx) in backends("glossy mirrors against the tracer") {
+        let image = render_glossy(&ctx, &scene, GlossyFilter::Lobe).unwrap();
+        let (mae, psnr) = mirror_error(&image, &reference, &mask);
+        eprintln!("{backend}: lobe MAE {mae:.2} levels, PSNR {psnr:.1} dB");
+        if !(psnr >= MIN_PSNR && mae <= MAX_MAE) {
+            write_png(&format!("glossy-{backend}-actual"), &image);
+            write_png(&format!("glossy-{backend}-expected"), &reference);
+        }
+        assert!(
+            psnr >= MIN_PSNR,
+            "{backend}: PSNR {psnr:.1} dB < {MIN_PSNR}"
+        );
+        assert!(mae <= MAX_MAE, "{backend}: MAE {mae:.2} > {MAX_MAE}");
+    }
+}
+
+#[test]
+fn the_bound_fails_a_fixed_blur_and_a_sharp_mirror() {
+    // The bounds above are not met by the usual approach (a disc of the
+    // lobe's mean width, 3/2 of it as radius) nor by no filter at all: the
+    // test above can fail.
+    let scene = gallery_scene();
+    let reference = trace_glossy(&scene, PATHS);
+    let mask = mirror_mask(&scene);
+    let mut sharp = scene.clone();
+    for m in &mut sharp.mirrors {
+        m.roughness = 0.0;
+    }
+    for (backend, ctx) in backends("glossy mirrors: the bound discriminates") {
+        let width = render_glossy(&ctx, &scene, GlossyFilter::Width).unwrap();
+        let (mut sum, mut n) = (0.0, 0.0);
+        for (i, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
+            let r = width.rgb_at(i as u32 % 160, i as u32 / 160)[0];
+            sum += f64::from(r) / 255.0 * 64.0;
+            n += 1.0;
+        }
+        let radius = 1.5 * sum / n;
+        let fixed = render_glossy(&ctx, &scene, GlossyFilter::FixedRadius(radius as f32)).unwrap();
+        let no_filter = render_glossy(&ctx, &sharp, GlossyFilter::Lobe).unwrap();
+        for (what, image) in [("fixed", &fixed), ("sharp", &no_filter)] {
+            let (mae, psnr) = mirror_error(image, &reference, &mask);
+            eprintln!("{backend}: {what} MAE {mae:.2} levels, PSNR {psnr:.1} dB");
+            assert!(psnr < MIN_PSNR, "{backend} {what}: {psnr:.1} dB");
+            assert!(mae > MAX_MAE, "{backend} {what}: {mae:.2} levels");
+        }
+    }
+}
+
+#[test]
+fn the_techniques_that_do_not_draw_glossy_mirrors_refuse_them_by_name() {
+    let scene = gallery_scene();
+    for (backend, ctx) in backends("glossy mirrors: refusals") {
+        for technique in Technique::ALL {
+            let options = RenderOptions {
+                technique,
+                ..RenderOptions::default()
+            };
+            let result = render_scene(&ctx, &scene, &options);
+            if technique == Technique::Texture {
+                assert!(result.is_ok(), "{backend}: {:?}", result.err());
+                continue;
+            }
+            match result {
+                Err(GpuError::TechniqueNotApplicable {
+                    technique: t,
+                    reason,
+                }) => {
+                    assert_eq!(t, technique.name());
+                    assert!(reason.contains("mirrors[0] is glossy"), "{reason}");
+                    assert!(reason.contains("--technique texture"), "{reason}");
+                }
+                other => panic!("{backend} {}: {:?}", technique.name(), other.err()),
+            }
+        }
+        let msaa = RenderOptions {
+            technique: Technique::Texture,
+            msaa: 4,
+            ..RenderOptions::default()
+        };
+        assert!(matches!(
+            render_scene(&ctx, &scene, &msaa),
+            Err(GpuError::TechniqueNotApplicable { .. })
+        ));
+    }
+}
