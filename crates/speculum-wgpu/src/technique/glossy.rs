@@ -54,7 +54,8 @@ impl GlossyUniforms {
         (width, height): (u32, u32),
     ) -> Option<GlossyUniforms> {
         let clip = DMat4::from_cols_array(&clip.to_cols_array().map(f64::from));
-        if !(clip.determinant().abs() > 0.0) {
+        let det = clip.determinant();
+        if det == 0.0 || det.is_nan() {
             return None;
         }
         let unproject = clip.inverse().as_mat4();
