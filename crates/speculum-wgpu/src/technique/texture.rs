@@ -113,8 +113,14 @@ impl TexturePool {
             let (w, h) = self.slots[id].as_ref().map_or((width, height), |s| {
                 (s.target.width().max(width), s.target.height().max(height))
             });
-            // Its depth is read by glossy mirrors.
-            let target = RenderTarget::with_sampled_depth(ctx, w, h, samples)?;
+            // Its depth is read by glossy mirrors, which are drawn with one
+            // sample only (a multisampled depth stays a plain attachment: on
+            // GL a bindable one is made otherwise, and measured to differ).
+            let target = if samples == 1 {
+                RenderTarget::with_sampled_depth(ctx, w, h, samples)?
+            } else {
+                RenderTarget::new(ctx, w, h, samples)?
+            };
             let uniforms = ctx.scoped("create texture uniforms", |_| {
                 ctx.create_buffer(&wgpu::BufferDescriptor {
                     label: Some("speculum reflection texture uniforms"),
