@@ -35,6 +35,11 @@ const MIN_PSNR: f64 = 40.0;
 /// (measured 0.94 with the lobe; 4.50 with the fixed disc and 2.38 sharp).
 const MAX_MAE: f64 = 1.5;
 
+/// The PSNR bound of the nested test's two scenes: measured 40.2 dB on
+/// each (Vulkan and GL, as above), 3.2 dB of margin; the scenes drawn with
+/// every mirror sharp fall below it (the test checks that too).
+const NESTED_MIN_PSNR: f64 = 37.0;
+
 #[test]
 fn a_glossy_floor_and_wall_match_the_tracer_on_their_pixels() {
     let scene = gallery_scene();
@@ -124,5 +129,35 @@ fn the_techniques_that_do_not_draw_glossy_mirrors_refuse_them_by_name() {
             render_scene(&ctx, &scene, &msaa),
             Err(GpuError::TechniqueNotApplicable { .. })
         ));
+    }
+}
+
+#[test]
+fn a_glossy_mirror_seen_in_a_sharp_one_and_a_sharp_one_in_a_glossy_one() {
+    // glossy.json's floor and wall see each other: the floor rough and the
+    // wall sharp (the wall shows the rough floor one pass deeper, drawn
+    // from that pass's virtual eye), then the other way round.
+    for (floor, wall) in [(0.3, 0.0), (0.0, 0.3)] {
+        let mut scene = gallery_scene();
+        scene.mirrors[0].roughness = floor;
+        scene.mirrors[1].roughness = wall;
+        let mut sharp = scene.clone();
+        sharp.mirrors[0].roughness = 0.0;
+        sharp.mirrors[1].roughness = 0.0;
+        let reference = trace_glossy(&scene, PATHS);
+        let mask = mirror_mask(&scene);
+        for (backend, ctx) in backends("glossy mirrors in sharp ones") {
+            let image = render_glossy(&ctx, &scene, GlossyFilter::Lobe).unwrap();
+            let (mae, psnr) = mirror_error(&image, &reference, &mask);
+            eprintln!("{backend} floor {floor} wall {wall}: MAE {mae:.2}, PSNR {psnr:.1} dB");
+            assert!(
+                psnr >= NESTED_MIN_PSNR,
+                "{backend} floor {floor} wall {wall}: {psnr:.1} dB"
+            );
+            let unfiltered = render_glossy(&ctx, &sharp, GlossyFilter::Lobe).unwrap();
+            let (_, sharp_psnr) = mirror_error(&unfiltered, &reference, &mask);
+            eprintln!("{backend} floor {floor} wall {wall} drawn sharp: PSNR {sharp_psnr:.1} dB");
+            assert!(sharp_psnr < NESTED_MIN_PSNR, "{sharp_psnr:.1} dB");
+        }
     }
 }
