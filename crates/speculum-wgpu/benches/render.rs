@@ -25,7 +25,8 @@
 //! stencil_first  the default stencil order vs stencil-first vs clip-planes (mirror-room and
 //!                three-mirrors; the images are asserted equal away from edges first)
 //! glossy         prepared texture-technique frames of floor-mirror at 1280x720 with its
-//!                mirror sharp and at roughness 0.2 (64 GGX taps per mirror pixel)
+//!                mirror sharp and at roughness 0.05, 0.2 and 0.5 (8, 16 and 64 GGX taps per
+//!                mirror pixel)
 //! ```
 //!
 //! Each iteration renders a whole frame and reads it back (the renderer
@@ -144,7 +145,7 @@ fn glossy_group(c: &mut Criterion, renderer: &mut Renderer) {
         ..RenderOptions::default()
     };
     let mut g = c.benchmark_group("glossy");
-    for roughness in [0.0, 0.2] {
+    for roughness in [0.0, 0.05, 0.2, 0.5] {
         let mut s = scene("floor-mirror");
         s.camera.width = width;
         s.camera.height = height;

@@ -153,7 +153,8 @@
 //!
 //! Glossy mirrors (a mirror's `roughness > 0`) are drawn by the texture
 //! technique: the mirror reads its reflection's texture and depth and
-//! averages 64 GGX directions (visible normals, weight `G1`), each read
+//! averages 8 to 64 GGX directions (visible normals, weight `G1`;
+//! [`speculum::glossy_tap_count`]), each read
 //! where the reflected ray meets what the pass drew, so the blur widens
 //! with the distance to the reflected surface and stretches at grazing
 //! angles ([`speculum::glossy_tap`]; error against the tracer in

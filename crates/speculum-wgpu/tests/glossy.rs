@@ -25,20 +25,22 @@ fn gallery_scene() -> speculum_scene::Scene {
 const PATHS: u32 = 1024;
 
 /// The bound on the mirror pixels' PSNR. Measured on this scene
-/// (lavapipe and llvmpipe, Mesa 22.3.6): the lobe filter gives 43.3 dB on
-/// Vulkan and on GL; a fixed-radius disc of the lobe's mean width gives
-/// 29.1 dB, a sharp mirror (no filter) 31.5 dB. 40 dB leaves 3.3 dB for
-/// other drivers' rounding and fails both of those by 8 dB or more.
-const MIN_PSNR: f64 = 40.0;
+/// (lavapipe and llvmpipe, Mesa 22.3.6; 16 taps on the floor, 8 on the
+/// wall): the lobe filter gives 41.4 dB on Vulkan and on GL; a
+/// fixed-radius disc of the lobe's mean width gives 29.0 dB, a sharp
+/// mirror (no filter) 31.5 dB. 38 dB leaves 3.4 dB for other drivers'
+/// rounding and fails both of those by 6.5 dB or more.
+const MIN_PSNR: f64 = 38.0;
 
 /// The bound on the mirror pixels' mean absolute error in 8-bit levels
-/// (measured 0.94 with the lobe; 4.50 with the fixed disc and 2.38 sharp).
-const MAX_MAE: f64 = 1.5;
+/// (measured 1.17 with the lobe; 4.59 with the fixed disc and 2.38 sharp).
+const MAX_MAE: f64 = 1.8;
 
-/// The PSNR bound of the nested test's two scenes: measured 40.2 dB on
-/// each (Vulkan and GL, as above), 3.2 dB of margin; the scenes drawn with
-/// every mirror sharp fall below it (the test checks that too).
-const NESTED_MIN_PSNR: f64 = 37.0;
+/// The PSNR bound of the nested test's two scenes: measured 39.6 and
+/// 39.9 dB (Vulkan and GL alike), 3.6 dB of margin; the scenes drawn with
+/// every mirror sharp (28.1 and 31.0 dB) fall below it (the test checks
+/// that too).
+const NESTED_MIN_PSNR: f64 = 36.0;
 
 #[test]
 fn a_glossy_floor_and_wall_match_the_tracer_on_their_pixels() {

@@ -36,6 +36,37 @@
 use crate::ggx::{Ggx, ggx_reflect};
 use crate::math::{D3, abs64, sqrt64};
 
+/// How many taps (Hammersley points) a renderer takes per pixel for a
+/// mirror of `roughness`: `N = 8 ceil(32 alpha)` clamped to `[8, 64]`,
+/// `alpha = roughness^2`: 8 up to roughness 0.177, 16 at 0.2, 24 at 0.3, 64
+/// from 0.5. The lobe's footprint grows as `alpha`, and so does the
+/// number of distinct texels its taps must cover; measured against the
+/// tracer in docs/techniques.md ("Glossy mirrors"). A roughness outside
+/// `(0, 1]` (or NaN) takes 8.
+///
+/// ```
+/// # use speculum::glossy_tap_count;
+/// assert_eq!(glossy_tap_count(0.05), 8);
+/// assert_eq!(glossy_tap_count(0.2), 16);
+/// assert_eq!(glossy_tap_count(0.3), 24);
+/// assert_eq!(glossy_tap_count(0.5), 64);
+/// assert_eq!(glossy_tap_count(1.0), 64);
+/// assert_eq!(glossy_tap_count(f64::NAN), 8);
+/// ```
+pub fn glossy_tap_count(roughness: f64) -> u32 {
+    if !(roughness > 0.0 && roughness <= 1.0) {
+        return 8;
+    }
+    let alpha = roughness * roughness;
+    // ceil without std: 32 alpha is in (0, 32].
+    let steps = 32.0 * alpha;
+    let mut k = steps as u32;
+    if (k as f64) < steps {
+        k += 1;
+    }
+    (8 * k).clamp(8, 64)
+}
+
 /// One read of the reflected image ([`glossy_tap`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GlossyTap {

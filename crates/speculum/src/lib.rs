@@ -245,7 +245,7 @@ pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
 };
 pub use ggx::{Ggx, GgxSample, ggx_reflect};
-pub use glossy_filter::{GlossyTap, glossy_tap, hammersley, tangent_frame};
+pub use glossy_filter::{GlossyTap, glossy_tap, glossy_tap_count, hammersley, tangent_frame};
 pub use magnify::{
     magnification_plane, magnified_reflected_eye, magnified_reflected_view, magnified_window_point,
     max_magnify,

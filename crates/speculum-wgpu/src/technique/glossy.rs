@@ -4,7 +4,7 @@
 //! [`speculum::glossy_tap`], with its formulas).
 //!
 //! ```text
-//! per mirror fragment x (N = GLOSSY_TAPS taps, u_i the Hammersley set):
+//! per mirror fragment x (N = speculum::glossy_tap_count(roughness) taps, u_i the Hammersley set):
 //!   s   = 1 / |p - x|, p = unproject(the reflection's depth at x's texel); 0 at the far depth
 //!   l_i = reflect(v, m_i), m_i ~ VNDF(v, u_i), alpha = roughness^2;  w_i = G1(l_i)
 //!   c   = reflectance * sum_i w_i bilinear(T (s x + l_i, s)) / N + (1 - mix) * S
@@ -18,6 +18,7 @@
 //! the reflection's depth aspect).
 
 use speculum::glam::{DMat4, Mat4};
+use speculum::glossy_tap_count;
 use speculum_scene::Scene;
 
 use crate::error::GpuError;
@@ -25,9 +26,6 @@ use crate::gpu::context::GpuContext;
 use crate::gpu::target::RenderTarget;
 use crate::options::{GlossyFilter, RenderOptions, Technique};
 use crate::technique::recording::Recording;
-
-/// Taps per glossy mirror fragment: the Hammersley set's size.
-pub(crate) const GLOSSY_TAPS: u32 = 64;
 
 /// `GlossyUniforms` in `glossy.wgsl`.
 #[repr(C)]
@@ -71,7 +69,7 @@ impl GlossyUniforms {
             matrix: matrix.to_cols_array(),
             unproject: unproject.to_cols_array(),
             params: [roughness * roughness, radius, far, mode],
-            size: [width, height, GLOSSY_TAPS, 0],
+            size: [width, height, glossy_tap_count(f64::from(roughness)), 0],
         })
     }
 }
@@ -213,7 +211,7 @@ mod tests {
         let back = Mat4::from_cols_array(&u.unproject) * clip;
         assert!(back.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{back}");
         assert_eq!(u.params, [0.25, 0.0, 1.0, 0.0]);
-        assert_eq!(u.size, [8, 4, GLOSSY_TAPS, 0]);
+        assert_eq!(u.size, [8, 4, 64, 0]);
         assert!(
             GlossyUniforms::new(
                 Mat4::IDENTITY,
