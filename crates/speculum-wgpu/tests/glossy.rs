@@ -5,11 +5,12 @@
 
 mod common;
 
-use common::glossy::{mirror_error, mirror_mask, render_glossy, trace_glossy};
+use common::glossy::{mirror_error, mirror_mask, render_glossy, render_glossy_with, trace_glossy};
 use common::reference::write_png;
 use common::reference::{backends, load_scene};
 use speculum_wgpu::low_level::GlossyFilter;
-use speculum_wgpu::{GpuError, RenderOptions, Technique, render_scene};
+use speculum_wgpu::testing::{Capability, require_or_skip};
+use speculum_wgpu::{ClipMethod, GpuError, RenderOptions, Technique, render_scene};
 
 /// `scenes/glossy.json` at 160 x 120 as in the gallery: a floor of
 /// roughness 0.2, a wall mirror of 0.05 that the floor also reflects.
@@ -41,6 +42,11 @@ const MAX_MAE: f64 = 1.8;
 /// every mirror sharp (28.1 and 31.0 dB) fall below it (the test checks
 /// that too).
 const NESTED_MIN_PSNR: f64 = 36.0;
+
+/// The PSNR bound of the shiny glossy mirror: measured 42.4 dB (Vulkan and
+/// GL alike), 3.4 dB of margin; the same mirror drawn sharp (32.1 dB)
+/// falls below it (the test checks that too).
+const SHINY_MIN_PSNR: f64 = 39.0;
 
 #[test]
 fn a_glossy_floor_and_wall_match_the_tracer_on_their_pixels() {
@@ -161,5 +167,67 @@ fn a_glossy_mirror_seen_in_a_sharp_one_and_a_sharp_one_in_a_glossy_one() {
             eprintln!("{backend} floor {floor} wall {wall} drawn sharp: PSNR {sharp_psnr:.1} dB");
             assert!(sharp_psnr < NESTED_MIN_PSNR, "{sharp_psnr:.1} dB");
         }
+    }
+}
+
+#[test]
+fn the_drawing_options_and_a_shiny_surface_keep_the_glossy_error() {
+    // Clip distances (the camera's projection with an infinite far plane
+    // unprojects the depth), no scissor (full-size textures) and no
+    // culling draw the gallery scene within the same bound as the default;
+    // a shiny glossy mirror (shiny-colour, roughness 0.2: mix * reflectance
+    // times the filtered reflection, plus (1 - mix) S) too.
+    let scene = gallery_scene();
+    let reference = trace_glossy(&scene, PATHS);
+    let mask = mirror_mask(&scene);
+    let mut shiny = load_scene("shiny-colour", 160, 120);
+    shiny.mirrors[0].roughness = 0.2;
+    let shiny_reference = trace_glossy(&shiny, PATHS);
+    let shiny_mask = mirror_mask(&shiny);
+    let texture = RenderOptions {
+        technique: Technique::Texture,
+        ..RenderOptions::default()
+    };
+    for (backend, ctx) in backends("glossy mirrors with drawing options") {
+        let mut cases = vec![
+            (
+                "no scissor",
+                RenderOptions {
+                    scissor: false,
+                    ..texture
+                },
+            ),
+            (
+                "no culling",
+                RenderOptions {
+                    cull: false,
+                    ..texture
+                },
+            ),
+        ];
+        if require_or_skip(
+            &ctx,
+            Capability::ClipDistances,
+            "glossy mirrors, clip distances",
+        ) {
+            let clip = ClipMethod::ClipDistances;
+            cases.push(("clip distances", RenderOptions { clip, ..texture }));
+        }
+        for (what, options) in cases {
+            let image = render_glossy_with(&ctx, &scene, GlossyFilter::Lobe, &options).unwrap();
+            let (mae, psnr) = mirror_error(&image, &reference, &mask);
+            eprintln!("{backend} {what}: MAE {mae:.2}, PSNR {psnr:.1} dB");
+            assert!(psnr >= MIN_PSNR && mae <= MAX_MAE, "{backend} {what}");
+        }
+        let image = render_glossy(&ctx, &shiny, GlossyFilter::Lobe).unwrap();
+        let (mae, psnr) = mirror_error(&image, &shiny_reference, &shiny_mask);
+        eprintln!("{backend} shiny: MAE {mae:.2}, PSNR {psnr:.1} dB");
+        assert!(psnr >= SHINY_MIN_PSNR, "{backend} shiny: {psnr:.1} dB");
+        let mut sharp = shiny.clone();
+        sharp.mirrors[0].roughness = 0.0;
+        let image = render_glossy(&ctx, &sharp, GlossyFilter::Lobe).unwrap();
+        let (_, sharp_psnr) = mirror_error(&image, &shiny_reference, &shiny_mask);
+        eprintln!("{backend} shiny drawn sharp: PSNR {sharp_psnr:.1} dB");
+        assert!(sharp_psnr < SHINY_MIN_PSNR, "{backend}: {sharp_psnr:.1} dB");
     }
 }

@@ -56,17 +56,28 @@ pub fn render_glossy(
     scene: &Scene,
     filter: speculum_wgpu::low_level::GlossyFilter,
 ) -> Result<Rgba8Image, speculum_wgpu::GpuError> {
-    use speculum_wgpu::{FrameCamera, FrameTarget, RenderOptions, Renderer, Technique};
+    let options = speculum_wgpu::RenderOptions {
+        technique: speculum_wgpu::Technique::Texture,
+        ..speculum_wgpu::RenderOptions::default()
+    };
+    render_glossy_with(ctx, scene, filter, &options)
+}
+
+/// [`render_glossy`] with `options` (their technique and size are the
+/// caller's).
+pub fn render_glossy_with(
+    ctx: &speculum_wgpu::GpuContext,
+    scene: &Scene,
+    filter: speculum_wgpu::low_level::GlossyFilter,
+    options: &speculum_wgpu::RenderOptions,
+) -> Result<Rgba8Image, speculum_wgpu::GpuError> {
+    use speculum_wgpu::{FrameCamera, FrameTarget, Renderer};
     let mut renderer = Renderer::new(ctx)?;
     let mut prepared = renderer.prepare(scene)?;
     prepared.set_glossy_filter(filter);
     let size = (scene.camera.width, scene.camera.height);
     let texture = super::readable_texture(ctx, size, speculum_wgpu::COLOR_FORMAT);
     let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    let options = RenderOptions {
-        technique: Technique::Texture,
-        ..RenderOptions::default()
-    };
     let mut encoder = ctx
         .device()
         .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -77,7 +88,7 @@ pub fn render_glossy(
         &mut prepared,
         &FrameTarget::new(&view),
         &FrameCamera::of_scene(&scene.camera)?,
-        &options,
+        options,
     )?;
     ctx.queue().submit([encoder.finish()]);
     speculum_wgpu::read_texture(ctx, &texture)
