@@ -106,8 +106,8 @@ struct GlossyTexel {
     ok: bool,
 };
 
-fn glossy_texel(point: vec4<f32>) -> GlossyTexel {
-    let tex = glossy_u.matrix * point;
+// From the texture coordinates `tex` (u, v, _, q) = glossy_u.matrix * point.
+fn glossy_texel(tex: vec4<f32>) -> GlossyTexel {
     var out: GlossyTexel;
     out.ok = tex.w > 0.0;
     out.xy = tex.xy / max(tex.w, 1e-20) * vec2<f32>(glossy_u.size.xy);
@@ -134,7 +134,10 @@ fn glossy_inv_distance(x: vec3<f32>, texel: vec2<i32>) -> f32 {
 @fragment
 fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @location(0) vec4<f32> {
     let isize = vec2<i32>(glossy_u.size.xy);
-    let centre = glossy_texel(vec4<f32>(world, 1.0)).xy;
+    // The matrix is linear: the texture coordinates of (s x + l, s) are
+    // s c0 + T (l, 0), so each tap projects its direction once.
+    let c0 = glossy_u.matrix * vec4<f32>(world, 1.0);
+    let centre = glossy_texel(c0).xy;
     let texel = clamp(vec2<i32>(floor(centre)), vec2<i32>(0, 0), isize - vec2<i32>(1, 1));
     let count = max(glossy_u.size.z, 1u);
     let mode = u32(glossy_u.params.w);
@@ -157,7 +160,6 @@ fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @
         let b = vec3<f32>(bb, sign + n.y * n.y * a, -n.y);
         let vl = vec3<f32>(dot(v, t), dot(v, b), max(dot(v, n), 1e-4));
         let s = glossy_inv_distance(world, texel);
-        let fallback = glossy_bilinear(centre);
         var width = 0.0;
         var weights = 0.0;
         for (var i = 0u; i < count; i++) {
@@ -169,13 +171,14 @@ fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @
             }
             let w = glossy_g1(ll, alpha);
             let l = t * ll.x + b * ll.y + n * ll.z;
-            var tap = glossy_texel(vec4<f32>(s * world + l, s));
+            let tl = glossy_u.matrix * vec4<f32>(l, 0.0);
+            var tap = glossy_texel(s * c0 + tl);
             if tap.ok {
                 // One step towards where the ray along l meets what the
                 // pass drew: the distance read at the first guess's texel.
                 let at = clamp(vec2<i32>(floor(tap.xy)), vec2<i32>(0, 0), isize - vec2<i32>(1, 1));
                 let si = glossy_inv_distance(world, at);
-                let refined = glossy_texel(vec4<f32>(si * world + l, si));
+                let refined = glossy_texel(si * c0 + tl);
                 if refined.ok {
                     tap = refined;
                 }
@@ -186,7 +189,8 @@ fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @
                 let d = clamp(tap.xy, vec2<f32>(0.5), size - 0.5) - centre;
                 width += w * length(d);
             } else {
-                sum += w * fallback;
+                // Behind the pass's eye: the central texel stands in.
+                sum += w * glossy_bilinear(centre);
             }
             weights += w;
         }
