@@ -85,6 +85,57 @@ fn check_against_mono(stereo: &StereoPlan, world: &World, bounces: usize, budget
         stereo_paths, union,
         "the pair's passes are the eyes' together"
     );
+    for eye in Eye::BOTH {
+        let mono = build_world(&stereo.cameras()[eye], world, bounces, budgets).unwrap();
+        check_eye_plan(stereo, eye, &mono);
+    }
+}
+
+/// A pass without its occluded lists, which a pair fills with what both
+/// eyes cannot see.
+fn unoccluded(pass: &Pass) -> Pass {
+    Pass {
+        occluded_mirrors: Vec::new(),
+        occluded_portals: Vec::new(),
+        ..pass.clone()
+    }
+}
+
+/// The eye plan holds the passes where the eye has a share, numbered
+/// depth-first with consistent parents and children; where it keeps the
+/// same passes as `mono`, each equals the mono pass to the bit (its
+/// occluded lists a part of the mono pass's). Returns whether it did.
+fn check_eye_plan(stereo: &StereoPlan, eye: Eye, mono: &speculum::plan::Plan) -> bool {
+    let drawn = stereo.eye_plan(eye);
+    assert_eq!(drawn.camera(), &stereo.cameras()[eye]);
+    assert_eq!(drawn.pruned(), stereo.pruned());
+    let drawn_paths: Vec<_> = drawn.passes().iter().map(|p| p.path.clone()).collect();
+    let shared: Vec<_> = stereo
+        .passes()
+        .iter()
+        .filter(|p| p.eye(eye).is_some())
+        .map(|p| p.common.path.clone())
+        .collect();
+    assert_eq!(drawn_paths, shared, "{eye:?}: the passes with a share, in order");
+    for (i, pass) in drawn.passes().iter().enumerate() {
+        assert_eq!(pass.id, i);
+        for &c in &pass.children {
+            assert_eq!(drawn.passes()[c].parent, Some(i));
+        }
+        if let Some(parent) = pass.parent {
+            assert!(drawn.passes()[parent].children.contains(&i));
+        }
+    }
+    let mono_paths: Vec<_> = mono.passes().iter().map(|p| p.path.clone()).collect();
+    if mono_paths != drawn_paths {
+        return false;
+    }
+    for (d, m) in drawn.passes().iter().zip(mono.passes()) {
+        assert_eq!(unoccluded(d), unoccluded(m), "{eye:?}: {:?}", d.path);
+        assert!(d.occluded_mirrors.iter().all(|i| m.occluded_mirrors.contains(i)));
+        assert!(d.occluded_portals.iter().all(|i| m.occluded_portals.contains(i)));
+    }
+    true
 }
 
 fn unit() -> impl Strategy<Value = Vec3> {
@@ -283,6 +334,10 @@ fn a_pair_of_one_camera_is_the_mono_plan() {
         }
     }
     assert_eq!(stereo.ideal_cost_ratio(), mono.ideal_cost_ratio());
+    for eye in Eye::BOTH {
+        // Each eye draws the mono plan, whole: passes, pruning, camera.
+        assert_eq!(stereo.eye_plan(eye), mono);
+    }
 }
 
 /// The hand-worked scene below: eyes at x = -0.5 (left) and x = +0.5
@@ -341,6 +396,11 @@ fn a_mirror_only_the_left_eye_sees() {
     let share = pass.eye(Eye::Left).unwrap();
     assert_eq!(share.pixels, 360);
     assert_eq!(pass.eye_pass(Eye::Left).as_ref(), Some(&left.passes()[1]));
+    // Each eye draws what its mono plan has: the left eye the camera and
+    // the mirror, the right eye the camera alone.
+    assert!(check_eye_plan(&stereo, Eye::Left, &left));
+    assert!(check_eye_plan(&stereo, Eye::Right, &right));
+    assert_eq!(stereo.eye_plan(Eye::Right).passes().len(), 1);
     // The left virtual eye: (-0.5, 0, 0) reflected in z = -1 is (-0.5, 0, -2).
     assert!(close3(share.eye, Vec3::new(-0.5, 0.0, -2.0), 1e-6));
 }
@@ -367,6 +427,12 @@ fn a_pass_too_small_in_one_eye_is_kept_for_the_other() {
     assert_eq!(pass.eye(Eye::Right).map(|e| e.pixels), Some(48));
     assert_eq!(pass.eye(Eye::Left).map(|e| e.pixels), Some(768));
     assert_eq!(pass.pixels(), 48 + 768);
+    // The right eye draws the pass its mono plan prunes, with its 48 centres.
+    assert!(!check_eye_plan(&stereo, Eye::Right, &right));
+    let drawn = stereo.eye_plan(Eye::Right);
+    assert_eq!(drawn.passes().len(), 2);
+    assert_eq!(drawn.passes()[1].pixels, 48);
+    assert_eq!(drawn.passes()[0].children, vec![1]);
     // With both eyes under the budget, the pair prunes it as too small.
     let b = Budgets {
         min_pixels: 1000,

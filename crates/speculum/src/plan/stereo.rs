@@ -13,7 +13,7 @@ use super::build::sealed::Sealed;
 use super::share::{EyeView, PassCommon};
 use super::surface::World;
 use super::tree::plan_tree;
-use super::{Budgets, Camera, Pass, PlanError, Pruned};
+use super::{Budgets, Camera, Pass, Plan, PlanError, Pruned};
 
 /// One of the two eyes of a stereo plan: the index of its share in
 /// [`StereoPass::eyes`] and of its camera in [`StereoPlan::cameras`].
@@ -174,6 +174,71 @@ impl StereoPlan {
     /// The cameras planned for, `[left, right]`.
     pub fn cameras(&self) -> &[Camera; 2] {
         &self.cameras
+    }
+
+    /// What one eye draws, as a mono [`Plan`]: the passes where that eye
+    /// has a share and so do all their ancestors, in the same depth-first
+    /// order, numbered again from 0 (`id`, `parent` and `children` follow;
+    /// a child the eye does not see leaves its parent's `children`), with
+    /// that eye's camera. [`Plan::pruned`] and [`Plan::stencil_bits`] are
+    /// the pair's.
+    ///
+    /// Wherever this eye's mono plan keeps the same passes, its passes
+    /// equal this plan's to the bit. Where the pair keeps a pass only the
+    /// other eye sees well enough (too small in this eye for the budgets),
+    /// this plan has it and the mono plan does not: drawn, that pass shows
+    /// the reflection where the mono frame draws the surface without a
+    /// child. A renderer draws each eye from its eye plan; the per-pixel
+    /// queries ([`Plan::deepest_pass_at`], [`Plan::overlapping_children`])
+    /// are those of the eye plan.
+    ///
+    /// ```
+    /// use speculum::{DepthRange, look_at, perspective};
+    /// use speculum::glam::{UVec2, Vec2, Vec3};
+    /// use speculum::plan::{Budgets, Camera, Eye, Mirror, build};
+    /// let view = look_at(Vec3::new(0.0, 1.0, 3.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
+    /// let projection = perspective(1.0, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+    /// let head = Camera::new(view, projection, UVec2::new(64, 64), DepthRange::ZeroToOne).unwrap();
+    /// let eyes = head.stereo_pair(0.064).unwrap();
+    /// let wall = Mirror::rectangle(Vec3::new(0.0, 1.0, -1.0), Vec3::Z, Vec3::Y,
+    ///                              Vec2::new(1.0, 1.0), Vec3::splat(0.9)).unwrap();
+    /// let pair = build(&eyes, &[wall.clone()], 2, &Budgets::default()).unwrap();
+    /// let left = pair.eye_plan(Eye::Left);
+    /// let mono = build(&eyes[Eye::Left], &[wall], 2, &Budgets::default()).unwrap();
+    /// assert_eq!(left.passes(), mono.passes());
+    /// assert_eq!(left.camera(), &eyes[Eye::Left]);
+    /// ```
+    pub fn eye_plan(&self, eye: Eye) -> Plan {
+        // New ids by old id, for the passes this eye draws. Parents come
+        // before their children, so a parent's entry is known first.
+        let mut new_id: Vec<Option<usize>> = Vec::with_capacity(self.passes.len());
+        let mut passes: Vec<Pass> = Vec::new();
+        for stereo in &self.passes {
+            let parent_drawn = match stereo.common.parent {
+                None => Some(None),
+                Some(parent) => new_id[parent].map(Some),
+            };
+            let pass = parent_drawn.and_then(|parent| {
+                let mut pass = stereo.eye_pass(eye)?;
+                pass.id = passes.len();
+                pass.parent = parent;
+                pass.children.clear();
+                Some(pass)
+            });
+            new_id.push(pass.as_ref().map(|p| p.id));
+            if let Some(pass) = pass {
+                if let Some(parent) = pass.parent {
+                    passes[parent].children.push(pass.id);
+                }
+                passes.push(pass);
+            }
+        }
+        Plan {
+            passes,
+            pruned: self.pruned,
+            stencil_bits: self.stencil_bits,
+            camera: self.cameras[eye],
+        }
     }
 
     /// The plan's fragment cost against the two cameras alone: 1 + the
