@@ -84,6 +84,32 @@ impl Rgba8Image {
         self.rgba
     }
 
+    /// `left` and `right` side by side: `left.width() + right.width()`
+    /// wide, `left` in the left columns; `None` when their heights differ.
+    ///
+    /// ```
+    /// # use speculum_scene::Rgba8Image;
+    /// let red = Rgba8Image::from_rgb(1, 2, &[255, 0, 0, 255, 0, 0]).unwrap();
+    /// let blue = Rgba8Image::from_rgb(2, 2, &[0, 0, 255].repeat(4)).unwrap();
+    /// let both = Rgba8Image::side_by_side(&red, &blue).unwrap();
+    /// assert_eq!((both.width(), both.height()), (3, 2));
+    /// assert_eq!(both.pixel(0, 1), Some([255, 0, 0, 255]));
+    /// assert_eq!(both.pixel(1, 1), Some([0, 0, 255, 255]));
+    /// assert!(Rgba8Image::side_by_side(&red, &Rgba8Image::from_rgb(1, 1, &[0; 3]).unwrap()).is_none());
+    /// ```
+    pub fn side_by_side(left: &Rgba8Image, right: &Rgba8Image) -> Option<Rgba8Image> {
+        if left.height != right.height {
+            return None;
+        }
+        let (l, r) = (left.width as usize * 4, right.width as usize * 4);
+        let mut rgba = Vec::with_capacity(left.rgba.len() + right.rgba.len());
+        for y in 0..left.height as usize {
+            rgba.extend_from_slice(&left.rgba[y * l..(y + 1) * l]);
+            rgba.extend_from_slice(&right.rgba[y * r..(y + 1) * r]);
+        }
+        Rgba8Image::from_rgba(left.width + right.width, left.height, rgba)
+    }
+
     /// Pixel `(x, y)`, `(0, 0)` the top-left; `None` outside the image.
     pub fn pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
         if x >= self.width || y >= self.height {

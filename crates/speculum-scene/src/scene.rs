@@ -242,6 +242,36 @@ impl SceneCamera {
         let up = right.cross(forward);
         CameraBasis { right, up, forward }
     }
+
+    /// The headset pair `[left, right]` for an interpupillary distance
+    /// `ipd`: the left camera's eye and target moved by `-r ipd/2`, the
+    /// right's by `+r ipd/2`, `r` the [`basis`](Self::basis)'s right vector;
+    /// everything else kept. `None` for an `ipd` that is negative or not
+    /// finite.
+    ///
+    /// ```
+    /// # use speculum_scene::{Scene, glam::Vec3};
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 4, "height": 3},
+    ///   "background": [0, 0, 0], "max_bounces": 1 }"#, "doc.json").unwrap();
+    /// let [left, right] = scene.camera.stereo_pair(0.5).unwrap();
+    /// assert_eq!((left.eye, left.target), (Vec3::new(-0.25, 0.0, 5.0), Vec3::new(-0.25, 0.0, 0.0)));
+    /// assert_eq!(right.eye, Vec3::new(0.25, 0.0, 5.0));
+    /// assert!(scene.camera.stereo_pair(f32::NAN).is_none());
+    /// ```
+    pub fn stereo_pair(&self, ipd: f32) -> Option<[SceneCamera; 2]> {
+        if !(ipd.is_finite() && ipd >= 0.0) {
+            return None;
+        }
+        let r = self.basis().right;
+        let moved = |shift: Vec3| SceneCamera {
+            eye: self.eye + shift,
+            target: self.target + shift,
+            ..*self
+        };
+        Some([moved(r * (-0.5 * ipd)), moved(r * (0.5 * ipd))])
+    }
 }
 
 /// How objects are shaded.

@@ -132,6 +132,45 @@ impl FrameCamera {
         })
     }
 
+    /// The usual headset pair `[left, right]` from this camera and an
+    /// interpupillary distance `ipd` (world units): the eyes apart along
+    /// the camera's right vector `r` (the view's +x axis in world space),
+    /// axes parallel, the same field of view, near and far. The left view
+    /// is `T(+ipd/2, 0, 0) * view` (the eye at `eye - r ipd/2`), the right
+    /// `T(-ipd/2, 0, 0) * view`, as [`speculum::plan::Camera::stereo_pair`].
+    /// (For the cameras of a scene file with its eye and target so moved,
+    /// to the bit, use [`speculum_scene::SceneCamera::stereo_pair`] and
+    /// [`FrameCamera::of_scene`].)
+    ///
+    /// ```
+    /// use speculum::glam::Vec3;
+    /// use speculum_wgpu::FrameCamera;
+    /// let head = FrameCamera::look_at(Vec3::new(0.0, 1.6, 3.0), Vec3::new(0.0, 1.6, 0.0),
+    ///                                 Vec3::Y, 90.0, 0.05, 100.0).unwrap();
+    /// let [left, right] = head.stereo_pair(0.064).unwrap();
+    /// // Looking down -z, the right vector is +x.
+    /// assert!((left.eye() - Vec3::new(-0.032, 1.6, 3.0)).length() < 1e-6);
+    /// assert!((right.eye() - Vec3::new(0.032, 1.6, 3.0)).length() < 1e-6);
+    /// assert!(head.stereo_pair(-1.0).is_err());
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// [`GpuError::InvalidInput`] for an `ipd` that is negative or not finite.
+    pub fn stereo_pair(&self, ipd: f32) -> Result<[FrameCamera; 2], GpuError> {
+        if !(ipd.is_finite() && ipd >= 0.0) {
+            return Err(GpuError::InvalidInput {
+                what: "ipd".into(),
+                reason: format!("the distance between the eyes must be finite and >= 0, got {ipd}"),
+            });
+        }
+        let eye = |shift: f32| {
+            let view = Mat4::from_translation(Vec3::new(shift, 0.0, 0.0)) * self.view;
+            Self::from_view(view, self.fov_y_deg, self.near, self.far)
+        };
+        Ok([eye(0.5 * ipd)?, eye(-0.5 * ipd)?])
+    }
+
     /// The eye.
     pub fn eye(&self) -> Vec3 {
         self.eye

@@ -183,7 +183,7 @@ pub mod testing;
 
 pub use camera::FrameCamera;
 pub use error::{GpuError, INSTALL_HINT};
-pub use frame::target::{FrameReport, FrameTarget};
+pub use frame::target::{FrameReport, FrameTarget, StereoMode, StereoReport, StereoTarget};
 pub use gpu::context::{Backend, Capabilities, ContextOptions, GpuContext, WindowContext};
 pub use gpu::formats::{COLOR_FORMAT, is_color_target_format};
 pub use gpu::profiler::PassTiming;
@@ -192,7 +192,10 @@ pub use options::{
     ClipMethod, CurvedMethod, CurvedOptions, Overlay, ParseTechniqueError, RenderOptions, Technique,
 };
 pub use prepared::{PreparedScene, check_scene};
-pub use render::{RenderOutput, render_scene, render_scene_curved, render_scene_with};
+pub use render::{
+    RenderOutput, StereoOutput, render_scene, render_scene_curved, render_scene_stereo,
+    render_scene_with,
+};
 pub use renderer::Renderer;
 
 /// The engine's parts, for programs that draw with them directly (as

@@ -12,7 +12,7 @@ use speculum_scene::Scene;
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
-use crate::frame::target::FrameTarget;
+use crate::frame::target::{FrameTarget, StereoReport, StereoTarget};
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::profiler::PassTiming;
@@ -97,45 +97,12 @@ pub fn render_scene_curved(
     curved: &CurvedOptions,
 ) -> Result<RenderOutput, GpuError> {
     let ctx = renderer.context().clone();
-    let mut scene = scene.clone();
-    if let Some(w) = options.width {
-        scene.camera.width = w;
-    }
-    if let Some(h) = options.height {
-        scene.camera.height = h;
-    }
-    let (width, height) = (scene.camera.width, scene.camera.height);
-    let max = ctx.capabilities().max_texture_side;
-    if width == 0 || height == 0 || width > max || height > max {
-        return Err(GpuError::InvalidSize { width, height, max });
-    }
+    let scene = sized(&ctx, scene, options)?;
     let camera = FrameCamera::of_scene(&scene.camera)?;
     let mut prepared = renderer.take_prepared(&scene, curved)?;
-    let texture = ctx.scoped("create image texture", |_| {
-        ctx.create_texture(&wgpu::TextureDescriptor {
-            label: Some("speculum image"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        })
-    })?;
+    let texture = image_texture(&ctx, scene.camera.width, scene.camera.height)?;
     let view = ctx.create_texture_view(&texture, &wgpu::TextureViewDescriptor::default());
-    let frame_options = RenderOptions {
-        width: None,
-        height: None,
-        // One frame: results of an earlier frame (another camera) must not
-        // decide what this one draws.
-        occlusion_queries: false,
-        ..*options
-    };
+    let frame_options = one_frame(options);
     let drawn = ctx.scoped("record frame", |device| {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("speculum frame encoder"),
@@ -163,4 +130,151 @@ pub fn render_scene_curved(
         timings,
         passes: report.passes,
     })
+}
+
+/// A stereo image and what it cost.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StereoOutput {
+    /// The two eyes side by side (2W x H, the left eye in the left half),
+    /// RGBA8, rows top to bottom.
+    pub image: Rgba8Image,
+    /// The frame's report: the pair's plan and each eye's frame.
+    pub report: StereoReport,
+}
+
+/// Renders `scene` for two eyes `ipd` apart
+/// ([`speculum_scene::SceneCamera::stereo_pair`]: the eye and target moved
+/// by `-r ipd/2` for the left eye, `+r ipd/2` for the right, `r` the
+/// camera's right vector) with [`Renderer::draw_stereo`], side by side.
+/// Where an eye's plan keeps its mono plan's passes, its half is
+/// [`render_scene_curved`] of the scene with that eye's camera, byte for
+/// byte.
+///
+/// # Errors
+///
+/// Those of [`render_scene_curved`] and [`Renderer::draw_stereo`], and
+/// [`GpuError::InvalidInput`] for an `ipd` that is negative or not finite.
+///
+/// ```
+/// use speculum_scene::Scene;
+/// use speculum_wgpu::{CurvedOptions, GpuContext, RenderOptions, Renderer, render_scene_stereo};
+/// let Ok(ctx) = GpuContext::from_env() else { return };
+/// let scene = Scene::from_json_str(r#"{
+///   "camera": {"eye": [0, 0, 5], "target": [0, 0, 0], "up": [0, 1, 0],
+///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 16, "height": 16},
+///   "background": [0, 0, 1], "max_bounces": 1,
+///   "objects": [{"kind": "box", "center": [0, 0, 0], "half_extents": [0.5, 0.5, 0.5],
+///                "color": [1, 0, 0]}] }"#, "doc.json").unwrap();
+/// let mut renderer = Renderer::new(&ctx).unwrap();
+/// let out = render_scene_stereo(&mut renderer, &scene, 2.0, &RenderOptions::default(),
+///                               &CurvedOptions::default()).unwrap();
+/// assert_eq!((out.image.width(), out.image.height()), (32, 16));
+/// // The box is left of the right eye's centre and right of the left eye's.
+/// assert_eq!(out.image.pixel(8 + 3, 8), Some([255, 0, 0, 255]));
+/// assert_eq!(out.image.pixel(16 + 8 - 4, 8), Some([255, 0, 0, 255]));
+/// ```
+pub fn render_scene_stereo(
+    renderer: &mut Renderer,
+    scene: &Scene,
+    ipd: f32,
+    options: &RenderOptions,
+    curved: &CurvedOptions,
+) -> Result<StereoOutput, GpuError> {
+    let ctx = renderer.context().clone();
+    let scene = sized(&ctx, scene, options)?;
+    let pair = scene
+        .camera
+        .stereo_pair(ipd)
+        .ok_or_else(|| GpuError::InvalidInput {
+            what: "ipd".into(),
+            reason: format!("the distance between the eyes must be finite and >= 0, got {ipd}"),
+        })?;
+    let cameras = [
+        FrameCamera::of_scene(&pair[0])?,
+        FrameCamera::of_scene(&pair[1])?,
+    ];
+    let mut prepared = renderer.take_prepared(&scene, curved)?;
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let textures = [
+        image_texture(&ctx, width, height)?,
+        image_texture(&ctx, width, height)?,
+    ];
+    let views = textures
+        .each_ref()
+        .map(|t| ctx.create_texture_view(t, &wgpu::TextureViewDescriptor::default()));
+    let frame_options = one_frame(options);
+    let drawn = ctx.scoped("record stereo frame", |device| {
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("speculum stereo frame encoder"),
+        });
+        let target = StereoTarget::Views(views.each_ref().map(FrameTarget::new));
+        let report = renderer.draw_stereo(
+            &mut encoder,
+            &mut prepared,
+            &target,
+            &cameras,
+            &frame_options,
+        )?;
+        ctx.queue().submit([encoder.finish()]);
+        Ok::<_, GpuError>(report)
+    });
+    renderer.keep_prepared(prepared);
+    let report = drawn??;
+    let [left, right] = [&textures[0], &textures[1]].map(|t| read_texture(&ctx, t));
+    let image =
+        Rgba8Image::side_by_side(&left?, &right?).ok_or_else(|| GpuError::InvalidInput {
+            what: "stereo image".into(),
+            reason: "the eyes' images differ in height".into(),
+        })?;
+    Ok(StereoOutput { image, report })
+}
+
+/// `scene` with `options`' width and height, if they are set, checked
+/// against the device.
+fn sized(ctx: &GpuContext, scene: &Scene, options: &RenderOptions) -> Result<Scene, GpuError> {
+    let mut scene = scene.clone();
+    if let Some(w) = options.width {
+        scene.camera.width = w;
+    }
+    if let Some(h) = options.height {
+        scene.camera.height = h;
+    }
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let max = ctx.capabilities().max_texture_side;
+    if width == 0 || height == 0 || width > max || height > max {
+        return Err(GpuError::InvalidSize { width, height, max });
+    }
+    Ok(scene)
+}
+
+/// The texture an image is drawn into and read back from.
+fn image_texture(ctx: &GpuContext, width: u32, height: u32) -> Result<wgpu::Texture, GpuError> {
+    ctx.scoped("create image texture", |_| {
+        ctx.create_texture(&wgpu::TextureDescriptor {
+            label: Some("speculum image"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        })
+    })
+}
+
+/// The options of a frame drawn on its own: at its target's size, without
+/// occlusion queries (results of an earlier frame, from another camera,
+/// must not decide what this one draws).
+fn one_frame(options: &RenderOptions) -> RenderOptions {
+    RenderOptions {
+        width: None,
+        height: None,
+        occlusion_queries: false,
+        ..*options
+    }
 }

@@ -22,7 +22,7 @@ use crate::draw::recorder::{PassInputs, PassTarget, Recorder};
 use crate::draw::state::DrawState;
 use crate::error::GpuError;
 use crate::frame::resources::{FrameResources, PROFILED_PASSES};
-use crate::frame::target::{FrameReport, FrameTarget};
+use crate::frame::target::{FrameReport, FrameTarget, StereoReport, StereoTarget};
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::{COLOR_FORMAT, DepthOrder};
 use crate::gpu::profiler::{GpuProfiler, PassTiming};
@@ -216,6 +216,84 @@ impl Renderer {
             prepared,
             target,
             camera,
+            options,
+        )
+    }
+
+    /// Records one stereo frame of `prepared` into `encoder`: the two
+    /// `cameras` (`[left, right]`, e.g. [`FrameCamera::stereo_pair`]) planned
+    /// together ([`speculum::plan::StereoPlan`]: a pass exists where either
+    /// eye sees its surface, judged by both eyes' pixels), each eye drawn
+    /// from its share ([`speculum::plan::StereoPlan::eye_plan`]) into its
+    /// target, as [`Renderer::draw`] draws a mono frame with `options`.
+    ///
+    /// Where an eye's plan keeps the passes its mono plan keeps (always,
+    /// unless the other eye keeps a pass that is under the budgets in this
+    /// one), the eye's image is [`Renderer::draw`] of that camera byte for
+    /// byte. Each eye is drawn in its own render passes
+    /// ([`StereoMode::PerEye`](crate::StereoMode::PerEye)); the plan, the
+    /// mesh fitting and the uploads are made once.
+    ///
+    /// ```
+    /// use speculum_scene::Scene;
+    /// use speculum_wgpu::{FrameCamera, GpuContext, RenderOptions, Renderer, StereoTarget};
+    /// let Ok(ctx) = GpuContext::from_env() else { return };
+    /// let scene = Scene::from_json_str(r#"{
+    ///   "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+    ///              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 32, "height": 24},
+    ///   "background": [0, 0, 0], "max_bounces": 2,
+    ///   "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
+    ///                "half_size": [2, 2], "reflectance": [0.8, 0.8, 0.8]}] }"#, "doc.json").unwrap();
+    /// let mut renderer = Renderer::new(&ctx).unwrap();
+    /// let mut prepared = renderer.prepare(&scene).unwrap();
+    /// // A headset's swapchain image: one texture, a layer per eye.
+    /// let texture = ctx.device().create_texture(&wgpu::TextureDescriptor {
+    ///     label: Some("eyes"),
+    ///     size: wgpu::Extent3d { width: 64, height: 64, depth_or_array_layers: 2 },
+    ///     mip_level_count: 1, sample_count: 1, dimension: wgpu::TextureDimension::D2,
+    ///     format: wgpu::TextureFormat::Rgba8UnormSrgb,
+    ///     usage: wgpu::TextureUsages::RENDER_ATTACHMENT, view_formats: &[],
+    /// });
+    /// let head = FrameCamera::of_scene(&scene.camera).unwrap();
+    /// let eyes = head.stereo_pair(0.064).unwrap();
+    /// let mut encoder = ctx.device().create_command_encoder(&Default::default());
+    /// let report = renderer
+    ///     .draw_stereo(&mut encoder, &mut prepared, &StereoTarget::Layers(&texture), &eyes,
+    ///                  &RenderOptions::default())
+    ///     .unwrap();
+    /// assert_eq!(report.plan.passes().len(), 2); // the eyes and the floor's reflection
+    /// assert_eq!(report.eyes[1].passes, 2);
+    /// ctx.queue().submit([encoder.finish()]);
+    /// ```
+    ///
+    /// # Errors
+    ///
+    /// Those of [`Renderer::draw`] for each eye's target;
+    /// [`GpuError::InvalidTarget`] for targets of two sizes or formats, or a
+    /// layered texture without two layers; [`GpuError::InvalidInput`] for
+    /// cameras of different `fov_y_deg`, `near` or `far`, and for occlusion
+    /// queries; [`GpuError::TechniqueNotApplicable`] for a curved surface
+    /// drawn by virtual vertices (prepare with
+    /// [`CurvedMethod::RayCast`](crate::CurvedMethod::RayCast)). Nothing is
+    /// recorded into `encoder` when the check fails.
+    pub fn draw_stereo(
+        &mut self,
+        encoder: &mut wgpu::CommandEncoder,
+        prepared: &mut PreparedScene,
+        target: &StereoTarget<'_>,
+        cameras: &[FrameCamera; 2],
+        options: &RenderOptions,
+    ) -> Result<StereoReport, GpuError> {
+        crate::frame::draw_stereo(
+            crate::frame::Parts {
+                ctx: &self.ctx,
+                pipelines: &mut self.pipelines,
+                resources: &mut self.frame,
+                encoder,
+            },
+            prepared,
+            target,
+            cameras,
             options,
         )
     }

@@ -116,7 +116,10 @@ fn check_eye_plan(stereo: &StereoPlan, eye: Eye, mono: &speculum::plan::Plan) ->
         .filter(|p| p.eye(eye).is_some())
         .map(|p| p.common.path.clone())
         .collect();
-    assert_eq!(drawn_paths, shared, "{eye:?}: the passes with a share, in order");
+    assert_eq!(
+        drawn_paths, shared,
+        "{eye:?}: the passes with a share, in order"
+    );
     for (i, pass) in drawn.passes().iter().enumerate() {
         assert_eq!(pass.id, i);
         for &c in &pass.children {
@@ -132,8 +135,16 @@ fn check_eye_plan(stereo: &StereoPlan, eye: Eye, mono: &speculum::plan::Plan) ->
     }
     for (d, m) in drawn.passes().iter().zip(mono.passes()) {
         assert_eq!(unoccluded(d), unoccluded(m), "{eye:?}: {:?}", d.path);
-        assert!(d.occluded_mirrors.iter().all(|i| m.occluded_mirrors.contains(i)));
-        assert!(d.occluded_portals.iter().all(|i| m.occluded_portals.contains(i)));
+        assert!(
+            d.occluded_mirrors
+                .iter()
+                .all(|i| m.occluded_mirrors.contains(i))
+        );
+        assert!(
+            d.occluded_portals
+                .iter()
+                .all(|i| m.occluded_portals.contains(i))
+        );
     }
     true
 }

@@ -36,12 +36,14 @@ pub(super) struct Checked {
 }
 
 /// Checks the scene, the options against the device, and `target` (see the
-/// module docs), in that order.
+/// module docs), in that order; `target`'s texture has `layers` layers (2
+/// for a stereo frame drawn into the layers of one texture).
 pub(super) fn check(
     ctx: &GpuContext,
     prepared: &PreparedScene,
     target: &FrameTarget<'_>,
     options: &RenderOptions,
+    layers: u32,
 ) -> Result<Checked, GpuError> {
     if !prepared.gpu.is_on(ctx) {
         return Err(GpuError::ForeignScene);
@@ -78,7 +80,7 @@ pub(super) fn check(
     }
     let (virtual_vertex, ray_cast) = curved(ctx, prepared, options.technique)?;
     check_device(ctx, options)?;
-    let size = check_target(ctx, target)?;
+    let size = check_target(ctx, target, layers)?;
     for (what, wanted, actual) in [
         ("width", options.width, size.0),
         ("height", options.height, size.1),
@@ -159,8 +161,13 @@ fn check_device(ctx: &GpuContext, options: &RenderOptions) -> Result<(), GpuErro
     Ok(())
 }
 
-/// Checks `target` before anything is recorded into the caller's encoder.
-fn check_target(ctx: &GpuContext, target: &FrameTarget<'_>) -> Result<(u32, u32), GpuError> {
+/// Checks `target` (its texture of `layers` layers) before anything is
+/// recorded into the caller's encoder.
+fn check_target(
+    ctx: &GpuContext,
+    target: &FrameTarget<'_>,
+    layers: u32,
+) -> Result<(u32, u32), GpuError> {
     let refuse = |reason: String| GpuError::InvalidTarget { reason };
     let texture = target.view.texture();
     if !is_color_target_format(target.format) {
@@ -187,12 +194,12 @@ fn check_target(ctx: &GpuContext, target: &FrameTarget<'_>) -> Result<(u32, u32)
         )));
     }
     if texture.dimension() != wgpu::TextureDimension::D2
-        || texture.depth_or_array_layers() != 1
+        || texture.depth_or_array_layers() != layers
         || texture.sample_count() != 1
     {
         return Err(refuse(format!(
-            "needs a single-sample 2D texture of one layer, got {:?} with {} layers and {} \
-             samples",
+            "needs a single-sample 2D texture of {layers} layer(s), got {:?} with {} layers \
+             and {} samples",
             texture.dimension(),
             texture.depth_or_array_layers(),
             texture.sample_count()

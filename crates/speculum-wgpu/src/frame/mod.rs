@@ -29,7 +29,10 @@
 
 mod check;
 pub(crate) mod resources;
+mod stereo;
 pub(crate) mod target;
+
+pub(crate) use stereo::draw_stereo;
 
 use speculum::DepthRange;
 use speculum::glam::{UVec2, Vec4};
@@ -40,7 +43,9 @@ use crate::draw::blocks::PassUniforms;
 use crate::draw::pipeline::PipelineCache;
 use crate::error::GpuError;
 use crate::frame::check::{Checked, check};
-use crate::frame::resources::{FrameResources, PROFILED_PASSES, fit_attachments, write_uniforms};
+use crate::frame::resources::{
+    FrameResources, PROFILED_PASSES, ViewResources, fit_attachments, write_uniforms,
+};
 use crate::frame::target::{FrameReport, FrameTarget};
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::DepthOrder;
@@ -66,8 +71,44 @@ pub(crate) fn draw(
     camera: &FrameCamera,
     options: &RenderOptions,
 ) -> Result<FrameReport, GpuError> {
-    let checked = check(ctx, prepared, target, options)?;
+    let checked = check(ctx, prepared, target, options, 1)?;
     let planned = plan_frame(ctx, prepared, camera, options, checked)?;
+    let parts = Parts {
+        ctx,
+        pipelines,
+        resources,
+        encoder,
+    };
+    draw_planned(
+        parts,
+        prepared,
+        (target, camera),
+        options,
+        checked,
+        planned,
+        0,
+    )
+}
+
+/// Steps 3 and 4 of a frame whose plan is made: its technique's inputs,
+/// recorded into `target` with the renderer's `view`-th uniforms and
+/// textures (0 for a mono frame and a stereo frame's left eye, 1 for its
+/// right eye), and the frame's report.
+fn draw_planned(
+    parts: Parts<'_>,
+    prepared: &mut PreparedScene,
+    (target, camera): (&FrameTarget<'_>, &FrameCamera),
+    options: &RenderOptions,
+    checked: Checked,
+    planned: Planned,
+    view: usize,
+) -> Result<FrameReport, GpuError> {
+    let Parts {
+        ctx,
+        pipelines,
+        resources,
+        encoder,
+    } = parts;
     let (inputs, blocks) = technique_inputs(ctx, prepared, camera, options, checked, &planned)?;
     let drawing = drawing(prepared, checked, &planned, &inputs, options);
     record(
@@ -81,7 +122,7 @@ pub(crate) fn draw(
         &drawing,
         &inputs,
         &blocks,
-        target,
+        (target, view),
         options,
     )?;
     Ok(finish(
@@ -128,11 +169,11 @@ impl TechniqueInputs {
 }
 
 /// The renderer's parts a frame records with, and the caller's encoder.
-struct Parts<'r> {
-    ctx: &'r GpuContext,
-    pipelines: &'r mut PipelineCache,
-    resources: &'r mut FrameResources,
-    encoder: &'r mut wgpu::CommandEncoder,
+pub(crate) struct Parts<'r> {
+    pub(crate) ctx: &'r GpuContext,
+    pub(crate) pipelines: &'r mut PipelineCache,
+    pub(crate) resources: &'r mut FrameResources,
+    pub(crate) encoder: &'r mut wgpu::CommandEncoder,
 }
 
 /// Step 2: the plan for `camera` at the target's size, and the meshes and
@@ -144,7 +185,33 @@ fn plan_frame(
     options: &RenderOptions,
     checked: Checked,
 ) -> Result<Planned, GpuError> {
-    let (width, height) = checked.size;
+    let (plan_camera, depth) = plan_camera(ctx, camera, checked.size)?;
+    let max_bounces = options.max_bounces.unwrap_or(prepared.scene.max_bounces);
+    let plan = plan::build_world(
+        &plan_camera,
+        &world(prepared, options),
+        max_bounces as usize,
+        &Budgets::default(),
+    )
+    .map_err(plan_error)?;
+    let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
+    let meshes_uploaded = fit(prepared, checked, &eyes, camera, max_bounces)?;
+    Ok(Planned {
+        plan,
+        depth,
+        max_bounces,
+        meshes_uploaded,
+    })
+}
+
+/// The planner's camera for `camera` drawing a `size` image on `ctx`, in
+/// the device's depth convention (ReverseZ with float depth, else
+/// ZeroToOne).
+fn plan_camera(
+    ctx: &GpuContext,
+    camera: &FrameCamera,
+    (width, height): (u32, u32),
+) -> Result<(plan::Camera, DepthOrder), GpuError> {
     let (depth_range, depth) = if ctx.capabilities().float_depth {
         (DepthRange::ReverseZ, DepthOrder::Reversed)
     } else {
@@ -157,42 +224,50 @@ fn plan_frame(
         UVec2::new(width, height),
         depth_range,
     )
-    .ok_or_else(|| GpuError::Plan {
-        details: plan::PlanError::InvalidCamera.to_string(),
-    })?;
-    let max_bounces = options.max_bounces.unwrap_or(prepared.scene.max_bounces);
+    .ok_or_else(|| plan_error(plan::PlanError::InvalidCamera))?;
+    Ok((plan_camera, depth))
+}
+
+/// What the planner sees of the prepared scene: its mirrors, portals and,
+/// with occlusion on (and one sample), its occluders.
+fn world<'p>(prepared: &'p PreparedScene, options: &RenderOptions) -> plan::World<'p> {
     let occluders: &[plan::Occluder] = if options.occlusion && options.msaa == 1 {
         &prepared.occluders
     } else {
         &[]
     };
-    let world = plan::World {
+    plan::World {
         mirrors: &prepared.mirrors,
         portals: &prepared.portals,
         occluders,
-    };
-    let plan = plan::build_world(
-        &plan_camera,
-        &world,
-        max_bounces as usize,
-        &Budgets::default(),
-    )
-    .map_err(|e| GpuError::Plan {
+    }
+}
+
+/// The planner's refusal as the renderer's error.
+fn plan_error(e: plan::PlanError) -> GpuError {
+    GpuError::Plan {
         details: e.to_string(),
-    })?;
-    let eyes: Vec<_> = plan.passes().iter().map(|p| p.eye).collect();
-    let meshes_uploaded = prepared.fit_meshes(&eyes, camera.eye(), camera.fov_y_deg(), height)?;
+    }
+}
+
+/// The meshes fitted to the plan's virtual `eyes` (and `camera`'s), and the
+/// ray-cast surfaces' bounce count to `max_bounces`; whether the meshes
+/// were uploaded again.
+fn fit(
+    prepared: &mut PreparedScene,
+    checked: Checked,
+    eyes: &[speculum::glam::Vec3],
+    camera: &FrameCamera,
+    max_bounces: u32,
+) -> Result<bool, GpuError> {
+    let height = checked.size.1;
+    let meshes_uploaded = prepared.fit_meshes(eyes, camera.eye(), camera.fov_y_deg(), height)?;
     if checked.ray_cast && prepared.ray_cast_bounces != max_bounces {
         // Slot 2 of the scene buffer: (max_bounces, 0, 0, 0).
         prepared.gpu.write_ray_cast_slot(2, [max_bounces, 0, 0, 0]);
         prepared.ray_cast_bounces = max_bounces;
     }
-    Ok(Planned {
-        plan,
-        depth,
-        max_bounces,
-        meshes_uploaded,
-    })
+    Ok(meshes_uploaded)
 }
 
 /// Step 3: the pass blocks and what the technique draws with (see
@@ -291,7 +366,7 @@ fn record(
     drawing: &Drawing<'_>,
     inputs: &TechniqueInputs,
     blocks: &[PassUniforms],
-    target: &FrameTarget<'_>,
+    (target, view): (&FrameTarget<'_>, usize),
     options: &RenderOptions,
 ) -> Result<(), GpuError> {
     let Parts {
@@ -304,11 +379,11 @@ fn record(
         resources.profiler = GpuProfiler::new(ctx, PROFILED_PASSES)?;
     }
     let FrameResources {
-        uniforms,
+        views,
         attachments,
-        textures,
         profiler,
     } = resources;
+    let ViewResources { uniforms, textures } = &mut views[view];
     let (uniforms, bind_group) = write_uniforms(uniforms, ctx, pipelines, blocks)?;
     let (width, height) = (drawing.width, drawing.height);
     let attachments =
@@ -318,7 +393,7 @@ fn record(
     } else {
         None
     };
-    if let Some(p) = profiler.as_mut() {
+    if let Some(p) = profiler.as_mut().filter(|_| view == 0) {
         // Times of an earlier frame that were never read.
         p.discard();
     }

@@ -81,10 +81,20 @@ impl Attachments {
 /// Everything a renderer keeps between frames besides its pipelines.
 #[derive(Debug, Default)]
 pub(crate) struct FrameResources {
-    pub(super) uniforms: Option<(UniformArray, wgpu::BindGroup)>,
+    /// What each view of a frame draws with: `[0]` a mono frame's and a
+    /// stereo frame's left eye's, `[1]` the right eye's (made at the first
+    /// stereo frame). An eye has its own, as the two eyes are recorded into
+    /// one encoder and each writes its uniforms before the submission.
+    pub(super) views: [ViewResources; 2],
     pub(super) attachments: Option<Attachments>,
-    pub(super) textures: TexturePool,
     pub(crate) profiler: Option<GpuProfiler>,
+}
+
+/// The pass uniforms and the texture technique's pool of one view.
+#[derive(Debug, Default)]
+pub(super) struct ViewResources {
+    pub(super) uniforms: Option<(UniformArray, wgpu::BindGroup)>,
+    pub(super) textures: TexturePool,
 }
 
 /// `load`, then stored.

@@ -1,7 +1,7 @@
 //! Where a frame is drawn and what it drew: the caller's target and the
 //! frame's report.
 
-use speculum::plan::{Plan, Pruned};
+use speculum::plan::{Plan, Pruned, StereoPlan};
 
 /// Where [`crate::Renderer::draw`] draws: a view of the caller's texture
 /// and the format it is viewed in.
@@ -53,4 +53,42 @@ pub struct FrameReport {
     /// The plan the frame drew: its passes (mirror path, view, scissor,
     /// stencil reference, pixels, weight) and what was pruned.
     pub plan: Plan,
+}
+
+/// Where [`crate::Renderer::draw_stereo`] draws the two eyes.
+#[derive(Debug, Clone, Copy)]
+pub enum StereoTarget<'a> {
+    /// One target per eye, `[left, right]`, each as [`FrameTarget`] asks,
+    /// of one size and format.
+    Views([FrameTarget<'a>; 2]),
+    /// The two layers of one 2D texture (`depth_or_array_layers == 2`,
+    /// single-sample, `RENDER_ATTACHMENT`, a [`FrameTarget`] format): layer
+    /// 0 the left eye, layer 1 the right, as a headset's swapchain image.
+    Layers(&'a wgpu::Texture),
+}
+
+/// How a stereo frame was drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StereoMode {
+    /// Each eye in its own render passes, left first, into one encoder:
+    /// the plan made once for both eyes, the scene's meshes and uploads
+    /// shared, the drawing done twice. (One render pass for both eyes with
+    /// multiview is not drawn yet.)
+    PerEye,
+}
+
+/// What one stereo frame drew.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StereoReport {
+    /// Each eye's frame, `[left, right]`: its passes are the eye's plan
+    /// ([`StereoPlan::eye_plan`]).
+    pub eyes: [FrameReport; 2],
+    /// The pair's plan: one tree of passes with both eyes' shares.
+    pub plan: StereoPlan,
+    /// How the frame was drawn.
+    pub mode: StereoMode,
+    /// Whether the adapter offers `wgpu::Features::MULTIVIEW` (enabled on
+    /// the device), which a multiview drawing would use.
+    pub multiview_offered: bool,
 }

@@ -1,0 +1,198 @@
+//! A stereo frame ([`crate::Renderer::draw_stereo`]): both eyes planned
+//! together, each drawn from its share of the pair's plan.
+//!
+//! ```text
+//! 1 check     each eye's target as a mono frame's (two views of one size and format, or
+//!             the two layers of one texture); the cameras share fov_y, near and far; no
+//!             occlusion queries; curved surfaces only by ray casting
+//! 2 plan      one StereoPlan of the two cameras (speculum::plan::build_world of the pair);
+//!             the meshes fitted once to every virtual eye of both eyes
+//! 3, 4        for each eye, left first: its eye plan (StereoPlan::eye_plan) drawn as a mono
+//!             frame is, with that eye's uniforms and textures, into its target
+//! ```
+//!
+//! Each eye's plan equals its mono plan wherever the mono plan keeps the
+//! same passes, so each eye's image is then the mono frame of its camera,
+//! byte for byte. Multiview (one render pass for both eyes) is not drawn:
+//! the report says how the frame was drawn and whether the adapter offers
+//! it.
+
+use speculum::plan::{self, Budgets, Eye};
+
+use crate::camera::FrameCamera;
+use crate::error::GpuError;
+use crate::frame::check::check;
+use crate::frame::target::{FrameTarget, StereoMode, StereoReport, StereoTarget};
+use crate::frame::{Parts, Planned, draw_planned, fit, plan_camera, plan_error, world};
+use crate::gpu::context::GpuContext;
+use crate::options::RenderOptions;
+use crate::prepared::PreparedScene;
+
+/// Records one stereo frame (see the module docs).
+pub(crate) fn draw_stereo(
+    parts: Parts<'_>,
+    prepared: &mut PreparedScene,
+    target: &StereoTarget<'_>,
+    cameras: &[FrameCamera; 2],
+    options: &RenderOptions,
+) -> Result<StereoReport, GpuError> {
+    let Parts {
+        ctx,
+        pipelines,
+        resources,
+        encoder,
+    } = parts;
+    check_cameras(cameras, options)?;
+    let layer_views;
+    let (targets, layers) = match target {
+        StereoTarget::Views(views) => (*views, 1),
+        StereoTarget::Layers(texture) => {
+            layer_views = layers_of(ctx, texture)?;
+            let [left, right] = &layer_views;
+            let format = texture.format();
+            let target = |view| FrameTarget { view, format };
+            ([target(left), target(right)], 2)
+        }
+    };
+    let checked = [
+        check(ctx, prepared, &targets[0], options, layers)?,
+        check(ctx, prepared, &targets[1], options, layers)?,
+    ];
+    let (size, format) = (checked[0].size, targets[0].format);
+    if checked[1].size != size || targets[1].format != format {
+        return Err(GpuError::InvalidTarget {
+            reason: format!(
+                "the two eyes' targets differ: left {} x {} {format:?}, right {} x {} {:?}; a \
+                 stereo frame draws both eyes at one size and format",
+                size.0, size.1, checked[1].size.0, checked[1].size.1, targets[1].format
+            ),
+        });
+    }
+    if checked[0].virtual_vertex.is_some() {
+        return Err(GpuError::TechniqueNotApplicable {
+            technique: options.technique.name(),
+            reason: "a stereo frame draws sphere mirrors and water by ray casting only (the \
+                     virtual-vertex surface is tessellated for one eye): prepare the scene \
+                     with CurvedMethod::RayCast"
+                .into(),
+        });
+    }
+    let (left, depth) = plan_camera(ctx, &cameras[0], size)?;
+    let (right, _) = plan_camera(ctx, &cameras[1], size)?;
+    let max_bounces = options.max_bounces.unwrap_or(prepared.scene.max_bounces);
+    let pair = plan::build_world(
+        &[left, right],
+        &world(prepared, options),
+        max_bounces as usize,
+        &Budgets::default(),
+    )
+    .map_err(plan_error)?;
+    let eyes: Vec<_> = pair
+        .passes()
+        .iter()
+        .flat_map(|p| p.eyes.iter().flatten().map(|e| e.eye))
+        .collect();
+    let meshes_uploaded = fit(prepared, checked[0], &eyes, &cameras[0], max_bounces)?;
+    let mut reports = Vec::with_capacity(2);
+    for eye in Eye::BOTH {
+        let planned = Planned {
+            plan: pair.eye_plan(eye),
+            depth,
+            max_bounces,
+            meshes_uploaded,
+        };
+        let parts = Parts {
+            ctx,
+            pipelines: &mut *pipelines,
+            resources: &mut *resources,
+            encoder: &mut *encoder,
+        };
+        let camera = &cameras[eye];
+        let view = eye as usize;
+        let report = draw_planned(
+            parts,
+            prepared,
+            (&targets[eye], camera),
+            options,
+            checked[eye],
+            planned,
+            view,
+        )?;
+        reports.push(report);
+    }
+    let [left, right]: [_; 2] = reports.try_into().map_err(|_| GpuError::InvalidInput {
+        what: "stereo frame".into(),
+        reason: "not two eyes drawn".into(),
+    })?;
+    Ok(StereoReport {
+        eyes: [left, right],
+        plan: pair,
+        mode: StereoMode::PerEye,
+        multiview_offered: ctx.device().features().contains(wgpu::Features::MULTIVIEW),
+    })
+}
+
+/// The pair's cameras share one field of view, near and far (the meshes
+/// are fitted once for both), and the options draw no occlusion queries
+/// (their results are kept per pass of one eye).
+fn check_cameras(cameras: &[FrameCamera; 2], options: &RenderOptions) -> Result<(), GpuError> {
+    let [l, r] = cameras;
+    if (l.fov_y_deg(), l.near(), l.far()) != (r.fov_y_deg(), r.near(), r.far()) {
+        return Err(GpuError::InvalidInput {
+            what: "stereo cameras".into(),
+            reason: format!(
+                "the eyes' fov_y_deg, near and far differ (left {}, {}, {}; right {}, {}, {}): \
+                 a stereo frame draws two eyes of one projection",
+                l.fov_y_deg(),
+                l.near(),
+                l.far(),
+                r.fov_y_deg(),
+                r.near(),
+                r.far()
+            ),
+        });
+    }
+    if options.occlusion_queries {
+        return Err(GpuError::InvalidInput {
+            what: "RenderOptions::occlusion_queries".into(),
+            reason: "not drawn in stereo frames (the queries are kept per pass of one eye): \
+                     turn them off for draw_stereo"
+                .into(),
+        });
+    }
+    Ok(())
+}
+
+/// Views of layers 0 (left) and 1 (right) of `texture`; its shape is
+/// checked with each eye's target.
+fn layers_of(
+    ctx: &GpuContext,
+    texture: &wgpu::Texture,
+) -> Result<[wgpu::TextureView; 2], GpuError> {
+    if texture.depth_or_array_layers() != 2 || texture.dimension() != wgpu::TextureDimension::D2 {
+        return Err(GpuError::InvalidTarget {
+            reason: format!(
+                "a stereo frame's layered target is a 2D texture of two layers (left, right), \
+                 got {:?} with {} layers",
+                texture.dimension(),
+                texture.depth_or_array_layers()
+            ),
+        });
+    }
+    let layer = |base_array_layer| {
+        ctx.create_texture_view(
+            texture,
+            &wgpu::TextureViewDescriptor {
+                label: Some("speculum stereo eye"),
+                dimension: Some(wgpu::TextureViewDimension::D2),
+                base_array_layer,
+                array_layer_count: Some(1),
+                ..Default::default()
+            },
+        )
+    };
+    ctx.scoped("view the stereo target's layers", |_| [layer(0), layer(1)])
+        .map_err(|e| GpuError::InvalidTarget {
+            reason: format!("the layered texture cannot be drawn into (destroyed?): {e}"),
+        })
+}

@@ -1,0 +1,469 @@
+//! Stereo frames ([`Renderer::draw_stereo`], [`render_scene_stereo`]) on
+//! every backend (Vulkan and GL) and every technique: each half of the
+//! side-by-side image is the mono frame of that eye's camera (the scene
+//! with its eye and target moved by -r ipd/2 and +r ipd/2), byte for byte;
+//! a pass that covers no pixel centre in one eye, kept for the other, draws
+//! nothing there; a two-layer target holds what two views do; and the
+//! refusals.
+
+mod common;
+
+use common::reference::{Reference, backends, load_scene};
+use speculum::glam::Vec3;
+use speculum::plan::Eye;
+use speculum_scene::{Rgba8Image, Scene};
+use speculum_wgpu::testing::{Capability, require_or_skip};
+use speculum_wgpu::{
+    CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, GpuError, RenderOptions,
+    Renderer, StereoMode, StereoTarget, Technique, read_texture, render_scene_stereo,
+    render_scene_with,
+};
+
+const WIDTH: u32 = 160;
+const HEIGHT: u32 = 120;
+
+/// Columns `x0..x0 + width` of `image`.
+fn columns(image: &Rgba8Image, x0: u32, width: u32) -> Rgba8Image {
+    let mut rgba = Vec::new();
+    for y in 0..image.height() {
+        for x in x0..x0 + width {
+            rgba.extend_from_slice(&image.pixel(x, y).unwrap());
+        }
+    }
+    Rgba8Image::from_rgba(width, image.height(), rgba).unwrap()
+}
+
+/// `scene` seen from one eye `ipd` apart from the other, moved by hand:
+/// the camera's right vector `r = normalize(cross(target - eye, up))`,
+/// the eye and target moved by `sign * r * ipd / 2`.
+fn eye_scene(scene: &Scene, ipd: f32, sign: f32) -> Scene {
+    let c = scene.camera;
+    let r = (c.target - c.eye).cross(c.up).normalize();
+    let mut moved = scene.clone();
+    moved.camera.eye = c.eye + r * (sign * 0.5 * ipd);
+    moved.camera.target = c.target + r * (sign * 0.5 * ipd);
+    moved
+}
+
+/// The techniques drawn on `ctx`: clip-planes where it has clip distances.
+fn techniques(ctx: &GpuContext, test: &str) -> Vec<Technique> {
+    Technique::ALL
+        .into_iter()
+        .filter(|&t| {
+            t != Technique::ClipPlanes || require_or_skip(ctx, Capability::ClipDistances, test)
+        })
+        .collect()
+}
+
+/// Renders `scene` in stereo with every technique on every backend and
+/// checks each half against the mono frame of that eye, byte for byte
+/// (where the mono frame is refused, as background-fill refuses deep
+/// plans, the stereo frame must be refused too). A scene with sphere
+/// objects may differ: a stereo frame tessellates each sphere once, for
+/// the nearest virtual eye of both eyes, where each mono frame does for
+/// its own; such a half must agree with the tracer instead. Returns the
+/// halves equal to their mono frames and those checked with the tracer.
+fn halves_are_mono(name: &str, scene: &Scene, ipd: f32) -> (usize, usize) {
+    let (mut equal, mut traced) = (0, 0);
+    let spheres = scene
+        .objects
+        .iter()
+        .any(|o| matches!(o.shape, speculum_scene::Shape::Sphere { .. }));
+    let references =
+        [-1.0, 1.0].map(|sign| spheres.then(|| Reference::trace(&eye_scene(scene, ipd, sign))));
+    for (backend, ctx) in backends(name) {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        for technique in techniques(&ctx, name) {
+            let test = format!("{name} {backend} {}", technique.name());
+            let options = RenderOptions {
+                technique,
+                ..RenderOptions::default()
+            };
+            let stereo = render_scene_stereo(
+                &mut renderer,
+                scene,
+                ipd,
+                &options,
+                &CurvedOptions::default(),
+            );
+            let monos: Vec<_> = [-1.0, 1.0]
+                .map(|sign| {
+                    render_scene_with(&mut renderer, &eye_scene(scene, ipd, sign), &options)
+                })
+                .into_iter()
+                .collect();
+            let stereo = match stereo {
+                Ok(out) => out,
+                Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
+                    assert!(
+                        monos
+                            .iter()
+                            .all(|m| matches!(m, Err(GpuError::TechniqueNotApplicable { .. }))),
+                        "{test}: stereo refused ({reason}) where mono draws"
+                    );
+                    eprintln!("{test}: refused like mono: {reason}");
+                    continue;
+                }
+                Err(e) => panic!("{test}: {e}"),
+            };
+            assert_eq!(stereo.report.mode, StereoMode::PerEye);
+            assert_eq!(
+                (stereo.image.width(), stereo.image.height()),
+                (2 * WIDTH, HEIGHT)
+            );
+            let halves = [
+                columns(&stereo.image, 0, WIDTH),
+                columns(&stereo.image, WIDTH, WIDTH),
+            ];
+            assert_ne!(halves[0], halves[1], "{test}: the eyes see the same image");
+            for (eye, mono) in Eye::BOTH.into_iter().zip(monos) {
+                let mono = mono.unwrap_or_else(|e| panic!("{test} {eye:?} mono: {e}"));
+                assert_eq!(
+                    stereo.report.eyes[eye].passes, mono.passes,
+                    "{test} {eye:?}"
+                );
+                if halves[eye] == mono.image {
+                    equal += 1;
+                } else if let Some(reference) = &references[eye] {
+                    reference.check(&format!("stereo-{name}-{backend}-{eye:?}"), &halves[eye]);
+                    traced += 1;
+                } else {
+                    common::save_actual(&format!("stereo-{name}-{backend}-{eye:?}"), &halves[eye]);
+                    common::save_actual(&format!("mono-{name}-{backend}-{eye:?}"), &mono.image);
+                    panic!("{test}: the {eye:?} half differs from the eye's mono frame");
+                }
+            }
+            eprintln!(
+                "{test}: {equal} halves so far equal to their mono frames, {traced} checked with \
+                 the tracer ({} + {} passes, {} in the pair's plan)",
+                stereo.report.eyes[0].passes,
+                stereo.report.eyes[1].passes,
+                stereo.report.plan.passes().len()
+            );
+        }
+    }
+    (equal, traced)
+}
+
+#[test]
+fn mirror_room_halves_are_the_eyes_mono_frames() {
+    let scene = load_scene("mirror-room", WIDTH, HEIGHT);
+    let (equal, traced) = halves_are_mono("mirror-room", &scene, 0.3);
+    eprintln!("mirror-room: {equal} halves equal to mono, {traced} checked with the tracer");
+}
+
+/// Scenes without spheres (the test scenes' spheres taken out): every
+/// half is its mono frame, byte for byte.
+#[test]
+fn portal_and_mirror_halves_are_the_eyes_mono_frames() {
+    for name in [
+        "portal-in-mirror",
+        "portal-tunnel",
+        "overlapping-wall-mirrors",
+        "tori",
+    ] {
+        let mut scene = load_scene(name, WIDTH, HEIGHT);
+        scene
+            .objects
+            .retain(|o| !matches!(o.shape, speculum_scene::Shape::Sphere { .. }));
+        let (equal, traced) = halves_are_mono(name, &scene, 0.2);
+        assert_eq!(
+            traced, 0,
+            "{name}: no sphere, so no half is left to the tracer"
+        );
+        assert!(
+            equal >= 8 || backends("count").is_empty(),
+            "{name}: {equal} halves"
+        );
+    }
+}
+
+/// A scene whose spheres each eye tessellates differently: halves that
+/// differ from their mono frames agree with the tracer.
+#[test]
+fn sphere_scene_halves_agree_with_mono_or_the_tracer() {
+    let scene = load_scene("three-mirrors", WIDTH, HEIGHT);
+    let (equal, traced) = halves_are_mono("three-mirrors", &scene, 0.2);
+    eprintln!("three-mirrors: {equal} halves equal to mono, {traced} checked with the tracer");
+}
+
+/// Eyes at x = -0.5 (left) and +0.5 (right) looking down -z, 90 degrees,
+/// 100 x 100 pixels: at depth 1 an eye at x = e sees x in [e - 1, e + 1],
+/// a point (x, y, -1) on pixel x (x - e + 1) * 50. The mirror at z = -1,
+/// x in [-1.2, -0.495]: the right eye sees x in [-0.5, -0.495], pixels x
+/// in [0, 0.25], no pixel centre (the first is at 0.5), so its mono plan
+/// prunes the pass as too small; the left eye sees all of it, pixels x in
+/// [15, 50.25] (centres 15.5 to 49.5: 35 columns, of 24 rows, y in
+/// [38, 62]). The pair keeps the pass with a right share of 0 pixels,
+/// which every technique draws without touching a pixel: the right half is
+/// the right eye's mono frame, in which the mirror is black, byte for byte.
+#[test]
+fn a_pass_without_pixels_in_one_eye_draws_nothing_there() {
+    let scene = Scene::from_json_str(
+        r#"{
+      "camera": {"eye": [0, 0, 0], "target": [0, 0, -1], "up": [0, 1, 0],
+                 "fov_y_deg": 90, "near": 0.1, "far": 100, "width": 100, "height": 100},
+      "background": [0.1, 0.2, 0.3], "max_bounces": 2,
+      "objects": [{"kind": "box", "center": [0, 0, 3], "half_extents": [4, 4, 0.5],
+                   "color": [0.9, 0.6, 0.2]}],
+      "mirrors": [{"center": [-0.8475, 0, -1], "normal": [0, 0, 1], "up": [0, 1, 0],
+                   "half_size": [0.3525, 0.24], "reflectance": [0.8, 0.8, 0.8]}] }"#,
+        "sliver.json",
+    )
+    .unwrap();
+    for (backend, ctx) in backends("sliver") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        for technique in techniques(&ctx, "sliver") {
+            let test = format!("sliver {backend} {}", technique.name());
+            let options = RenderOptions {
+                technique,
+                ..RenderOptions::default()
+            };
+            let out = render_scene_stereo(
+                &mut renderer,
+                &scene,
+                1.0,
+                &options,
+                &CurvedOptions::default(),
+            )
+            .unwrap_or_else(|e| panic!("{test}: {e}"));
+            let pair = &out.report.plan;
+            assert_eq!(pair.passes().len(), 2, "{test}");
+            let mirror = &pair.passes()[1];
+            assert_eq!(mirror.eye(Eye::Right).map(|s| s.pixels), Some(0), "{test}");
+            assert!(
+                mirror.eye(Eye::Left).is_some_and(|s| s.pixels == 35 * 24),
+                "{test}"
+            );
+            assert_eq!(
+                out.report.eyes[Eye::Right].passes,
+                2,
+                "{test}: the right eye draws it"
+            );
+            for (eye, sign) in Eye::BOTH.into_iter().zip([-1.0, 1.0]) {
+                let mono =
+                    render_scene_with(&mut renderer, &eye_scene(&scene, 1.0, sign), &options)
+                        .unwrap_or_else(|e| panic!("{test}: {e}"));
+                let half = columns(&out.image, eye as u32 * 100, 100);
+                assert!(
+                    half == mono.image,
+                    "{test}: the {eye:?} half differs from mono"
+                );
+            }
+            // The right mono frame has no pass for it: the pair drew one more.
+            let right =
+                render_scene_with(&mut renderer, &eye_scene(&scene, 1.0, 1.0), &options).unwrap();
+            assert_eq!(right.passes, 1, "{test}");
+            // The left half shows the reflected box: pixel (30, 50) is on the
+            // mirror, 0.8 * 0.9 = 0.72 -> 184 red.
+            let [r, ..] = out.image.pixel(30, 50).unwrap();
+            assert_eq!(r, 184, "{test}");
+        }
+    }
+}
+
+/// The frame drawn into the two layers of one texture holds, layer by
+/// layer, what the frame drawn into two textures holds.
+#[test]
+fn layers_hold_what_two_views_hold() {
+    let scene = load_scene("mirror-room", WIDTH, HEIGHT);
+    for (backend, ctx) in backends("layers") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let views = render_scene_stereo(
+            &mut renderer,
+            &scene,
+            0.3,
+            &RenderOptions::default(),
+            &CurvedOptions::default(),
+        )
+        .unwrap();
+        let pair = scene.camera.stereo_pair(0.3).unwrap();
+        let cameras = pair.map(|c| FrameCamera::of_scene(&c).unwrap());
+        let mut prepared = renderer.prepare(&scene).unwrap();
+        let device = ctx.device();
+        let layered = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("eyes"),
+            size: wgpu::Extent3d {
+                width: WIDTH,
+                height: HEIGHT,
+                depth_or_array_layers: 2,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let copies = [0, 1].map(|_| {
+            common::target_texture(
+                &ctx,
+                (WIDTH, HEIGHT),
+                wgpu::TextureFormat::Rgba8Unorm,
+                wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+            )
+        });
+        let mut encoder = device.create_command_encoder(&Default::default());
+        let report = renderer
+            .draw_stereo(
+                &mut encoder,
+                &mut prepared,
+                &StereoTarget::Layers(&layered),
+                &cameras,
+                &RenderOptions::default(),
+            )
+            .unwrap();
+        assert_eq!(report.plan, views.report.plan, "{backend}");
+        for (layer, copy) in copies.iter().enumerate() {
+            encoder.copy_texture_to_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &layered,
+                    mip_level: 0,
+                    origin: wgpu::Origin3d {
+                        x: 0,
+                        y: 0,
+                        z: layer as u32,
+                    },
+                    aspect: wgpu::TextureAspect::All,
+                },
+                copy.as_image_copy(),
+                wgpu::Extent3d {
+                    width: WIDTH,
+                    height: HEIGHT,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+        ctx.queue().submit([encoder.finish()]);
+        for (layer, copy) in copies.iter().enumerate() {
+            let image = read_texture(&ctx, copy).unwrap();
+            let half = columns(&views.image, layer as u32 * WIDTH, WIDTH);
+            assert!(
+                image == half,
+                "{backend}: layer {layer} differs from its view"
+            );
+        }
+        eprintln!("{backend}: both layers equal the two views' images");
+    }
+}
+
+/// What a stereo frame refuses, by name, recording nothing.
+#[test]
+fn stereo_refusals_name_what_is_wrong() {
+    let scene = load_scene("mirror-room", 32, 24);
+    for (backend, ctx) in backends("refusals") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let mut prepared = renderer.prepare(&scene).unwrap();
+        let head = FrameCamera::of_scene(&scene.camera).unwrap();
+        let cameras = head.stereo_pair(0.1).unwrap();
+        let format = wgpu::TextureFormat::Rgba8Unorm;
+        let small = common::readable_texture(&ctx, (32, 24), format);
+        let large = common::readable_texture(&ctx, (64, 24), format);
+        let (sv, lv) = (
+            small.create_view(&Default::default()),
+            large.create_view(&Default::default()),
+        );
+        let mut draw =
+            |target: &StereoTarget<'_>, cameras: &[FrameCamera; 2], options: &RenderOptions| {
+                let mut encoder = ctx.device().create_command_encoder(&Default::default());
+                renderer.draw_stereo(&mut encoder, &mut prepared, target, cameras, options)
+            };
+        let two = StereoTarget::Views([FrameTarget::new(&sv), FrameTarget::new(&lv)]);
+        match draw(&two, &cameras, &RenderOptions::default()) {
+            Err(GpuError::InvalidTarget { reason }) => {
+                assert!(
+                    reason.contains("32 x 24") && reason.contains("64 x 24"),
+                    "{backend}: {reason}"
+                )
+            }
+            other => panic!("{backend}: two sizes: {other:?}"),
+        }
+        let one = StereoTarget::Views([FrameTarget::new(&sv), FrameTarget::new(&sv)]);
+        let queries = RenderOptions {
+            occlusion_queries: true,
+            ..RenderOptions::default()
+        };
+        match draw(&one, &cameras, &queries) {
+            Err(GpuError::InvalidInput { what, .. }) => {
+                assert_eq!(what, "RenderOptions::occlusion_queries", "{backend}")
+            }
+            other => panic!("{backend}: occlusion queries: {other:?}"),
+        }
+        let wide = FrameCamera::look_at(
+            Vec3::new(0.1, 1.4, 2.6),
+            Vec3::ZERO,
+            Vec3::Y,
+            90.0,
+            0.05,
+            50.0,
+        )
+        .unwrap();
+        match draw(&one, &[cameras[0], wide], &RenderOptions::default()) {
+            Err(GpuError::InvalidInput { what, reason }) => {
+                assert_eq!(what, "stereo cameras", "{backend}");
+                assert!(
+                    reason.contains("65") && reason.contains("90"),
+                    "{backend}: {reason}"
+                );
+            }
+            other => panic!("{backend}: two fields of view: {other:?}"),
+        }
+        let flat = StereoTarget::Layers(&small);
+        match draw(&flat, &cameras, &RenderOptions::default()) {
+            Err(GpuError::InvalidTarget { reason }) => {
+                assert!(reason.contains("two layers"), "{backend}: {reason}")
+            }
+            other => panic!("{backend}: one layer: {other:?}"),
+        }
+        assert!(matches!(
+            head.stereo_pair(f32::NAN),
+            Err(GpuError::InvalidInput { .. })
+        ));
+        assert!(matches!(
+            render_scene_stereo(
+                &mut renderer,
+                &scene,
+                -0.1,
+                &RenderOptions::default(),
+                &CurvedOptions::default()
+            ),
+            Err(GpuError::InvalidInput { .. })
+        ));
+    }
+}
+
+/// A sphere mirror drawn by virtual vertices is tessellated for one eye:
+/// refused, and drawn when prepared for ray casting.
+#[test]
+fn virtual_vertices_are_refused_and_ray_casting_draws() {
+    let scene = load_scene("sphere-mirror", 64, 48);
+    for (backend, ctx) in backends("virtual vertices") {
+        if !require_or_skip(&ctx, Capability::ClipDistances, "virtual vertices") {
+            continue;
+        }
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let options = RenderOptions::default();
+        match render_scene_stereo(
+            &mut renderer,
+            &scene,
+            0.1,
+            &options,
+            &CurvedOptions::default(),
+        ) {
+            Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
+                assert!(
+                    reason.contains("CurvedMethod::RayCast"),
+                    "{backend}: {reason}"
+                )
+            }
+            other => panic!("{backend}: virtual vertices: {other:?}"),
+        }
+        let ray_cast = CurvedOptions {
+            method: CurvedMethod::RayCast,
+            ..CurvedOptions::default()
+        };
+        let out = render_scene_stereo(&mut renderer, &scene, 0.1, &options, &ray_cast)
+            .unwrap_or_else(|e| panic!("{backend}: ray cast: {e}"));
+        assert_eq!(out.image.width(), 128);
+    }
+}
