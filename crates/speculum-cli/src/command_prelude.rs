@@ -220,6 +220,18 @@ impl BackendArg {
 }
 
 /// `--msaa` is 1 or 4.
+/// `--stereo`'s value (`plan`, `render`, `view`): the interpupillary
+/// distance in metres, a finite number, 0 or more.
+pub(crate) fn parse_ipd(text: &str) -> Result<f32, String> {
+    let ipd: f32 = text.trim().parse().map_err(|_| {
+        "the interpupillary distance in metres must be a number, such as 0.064".to_string()
+    })?;
+    if !ipd.is_finite() || ipd < 0.0 {
+        return Err("the interpupillary distance in metres must be finite and 0 or more".into());
+    }
+    Ok(ipd)
+}
+
 pub(crate) fn check_msaa(msaa: u32) -> Result<(), CliError> {
     if msaa != 1 && msaa != 4 {
         return Err(CliError(format!("--msaa must be 1 or 4, got {msaa}")));

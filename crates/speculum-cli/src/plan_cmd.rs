@@ -48,7 +48,7 @@ pub(crate) struct PlanArgs {
         long,
         value_name = "IPD",
         allow_negative_numbers = true,
-        value_parser = stereo::parse_ipd,
+        value_parser = parse_ipd,
         long_help = "Plan a headset's two eyes as one tree: the left eye at eye - r IPD/2 \
 looking at target - r IPD/2, the right at +, r the camera's right vector, IPD in metres \
 (a finite number, 0 or more). Each pass shows both eyes' pixels and scissor rectangles \

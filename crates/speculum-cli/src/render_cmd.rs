@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use speculum_wgpu::{
     ClipMethod, ContextOptions, CurvedMethod, CurvedOptions, GpuContext, Overlay, RenderOptions,
-    Renderer, render_scene_curved,
+    Renderer, render_scene_curved, render_scene_stereo,
 };
 
 use crate::command_prelude::*;
@@ -57,6 +57,15 @@ pub(crate) struct RenderArgs {
     /// 3 yellow, 4 orange, 5 red, 6 magenta, 7 cyan, 8 and deeper white).
     #[arg(long, value_enum, default_value = "none")]
     overlay: OverlayArg,
+    /// Render a headset's two eyes, IPD metres apart, side by side.
+    #[arg(
+        long,
+        value_name = "IPD",
+        allow_negative_numbers = true,
+        value_parser = parse_ipd,
+        long_help = "Render a headset's two eyes side by side into one PNG twice the width: the left eye (left half) at eye - r IPD/2 looking at target - r IPD/2, the right at +, r the camera's right vector, IPD in metres (a finite number, 0 or more). The eyes are planned as one tree (`speculum plan --stereo IPD`) and each drawn from its share; each half is the mono render of that eye's camera (README, \"Stereo\")."
+    )]
+    stereo: Option<f32>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -134,6 +143,31 @@ pub(crate) fn run(args: &RenderArgs, quiet: bool) -> Result<(), CliError> {
         ..CurvedOptions::default()
     };
     let mut renderer = Renderer::new(&ctx).map_err(|e| CliError(e.to_string()))?;
+    if let Some(ipd) = args.stereo {
+        if args.profile {
+            return Err(CliError(
+                "--profile times mono frames: leave out --stereo to time one".into(),
+            ));
+        }
+        let out = render_scene_stereo(&mut renderer, &scene, ipd, &options, &curved)
+            .map_err(|e| CliError(e.to_string()))?;
+        write_image(&args.output, &out.image)?;
+        let [left, right] = &out.report.eyes;
+        report_written(
+            quiet,
+            &args.output,
+            &format!(
+                "{}x{}, two eyes {ipd} apart: {} passes planned, {} drawn in the left eye, {} in \
+                 the right",
+                out.image.width(),
+                out.image.height(),
+                out.report.plan.passes().len(),
+                left.passes,
+                right.passes
+            ),
+        );
+        return Ok(());
+    }
     let out = render_scene_curved(&mut renderer, &scene, &options, &curved)
         .map_err(|e| CliError(e.to_string()))?;
     // The renderer plans with the default budgets; say so when the pass

@@ -1,5 +1,6 @@
 //! `speculum plan --stereo IPD`: the scene's camera as a headset's pair
-//! (`Camera::stereo_pair`), planned as one tree with the mono plan's
+//! (`SceneCamera::stereo_pair`: its eye and target moved by -r IPD/2 and
+//! +r IPD/2, as `speculum render --stereo` draws them), planned as one tree with the mono plan's
 //! world and budgets, printed as a tree with both eyes' pixels or as the
 //! stereo JSON object (docs/planner.md, "speculum plan --stereo").
 
@@ -13,17 +14,6 @@ use super::format::{
     self, EyeFields, mirror_legend, object, path_fields, path_label, portal_legend, vec3,
 };
 use crate::command_prelude::*;
-
-/// `--stereo`'s value: metres, a finite number, 0 or more.
-pub(crate) fn parse_ipd(text: &str) -> Result<f32, String> {
-    let ipd: f32 = text.trim().parse().map_err(|_| {
-        "the interpupillary distance in metres must be a number, such as 0.064".to_string()
-    })?;
-    if !ipd.is_finite() || ipd < 0.0 {
-        return Err("the interpupillary distance in metres must be finite and 0 or more".into());
-    }
-    Ok(ipd)
-}
 
 /// Plans the pair and prints it.
 pub(crate) fn run(
@@ -48,14 +38,22 @@ pub(crate) fn run(
 /// mirrors, portals, occluders, bounces and budgets `Scene::plan` gives
 /// the mono camera: the same world, planned for `&[left, right]`.
 fn plan_pair(scene: &Scene, options: &PlanOptions, ipd: f32) -> Result<StereoPlan, CliError> {
-    let camera = scene
-        .plan_camera(options.depth_range, options.infinite_far)
-        .ok_or(PlanError::InvalidCamera)?;
-    let pair = camera.stereo_pair(ipd).ok_or_else(|| {
+    let no_pair = || {
         CliError(format!(
             "--stereo {ipd}: the scene's camera gives no pair of eyes that far apart"
         ))
-    })?;
+    };
+    // Each eye is the scene's camera with its eye and target moved, as
+    // `speculum render --stereo` draws it.
+    let eye_camera = |camera: speculum_scene::SceneCamera| {
+        let mut moved = scene.clone();
+        moved.camera = camera;
+        moved
+            .plan_camera(options.depth_range, options.infinite_far)
+            .ok_or(PlanError::InvalidCamera)
+    };
+    let [left, right] = scene.camera.stereo_pair(ipd).ok_or_else(no_pair)?;
+    let pair = [eye_camera(left)?, eye_camera(right)?];
     let bounces = options.max_bounces.unwrap_or(scene.max_bounces) as usize;
     let occluders = if options.occlusion {
         scene.plan_occluders()
