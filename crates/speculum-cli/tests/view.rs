@@ -662,3 +662,49 @@ fn a_gltf_model_views_as_it_renders() {
         }
     }
 }
+
+#[test]
+fn stereo_shows_both_eyes_as_render_stereo_writes_them() {
+    let scene = repo("scenes/mirror-room.json");
+    let scene_arg = scene.to_str().unwrap();
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let out = view(
+            &display,
+            d,
+            backend,
+            &[scene_arg, "--size", "240", "100", "--stereo", "0.3"],
+            "wait 2\nexpect-ok\nscreenshot shot.png\ncapture window.png\nquit\n",
+        );
+        check(&out, "speculum view --stereo");
+        let want = d.join("render.png");
+        render(
+            &display,
+            backend,
+            &[
+                scene_arg, "--width", "120", "--height", "100", "--stereo", "0.3",
+            ],
+            &want,
+        );
+        assert!(
+            same_pixels(&d.join("shot.png"), &want),
+            "{backend}: the stereo screenshot is render --stereo's image"
+        );
+        let shown = agreement(&d.join("window.png"), &want);
+        eprintln!("{backend}: the stereo window: {}", shown.summary());
+        if let Err(why) = shown.check() {
+            panic!("{backend}: the window shows both eyes: {why}");
+        }
+        // The two halves are two eyes, not one image twice.
+        let both = Rgba8Image::read_png(&d.join("window.png")).unwrap();
+        let differ = (0..100)
+            .flat_map(|y| (0..120).map(move |x| (x, y)))
+            .filter(|&(x, y)| both.pixel(x, y) != both.pixel(x + 120, y))
+            .count();
+        assert!(
+            differ > 500,
+            "{backend}: the halves differ at {differ} pixels only"
+        );
+    }
+}

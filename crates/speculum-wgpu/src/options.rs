@@ -216,7 +216,8 @@ pub enum Overlay {
     /// Each pixel in the false colour of the depth of the pass that drew it.
     Depth,
     /// Pass `id` of the frame's plan as in the image, the others dimmed (an
-    /// id the plan does not have dims every pass).
+    /// id the plan does not have dims every pass). In a stereo frame, `id`
+    /// is a pass of the pair's plan ([`crate::StereoReport::plan`]).
     Isolate(usize),
 }
 

@@ -467,3 +467,59 @@ fn virtual_vertices_are_refused_and_ray_casting_draws() {
         assert_eq!(out.image.width(), 128);
     }
 }
+
+/// `Overlay::Isolate` names a pass of the pair's plan: each half is the
+/// mono frame isolating the pass of the same path in that eye's plan.
+#[test]
+fn isolate_names_a_pass_of_the_pairs_plan() {
+    let mut scene = load_scene("overlapping-wall-mirrors", WIDTH, HEIGHT);
+    scene
+        .objects
+        .retain(|o| !matches!(o.shape, speculum_scene::Shape::Sphere { .. }));
+    for (backend, ctx) in backends("isolate") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        let plain = render_scene_stereo(
+            &mut renderer,
+            &scene,
+            0.2,
+            &RenderOptions::default(),
+            &CurvedOptions::default(),
+        )
+        .unwrap();
+        let pair = &plain.report.plan;
+        let chosen = pair.passes().len() - 1;
+        let path = &pair.passes()[chosen].common.path;
+        let isolate = |id| RenderOptions {
+            overlay: speculum_wgpu::Overlay::Isolate(id),
+            ..RenderOptions::default()
+        };
+        let out = render_scene_stereo(
+            &mut renderer,
+            &scene,
+            0.2,
+            &isolate(chosen),
+            &CurvedOptions::default(),
+        )
+        .unwrap();
+        assert_ne!(
+            out.image, plain.image,
+            "{backend}: the overlay changed nothing"
+        );
+        for (eye, sign) in Eye::BOTH.into_iter().zip([-1.0, 1.0]) {
+            let drawn = &plain.report.eyes[eye].plan;
+            let id = drawn
+                .passes()
+                .iter()
+                .find(|p| &p.path == path)
+                .map_or(usize::MAX, |p| p.id);
+            let mono =
+                render_scene_with(&mut renderer, &eye_scene(&scene, 0.2, sign), &isolate(id))
+                    .unwrap();
+            let half = columns(&out.image, eye as u32 * WIDTH, WIDTH);
+            assert!(
+                half == mono.image,
+                "{backend} {eye:?}: isolating {path:?} (id {id})"
+            );
+        }
+    }
+}

@@ -85,6 +85,8 @@ struct App {
     panels: PanelState,
     status: String,
     report: Option<FrameReport>,
+    /// With `--stereo`, the last frame's pair plan.
+    pair: Option<speculum::plan::StereoPlan>,
     draw_error: Option<String>,
     timings: Vec<PassTiming>,
     last_frame: Option<Instant>,
@@ -114,6 +116,7 @@ impl App {
             panels: PanelState::default(),
             status,
             report: None,
+            pair: None,
             draw_error: None,
             timings: Vec::new(),
             last_frame: None,

@@ -6,7 +6,8 @@
 //! ```text
 //! screenshot   render_scene_curved(shown scene, image options, curved options) at the view's
 //!              current size -> the PNG `speculum render` writes for the same scene, camera,
-//!              options and size, byte for byte
+//!              options and size, byte for byte (with --stereo, render_scene_stereo: the PNG
+//!              of `speculum render --stereo`)
 //! capture      the frame's surface texture read back (Vulkan: COPY_SRC) or, where the surface
 //!              cannot be (GL), the same paint jobs painted again into a texture of its size
 //!              and format; then the 3D view's rectangle of it, or the whole window
@@ -15,7 +16,7 @@
 use std::path::{Path, PathBuf};
 
 use speculum_scene::Rgba8Image;
-use speculum_wgpu::{GpuContext, Renderer, read_texture, render_scene_curved};
+use speculum_wgpu::{GpuContext, Renderer, read_texture, render_scene_curved, render_scene_stereo};
 
 use crate::command_prelude::write_image;
 use crate::error::CliError;
@@ -41,14 +42,16 @@ impl Screenshots {
                 .renderer
                 .insert(Renderer::new(ctx).map_err(|e| CliError(e.to_string()))?),
         };
-        let out = render_scene_curved(
-            renderer,
-            &session.shown_scene(),
-            &session.image_options(),
-            &session.curved_options(),
-        )
+        let scene = session.shown_scene();
+        let (options, curved) = (session.image_options(), session.curved_options());
+        let image = match session.stereo {
+            Some(ipd) => {
+                render_scene_stereo(renderer, &scene, ipd, &options, &curved).map(|out| out.image)
+            }
+            None => render_scene_curved(renderer, &scene, &options, &curved).map(|out| out.image),
+        }
         .map_err(|e| CliError(e.to_string()))?;
-        write_image(path, &out.image)
+        write_image(path, &image)
     }
 }
 

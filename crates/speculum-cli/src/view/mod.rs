@@ -43,7 +43,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use crate::command_prelude::{BackendArg, TechniqueArg, check_msaa, check_overrides};
+use crate::command_prelude::{BackendArg, TechniqueArg, check_msaa, check_overrides, parse_ipd};
 use crate::error::CliError;
 
 /// `speculum view --help` after the options: keys, mouse, script steps.
@@ -126,6 +126,11 @@ pub(crate) struct ViewArgs {
     /// when a step fails.
     #[arg(long, value_name = "FILE")]
     pub(crate) script: Option<PathBuf>,
+    /// Show a headset's two eyes, IPD metres apart, side by side (each
+    /// half of the view one eye, as `render --stereo IPD`); the panels show
+    /// the left eye's plan.
+    #[arg(long, value_name = "IPD", allow_negative_numbers = true, value_parser = parse_ipd)]
+    pub(crate) stereo: Option<f32>,
 }
 
 pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
@@ -158,6 +163,7 @@ pub(crate) fn run(args: &ViewArgs, quiet: bool) -> Result<(), CliError> {
         technique: args.technique.to_technique(),
         max_bounces: args.max_bounces,
         msaa: args.msaa,
+        stereo: args.stereo,
     };
     // Before the display: a scene that cannot be shown is refused the
     // same way with or without a window.

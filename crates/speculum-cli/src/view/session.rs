@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use speculum::glam::Vec3;
-use speculum_scene::{Light, Scene, Shading};
+use speculum_scene::{Light, Scene, SceneCamera, Shading};
 use speculum_wgpu::{
     ClipMethod, CurvedMethod, CurvedOptions, FrameCamera, GpuError, Overlay, RenderOptions,
     Technique,
@@ -74,11 +74,13 @@ pub(crate) struct Settings {
 }
 
 /// The options the command line starts with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Start {
     pub(crate) technique: Technique,
     pub(crate) max_bounces: Option<u32>,
     pub(crate) msaa: u32,
+    /// `--stereo IPD`: both eyes side by side.
+    pub(crate) stereo: Option<f32>,
 }
 
 /// The light of the shading switch when the scene has none.
@@ -102,6 +104,9 @@ pub(crate) struct Session {
     /// The 3D view's size in pixels: `--size` (or the scene camera's) to
     /// start with, then what the window's layout leaves it.
     pub(crate) size: (u32, u32),
+    /// `--stereo IPD`: the view shows two eyes this far apart side by side,
+    /// each half its width (a column left black when the width is odd).
+    pub(crate) stereo: Option<f32>,
 }
 
 /// The pose of a scene's camera.
@@ -127,6 +132,7 @@ impl Session {
             path: path.cloned(),
             size: size.unwrap_or((scene.camera.width, scene.camera.height)),
             controller: Controller::Orbit(Orbit::new(scene_pose(&scene))),
+            stereo: start.stereo,
             scene,
             error: None,
             reloads: 0,
@@ -185,16 +191,50 @@ impl Session {
     /// controller's pose and the view's size, and the shading switch.
     pub(crate) fn shown_scene(&self) -> Scene {
         let mut scene = self.scene.clone();
-        let pose = self.controller.pose();
-        scene.camera.eye = pose.eye;
-        scene.camera.target = pose.target;
-        scene.camera.up = pose.up;
-        scene.camera.width = self.size.0;
-        scene.camera.height = self.size.1;
+        scene.camera = self.shown_camera();
         if let Some(shading) = self.settings.shading {
             scene.shading = shading;
         }
         scene
+    }
+
+    /// The scene's camera at the controller's pose and the view's size.
+    fn shown_camera(&self) -> SceneCamera {
+        let pose = self.controller.pose();
+        SceneCamera {
+            eye: pose.eye,
+            target: pose.target,
+            up: pose.up,
+            width: self.size.0,
+            height: self.size.1,
+            ..self.scene.camera
+        }
+    }
+
+    /// The size of what one camera draws: the view's, or with `--stereo`
+    /// one eye's half of it.
+    pub(crate) fn image_size(&self) -> (u32, u32) {
+        match self.stereo {
+            Some(_) => (self.size.0 / 2, self.size.1),
+            None => self.size,
+        }
+    }
+
+    /// The eyes of a stereo frame `ipd` apart, `[left, right]`: the shown
+    /// scene's camera moved as `speculum render --stereo` moves it.
+    pub(crate) fn frame_cameras(&self, ipd: f32) -> Result<[FrameCamera; 2], GpuError> {
+        let pair =
+            self.shown_scene()
+                .camera
+                .stereo_pair(ipd)
+                .ok_or_else(|| GpuError::InvalidInput {
+                    what: "--stereo".into(),
+                    reason: format!("no pair of eyes {ipd} apart"),
+                })?;
+        Ok([
+            FrameCamera::of_scene(&pair[0])?,
+            FrameCamera::of_scene(&pair[1])?,
+        ])
     }
 
     /// The camera of the frame.
@@ -214,13 +254,14 @@ impl Session {
     }
 
     /// The options `speculum render` would be given for the image shown:
-    /// no overlay, no timing, the view's size.
+    /// no overlay, no timing, the view's size (one eye's with `--stereo`).
     pub(crate) fn image_options(&self) -> RenderOptions {
         let s = &self.settings;
+        let (width, height) = self.image_size();
         RenderOptions {
             technique: s.technique,
-            width: Some(self.size.0),
-            height: Some(self.size.1),
+            width: Some(width),
+            height: Some(height),
             max_bounces: s.max_bounces,
             msaa: s.msaa,
             clip: s.clip,

@@ -8,7 +8,9 @@
 //! 2 plan      one StereoPlan of the two cameras (speculum::plan::build_world of the pair);
 //!             the meshes fitted once to every virtual eye of both eyes
 //! 3, 4        for each eye, left first: its eye plan (StereoPlan::eye_plan) drawn as a mono
-//!             frame is, with that eye's uniforms and textures, into its target
+//!             frame is, with that eye's uniforms and textures, into its target; an
+//!             Overlay::Isolate(id) names a pass of the pair's plan, found in each eye's
+//!             plan by its path
 //! ```
 //!
 //! Each eye's plan equals its mono plan wherever the mono plan keeps the
@@ -17,7 +19,7 @@
 //! the report says how the frame was drawn and whether the adapter offers
 //! it.
 
-use speculum::plan::{self, Budgets, Eye};
+use speculum::plan::{self, Budgets, Eye, Plan, StereoPlan};
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
@@ -25,7 +27,7 @@ use crate::frame::check::check;
 use crate::frame::target::{FrameTarget, StereoMode, StereoReport, StereoTarget};
 use crate::frame::{Parts, Planned, draw_planned, fit, plan_camera, plan_error, world};
 use crate::gpu::context::GpuContext;
-use crate::options::RenderOptions;
+use crate::options::{Overlay, RenderOptions};
 use crate::prepared::PreparedScene;
 
 /// Records one stereo frame (see the module docs).
@@ -95,8 +97,14 @@ pub(crate) fn draw_stereo(
     let meshes_uploaded = fit(prepared, checked[0], &eyes, &cameras[0], max_bounces)?;
     let mut reports = Vec::with_capacity(2);
     for eye in Eye::BOTH {
+        let plan = pair.eye_plan(eye);
+        let options = RenderOptions {
+            overlay: eye_overlay(options.overlay, &pair, &plan),
+            ..*options
+        };
+        let options = &options;
         let planned = Planned {
-            plan: pair.eye_plan(eye),
+            plan,
             depth,
             max_bounces,
             meshes_uploaded,
@@ -130,6 +138,20 @@ pub(crate) fn draw_stereo(
         mode: StereoMode::PerEye,
         multiview_offered: ctx.device().features().contains(wgpu::Features::MULTIVIEW),
     })
+}
+
+/// `overlay` for one eye's plan `drawn`: [`Overlay::Isolate`] names a pass
+/// of the `pair`'s plan, which the eye's plan numbers by its own ids (the
+/// pass of the same path, or none).
+fn eye_overlay(overlay: Overlay, pair: &StereoPlan, drawn: &Plan) -> Overlay {
+    match overlay {
+        Overlay::Isolate(id) => {
+            let path = pair.passes().get(id).map(|p| &p.common.path);
+            let found = drawn.passes().iter().find(|p| Some(&p.path) == path);
+            Overlay::Isolate(found.map_or(usize::MAX, |p| p.id))
+        }
+        other => other,
+    }
 }
 
 /// The pair's cameras share one field of view, near and far (the meshes

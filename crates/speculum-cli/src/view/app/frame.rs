@@ -146,6 +146,7 @@ impl App {
             Ok(Some(drawn)) => {
                 let timed = drawn.report.timed;
                 self.report = Some(drawn.report);
+                self.pair = drawn.pair;
                 if self.session.error.is_none() {
                     self.draw_error = None;
                 }
@@ -160,15 +161,21 @@ impl App {
     }
 
     /// The overlay of this frame: the isolated pass found again in the
-    /// last frame's plan by its path.
+    /// last frame's plan by its path (the pair's plan with `--stereo`).
     fn overlay(&self) -> Overlay {
         match &self.panels.isolated {
-            Some(path) => Overlay::Isolate(
-                self.report
+            Some(path) => Overlay::Isolate(match &self.pair {
+                Some(pair) => pair
+                    .passes()
+                    .iter()
+                    .find(|p| &p.common.path == path)
+                    .map_or(usize::MAX, |p| p.common.id),
+                None => self
+                    .report
                     .as_ref()
                     .and_then(|r| r.plan.passes().iter().find(|p| &p.path == path))
                     .map_or(usize::MAX, |p| p.id),
-            ),
+            }),
             None => self.session.settings.overlay,
         }
     }
