@@ -12,6 +12,9 @@
 //!                printed beside a measured one; the demo at 1280x720 (frames per second =
 //!                1 / time); and the parts of a frame: planning alone, planning and recording
 //!                without submitting
+//! stereo         a stereo frame (Renderer::draw_stereo, two 1280x720 eyes 0.064 apart) of
+//!                mirror-room and of the demo against the mono frame of the head's camera,
+//!                and two mono frames (one per eye) against it, measured frame against frame
 //! portal_depth   prepared frames of scenes/portal-tunnel.json at 1280x720 with max_bounces
 //!                0, 1, 2, 4, 6, 8 and 12, each beside its ideal ratio and its time measured
 //!                against depth 0; written to target/portal-depth.csv for the plot
@@ -41,7 +44,7 @@ use speculum_scene::trace::TraceOptions;
 use speculum_scene::{Scene, Tracer};
 use speculum_wgpu::{
     CurvedMethod, CurvedOptions, FrameCamera, FrameReport, FrameTarget, GpuContext, PreparedScene,
-    RenderOptions, Renderer, Technique, render_scene_curved, render_scene_with,
+    RenderOptions, Renderer, StereoTarget, Technique, render_scene_curved, render_scene_with,
 };
 
 const WIDTH: u32 = 320;
@@ -251,21 +254,94 @@ fn alternating_ratio(
         );
         t.elapsed().as_secs_f64()
     };
-    // Every other pair in the other order, so that neither frame is
-    // always the one drawn right after the other.
+    alternating(renderer, |r| time(r, a), |r| time(r, b))
+}
+
+/// The median over [`PAIRS`] pairs of `a()` over `b()` (each a frame's
+/// seconds), every other pair in the other order, so that neither frame is
+/// always the one drawn right after the other.
+fn alternating(
+    renderer: &mut Renderer,
+    mut a: impl FnMut(&mut Renderer) -> f64,
+    mut b: impl FnMut(&mut Renderer) -> f64,
+) -> f64 {
     let mut ratios: Vec<f64> = (0..PAIRS)
         .map(|i| {
             if i % 2 == 0 {
-                let ta = time(renderer, a);
-                ta / time(renderer, b)
+                let ta = a(renderer);
+                ta / b(renderer)
             } else {
-                let tb = time(renderer, b);
-                time(renderer, a) / tb
+                let tb = b(renderer);
+                a(renderer) / tb
             }
         })
         .collect();
     ratios.sort_by(f64::total_cmp);
     ratios[ratios.len() / 2]
+}
+
+/// The `stereo` group (see the module docs): a stereo frame of two
+/// 1280x720 eyes 0.064 apart against the mono frame of the head's camera
+/// and against two mono frames (one per eye), for mirror-room and the
+/// demo; and the planning alone, stereo against mono.
+fn stereo_group(c: &mut Criterion, renderer: &mut Renderer) {
+    let ctx = renderer.context().clone();
+    let mut g = c.benchmark_group("stereo");
+    let demo = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../scenes/demo.json");
+    let demo = Scene::load(demo).unwrap_or_else(|e| panic!("{e}"));
+    for (name, mut s) in [("mirror-room", scene("mirror-room")), ("demo", demo)] {
+        s.camera.width = 1280;
+        s.camera.height = 720;
+        let head = FrameCamera::of_scene(&s.camera).expect("camera");
+        let pair = s.camera.stereo_pair(0.064).expect("pair");
+        let eyes = pair.map(|c| FrameCamera::of_scene(&c).expect("camera"));
+        let textures = [0, 1].map(|_| target(&ctx, 1280, 720));
+        let views = textures
+            .each_ref()
+            .map(|t| t.create_view(&wgpu::TextureViewDescriptor::default()));
+        let mut prepared = renderer.prepare(&s).expect("prepares");
+        let mono = |r: &mut Renderer, p: &mut PreparedScene, camera: &FrameCamera| {
+            let t = std::time::Instant::now();
+            prepared_frame(r, p, &views[0], camera, &RenderOptions::default(), true);
+            t.elapsed().as_secs_f64()
+        };
+        let stereo = |r: &mut Renderer, p: &mut PreparedScene| {
+            let t = std::time::Instant::now();
+            let mut encoder = ctx.device().create_command_encoder(&Default::default());
+            let target = StereoTarget::Views(views.each_ref().map(FrameTarget::new));
+            r.draw_stereo(&mut encoder, p, &target, &eyes, &RenderOptions::default())
+                .expect("stereo frame draws");
+            ctx.queue().submit([encoder.finish()]);
+            ctx.wait_idle().expect("device finishes");
+            t.elapsed().as_secs_f64()
+        };
+        g.bench_function(format!("{name} mono 1280x720"), |b| {
+            b.iter(|| mono(renderer, &mut prepared, &head))
+        });
+        g.bench_function(format!("{name} stereo 2x1280x720"), |b| {
+            b.iter(|| stereo(renderer, &mut prepared))
+        });
+        let p = std::cell::RefCell::new(&mut prepared);
+        let against_mono = alternating(
+            renderer,
+            |r| stereo(r, &mut p.borrow_mut()),
+            |r| mono(r, &mut p.borrow_mut(), &head),
+        );
+        let two = |r: &mut Renderer| {
+            let mut p = p.borrow_mut();
+            mono(r, &mut p, &eyes[0]) + mono(r, &mut p, &eyes[1])
+        };
+        let two_monos = alternating(renderer, two, |r| mono(r, &mut p.borrow_mut(), &head));
+        let plans = s.plan(&PlanOptions::default()).expect("plans");
+        eprintln!(
+            "stereo {name} 1280x720 per eye: a stereo frame {against_mono:.3} x the mono frame, \
+             two mono frames {two_monos:.3} x (median of {PAIRS} alternating pairs; mono plan {} \
+             passes, ideal ratio {:.3})",
+            plans.passes().len(),
+            plans.ideal_cost_ratio()
+        );
+    }
+    g.finish();
 }
 
 /// The `portal_depth` group (see the module docs): the tunnel's frame at
@@ -475,6 +551,7 @@ fn bench(c: &mut Criterion) {
     if let Some(mut renderer) = renderer {
         eprintln!("adapter: {}", renderer.context().describe());
         frame_group(c, &mut renderer);
+        stereo_group(c, &mut renderer);
         occlusion_group(c, &mut renderer);
         portal_depth_group(c, &mut renderer);
         let frame = |renderer: &mut Renderer, scene: &Scene, options: &RenderOptions| {

@@ -23,6 +23,7 @@
 //!
 //! The root holds what a program that draws scenes needs: [`Renderer`],
 //! [`PreparedScene`], [`FrameTarget`], [`FrameCamera`], [`FrameReport`],
+//! the stereo frame's [`StereoTarget`], [`StereoReport`] and [`StereoMode`],
 //! [`GpuContext`] (and how it is made: [`ContextOptions`], [`Backend`]),
 //! [`RenderOptions`] with [`Technique`], [`ClipMethod`], [`Overlay`],
 //! [`CurvedOptions`], the one-call [`render_scene`] family, the [`Rgba8Image`](speculum_scene::Rgba8Image)
@@ -38,9 +39,11 @@
 //! module imports one that imports it back):
 //!
 //! ```text
-//! render.rs, renderer.rs    render_scene*: a scene to an image; the Renderer: prepare, draw
+//! render.rs, renderer.rs    render_scene*: a scene to an image; the Renderer: prepare, draw,
+//!                           draw_stereo
 //! frame/, prepared.rs       one frame into the caller's encoder (check, plan, technique
-//!                           inputs, record); a scene uploaded once
+//!                           inputs, record; a stereo frame: both eyes planned, each
+//!                           recorded); a scene uploaded once
 //! technique/                the drawing (a plan and what it is drawn from), the recording
 //!                           and the shared draws, then one module per technique
 //! prepare/                  scene -> drawables, their layout, ray-cast buffers, virtual vertices
@@ -150,6 +153,17 @@
 //! the entry's plane. Scenes with portals and
 //! sphere mirrors or water are refused ([`GpuError::TechniqueNotApplicable`]):
 //! the curved surfaces' shaders do not follow rays through portals.
+//!
+//! Stereo frames ([`Renderer::draw_stereo`], [`render_scene_stereo`]): the
+//! two eyes planned as one tree ([`speculum::plan::StereoPlan`]), each eye
+//! drawn from its share ([`speculum::plan::StereoPlan::eye_plan`]) as a
+//! mono frame is, into its own target (two views, or the two layers of one
+//! texture: [`StereoTarget`]), in its own render passes
+//! ([`StereoMode::PerEye`]; multiview is not drawn yet). The plan, the mesh
+//! fitting and the uploads are made once; each eye has its own pass
+//! uniforms and texture pool. An eye's image is its mono frame's byte for
+//! byte, but where a sphere's tessellation for both eyes differs from the
+//! one for that eye alone.
 //!
 //! Glossy mirrors (a mirror's `roughness > 0`) are not drawn yet: the
 //! renderer refuses such a scene when it takes it ([`check_scene`], called
