@@ -86,6 +86,27 @@ impl Canvas<'_> {
         );
     }
 
+    /// A zigzag along `a -> b`, 1.2 px wide: a point every 5 px along it,
+    /// `amplitude` px to alternate sides, the ends on the segment (a rough
+    /// mirror's mark).
+    pub(crate) fn zigzag(&mut self, a: Vec2, b: Vec2, amplitude: f32, rgba: Rgba) {
+        let n = ((a.distance(b) / 5.0).round() as usize).max(1);
+        let across = (b - a).perp().normalize_or_zero() * amplitude;
+        let points: Vec<Vec2> = (0..=n)
+            .map(|i| {
+                let side = if i == 0 || i == n {
+                    0.0
+                } else if i % 2 == 0 {
+                    -1.0
+                } else {
+                    1.0
+                };
+                a.lerp(b, i as f32 / n as f32) + across * side
+            })
+            .collect();
+        self.stroke(&points, rgba, 1.2, None, false);
+    }
+
     /// A segment.
     pub(crate) fn line(
         &mut self,

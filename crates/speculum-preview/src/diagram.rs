@@ -82,6 +82,9 @@ pub struct MirrorMark {
     pub facing_viewer: f32,
     /// Linear RGB reflectance.
     pub reflectance: Vec3,
+    /// The GGX roughness (0 for a perfect mirror; a rough one is drawn with
+    /// a zigzag along its outline and its roughness beside its name).
+    pub roughness: f32,
 }
 
 /// An object as drawn.
@@ -397,6 +400,7 @@ fn mirror_mark(index: usize, mirror: &SceneMirror, axis: ViewAxis) -> MirrorMark
         normal: Vec2::new(normal.dot(axis.right()), normal.dot(axis.up())),
         facing_viewer: normal.dot(axis.toward_viewer()),
         reflectance: mirror.reflectance,
+        roughness: mirror.roughness,
     }
 }
 

@@ -111,3 +111,17 @@ fn join(names: Vec<String>) -> String {
         names.join("·")
     }
 }
+
+/// A mirror's roughness as its label shows it: at most two decimals,
+/// without trailing zeros (`0.2`, `0.05`, `1`).
+///
+/// ```
+/// use speculum_preview::roughness_label;
+/// assert_eq!(roughness_label(0.2), "0.2");
+/// assert_eq!(roughness_label(0.05), "0.05");
+/// assert_eq!(roughness_label(1.0), "1");
+/// ```
+pub fn roughness_label(roughness: f32) -> String {
+    let s = format!("{roughness:.2}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}

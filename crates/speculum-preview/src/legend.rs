@@ -14,10 +14,10 @@ use speculum_scene::glam::{Vec2, Vec3};
 
 use crate::canvas::Canvas;
 use crate::diagram::{PassMark, legend_width};
-use crate::label::eye_label;
+use crate::label::{eye_label, roughness_label};
 use crate::options::Mode;
 use crate::palette::{
-    GRAY, INK, PORTAL, PRUNED, RAY, RAY_FAINT, REFLECTION_POINT, VIRTUAL, WATER, WHITE,
+    GRAY, INK, PORTAL, PRUNED, RAY, RAY_FAINT, REFLECTION_POINT, ROUGH, VIRTUAL, WATER, WHITE,
     depth_color, mirror_color, with_alpha,
 };
 use crate::sheet::Sheet;
@@ -145,6 +145,20 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
         );
     }
     row(cv, &mut y, "mirror, tick: front", 12.0);
+    if d.mirrors.iter().any(|m| m.roughness > 0.0) {
+        if y < bottom {
+            let (a, b) = (Vec2::new(sx - 8.0, y - 4.0), Vec2::new(sx + 8.0, y - 4.0));
+            cv.line(
+                a,
+                b,
+                with_alpha(mirror_color(Vec3::splat(0.9)), 255),
+                5.0,
+                None,
+            );
+            cv.zigzag(a, b, 3.0, ROUGH);
+        }
+        row(cv, &mut y, "rough mirror (GGX roughness)", 12.0);
+    }
     if !d.portals.is_empty() {
         let col = with_alpha(PORTAL, 255);
         if y < bottom {
@@ -352,7 +366,17 @@ pub(crate) fn legend(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
             );
             let r = m.reflectance;
             cv.text(
-                &format!("{}  {:.2} {:.2} {:.2}", m.label, r.x, r.y, r.z),
+                &match m.roughness > 0.0 {
+                    true => format!(
+                        "{}  {:.2} {:.2} {:.2}  rough {}",
+                        m.label,
+                        r.x,
+                        r.y,
+                        r.z,
+                        roughness_label(m.roughness)
+                    ),
+                    false => format!("{}  {:.2} {:.2} {:.2}", m.label, r.x, r.y, r.z),
+                },
                 tx + 20.0,
                 y,
                 11.5,

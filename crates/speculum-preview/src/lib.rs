@@ -132,7 +132,9 @@ pub use curved::{
 pub use diagram::{Diagram, EyeMark, MirrorMark, MirroredScene, ObjectMark, PassMark, PrunedMark};
 pub use error::DiagramError;
 pub use footprint::Footprint;
-pub use label::{eye_label, mirror_label, path_label, portal_label, surface_path_label};
+pub use label::{
+    eye_label, mirror_label, path_label, portal_label, roughness_label, surface_path_label,
+};
 pub use options::{DiagramOptions, MAX_RAYS, MAX_SIZE, MIN_SIZE, Mode, ViewRect};
 pub use output::{encode_png, render_diagram, write_png};
 pub use palette::{depth_color, mirror_color};

@@ -31,6 +31,8 @@ pub(crate) const REFLECTION_POINT: [u8; 3] = [20, 50, 110];
 pub(crate) const VIRTUAL: [u8; 3] = [200, 30, 140];
 /// Mirror labels.
 pub(crate) const MIRROR_LABEL: Rgba = [20, 50, 110, 255];
+/// The zigzag over a rough mirror's outline.
+pub(crate) const ROUGH: Rgba = [255, 255, 255, 220];
 /// Portals: footprints, front ticks and the links from entry to exit.
 pub(crate) const PORTAL: [u8; 3] = [196, 92, 16];
 /// Portal labels.

@@ -550,10 +550,20 @@ fn bench(c: &mut Criterion) {
     let floor = scene("floor-mirror");
     if let Some(mut renderer) = renderer {
         eprintln!("adapter: {}", renderer.context().describe());
-        frame_group(c, &mut renderer);
-        stereo_group(c, &mut renderer);
-        occlusion_group(c, &mut renderer);
-        portal_depth_group(c, &mut renderer);
+        // The groups that print ratios measured outside criterion run only
+        // when criterion's filter can select them.
+        if selected("frame") {
+            frame_group(c, &mut renderer);
+        }
+        if selected("stereo") {
+            stereo_group(c, &mut renderer);
+        }
+        if selected("occlusion") {
+            occlusion_group(c, &mut renderer);
+        }
+        if selected("portal_depth") {
+            portal_depth_group(c, &mut renderer);
+        }
         let frame = |renderer: &mut Renderer, scene: &Scene, options: &RenderOptions| {
             render_scene_with(renderer, scene, options).expect("frame renders")
         };
@@ -735,6 +745,26 @@ fn bench(c: &mut Criterion) {
         });
         g.finish();
     }
+}
+
+/// Whether criterion's filter (the bench's first argument that is not an
+/// option, a regular expression over `group/bench`) may select a bench of
+/// `group`: no filter, one not anchored at the start (it may match
+/// anywhere), or one anchored (`^...`) whose plain leading text and
+/// `group/` start one with the other (`'^stereo/'`, `^portal`).
+fn selected(group: &str) -> bool {
+    let Some(filter) = std::env::args().skip(1).find(|a| !a.starts_with('-')) else {
+        return true;
+    };
+    let Some(anchored) = filter.strip_prefix('^') else {
+        return true;
+    };
+    let plain: String = anchored
+        .chars()
+        .take_while(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | ' ' | '/'))
+        .collect();
+    let group = format!("{group}/");
+    group.starts_with(&plain) || plain.starts_with(&group)
 }
 
 fn short() -> Criterion {

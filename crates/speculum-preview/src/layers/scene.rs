@@ -8,7 +8,10 @@
 //!                and mirrors dashed and faint, the portals dashed in the portal colour
 //! object         footprint filled at a third of its alpha, outlined 0.6 times darker
 //! mirror         its segment (edge-on) or outline, a tick on the reflecting side of the
-//!                page normal; facing the viewer: a dot in a circle, away: a cross
+//!                page normal; facing the viewer: a dot in a circle, away: a cross; a rough
+//!                one (roughness > 0) also a white zigzag along it, 1.5 + 6 roughness px
+//!                either side, and "rough R" after its name (sample rays leave it along
+//!                the mirror direction, the centre of its lobe)
 //! sphere mirror  a circle, eight ticks on the reflecting side (out: convex, in: concave)
 //! reflection     E -> P -> X in the virtual colour, P -> V dashed, dots at P and V
 //! water          dashed outline (or segment), a tick towards index 1
@@ -20,9 +23,10 @@ use crate::canvas::Canvas;
 use crate::curved::{SphereMirrorMark, WaterMark};
 use crate::diagram::ObjectMark;
 use crate::footprint::{Footprint, twice_area};
+use crate::label::roughness_label;
 use crate::palette::{
-    MIRROR_LABEL, PORTAL, REFLECTION_POINT, VIRTUAL, WATER, WATER_LABEL, linear_u8, mirror_color,
-    with_alpha,
+    MIRROR_LABEL, PORTAL, REFLECTION_POINT, ROUGH, VIRTUAL, WATER, WATER_LABEL, linear_u8,
+    mirror_color, with_alpha,
 };
 use crate::sheet::Sheet;
 use crate::text::Align;
@@ -92,6 +96,19 @@ pub(crate) fn mirrors(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
                 cv.stroke(&pts, col, 3.5, None, true);
             }
         }
+        if m.roughness > 0.0 {
+            let amplitude = 1.5 + 6.0 * m.roughness;
+            let corners: Vec<Vec2> = match m.segment {
+                Some([a, b]) => vec![pg(a), pg(b)],
+                None => m.outline.iter().map(|g| pg(*g)).collect(),
+            };
+            let closed = m.segment.is_none();
+            let edges = corners.len() - usize::from(!closed);
+            for i in 0..edges {
+                let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
+                cv.zigzag(a, b, amplitude, ROUGH);
+            }
+        }
         // Page direction of the normal (v up the page is -y in pixels).
         let n_page = Vec2::new(m.normal.x, -m.normal.y);
         let tick_dir = if n_page.length() > 0.2 {
@@ -123,7 +140,12 @@ pub(crate) fn mirrors(cv: &mut Canvas<'_>, s: &Sheet<'_>) {
             } else {
                 Align::Center
             };
-            cv.label(&m.label, at, 13.0, align, MIRROR_LABEL);
+            let label = if m.roughness > 0.0 {
+                format!("{} rough {}", m.label, roughness_label(m.roughness))
+            } else {
+                m.label.clone()
+            };
+            cv.label(&label, at, 13.0, align, MIRROR_LABEL);
         }
     }
 }
