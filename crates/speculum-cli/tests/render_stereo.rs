@@ -34,17 +34,6 @@ fn room(eye: Vec3, target: Vec3) -> String {
     )
 }
 
-/// Columns `x0..x0 + width` of `image`.
-fn columns(image: &Rgba8Image, x0: u32, width: u32) -> Rgba8Image {
-    let mut rgba = Vec::new();
-    for y in 0..image.height() {
-        for x in x0..x0 + width {
-            rgba.extend_from_slice(&image.pixel(x, y).unwrap());
-        }
-    }
-    Rgba8Image::from_rgba(width, image.height(), rgba).unwrap()
-}
-
 #[test]
 fn each_half_is_the_render_of_that_eyes_camera() {
     let test = "each_half_is_the_render_of_that_eyes_camera";
@@ -92,11 +81,14 @@ fn each_half_is_the_render_of_that_eyes_camera() {
             assert!(out.status.success(), "{}", stderr(&out));
             let mono = Rgba8Image::read_png(&mono).unwrap();
             assert!(
-                columns(&image, half * 96, 96) == mono,
+                image.crop(half * 96, 0, 96, image.height()).unwrap() == mono,
                 "{technique}: half {half} differs from the render of its eye's camera"
             );
         }
-        assert_ne!(columns(&image, 0, 96), columns(&image, 96, 96));
+        assert_ne!(
+            image.crop(0, 0, 96, image.height()).unwrap(),
+            image.crop(96, 0, 96, image.height()).unwrap()
+        );
     }
 }
 

@@ -110,6 +110,31 @@ impl Rgba8Image {
         Rgba8Image::from_rgba(left.width + right.width, left.height, rgba)
     }
 
+    /// The `width` x `height` rectangle of this image whose top-left pixel
+    /// is `(x, y)`; `None` when it does not fit inside.
+    ///
+    /// ```
+    /// # use speculum_scene::Rgba8Image;
+    /// let image = Rgba8Image::from_rgb(3, 1, &[1, 1, 1, 2, 2, 2, 3, 3, 3]).unwrap();
+    /// let right = image.crop(1, 0, 2, 1).unwrap();
+    /// assert_eq!(right.pixel(0, 0), Some([2, 2, 2, 255]));
+    /// assert!(image.crop(2, 0, 2, 1).is_none());
+    /// ```
+    pub fn crop(&self, x: u32, y: u32, width: u32, height: u32) -> Option<Rgba8Image> {
+        let fits =
+            |at: u32, size: u32, whole: u32| at.checked_add(size).is_some_and(|e| e <= whole);
+        if !(fits(x, width, self.width) && fits(y, height, self.height)) {
+            return None;
+        }
+        let (stride, row) = (self.width as usize * 4, width as usize * 4);
+        let mut rgba = Vec::with_capacity(row * height as usize);
+        for r in y as usize..(y + height) as usize {
+            let start = r * stride + x as usize * 4;
+            rgba.extend_from_slice(&self.rgba[start..start + row]);
+        }
+        Rgba8Image::from_rgba(width, height, rgba)
+    }
+
     /// Pixel `(x, y)`, `(0, 0)` the top-left; `None` outside the image.
     pub fn pixel(&self, x: u32, y: u32) -> Option<[u8; 4]> {
         if x >= self.width || y >= self.height {

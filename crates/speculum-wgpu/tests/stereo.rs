@@ -22,17 +22,6 @@ use speculum_wgpu::{
 const WIDTH: u32 = 160;
 const HEIGHT: u32 = 120;
 
-/// Columns `x0..x0 + width` of `image`.
-fn columns(image: &Rgba8Image, x0: u32, width: u32) -> Rgba8Image {
-    let mut rgba = Vec::new();
-    for y in 0..image.height() {
-        for x in x0..x0 + width {
-            rgba.extend_from_slice(&image.pixel(x, y).unwrap());
-        }
-    }
-    Rgba8Image::from_rgba(width, image.height(), rgba).unwrap()
-}
-
 /// `scene` seen from one eye `ipd` apart from the other, moved by hand:
 /// the camera's right vector `r = normalize(cross(target - eye, up))`,
 /// the eye and target moved by `sign * r * ipd / 2`.
@@ -112,8 +101,14 @@ fn halves_are_mono(name: &str, scene: &Scene, ipd: f32) -> (usize, usize) {
                 (2 * WIDTH, HEIGHT)
             );
             let halves = [
-                columns(&stereo.image, 0, WIDTH),
-                columns(&stereo.image, WIDTH, WIDTH),
+                stereo
+                    .image
+                    .crop(0, 0, WIDTH, stereo.image.height())
+                    .unwrap(),
+                stereo
+                    .image
+                    .crop(WIDTH, 0, WIDTH, stereo.image.height())
+                    .unwrap(),
             ];
             assert_ne!(halves[0], halves[1], "{test}: the eyes see the same image");
             for (eye, mono) in Eye::BOTH.into_iter().zip(monos) {
@@ -244,7 +239,10 @@ fn a_pass_without_pixels_in_one_eye_draws_nothing_there() {
                 let mono =
                     render_scene_with(&mut renderer, &eye_scene(&scene, 1.0, sign), &options)
                         .unwrap_or_else(|e| panic!("{test}: {e}"));
-                let half = columns(&out.image, eye as u32 * 100, 100);
+                let half = out
+                    .image
+                    .crop(eye as u32 * 100, 0, 100, out.image.height())
+                    .unwrap();
                 assert!(
                     half == mono.image,
                     "{test}: the {eye:?} half differs from mono"
@@ -337,7 +335,10 @@ fn layers_hold_what_two_views_hold() {
         ctx.queue().submit([encoder.finish()]);
         for (layer, copy) in copies.iter().enumerate() {
             let image = read_texture(&ctx, copy).unwrap();
-            let half = columns(&views.image, layer as u32 * WIDTH, WIDTH);
+            let half = views
+                .image
+                .crop(layer as u32 * WIDTH, 0, WIDTH, views.image.height())
+                .unwrap();
             assert!(
                 image == half,
                 "{backend}: layer {layer} differs from its view"
@@ -515,7 +516,10 @@ fn isolate_names_a_pass_of_the_pairs_plan() {
             let mono =
                 render_scene_with(&mut renderer, &eye_scene(&scene, 0.2, sign), &isolate(id))
                     .unwrap();
-            let half = columns(&out.image, eye as u32 * WIDTH, WIDTH);
+            let half = out
+                .image
+                .crop(eye as u32 * WIDTH, 0, WIDTH, out.image.height())
+                .unwrap();
             assert!(
                 half == mono.image,
                 "{backend} {eye:?}: isolating {path:?} (id {id})"

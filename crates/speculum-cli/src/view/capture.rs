@@ -119,20 +119,13 @@ pub(crate) fn write(
 /// `region` of `image`, which it must fit in.
 fn crop(image: &Rgba8Image, region: Region) -> Result<Rgba8Image, CliError> {
     let ((x0, y0), (w, h)) = (region.origin, region.size);
-    if x0 + w > image.width() || y0 + h > image.height() {
-        return Err(CliError(format!(
+    image.crop(x0, y0, w, h).ok_or_else(|| {
+        CliError(format!(
             "capture: the {w} x {h} view does not fit in the {} x {} window",
             image.width(),
             image.height()
-        )));
-    }
-    let mut rgba = Vec::with_capacity((w * h * 4) as usize);
-    for y in y0..y0 + h {
-        for x in x0..x0 + w {
-            rgba.extend_from_slice(&image.pixel(x, y).unwrap_or([0, 0, 0, 255]));
-        }
-    }
-    Rgba8Image::from_rgba(w, h, rgba).ok_or_else(|| CliError("capture: bad image size".into()))
+        ))
+    })
 }
 
 #[cfg(test)]

@@ -148,7 +148,7 @@ fn side(
         .show(ui, |ui| overlays(ui, session, state));
     egui::CollapsingHeader::new("Plan")
         .default_open(true)
-        .show(ui, |ui| plan(ui, state, shown));
+        .show(ui, |ui| plan(ui, session, state, shown));
     egui::CollapsingHeader::new("Timing")
         .default_open(true)
         .show(ui, |ui| timing(ui, session, shown));
@@ -308,11 +308,16 @@ fn overlays(ui: &mut egui::Ui, session: &mut Session, state: &mut PanelState) {
     }
 }
 
-fn plan(ui: &mut egui::Ui, state: &mut PanelState, shown: &Shown<'_>) {
+fn plan(ui: &mut egui::Ui, session: &Session, state: &mut PanelState, shown: &Shown<'_>) {
     let Some(plan) = shown.plan else {
         ui.label("no frame drawn yet");
         return;
     };
+    if let Some(ipd) = session.stereo {
+        ui.label(format!(
+            "two eyes {ipd} apart, planned as one tree; the left eye's passes:"
+        ));
+    }
     let pruned = plan.pruned();
     ui.label(format!(
         "{} passes, {} deep, {} stencil bits",

@@ -103,21 +103,12 @@ fn draw_planned(
     planned: Planned,
     view: usize,
 ) -> Result<FrameReport, GpuError> {
-    let Parts {
-        ctx,
-        pipelines,
-        resources,
-        encoder,
-    } = parts;
-    let (inputs, blocks) = technique_inputs(ctx, prepared, camera, options, checked, &planned)?;
+    let mut parts = parts;
+    let (inputs, blocks) =
+        technique_inputs(parts.ctx, prepared, camera, options, checked, &planned)?;
     let drawing = drawing(prepared, checked, &planned, &inputs, options);
     record(
-        Parts {
-            ctx,
-            pipelines,
-            resources: &mut *resources,
-            encoder: &mut *encoder,
-        },
+        &mut parts,
         prepared,
         &drawing,
         &inputs,
@@ -125,6 +116,9 @@ fn draw_planned(
         (target, view),
         options,
     )?;
+    let Parts {
+        encoder, resources, ..
+    } = parts;
     Ok(finish(
         encoder, prepared, resources, options, inputs, planned,
     ))
@@ -361,7 +355,7 @@ fn drawing<'a>(
 /// Step 4: writes `blocks`, fits the attachments to `target`, and records
 /// the technique's render passes.
 fn record(
-    parts: Parts<'_>,
+    parts: &mut Parts<'_>,
     prepared: &PreparedScene,
     drawing: &Drawing<'_>,
     inputs: &TechniqueInputs,
@@ -375,6 +369,7 @@ fn record(
         resources,
         encoder,
     } = parts;
+    let ctx = *ctx;
     if options.profile && resources.profiler.is_none() {
         resources.profiler = GpuProfiler::new(ctx, PROFILED_PASSES)?;
     }
