@@ -11,7 +11,7 @@ mod common;
 use common::reference::{Reference, backends, load_scene};
 use speculum::glam::Vec3;
 use speculum::plan::Eye;
-use speculum_scene::{Rgba8Image, Scene};
+use speculum_scene::Scene;
 use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{
     CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, GpuError, RenderOptions,
