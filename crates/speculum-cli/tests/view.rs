@@ -697,7 +697,7 @@ fn stereo_shows_both_eyes_as_render_stereo_writes_them() {
             panic!("{backend}: the window shows both eyes: {why}");
         }
         // The two halves are two eyes, not one image twice.
-        let both = Rgba8Image::read_png(&d.join("window.png")).unwrap();
+        let both = Rgba8Image::read_png(d.join("window.png")).unwrap();
         let differ = (0..100)
             .flat_map(|y| (0..120).map(move |x| (x, y)))
             .filter(|&(x, y)| both.pixel(x, y) != both.pixel(x + 120, y))
