@@ -749,22 +749,25 @@ fn bench(c: &mut Criterion) {
 
 /// Whether criterion's filter (the bench's first argument that is not an
 /// option, a regular expression over `group/bench`) may select a bench of
-/// `group`: no filter, one not anchored at the start (it may match
-/// anywhere), or one anchored (`^...`) whose plain leading text and
-/// `group/` start one with the other (`'^stereo/'`, `^portal`).
+/// `group`: no filter, or one of its alternatives (`a|b`) not anchored at
+/// the start (it may match anywhere) or anchored (`^...`) with a plain
+/// leading text that `group/` starts with, or that starts with `group/`
+/// (`'^stereo/'`, `^portal`, `'^frame/|^portal_depth/'`).
 fn selected(group: &str) -> bool {
     let Some(filter) = std::env::args().skip(1).find(|a| !a.starts_with('-')) else {
         return true;
     };
-    let Some(anchored) = filter.strip_prefix('^') else {
-        return true;
-    };
-    let plain: String = anchored
-        .chars()
-        .take_while(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | ' ' | '/'))
-        .collect();
     let group = format!("{group}/");
-    group.starts_with(&plain) || plain.starts_with(&group)
+    filter.split('|').any(|alternative| {
+        let Some(anchored) = alternative.strip_prefix('^') else {
+            return true;
+        };
+        let plain: String = anchored
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || matches!(c, '_' | '-' | ' ' | '/'))
+            .collect();
+        group.starts_with(&plain) || plain.starts_with(&group)
+    })
 }
 
 fn short() -> Criterion {

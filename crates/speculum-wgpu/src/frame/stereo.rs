@@ -136,7 +136,7 @@ pub(crate) fn draw_stereo(
         eyes: [left, right],
         plan: pair,
         mode: StereoMode::PerEye,
-        multiview_offered: ctx.device().features().contains(wgpu::Features::MULTIVIEW),
+        multiview_offered: ctx.capabilities().multiview,
     })
 }
 

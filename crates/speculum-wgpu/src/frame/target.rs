@@ -88,7 +88,8 @@ pub struct StereoReport {
     pub plan: StereoPlan,
     /// How the frame was drawn.
     pub mode: StereoMode,
-    /// Whether the adapter offers `wgpu::Features::MULTIVIEW` (enabled on
-    /// the device), which a multiview drawing would use.
+    /// Whether the adapter offers `wgpu::Features::MULTIVIEW`
+    /// ([`crate::Capabilities::multiview`]), which a multiview drawing would
+    /// use.
     pub multiview_offered: bool,
 }

@@ -142,6 +142,11 @@ pub struct Capabilities {
     /// fragment shader per sample, so their outlines are anti-aliased.
     /// Known only with an adapter; `false` without one.
     pub sample_shading: bool,
+    /// The adapter offers `Features::MULTIVIEW` (one render pass drawing
+    /// several array layers, as a stereo frame could; not requested, and
+    /// not used: [`crate::StereoMode`]). Known only with an adapter; `false`
+    /// without one.
+    pub multiview: bool,
     /// Largest 2D texture side.
     pub max_texture_side: u32,
     /// Alignment of dynamic uniform-buffer offsets.
@@ -180,6 +185,8 @@ impl Capabilities {
                     .flags
                     .contains(wgpu::DownlevelFlags::MULTISAMPLED_SHADING)
             }),
+            multiview: features.contains(wgpu::Features::MULTIVIEW)
+                || adapter.is_some_and(|a| a.features().contains(wgpu::Features::MULTIVIEW)),
             max_texture_side: limits.max_texture_dimension_2d,
             uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         }
