@@ -23,6 +23,7 @@
 //!
 //! The root holds what a program that draws scenes needs: [`Renderer`],
 //! [`PreparedScene`], [`FrameTarget`], [`FrameCamera`], [`FrameReport`],
+//! the stereo frame's [`StereoTarget`], [`StereoReport`] and [`StereoMode`],
 //! [`GpuContext`] (and how it is made: [`ContextOptions`], [`Backend`]),
 //! [`RenderOptions`] with [`Technique`], [`ClipMethod`], [`Overlay`],
 //! [`CurvedOptions`], the one-call [`render_scene`] family, the [`Rgba8Image`](speculum_scene::Rgba8Image)
@@ -38,9 +39,11 @@
 //! module imports one that imports it back):
 //!
 //! ```text
-//! render.rs, renderer.rs    render_scene*: a scene to an image; the Renderer: prepare, draw
+//! render.rs, renderer.rs    render_scene*: a scene to an image; the Renderer: prepare, draw,
+//!                           draw_stereo
 //! frame/, prepared.rs       one frame into the caller's encoder (check, plan, technique
-//!                           inputs, record); a scene uploaded once
+//!                           inputs, record; a stereo frame: both eyes planned, each
+//!                           recorded); a scene uploaded once
 //! technique/                the drawing (a plan and what it is drawn from), the recording
 //!                           and the shared draws, then one module per technique
 //! prepare/                  scene -> drawables, their layout, ray-cast buffers, virtual vertices
@@ -151,6 +154,17 @@
 //! sphere mirrors or water are refused ([`GpuError::TechniqueNotApplicable`]):
 //! the curved surfaces' shaders do not follow rays through portals.
 //!
+//! Stereo frames ([`Renderer::draw_stereo`], [`render_scene_stereo`]): the
+//! two eyes planned as one tree ([`speculum::plan::StereoPlan`]), each eye
+//! drawn from its share ([`speculum::plan::StereoPlan::eye_plan`]) as a
+//! mono frame is, into its own target (two views, or the two layers of one
+//! texture: [`StereoTarget`]), in its own render passes
+//! ([`StereoMode::PerEye`]; multiview is not drawn yet). The plan, the mesh
+//! fitting and the uploads are made once; each eye has its own pass
+//! uniforms and texture pool. An eye's image is its mono frame's byte for
+//! byte, but where a sphere's tessellation for both eyes differs from the
+//! one for that eye alone.
+//!
 //! Glossy mirrors (a mirror's `roughness > 0`) are drawn by the texture
 //! technique: the mirror reads its reflection's texture and depth and
 //! averages 8 to 64 GGX directions (visible normals, weight `G1`;
@@ -189,7 +203,7 @@ pub mod testing;
 
 pub use camera::FrameCamera;
 pub use error::{GpuError, INSTALL_HINT};
-pub use frame::target::{FrameReport, FrameTarget};
+pub use frame::target::{FrameReport, FrameTarget, StereoMode, StereoReport, StereoTarget};
 pub use gpu::context::{Backend, Capabilities, ContextOptions, GpuContext, WindowContext};
 pub use gpu::formats::{COLOR_FORMAT, is_color_target_format};
 pub use gpu::profiler::PassTiming;
@@ -198,7 +212,10 @@ pub use options::{
     ClipMethod, CurvedMethod, CurvedOptions, Overlay, ParseTechniqueError, RenderOptions, Technique,
 };
 pub use prepared::{PreparedScene, check_scene, check_scene_for};
-pub use render::{RenderOutput, render_scene, render_scene_curved, render_scene_with};
+pub use render::{
+    RenderOutput, StereoOutput, render_scene, render_scene_curved, render_scene_stereo,
+    render_scene_with,
+};
 pub use renderer::Renderer;
 
 /// The engine's parts, for programs that draw with them directly (as

@@ -6,7 +6,8 @@
 //! ```text
 //! screenshot   render_scene_curved(shown scene, image options, curved options) at the view's
 //!              current size -> the PNG `speculum render` writes for the same scene, camera,
-//!              options and size, byte for byte
+//!              options and size, byte for byte (with --stereo, render_scene_stereo: the PNG
+//!              of `speculum render --stereo`)
 //! capture      the frame's surface texture read back (Vulkan: COPY_SRC) or, where the surface
 //!              cannot be (GL), the same paint jobs painted again into a texture of its size
 //!              and format; then the 3D view's rectangle of it, or the whole window
@@ -15,7 +16,7 @@
 use std::path::{Path, PathBuf};
 
 use speculum_scene::Rgba8Image;
-use speculum_wgpu::{GpuContext, Renderer, read_texture, render_scene_curved};
+use speculum_wgpu::{GpuContext, Renderer, read_texture, render_scene_curved, render_scene_stereo};
 
 use crate::command_prelude::write_image;
 use crate::error::CliError;
@@ -41,14 +42,16 @@ impl Screenshots {
                 .renderer
                 .insert(Renderer::new(ctx).map_err(|e| CliError(e.to_string()))?),
         };
-        let out = render_scene_curved(
-            renderer,
-            &session.shown_scene(),
-            &session.image_options(),
-            &session.curved_options(),
-        )
+        let scene = session.shown_scene();
+        let (options, curved) = (session.image_options(), session.curved_options());
+        let image = match session.stereo {
+            Some(ipd) => {
+                render_scene_stereo(renderer, &scene, ipd, &options, &curved).map(|out| out.image)
+            }
+            None => render_scene_curved(renderer, &scene, &options, &curved).map(|out| out.image),
+        }
         .map_err(|e| CliError(e.to_string()))?;
-        write_image(path, &out.image)
+        write_image(path, &image)
     }
 }
 
@@ -116,20 +119,13 @@ pub(crate) fn write(
 /// `region` of `image`, which it must fit in.
 fn crop(image: &Rgba8Image, region: Region) -> Result<Rgba8Image, CliError> {
     let ((x0, y0), (w, h)) = (region.origin, region.size);
-    if x0 + w > image.width() || y0 + h > image.height() {
-        return Err(CliError(format!(
+    image.crop(x0, y0, w, h).ok_or_else(|| {
+        CliError(format!(
             "capture: the {w} x {h} view does not fit in the {} x {} window",
             image.width(),
             image.height()
-        )));
-    }
-    let mut rgba = Vec::with_capacity((w * h * 4) as usize);
-    for y in y0..y0 + h {
-        for x in x0..x0 + w {
-            rgba.extend_from_slice(&image.pixel(x, y).unwrap_or([0, 0, 0, 255]));
-        }
-    }
-    Rgba8Image::from_rgba(w, h, rgba).ok_or_else(|| CliError("capture: bad image size".into()))
+        ))
+    })
 }
 
 #[cfg(test)]
