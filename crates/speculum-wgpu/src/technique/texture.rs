@@ -260,19 +260,7 @@ fn render_children(
             .get(m)
             .map_or(0.0, |d| d.roughness);
         let child_mirror = if roughness > 0.0 {
-            let block = blocks.get(c).ok_or_else(|| GpuError::InvalidInput {
-                what: format!("pass {c}"),
-                reason: "has no pass block".into(),
-            })?;
-            let clip =
-                Mat4::from_cols_array_2d(&block.projection) * Mat4::from_cols_array_2d(&block.view);
-            let far = drawing.depth.far();
-            let size = (rect.width, rect.height);
-            let uniforms = GlossyUniforms::new(matrix, clip, far, roughness, drawing.glossy, size)
-                .ok_or_else(|| GpuError::InvalidInput {
-                    what: format!("pass {c} projection"),
-                    reason: "has no inverse".into(),
-                })?;
+            let uniforms = glossy_uniforms(drawing, blocks, c, matrix, rect, roughness)?;
             ChildMirror {
                 mirror: m,
                 binding: glossy_binding(rec, slot, m, &uniforms)?,
@@ -288,6 +276,37 @@ fn render_children(
         out.push(child_mirror);
     }
     Ok(out)
+}
+
+/// The glossy filter's uniforms of pass `c` (texture matrix `matrix`, its
+/// rectangle `rect`) for a mirror of `roughness`: its depth is unprojected
+/// with the block it was drawn with.
+fn glossy_uniforms(
+    drawing: &Drawing<'_>,
+    blocks: &[PassUniforms],
+    c: usize,
+    matrix: Mat4,
+    rect: ScissorRect,
+    roughness: f32,
+) -> Result<GlossyUniforms, GpuError> {
+    let block = blocks.get(c).ok_or_else(|| GpuError::InvalidInput {
+        what: format!("pass {c}"),
+        reason: "has no pass block".into(),
+    })?;
+    let clip = Mat4::from_cols_array_2d(&block.projection) * Mat4::from_cols_array_2d(&block.view);
+    let size = (rect.width, rect.height);
+    GlossyUniforms::new(
+        matrix,
+        clip,
+        drawing.depth.far(),
+        roughness,
+        drawing.glossy,
+        size,
+    )
+    .ok_or_else(|| GpuError::InvalidInput {
+        what: format!("pass {c} projection"),
+        reason: "has no inverse".into(),
+    })
 }
 
 /// [`binding`] for a glossy mirror: writes `uniforms` to the slot's glossy
