@@ -63,7 +63,8 @@ Mouse and keys (over the 3D view):
                  writes it for the same scene, camera, options and the view's current size
 The panels: technique, clip, max bounces, MSAA, culling, scissor, curved method, shading;
 the camera block (copy, or write into the scene file); the depth overlay with its legend,
-scissor outlines, the plan as a tree (click a pass to isolate it); frame and GPU times;
+scissor outlines, the plan as a tree (click a pass to isolate it); each mirror's roughness
+(a slider: the scene as drawn, until the file reloads); frame and GPU times;
 the bird's-eye diagram. An edit of the scene file (or a mesh or texture it names) reloads
 it; an edit that does not load shows its error and the last good scene stays.
 The 3D view fills the window left of the panels (360 points wide to start with; drag
@@ -82,7 +83,8 @@ with spaces in double quotes (\\\" and \\\\ inside). Pixels are the 3D view's,
   set NAME VALUE          technique stencil|texture|background|clip-planes|stencil-first,
                           max-bounces N, msaa 1|4, overlay none|depth|isolate:ID,
                           controller orbit|fly, cull on|off, scissor on|off,
-                          clip oblique|clip-distances, outlines on|off
+                          clip oblique|clip-distances, outlines on|off,
+                          roughness:I R (mirrors[I].roughness, 0 to 1, until a reload)
   screenshot PATH         as F12, to PATH
   capture PATH            the 3D view as the window shows it, read back from the window
   capture-window PATH     the whole window, panels included

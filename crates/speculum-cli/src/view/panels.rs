@@ -146,6 +146,11 @@ fn side(
     egui::CollapsingHeader::new("Overlays")
         .default_open(true)
         .show(ui, |ui| overlays(ui, session, state));
+    if !session.scene.mirrors.is_empty() {
+        egui::CollapsingHeader::new("Mirrors")
+            .default_open(false)
+            .show(ui, |ui| mirrors(ui, session));
+    }
     egui::CollapsingHeader::new("Plan")
         .default_open(true)
         .show(ui, |ui| plan(ui, session, state, shown));
@@ -305,6 +310,25 @@ fn overlays(ui: &mut egui::Ui, session: &mut Session, state: &mut PanelState) {
                 state.isolated = None;
             }
         });
+    }
+}
+
+/// Each planar mirror's roughness, editable (glossy mirrors are drawn by
+/// the texture technique; the others say so in the view's error line).
+fn mirrors(ui: &mut egui::Ui, session: &mut Session) {
+    ui.label("roughness (GGX; 0 is a perfect mirror)");
+    for index in 0..session.scene.mirrors.len() {
+        let mut roughness = session.scene.mirrors[index].roughness;
+        let slider = egui::Slider::new(&mut roughness, 0.0..=1.0)
+            .step_by(0.01)
+            .text(format!(
+                "{} mirrors[{index}]",
+                speculum_preview::mirror_label(index)
+            ));
+        if ui.add(slider).changed() {
+            // The slider keeps to [0, 1]: always accepted.
+            let _ = session.set_roughness(index, roughness);
+        }
     }
 }
 

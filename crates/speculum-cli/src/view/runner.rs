@@ -379,6 +379,15 @@ fn set(cx: Context<'_>, name: &str, value: &str) -> Result<(), CliError> {
                 _ => return Err(bad()),
             }
         }
+        _ if name.starts_with("roughness:") => {
+            let index: usize = name["roughness:".len()..]
+                .parse()
+                .map_err(|_| CliError(format!("set {name}: bad mirror index")))?;
+            let roughness: f32 = value.parse().map_err(|_| bad())?;
+            cx.session
+                .set_roughness(index, roughness)
+                .map_err(|e| CliError(format!("set {name}: {e}")))?;
+        }
         _ => return Err(CliError(format!("set: no option `{name}`"))),
     }
     Ok(())

@@ -99,6 +99,9 @@ pub(crate) struct Session {
     pub(crate) error: Option<String>,
     /// How many reloads were tried.
     pub(crate) reloads: u64,
+    /// How many edits were made to the scene in the window (a mirror's
+    /// roughness), so that the 3D view prepares it again.
+    pub(crate) edits: u64,
     pub(crate) settings: Settings,
     pub(crate) controller: Controller,
     /// The 3D view's size in pixels: `--size` (or the scene camera's) to
@@ -136,6 +139,7 @@ impl Session {
             scene,
             error: None,
             reloads: 0,
+            edits: 0,
             settings: Settings {
                 technique: start.technique,
                 clip: ClipMethod::ObliqueNearPlane,
@@ -196,6 +200,27 @@ impl Session {
             scene.shading = shading;
         }
         scene
+    }
+
+    /// Sets `mirrors[index].roughness` of the shown scene (the panel's
+    /// slider, the script's `set roughness:I R`), until the scene file
+    /// reloads.
+    pub(crate) fn set_roughness(&mut self, index: usize, roughness: f32) -> Result<(), String> {
+        let count = self.scene.mirrors.len();
+        let mirror =
+            self.scene.mirrors.get_mut(index).ok_or_else(|| {
+                format!("mirrors[{index}]: the scene has {count} planar mirror(s)")
+            })?;
+        if !(roughness.is_finite() && (0.0..=1.0).contains(&roughness)) {
+            return Err(format!(
+                "mirrors[{index}].roughness: must be in [0, 1], got {roughness}"
+            ));
+        }
+        if mirror.roughness != roughness {
+            mirror.roughness = roughness;
+            self.edits += 1;
+        }
+        Ok(())
     }
 
     /// The scene's camera at the controller's pose and the view's size.

@@ -15,9 +15,9 @@ use speculum_wgpu::{
 use crate::error::CliError;
 use crate::view::session::Session;
 
-/// What a prepared scene was prepared from: the reload count, the shading
-/// switch and the curved method.
-type PreparedFor = (u64, Option<speculum_scene::Shading>, CurvedMethod);
+/// What a prepared scene was prepared from: the reload and edit counts,
+/// the shading switch and the curved method.
+type PreparedFor = (u64, u64, Option<speculum_scene::Shading>, CurvedMethod);
 
 /// The 3D view's renderer, prepared scene and texture.
 pub(crate) struct Viewport {
@@ -92,6 +92,7 @@ impl Viewport {
     pub(crate) fn prepare(&mut self, session: &Session) -> Option<Result<(), String>> {
         let key = (
             session.reloads,
+            session.edits,
             session.settings.shading,
             session.settings.curved,
         );
