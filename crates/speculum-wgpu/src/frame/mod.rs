@@ -73,39 +73,60 @@ pub(crate) fn draw(
 ) -> Result<FrameReport, GpuError> {
     let checked = check(ctx, prepared, target, options, 1)?;
     let planned = plan_frame(ctx, prepared, camera, options, checked)?;
+    let inputs = eye_inputs(ctx, prepared, camera, options, checked, planned)?;
     let parts = Parts {
         ctx,
         pipelines,
         resources,
         encoder,
     };
-    draw_planned(
-        parts,
-        prepared,
-        (target, camera),
-        options,
-        checked,
-        planned,
-        0,
-    )
+    record_eye(parts, prepared, target, options, checked, inputs, 0)
 }
 
-/// Steps 3 and 4 of a frame whose plan is made: its technique's inputs,
-/// recorded into `target` with the renderer's `view`-th uniforms and
-/// textures (0 for a mono frame and a stereo frame's left eye, 1 for its
-/// right eye), and the frame's report.
-fn draw_planned(
-    parts: Parts<'_>,
+/// Step 3 of a frame whose plan is made: the plan with its technique's
+/// inputs and pass blocks, or why the technique cannot draw it (nothing is
+/// recorded yet).
+struct EyeInputs {
+    planned: Planned,
+    inputs: TechniqueInputs,
+    blocks: Vec<PassUniforms>,
+}
+
+/// Step 3 (see [`EyeInputs`]) for `planned`, the plan of `camera`.
+fn eye_inputs(
+    ctx: &GpuContext,
     prepared: &mut PreparedScene,
-    (target, camera): (&FrameTarget<'_>, &FrameCamera),
+    camera: &FrameCamera,
     options: &RenderOptions,
     checked: Checked,
     planned: Planned,
+) -> Result<EyeInputs, GpuError> {
+    let (inputs, blocks) = technique_inputs(ctx, prepared, camera, options, checked, &planned)?;
+    Ok(EyeInputs {
+        planned,
+        inputs,
+        blocks,
+    })
+}
+
+/// Step 4 of a frame: `eye`'s plan recorded into `target` with the
+/// renderer's `view`-th uniforms and textures (0 for a mono frame and a
+/// stereo frame's left eye, 1 for its right eye), and the frame's report.
+fn record_eye(
+    parts: Parts<'_>,
+    prepared: &mut PreparedScene,
+    target: &FrameTarget<'_>,
+    options: &RenderOptions,
+    checked: Checked,
+    eye: EyeInputs,
     view: usize,
 ) -> Result<FrameReport, GpuError> {
     let mut parts = parts;
-    let (inputs, blocks) =
-        technique_inputs(parts.ctx, prepared, camera, options, checked, &planned)?;
+    let EyeInputs {
+        planned,
+        inputs,
+        blocks,
+    } = eye;
     let drawing = drawing(prepared, checked, &planned, &inputs, options);
     record(
         &mut parts,

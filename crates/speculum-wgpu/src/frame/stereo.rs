@@ -13,19 +13,22 @@
 //!             plan by its path
 //! ```
 //!
-//! Each eye's plan equals its mono plan wherever the mono plan keeps the
-//! same passes, so each eye's image is then the mono frame of its camera,
-//! byte for byte. Multiview (one render pass for both eyes) is not drawn:
-//! the report says how the frame was drawn and whether the adapter offers
-//! it.
+//! Both eyes' technique inputs are made before either is recorded, so a
+//! plan the technique refuses in one eye records nothing. Each eye's plan
+//! equals its mono plan wherever the mono plan keeps the same passes, so
+//! each eye's image is then the mono frame of its camera, byte for byte,
+//! but where a sphere's tessellation (fitted once, to both eyes' virtual
+//! eyes) differs from the one its mono frame fits. Multiview (one render
+//! pass for both eyes) is not drawn: the report says how the frame was
+//! drawn and whether the adapter offers it.
 
-use speculum::plan::{self, Budgets, Eye, Plan, StereoPlan};
+use speculum::plan::{self, Budgets, Eye, StereoPlan};
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
 use crate::frame::check::check;
 use crate::frame::target::{FrameTarget, StereoMode, StereoReport, StereoTarget};
-use crate::frame::{Parts, Planned, draw_planned, fit, plan_camera, plan_error, world};
+use crate::frame::{Parts, Planned, eye_inputs, fit, plan_camera, plan_error, record_eye, world};
 use crate::gpu::context::GpuContext;
 use crate::options::{Overlay, RenderOptions};
 use crate::prepared::PreparedScene;
@@ -95,38 +98,50 @@ pub(crate) fn draw_stereo(
         .flat_map(|p| p.eyes.iter().flatten().map(|e| e.eye))
         .collect();
     let meshes_uploaded = fit(prepared, checked[0], &eyes, &cameras[0], max_bounces)?;
-    let mut reports = Vec::with_capacity(2);
+    // Both eyes' inputs first: an eye the technique cannot draw is refused
+    // before anything is recorded.
+    let eye_options = Eye::BOTH.map(|eye| RenderOptions {
+        overlay: eye_overlay(options.overlay, &pair, eye),
+        ..*options
+    });
+    let mut inputs = Vec::with_capacity(2);
     for eye in Eye::BOTH {
-        let plan = pair.eye_plan(eye);
-        let options = RenderOptions {
-            overlay: eye_overlay(options.overlay, &pair, &plan),
-            ..*options
-        };
-        let options = &options;
         let planned = Planned {
-            plan,
+            plan: pair.eye_plan(eye),
             depth,
             max_bounces,
             meshes_uploaded,
         };
+        let options = &eye_options[eye];
+        inputs.push(eye_inputs(
+            ctx,
+            prepared,
+            &cameras[eye],
+            options,
+            checked[eye],
+            planned,
+        )?);
+    }
+    let mut reports = Vec::with_capacity(2);
+    for (eye, inputs) in Eye::BOTH.into_iter().zip(inputs) {
         let parts = Parts {
             ctx,
             pipelines: &mut *pipelines,
             resources: &mut *resources,
             encoder: &mut *encoder,
         };
-        let camera = &cameras[eye];
+        let options = &eye_options[eye];
         let view = eye as usize;
-        let report = draw_planned(
+        let target = &targets[eye];
+        reports.push(record_eye(
             parts,
             prepared,
-            (&targets[eye], camera),
+            target,
             options,
             checked[eye],
-            planned,
+            inputs,
             view,
-        )?;
-        reports.push(report);
+        )?);
     }
     let [left, right]: [_; 2] = reports.try_into().map_err(|_| GpuError::InvalidInput {
         what: "stereo frame".into(),
@@ -140,12 +155,13 @@ pub(crate) fn draw_stereo(
     })
 }
 
-/// `overlay` for one eye's plan `drawn`: [`Overlay::Isolate`] names a pass
-/// of the `pair`'s plan, which the eye's plan numbers by its own ids (the
-/// pass of the same path, or none).
-fn eye_overlay(overlay: Overlay, pair: &StereoPlan, drawn: &Plan) -> Overlay {
+/// `overlay` for `eye`: [`Overlay::Isolate`] names a pass of the `pair`'s
+/// plan, which the eye's plan ([`StereoPlan::eye_plan`]) numbers by its
+/// own ids: the pass of the same path, or none.
+fn eye_overlay(overlay: Overlay, pair: &StereoPlan, eye: Eye) -> Overlay {
     match overlay {
         Overlay::Isolate(id) => {
+            let drawn = pair.eye_plan(eye);
             let path = pair.passes().get(id).map(|p| &p.common.path);
             let found = drawn.passes().iter().find(|p| Some(&p.path) == path);
             Overlay::Isolate(found.map_or(usize::MAX, |p| p.id))
