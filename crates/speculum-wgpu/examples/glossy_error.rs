@@ -1,10 +1,11 @@
 //! The error of the texture technique's glossy mirrors against the
 //! reference tracer, on the mirrors' pixels, beside a fixed-radius blur of
 //! the same average width (the usual approach): the table in
-//! docs/techniques.md, "Glossy mirrors".
+//! docs/techniques.md, "Glossy mirrors" (about two minutes on two cores in
+//! the workspace's dev profile, which optimises).
 //!
 //! ```text
-//! cargo run --release -p speculum-wgpu --example glossy_error -- [--size W H] [--paths N]
+//! cargo run -p speculum-wgpu --example glossy_error -- [--size W H] [--paths N]
 //!     [--convergence] [--write DIR]
 //! ```
 //!
