@@ -165,10 +165,16 @@
 //! byte, but where a sphere's tessellation for both eyes differs from the
 //! one for that eye alone.
 //!
-//! Glossy mirrors (a mirror's `roughness > 0`) are not drawn yet: the
-//! renderer refuses such a scene when it takes it ([`check_scene`], called
-//! by [`Renderer::prepare`]) with [`GpuError::Unsupported`] naming the
-//! mirror; the reference tracer draws them.
+//! Glossy mirrors (a mirror's `roughness > 0`) are drawn by the texture
+//! technique: the mirror reads its reflection's texture and depth and
+//! averages 8 to 64 GGX directions (visible normals, weight `G1`;
+//! [`speculum::glossy_tap_count`]), each read
+//! where the reflected ray meets what the pass drew, so the blur widens
+//! with the distance to the reflected surface and stretches at grazing
+//! angles ([`speculum::glossy_tap`]; error against the tracer in
+//! docs/techniques.md, "Glossy mirrors"). The other techniques, and
+//! `msaa` 4, refuse them by name ([`check_scene_for`], checked by every
+//! frame: [`GpuError::TechniqueNotApplicable`]).
 //!
 //! Shiny mirrors (a `surface` in the scene: colour or texture, `mix`) work
 //! in every technique: where a plain mirror modulates its reflection by its
@@ -205,7 +211,7 @@ pub use gpu::target::read_texture;
 pub use options::{
     ClipMethod, CurvedMethod, CurvedOptions, Overlay, ParseTechniqueError, RenderOptions, Technique,
 };
-pub use prepared::{PreparedScene, check_scene};
+pub use prepared::{PreparedScene, check_scene, check_scene_for};
 pub use render::{
     RenderOutput, StereoOutput, render_scene, render_scene_curved, render_scene_stereo,
     render_scene_with,
@@ -236,6 +242,8 @@ pub mod low_level {
     pub use crate::gpu::profiler::GpuProfiler;
     pub use crate::gpu::target::RenderTarget;
     pub use crate::gpu::uniform_array::UniformArray;
+    #[doc(hidden)]
+    pub use crate::options::GlossyFilter;
     pub use crate::prepare::bounds::Bounds;
     pub use crate::prepare::drawables::{
         Detail, LOD_RINGS, MirrorDrawable, SceneDrawables, SphereLod,
