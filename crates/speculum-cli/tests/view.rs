@@ -708,3 +708,68 @@ fn stereo_shows_both_eyes_as_render_stereo_writes_them() {
         );
     }
 }
+
+#[test]
+fn a_mirrors_roughness_edited_in_the_window_draws_as_render_draws_it() {
+    let scene = repo("scenes/floor-mirror.json");
+    let scene_arg = scene.to_str().unwrap();
+    let text = std::fs::read_to_string(&scene).unwrap();
+    for (backend, display) in backends() {
+        let dir = tempfile::tempdir().unwrap();
+        let d = dir.path();
+        let out = view(
+            &display,
+            d,
+            backend,
+            &[scene_arg, "--size", "160", "120", "--technique", "texture"],
+            "wait 2\nscreenshot sharp.png\nset roughness:0 0.3\nwait 3\nexpect-ok\n\
+             screenshot rough.png\ncapture rough-window.png\nset roughness:0 2\nquit\n",
+        );
+        // The last step fails: the roughness is out of range, named with its line.
+        assert_eq!(
+            out.status.code(),
+            Some(1),
+            "{backend}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("steps.txt:8")
+                && err.contains("mirrors[0].roughness: must be in [0, 1], got 2"),
+            "{backend}: {err}"
+        );
+        // The same scene file with the floor at 0.3, rendered.
+        let rough_scene = d.join("rough.json");
+        let edited = text.replacen("\"reflectance\"", "\"roughness\": 0.3, \"reflectance\"", 1);
+        assert_ne!(edited, text, "the floor mirror has a reflectance");
+        std::fs::write(&rough_scene, edited).unwrap();
+        let want = d.join("render.png");
+        render(
+            &display,
+            backend,
+            &[
+                rough_scene.to_str().unwrap(),
+                "--width",
+                "160",
+                "--height",
+                "120",
+                "--technique",
+                "texture",
+            ],
+            &want,
+        );
+        assert!(
+            same_pixels(&d.join("rough.png"), &want),
+            "{backend}: the edited screenshot"
+        );
+        assert!(
+            !same_pixels(&d.join("sharp.png"), &want),
+            "{backend}: the edit changed nothing"
+        );
+        let shown = agreement(&d.join("rough-window.png"), &want);
+        eprintln!("{backend}: the rough floor's window: {}", shown.summary());
+        if let Err(why) = shown.check() {
+            panic!("{backend}: the window shows the rough floor: {why}");
+        }
+    }
+}
