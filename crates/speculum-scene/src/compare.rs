@@ -27,8 +27,8 @@
 //! leaves room for isolated pixels where a silhouette is within 1e-3 px of
 //! a pixel centre on both sides of the dilation.
 
-use crate::Scene;
 use crate::trace::{RayStop, SurfaceId, TraceOptions, Tracer};
+use crate::{Rgba8Image, Scene};
 
 /// Tolerance in 8-bit levels away from edges.
 pub const TOLERANCE: u8 = 3;
@@ -227,4 +227,66 @@ impl Agreement {
             self.worst
         )
     }
+}
+
+/// The tracer's image of `scene` with `options` as RGBA8: each channel
+/// `round(clamp(c) * 255)` of the linear colour, alpha 255 (the bytes a
+/// GPU image of the scene is compared with).
+pub fn traced_rgba8(scene: &Scene, options: &TraceOptions) -> Rgba8Image {
+    let linear = Tracer::new(scene).render(options);
+    let rgb = linear.to_rgb8();
+    // The sizes come from one image: always consistent.
+    Rgba8Image::from_rgb(linear.width(), linear.height(), &rgb)
+        .unwrap_or_else(|| unreachable!("an image's own size"))
+}
+
+/// The mirrors' pixels: whether each pixel's primary ray (through its
+/// centre) meets a planar mirror first, row-major.
+pub fn mirror_pixels(scene: &Scene) -> Vec<bool> {
+    let tracer = Tracer::new(scene);
+    let (w, h) = (scene.camera.width, scene.camera.height);
+    (0..h)
+        .flat_map(|y| (0..w).map(move |x| (x, y)))
+        .map(|(x, y)| !tracer.trace_pixel(x, y).mirror_path.is_empty())
+        .collect()
+}
+
+/// The error of `image` against `reference` over the RGB channels of the
+/// pixels `mask` selects (row-major, as [`mirror_pixels`]): the mean
+/// absolute difference in 8-bit levels and the PSNR in dB,
+/// `10 log10(255^2 / mean squared difference)` (infinite for equal
+/// pixels; `(0, inf)` for an empty mask).
+///
+/// ```
+/// # use speculum_scene::{Rgba8Image, compare::masked_error};
+/// let a = Rgba8Image::from_rgb(2, 1, &[10, 10, 10, 0, 0, 0]).unwrap();
+/// let b = Rgba8Image::from_rgb(2, 1, &[13, 13, 13, 99, 99, 99]).unwrap();
+/// let (mae, psnr) = masked_error(&a, &b, &[true, false]);
+/// assert_eq!(mae, 3.0);
+/// assert!((psnr - 10.0 * (255.0f64 * 255.0 / 9.0).log10()).abs() < 1e-12);
+/// ```
+pub fn masked_error(image: &Rgba8Image, reference: &Rgba8Image, mask: &[bool]) -> (f64, f64) {
+    let w = image.width().max(1);
+    let (mut abs, mut sq, mut n) = (0.0, 0.0, 0usize);
+    for (i, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
+        let (x, y) = (i as u32 % w, i as u32 / w);
+        let (a, b) = (image.rgb_at(x, y), reference.rgb_at(x, y));
+        for c in 0..3 {
+            let d = f64::from(a[c]) - f64::from(b[c]);
+            abs += d.abs();
+            sq += d * d;
+            n += 1;
+        }
+    }
+    if n == 0 {
+        return (0.0, f64::INFINITY);
+    }
+    let n = n as f64;
+    let mse = sq / n;
+    let psnr = if mse > 0.0 {
+        10.0 * (255.0 * 255.0 / mse).log10()
+    } else {
+        f64::INFINITY
+    };
+    (abs / n, psnr)
 }

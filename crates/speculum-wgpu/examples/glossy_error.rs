@@ -34,7 +34,8 @@
 
 use std::path::{Path, PathBuf};
 
-use speculum_scene::{Rgba8Image, Scene, TraceOptions, Tracer};
+use speculum_scene::compare::{self, masked_error as error};
+use speculum_scene::{Rgba8Image, Scene, TraceOptions};
 use speculum_wgpu::low_level::GlossyFilter;
 use speculum_wgpu::{
     COLOR_FORMAT, FrameCamera, FrameTarget, GpuContext, GpuError, RenderOptions, Renderer,
@@ -74,56 +75,6 @@ fn parse_args() -> Result<Args, String> {
         }
     }
     Ok(args)
-}
-
-/// The error of `image` against `reference` on the pixels of `mask`: (MAE
-/// in 8-bit levels, PSNR in dB).
-fn error(image: &Rgba8Image, reference: &Rgba8Image, mask: &[bool]) -> (f64, f64) {
-    let w = image.width();
-    let (mut abs, mut sq, mut n) = (0.0, 0.0, 0usize);
-    for (i, _) in mask.iter().enumerate().filter(|(_, m)| **m) {
-        let (x, y) = (i as u32 % w, i as u32 / w);
-        let (a, b) = (image.rgb_at(x, y), reference.rgb_at(x, y));
-        for c in 0..3 {
-            let d = f64::from(a[c]) - f64::from(b[c]);
-            abs += d.abs();
-            sq += d * d;
-            n += 1;
-        }
-    }
-    let n = n.max(1) as f64;
-    let mse = sq / n;
-    let psnr = if mse > 0.0 {
-        10.0 * (255.0 * 255.0 / mse).log10()
-    } else {
-        f64::INFINITY
-    };
-    (abs / n, psnr)
-}
-
-/// The scene's tracer image with `paths` per glossy pixel and `seed`.
-fn trace(scene: &Scene, paths: u32, seed: u64) -> Rgba8Image {
-    let linear = Tracer::new(scene).render(&TraceOptions {
-        rough_samples: paths,
-        seed,
-        ..TraceOptions::default()
-    });
-    let rgba = linear
-        .to_rgb8()
-        .chunks_exact(3)
-        .flat_map(|p| [p[0], p[1], p[2], 255])
-        .collect();
-    Rgba8Image::from_rgba(linear.width(), linear.height(), rgba).expect("image size")
-}
-
-/// Which pixels' primary rays meet a mirror first.
-fn mirror_mask(scene: &Scene) -> Vec<bool> {
-    let tracer = Tracer::new(scene);
-    let (w, h) = (scene.camera.width, scene.camera.height);
-    (0..h)
-        .flat_map(|y| (0..w).map(move |x| (x, y)))
-        .map(|(x, y)| !tracer.trace_pixel(x, y).mirror_path.is_empty())
-        .collect()
 }
 
 /// The texture technique's image of `scene` with its glossy mirrors
@@ -207,6 +158,16 @@ fn save(dir: &Option<PathBuf>, name: &str, image: &Rgba8Image) {
     }
 }
 
+/// The scene's tracer image with `paths` per glossy pixel and `seed`.
+fn trace(scene: &Scene, paths: u32, seed: u64) -> Rgba8Image {
+    let options = TraceOptions {
+        rough_samples: paths,
+        seed,
+        ..TraceOptions::default()
+    };
+    compare::traced_rgba8(scene, &options)
+}
+
 fn main() -> Result<(), String> {
     let args = parse_args()?;
     if let Some(dir) = &args.write {
@@ -229,7 +190,7 @@ fn main() -> Result<(), String> {
         println!("|---|---|---|---|");
         for r in ROUGHNESS {
             let scene = load("glossy", args.size, r)?;
-            let mask = mirror_mask(&scene);
+            let mask = compare::mirror_pixels(&scene);
             let (a, b) = (
                 trace(&scene, args.paths, 0),
                 trace(&scene, 4 * args.paths, 1),
@@ -256,7 +217,7 @@ fn main() -> Result<(), String> {
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
     for name in SCENES {
-        let mask = mirror_mask(&load(name, args.size, 0.0)?);
+        let mask = compare::mirror_pixels(&load(name, args.size, 0.0)?);
         let count = mask.iter().filter(|m| **m).count();
         for r in ROUGHNESS {
             let scene = load(name, args.size, r)?;

@@ -5,9 +5,10 @@
 
 mod common;
 
-use common::glossy::{mirror_error, mirror_mask, render_glossy, render_glossy_with, trace_glossy};
+use common::glossy::{render_glossy, render_glossy_with, trace_glossy};
 use common::reference::write_png;
 use common::reference::{backends, load_scene};
+use speculum_scene::compare::{masked_error as mirror_error, mirror_pixels as mirror_mask};
 use speculum_wgpu::low_level::GlossyFilter;
 use speculum_wgpu::testing::{Capability, require_or_skip};
 use speculum_wgpu::{ClipMethod, GpuError, RenderOptions, Technique, render_scene};
