@@ -137,7 +137,7 @@ impl FrameCamera {
     /// the camera's right vector `r` (the view's +x axis in world space),
     /// axes parallel, the same field of view, near and far. The left view
     /// is `T(+ipd/2, 0, 0) * view` (the eye at `eye - r ipd/2`), the right
-    /// `T(-ipd/2, 0, 0) * view`, as [`speculum::plan::Camera::stereo_pair`].
+    /// `T(-ipd/2, 0, 0) * view` ([`speculum::stereo_views`]).
     /// (For the cameras of a scene file with its eye and target so moved,
     /// to the bit, use [`speculum_scene::SceneCamera::stereo_pair`] and
     /// [`FrameCamera::of_scene`].)
@@ -158,17 +158,13 @@ impl FrameCamera {
     ///
     /// [`GpuError::InvalidInput`] for an `ipd` that is negative or not finite.
     pub fn stereo_pair(&self, ipd: f32) -> Result<[FrameCamera; 2], GpuError> {
-        if !(ipd.is_finite() && ipd >= 0.0) {
-            return Err(GpuError::InvalidInput {
+        let [left, right] =
+            speculum::stereo_views(self.view, ipd).ok_or_else(|| GpuError::InvalidInput {
                 what: "ipd".into(),
                 reason: format!("the distance between the eyes must be finite and >= 0, got {ipd}"),
-            });
-        }
-        let eye = |shift: f32| {
-            let view = Mat4::from_translation(Vec3::new(shift, 0.0, 0.0)) * self.view;
-            Self::from_view(view, self.fov_y_deg, self.near, self.far)
-        };
-        Ok([eye(0.5 * ipd)?, eye(-0.5 * ipd)?])
+            })?;
+        let eye = |view| Self::from_view(view, self.fov_y_deg, self.near, self.far);
+        Ok([eye(left)?, eye(right)?])
     }
 
     /// The eye.

@@ -105,6 +105,37 @@ pub fn look_at(eye: Vec3, target: Vec3, up: Vec3) -> Option<Mat4> {
     ))
 }
 
+/// The views of a headset's two eyes `ipd` apart (world units) from the
+/// head's `view`: the eyes moved along the view's right vector `r` (its +x
+/// axis in world space), axes parallel, `[left, right]`:
+///
+/// ```text
+/// left    T(+ipd/2, 0, 0) view     the eye at eye - r ipd/2
+/// right   T(-ipd/2, 0, 0) view     the eye at eye + r ipd/2
+/// ```
+///
+/// (`T` a translation in view space.) `None` for an `ipd` that is negative
+/// or not finite.
+///
+/// ```
+/// use speculum::{look_at, stereo_views, glam::Vec3};
+/// let head = look_at(Vec3::new(0.0, 1.6, 3.0), Vec3::new(0.0, 1.6, 0.0), Vec3::Y).unwrap();
+/// let [left, right] = stereo_views(head, 0.064).unwrap();
+/// // Looking down -z, the right vector is +x.
+/// let left_eye = left.inverse().transform_point3(Vec3::ZERO);
+/// let right_eye = right.inverse().transform_point3(Vec3::ZERO);
+/// assert!((left_eye - Vec3::new(-0.032, 1.6, 3.0)).length() < 1e-6);
+/// assert!((right_eye - Vec3::new(0.032, 1.6, 3.0)).length() < 1e-6);
+/// assert!(stereo_views(head, -0.1).is_none());
+/// ```
+pub fn stereo_views(view: Mat4, ipd: f32) -> Option<[Mat4; 2]> {
+    if !(ipd.is_finite() && ipd >= 0.0) {
+        return None;
+    }
+    let eye = |shift: f32| Mat4::from_translation(Vec3::new(shift, 0.0, 0.0)) * view;
+    Some([eye(0.5 * ipd), eye(-0.5 * ipd)])
+}
+
 /// A right-handed perspective projection with a finite far plane for the
 /// given depth convention (see the module table). `None` unless
 /// `0 < fov_y < pi`, `aspect > 0` and `0 < near < far`, all finite.

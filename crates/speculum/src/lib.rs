@@ -243,6 +243,7 @@ pub use outline::{COVERAGE_TOLERANCE, OutlineError, mesh_outline};
 pub use aabb::transformed_aabb;
 pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
+    stereo_views,
 };
 pub use ggx::{Ggx, GgxSample, ggx_reflect};
 pub use glossy_filter::{GlossyTap, glossy_tap, glossy_tap_count, hammersley, tangent_frame};

@@ -6,8 +6,6 @@
 use alloc::vec::Vec;
 use core::ops::Index;
 
-use crate::glam::{Mat4, Vec3};
-
 use super::build::Views;
 use super::build::sealed::Sealed;
 use super::share::{EyeView, PassCommon};
@@ -50,8 +48,9 @@ impl Camera {
     /// right   eye + r ipd/2, looking at target + r ipd/2:   view T(-ipd/2, 0, 0) V
     /// ```
     ///
-    /// (`T` a translation in view space, `V` this camera's view.) `None`
-    /// when `ipd` is negative or not finite.
+    /// (`T` a translation in view space, `V` this camera's view:
+    /// [`crate::stereo_views`].) `None` when `ipd` is negative or not
+    /// finite.
     ///
     /// ```
     /// use speculum::{DepthRange, look_at, glam::{UVec2, Vec3}};
@@ -67,14 +66,9 @@ impl Camera {
     /// assert!(head.stereo_pair(-0.064).is_none());
     /// ```
     pub fn stereo_pair(&self, ipd: f32) -> Option<[Camera; 2]> {
-        if !(ipd.is_finite() && ipd >= 0.0) {
-            return None;
-        }
-        let eye = |shift: f32| {
-            let view = Mat4::from_translation(Vec3::new(shift, 0.0, 0.0)) * self.view;
-            Camera::new(view, self.projection, self.viewport, self.depth_range)
-        };
-        Some([eye(0.5 * ipd)?, eye(-0.5 * ipd)?])
+        let [left, right] = crate::stereo_views(self.view, ipd)?;
+        let eye = |view| Camera::new(view, self.projection, self.viewport, self.depth_range);
+        Some([eye(left)?, eye(right)?])
     }
 }
 
