@@ -55,7 +55,7 @@ pub struct GpuScene {
     pub(crate) colors: UniformArray,
     pub(crate) color_bind_group: wgpu::BindGroup,
     /// Per mirror drawable: its surface texture (or the stand-in).
-    pub(crate) surface_views: Vec<wgpu::TextureView>,
+    surface_views: Vec<wgpu::TextureView>,
     /// Per mirror drawable: group 2 of [`crate::low_level::ShaderKind::Surface`].
     pub(crate) surface_bind_groups: Vec<wgpu::BindGroup>,
     /// Group 2 of [`crate::low_level::ShaderKind::RayCast`] and its buffer, once
@@ -299,6 +299,17 @@ impl GpuScene {
     /// Number of mirror polygons.
     pub fn mirror_count(&self) -> usize {
         self.ranges.len() - self.object_count
+    }
+
+    /// Mirror `m`'s surface texture (or the stand-in of a mirror without
+    /// one), as the textured and glossy mirror shaders bind it.
+    pub(crate) fn surface_view(&self, m: usize) -> Result<&wgpu::TextureView, GpuError> {
+        self.surface_views
+            .get(m)
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: format!("mirror {m}"),
+                reason: format!("the scene has {} mirrors", self.mirror_count()),
+            })
     }
 
     /// The buffer range of drawable `index` (objects first, then mirrors).

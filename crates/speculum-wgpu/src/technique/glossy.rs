@@ -151,14 +151,7 @@ pub(crate) fn bind_group(
     uniforms: &wgpu::Buffer,
     m: usize,
 ) -> Result<wgpu::BindGroup, GpuError> {
-    let surface = rec
-        .scene
-        .surface_views
-        .get(m)
-        .ok_or_else(|| GpuError::InvalidInput {
-            what: format!("mirror {m}"),
-            reason: format!("the scene has {} mirrors", rec.scene.mirror_count()),
-        })?;
+    let surface = rec.scene.surface_view(m)?;
     let depth = target.depth_view().ok_or_else(|| GpuError::InvalidInput {
         what: format!("mirror {m}'s reflection"),
         reason: "its depth cannot be bound".into(),

@@ -357,14 +357,7 @@ fn binding(rec: &Recording<'_>, slot: &mut Slot, m: usize) -> Result<wgpu::BindG
     {
         return Ok(group.clone());
     }
-    let surface = rec
-        .scene
-        .surface_views
-        .get(m)
-        .ok_or_else(|| GpuError::InvalidInput {
-            what: format!("mirror {m}"),
-            reason: format!("the scene has {} mirrors", rec.scene.mirror_count()),
-        })?;
+    let surface = rec.scene.surface_view(m)?;
     let layouts = rec.pipelines.layouts();
     let group = rec.ctx.scoped("create reflection texture binding", |_| {
         rec.ctx.create_bind_group(&wgpu::BindGroupDescriptor {
