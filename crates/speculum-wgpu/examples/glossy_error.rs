@@ -37,10 +37,7 @@ use std::path::{Path, PathBuf};
 use speculum_scene::compare::{self, masked_error as error};
 use speculum_scene::{Rgba8Image, Scene, TraceOptions};
 use speculum_wgpu::low_level::GlossyFilter;
-use speculum_wgpu::{
-    COLOR_FORMAT, FrameCamera, FrameTarget, GpuContext, GpuError, RenderOptions, Renderer,
-    Technique, read_texture,
-};
+use speculum_wgpu::{GpuContext, GpuError, RenderOptions, Renderer, Technique, render_prepared};
 
 const SCENES: [&str; 3] = ["floor-mirror", "mirror-room", "glossy"];
 const ROUGHNESS: [f32; 5] = [0.05, 0.1, 0.2, 0.3, 0.5];
@@ -84,44 +81,13 @@ fn render(
     scene: &Scene,
     filter: GlossyFilter,
 ) -> Result<Rgba8Image, GpuError> {
-    let ctx = renderer.context().clone();
     let mut prepared = renderer.prepare(scene)?;
     prepared.set_glossy_filter(filter);
-    let (width, height) = (scene.camera.width, scene.camera.height);
-    let texture = ctx.device().create_texture(&wgpu::TextureDescriptor {
-        label: Some("glossy_error image"),
-        size: wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: COLOR_FORMAT,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    let camera = FrameCamera::of_scene(&scene.camera)?;
     let options = RenderOptions {
         technique: Technique::Texture,
         ..RenderOptions::default()
     };
-    let mut encoder = ctx
-        .device()
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("glossy_error frame"),
-        });
-    renderer.draw(
-        &mut encoder,
-        &mut prepared,
-        &FrameTarget::new(&view),
-        &camera,
-        &options,
-    )?;
-    ctx.queue().submit([encoder.finish()]);
-    read_texture(&ctx, &texture)
+    Ok(render_prepared(renderer, &mut prepared, &scene.camera, &options)?.image)
 }
 
 /// The mean of the lobe's width (pixels) over the mirror pixels.

@@ -213,8 +213,8 @@ pub use options::{
 };
 pub use prepared::{PreparedScene, check_scene, check_scene_for};
 pub use render::{
-    RenderOutput, StereoOutput, render_scene, render_scene_curved, render_scene_stereo,
-    render_scene_with,
+    RenderOutput, StereoOutput, render_prepared, render_scene, render_scene_curved,
+    render_scene_stereo, render_scene_with,
 };
 pub use renderer::Renderer;
 

@@ -3,12 +3,13 @@
 //!
 //! ```text
 //! 1 scene (width/height overridden, fov kept); its camera as a FrameCamera
-//! 2 Renderer::prepare (kept by the renderer for the next frame of the same scene)
+//! 2 Renderer::prepare (kept by the renderer for the next frame of the same scene);
+//!   render_prepared takes a scene prepared already
 //! 3 Renderer::draw into an Rgba8Unorm texture of the image's size, submitted
 //! 4 the RGBA8 image read back: round(clamp(c) * 255), no sRGB
 //! ```
 
-use speculum_scene::Scene;
+use speculum_scene::{Scene, SceneCamera};
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
@@ -18,6 +19,7 @@ use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::profiler::PassTiming;
 use crate::gpu::target::read_texture;
 use crate::options::{CurvedOptions, RenderOptions};
+use crate::prepared::PreparedScene;
 use crate::renderer::Renderer;
 use speculum_scene::Rgba8Image;
 
@@ -98,10 +100,34 @@ pub fn render_scene_curved(
 ) -> Result<RenderOutput, GpuError> {
     let ctx = renderer.context().clone();
     let scene = sized(&ctx, scene, options)?;
-    let camera = FrameCamera::of_scene(&scene.camera)?;
     let mut prepared = renderer.take_prepared(&scene, curved)?;
-    let texture = image_texture(&ctx, scene.camera.width, scene.camera.height)?;
+    let out = render_prepared(renderer, &mut prepared, &scene.camera, options);
+    renderer.keep_prepared(prepared);
+    out
+}
+
+/// Renders `prepared` seen by `camera` (its eye, target, field of view,
+/// near, far and size; `options`' width and height are ignored) with
+/// `options` into an image: [`render_scene_curved`] of a scene prepared
+/// already, for a program that keeps its prepared scene, or changed it
+/// after preparing (as the measurement switch
+/// [`low_level::GlossyFilter`](crate::low_level::GlossyFilter)).
+///
+/// # Errors
+///
+/// Those of [`render_scene_curved`] and [`Renderer::draw`].
+pub fn render_prepared(
+    renderer: &mut Renderer,
+    prepared: &mut PreparedScene,
+    camera: &SceneCamera,
+    options: &RenderOptions,
+) -> Result<RenderOutput, GpuError> {
+    let ctx = renderer.context().clone();
+    let (width, height) = (camera.width, camera.height);
+    check_size(&ctx, width, height)?;
+    let texture = image_texture(&ctx, width, height)?;
     let view = ctx.create_texture_view(&texture, &wgpu::TextureViewDescriptor::default());
+    let frame_camera = FrameCamera::of_scene(camera)?;
     let frame_options = one_frame(options);
     let drawn = ctx.scoped("record frame", |device| {
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -109,15 +135,14 @@ pub fn render_scene_curved(
         });
         let report = renderer.draw(
             &mut encoder,
-            &mut prepared,
+            prepared,
             &FrameTarget::new(&view),
-            &camera,
+            &frame_camera,
             &frame_options,
         )?;
         ctx.queue().submit([encoder.finish()]);
         Ok::<_, GpuError>(report)
     });
-    renderer.keep_prepared(prepared);
     let report = drawn??;
     let timings: Vec<PassTiming> = if report.timed {
         renderer.read_timings()?
@@ -239,12 +264,17 @@ fn sized(ctx: &GpuContext, scene: &Scene, options: &RenderOptions) -> Result<Sce
     if let Some(h) = options.height {
         scene.camera.height = h;
     }
-    let (width, height) = (scene.camera.width, scene.camera.height);
+    check_size(ctx, scene.camera.width, scene.camera.height)?;
+    Ok(scene)
+}
+
+/// A `width` x `height` image the device can draw.
+fn check_size(ctx: &GpuContext, width: u32, height: u32) -> Result<(), GpuError> {
     let max = ctx.capabilities().max_texture_side;
     if width == 0 || height == 0 || width > max || height > max {
         return Err(GpuError::InvalidSize { width, height, max });
     }
-    Ok(scene)
+    Ok(())
 }
 
 /// The texture an image is drawn into and read back from.

@@ -38,25 +38,9 @@ pub fn render_glossy_with(
     filter: speculum_wgpu::low_level::GlossyFilter,
     options: &speculum_wgpu::RenderOptions,
 ) -> Result<Rgba8Image, speculum_wgpu::GpuError> {
-    use speculum_wgpu::{FrameCamera, FrameTarget, Renderer};
-    let mut renderer = Renderer::new(ctx)?;
+    let mut renderer = speculum_wgpu::Renderer::new(ctx)?;
     let mut prepared = renderer.prepare(scene)?;
     prepared.set_glossy_filter(filter);
-    let size = (scene.camera.width, scene.camera.height);
-    let texture = super::readable_texture(ctx, size, speculum_wgpu::COLOR_FORMAT);
-    let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-    let mut encoder = ctx
-        .device()
-        .create_command_encoder(&wgpu::CommandEncoderDescriptor {
-            label: Some("glossy test frame"),
-        });
-    renderer.draw(
-        &mut encoder,
-        &mut prepared,
-        &FrameTarget::new(&view),
-        &FrameCamera::of_scene(&scene.camera)?,
-        options,
-    )?;
-    ctx.queue().submit([encoder.finish()]);
-    speculum_wgpu::read_texture(ctx, &texture)
+    let out = speculum_wgpu::render_prepared(&mut renderer, &mut prepared, &scene.camera, options)?;
+    Ok(out.image)
 }
