@@ -137,8 +137,8 @@ pub(crate) fn load_scene(path: Option<&PathBuf>) -> Result<speculum_scene::Scene
 }
 
 /// [`load_scene`] for the GPU commands (`render`, `view`): a scene the GPU
-/// renderer does not draw with `technique` at `msaa` samples (a glossy
-/// mirror, drawn by the texture technique only) is refused here, before a
+/// renderer does not draw with `technique` at `msaa` samples (a magnifying
+/// glossy mirror) is refused here, before a
 /// GPU or a window is opened, with the scene's name and the renderer's
 /// reason (`speculum_wgpu::check_scene_for`).
 pub(crate) fn load_gpu_scene(
@@ -152,8 +152,8 @@ pub(crate) fn load_gpu_scene(
 }
 
 /// `speculum_wgpu::check_scene_for`, its message prefixed with the scene's
-/// name as a scene error's is: `scenes/glossy.json: the `stencil`
-/// technique cannot render this scene: mirrors[0] is glossy ...`.
+/// name as a scene error's is: `magnify-glossy.json: mirrors[0]: a
+/// magnifying glossy mirror ...`.
 pub(crate) fn check_gpu_scene(
     scene: &speculum_scene::Scene,
     technique: Technique,

@@ -1,25 +1,67 @@
 //! Glossy mirrors on the command line: `trace` draws them (its paths and
-//! seed flags), `render --technique texture` draws them on the GPU, and
-//! `render` and `view` with another technique refuse them by name before
-//! opening a GPU or a window, and write nothing.
+//! seed flags), `render` draws them on the GPU with every technique and
+//! sample count, and `render` and `view` refuse a magnifying glossy mirror
+//! by name before opening a GPU or a window, and write nothing.
 
 mod common;
 
 use common::{scene_path, skipped_without_gpu, speculum, speculum_with, stderr};
 
-const REFUSAL: &str = "glossy.json: the `stencil` technique cannot render this scene: mirrors[0] \
-                       is glossy (roughness 0.2): glossy mirrors are drawn by the texture \
-                       technique (`--technique texture`, Technique::Texture)";
+const REFUSAL: &str = "magnify-glossy.json: mirrors[0]: a magnifying glossy mirror (magnify 0.7, \
+                       roughness 0.2) is not drawn by the GPU renderer; `speculum trace` \
+                       renders it";
 
 #[test]
-fn render_draws_a_glossy_mirror_with_the_texture_technique() {
+fn render_draws_a_glossy_mirror_with_every_technique() {
     let dir = tempfile::tempdir().unwrap();
-    let png = dir.path().join("out.png");
+    let techniques = [
+        "stencil",
+        "texture",
+        "background",
+        "clip-planes",
+        "stencil-first",
+    ];
+    for (technique, msaa) in techniques
+        .iter()
+        .map(|t| (*t, "1"))
+        .chain([("stencil", "4")])
+    {
+        let png = dir.path().join(format!("{technique}-{msaa}.png"));
+        let out = speculum(&[
+            "render",
+            &scene_path("glossy.json"),
+            "--technique",
+            technique,
+            "--msaa",
+            msaa,
+            "--width",
+            "64",
+            "--height",
+            "48",
+            "-o",
+            png.to_str().unwrap(),
+        ]);
+        if skipped_without_gpu("render_draws_a_glossy_mirror_with_every_technique", &out) {
+            return;
+        }
+        let said = stderr(&out);
+        if technique == "clip-planes" && said.contains("CLIP_DISTANCES") {
+            // An adapter without clip distances refuses the technique.
+            assert_eq!(out.status.code(), Some(1), "{said}");
+            continue;
+        }
+        assert!(out.status.success(), "{technique} msaa {msaa}: {said}");
+        let file = std::io::BufReader::new(std::fs::File::open(&png).unwrap());
+        let reader = png::Decoder::new(file).read_info().unwrap();
+        assert_eq!((reader.info().width, reader.info().height), (64, 48));
+    }
+    // Both eyes of a headset: each half drawn as a mono frame is.
+    let png = dir.path().join("stereo.png");
     let out = speculum(&[
         "render",
         &scene_path("glossy.json"),
-        "--technique",
-        "texture",
+        "--stereo",
+        "0.064",
         "--width",
         "64",
         "--height",
@@ -27,35 +69,50 @@ fn render_draws_a_glossy_mirror_with_the_texture_technique() {
         "-o",
         png.to_str().unwrap(),
     ]);
-    if skipped_without_gpu(
-        "render_draws_a_glossy_mirror_with_the_texture_technique",
-        &out,
-    ) {
-        return;
-    }
-    assert!(out.status.success(), "{}", stderr(&out));
-    assert!(png.exists());
+    assert!(out.status.success(), "stereo: {}", stderr(&out));
+    let file = std::io::BufReader::new(std::fs::File::open(&png).unwrap());
+    let reader = png::Decoder::new(file).read_info().unwrap();
+    assert_eq!((reader.info().width, reader.info().height), (128, 48));
+}
+
+/// `scenes/glossy.json` with its floor magnifying (`magnify` 0.7), written
+/// into `dir`.
+fn magnifying_glossy_scene(dir: &std::path::Path) -> std::path::PathBuf {
+    let json = std::fs::read_to_string(scene_path("glossy.json")).unwrap();
+    let json = json.replacen(
+        r#""roughness":0.2}"#,
+        r#""roughness":0.2,"magnify":0.7}"#,
+        1,
+    );
+    assert!(json.contains("magnify"), "the floor's entry changed");
+    let path = dir.join("magnify-glossy.json");
+    std::fs::write(&path, json).unwrap();
+    path
 }
 
 #[test]
-fn render_refuses_a_glossy_mirror_by_name_and_writes_nothing() {
+fn render_refuses_a_magnifying_glossy_mirror_by_name_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
-    let png = dir.path().join("out.png");
+    let scene = magnifying_glossy_scene(dir.path());
+    let out_dir = tempfile::tempdir().unwrap();
+    let png = out_dir.path().join("out.png");
     let out = speculum(&[
         "render",
-        &scene_path("glossy.json"),
+        scene.to_str().unwrap(),
         "-o",
         png.to_str().unwrap(),
     ]);
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
     assert!(stderr(&out).contains(REFUSAL), "{}", stderr(&out));
     assert!(!png.exists());
-    assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+    assert_eq!(std::fs::read_dir(out_dir.path()).unwrap().count(), 0);
 }
 
 #[test]
-fn view_refuses_a_glossy_mirror_before_it_opens_a_window() {
-    let out = speculum_with(&["view", &scene_path("glossy.json")], |c| {
+fn view_refuses_a_magnifying_glossy_mirror_before_it_opens_a_window() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = magnifying_glossy_scene(dir.path());
+    let out = speculum_with(&["view", scene.to_str().unwrap()], |c| {
         c.env_remove("DISPLAY").env_remove("WAYLAND_DISPLAY");
     });
     assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));

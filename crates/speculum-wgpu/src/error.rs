@@ -191,46 +191,41 @@ mod tests {
     }
 
     #[test]
-    fn a_glossy_mirror_is_refused_by_name_by_the_techniques_that_do_not_draw_it() {
+    fn a_glossy_mirror_is_drawn_by_every_technique_and_refused_by_name_when_it_magnifies() {
         use speculum_scene::Scene;
-        let scene = Scene::from_json_str(
-            r#"{
+        let json = r#"{
   "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
              "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 8, "height": 6},
   "background": [0, 0, 0], "max_bounces": 2,
   "mirrors": [{"center": [0, 0, 0], "normal": [0, 1, 0], "up": [0, 0, -1],
                "half_size": [2, 2], "reflectance": [1, 1, 1]},
               {"center": [0, 1, -2], "normal": [0, 0, 1], "up": [0, 1, 0],
-               "half_size": [1, 1], "reflectance": [1, 1, 1], "roughness": 0.2}] }"#,
-            "glossy.json",
-        )
-        .unwrap();
-        // Every technique takes the scene (the texture technique draws it);
-        // the others refuse it by name, before anything is uploaded.
+               "half_size": [1, 1], "reflectance": [1, 1, 1], "roughness": 0.2}] }"#;
+        let scene = Scene::from_json_str(json, "glossy.json").unwrap();
         assert_eq!(crate::check_scene(&scene), Ok(()));
-        let stencil = crate::RenderOptions::default();
-        let err = crate::check_scene_for(&scene, &stencil).unwrap_err();
+        for technique in crate::Technique::ALL {
+            for msaa in [1, 4] {
+                let options = crate::RenderOptions {
+                    technique,
+                    msaa,
+                    ..crate::RenderOptions::default()
+                };
+                assert_eq!(crate::check_scene_for(&scene, &options), Ok(()));
+            }
+        }
+        let magnifying = json.replace(r#""roughness": 0.2"#, r#""roughness": 0.2, "magnify": 0.5"#);
+        let scene = Scene::from_json_str(&magnifying, "glossy.json").unwrap();
+        let err = crate::check_scene_for(&scene, &crate::RenderOptions::default()).unwrap_err();
         assert_eq!(
             err.to_string(),
-            "the `stencil` technique cannot render this scene: mirrors[1] is glossy (roughness \
-             0.2): glossy mirrors are drawn by the texture technique (`--technique texture`, \
-             Technique::Texture), which filters each reflection by the mirror's GGX lobe; \
-             `speculum trace` renders them exactly"
-        );
-        let texture = crate::RenderOptions {
-            technique: crate::Technique::Texture,
-            ..stencil
-        };
-        assert_eq!(crate::check_scene_for(&scene, &texture), Ok(()));
-        let msaa = crate::RenderOptions { msaa: 4, ..texture };
-        assert!(
-            crate::check_scene_for(&scene, &msaa)
-                .unwrap_err()
-                .to_string()
-                .contains("msaa 1 only")
+            "mirrors[1]: a magnifying glossy mirror (magnify 0.5, roughness 0.2) is not drawn by \
+             the GPU renderer; `speculum trace` renders it"
         );
         let mut sharp = scene.clone();
         sharp.mirrors[1].roughness = 0.0;
-        assert_eq!(crate::check_scene_for(&sharp, &stencil), Ok(()));
+        assert_eq!(
+            crate::check_scene_for(&sharp, &crate::RenderOptions::default()),
+            Ok(())
+        );
     }
 }

@@ -165,16 +165,22 @@
 //! byte, but where a sphere's tessellation for both eyes differs from the
 //! one for that eye alone.
 //!
-//! Glossy mirrors (a mirror's `roughness > 0`) are drawn by the texture
-//! technique: the mirror reads its reflection's texture and depth and
-//! averages 8 to 64 GGX directions (visible normals, weight `G1`;
-//! [`speculum::glossy_tap_count`]), each read
-//! where the reflected ray meets what the pass drew, so the blur widens
-//! with the distance to the reflected surface and stretches at grazing
-//! angles ([`speculum::glossy_tap`]; error against the tracer in
-//! docs/techniques.md, "Glossy mirrors"). The other techniques, and
-//! `msaa` 4, refuse them by name ([`check_scene_for`], checked by every
-//! frame: [`GpuError::TechniqueNotApplicable`]).
+//! Glossy mirrors (a mirror's `roughness > 0`) are drawn by every
+//! technique, at every sample count: the mirror reads its reflection's
+//! texture and depth and averages 8 to 64 GGX directions (visible normals,
+//! weight `G1`; [`speculum::glossy_tap_count`]), each read where the
+//! reflected ray meets what the pass drew, so the blur widens with the
+//! distance to the reflected surface and stretches at grazing angles
+//! ([`speculum::glossy_tap`]; error against the tracer in
+//! docs/techniques.md, "Glossy mirrors"). The texture technique has that
+//! texture already; the others render a glossy mirror's reflection (with
+//! its own reflections) into one as the texture technique does, before
+//! their render pass, because the filter reads the reflection around each
+//! pixel, beyond the mirror's outline, and draw the mirror from it where a
+//! sharp mirror would mark, fill and close. The reflections keep one
+//! sample (the filter reads their depth); the mirror itself has the
+//! frame's. A magnifying glossy mirror is refused by name
+//! ([`check_scene_for`], checked by every frame: [`GpuError::Unsupported`]).
 //!
 //! Shiny mirrors (a `surface` in the scene: colour or texture, `mix`) work
 //! in every technique: where a plain mirror modulates its reflection by its

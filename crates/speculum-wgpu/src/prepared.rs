@@ -45,30 +45,32 @@ pub fn check_scene(_scene: &Scene) -> Result<(), GpuError> {
 }
 
 /// [`check_scene`], and what `options` cannot draw of `scene` (checked
-/// again by every frame): glossy mirrors are drawn by
-/// [`crate::Technique::Texture`] only, with `msaa` 1, and not when they
-/// magnify. A program calls it to refuse a scene before it opens a GPU or
-/// a window.
+/// again by every frame). At present that depends on the scene alone:
+/// glossy mirrors are drawn by every technique at every sample count, and
+/// refused when they magnify. A program calls it to refuse a scene before
+/// it opens a GPU or a window.
 ///
 /// ```
 /// use speculum_wgpu::{GpuError, RenderOptions, Technique, check_scene_for};
 /// let json = include_str!("../../../scenes/glossy.json");
-/// let scene = speculum_scene::Scene::from_json_str(json, "glossy.json").unwrap();
+/// let mut scene = speculum_scene::Scene::from_json_str(json, "glossy.json").unwrap();
 /// assert_eq!(scene.mirrors[0].roughness, 0.2);
-/// let stencil = RenderOptions::default();
-/// assert!(matches!(check_scene_for(&scene, &stencil), Err(GpuError::TechniqueNotApplicable { .. })));
-/// let texture = RenderOptions { technique: Technique::Texture, ..stencil };
-/// assert_eq!(check_scene_for(&scene, &texture), Ok(()));
+/// for technique in Technique::ALL {
+///     let options = RenderOptions { technique, ..RenderOptions::default() };
+///     assert_eq!(check_scene_for(&scene, &options), Ok(()));
+/// }
+/// scene.mirrors[0].magnify = 0.5;
+/// let refused = check_scene_for(&scene, &RenderOptions::default());
+/// assert!(matches!(refused, Err(GpuError::Unsupported { what, .. }) if what == "mirrors[0]"));
 /// ```
 ///
 /// # Errors
 ///
-/// [`GpuError::TechniqueNotApplicable`] naming the first glossy mirror for
-/// another technique or `msaa` 4, [`GpuError::Unsupported`] for a
-/// magnifying glossy mirror, and those of [`check_scene`].
-pub fn check_scene_for(scene: &Scene, options: &RenderOptions) -> Result<(), GpuError> {
+/// [`GpuError::Unsupported`] for a magnifying glossy mirror, and those of
+/// [`check_scene`].
+pub fn check_scene_for(scene: &Scene, _options: &RenderOptions) -> Result<(), GpuError> {
     check_scene(scene)?;
-    crate::technique::glossy::check(scene, options)
+    crate::technique::glossy::check(scene)
 }
 
 /// A scene on the GPU, drawn by [`crate::Renderer::draw`] as often as

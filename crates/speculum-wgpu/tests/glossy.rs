@@ -1,7 +1,7 @@
 //! Glossy mirrors on the GPU: the texture technique against the converged
 //! tracer on the mirrors' pixels (the measure of `examples/glossy_error.rs`
 //! and of the table in docs/techniques.md, "Glossy mirrors"), on Vulkan and
-//! GL; the other techniques refuse them by name.
+//! GL; every other technique draws them as the texture technique does.
 
 mod common;
 
@@ -103,41 +103,84 @@ fn the_bound_fails_a_fixed_blur_and_a_sharp_mirror() {
     }
 }
 
+/// `technique`'s options, or `None` (after saying so) where `ctx` cannot
+/// draw it: clip-planes without clip distances, where it must refuse.
+fn technique_options(
+    ctx: &speculum_wgpu::GpuContext,
+    scene: &speculum_scene::Scene,
+    technique: Technique,
+    test: &str,
+) -> Option<RenderOptions> {
+    let options = RenderOptions {
+        technique,
+        ..RenderOptions::default()
+    };
+    if technique == Technique::ClipPlanes && !require_or_skip(ctx, Capability::ClipDistances, test)
+    {
+        assert!(
+            matches!(
+                render_scene(ctx, scene, &options),
+                Err(GpuError::MissingFeature { .. })
+            ),
+            "{test}: clip-planes without CLIP_DISTANCES must refuse"
+        );
+        return None;
+    }
+    Some(options)
+}
+
 #[test]
-fn the_techniques_that_do_not_draw_glossy_mirrors_refuse_them_by_name() {
+fn every_technique_draws_glossy_mirrors_within_the_bound() {
+    // Outside the texture technique a glossy mirror's reflection is
+    // rendered into a texture, as the texture technique renders it, and
+    // the mirror drawn from it in its parent's pass: with both of the
+    // gallery scene's mirrors glossy, every technique's image is the
+    // texture technique's, and within the bound of the tracer. With 4
+    // samples the reflections keep one (the filter reads their depth) and
+    // the mirrors' edges are smoothed: the bound holds there too.
     let scene = gallery_scene();
-    for (backend, ctx) in backends("glossy mirrors: refusals") {
-        for technique in Technique::ALL {
-            let options = RenderOptions {
-                technique,
+    let reference = trace_glossy(&scene, PATHS);
+    let mask = mirror_mask(&scene);
+    for (backend, ctx) in backends("glossy mirrors in every technique") {
+        let mut sample_counts = vec![1];
+        if require_or_skip(&ctx, Capability::Msaa4, "glossy mirrors, msaa 4") {
+            sample_counts.push(4);
+        }
+        for msaa in sample_counts {
+            let texture_options = RenderOptions {
+                technique: Technique::Texture,
+                msaa,
                 ..RenderOptions::default()
             };
-            let result = render_scene(&ctx, &scene, &options);
-            if technique == Technique::Texture {
-                assert!(result.is_ok(), "{backend}: {:?}", result.err());
-                continue;
-            }
-            match result {
-                Err(GpuError::TechniqueNotApplicable {
-                    technique: t,
-                    reason,
-                }) => {
-                    assert_eq!(t, technique.name());
-                    assert!(reason.contains("mirrors[0] is glossy"), "{reason}");
-                    assert!(reason.contains("--technique texture"), "{reason}");
+            let texture =
+                render_glossy_with(&ctx, &scene, GlossyFilter::Lobe, &texture_options).unwrap();
+            for technique in Technique::ALL {
+                let test = format!("glossy {backend} {} msaa {msaa}", technique.name());
+                let Some(options) = technique_options(&ctx, &scene, technique, &test) else {
+                    continue;
+                };
+                let options = RenderOptions { msaa, ..options };
+                let image = render_glossy_with(&ctx, &scene, GlossyFilter::Lobe, &options)
+                    .unwrap_or_else(|e| panic!("{test}: {e}"));
+                let (mae, psnr) = mirror_error(&image, &reference, &mask);
+                let differ = (0..image.height())
+                    .flat_map(|y| (0..image.width()).map(move |x| (x, y)))
+                    .filter(|&(x, y)| image.rgb_at(x, y) != texture.rgb_at(x, y))
+                    .count();
+                eprintln!(
+                    "{test}: MAE {mae:.2} levels, PSNR {psnr:.1} dB; {differ} pixels differ \
+                     from the texture technique's"
+                );
+                if !(psnr >= MIN_PSNR && mae <= MAX_MAE) {
+                    let name = format!("glossy-{backend}-{}-msaa{msaa}", technique.name());
+                    write_png(&format!("{name}-actual"), &image);
+                    write_png(&format!("glossy-{backend}-expected"), &reference);
                 }
-                other => panic!("{backend} {}: {:?}", technique.name(), other.err()),
+                assert!(psnr >= MIN_PSNR, "{test}: PSNR {psnr:.1} dB < {MIN_PSNR}");
+                assert!(mae <= MAX_MAE, "{test}: MAE {mae:.2} > {MAX_MAE}");
+                assert_eq!(differ, 0, "{test}");
             }
         }
-        let msaa = RenderOptions {
-            technique: Technique::Texture,
-            msaa: 4,
-            ..RenderOptions::default()
-        };
-        assert!(matches!(
-            render_scene(&ctx, &scene, &msaa),
-            Err(GpuError::TechniqueNotApplicable { .. })
-        ));
     }
 }
 
@@ -145,7 +188,10 @@ fn the_techniques_that_do_not_draw_glossy_mirrors_refuse_them_by_name() {
 fn a_glossy_mirror_seen_in_a_sharp_one_and_a_sharp_one_in_a_glossy_one() {
     // glossy.json's floor and wall see each other: the floor rough and the
     // wall sharp (the wall shows the rough floor one pass deeper, drawn
-    // from that pass's virtual eye), then the other way round.
+    // from that pass's virtual eye), then the other way round; in every
+    // technique (background-fill draws one level, and refuses the glossy
+    // mirror seen in the sharp one, the second level; it may go deeper
+    // only inside a first-level glossy mirror's reflection).
     for (floor, wall) in [(0.3, 0.0), (0.0, 0.3)] {
         let mut scene = gallery_scene();
         scene.mirrors[0].roughness = floor;
@@ -156,13 +202,26 @@ fn a_glossy_mirror_seen_in_a_sharp_one_and_a_sharp_one_in_a_glossy_one() {
         let reference = trace_glossy(&scene, PATHS);
         let mask = mirror_mask(&scene);
         for (backend, ctx) in backends("glossy mirrors in sharp ones") {
-            let image = render_glossy(&ctx, &scene, GlossyFilter::Lobe).unwrap();
-            let (mae, psnr) = mirror_error(&image, &reference, &mask);
-            eprintln!("{backend} floor {floor} wall {wall}: MAE {mae:.2}, PSNR {psnr:.1} dB");
-            assert!(
-                psnr >= NESTED_MIN_PSNR,
-                "{backend} floor {floor} wall {wall}: {psnr:.1} dB"
-            );
+            for technique in Technique::ALL {
+                let test = format!("{backend} {} floor {floor} wall {wall}", technique.name());
+                let Some(options) = technique_options(&ctx, &scene, technique, &test) else {
+                    continue;
+                };
+                let result = render_glossy_with(&ctx, &scene, GlossyFilter::Lobe, &options);
+                if technique == Technique::Background {
+                    match result {
+                        Err(GpuError::TechniqueNotApplicable { reason, .. }) => {
+                            assert!(reason.contains("2 reflections deep"), "{test}: {reason}");
+                            continue;
+                        }
+                        other => panic!("{test}: must refuse: {:?}", other.err()),
+                    }
+                }
+                let image = result.unwrap_or_else(|e| panic!("{test}: {e}"));
+                let (mae, psnr) = mirror_error(&image, &reference, &mask);
+                eprintln!("{test}: MAE {mae:.2}, PSNR {psnr:.1} dB");
+                assert!(psnr >= NESTED_MIN_PSNR, "{test}: {psnr:.1} dB");
+            }
             let unfiltered = render_glossy(&ctx, &sharp, GlossyFilter::Lobe).unwrap();
             let (_, sharp_psnr) = mirror_error(&unfiltered, &reference, &mask);
             eprintln!("{backend} floor {floor} wall {wall} drawn sharp: PSNR {sharp_psnr:.1} dB");
@@ -205,6 +264,14 @@ fn the_drawing_options_and_a_shiny_surface_keep_the_glossy_error() {
                     ..texture
                 },
             ),
+            (
+                "stencil with occlusion queries",
+                RenderOptions {
+                    technique: Technique::Stencil,
+                    occlusion_queries: true,
+                    ..texture
+                },
+            ),
         ];
         if require_or_skip(
             &ctx,
@@ -230,5 +297,78 @@ fn the_drawing_options_and_a_shiny_surface_keep_the_glossy_error() {
         let (_, sharp_psnr) = mirror_error(&image, &shiny_reference, &shiny_mask);
         eprintln!("{backend} shiny drawn sharp: PSNR {sharp_psnr:.1} dB");
         assert!(sharp_psnr < SHINY_MIN_PSNR, "{backend}: {sharp_psnr:.1} dB");
+    }
+}
+
+/// The PSNR bound of the portal scenes' glossy mirrors, over the pixels
+/// where the roughness shows (a glossy mirror seen through a portal is not
+/// a primary ray's first mirror). Measured (every technique, Vulkan and GL
+/// alike): 31.0 dB through the portal (474 pixels; much of the error where
+/// the mirror is cut by the image's left edge, whose reflection exists only
+/// on screen, so the lobe's taps beyond the edge read the edge's texels),
+/// 38.0 dB in the mirror (2488 pixels); both drawn sharp 25.4 dB.
+const PORTAL_MIN_PSNR: f64 = 29.0;
+
+#[test]
+fn glossy_mirrors_and_portals_in_every_technique() {
+    // A glossy mirror seen through a portal (portal-mirror-through) and a
+    // portal seen in a glossy mirror (portal-in-mirror), roughness 0.2,
+    // against the tracer over the whole image; the same mirrors drawn
+    // sharp fall below the bound.
+    for name in ["portal-mirror-through", "portal-in-mirror"] {
+        let mut scene = load_scene(name, 160, 120);
+        for m in &mut scene.mirrors {
+            m.roughness = 0.2;
+        }
+        let mut sharp = scene.clone();
+        for m in &mut sharp.mirrors {
+            m.roughness = 0.0;
+        }
+        let reference = trace_glossy(&scene, PATHS);
+        // Where the roughness shows: the traced glossy and sharp images
+        // more than 2 levels apart.
+        let traced_sharp = trace_glossy(&sharp, 1);
+        let all: Vec<bool> = (0..120)
+            .flat_map(|y| (0..160).map(move |x| (x, y)))
+            .map(|(x, y)| {
+                let (a, b) = (reference.rgb_at(x, y), traced_sharp.rgb_at(x, y));
+                (0..3).any(|k| a[k].abs_diff(b[k]) > 2)
+            })
+            .collect();
+        let shown = all.iter().filter(|&&m| m).count();
+        eprintln!("{name}: the roughness shows at {shown} pixels");
+        assert!(shown > 300, "{name}: {shown} pixels");
+        for (backend, ctx) in backends("glossy mirrors and portals") {
+            for technique in Technique::ALL {
+                let test = format!("{name} {backend} {}", technique.name());
+                let Some(options) = technique_options(&ctx, &scene, technique, &test) else {
+                    continue;
+                };
+                let image = match render_glossy_with(&ctx, &scene, GlossyFilter::Lobe, &options) {
+                    Err(GpuError::TechniqueNotApplicable { reason, .. })
+                        if technique == Technique::Background =>
+                    {
+                        eprintln!("{test}: refused: {reason}");
+                        assert!(reason.contains("deep"), "{test}: {reason}");
+                        continue;
+                    }
+                    other => other.unwrap_or_else(|e| panic!("{test}: {e}")),
+                };
+                let (mae, psnr) = mirror_error(&image, &reference, &all);
+                eprintln!("{test}: MAE {mae:.2}, PSNR {psnr:.1} dB");
+                if psnr < PORTAL_MIN_PSNR {
+                    write_png(
+                        &format!("{name}-glossy-{backend}-{}", technique.name()),
+                        &image,
+                    );
+                    write_png(&format!("{name}-glossy-expected"), &reference);
+                }
+                assert!(psnr >= PORTAL_MIN_PSNR, "{test}: {psnr:.1} dB");
+            }
+            let image = render_glossy(&ctx, &sharp, GlossyFilter::Lobe).unwrap();
+            let (_, sharp_psnr) = mirror_error(&image, &reference, &all);
+            eprintln!("{name} {backend} drawn sharp: PSNR {sharp_psnr:.1} dB");
+            assert!(sharp_psnr < PORTAL_MIN_PSNR, "{name}: {sharp_psnr:.1} dB");
+        }
     }
 }

@@ -217,7 +217,15 @@ impl Session {
             ));
         }
         if mirror.roughness != roughness {
+            let before = mirror.roughness;
             mirror.roughness = roughness;
+            // What the renderer does not draw (a magnifying glossy mirror)
+            // is refused, and the mirror keeps its roughness.
+            let options = speculum_wgpu::RenderOptions::default();
+            if let Err(e) = speculum_wgpu::check_scene_for(&self.scene, &options) {
+                self.scene.mirrors[index].roughness = before;
+                return Err(e.to_string());
+            }
             self.edits += 1;
         }
         Ok(())
@@ -302,5 +310,43 @@ impl Session {
             method: self.settings.curved,
             ..CurvedOptions::default()
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn open(name: &str) -> Session {
+        let path = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenes")).join(name);
+        let start = Start {
+            technique: Technique::Stencil,
+            max_bounces: None,
+            msaa: 1,
+            stereo: None,
+        };
+        Session::open(Some(&path), None, start).unwrap()
+    }
+
+    #[test]
+    fn a_roughness_edit_counts_once_and_a_magnifying_mirror_stays_sharp() {
+        let mut floor = open("floor-mirror.json");
+        floor.set_roughness(0, 0.3).unwrap();
+        floor.set_roughness(0, 0.3).unwrap();
+        assert_eq!((floor.scene.mirrors[0].roughness, floor.edits), (0.3, 1));
+        let err = floor.set_roughness(0, 1.5).unwrap_err();
+        assert_eq!(err, "mirrors[0].roughness: must be in [0, 1], got 1.5");
+
+        let mut magnify = open("magnify.json");
+        let err = magnify.set_roughness(0, 0.2).unwrap_err();
+        assert_eq!(
+            err,
+            "mirrors[0]: a magnifying glossy mirror (magnify 0.7, roughness 0.2) is not drawn by \
+             the GPU renderer; `speculum trace` renders it"
+        );
+        assert_eq!(
+            (magnify.scene.mirrors[0].roughness, magnify.edits),
+            (0.0, 0)
+        );
     }
 }

@@ -10,8 +10,8 @@
 //! device    msaa 1 or 4 (4 where the device has it); clip distances for
 //!           ClipMethod::ClipDistances (the clip-planes technique checks its own need of
 //!           them when it prepares its inputs)
-//! options   occlusion queries only with the stencil technique; glossy mirrors only with the
-//!           texture technique at msaa 1 (technique::glossy::check)
+//! options   occlusion queries only with the stencil technique; no magnifying glossy mirror
+//!           (technique::glossy::check)
 //! target    a live 2D single-sample RGBA8/BGRA8 (unorm or sRGB) texture with
 //!           RENDER_ATTACHMENT, of a size the device draws; no width or height override
 //!           that differs from it
@@ -79,7 +79,7 @@ pub(super) fn check(
             ),
         });
     }
-    crate::technique::glossy::check(scene, options)?;
+    crate::technique::glossy::check(scene)?;
     let (virtual_vertex, ray_cast) = curved(ctx, prepared, options.technique)?;
     check_device(ctx, options)?;
     let size = check_target(ctx, target, layers)?;

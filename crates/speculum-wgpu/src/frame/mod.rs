@@ -57,7 +57,9 @@ use crate::technique::clip_planes::ClipPlan;
 use crate::technique::drawing::{Drawing, PassQueries};
 use crate::technique::recording::Recording;
 use crate::technique::virtual_vertex::CurvedSlots;
-use crate::technique::{background, clip_planes, stencil, stencil_first, texture, virtual_vertex};
+use crate::technique::{
+    background, clip_planes, glossy, stencil, stencil_first, texture, virtual_vertex,
+};
 
 /// Records one frame (see the module docs).
 #[allow(clippy::too_many_arguments)]
@@ -90,6 +92,9 @@ struct EyeInputs {
     planned: Planned,
     inputs: TechniqueInputs,
     blocks: Vec<PassUniforms>,
+    /// Which passes lie in a glossy mirror's reflection
+    /// ([`glossy::reflected`]).
+    glossy: Vec<bool>,
 }
 
 /// Step 3 (see [`EyeInputs`]) for `planned`, the plan of `camera`.
@@ -101,11 +106,14 @@ fn eye_inputs(
     checked: Checked,
     planned: Planned,
 ) -> Result<EyeInputs, GpuError> {
-    let (inputs, blocks) = technique_inputs(ctx, prepared, camera, options, checked, &planned)?;
+    let glossy = glossy::reflected(&planned.plan, &prepared.drawables, prepared.layout);
+    let (inputs, blocks) =
+        technique_inputs(ctx, prepared, camera, options, checked, &planned, &glossy)?;
     Ok(EyeInputs {
         planned,
         inputs,
         blocks,
+        glossy,
     })
 }
 
@@ -126,8 +134,9 @@ fn record_eye(
         planned,
         inputs,
         blocks,
+        glossy,
     } = eye;
-    let drawing = drawing(prepared, checked, &planned, &inputs, options);
+    let drawing = drawing(prepared, checked, &planned, &inputs, &glossy, options);
     record(
         &mut parts,
         prepared,
@@ -286,7 +295,9 @@ fn fit(
 }
 
 /// Step 3: the pass blocks and what the technique draws with (see
-/// [`TechniqueInputs`]), or why it cannot draw the plan.
+/// [`TechniqueInputs`]), or why it cannot draw the plan. Outside the
+/// texture technique the passes `glossy` (in a glossy mirror's reflection)
+/// get the texture technique's blocks: it renders them.
 fn technique_inputs(
     ctx: &GpuContext,
     prepared: &mut PreparedScene,
@@ -294,6 +305,40 @@ fn technique_inputs(
     options: &RenderOptions,
     checked: Checked,
     planned: &Planned,
+    glossy: &[bool],
+) -> Result<(TechniqueInputs, Vec<PassUniforms>), GpuError> {
+    let plan = &planned.plan;
+    let base = pass_blocks(
+        &prepared.drawables,
+        plan,
+        options.clip == ClipMethod::ClipDistances,
+        options.overlay,
+    );
+    let viewport = UVec2::from(checked.size);
+    let textured = || texture::blocks(plan, viewport, options.scissor, &base);
+    let (inputs, mut blocks) = match options.technique {
+        Technique::Texture => return Ok((TechniqueInputs::Texture, textured())),
+        _ => other_technique_inputs(ctx, prepared, camera, options, checked, planned, glossy)?,
+    };
+    if glossy.iter().any(|&g| g) {
+        for (id, block) in textured().into_iter().enumerate() {
+            if glossy[id] {
+                blocks[id] = block;
+            }
+        }
+    }
+    Ok((inputs, blocks))
+}
+
+/// [`technique_inputs`] of every technique but the texture technique.
+fn other_technique_inputs(
+    ctx: &GpuContext,
+    prepared: &mut PreparedScene,
+    camera: &FrameCamera,
+    options: &RenderOptions,
+    checked: Checked,
+    planned: &Planned,
+    glossy: &[bool],
 ) -> Result<(TechniqueInputs, Vec<PassUniforms>), GpuError> {
     let plan = &planned.plan;
     let blocks = pass_blocks(
@@ -316,18 +361,15 @@ fn technique_inputs(
             let queries = options
                 .occlusion_queries
                 .then(|| {
-                    stencil::queries(ctx, plan, &prepared.layout, &mut prepared.occlusion_queries)
+                    let results = &mut prepared.occlusion_queries;
+                    stencil::queries(ctx, plan, &prepared.layout, glossy, results)
                 })
                 .transpose()?;
             (TechniqueInputs::Stencil { curved, queries }, blocks)
         }
-        Technique::Texture => {
-            let viewport = UVec2::from(checked.size);
-            let blocks = texture::blocks(plan, viewport, options.scissor, &blocks);
-            (TechniqueInputs::Texture, blocks)
-        }
+        Technique::Texture => (TechniqueInputs::Texture, blocks),
         Technique::Background => {
-            background::check(plan)?;
+            background::check(plan, glossy)?;
             (TechniqueInputs::Background, blocks)
         }
         Technique::ClipPlanes => {
@@ -338,8 +380,8 @@ fn technique_inputs(
                 .iter()
                 .map(|m| m.vertices.as_slice())
                 .collect();
-            let clip = clip_planes::plane_sets(plan, &polygons, &prepared.portals)?;
-            let blocks = clip_planes::blocks(plan, &clip, &blocks)?;
+            let clip = clip_planes::plane_sets(plan, &polygons, &prepared.portals, glossy)?;
+            let blocks = clip_planes::blocks(plan, &clip, &blocks, glossy)?;
             (TechniqueInputs::ClipPlanes(clip), blocks)
         }
         Technique::StencilFirst => {
@@ -355,6 +397,7 @@ fn drawing<'a>(
     checked: Checked,
     planned: &'a Planned,
     inputs: &'a TechniqueInputs,
+    glossy: &'a [bool],
     options: &RenderOptions,
 ) -> Drawing<'a> {
     Drawing {
@@ -371,6 +414,8 @@ fn drawing<'a>(
         queries: inputs.queries(),
         overlay: options.overlay,
         glossy: prepared.glossy_filter,
+        in_glossy: glossy,
+        glossy_reflections: None,
     }
 }
 
@@ -431,6 +476,23 @@ fn record(
         profiler,
     };
     let label = format!("{} frame", options.technique.name());
+    // Outside the texture technique, the glossy mirrors' reflections first,
+    // into the texture technique's textures.
+    let reflections = match inputs {
+        TechniqueInputs::Texture => None,
+        _ if drawing.in_glossy.iter().any(|&g| g) => Some(texture::record_glossy(
+            drawing,
+            &mut rec,
+            textures,
+            blocks,
+            drawing.in_glossy,
+        )?),
+        _ => None,
+    };
+    let drawing = &Drawing {
+        glossy_reflections: reflections.as_ref(),
+        ..*drawing
+    };
     match inputs {
         TechniqueInputs::Stencil {
             curved: Some(slots),

@@ -12,10 +12,14 @@
 //!   so it fills every pixel except the mirrors (which hold nearer depths)
 //! 4 the unreflected scene: objects, and mirrors without a pass in black
 //!   ((1 - mix) * S in front for a shiny one)
+//! 5 each glossy mirror, filtered from the texture its reflection was rendered into before
+//!   the frame's render pass (drawing::GlossyReflections; not drawn in steps 1 and 2), depth
+//!   nearer + write; its reflection may hold reflections of its own
 //! ```
 //!
 //! Without a stencil, step 1 of one mirror would overwrite another's result
-//! where their rectangles overlap, and a reflection inside a reflection
+//! where their rectangles overlap (a glossy mirror may overlap others: it is
+//! drawn last, over what the depth test leaves it), and a reflection inside a reflection
 //! would need the stencil again: such plans are refused with
 //! [`GpuError::TechniqueNotApplicable`]. The reflections are always drawn
 //! in their scissor rectangles (the technique needs them), whatever
@@ -30,14 +34,20 @@ use crate::technique::drawing::{Drawing, path_name, surface_name};
 use crate::technique::draws::{draw_closing_mirror, draw_opaque, opaque_state};
 
 /// Whether the technique applies to `plan`: `Err` with the reason when it
-/// does not.
-pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
+/// does not. A pass inside a first-level glossy mirror's reflection
+/// (its parent `glossy`: rendered into textures) may be deeper than one
+/// level.
+pub(crate) fn check(plan: &Plan, glossy: &[bool]) -> Result<(), GpuError> {
     let refuse = |reason: String| GpuError::TechniqueNotApplicable {
         technique: "background",
         reason,
     };
     let passes = plan.passes();
-    if let Some(deep) = passes.iter().find(|p| p.depth() > 1) {
+    let glossy = |id: usize| glossy.get(id).copied().unwrap_or(false);
+    if let Some(deep) = passes
+        .iter()
+        .find(|p| p.depth() > 1 && !p.parent.is_some_and(glossy))
+    {
         // A path of mirrors alone is named by its mirrors, as before
         // portals; one with a portal by its surfaces (`p0 m1`).
         let (steps, path) = if deep.mirror_path.len() == deep.depth() {
@@ -51,7 +61,9 @@ pub(crate) fn check(plan: &Plan) -> Result<(), GpuError> {
             deep.depth(),
         )));
     }
-    if let Some((a, b)) = plan.overlapping_children(0) {
+    // Two glossy mirrors, or a glossy and a sharp one, may overlap: the
+    // glossy ones are drawn last, with the depth test.
+    if let Some((a, b)) = plan.overlapping_children_among(0, |c| !glossy(c)) {
         let (ra, rb) = (passes[a].scissor, passes[b].scissor);
         let pair = match (passes[a].mirror(), passes[b].mirror()) {
             (Some(ma), Some(mb)) => format!("mirrors {ma} and {mb}"),
@@ -82,6 +94,9 @@ pub(crate) fn record(drawing: &Drawing<'_>, rec: &mut Recorder<'_>) -> Result<()
         let Some(m) = drawing.surface(child) else {
             continue;
         };
+        if drawing.glossy_reflection(c).is_some() {
+            continue;
+        }
         if !rec.set_scissor(child.scissor) {
             continue;
         }
@@ -112,5 +127,13 @@ pub(crate) fn record(drawing: &Drawing<'_>, rec: &mut Recorder<'_>) -> Result<()
     )?;
     // 4 the unreflected scene
     draw_opaque(drawing, rec, camera, &camera_state)?;
+    // 5 the glossy mirrors
+    for &c in &camera.children {
+        if let (Some(m), Some(reflection)) =
+            (drawing.surface(&passes[c]), drawing.glossy_reflection(c))
+        {
+            rec.draw_glossy_mirror(drawing.layout.mirror(m), &camera_state, reflection)?;
+        }
+    }
     Ok(())
 }

@@ -28,6 +28,10 @@
 //!   depths   each child's m again, depth only (nearer + write)
 //!   scene    P's objects and its mirrors without a pass (black; (1 - mix) * S in front
 //!            for a shiny one), depth nearer + write
+//!   glossy   each glossy child's mirror m, filtered from the texture its reflection C was
+//!            rendered into before the frame's render pass (drawing::GlossyReflections),
+//!            depth nearer + write; C is not composed above
+
 //! ```
 //!
 //! Why it equals the stencil technique away from edges: at a pixel of C's
@@ -88,11 +92,13 @@ pub(crate) fn check_device(ctx: &GpuContext) -> Result<(), GpuError> {
 /// The clip planes of every pass of `plan` and the back-to-front order of
 /// its children, or why the technique does not apply (see the module docs).
 /// `mirrors` are the polygons of the scene's mirrors, `portals` the
-/// planner's portals.
+/// planner's portals; the passes `glossy` (those in a glossy mirror's
+/// reflection, rendered into textures) are not clipped and not refused.
 pub(crate) fn plane_sets(
     plan: &Plan,
     mirrors: &[&[Vec3]],
     portals: &[plan::Portal],
+    glossy: &[bool],
 ) -> Result<ClipPlan, GpuError> {
     let refuse = |reason: String| GpuError::TechniqueNotApplicable {
         technique: NAME,
@@ -100,8 +106,10 @@ pub(crate) fn plane_sets(
     };
     let sets = pass_planes(plan, mirrors, portals);
     let passes = plan.passes();
+    let glossy = |id: usize| glossy.get(id).copied().unwrap_or(false);
     for (pass, set) in passes.iter().zip(&sets) {
         if let Some(set) = set
+            && !glossy(pass.id)
             && set.len() > speculum::MAX_CLIP_DISTANCES
         {
             return Err(refuse(format!(
@@ -126,6 +134,10 @@ pub(crate) fn plane_sets(
     };
     let mut orders = Vec::with_capacity(passes.len());
     for pass in passes {
+        if glossy(pass.id) {
+            orders.push(Vec::new());
+            continue;
+        }
         let order = back_to_front_by(plan, pass.id, plane_of).map_err(|e| {
             // Mirrors by their indices; with a portal, each by its kind.
             let pair = |a: plan::Sibling, b: plan::Sibling| match (
@@ -188,10 +200,13 @@ pub(crate) struct ClipPlan {
 /// the camera's projections (with the far plane at infinity in reflection
 /// passes: only primary rays stop at `far`) and each pass's clip planes
 /// from `clip`; `Err` when a pass needs more planes than a block holds.
+/// The passes `glossy` keep their blocks (the texture technique draws
+/// them).
 pub(crate) fn blocks(
     plan: &Plan,
     clip: &ClipPlan,
     blocks: &[PassUniforms],
+    glossy: &[bool],
 ) -> Result<Vec<PassUniforms>, GpuError> {
     let camera_projection = plan.camera().projection;
     let reflection_projection = plan.camera().reflection_projection();
@@ -200,6 +215,9 @@ pub(crate) fn blocks(
         .zip(plan.passes())
         .zip(&clip.sets)
         .map(|((block, pass), set)| {
+            if glossy.get(pass.id).copied().unwrap_or(false) {
+                return Ok(*block);
+            }
             let planes = set.as_deref().unwrap_or(&[]);
             let projection = if pass.parent.is_some() {
                 reflection_projection
@@ -259,7 +277,7 @@ fn compose(
     let opaque = state(drawing, id);
     let children: Vec<(usize, usize)> = clip.orders[id]
         .iter()
-        .filter(|&&c| clip.sets[c].is_some())
+        .filter(|&&c| clip.sets[c].is_some() && drawing.glossy_reflection(c).is_none())
         .filter_map(|&c| drawing.surface(&passes[c]).map(|m| (c, m)))
         .collect();
     for &(c, m) in &children {
@@ -298,6 +316,13 @@ fn compose(
         )?;
     }
     draw_opaque(drawing, rec, pass, &opaque)?;
+    for &c in &pass.children {
+        if let (Some(m), Some(reflection)) =
+            (drawing.surface(&passes[c]), drawing.glossy_reflection(c))
+        {
+            rec.draw_glossy_mirror(drawing.layout.mirror(m), &opaque, reflection)?;
+        }
+    }
     Ok(())
 }
 

@@ -12,6 +12,8 @@
 //!                      are chosen for)
 //! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
 //! queries              with occlusion queries: each pass's query and whether it is hidden
+//! glossy_reflection(C) outside the texture technique: the reflection of C's glossy mirror,
+//!                      rendered into a texture before the frame's render pass
 //! surface(P)           the planar surface P is seen through (the one its parent draws): its
 //!                      mirror, or its entry portal (DrawableLayout::surface)
 //! black_mirrors(P)     planar surfaces P draws opaque black: not its own mirror, not the
@@ -37,6 +39,7 @@ use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::layout::DrawableLayout;
 
 /// Everything a technique needs to draw one plan.
+#[derive(Clone, Copy)]
 pub(crate) struct Drawing<'a> {
     pub(crate) plan: &'a Plan,
     pub(crate) drawables: &'a SceneDrawables,
@@ -54,8 +57,28 @@ pub(crate) struct Drawing<'a> {
     pub(crate) queries: Option<&'a PassQueries>,
     /// The frame's debug overlay.
     pub(crate) overlay: Overlay,
-    /// How glossy mirrors are filtered (the texture technique).
+    /// How glossy mirrors are filtered.
     pub(crate) glossy: GlossyFilter,
+    /// Which passes lie in a glossy mirror's reflection, by pass id
+    /// (`technique::glossy::reflected`).
+    pub(crate) in_glossy: &'a [bool],
+    /// Outside the texture technique, the reflections of the glossy
+    /// mirrors whose parents the technique draws.
+    pub(crate) glossy_reflections: Option<&'a GlossyReflections>,
+}
+
+/// The glossy mirrors' reflections a technique other than the texture
+/// technique draws with, by pass id: each rendered with its subtree into a
+/// texture before the technique's render pass, as the texture technique
+/// renders it (`technique::texture::record_glossy`), because the filter
+/// reads the reflection around each pixel, beyond the mirror's outline,
+/// where a reflection drawn in place through the stencil has the parent's
+/// pixels. The technique draws such a mirror in its parent's pass as the
+/// texture technique does, with the bind group here, and none of its
+/// subtree.
+#[derive(Debug, Default)]
+pub(crate) struct GlossyReflections {
+    pub(crate) by_pass: Vec<Option<wgpu::BindGroup>>,
 }
 
 /// A frame's occlusion queries ([`crate::RenderOptions::occlusion_queries`]),
@@ -164,6 +187,13 @@ impl Drawing<'_> {
             .enumerate()
             .filter(move |(_, b)| !self.cull || b.test(&pass.frustum) != Containment::Outside)
             .map(|(k, _)| k)
+    }
+
+    /// The bind group that draws pass `pass`'s glossy mirror from its
+    /// reflection's texture ([`GlossyReflections`]), when the technique
+    /// draws it that way.
+    pub(crate) fn glossy_reflection(&self, pass: usize) -> Option<&wgpu::BindGroup> {
+        self.glossy_reflections?.by_pass.get(pass)?.as_ref()
     }
 
     /// The planar surface (mirror or entry portal, as

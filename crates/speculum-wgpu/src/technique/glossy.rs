@@ -1,6 +1,6 @@
-//! Glossy mirrors (`roughness > 0`) in the texture technique: the mirror
-//! reads its reflection's colour and depth and filters them by its GGX
-//! lobe (`glossy.wgsl`; the same filter in f64 is the core's
+//! Glossy mirrors (`roughness > 0`), drawn as the texture technique draws
+//! them in every technique: the mirror reads its reflection's colour and
+//! depth and filters them by its GGX lobe (`glossy.wgsl`; the same filter in f64 is the core's
 //! [`speculum::glossy_tap`], with its formulas).
 //!
 //! ```text
@@ -13,18 +13,23 @@
 //! ```
 //!
 //! What this module adds to [`crate::technique::texture`]: the check of
-//! which scenes and options it draws, the filter's uniforms and its bind
-//! group (the reflection's colour, the mirror's surface, the uniforms and
-//! the reflection's depth aspect).
+//! which scenes and options it draws, the passes that lie in a glossy
+//! mirror's reflection ([`reflected`]: the other techniques have the
+//! texture technique render those, [`crate::technique::drawing::GlossyReflections`]),
+//! the filter's uniforms and its bind group (the reflection's colour, the
+//! mirror's surface, the uniforms and the reflection's depth aspect).
 
 use speculum::glam::{DMat4, Mat4};
 use speculum::glossy_tap_count;
+use speculum::plan::Plan;
 use speculum_scene::Scene;
 
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::target::RenderTarget;
-use crate::options::{GlossyFilter, RenderOptions, Technique};
+use crate::options::GlossyFilter;
+use crate::prepare::drawables::SceneDrawables;
+use crate::prepare::layout::DrawableLayout;
 use crate::technique::recording::Recording;
 
 /// `GlossyUniforms` in `glossy.wgsl`.
@@ -74,45 +79,13 @@ impl GlossyUniforms {
     }
 }
 
-/// Refuses the glossy mirrors that `options` do not draw: every technique
-/// but [`Technique::Texture`], multisampling (the filter reads a
-/// single-sample depth), and magnifying glossy mirrors (their scattered
-/// rays start off the mirror). Each refusal names the first such mirror.
+/// Refuses the glossy mirrors the renderer does not draw: magnifying ones
+/// (their scattered rays start off the mirror), naming the first.
 ///
 /// # Errors
 ///
-/// [`GpuError::TechniqueNotApplicable`] for the technique or the sample
-/// count, [`GpuError::Unsupported`] for a magnifying glossy mirror.
-pub(crate) fn check(scene: &Scene, options: &RenderOptions) -> Result<(), GpuError> {
-    let Some((i, m)) = scene
-        .mirrors
-        .iter()
-        .enumerate()
-        .find(|(_, m)| m.roughness > 0.0)
-    else {
-        return Ok(());
-    };
-    if options.technique != Technique::Texture {
-        return Err(GpuError::TechniqueNotApplicable {
-            technique: options.technique.name(),
-            reason: format!(
-                "mirrors[{i}] is glossy (roughness {}): glossy mirrors are drawn by the texture \
-                 technique (`--technique texture`, Technique::Texture), which filters each \
-                 reflection by the mirror's GGX lobe; `speculum trace` renders them exactly",
-                m.roughness
-            ),
-        });
-    }
-    if options.msaa != 1 {
-        return Err(GpuError::TechniqueNotApplicable {
-            technique: options.technique.name(),
-            reason: format!(
-                "mirrors[{i}] is glossy (roughness {}): glossy mirrors are drawn with msaa 1 only \
-                 (the filter reads the reflection's single-sample depth), got {}",
-                m.roughness, options.msaa
-            ),
-        });
-    }
+/// [`GpuError::Unsupported`] for a magnifying glossy mirror.
+pub(crate) fn check(scene: &Scene) -> Result<(), GpuError> {
     if let Some((j, m)) = scene
         .mirrors
         .iter()
@@ -129,6 +102,30 @@ pub(crate) fn check(scene: &Scene, options: &RenderOptions) -> Result<(), GpuErr
         });
     }
     Ok(())
+}
+
+/// Which passes of `plan` lie in a glossy mirror's reflection: the pass of
+/// each glossy mirror (`roughness > 0` in `drawables`, its surfaces
+/// numbered by `layout`) and every pass below it. A technique other than
+/// the texture technique draws these as the texture technique does
+/// ([`crate::technique::drawing::GlossyReflections`]); all `false` when
+/// no mirror is glossy.
+pub(crate) fn reflected(
+    plan: &Plan,
+    drawables: &SceneDrawables,
+    layout: DrawableLayout,
+) -> Vec<bool> {
+    let passes = plan.passes();
+    let mut inside = vec![false; passes.len()];
+    // Passes are numbered depth first: a parent comes before its children.
+    for (i, pass) in passes.iter().enumerate() {
+        let glossy = pass
+            .surface()
+            .and_then(|s| drawables.mirrors.get(layout.surface(s)))
+            .is_some_and(|d| d.roughness > 0.0);
+        inside[i] = glossy || pass.parent.is_some_and(|p| inside[p]);
+    }
+    inside
 }
 
 /// The uniform buffer of one reflection's glossy filter.

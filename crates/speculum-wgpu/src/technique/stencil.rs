@@ -18,6 +18,9 @@
 //!              passed the depth test) + write, colour dst * reflectance; a shiny
 //!              mirror: dst * (mix * reflectance) + (1 - mix) * S (blend constant
 //!              mix * reflectance, the Surface shader's output added)
+//!   a glossy mirror m (its reflection C rendered into a texture before the frame's render
+//!   pass, as the texture technique renders it: drawing::GlossyReflections), instead:
+//!     m filtered from C's texture (glossy.wgsl), stencil EQUAL L, depth nearer + write
 //!   with occlusion queries, the mark counts m's samples; when m passed none when it was
 //!   last marked, m is drawn as without a child where stencil = L+1 -> DECR (no open,
 //!   inside or close)
@@ -49,12 +52,14 @@ use crate::technique::draws::{
 /// results of earlier frames, collected here first) with the marks it
 /// records reserved: each pass hidden where its mirror passed no sample
 /// when last marked (only passes whose parent draws its content are
-/// marked); nothing hidden and nothing counted when no readback buffer is
-/// free.
+/// marked, and none that lies in a glossy mirror's reflection, `glossy`:
+/// those are not marked but rendered into textures); nothing hidden and
+/// nothing counted when no readback buffer is free.
 pub(crate) fn queries(
     ctx: &GpuContext,
     plan: &Plan,
     layout: &DrawableLayout,
+    glossy: &[bool],
     results: &mut OcclusionQueries,
 ) -> Result<PassQueries, GpuError> {
     results.collect(ctx);
@@ -72,7 +77,7 @@ pub(crate) fn queries(
             content[i] = true;
             continue;
         };
-        if !content[parent] {
+        if !content[parent] || glossy.get(i).copied().unwrap_or(false) {
             continue;
         }
         marks += 1;
@@ -124,6 +129,12 @@ pub(crate) fn draw_pass(
             continue;
         }
         rec.set_stencil_reference(level);
+        if let Some(reflection) = drawing.glossy_reflection(c) {
+            // Its reflection is in a texture: drawn as the parent's opaque
+            // content is, the stencil kept.
+            rec.draw_glossy_mirror(drawing.layout.mirror(m), &opaque, reflection)?;
+            continue;
+        }
         let query = drawing
             .queries
             .and_then(|q| q.begin(&drawing.layout.path(&child.path)));

@@ -4,7 +4,8 @@
 //! the whole reflected scene.
 //!
 //! ```text
-//! pass 0, no stencil test:  objects, black mirrors
+//! pass 0, no stencil test:  objects, black mirrors, glossy first-level mirrors (filtered
+//!                           from their reflections' textures: drawing::GlossyReflections)
 //! mark:   each first-level mirror m_k: stencil REPLACE base_k, depth nearer + write,
 //!         no colour (nearer mirrors win where they overlap)
 //! each first-level pass C_k, stencil test on for the whole pass, scissor C_k.scissor:
@@ -54,7 +55,8 @@ pub(crate) fn first_bases(plan: &Plan) -> Result<Vec<u32>, GpuError> {
 /// Records the stencil-first variant (after [`first_bases`] passed):
 ///
 /// ```text
-/// pass 0, no stencil test:  objects, black mirrors
+/// pass 0, no stencil test:  objects, black mirrors, glossy first-level mirrors (filtered
+///                           from their reflections' textures: drawing::GlossyReflections)
 /// mark:   each first-level mirror m_k: stencil REPLACE base_k, depth nearer + write,
 ///         no colour (nearer mirrors win where they overlap)
 /// each first-level pass C_k, stencil test on for the whole pass, scissor C_k.scissor:
@@ -77,10 +79,20 @@ pub(crate) fn record_first(
         ..opaque_state(drawing, camera)
     };
     draw_opaque(drawing, rec, camera, &free)?;
+    for &c in &camera.children {
+        if let (Some(m), Some(reflection)) =
+            (drawing.surface(&passes[c]), drawing.glossy_reflection(c))
+        {
+            rec.draw_glossy_mirror(drawing.layout.mirror(m), &free, reflection)?;
+        }
+    }
     for (&c, &base) in camera.children.iter().zip(bases) {
         let Some(m) = drawing.surface(&passes[c]) else {
             continue;
         };
+        if drawing.glossy_reflection(c).is_some() {
+            continue;
+        }
         rec.set_stencil_reference(base);
         rec.draw_mirror(
             drawing.layout.mirror(m),
@@ -96,6 +108,9 @@ pub(crate) fn record_first(
         let Some(m) = drawing.surface(child) else {
             continue;
         };
+        if drawing.glossy_reflection(c).is_some() {
+            continue;
+        }
         let rect = drawing.pass_rect(child);
         if !rec.set_scissor(rect) {
             continue;

@@ -48,7 +48,7 @@ use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::target::RenderTarget;
-use crate::technique::drawing::{Drawing, pass_rect};
+use crate::technique::drawing::{Drawing, GlossyReflections, pass_rect};
 use crate::technique::draws::{draw_opaque, opaque_state};
 use crate::technique::glossy::{self, GlossyUniforms};
 use crate::technique::recording::Recording;
@@ -198,84 +198,135 @@ fn render_children(
     id: usize,
 ) -> Result<Vec<ChildMirror>, GpuError> {
     let passes = drawing.plan.passes();
-    let viewport = UVec2::new(drawing.width, drawing.height);
     let mut out = Vec::with_capacity(passes[id].children.len());
     for &c in &passes[id].children {
-        let child = &passes[c];
-        let Some(m) = drawing.surface(child) else {
-            continue;
-        };
-        let Some(rect) = drawing.pass_rect(child).clamped(viewport) else {
-            continue;
-        };
-        let grandchildren = render_children(drawing, rec, pool, blocks, c)?;
-        let slot = pool.slot(rec.ctx, c, rect.width, rect.height, rec.samples)?;
-        let pass_target = PassTarget {
-            color: slot
-                .target
-                .color_attachment(wgpu::LoadOp::Clear(background(drawing, child))),
-            depth_stencil: slot.target.depth_stencil_attachment(
-                wgpu::LoadOp::Clear(drawing.depth.far()),
-                wgpu::LoadOp::Clear(0),
-            ),
-            format: COLOR_FORMAT,
-            samples: rec.samples,
-            size: (rect.width, rect.height),
-            occlusion_queries: None,
-        };
-        let label = format!("texture pass {c}");
-        draw_pass(drawing, rec, c, pass_target, &label, &grandchildren)?;
-        // The fragment's own pixel (see the module docs).
-        let view = if child.magnify == 0.0 && child.portal().is_none() {
-            child.view
-        } else {
-            passes[id].view
-        };
-        let matrix = projective_texture_matrix_rect(
-            child.projection * view,
-            viewport,
-            rect,
-            TextureOrigin::TopLeft,
-        )
-        .ok_or_else(|| GpuError::InvalidInput {
-            what: format!("pass {c} texture matrix"),
-            reason: "empty rectangle".into(),
-        })?;
-        if !matrix.is_finite() {
-            return Err(GpuError::InvalidInput {
-                what: format!("pass {c} texture matrix"),
-                reason: "non-finite entry".into(),
-            });
+        if let Some(child) = render_child(drawing, rec, pool, blocks, id, c)? {
+            out.push(child);
         }
-        let uniforms = TextureUniforms {
-            matrix: matrix.to_cols_array(),
-            size: [rect.width, rect.height, 0, 0],
-        };
-        rec.ctx
-            .queue()
-            .write_buffer(&slot.uniforms, 0, bytemuck::bytes_of(&uniforms));
-        let roughness = drawing
-            .drawables
-            .mirrors
-            .get(m)
-            .map_or(0.0, |d| d.roughness);
-        let child_mirror = if roughness > 0.0 {
-            let uniforms = glossy_uniforms(drawing, blocks, c, matrix, rect, roughness)?;
-            ChildMirror {
-                mirror: m,
-                binding: glossy_binding(rec, slot, m, &uniforms)?,
-                glossy: true,
-            }
-        } else {
-            ChildMirror {
-                mirror: m,
-                binding: binding(rec, slot, m)?,
-                glossy: false,
-            }
-        };
-        out.push(child_mirror);
     }
     Ok(out)
+}
+
+/// Renders, for a technique other than this one, the reflection of each
+/// glossy mirror whose parent that technique draws (pass `c` with
+/// `inside[c]` and not `inside` its parent, [`glossy::reflected`]) into
+/// its texture with its subtree, as this technique renders it; `blocks`
+/// hold this technique's blocks for the passes `inside`.
+pub(crate) fn record_glossy(
+    drawing: &Drawing<'_>,
+    rec: &mut Recording<'_>,
+    pool: &mut TexturePool,
+    blocks: &[PassUniforms],
+    inside: &[bool],
+) -> Result<GlossyReflections, GpuError> {
+    let passes = drawing.plan.passes();
+    let mut by_pass = vec![None; passes.len()];
+    for (c, pass) in passes.iter().enumerate() {
+        let Some(parent) = pass.parent else {
+            continue;
+        };
+        if !inside[c] || inside[parent] {
+            continue;
+        }
+        by_pass[c] = render_child(drawing, rec, pool, blocks, parent, c)?.map(|m| m.binding);
+    }
+    Ok(GlossyReflections { by_pass })
+}
+
+/// Renders child `c` of pass `id` (and its subtree) into its texture;
+/// returns its mirror's draw, or `None` when it has no surface or its
+/// rectangle is empty.
+fn render_child(
+    drawing: &Drawing<'_>,
+    rec: &mut Recording<'_>,
+    pool: &mut TexturePool,
+    blocks: &[PassUniforms],
+    id: usize,
+    c: usize,
+) -> Result<Option<ChildMirror>, GpuError> {
+    let passes = drawing.plan.passes();
+    let viewport = UVec2::new(drawing.width, drawing.height);
+    let child = &passes[c];
+    let Some(m) = drawing.surface(child) else {
+        return Ok(None);
+    };
+    let Some(rect) = drawing.pass_rect(child).clamped(viewport) else {
+        return Ok(None);
+    };
+    let grandchildren = render_children(drawing, rec, pool, blocks, c)?;
+    // A glossy mirror's reflection, and all below it, with one sample: the
+    // filter reads its depth, and blurs its edges more than samples would
+    // smooth them. The glossy mirror itself has the frame's samples.
+    let samples = if drawing.in_glossy.get(c).copied().unwrap_or(false) {
+        1
+    } else {
+        rec.samples
+    };
+    let slot = pool.slot(rec.ctx, c, rect.width, rect.height, samples)?;
+    let pass_target = PassTarget {
+        color: slot
+            .target
+            .color_attachment(wgpu::LoadOp::Clear(background(drawing, child))),
+        depth_stencil: slot.target.depth_stencil_attachment(
+            wgpu::LoadOp::Clear(drawing.depth.far()),
+            wgpu::LoadOp::Clear(0),
+        ),
+        format: COLOR_FORMAT,
+        samples,
+        size: (rect.width, rect.height),
+        occlusion_queries: None,
+    };
+    let label = format!("texture pass {c}");
+    draw_pass(drawing, rec, c, pass_target, &label, &grandchildren)?;
+    // The fragment's own pixel (see the module docs).
+    let view = if child.magnify == 0.0 && child.portal().is_none() {
+        child.view
+    } else {
+        passes[id].view
+    };
+    let matrix = projective_texture_matrix_rect(
+        child.projection * view,
+        viewport,
+        rect,
+        TextureOrigin::TopLeft,
+    )
+    .ok_or_else(|| GpuError::InvalidInput {
+        what: format!("pass {c} texture matrix"),
+        reason: "empty rectangle".into(),
+    })?;
+    if !matrix.is_finite() {
+        return Err(GpuError::InvalidInput {
+            what: format!("pass {c} texture matrix"),
+            reason: "non-finite entry".into(),
+        });
+    }
+    let uniforms = TextureUniforms {
+        matrix: matrix.to_cols_array(),
+        size: [rect.width, rect.height, 0, 0],
+    };
+    rec.ctx
+        .queue()
+        .write_buffer(&slot.uniforms, 0, bytemuck::bytes_of(&uniforms));
+    let roughness = drawing
+        .drawables
+        .mirrors
+        .get(m)
+        .map_or(0.0, |d| d.roughness);
+    let child_mirror = if roughness > 0.0 {
+        let uniforms = glossy_uniforms(drawing, blocks, c, matrix, rect, roughness)?;
+        ChildMirror {
+            mirror: m,
+            binding: glossy_binding(rec, slot, m, &uniforms)?,
+            glossy: true,
+        }
+    } else {
+        ChildMirror {
+            mirror: m,
+            binding: binding(rec, slot, m)?,
+            glossy: false,
+        }
+    };
+    Ok(Some(child_mirror))
 }
 
 /// The glossy filter's uniforms of pass `c` (texture matrix `matrix`, its

@@ -698,7 +698,44 @@ impl Plan {
     /// assert_eq!((passes[a].mirror(), passes[b].mirror()), (Some(0), Some(2)));
     /// ```
     pub fn overlapping_children(&self, parent: usize) -> Option<(usize, usize)> {
-        let children = &self.passes.get(parent)?.children;
+        self.overlapping_children_among(parent, |_| true)
+    }
+
+    /// [`Plan::overlapping_children`] among the children `keep` accepts
+    /// (by pass id): a renderer that draws some children another way asks
+    /// whether the rest overlap.
+    ///
+    /// ```
+    /// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
+    /// use speculum::plan::{build, Budgets, Camera, Mirror};
+    ///
+    /// let view = look_at(Vec3::new(0.0, 1.0, 4.0), Vec3::new(0.0, 1.0, 0.0), Vec3::Y).unwrap();
+    /// let proj = perspective(1.2, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+    /// let camera = Camera::new(view, proj, UVec2::new(64, 64), DepthRange::ZeroToOne).unwrap();
+    /// let pane = |x0: f32, x1: f32, z: f32| Mirror::new(vec![
+    ///     Vec3::new(x0, 0.5, z), Vec3::new(x1, 0.5, z),
+    ///     Vec3::new(x1, 1.5, z), Vec3::new(x0, 1.5, z)], Vec3::splat(0.9)).unwrap();
+    /// let plan = build(&camera, &[pane(-2.0, -1.0, -2.0), pane(1.0, 2.0, -2.0),
+    ///                            pane(-1.5, 1.5, -1.9)], 1, &Budgets::default()).unwrap();
+    /// let passes = plan.passes();
+    /// // Without the middle pane (mirror 2) the other two are apart.
+    /// let not_middle = |id: usize| passes[id].mirror() != Some(2);
+    /// assert_eq!(plan.overlapping_children_among(0, not_middle), None);
+    /// assert!(plan.overlapping_children_among(0, |_| true).is_some());
+    /// ```
+    pub fn overlapping_children_among(
+        &self,
+        parent: usize,
+        keep: impl Fn(usize) -> bool,
+    ) -> Option<(usize, usize)> {
+        let children: Vec<usize> = self
+            .passes
+            .get(parent)?
+            .children
+            .iter()
+            .copied()
+            .filter(|&c| keep(c))
+            .collect();
         children.iter().enumerate().find_map(|(i, &a)| {
             let ra = self.passes.get(a)?.scissor;
             children[i + 1..]
