@@ -30,8 +30,8 @@ use crate::prepare::virtual_vertex::{CurvedDraws, candidate, prepare as refine};
 
 /// Refuses what the renderer does not draw, before anything is uploaded,
 /// whatever the technique: nothing at present (a glossy mirror,
-/// `roughness > 0`, is drawn by the texture technique; see
-/// [`check_scene_for`], which also checks the technique). Called by
+/// `roughness > 0`, is drawn by every technique, refused only when it
+/// magnifies; see [`check_scene_for`]). Called by
 /// [`crate::Renderer::prepare`], so `render_scene*` and every frame refuse
 /// such a scene too; programs (the viewer) call it to refuse a scene before
 /// they open a window.
@@ -184,7 +184,7 @@ impl PreparedScene {
         })
     }
 
-    /// Sets how the texture technique filters this scene's glossy mirrors
+    /// Sets how this scene's glossy mirrors are filtered
     /// (a switch for measuring the filter; the GGX lobe by default).
     #[doc(hidden)]
     pub fn set_glossy_filter(&mut self, filter: GlossyFilter) {

@@ -169,8 +169,7 @@ impl Renderer {
     ///
     /// # Errors
     ///
-    /// [`GpuError::Unsupported`] for a scene with a glossy mirror
-    /// ([`crate::check_scene`]), [`GpuError::InvalidInput`] for geometry that cannot be drawn (an
+    /// [`GpuError::InvalidInput`] for geometry that cannot be drawn (an
     /// unvalidated scene), a texture larger than the device takes or a
     /// `max_edge` that is not positive where virtual vertices apply; wgpu
     /// errors.

@@ -244,6 +244,9 @@ fn the_drawing_options_and_a_shiny_surface_keep_the_glossy_error() {
     shiny.mirrors[0].roughness = 0.2;
     let shiny_reference = trace_glossy(&shiny, PATHS);
     let shiny_mask = mirror_mask(&shiny);
+    let mut wall_sharp = scene.clone();
+    wall_sharp.mirrors[1].roughness = 0.0;
+    let wall_sharp_reference = trace_glossy(&wall_sharp, PATHS);
     let texture = RenderOptions {
         technique: Technique::Texture,
         ..RenderOptions::default()
@@ -264,14 +267,6 @@ fn the_drawing_options_and_a_shiny_surface_keep_the_glossy_error() {
                     ..texture
                 },
             ),
-            (
-                "stencil with occlusion queries",
-                RenderOptions {
-                    technique: Technique::Stencil,
-                    occlusion_queries: true,
-                    ..texture
-                },
-            ),
         ];
         if require_or_skip(
             &ctx,
@@ -287,6 +282,35 @@ fn the_drawing_options_and_a_shiny_surface_keep_the_glossy_error() {
             eprintln!("{backend} {what}: MAE {mae:.2}, PSNR {psnr:.1} dB");
             assert!(psnr >= MIN_PSNR && mae <= MAX_MAE, "{backend} {what}");
         }
+        // The stencil technique with occlusion queries, over three frames
+        // (the second and third use the queries' results), the wall made
+        // sharp: the wall's passes are marked and counted, the glossy
+        // floor's are not, and each frame is the first's.
+        let queries = RenderOptions {
+            technique: Technique::Stencil,
+            occlusion_queries: true,
+            ..RenderOptions::default()
+        };
+        let mut renderer = speculum_wgpu::Renderer::new(&ctx).unwrap();
+        let mut prepared = renderer.prepare(&wall_sharp).unwrap();
+        let camera = &wall_sharp.camera;
+        let frames: Vec<_> = (0..3)
+            .map(|_| {
+                speculum_wgpu::render_prepared(&mut renderer, &mut prepared, camera, &queries)
+                    .unwrap()
+                    .image
+            })
+            .collect();
+        let (mae, psnr) = mirror_error(&frames[2], &wall_sharp_reference, &mask);
+        eprintln!("{backend} stencil with occlusion queries: MAE {mae:.2}, PSNR {psnr:.1} dB");
+        assert!(
+            psnr >= NESTED_MIN_PSNR,
+            "{backend} occlusion queries: {psnr:.1} dB"
+        );
+        assert!(
+            frames[1] == frames[0] && frames[2] == frames[0],
+            "{backend}"
+        );
         let image = render_glossy(&ctx, &shiny, GlossyFilter::Lobe).unwrap();
         let (mae, psnr) = mirror_error(&image, &shiny_reference, &shiny_mask);
         eprintln!("{backend} shiny: MAE {mae:.2}, PSNR {psnr:.1} dB");

@@ -313,8 +313,9 @@ fn overlays(ui: &mut egui::Ui, session: &mut Session, state: &mut PanelState) {
     }
 }
 
-/// Each planar mirror's roughness, editable (glossy mirrors are drawn by
-/// the texture technique; the others say so in the view's error line).
+/// Each planar mirror's roughness, editable (every technique draws glossy
+/// mirrors; a magnifying mirror stays sharp, said in the view's error
+/// line).
 fn mirrors(ui: &mut egui::Ui, session: &mut Session) {
     ui.label("roughness (GGX; 0 is a perfect mirror)");
     for index in 0..session.scene.mirrors.len() {
@@ -325,9 +326,12 @@ fn mirrors(ui: &mut egui::Ui, session: &mut Session) {
                 "{} mirrors[{index}]",
                 speculum_preview::mirror_label(index)
             ));
-        if ui.add(slider).changed() {
-            // The slider keeps to [0, 1]: always accepted.
-            let _ = session.set_roughness(index, roughness);
+        if ui.add(slider).changed()
+            && let Err(e) = session.set_roughness(index, roughness)
+        {
+            // The slider keeps to [0, 1]; what is refused is a magnifying
+            // mirror made glossy: the mirror keeps its roughness.
+            session.error = Some(format!("error: {e}"));
         }
     }
 }

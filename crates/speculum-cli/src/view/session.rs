@@ -95,7 +95,8 @@ pub(crate) struct Session {
     pub(crate) path: Option<PathBuf>,
     /// The last scene that loaded.
     pub(crate) scene: Scene,
-    /// The error of the last reload, as `speculum render` prints it.
+    /// The error of the last reload, as `speculum render` prints it, or of
+    /// a refused edit in a panel.
     pub(crate) error: Option<String>,
     /// How many reloads were tried.
     pub(crate) reloads: u64,

@@ -385,7 +385,7 @@ fn other_technique_inputs(
             (TechniqueInputs::ClipPlanes(clip), blocks)
         }
         Technique::StencilFirst => {
-            let bases = stencil_first::first_bases(plan)?;
+            let bases = stencil_first::first_bases(plan, glossy)?;
             (TechniqueInputs::StencilFirst { bases }, blocks)
         }
     })

@@ -62,7 +62,7 @@
 //!   ([`GpuError::TechniqueNotApplicable`], naming the mirrors).
 
 use speculum::glam::{Vec3, Vec4};
-use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front_by};
+use speculum::plan::{self, OrderError, Pass, Plan, Surface, back_to_front_among};
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::recorder::Recorder;
@@ -138,7 +138,9 @@ pub(crate) fn plane_sets(
             orders.push(Vec::new());
             continue;
         }
-        let order = back_to_front_by(plan, pass.id, plane_of).map_err(|e| {
+        // Glossy children are drawn after the others, with the depth test:
+        // they need no place in the order.
+        let order = back_to_front_among(plan, pass.id, plane_of, |c| !glossy(c)).map_err(|e| {
             // Mirrors by their indices; with a portal, each by its kind.
             let pair = |a: plan::Sibling, b: plan::Sibling| match (
                 passes[a.pass].mirror(),

@@ -26,29 +26,46 @@ use crate::technique::stencil::draw_pass;
 
 /// The stencil-first variant's reference bases for `plan`: first-level pass `k` (in
 /// pass 0's child order) and its subtree use the values
-/// `base_k ..= base_k + max_depth - 1`, `base_k = 1 + k * max_depth`, so
-/// every first-level mirror has its own reference and the depth count
-/// below it never reaches another's. `Err` when 8 bits do not hold them.
-pub(crate) fn first_bases(plan: &Plan) -> Result<Vec<u32>, GpuError> {
-    let first = &plan.passes()[0].children;
-    let depth = plan.max_depth().max(1) as u64;
-    let needed = first.len() as u64 * depth;
+/// `base_k ..= base_k + max_depth - 1`, `base_k = 1 + k' * max_depth` (`k'`
+/// counting the sharp first-level passes only), so every first-level mirror
+/// has its own reference and the depth count below it never reaches
+/// another's. A glossy first-level mirror (`glossy`: the passes in a glossy
+/// mirror's reflection, rendered into textures) takes no stencil value and
+/// its subtree does not count in `max_depth`; its base is 0, unused. `Err`
+/// when 8 bits do not hold them.
+pub(crate) fn first_bases(plan: &Plan, glossy: &[bool]) -> Result<Vec<u32>, GpuError> {
+    let glossy = |id: usize| glossy.get(id).copied().unwrap_or(false);
+    let passes = plan.passes();
+    let first = &passes[0].children;
+    let depth = passes
+        .iter()
+        .filter(|p| !glossy(p.id))
+        .map(|p| p.depth())
+        .max()
+        .unwrap_or(0)
+        .max(1) as u64;
+    let sharp = first.iter().filter(|&&c| !glossy(c)).count() as u64;
+    let needed = sharp * depth;
     if needed > 255 {
         return Err(GpuError::TechniqueNotApplicable {
             technique: "stencil-first",
             reason: format!(
-                "{} first-level mirrors with passes {} reflections deep need {} stencil values \
-                 (one range of {} per first-level mirror) and the stencil has 255; use the \
-                 stencil technique or fewer bounces",
-                first.len(),
-                depth,
-                needed,
-                depth
+                "{sharp} first-level mirrors with passes {depth} reflections deep need {needed} \
+                 stencil values (one range of {depth} per first-level mirror) and the stencil \
+                 has 255; use the stencil technique or fewer bounces",
             ),
         });
     }
-    Ok((0..first.len() as u32)
-        .map(|k| 1 + k * depth as u32)
+    let mut k = 0;
+    Ok(first
+        .iter()
+        .map(|&c| {
+            if glossy(c) {
+                return 0;
+            }
+            k += 1;
+            1 + (k - 1) * depth as u32
+        })
         .collect())
 }
 
@@ -135,4 +152,58 @@ pub(crate) fn record_first(
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use speculum::glam::{UVec2, Vec3};
+    use speculum::plan::{Budgets, Camera, Mirror, build};
+    use speculum::{DepthRange, look_at, perspective};
+
+    /// Two facing wall mirrors at z = -2 and z = 2 seen from between them,
+    /// and a third beside the first: passes 3 reflections deep.
+    fn plan() -> Plan {
+        let view = look_at(Vec3::new(0.0, 0.0, 0.0), Vec3::new(0.0, 0.0, -1.0), Vec3::Y).unwrap();
+        let proj = perspective(1.4, 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+        let camera = Camera::new(view, proj, UVec2::new(64, 64), DepthRange::ZeroToOne).unwrap();
+        let wall = |x0: f32, x1: f32, z: f32| {
+            let (a, b) = if z < 0.0 { (x0, x1) } else { (x1, x0) };
+            Mirror::new(
+                vec![
+                    Vec3::new(a, -1.0, z),
+                    Vec3::new(b, -1.0, z),
+                    Vec3::new(b, 1.0, z),
+                    Vec3::new(a, 1.0, z),
+                ],
+                Vec3::splat(0.9),
+            )
+            .unwrap()
+        };
+        let mirrors = [
+            wall(-1.0, 0.0, -2.0),
+            wall(0.2, 1.2, -2.0),
+            wall(-1.0, 1.0, 2.0),
+        ];
+        build(&camera, &mirrors, 3, &Budgets::default()).unwrap()
+    }
+
+    #[test]
+    fn a_glossy_first_level_mirror_takes_no_stencil_range() {
+        let plan = plan();
+        let passes = plan.passes();
+        let first = passes[0].children.clone();
+        assert_eq!(first.len(), 2, "the two mirrors in front");
+        assert!(plan.max_depth() >= 2);
+        let none = vec![false; passes.len()];
+        let depth = plan.max_depth() as u32;
+        assert_eq!(first_bases(&plan, &none).unwrap(), vec![1, 1 + depth]);
+        // The first mirror glossy: its subtree lies in its reflection.
+        let mut glossy = none.clone();
+        for p in passes {
+            glossy[p.id] = p.path.first() == passes[first[0]].path.first();
+        }
+        // Its base unused; the second mirror's range starts at 1.
+        assert_eq!(first_bases(&plan, &glossy).unwrap(), vec![0, 1]);
+    }
 }

@@ -155,7 +155,7 @@ use crate::{
 pub use build::{Views, build, build_world, plan_with_occluders};
 pub use occluder::{Occluder, OccluderShape};
 pub use occlusion::{OCCLUSION_MARGIN, PROJECTION_ERROR, SPACE_MARGIN};
-pub use order::{OrderError, Sibling, back_to_front, back_to_front_by};
+pub use order::{OrderError, Sibling, back_to_front, back_to_front_among, back_to_front_by};
 pub use region::{clip_convex, pixel_centers_covered, polygon_area};
 pub use share::{EyeView, PassCommon};
 pub use stereo::{Eye, StereoPass, StereoPlan};

@@ -198,15 +198,53 @@ pub fn back_to_front_by(
     parent: usize,
     plane_of: impl Fn(&Pass) -> Option<Plane>,
 ) -> Result<Vec<usize>, OrderError> {
+    back_to_front_among(plan, parent, plane_of, |_| true)
+}
+
+/// [`back_to_front_by`] of the children `keep` accepts (by pass id), the
+/// others left out of the order: a renderer that draws some children
+/// another way (after the others, with the depth test) orders the rest.
+///
+/// ```
+/// use speculum::{DepthRange, look_at, perspective, glam::{UVec2, Vec3}};
+/// use speculum::plan::{build, back_to_front_among, Budgets, Camera, Mirror, Pass};
+/// let view = look_at(Vec3::ZERO, -Vec3::Z, Vec3::Y).unwrap();
+/// let proj = perspective(90f32.to_radians(), 1.0, 0.1, 100.0, DepthRange::ZeroToOne).unwrap();
+/// let camera = Camera::new(view, proj, UVec2::new(100, 100), DepthRange::ZeroToOne).unwrap();
+/// let wall = |x0: f32, x1: f32, h: f32, z: f32| {
+///     Mirror::new(vec![Vec3::new(x0, -h, z), Vec3::new(x1, -h, z),
+///                      Vec3::new(x1, h, z), Vec3::new(x0, h, z)], Vec3::splat(0.9)).unwrap()
+/// };
+/// let p = build(&camera, &[wall(-1.0, 0.5, 0.5, -2.0), wall(-1.0, 2.0, 1.0, -4.0)], 1,
+///              &Budgets::default()).unwrap();
+/// assert_eq!(back_to_front_among(&p, 0, Pass::mirror_plane, |_| true), Ok(vec![2, 1]));
+/// // Without the far wall's pass, the near one alone.
+/// assert_eq!(back_to_front_among(&p, 0, Pass::mirror_plane, |id| id != 2), Ok(vec![1]));
+/// ```
+///
+/// # Errors
+///
+/// As [`back_to_front`], among the children kept.
+pub fn back_to_front_among(
+    plan: &Plan,
+    parent: usize,
+    plane_of: impl Fn(&Pass) -> Option<Plane>,
+    keep: impl Fn(usize) -> bool,
+) -> Result<Vec<usize>, OrderError> {
     let passes = plan.passes();
     let parent_pass = passes.get(parent).ok_or(OrderError::ParentOutOfRange {
         parent,
         passes: passes.len(),
     })?;
-    let kids: Vec<&Pass> = parent_pass.children.iter().map(|&c| &passes[c]).collect();
+    let kids: Vec<&Pass> = parent_pass
+        .children
+        .iter()
+        .filter(|&&c| keep(c))
+        .map(|&c| &passes[c])
+        .collect();
     let k = kids.len();
     if k < 2 {
-        return Ok(parent_pass.children.clone());
+        return Ok(kids.iter().map(|kid| kid.id).collect());
     }
     let rays = Rays::new(parent_pass, plan.camera().viewport.as_vec2());
     let depths: Vec<Option<[f64; 3]>> = kids

@@ -1,4 +1,5 @@
-// Glossy mirrors (the texture technique): the mirror polygon drawn from its
+// Glossy mirrors (every technique; outside the texture technique the
+// reflection is rendered into a texture for them): the mirror polygon drawn from its
 // reflection pass's colour (`reflection`, binding 0) and depth
 // (`reflection_depth`, binding 5), filtered by the GGX lobe of the
 // mirror's roughness. The core's `speculum::glossy_tap` is this filter in
