@@ -137,14 +137,20 @@ impl PassQueries {
         u32::try_from(begun.len() - 1).ok()
     }
 
-    /// The passes of `plan` not drawn: the hidden ones and their subtrees.
+    /// How many passes of `plan` are not drawn ([`PassQueries::skipped_passes`]).
     pub(crate) fn skipped(&self, plan: &Plan) -> usize {
+        self.skipped_passes(plan).iter().filter(|&&s| s).count()
+    }
+
+    /// Whether each pass of `plan` is not drawn: the hidden ones and their
+    /// subtrees.
+    pub(crate) fn skipped_passes(&self, plan: &Plan) -> Vec<bool> {
         let passes = plan.passes();
         let mut skipped = vec![false; passes.len()];
         for (i, pass) in passes.iter().enumerate() {
             skipped[i] = self.hidden[i] || pass.parent.is_some_and(|p| skipped[p]);
         }
-        skipped.iter().filter(|&&s| s).count()
+        skipped
     }
 }
 

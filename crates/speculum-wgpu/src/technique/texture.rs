@@ -211,7 +211,8 @@ fn render_children(
 /// glossy mirror whose parent that technique draws (pass `c` with
 /// `inside[c]` and not `inside` its parent, [`glossy::reflected`]) into
 /// its texture with its subtree, as this technique renders it; `blocks`
-/// hold this technique's blocks for the passes `inside`.
+/// hold this technique's blocks for the passes `inside`. A glossy mirror
+/// whose parent an occlusion query hides is not rendered.
 pub(crate) fn record_glossy(
     drawing: &Drawing<'_>,
     rec: &mut Recording<'_>,
@@ -220,12 +221,13 @@ pub(crate) fn record_glossy(
     inside: &[bool],
 ) -> Result<GlossyReflections, GpuError> {
     let passes = drawing.plan.passes();
+    let skipped = drawing.queries.map(|q| q.skipped_passes(drawing.plan));
     let mut by_pass = vec![None; passes.len()];
     for (c, pass) in passes.iter().enumerate() {
         let Some(parent) = pass.parent else {
             continue;
         };
-        if !inside[c] || inside[parent] {
+        if !inside[c] || inside[parent] || skipped.as_ref().is_some_and(|s| s[parent]) {
             continue;
         }
         by_pass[c] = render_child(drawing, rec, pool, blocks, parent, c)?.map(|m| m.binding);
