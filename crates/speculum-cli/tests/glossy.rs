@@ -14,65 +14,49 @@ const REFUSAL: &str = "magnify-glossy.json: mirrors[0]: a magnifying glossy mirr
 #[test]
 fn render_draws_a_glossy_mirror_with_every_technique() {
     let dir = tempfile::tempdir().unwrap();
-    let techniques = [
+    // Each technique at one sample, the stencil technique at four, and
+    // both eyes of a headset side by side: (flags, the image's width).
+    let mut cases: Vec<(Vec<&str>, u32)> = [
         "stencil",
         "texture",
         "background",
         "clip-planes",
         "stencil-first",
-    ];
-    for (technique, msaa) in techniques
-        .iter()
-        .map(|t| (*t, "1"))
-        .chain([("stencil", "4")])
-    {
-        let png = dir.path().join(format!("{technique}-{msaa}.png"));
-        let out = speculum(&[
-            "render",
-            &scene_path("glossy.json"),
-            "--technique",
-            technique,
-            "--msaa",
-            msaa,
-            "--width",
-            "64",
-            "--height",
-            "48",
-            "-o",
-            png.to_str().unwrap(),
-        ]);
+    ]
+    .iter()
+    .map(|t| (vec!["--technique", *t], 64))
+    .collect();
+    cases.push((vec!["--msaa", "4"], 64));
+    cases.push((vec!["--stereo", "0.064"], 128));
+    for (i, (flags, width)) in cases.iter().enumerate() {
+        let png = dir.path().join(format!("{i}.png"));
+        let mut args = vec![
+            "render".to_owned(),
+            scene_path("glossy.json"),
+            "--width".to_owned(),
+            "64".to_owned(),
+            "--height".to_owned(),
+            "48".to_owned(),
+            "-o".to_owned(),
+            png.display().to_string(),
+        ];
+        args.extend(flags.iter().map(|f| (*f).to_owned()));
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let out = speculum(&args);
         if skipped_without_gpu("render_draws_a_glossy_mirror_with_every_technique", &out) {
             return;
         }
         let said = stderr(&out);
-        if technique == "clip-planes" && said.contains("CLIP_DISTANCES") {
+        if flags.contains(&"clip-planes") && said.contains("CLIP_DISTANCES") {
             // An adapter without clip distances refuses the technique.
             assert_eq!(out.status.code(), Some(1), "{said}");
             continue;
         }
-        assert!(out.status.success(), "{technique} msaa {msaa}: {said}");
+        assert!(out.status.success(), "{flags:?}: {said}");
         let file = std::io::BufReader::new(std::fs::File::open(&png).unwrap());
         let reader = png::Decoder::new(file).read_info().unwrap();
-        assert_eq!((reader.info().width, reader.info().height), (64, 48));
+        assert_eq!((reader.info().width, reader.info().height), (*width, 48));
     }
-    // Both eyes of a headset: each half drawn as a mono frame is.
-    let png = dir.path().join("stereo.png");
-    let out = speculum(&[
-        "render",
-        &scene_path("glossy.json"),
-        "--stereo",
-        "0.064",
-        "--width",
-        "64",
-        "--height",
-        "48",
-        "-o",
-        png.to_str().unwrap(),
-    ]);
-    assert!(out.status.success(), "stereo: {}", stderr(&out));
-    let file = std::io::BufReader::new(std::fs::File::open(&png).unwrap());
-    let reader = png::Decoder::new(file).read_info().unwrap();
-    assert_eq!((reader.info().width, reader.info().height), (128, 48));
 }
 
 /// `scenes/glossy.json` with its floor magnifying (`magnify` 0.7), written

@@ -316,10 +316,19 @@ fn technique_inputs(
     );
     let viewport = UVec2::from(checked.size);
     let textured = || texture::blocks(plan, viewport, options.scissor, &base);
-    let (inputs, mut blocks) = match options.technique {
-        Technique::Texture => return Ok((TechniqueInputs::Texture, textured())),
-        _ => other_technique_inputs(ctx, prepared, camera, options, checked, planned, glossy)?,
-    };
+    if options.technique == Technique::Texture {
+        return Ok((TechniqueInputs::Texture, textured()));
+    }
+    let (inputs, mut blocks) = other_technique_inputs(
+        ctx,
+        prepared,
+        camera,
+        options,
+        checked,
+        planned,
+        glossy,
+        base.clone(),
+    )?;
     if glossy.iter().any(|&g| g) {
         for (id, block) in textured().into_iter().enumerate() {
             if glossy[id] {
@@ -330,7 +339,9 @@ fn technique_inputs(
     Ok((inputs, blocks))
 }
 
-/// [`technique_inputs`] of every technique but the texture technique.
+/// [`technique_inputs`] of every technique but the texture technique,
+/// from the frame's pass `blocks`.
+#[allow(clippy::too_many_arguments)]
 fn other_technique_inputs(
     ctx: &GpuContext,
     prepared: &mut PreparedScene,
@@ -339,14 +350,9 @@ fn other_technique_inputs(
     checked: Checked,
     planned: &Planned,
     glossy: &[bool],
+    blocks: Vec<PassUniforms>,
 ) -> Result<(TechniqueInputs, Vec<PassUniforms>), GpuError> {
     let plan = &planned.plan;
-    let blocks = pass_blocks(
-        &prepared.drawables,
-        plan,
-        options.clip == ClipMethod::ClipDistances,
-        options.overlay,
-    );
     Ok(match options.technique {
         Technique::Stencil => {
             let mut blocks = blocks;
