@@ -476,6 +476,7 @@ impl Renderer {
                         scene,
                         pass_uniforms: &uniforms,
                         pass_bind_group: &bind_group,
+                        right_eye_blocks: None,
                     },
                     timestamp_writes,
                 );

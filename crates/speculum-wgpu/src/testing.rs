@@ -88,14 +88,17 @@ pub enum Capability {
     SampleShading,
     /// Hardware clip distances ([`crate::Capabilities::clip_distances`]).
     ClipDistances,
+    /// Multiview render passes ([`crate::Capabilities::multiview`]).
+    Multiview,
 }
 
 impl Capability {
     /// Every capability here.
-    pub const ALL: [Capability; 3] = [
+    pub const ALL: [Capability; 4] = [
         Capability::Msaa4,
         Capability::SampleShading,
         Capability::ClipDistances,
+        Capability::Multiview,
     ];
 
     /// Whether `ctx` has it.
@@ -105,6 +108,7 @@ impl Capability {
             Capability::Msaa4 => caps.msaa4,
             Capability::SampleShading => caps.sample_shading,
             Capability::ClipDistances => caps.clip_distances,
+            Capability::Multiview => caps.multiview,
         }
     }
 
@@ -118,11 +122,15 @@ impl Capability {
     /// 4x MSAA                yes                yes
     /// sample-rate shading    yes                yes
     /// clip distances         yes                yes
+    /// multiview              yes                no
     /// ```
     ///
     /// Other backends (Metal, DX12, a caller's device) require nothing.
     pub fn in_ci(self, backend: wgpu::Backend) -> bool {
-        matches!(backend, wgpu::Backend::Vulkan | wgpu::Backend::Gl)
+        match self {
+            Capability::Multiview => backend == wgpu::Backend::Vulkan,
+            _ => matches!(backend, wgpu::Backend::Vulkan | wgpu::Backend::Gl),
+        }
     }
 }
 
@@ -132,6 +140,7 @@ impl fmt::Display for Capability {
             Capability::Msaa4 => "4x MSAA",
             Capability::SampleShading => "sample-rate shading (MULTISAMPLED_SHADING)",
             Capability::ClipDistances => "CLIP_DISTANCES",
+            Capability::Multiview => "MULTIVIEW",
         })
     }
 }
@@ -232,6 +241,10 @@ mod tests {
             assert_eq!(decide(false, capability, metal, true), Skip);
             assert_eq!(decide(false, capability, None, true), Skip);
         }
+        // Multiview: CI's lavapipe has it, its llvmpipe (GL) does not.
+        assert_eq!(decide(false, Capability::Multiview, vulkan, true), Fail);
+        assert_eq!(decide(false, Capability::Multiview, gl, true), Skip);
+        assert_eq!(decide(true, Capability::Multiview, gl, true), Run);
     }
 
     #[test]
@@ -243,6 +256,7 @@ mod tests {
                 .contains("sample-rate")
         );
         assert_eq!(Capability::ClipDistances.to_string(), "CLIP_DISTANCES");
+        assert_eq!(Capability::Multiview.to_string(), "MULTIVIEW");
         assert_eq!(backend_name(Some(wgpu::Backend::Vulkan)), "vulkan");
         assert_eq!(backend_name(Some(wgpu::Backend::Gl)), "gl");
     }

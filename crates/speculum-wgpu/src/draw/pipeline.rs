@@ -16,12 +16,21 @@
 //! (2), for [`ShaderKind::GlossyMirror`] the reflection (0), the surface texture
 //! (2), the filter's uniforms (4) and the reflection's depth (5), for
 //! [`ShaderKind::Surface`] the surface texture (binding 2) alone.
+//!
+//! A multiview pipeline ([`PipelineKey::multiview`]) has the same groups
+//! but for group 0, which holds two pass blocks, the left eye's (binding 0)
+//! and the right eye's (binding 1), both with dynamic offsets
+//! ([`Layouts::pass_multiview`]); it runs the multiview shader variant
+//! ([`multiview_shader_source`]) with `multiview_mask` 0b11.
 
 use std::collections::HashMap;
+use std::num::NonZeroU32;
 
 use crate::draw::blocks::{ObjectUniforms, PassUniforms};
 use crate::draw::mesh::Vertex;
-use crate::draw::shaders::{sampled_shader_source, scene_shader_source};
+use crate::draw::shaders::{
+    multiview_shader_source, sampled_shader_source, scene_shader_source,
+};
 use crate::draw::state::{CullMode, PipelineKey, ShaderKind};
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
@@ -31,6 +40,10 @@ use crate::gpu::context::GpuContext;
 pub struct Layouts {
     /// Group 0: the pass block (dynamic offset).
     pub pass: wgpu::BindGroupLayout,
+    /// Group 0 of multiview pipelines: the left eye's pass block (binding
+    /// 0) and the right eye's (binding 1), each with a dynamic offset;
+    /// `None` on a device without `Features::MULTIVIEW`.
+    pub pass_multiview: Option<wgpu::BindGroupLayout>,
     /// Group 1: the drawable block (dynamic offset).
     pub object: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::TexturedMirror`]: the reflection texture,
@@ -47,20 +60,66 @@ pub struct Layouts {
     /// storage buffers in fragment shaders (some GL ES 3.0 drivers), which
     /// cannot ray cast but draws everything else.
     pub world: Option<wgpu::BindGroupLayout>,
-    pipeline: wgpu::PipelineLayout,
-    world_pipeline: Option<wgpu::PipelineLayout>,
-    textured_pipeline: wgpu::PipelineLayout,
-    glossy_pipeline: wgpu::PipelineLayout,
-    surface_pipeline: wgpu::PipelineLayout,
+    /// The pipeline layouts with `pass` as group 0.
+    pipelines: PipelineLayouts,
+    /// The same with `pass_multiview` as group 0.
+    multiview_pipelines: Option<PipelineLayouts>,
+}
+
+/// The pipeline layouts of one group 0: by shader kind, the groups their
+/// shaders bind.
+#[derive(Debug)]
+struct PipelineLayouts {
+    plain: wgpu::PipelineLayout,
+    world: Option<wgpu::PipelineLayout>,
+    textured: wgpu::PipelineLayout,
+    glossy: wgpu::PipelineLayout,
+    surface: wgpu::PipelineLayout,
+}
+
+/// The group layouts a pipeline layout is made of: group 1 and each
+/// kind's group 2.
+struct Groups<'a> {
+    object: &'a wgpu::BindGroupLayout,
+    texture: &'a wgpu::BindGroupLayout,
+    glossy: &'a wgpu::BindGroupLayout,
+    surface: &'a wgpu::BindGroupLayout,
+    world: Option<&'a wgpu::BindGroupLayout>,
+}
+
+impl PipelineLayouts {
+    /// The layouts of `pass` (group 0) with `groups`, labelled with
+    /// `label` (`""` or `"multiview "`).
+    fn new(
+        ctx: &GpuContext,
+        pass: &wgpu::BindGroupLayout,
+        groups: &Groups<'_>,
+        label: &str,
+    ) -> PipelineLayouts {
+        let layout = |kind: &str, third: Option<&wgpu::BindGroupLayout>| {
+            let label = format!("speculum {label}{kind}pipeline layout");
+            ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some(&label),
+                bind_group_layouts: &[Some(pass), Some(groups.object), third],
+                immediate_size: 0,
+            })
+        };
+        PipelineLayouts {
+            plain: layout("", None),
+            world: groups.world.map(|world| layout("ray-cast ", Some(world))),
+            textured: layout("textured mirror ", Some(groups.texture)),
+            glossy: layout("glossy mirror ", Some(groups.glossy)),
+            surface: layout("surface ", Some(groups.surface)),
+        }
+    }
 }
 
 impl Layouts {
     fn new(ctx: &GpuContext) -> Layouts {
-        let uniform_layout = |label, size: usize, visibility| {
-            ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
-                label: Some(label),
-                entries: &[wgpu::BindGroupLayoutEntry {
-                    binding: 0,
+        let uniform_layout = |label, size: usize, visibility, bindings: u32| {
+            let entries: Vec<_> = (0..bindings)
+                .map(|binding| wgpu::BindGroupLayoutEntry {
+                    binding,
                     visibility,
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
@@ -68,24 +127,34 @@ impl Layouts {
                         min_binding_size: wgpu::BufferSize::new(size as u64),
                     },
                     count: None,
-                }],
+                })
+                .collect();
+            ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some(label),
+                entries: &entries,
             })
         };
+        let pass_size = core::mem::size_of::<PassUniforms>();
         let pass = uniform_layout(
             "speculum pass uniforms layout",
-            core::mem::size_of::<PassUniforms>(),
+            pass_size,
             wgpu::ShaderStages::VERTEX_FRAGMENT,
+            1,
         );
+        let pass_multiview = ctx.capabilities().multiview.then(|| {
+            uniform_layout(
+                "speculum multiview pass uniforms layout",
+                pass_size,
+                wgpu::ShaderStages::VERTEX_FRAGMENT,
+                2,
+            )
+        });
         let object = uniform_layout(
             "speculum object uniforms layout",
             core::mem::size_of::<ObjectUniforms>(),
             wgpu::ShaderStages::FRAGMENT,
+            1,
         );
-        let pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("speculum pipeline layout"),
-            bind_group_layouts: &[Some(&pass), Some(&object)],
-            immediate_size: 0,
-        });
         let texture_entry = |binding| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::FRAGMENT,
@@ -152,41 +221,49 @@ impl Layouts {
                 }],
             })
         });
-        let world_pipeline = world.as_ref().map(|world| {
-            ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-                label: Some("speculum ray-cast pipeline layout"),
-                bind_group_layouts: &[Some(&pass), Some(&object), Some(world)],
-                immediate_size: 0,
-            })
-        });
-        let surface_pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("speculum surface pipeline layout"),
-            bind_group_layouts: &[Some(&pass), Some(&object), Some(&surface)],
-            immediate_size: 0,
-        });
-        let textured_pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("speculum textured mirror pipeline layout"),
-            bind_group_layouts: &[Some(&pass), Some(&object), Some(&texture)],
-            immediate_size: 0,
-        });
-        let glossy_pipeline = ctx.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
-            label: Some("speculum glossy mirror pipeline layout"),
-            bind_group_layouts: &[Some(&pass), Some(&object), Some(&glossy)],
-            immediate_size: 0,
-        });
+        let groups = Groups {
+            object: &object,
+            texture: &texture,
+            glossy: &glossy,
+            surface: &surface,
+            world: world.as_ref(),
+        };
+        let pipelines = PipelineLayouts::new(ctx, &pass, &groups, "");
+        let multiview_pipelines = pass_multiview
+            .as_ref()
+            .map(|pass| PipelineLayouts::new(ctx, pass, &groups, "multiview "));
         Layouts {
             pass,
+            pass_multiview,
             object,
             texture,
             glossy,
             surface,
             world,
-            pipeline,
-            world_pipeline,
-            textured_pipeline,
-            glossy_pipeline,
-            surface_pipeline,
+            pipelines,
+            multiview_pipelines,
         }
+    }
+}
+
+/// The views of a multiview pipeline and render pass: layers 0 (the left
+/// eye) and 1 (the right eye).
+pub(crate) const TWO_VIEWS: NonZeroU32 = NonZeroU32::new(0b11).unwrap();
+
+/// The error of a clip-distance pipeline on a device without the feature.
+fn no_clip_distances() -> GpuError {
+    GpuError::InvalidInput {
+        what: "pipeline clip_distance".into(),
+        reason: "the device was created without Features::CLIP_DISTANCES".into(),
+    }
+}
+
+/// The error of a multiview pipeline on a device without the feature.
+fn no_multiview(ctx: &GpuContext) -> GpuError {
+    GpuError::MissingFeature {
+        feature: "MULTIVIEW",
+        adapter: ctx.describe(),
+        alternative: "draw each eye in its own render passes (StereoMode::PerEye)",
     }
 }
 
@@ -211,6 +288,9 @@ pub struct PipelineCache {
     /// [`sampled_shader_source`] without and with clip distances, compiled
     /// on first use.
     sampled: [Option<wgpu::ShaderModule>; 2],
+    /// [`multiview_shader_source`] without and with clip distances,
+    /// compiled on first use.
+    multiview: [Option<wgpu::ShaderModule>; 2],
     pipelines: HashMap<PipelineKey, wgpu::RenderPipeline>,
 }
 
@@ -239,6 +319,7 @@ impl PipelineCache {
             plain,
             clipped,
             sampled: [None, None],
+            multiview: [None, None],
             pipelines: HashMap::new(),
         })
     }
@@ -264,7 +345,9 @@ impl PipelineCache {
         if let Some(p) = self.pipelines.get(key) {
             return Ok(p.clone());
         }
-        if self.per_sample(key) {
+        if key.multiview {
+            self.compile_multiview(key)?;
+        } else if self.per_sample(key) {
             let clip = usize::from(key.state.clip_distance);
             if self.sampled[clip].is_none() {
                 let module = self.ctx.scoped("compile sampled scene shader", |_| {
@@ -279,6 +362,50 @@ impl PipelineCache {
         let pipeline = self.build(key)?;
         self.pipelines.insert(*key, pipeline.clone());
         Ok(pipeline)
+    }
+
+    /// Compiles the multiview shader variant `key` needs, on first use; an
+    /// error where the device has no `Features::MULTIVIEW` or the key more
+    /// than one sample (multiview pipelines draw single-sample layers).
+    fn compile_multiview(&mut self, key: &PipelineKey) -> Result<(), GpuError> {
+        if self.layouts.multiview_pipelines.is_none() {
+            return Err(no_multiview(&self.ctx));
+        }
+        if key.samples != 1 {
+            return Err(GpuError::InvalidInput {
+                what: "pipeline multiview".into(),
+                reason: format!(
+                    "multiview pipelines draw one sample per pixel, the key has {}",
+                    key.samples
+                ),
+            });
+        }
+        let clip = usize::from(self.clipped_module(key));
+        if clip == 1 && self.clipped.is_none() {
+            return Err(no_clip_distances());
+        }
+        if self.multiview[clip].is_none() {
+            let module = self.ctx.scoped("compile multiview scene shader", |_| {
+                self.ctx.create_shader_module(wgpu::ShaderModuleDescriptor {
+                    label: Some("speculum scene shader, multiview"),
+                    source: wgpu::ShaderSource::Wgsl(multiview_shader_source(clip == 1).into()),
+                })
+            })?;
+            self.multiview[clip] = Some(module);
+        }
+        Ok(())
+    }
+
+    /// Whether `key`'s shader is the clip-distance variant: with clip
+    /// distances on (the depth reset and far fill clip nothing) or for a
+    /// kind only that variant has.
+    fn clipped_module(&self, key: &PipelineKey) -> bool {
+        (key.state.clip_distance
+            && !matches!(
+                key.shader,
+                ShaderKind::DepthReset(_) | ShaderKind::MirrorAtFar(_)
+            ))
+            || key.shader.needs_clip_distances()
     }
 
     /// Whether `key`'s fragment shader runs per sample: a ray cast into a
@@ -298,13 +425,16 @@ impl PipelineCache {
         if key.samples == 4 && !self.ctx.capabilities().msaa4 {
             return Err(GpuError::UnsupportedMsaa { samples: 4 });
         }
-        let clip = (key.state.clip_distance
-            && !matches!(
-                key.shader,
-                ShaderKind::DepthReset(_) | ShaderKind::MirrorAtFar(_)
-            ))
-            || key.shader.needs_clip_distances();
+        let clip = self.clipped_module(key);
         let module = match (clip, &self.clipped) {
+            _ if key.multiview => {
+                self.multiview[usize::from(clip)]
+                    .as_ref()
+                    .ok_or_else(|| GpuError::InvalidInput {
+                        what: "pipeline".into(),
+                        reason: "the multiview shader was not compiled".into(),
+                    })?
+            }
             _ if self.per_sample(key) => {
                 self.sampled[usize::from(clip)]
                     .as_ref()
@@ -315,12 +445,7 @@ impl PipelineCache {
             }
             (false, _) => &self.plain,
             (true, Some(m)) => m,
-            (true, None) => {
-                return Err(GpuError::InvalidInput {
-                    what: "pipeline clip_distance".into(),
-                    reason: "the device was created without Features::CLIP_DISTANCES".into(),
-                });
-            }
+            (true, None) => return Err(no_clip_distances()),
         };
         let (vs, fs) = match key.shader {
             ShaderKind::Scene => ("vs_scene", "fs_scene"),
@@ -335,16 +460,23 @@ impl PipelineCache {
             ShaderKind::WaterMask => ("vs_surface", "fs_water_mask"),
             ShaderKind::RayCast => ("vs_raycast", "fs_raycast"),
         };
+        let layouts = if key.multiview {
+            self.layouts
+                .multiview_pipelines
+                .as_ref()
+                .ok_or_else(|| no_multiview(&self.ctx))?
+        } else {
+            &self.layouts.pipelines
+        };
         let layout = match key.shader {
-            ShaderKind::TexturedMirror => &self.layouts.textured_pipeline,
-            ShaderKind::GlossyMirror => &self.layouts.glossy_pipeline,
-            ShaderKind::Surface => &self.layouts.surface_pipeline,
-            ShaderKind::RayCast => self
-                .layouts
-                .world_pipeline
+            ShaderKind::TexturedMirror => &layouts.textured,
+            ShaderKind::GlossyMirror => &layouts.glossy,
+            ShaderKind::Surface => &layouts.surface,
+            ShaderKind::RayCast => layouts
+                .world
                 .as_ref()
                 .ok_or_else(|| no_storage_buffers(&self.ctx))?,
-            _ => &self.layouts.pipeline,
+            _ => &layouts.plain,
         };
         let far_constant;
         let constants: &[(&str, f64)] = match key.shader {
@@ -432,7 +564,7 @@ impl PipelineCache {
                             },
                         })],
                     }),
-                    multiview_mask: None,
+                    multiview_mask: key.multiview.then_some(TWO_VIEWS),
                     cache: None,
                 })
         })

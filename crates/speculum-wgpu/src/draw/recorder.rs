@@ -2,7 +2,9 @@
 //! executor strings together.
 //!
 //! ```text
-//! use_pass(i)            bind pass block i (camera, projection, clip plane, shading)
+//! use_pass(i)            bind pass block i (camera, projection, clip plane, shading); in a
+//!                        multiview pass of n blocks per eye, block i for the left eye (view 0)
+//!                        and block n + i for the right eye (view 1)
 //! set_scissor(r)         restrict to a pixel rectangle (top-left origin)
 //! set_stencil_reference  the reference the stencil tests and REPLACE use
 //! draw_object(k, s)      object k with the Scene shader and draw state s
@@ -21,7 +23,7 @@ use speculum::ScissorRect;
 use speculum::glam::UVec2;
 
 use crate::draw::gpu_scene::GpuScene;
-use crate::draw::pipeline::PipelineCache;
+use crate::draw::pipeline::{PipelineCache, TWO_VIEWS};
 use crate::draw::state::{DrawState, PipelineKey, ShaderKind, StencilMode};
 use crate::error::GpuError;
 use crate::gpu::formats::DepthOrder;
@@ -29,7 +31,8 @@ use crate::gpu::uniform_array::UniformArray;
 
 /// What a render pass draws into: the colour attachment (with its resolve
 /// target under MSAA) and the depth-stencil attachment, with what they
-/// start from.
+/// start from. A multiview pass ([`PassInputs::right_eye_blocks`]) draws
+/// into two-layer array views of both.
 #[derive(Debug)]
 pub struct PassTarget<'t> {
     /// The colour attachment.
@@ -58,8 +61,16 @@ pub struct PassInputs<'r> {
     pub scene: &'r GpuScene,
     /// The pass blocks.
     pub pass_uniforms: &'r UniformArray,
-    /// Group 0: `pass_uniforms` bound with a dynamic offset.
+    /// Group 0: `pass_uniforms` bound with a dynamic offset (two, of the
+    /// same buffer, in a multiview pass).
     pub pass_bind_group: &'r wgpu::BindGroup,
+    /// A multiview pass of two views (layer 0 the left eye, layer 1 the
+    /// right): the number of the left eye's blocks, which come first in
+    /// `pass_uniforms`, the right eye's after them, pass for pass. The
+    /// pipelines are then multiview ([`PipelineKey::multiview`]) and
+    /// `pass_bind_group` of [`crate::low_level::Layouts::pass_multiview`].
+    /// `None` for a pass of one view.
+    pub right_eye_blocks: Option<usize>,
 }
 
 /// Draws into an open render pass.
@@ -70,6 +81,7 @@ pub struct Recorder<'r> {
     pub(crate) scene: &'r GpuScene,
     pub(crate) pass_uniforms: &'r UniformArray,
     pub(crate) pass_bind_group: &'r wgpu::BindGroup,
+    pub(crate) right_eye_blocks: Option<usize>,
     pub(crate) samples: u32,
     pub(crate) format: wgpu::TextureFormat,
     pub(crate) size: (u32, u32),
@@ -91,7 +103,7 @@ impl<'r> Recorder<'r> {
             depth_stencil_attachment: Some(target.depth_stencil),
             timestamp_writes: timestamps,
             occlusion_query_set: target.occlusion_queries,
-            multiview_mask: None,
+            multiview_mask: inputs.right_eye_blocks.map(|_| TWO_VIEWS),
         });
         let (w, h) = target.size;
         pass.set_viewport(0.0, 0.0, w as f32, h as f32, 0.0, 1.0);
@@ -101,6 +113,7 @@ impl<'r> Recorder<'r> {
             scene: inputs.scene,
             pass_uniforms: inputs.pass_uniforms,
             pass_bind_group: inputs.pass_bind_group,
+            right_eye_blocks: inputs.right_eye_blocks,
             samples: target.samples,
             format: target.format,
             size: target.size,
@@ -132,19 +145,31 @@ impl Recorder<'_> {
         self.pass.end_occlusion_query();
     }
 
-    /// Binds pass block `index` for the following draws.
+    /// Binds pass block `index` for the following draws: in a multiview
+    /// pass of `n` blocks per eye, block `index` for the left eye and
+    /// block `n + index` for the right.
     pub fn use_pass(&mut self, index: usize) -> Result<(), GpuError> {
-        let offset = self
-            .pass_uniforms
-            .offset(index)
-            .ok_or_else(|| GpuError::InvalidInput {
-                what: format!("pass {index}"),
-                reason: format!(
-                    "only {} pass blocks were uploaded",
-                    self.pass_uniforms.len()
-                ),
-            })?;
-        self.pass.set_bind_group(0, self.pass_bind_group, &[offset]);
+        let offset = |block: usize| {
+            self.pass_uniforms
+                .offset(block)
+                .ok_or_else(|| GpuError::InvalidInput {
+                    what: format!("pass {index}"),
+                    reason: format!(
+                        "block {block} was asked for and only {} pass blocks were uploaded",
+                        self.pass_uniforms.len()
+                    ),
+                })
+        };
+        match self.right_eye_blocks {
+            None => {
+                let left = offset(index)?;
+                self.pass.set_bind_group(0, self.pass_bind_group, &[left]);
+            }
+            Some(n) => {
+                let both = [offset(index)?, offset(n + index)?];
+                self.pass.set_bind_group(0, self.pass_bind_group, &both);
+            }
+        }
         self.current_pass = Some(index);
         Ok(())
     }
@@ -373,6 +398,7 @@ impl Recorder<'_> {
             state,
             samples: self.samples,
             format: self.format,
+            multiview: self.right_eye_blocks.is_some(),
         };
         let pipeline = self.pipelines.get(&key)?;
         self.require_pass()?;
@@ -403,6 +429,7 @@ impl Recorder<'_> {
             state: *state,
             samples: self.samples,
             format: self.format,
+            multiview: self.right_eye_blocks.is_some(),
         };
         let pipeline = self.pipelines.get(&key)?;
         let (Some(range), Some(offset)) = (

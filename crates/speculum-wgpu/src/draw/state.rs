@@ -1,5 +1,6 @@
 //! What selects a pipeline: the shader, the fixed-function draw state, the
-//! sample count and the colour format.
+//! sample count, the colour format and whether it draws two views
+//! (multiview).
 //!
 //! ```text
 //! shader      Scene (lit objects) | Mirror (flat polygon colour) | DepthReset (full screen, far depth)
@@ -14,6 +15,8 @@
 //! colour      write all or nothing, blend Replace | Modulate (dst * src)
 //!             | ModulateConstant (dst * blend constant) | Add (dst + src)
 //!             | ModulateConstantAdd (dst * blend constant + src)
+//! multiview   one view, or two (view 0 the left eye with pass block binding 0, view 1 the
+//!             right eye with binding 1)
 //! ```
 
 use crate::gpu::formats::DepthOrder;
@@ -247,4 +250,10 @@ pub struct PipelineKey {
     pub samples: u32,
     /// The colour target's format (see [`crate::is_color_target_format`]).
     pub format: wgpu::TextureFormat,
+    /// A multiview pipeline of two views (`multiview_mask` 0b11, the
+    /// multiview shader variant, group 0 holding both eyes' pass blocks):
+    /// for the render passes of a stereo frame's layered target
+    /// ([`crate::StereoMode::Multiview`]). Needs
+    /// [`crate::Capabilities::multiview`] and one sample.
+    pub multiview: bool,
 }

@@ -137,21 +137,79 @@ fn record_eye(
         glossy,
     } = eye;
     let drawing = drawing(prepared, checked, &planned, &inputs, &glossy, options);
-    record(
-        &mut parts,
-        prepared,
-        &drawing,
-        &inputs,
-        &blocks,
-        (target, view),
-        options,
-    )?;
+    let into = RecordInto::View { target, view };
+    record(&mut parts, prepared, &drawing, &inputs, &blocks, into, options)?;
     let Parts {
         encoder, resources, ..
     } = parts;
     Ok(finish(
         encoder, prepared, resources, options, inputs, planned,
     ))
+}
+
+/// Step 4 of a stereo frame drawn with multiview: both eyes' plans (the
+/// same passes, `stereo::multiview_applies`) recorded at once into
+/// `target`, a two-layer view of the stereo target, the left eye's plan
+/// walked with the right eye's beside it ([`Drawing::right_eye`]) and the
+/// right eye's pass blocks after the left eye's; each eye's report.
+fn record_multiview(
+    parts: Parts<'_>,
+    prepared: &mut PreparedScene,
+    target: &FrameTarget<'_>,
+    options: &RenderOptions,
+    checked: Checked,
+    [left, right]: [EyeInputs; 2],
+) -> Result<[FrameReport; 2], GpuError> {
+    let mut parts = parts;
+    let right_eye_blocks = left.blocks.len();
+    let blocks = [left.blocks.as_slice(), right.blocks.as_slice()].concat();
+    let drawing = Drawing {
+        right_eye: Some(&right.planned.plan),
+        ..drawing(
+            prepared,
+            checked,
+            &left.planned,
+            &left.inputs,
+            &left.glossy,
+            options,
+        )
+    };
+    let into = RecordInto::Multiview {
+        target,
+        right_eye_blocks,
+    };
+    record(&mut parts, prepared, &drawing, &left.inputs, &blocks, into, options)?;
+    let Parts {
+        encoder, resources, ..
+    } = parts;
+    Ok([left, right].map(|eye| {
+        finish(
+            encoder,
+            prepared,
+            resources,
+            options,
+            eye.inputs,
+            eye.planned,
+        )
+    }))
+}
+
+/// Where step 4 records.
+#[derive(Clone, Copy)]
+enum RecordInto<'t> {
+    /// `target`, with the renderer's `view`-th uniforms and textures (0
+    /// for a mono frame and a stereo frame's left eye, 1 for its right).
+    View {
+        target: &'t FrameTarget<'t>,
+        view: usize,
+    },
+    /// `target`, both layers of a stereo frame's layered target, in
+    /// multiview render passes: the blocks are the left eye's
+    /// `right_eye_blocks` blocks, then the right eye's.
+    Multiview {
+        target: &'t FrameTarget<'t>,
+        right_eye_blocks: usize,
+    },
 }
 
 /// What step 2 made: the plan, the depth order it was made for, its
@@ -416,20 +474,41 @@ fn drawing<'a>(
         glossy: prepared.glossy_filter,
         in_glossy: glossy,
         glossy_reflections: None,
+        right_eye: None,
     }
 }
 
-/// Step 4: writes `blocks`, fits the attachments to `target`, and records
-/// the technique's render passes.
+/// Step 4: writes `blocks`, fits the attachments to the target, and
+/// records the technique's render passes (see [`RecordInto`]).
 fn record(
     parts: &mut Parts<'_>,
     prepared: &PreparedScene,
     drawing: &Drawing<'_>,
     inputs: &TechniqueInputs,
     blocks: &[PassUniforms],
-    (target, view): (&FrameTarget<'_>, usize),
+    into: RecordInto<'_>,
     options: &RenderOptions,
 ) -> Result<(), GpuError> {
+    let (target, view, right_eye_blocks) = match into {
+        RecordInto::View { target, view } => (target, view, None),
+        RecordInto::Multiview {
+            target,
+            right_eye_blocks,
+        } => (target, 0, Some(right_eye_blocks)),
+    };
+    let multiview = right_eye_blocks.is_some();
+    if multiview
+        && (options.msaa != 1
+            || matches!(inputs, TechniqueInputs::Texture)
+            || drawing.in_glossy.iter().any(|&g| g))
+    {
+        return Err(GpuError::InvalidInput {
+            what: "multiview frame".into(),
+            reason: "multiview draws one render pass of one sample, without the texture \
+                     technique and glossy mirrors"
+                .into(),
+        });
+    }
     let Parts {
         ctx,
         pipelines,
@@ -442,14 +521,20 @@ fn record(
     }
     let FrameResources {
         views,
+        multiview: multiview_uniforms,
         attachments,
         profiler,
     } = resources;
     let ViewResources { uniforms, textures } = &mut views[view];
-    let (uniforms, bind_group) = write_uniforms(uniforms, ctx, pipelines, blocks)?;
-    let (width, height) = (drawing.width, drawing.height);
-    let attachments =
-        fit_attachments(attachments, ctx, width, height, target.format, options.msaa)?;
+    let uniforms = if multiview {
+        multiview_uniforms
+    } else {
+        uniforms
+    };
+    let (uniforms, bind_group) = write_uniforms(uniforms, ctx, pipelines, blocks, multiview)?;
+    let size = (drawing.width, drawing.height);
+    let layers = if multiview { 2 } else { 1 };
+    let attachments = fit_attachments(attachments, ctx, size, target.format, options.msaa, layers)?;
     let mut profiler = if options.profile {
         profiler.as_mut()
     } else {
@@ -472,6 +557,7 @@ fn record(
         scene: &prepared.gpu,
         uniforms,
         bind_group,
+        right_eye_blocks,
         samples: options.msaa,
         profiler,
     };

@@ -1,7 +1,8 @@
 //! What a renderer keeps between frames besides its pipelines: the pass
 //! uniforms, the depth-stencil (and multisampled colour) attachments, the
 //! texture technique's pool and the profiler; each made again only when it
-//! no longer fits.
+//! no longer fits. A multiview frame has its own pass uniforms (both eyes'
+//! blocks, bound twice) and a depth-stencil of two layers.
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::pipeline::PipelineCache;
@@ -18,11 +19,12 @@ use crate::technique::texture::TexturePool;
 pub(crate) const PROFILED_PASSES: u32 = 256;
 
 /// The renderer's own textures of a frame: depth-stencil and, with MSAA,
-/// the multisampled colour that resolves into the caller's target.
+/// the multisampled colour that resolves into the caller's target; of two
+/// layers (viewed as a 2D array) for a multiview frame.
 #[derive(Debug)]
 pub(super) struct Attachments {
-    /// Width, height, colour format and samples.
-    key: (u32, u32, wgpu::TextureFormat, u32),
+    /// Width, height, colour format, samples and layers.
+    key: (u32, u32, wgpu::TextureFormat, u32, u32),
     depth_stencil: wgpu::TextureView,
     multisampled: Option<wgpu::TextureView>,
 }
@@ -62,7 +64,7 @@ impl Attachments {
                 ops: keep(wgpu::LoadOp::Clear(clear)),
             },
         };
-        let (width, height, format, samples) = self.key;
+        let (width, height, format, samples, _) = self.key;
         PassTarget {
             color,
             depth_stencil: wgpu::RenderPassDepthStencilAttachment {
@@ -86,6 +88,10 @@ pub(crate) struct FrameResources {
     /// stereo frame). An eye has its own, as the two eyes are recorded into
     /// one encoder and each writes its uniforms before the submission.
     pub(super) views: [ViewResources; 2],
+    /// The pass uniforms of a multiview frame (made at the first one):
+    /// both eyes' blocks, bound to group 0 of
+    /// [`crate::draw::pipeline::Layouts::pass_multiview`].
+    pub(super) multiview: Option<(UniformArray, wgpu::BindGroup)>,
     pub(super) attachments: Option<Attachments>,
     pub(crate) profiler: Option<GpuProfiler>,
 }
@@ -106,17 +112,32 @@ fn keep<T>(load: wgpu::LoadOp<T>) -> wgpu::Operations<T> {
 }
 
 /// Writes `blocks` into the renderer's uniform buffer, made or grown (with
-/// its bind group) only when it is missing or too small.
+/// its bind group) only when it is missing or too small. With `multiview`
+/// the bind group is of [`crate::draw::pipeline::Layouts::pass_multiview`]
+/// (the buffer at both bindings), else of `Layouts::pass`.
 pub(super) fn write_uniforms<'u>(
     uniforms: &'u mut Option<(UniformArray, wgpu::BindGroup)>,
     ctx: &GpuContext,
     pipelines: &PipelineCache,
     blocks: &[PassUniforms],
+    multiview: bool,
 ) -> Result<(&'u UniformArray, &'u wgpu::BindGroup), GpuError> {
-    let layout = &pipelines.layouts().pass;
+    let layouts = pipelines.layouts();
+    let (layout, bindings, label) = if multiview {
+        let layout = layouts
+            .pass_multiview
+            .as_ref()
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: "multiview frame".into(),
+                reason: "the device was created without Features::MULTIVIEW".into(),
+            })?;
+        (layout, 2, "speculum multiview pass bind group")
+    } else {
+        (&layouts.pass, 1, "speculum pass bind group")
+    };
     let bind = |array: &UniformArray| {
         ctx.scoped("bind pass uniforms", |_| {
-            array.bind_group(ctx, layout, "speculum pass bind group")
+            array.bind_group_of(ctx, layout, label, bindings)
         })
     };
     match uniforms {
@@ -139,17 +160,17 @@ pub(super) fn write_uniforms<'u>(
 }
 
 /// The depth-stencil (and multisampled colour) textures for a `width` x
-/// `height` target of `format` at `samples`, made again only when one of
-/// those changes.
+/// `height` target of `format` at `samples`, of `layers` layers (1, or 2
+/// for a multiview frame), made again only when one of those changes.
 pub(super) fn fit_attachments<'a>(
     attachments: &'a mut Option<Attachments>,
     ctx: &GpuContext,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     format: wgpu::TextureFormat,
     samples: u32,
+    layers: u32,
 ) -> Result<&'a Attachments, GpuError> {
-    let key = (width, height, format, samples);
+    let key = (width, height, format, samples, layers);
     if attachments.as_ref().is_none_or(|a| a.key != key) {
         let made = ctx.scoped("create frame attachments", |_| {
             let texture = |label, format, usage| {
@@ -158,7 +179,7 @@ pub(super) fn fit_attachments<'a>(
                     size: wgpu::Extent3d {
                         width,
                         height,
-                        depth_or_array_layers: 1,
+                        depth_or_array_layers: layers,
                     },
                     mip_level_count: 1,
                     sample_count: samples,
@@ -167,7 +188,18 @@ pub(super) fn fit_attachments<'a>(
                     usage,
                     view_formats: &[],
                 });
-                ctx.create_texture_view(&t, &wgpu::TextureViewDescriptor::default())
+                let dimension = if layers > 1 {
+                    wgpu::TextureViewDimension::D2Array
+                } else {
+                    wgpu::TextureViewDimension::D2
+                };
+                ctx.create_texture_view(
+                    &t,
+                    &wgpu::TextureViewDescriptor {
+                        dimension: Some(dimension),
+                        ..Default::default()
+                    },
+                )
             };
             Attachments {
                 key,

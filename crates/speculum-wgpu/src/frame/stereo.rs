@@ -1,5 +1,6 @@
 //! A stereo frame ([`crate::Renderer::draw_stereo`]): both eyes planned
-//! together, each drawn from its share of the pair's plan.
+//! together, each drawn from its share of the pair's plan, in one render
+//! pass for both eyes (multiview) where it can be, else per eye.
 //!
 //! ```text
 //! 1 check     each eye's target as a mono frame's (two views of one size and format, or
@@ -7,10 +8,16 @@
 //!             occlusion queries; curved surfaces only by ray casting
 //! 2 plan      one StereoPlan of the two cameras (speculum::plan::build_world of the pair);
 //!             the meshes fitted once to every virtual eye of both eyes
-//! 3, 4        for each eye, left first: its eye plan (StereoPlan::eye_plan) drawn as a mono
-//!             frame is, with that eye's uniforms and textures, into its target; an
-//!             Overlay::Isolate(id) names a pass of the pair's plan, found in each eye's
-//!             plan by its path
+//! 3 inputs    for each eye, left first: its eye plan (StereoPlan::eye_plan) with its pass
+//!             blocks and technique inputs, as a mono frame's; an Overlay::Isolate(id) names
+//!             a pass of the pair's plan, found in each eye's plan by its path
+//! 4 record    multiview (multiview_fits: a layered target, Features::MULTIVIEW, one sample,
+//!             a technique of one render pass, no glossy mirror, both eye plans with the
+//!             same passes drawn alike): one walk of the left eye's plan, each draw for both
+//!             layers, the left eye's blocks then the right eye's in one uniform array
+//!             (frame::record_multiview);
+//!             else per eye, left first: its plan drawn as a mono frame is, with that eye's
+//!             uniforms and textures, into its target
 //! ```
 //!
 //! Both eyes' technique inputs are made before either is recorded, so a
@@ -18,17 +25,27 @@
 //! equals its mono plan wherever the mono plan keeps the same passes, so
 //! each eye's image is then the mono frame of its camera, byte for byte,
 //! but where a sphere's tessellation (fitted once, to both eyes' virtual
-//! eyes) differs from the one its mono frame fits. Multiview (one render
-//! pass for both eyes) is not drawn: the report says how the frame was
-//! drawn and whether the adapter offers it.
+//! eyes) differs from the one its mono frame fits. A multiview frame holds
+//! in each layer what the frame drawn per eye does, byte for byte: the
+//! pass blocks are the same, the draws of a pass are the same for both
+//! eyes (the same passes, drawn alike, the same levels of detail), each
+//! drawn in the rectangle holding both eyes' scissors (which only widens
+//! where a pass may draw: the stencil, or the clip planes, keep each
+//! eye's draws to its own window) and culled by both eyes' frusta (which
+//! only keeps draws that cover no pixel of one eye). The report says how
+//! the frame was drawn ([`StereoMode`]) and whether the device has
+//! multiview.
 
-use speculum::plan::{self, Budgets, Eye, StereoPlan};
+use speculum::plan::{self, Budgets, Eye, Plan, StereoPlan};
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
 use crate::frame::check::check;
 use crate::frame::target::{FrameTarget, StereoMode, StereoReport, StereoTarget};
-use crate::frame::{Parts, Planned, eye_inputs, fit, plan_camera, plan_error, record_eye, world};
+use crate::frame::{
+    EyeInputs, Parts, Planned, TechniqueInputs, eye_inputs, fit, plan_camera, plan_error,
+    record_eye, record_multiview, world,
+};
 use crate::gpu::context::GpuContext;
 use crate::options::{Overlay, RenderOptions};
 use crate::prepared::PreparedScene;
@@ -122,6 +139,40 @@ pub(crate) fn draw_stereo(
             planned,
         )?);
     }
+    let multiview = match target {
+        StereoTarget::Layers(texture) if multiview_fits(ctx, prepared, options, &inputs) => {
+            Some(*texture)
+        }
+        _ => None,
+    };
+    if let Some(texture) = multiview {
+        let [left, right]: [EyeInputs; 2] =
+            inputs.try_into().map_err(|_| GpuError::InvalidInput {
+                what: "stereo frame".into(),
+                reason: "not two eyes planned".into(),
+            })?;
+        let view = both_layers(ctx, texture)?;
+        let target = FrameTarget {
+            view: &view,
+            format,
+        };
+        let parts = Parts {
+            ctx,
+            pipelines,
+            resources,
+            encoder,
+        };
+        // Both eyes' options differ at most in the overlay's isolated pass,
+        // which has one id in both plans (they have the same passes).
+        let options = &eye_options[Eye::Left];
+        let eyes = record_multiview(parts, prepared, &target, options, checked[0], [left, right])?;
+        return Ok(StereoReport {
+            eyes,
+            plan: pair,
+            mode: StereoMode::Multiview,
+            multiview_offered: ctx.capabilities().multiview,
+        });
+    }
     let mut reports = Vec::with_capacity(2);
     for (eye, inputs) in Eye::BOTH.into_iter().zip(inputs) {
         let parts = Parts {
@@ -152,6 +203,105 @@ pub(crate) fn draw_stereo(
         plan: pair,
         mode: StereoMode::PerEye,
         multiview_offered: ctx.capabilities().multiview,
+    })
+}
+
+/// Whether the stereo frame whose eyes' `inputs` are made draws with
+/// multiview into its layered target (see [`StereoMode::Multiview`]): the
+/// device has `Features::MULTIVIEW`; one sample; a technique of one
+/// render pass (not the texture technique, whose passes render into
+/// textures of their own); no pass in a glossy mirror's reflection
+/// (rendered into a texture first, as the texture technique does); and
+/// both eyes' plans with the same passes, drawn alike: one tree of the
+/// same paths, stencil references, windings and occluded surfaces, as many
+/// pass blocks, the same technique inputs (the clip-plane technique's
+/// orders of children, the stencil-first technique's bases) and the same
+/// level of detail of every sphere in every pass. Anything else is drawn
+/// per eye, as a frame in two views is.
+fn multiview_fits(
+    ctx: &GpuContext,
+    prepared: &PreparedScene,
+    options: &RenderOptions,
+    inputs: &[EyeInputs],
+) -> bool {
+    let [left, right] = inputs else {
+        return false;
+    };
+    let one_pass = !matches!(left.inputs, TechniqueInputs::Texture);
+    let glossy = left.glossy.iter().chain(&right.glossy).any(|&g| g);
+    ctx.capabilities().multiview
+        && options.msaa == 1
+        && one_pass
+        && !glossy
+        && left.blocks.len() == right.blocks.len()
+        && same_passes(&left.planned.plan, &right.planned.plan)
+        && same_inputs(&left.inputs, &right.inputs)
+        && same_levels_of_detail(prepared, &left.planned.plan, &right.planned.plan)
+}
+
+/// Whether `left` and `right` have the same passes as far as a technique's
+/// walk is concerned: everything but what each eye sees them by (eye,
+/// matrices, region, pixels, scissor, frustum, weight), which the pass
+/// blocks and [`crate::technique::drawing::Drawing::right_eye`] carry.
+fn same_passes(left: &Plan, right: &Plan) -> bool {
+    let (l, r) = (left.passes(), right.passes());
+    l.len() == r.len()
+        && l.iter().zip(r).all(|(a, b)| {
+            a.id == b.id
+                && a.parent == b.parent
+                && a.children == b.children
+                && a.path == b.path
+                && a.stencil_ref == b.stencil_ref
+                && a.flips_winding == b.flips_winding
+                && a.clip_plane == b.clip_plane
+                && a.occluded_mirrors == b.occluded_mirrors
+                && a.occluded_portals == b.occluded_portals
+        })
+}
+
+/// Whether the technique walks both eyes' plans alike: the clip-plane
+/// technique the children in the same order, with planes in the same
+/// passes; the stencil-first technique from the same bases.
+fn same_inputs(left: &TechniqueInputs, right: &TechniqueInputs) -> bool {
+    match (left, right) {
+        (TechniqueInputs::ClipPlanes(l), TechniqueInputs::ClipPlanes(r)) => {
+            l.orders == r.orders
+                && l.sets.len() == r.sets.len()
+                && l.sets.iter().zip(&r.sets).all(|(a, b)| a.is_some() == b.is_some())
+        }
+        (
+            TechniqueInputs::StencilFirst { bases: l },
+            TechniqueInputs::StencilFirst { bases: r },
+        ) => l == r,
+        (
+            TechniqueInputs::Stencil {
+                curved: None,
+                queries: None,
+            },
+            TechniqueInputs::Stencil {
+                curved: None,
+                queries: None,
+            },
+        )
+        | (TechniqueInputs::Background, TechniqueInputs::Background) => true,
+        _ => false,
+    }
+}
+
+/// Whether every sphere object is drawn at the same level of detail in
+/// each pass of both eyes (chosen by the distance from the pass's eye,
+/// `SceneDrawables::lod_for`): a multiview drawing draws one mesh for both.
+fn same_levels_of_detail(prepared: &PreparedScene, left: &Plan, right: &Plan) -> bool {
+    let d = &prepared.drawables;
+    // The focal length a Drawing chooses with (`Drawing::focal_px`): both
+    // eyes share the projection's y scale and the height.
+    let height = left.camera().viewport.y as f32;
+    let focal = left
+        .passes()
+        .first()
+        .map_or(0.0, |camera| camera.projection.y_axis.y * 0.5 * height);
+    left.passes().iter().zip(right.passes()).all(|(a, b)| {
+        (0..d.object_bounds.len()).all(|k| d.lod_for(k, a.eye, focal) == d.lod_for(k, b.eye, focal))
     })
 }
 
@@ -199,6 +349,26 @@ fn check_cameras(cameras: &[FrameCamera; 2], options: &RenderOptions) -> Result<
         });
     }
     Ok(())
+}
+
+/// A 2D-array view of both layers of `texture`, the colour attachment of
+/// a multiview render pass (its shape is checked by [`layers_of`]).
+fn both_layers(ctx: &GpuContext, texture: &wgpu::Texture) -> Result<wgpu::TextureView, GpuError> {
+    ctx.scoped("view the stereo target's layers", |_| {
+        ctx.create_texture_view(
+            texture,
+            &wgpu::TextureViewDescriptor {
+                label: Some("speculum stereo eyes"),
+                dimension: Some(wgpu::TextureViewDimension::D2Array),
+                base_array_layer: 0,
+                array_layer_count: Some(2),
+                ..Default::default()
+            },
+        )
+    })
+    .map_err(|e| GpuError::InvalidTarget {
+        reason: format!("the layered texture cannot be drawn into (destroyed?): {e}"),
+    })
 }
 
 /// Views of layers 0 (left) and 1 (right) of `texture`; its shape is

@@ -73,9 +73,35 @@ pub enum StereoTarget<'a> {
 pub enum StereoMode {
     /// Each eye in its own render passes, left first, into one encoder:
     /// the plan made once for both eyes, the scene's meshes and uploads
-    /// shared, the drawing done twice. (One render pass for both eyes with
-    /// multiview is not drawn yet.)
+    /// shared, the drawing done twice. Every stereo frame that
+    /// [`StereoMode::Multiview`] does not draw.
     PerEye,
+    /// Both eyes in one render pass into the two layers of a
+    /// [`StereoTarget::Layers`] texture, with `wgpu::Features::MULTIVIEW`:
+    /// each draw runs once for both layers, each layer with its eye's pass
+    /// blocks; the left eye's plan is walked, each pass drawn in the
+    /// rectangle holding both eyes' scissors and culled by both eyes'
+    /// frusta. Each layer then holds, byte for byte, what
+    /// [`StereoMode::PerEye`] draws there. Drawn only where all hold, else
+    /// per eye:
+    ///
+    /// - the target is [`StereoTarget::Layers`] (two views are two
+    ///   attachments, and a multiview pass draws the layers of one);
+    /// - the device has `MULTIVIEW` ([`crate::Capabilities::multiview`]:
+    ///   Vulkan, Metal, DX12; not wgpu's native GL);
+    /// - one sample ([`crate::RenderOptions::msaa`] 1: the multisampled
+    ///   attachment and its resolve are single-layer);
+    /// - a technique of one render pass: not [`crate::Technique::Texture`],
+    ///   which renders each reflection in a render pass of its own texture;
+    /// - no glossy mirror (roughness > 0) in the plan: its reflection is
+    ///   rendered into a texture first, as the texture technique does;
+    /// - both eyes' plans have the same passes (tree, paths, stencil
+    ///   references, windings, occluded surfaces) and the technique walks
+    ///   them alike (the clip-plane technique's back-to-front orders, the
+    ///   stencil-first bases), with every sphere at the same level of
+    ///   detail in both eyes' passes: one walk of the left eye's plan then
+    ///   draws the right eye's too.
+    Multiview,
 }
 
 /// What one stereo frame drew.
@@ -88,8 +114,8 @@ pub struct StereoReport {
     pub plan: StereoPlan,
     /// How the frame was drawn.
     pub mode: StereoMode,
-    /// Whether the adapter offers `wgpu::Features::MULTIVIEW`
-    /// ([`crate::Capabilities::multiview`]), which a multiview drawing would
-    /// use.
+    /// Whether the device has `wgpu::Features::MULTIVIEW`
+    /// ([`crate::Capabilities::multiview`], requested wherever the adapter
+    /// offers it), which [`StereoMode::Multiview`] draws with.
     pub multiview_offered: bool,
 }

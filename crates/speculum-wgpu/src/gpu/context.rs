@@ -4,7 +4,8 @@
 //! ```text
 //! backend choice      Backend::Vulkan | Backend::Gl | Backend::Auto (primary native API, then GL)
 //!                     WGPU_BACKEND=vulkan|vk|gl|gles|opengl|auto overrides the default
-//! optional features   CLIP_DISTANCES, TIMESTAMP_QUERY: requested when the adapter has them
+//! optional features   CLIP_DISTANCES, TIMESTAMP_QUERY, DEPTH32FLOAT_STENCIL8, MULTIVIEW: requested
+//!                     when the adapter has them
 //! errors              no adapter / no device / wgpu validation errors are GpuError values;
 //!                     nothing panics
 //! ```
@@ -142,10 +143,9 @@ pub struct Capabilities {
     /// fragment shader per sample, so their outlines are anti-aliased.
     /// Known only with an adapter; `false` without one.
     pub sample_shading: bool,
-    /// The adapter offers `Features::MULTIVIEW` (one render pass drawing
-    /// several array layers, as a stereo frame could; not requested, and
-    /// not used: [`crate::StereoMode`]). Known only with an adapter; `false`
-    /// without one.
+    /// `Features::MULTIVIEW` is enabled (requested wherever the adapter
+    /// offers it): one render pass draws both layers of a stereo frame's
+    /// layered target ([`crate::StereoMode::Multiview`]).
     pub multiview: bool,
     /// Largest 2D texture side.
     pub max_texture_side: u32,
@@ -185,8 +185,7 @@ impl Capabilities {
                     .flags
                     .contains(wgpu::DownlevelFlags::MULTISAMPLED_SHADING)
             }),
-            multiview: features.contains(wgpu::Features::MULTIVIEW)
-                || adapter.is_some_and(|a| a.features().contains(wgpu::Features::MULTIVIEW)),
+            multiview: features.contains(wgpu::Features::MULTIVIEW),
             max_texture_side: limits.max_texture_dimension_2d,
             uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         }
@@ -342,7 +341,7 @@ impl GpuContext {
         if options.timestamps {
             wanted |= wgpu::Features::TIMESTAMP_QUERY;
         }
-        wanted |= wgpu::Features::DEPTH32FLOAT_STENCIL8;
+        wanted |= wgpu::Features::DEPTH32FLOAT_STENCIL8 | wgpu::Features::MULTIVIEW;
         let required_features = wanted & available;
         let device_desc = wgpu::DeviceDescriptor {
             label: Some("speculum device"),
@@ -382,8 +381,8 @@ impl GpuContext {
 
     /// Wraps a device the caller already has.
     ///
-    /// The crate uses whatever of `CLIP_DISTANCES`, `TIMESTAMP_QUERY` and
-    /// `DEPTH32FLOAT_STENCIL8` the device was created with. With `adapter`, 4x multisampling is checked
+    /// The crate uses whatever of `CLIP_DISTANCES`, `TIMESTAMP_QUERY`,
+    /// `DEPTH32FLOAT_STENCIL8` and `MULTIVIEW` the device was created with. With `adapter`, 4x multisampling is checked
     /// against the adapter's format features; without, it is assumed, as
     /// WebGPU guarantees 4x for `rgba8unorm` and `depth24plus-stencil8`.
     /// The device's uncaptured-error handler is left alone; errors of this

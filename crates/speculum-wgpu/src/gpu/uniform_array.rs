@@ -1,5 +1,5 @@
 //! Arrays of uniform blocks in one buffer, each block at an aligned offset,
-//! bound one block at a time with a dynamic offset.
+//! bound one block at a time (or one per binding) with a dynamic offset.
 //!
 //! ```text
 //! offset(i) = i * stride,   stride = round_up(size_of block, min_uniform_buffer_offset_alignment)
@@ -131,17 +131,33 @@ impl UniformArray {
         layout: &wgpu::BindGroupLayout,
         label: &'static str,
     ) -> wgpu::BindGroup {
-        ctx.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some(label),
-            layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
+        self.bind_group_of(ctx, layout, label, 1)
+    }
+
+    /// A bind group exposing one block at each of `bindings` bindings
+    /// (0, 1, ...), each with its own dynamic offset: a multiview pass
+    /// binds each eye's block of one pass (`Layouts::pass_multiview`).
+    pub(crate) fn bind_group_of(
+        &self,
+        ctx: &GpuContext,
+        layout: &wgpu::BindGroupLayout,
+        label: &'static str,
+        bindings: u32,
+    ) -> wgpu::BindGroup {
+        let entries: Vec<_> = (0..bindings)
+            .map(|binding| wgpu::BindGroupEntry {
+                binding,
                 resource: wgpu::BindingResource::Buffer(wgpu::BufferBinding {
                     buffer: &self.buffer,
                     offset: 0,
                     size: wgpu::BufferSize::new(self.block_size),
                 }),
-            }],
+            })
+            .collect();
+        ctx.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some(label),
+            layout,
+            entries: &entries,
         })
     }
 }

@@ -7,10 +7,13 @@
 //! part of that a technique sees, and the same for every technique.)
 //!
 //! ```text
-//! pass_rect(P)         P's scissor, or the whole image without scissoring
+//! pass_rect(P)         P's scissor, or the whole image without scissoring; in a multiview
+//!                      drawing the smallest rectangle holding both eyes' scissors of P
 //! focal_px()           the frame's focal length in pixels (what the spheres' levels of detail
 //!                      are chosen for)
-//! visible_objects(P)   objects not Outside P's portal frustum (all without culling)
+//! seen(B, P)           how bounds B lie in P's portal frustum; in a multiview drawing Outside
+//!                      only where Outside both eyes' frusta, Inside only where Inside both
+//! visible_objects(P)   objects not Outside P (seen), all without culling
 //! queries              with occlusion queries: each pass's query and whether it is hidden
 //! glossy_reflection(C) outside the texture technique: the reflection of C's glossy mirror,
 //!                      rendered into a texture before the frame's render pass
@@ -26,6 +29,15 @@
 //! closes over its child pass with the child's own matrices, weighted by
 //! its transmittance; without a child (at the bounce limit, pruned, or seen
 //! from behind) it is black, as the tracer's pixel there.
+//!
+//! A multiview drawing ([`Drawing::right_eye`]) walks the left eye's plan
+//! and draws each pass for both eyes at once, the right eye with its own
+//! pass blocks: the two plans have the same passes (ids, tree, stencil
+//! references, windings, occluded surfaces: `frame::stereo` checks), so
+//! only what a pass's rectangle and frustum decide differs between the
+//! eyes, and both are taken over both eyes here. The levels of detail of
+//! the spheres are chosen from the left eye's pass eyes, where
+//! `frame::stereo` has checked the right eye's choose the same.
 
 use std::cell::RefCell;
 
@@ -35,6 +47,7 @@ use speculum::{Containment, ScissorRect};
 
 use crate::gpu::formats::DepthOrder;
 use crate::options::{GlossyFilter, Overlay};
+use crate::prepare::bounds::Bounds;
 use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::layout::DrawableLayout;
 
@@ -65,6 +78,9 @@ pub(crate) struct Drawing<'a> {
     /// Outside the texture technique, the reflections of the glossy
     /// mirrors whose parents the technique draws.
     pub(crate) glossy_reflections: Option<&'a GlossyReflections>,
+    /// In a multiview drawing, the right eye's plan, whose passes are
+    /// `plan`'s (the left eye's) pass for pass; `None` drawing one view.
+    pub(crate) right_eye: Option<&'a Plan>,
 }
 
 /// The glossy mirrors' reflections a technique other than the texture
@@ -103,6 +119,35 @@ pub(crate) fn pass_rect(pass: &Pass, scissor: bool, viewport: UVec2) -> ScissorR
         pass.scissor
     } else {
         ScissorRect::full(viewport)
+    }
+}
+
+/// The smallest rectangle holding `a` and `b`; an empty one holds
+/// nothing.
+fn bounding(a: ScissorRect, b: ScissorRect) -> ScissorRect {
+    if a.is_empty() {
+        return b;
+    }
+    if b.is_empty() {
+        return a;
+    }
+    // In u64: `x + width` of two u32 cannot overflow there; the bounds of
+    // two rectangles in u32 fit in u32.
+    let end = |r: ScissorRect| {
+        (
+            u64::from(r.x) + u64::from(r.width),
+            u64::from(r.y) + u64::from(r.height),
+        )
+    };
+    let (x, y) = (a.x.min(b.x), a.y.min(b.y));
+    let ((ax, ay), (bx, by)) = (end(a), end(b));
+    let width = u32::try_from(ax.max(bx) - u64::from(x)).unwrap_or(u32::MAX);
+    let height = u32::try_from(ay.max(by) - u64::from(y)).unwrap_or(u32::MAX);
+    ScissorRect {
+        x,
+        y,
+        width,
+        height,
     }
 }
 
@@ -170,13 +215,38 @@ impl Drawing<'_> {
         ScissorRect::full(UVec2::new(self.width, self.height))
     }
 
-    /// The pixel rectangle a pass draws in: its scissor, or the whole image.
+    /// The pixel rectangle a pass draws in: its scissor, or the whole
+    /// image; in a multiview drawing the smallest rectangle holding both
+    /// eyes' scissors.
     pub(crate) fn pass_rect(&self, pass: &Pass) -> ScissorRect {
-        pass_rect(pass, self.scissor, UVec2::new(self.width, self.height))
+        let viewport = UVec2::new(self.width, self.height);
+        let left = pass_rect(pass, self.scissor, viewport);
+        match self.right_pass(pass) {
+            Some(right) => bounding(left, pass_rect(right, self.scissor, viewport)),
+            None => left,
+        }
+    }
+
+    /// The right eye's pass of the left eye's `pass` in a multiview
+    /// drawing.
+    fn right_pass(&self, pass: &Pass) -> Option<&Pass> {
+        self.right_eye?.passes().get(pass.id)
+    }
+
+    /// How `bounds` lie in pass `pass`'s portal frustum; in a multiview
+    /// drawing over both eyes' frusta: `Outside` only where outside both,
+    /// `Inside` only where inside both.
+    pub(crate) fn seen(&self, bounds: &Bounds, pass: &Pass) -> Containment {
+        let left = bounds.test(&pass.frustum);
+        match self.right_pass(pass).map(|right| bounds.test(&right.frustum)) {
+            None => left,
+            Some(right) if right == left => left,
+            Some(_) => Containment::Intersecting,
+        }
     }
 
     /// The objects pass `pass` draws: all of them, or those not outside its
-    /// frustum when culling.
+    /// frustum ([`Drawing::seen`]) when culling.
     pub(crate) fn visible_objects<'f>(
         &'f self,
         pass: &'f Pass,
@@ -185,7 +255,7 @@ impl Drawing<'_> {
             .object_bounds
             .iter()
             .enumerate()
-            .filter(move |(_, b)| !self.cull || b.test(&pass.frustum) != Containment::Outside)
+            .filter(move |(_, b)| !self.cull || self.seen(b, pass) != Containment::Outside)
             .map(|(k, _)| k)
     }
 
@@ -236,7 +306,7 @@ impl Drawing<'_> {
             {
                 return false;
             }
-            !self.cull || d.mirrors[m].bounds.test(&pass.frustum) != Containment::Outside
+            !self.cull || self.seen(&d.mirrors[m].bounds, pass) != Containment::Outside
         })
     }
 }

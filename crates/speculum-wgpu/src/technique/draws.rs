@@ -93,7 +93,7 @@ pub(crate) fn draw_opaque(
         &[]
     };
     for (k, bounds) in ray_cast.iter().enumerate() {
-        let seen = bounds.test(&pass.frustum);
+        let seen = drawing.seen(bounds, pass);
         if drawing.cull && seen == Containment::Outside {
             continue;
         }

@@ -20,6 +20,9 @@ pub(crate) struct Recording<'a> {
     /// them (then the virtual-vertex blocks).
     pub(crate) uniforms: &'a UniformArray,
     pub(crate) bind_group: &'a wgpu::BindGroup,
+    /// A multiview frame: the left eye's block count
+    /// ([`PassInputs::right_eye_blocks`]).
+    pub(crate) right_eye_blocks: Option<usize>,
     pub(crate) samples: u32,
     pub(crate) profiler: Option<&'a mut GpuProfiler>,
 }
@@ -45,6 +48,7 @@ impl Recording<'_> {
                 scene: self.scene,
                 pass_uniforms: self.uniforms,
                 pass_bind_group: self.bind_group,
+                right_eye_blocks: self.right_eye_blocks,
             },
             timestamps,
         );

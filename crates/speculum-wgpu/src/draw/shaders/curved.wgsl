@@ -161,7 +161,12 @@ fn sphere_virtual_vertex(c: vec3<f32>, r: f32, eye: vec3<f32>, x: vec3<f32>) -> 
 // the cut lands on the surface up to the linear interpolation); vertices
 // without a reflection clip their triangles away.
 @vertex
-fn vs_sphere_reflected(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> SceneOut {
+fn vs_sphere_reflected(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> SceneOut {
+    //!VIEW_PASS
     var out: SceneOut;
     let c = pass_u.curved[0].xyz;
     let r = pass_u.curved[0].w;
@@ -243,7 +248,12 @@ fn refraction_virtual_vertex(x: vec3<f32>) -> vec4<f32> {
 // 0 at the plane, where the virtual vertex is the point itself), each
 // vertex at its refraction virtual vertex, lit with its world normal.
 @vertex
-fn vs_water_refracted(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> SceneOut {
+fn vs_water_refracted(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> SceneOut {
+    //!VIEW_PASS
     var out: SceneOut;
     let image = refraction_virtual_vertex(position);
     out.clip_position = pass_u.projection * (pass_u.view * vec4<f32>(image.xyz, 1.0));
@@ -258,7 +268,11 @@ fn vs_water_refracted(@location(0) position: vec3<f32>, @location(1) normal: vec
 // The water rectangle's mask: discards the pixels whose eye ray is totally
 // internally reflected (k = 1 - eta^2 (1 - cos_i^2) < 0, eta = n1 / n2).
 @fragment
-fn fs_water_mask(@location(1) world: vec3<f32>) -> @location(0) vec4<f32> {
+fn fs_water_mask(
+    //!VIEW_INDEX
+    @location(1) world: vec3<f32>,
+) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     let d = normalize(world - pass_u.curved[1].xyz);
     let cos_i = dot(d, pass_u.curved[0].xyz);
     let eta = pass_u.curved[2].x / pass_u.curved[2].y;

@@ -46,7 +46,12 @@ struct GlossyOut {
 };
 
 @vertex
-fn vs_glossy(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> GlossyOut {
+fn vs_glossy(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> GlossyOut {
+    //!VIEW_PASS
     var out: GlossyOut;
     let world = vec4<f32>(position, 1.0);
     out.clip_position = pass_u.projection * (pass_u.view * world);
@@ -132,7 +137,12 @@ fn glossy_inv_distance(x: vec3<f32>, texel: vec2<i32>) -> f32 {
 }
 
 @fragment
-fn fs_glossy(@location(0) world: vec3<f32>, @location(1) normal: vec3<f32>) -> @location(0) vec4<f32> {
+fn fs_glossy(
+    //!VIEW_INDEX
+    @location(0) world: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     let isize = vec2<i32>(glossy_u.size.xy);
     // The matrix is linear: the texture coordinates of (s x + l, s) are
     // s c0 + T (l, 0), so each tap projects its direction once.

@@ -429,7 +429,12 @@ struct RayCastOut {
 };
 
 @vertex
-fn vs_raycast(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> RayCastOut {
+fn vs_raycast(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> RayCastOut {
+    //!VIEW_PASS
     var out: RayCastOut;
     let world = vec4<f32>(position, 1.0);
     out.clip_position = pass_u.projection * (pass_u.view * world);
@@ -464,10 +469,12 @@ struct RayCastFragment {
 
 @fragment
 fn fs_raycast(
+    //!VIEW_INDEX
     @location(0)
     //!SAMPLE_AT
     world: vec3<f32>,
 ) -> RayCastFragment {
+    //!VIEW_PASS
     let eye = pass_u.eye.xyz;
     let d = normalize(world - eye);
     let kind = u32(object_u.color.x + 0.5);

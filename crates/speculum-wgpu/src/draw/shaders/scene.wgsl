@@ -59,7 +59,14 @@ struct ObjectUniforms {
     flags: vec4<u32>,
 };
 
-@group(0) @binding(0) var<uniform> pass_u: PassUniforms;
+// The pass block. The marker PASS_UNIFORMS (a `//!` line, replaced by
+// shaders.rs) becomes the uniform `pass_u` at group 0, binding 0; in the
+// multiview variant, the left eye's block at binding 0, the right eye's at
+// binding 1, and `pass_u` a private copy of the block of the invocation's
+// view, which the marker VIEW_PASS (the first line of every entry point)
+// sets from VIEW_INDEX (its first parameter, the view index builtin); both
+// are removed in the other variants.
+//!PASS_UNIFORMS
 @group(1) @binding(0) var<uniform> object_u: ObjectUniforms;
 
 // Depth written by the depth reset: 1 for standard depth, 0 for reversed.
@@ -77,7 +84,12 @@ struct SceneIn {
 };
 
 @vertex
-fn vs_scene(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> SceneOut {
+fn vs_scene(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> SceneOut {
+    //!VIEW_PASS
     var out: SceneOut;
     let world = vec4<f32>(position, 1.0);
     out.clip_position = pass_u.projection * (pass_u.view * world);
@@ -120,14 +132,22 @@ fn overlaid_weight(weight: vec3<f32>) -> vec3<f32> {
 }
 
 @fragment
-fn fs_scene(in: SceneIn) -> @location(0) vec4<f32> {
+fn fs_scene(
+    //!VIEW_INDEX
+    in: SceneIn,
+) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     return vec4<f32>(overlaid(object_u.color.rgb * shade_factor(in.normal)), 1.0);
 }
 
 // Mirror polygons: a flat colour, `color` on the front (counter-clockwise
 // after the pipeline's winding flip) and `back_color` behind.
 @fragment
-fn fs_mirror(@builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
+fn fs_mirror(
+    //!VIEW_INDEX
+    @builtin(front_facing) front: bool,
+) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     if front {
         if object_u.flags.y == 1u {
             return vec4<f32>(overlaid_weight(object_u.color.rgb), 1.0);
@@ -142,7 +162,11 @@ fn fs_mirror(@builtin(front_facing) front: bool) -> @location(0) vec4<f32> {
 
 // The full-screen triangle (-1,-1), (3,-1), (-1,3) at the far depth.
 @vertex
-fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f32> {
+fn vs_fullscreen(
+    //!VIEW_INDEX
+    @builtin(vertex_index) index: u32,
+) -> @builtin(position) vec4<f32> {
+    //!VIEW_PASS
     let x = select(-1.0, 3.0, index == 1u);
     let y = select(-1.0, 3.0, index == 2u);
     return vec4<f32>(x, y, FAR_DEPTH, 1.0);
@@ -154,7 +178,12 @@ fn vs_fullscreen(@builtin(vertex_index) index: u32) -> @builtin(position) vec4<f
 // the polygon's, so it covers every pixel and sample its mark covered (and,
 // unclipped by the near plane, maybe more, which the stencil rejects).
 @vertex
-fn vs_far(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> @builtin(position) vec4<f32> {
+fn vs_far(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> @builtin(position) vec4<f32> {
+    //!VIEW_PASS
     let clip = pass_u.projection * (pass_u.view * vec4<f32>(position, 1.0));
     return vec4<f32>(clip.xy, FAR_DEPTH * clip.w, clip.w);
 }
@@ -162,14 +191,20 @@ fn vs_far(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> @
 // The depth reset writes no colour when its pipeline's write mask is empty;
 // with colour writes on it is the region fill: the pass's background.
 @fragment
-fn fs_depth_reset() -> @location(0) vec4<f32> {
+fn fs_depth_reset(
+    //!VIEW_INDEX
+) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     return vec4<f32>(overlaid(pass_u.background.rgb), 1.0);
 }
 
 // The same over a child's mirror, drawn by its parent: the child's
 // background, overlaid as the parent's fills for its children.
 @fragment
-fn fs_far_fill() -> @location(0) vec4<f32> {
+fn fs_far_fill(
+    //!VIEW_INDEX
+) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     return vec4<f32>(overlaid_fill(pass_u.background.rgb), 1.0);
 }
 
@@ -200,7 +235,12 @@ struct TexturedOut {
 };
 
 @vertex
-fn vs_textured(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> TexturedOut {
+fn vs_textured(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> TexturedOut {
+    //!VIEW_PASS
     var out: TexturedOut;
     let world = vec4<f32>(position, 1.0);
     out.clip_position = pass_u.projection * (pass_u.view * world);
@@ -215,10 +255,12 @@ fn vs_textured(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>)
 // mirror `color` is its reflectance and the surface weight is 0.
 @fragment
 fn fs_textured(
+    //!VIEW_INDEX
     @location(0) tex: vec4<f32>,
     @location(1) world: vec3<f32>,
     @location(2) normal: vec3<f32>,
 ) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     let size = vec2<i32>(texture_u.size.xy);
     let uv = tex.xy / tex.w;
     let texel = clamp(vec2<i32>(floor(uv * vec2<f32>(size))), vec2<i32>(0, 0), size - vec2<i32>(1, 1));
@@ -279,7 +321,12 @@ struct SurfaceOut {
 };
 
 @vertex
-fn vs_surface(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) -> SurfaceOut {
+fn vs_surface(
+    //!VIEW_INDEX
+    @location(0) position: vec3<f32>,
+    @location(1) normal: vec3<f32>,
+) -> SurfaceOut {
+    //!VIEW_PASS
     var out: SurfaceOut;
     let world = vec4<f32>(position, 1.0);
     out.clip_position = pass_u.projection * (pass_u.view * world);
@@ -293,10 +340,12 @@ fn vs_surface(@location(0) position: vec3<f32>, @location(1) normal: vec3<f32>) 
 // by the blend, dst * mix * reflectance); its back: `back_color`.
 @fragment
 fn fs_surface(
+    //!VIEW_INDEX
     @builtin(front_facing) front: bool,
     @location(0) normal: vec3<f32>,
     @location(1) world: vec3<f32>,
 ) -> @location(0) vec4<f32> {
+    //!VIEW_PASS
     if front {
         let weight = (1.0 - pass_u.overlay.w) * pass_u.dim.x;
         return vec4<f32>(weight * weighted_surface(world, normal), 1.0);
