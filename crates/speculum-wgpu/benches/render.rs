@@ -14,7 +14,10 @@
 //!                without submitting
 //! stereo         a stereo frame (Renderer::draw_stereo, two 1280x720 eyes 0.064 apart) of
 //!                mirror-room and of the demo against the mono frame of the head's camera,
-//!                and two mono frames (one per eye) against it, measured frame against frame
+//!                and two mono frames (one per eye) against it, measured frame against frame;
+//!                the same frame into the two layers of one texture (StereoMode::Multiview
+//!                where the device has MULTIVIEW, else per eye: the mode is printed) against
+//!                the frame into two views
 //! portal_depth   prepared frames of scenes/portal-tunnel.json at 1280x720 with max_bounces
 //!                0, 1, 2, 4, 6, 8 and 12, each beside its ideal ratio and its time measured
 //!                against depth 0; written to target/portal-depth.csv for the plot
@@ -299,28 +302,51 @@ fn stereo_group(c: &mut Criterion, renderer: &mut Renderer) {
         let views = textures
             .each_ref()
             .map(|t| t.create_view(&wgpu::TextureViewDescriptor::default()));
+        let layered = ctx.device().create_texture(&wgpu::TextureDescriptor {
+            label: Some("bench stereo layers"),
+            size: wgpu::Extent3d {
+                width: 1280,
+                height: 720,
+                depth_or_array_layers: 2,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
         let mut prepared = renderer.prepare(&s).expect("prepares");
         let mono = |r: &mut Renderer, p: &mut PreparedScene, camera: &FrameCamera| {
             let t = std::time::Instant::now();
             prepared_frame(r, p, &views[0], camera, &RenderOptions::default(), true);
             t.elapsed().as_secs_f64()
         };
-        let stereo = |r: &mut Renderer, p: &mut PreparedScene| {
+        let stereo_into = |r: &mut Renderer, p: &mut PreparedScene, target: &StereoTarget<'_>| {
             let t = std::time::Instant::now();
             let mut encoder = ctx.device().create_command_encoder(&Default::default());
-            let target = StereoTarget::Views(views.each_ref().map(FrameTarget::new));
-            r.draw_stereo(&mut encoder, p, &target, &eyes, &RenderOptions::default())
+            let report = r
+                .draw_stereo(&mut encoder, p, target, &eyes, &RenderOptions::default())
                 .expect("stereo frame draws");
             ctx.queue().submit([encoder.finish()]);
             ctx.wait_idle().expect("device finishes");
-            t.elapsed().as_secs_f64()
+            (t.elapsed().as_secs_f64(), report.mode)
         };
+        let two_views = StereoTarget::Views(views.each_ref().map(FrameTarget::new));
+        let layers = StereoTarget::Layers(&layered);
+        let stereo = |r: &mut Renderer, p: &mut PreparedScene| stereo_into(r, p, &two_views).0;
+        let stereo_layers = |r: &mut Renderer, p: &mut PreparedScene| stereo_into(r, p, &layers).0;
         g.bench_function(format!("{name} mono 1280x720"), |b| {
             b.iter(|| mono(renderer, &mut prepared, &head))
         });
         g.bench_function(format!("{name} stereo 2x1280x720"), |b| {
             b.iter(|| stereo(renderer, &mut prepared))
         });
+        let (_, layers_mode) = stereo_into(renderer, &mut prepared, &layers);
+        g.bench_function(
+            format!("{name} stereo layers 2x1280x720 {layers_mode:?}"),
+            |b| b.iter(|| stereo_layers(renderer, &mut prepared)),
+        );
         let p = std::cell::RefCell::new(&mut prepared);
         let against_mono = alternating(
             renderer,
@@ -332,6 +358,11 @@ fn stereo_group(c: &mut Criterion, renderer: &mut Renderer) {
             mono(r, &mut p, &eyes[0]) + mono(r, &mut p, &eyes[1])
         };
         let two_monos = alternating(renderer, two, |r| mono(r, &mut p.borrow_mut(), &head));
+        let layers_against_views = alternating(
+            renderer,
+            |r| stereo_layers(r, &mut p.borrow_mut()),
+            |r| stereo(r, &mut p.borrow_mut()),
+        );
         let plans = s.plan(&PlanOptions::default()).expect("plans");
         eprintln!(
             "stereo {name} 1280x720 per eye: a stereo frame {against_mono:.3} x the mono frame, \
@@ -339,6 +370,11 @@ fn stereo_group(c: &mut Criterion, renderer: &mut Renderer) {
              passes, ideal ratio {:.3})",
             plans.passes().len(),
             plans.ideal_cost_ratio()
+        );
+        eprintln!(
+            "stereo {name} 1280x720 into two layers ({layers_mode:?}): \
+             {layers_against_views:.3} x the frame into two views (median of {PAIRS} \
+             alternating pairs)"
         );
     }
     g.finish();

@@ -159,11 +159,15 @@
 //! drawn from its share ([`speculum::plan::StereoPlan::eye_plan`]) as a
 //! mono frame is, into its own target (two views, or the two layers of one
 //! texture: [`StereoTarget`]), in its own render passes
-//! ([`StereoMode::PerEye`]; multiview is not drawn yet). The plan, the mesh
-//! fitting and the uploads are made once; each eye has its own pass
-//! uniforms and texture pool. An eye's image is its mono frame's byte for
-//! byte, but where a sphere's tessellation for both eyes differs from the
-//! one for that eye alone.
+//! ([`StereoMode::PerEye`]), or, into the two layers of one texture on a
+//! device with `MULTIVIEW`, both eyes in one render pass
+//! ([`StereoMode::Multiview`], where the technique draws in one pass, with
+//! one sample, no glossy mirror, and both eyes' plans with the same
+//! passes; each layer then holds what the per-eye frame draws there, byte
+//! for byte). The plan, the mesh fitting and the uploads are made once;
+//! each eye has its own pass uniforms and texture pool. An eye's image is
+//! its mono frame's byte for byte, but where a sphere's tessellation for
+//! both eyes differs from the one for that eye alone.
 //!
 //! Glossy mirrors (a mirror's `roughness > 0`) are drawn by every
 //! technique, at every sample count: the mirror reads its reflection's
@@ -210,7 +214,9 @@ pub mod testing;
 pub use camera::FrameCamera;
 pub use error::{GpuError, INSTALL_HINT};
 pub use frame::target::{FrameReport, FrameTarget, StereoMode, StereoReport, StereoTarget};
-pub use gpu::context::{Backend, Capabilities, ContextOptions, GpuContext, WindowContext};
+pub use gpu::context::{
+    Backend, Capabilities, ContextOptions, GpuContext, MultiviewRequest, WindowContext,
+};
 pub use gpu::formats::{COLOR_FORMAT, is_color_target_format};
 pub use gpu::profiler::PassTiming;
 pub use gpu::target::read_texture;

@@ -122,13 +122,18 @@ impl Capability {
     /// 4x MSAA                yes                yes
     /// sample-rate shading    yes                yes
     /// clip distances         yes                yes
-    /// multiview              yes                no
+    /// multiview              no (*)             no
     /// ```
+    ///
+    /// (*) lavapipe offers it, and a context requests it there only with
+    /// [`crate::MultiviewRequest::Always`] (see
+    /// [`crate::MultiviewRequest::Auto`]): the tests that draw multiview
+    /// on lavapipe ask for it so and require it themselves.
     ///
     /// Other backends (Metal, DX12, a caller's device) require nothing.
     pub fn in_ci(self, backend: wgpu::Backend) -> bool {
         match self {
-            Capability::Multiview => backend == wgpu::Backend::Vulkan,
+            Capability::Multiview => false,
             _ => matches!(backend, wgpu::Backend::Vulkan | wgpu::Backend::Gl),
         }
     }
@@ -241,10 +246,11 @@ mod tests {
             assert_eq!(decide(false, capability, metal, true), Skip);
             assert_eq!(decide(false, capability, None, true), Skip);
         }
-        // Multiview: CI's lavapipe has it, its llvmpipe (GL) does not.
-        assert_eq!(decide(false, Capability::Multiview, vulkan, true), Fail);
-        assert_eq!(decide(false, Capability::Multiview, gl, true), Skip);
-        assert_eq!(decide(true, Capability::Multiview, gl, true), Run);
+        // Multiview: no default context of CI's adapters has it.
+        for backend in [vulkan, gl] {
+            assert_eq!(decide(false, Capability::Multiview, backend, true), Skip);
+            assert_eq!(decide(true, Capability::Multiview, backend, true), Run);
+        }
     }
 
     #[test]

@@ -260,6 +260,7 @@ fn bad_options_are_errors_naming_the_problem() {
             backend: backend_kind,
             clip_distances: false,
             timestamps: false,
+            ..ContextOptions::default()
         })
         .unwrap();
         let err = render_scene(

@@ -3,20 +3,21 @@
 //! side-by-side image is the mono frame of that eye's camera (the scene
 //! with its eye and target moved by -r ipd/2 and +r ipd/2), byte for byte;
 //! a pass that covers no pixel centre in one eye, kept for the other, draws
-//! nothing there; a two-layer target holds what two views do; and the
-//! refusals.
+//! nothing there; a two-layer target holds what two views do, drawn with
+//! multiview where the device has it and the frame allows, per eye
+//! otherwise; and the refusals.
 
 mod common;
 
 use common::reference::{Reference, backends, load_scene};
 use speculum::glam::Vec3;
 use speculum::plan::Eye;
-use speculum_scene::Scene;
-use speculum_wgpu::testing::{Capability, require_or_skip};
+use speculum_scene::{Rgba8Image, Scene};
+use speculum_wgpu::testing::{Capability, gpu_required, require_or_skip};
 use speculum_wgpu::{
-    CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext, GpuError, RenderOptions,
-    Renderer, StereoMode, StereoTarget, Technique, read_texture, render_scene_stereo,
-    render_scene_with,
+    Backend, ContextOptions, CurvedMethod, CurvedOptions, FrameCamera, FrameTarget, GpuContext,
+    GpuError, MultiviewRequest, RenderOptions, Renderer, StereoMode, StereoReport, StereoTarget,
+    Technique, read_texture, render_scene_stereo, render_scene_with,
 };
 
 const WIDTH: u32 = 160;
@@ -526,4 +527,316 @@ fn isolate_names_a_pass_of_the_pairs_plan() {
             );
         }
     }
+}
+
+/// `scene` drawn in stereo (eyes `ipd` apart) with `options` into the two
+/// layers of one texture: the report and each layer's image.
+fn draw_layers(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    scene: &Scene,
+    ipd: f32,
+    options: &RenderOptions,
+) -> Result<(StereoReport, [Rgba8Image; 2]), GpuError> {
+    let (width, height) = (scene.camera.width, scene.camera.height);
+    let pair = scene.camera.stereo_pair(ipd).unwrap();
+    let cameras = pair.map(|c| FrameCamera::of_scene(&c).unwrap());
+    let mut prepared = renderer.prepare(scene)?;
+    let device = ctx.device();
+    let layered = device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("eyes"),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 2,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let copies = [0, 1].map(|_| {
+        common::target_texture(
+            ctx,
+            (width, height),
+            wgpu::TextureFormat::Rgba8Unorm,
+            wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
+        )
+    });
+    let mut encoder = device.create_command_encoder(&Default::default());
+    let report = renderer.draw_stereo(
+        &mut encoder,
+        &mut prepared,
+        &StereoTarget::Layers(&layered),
+        &cameras,
+        options,
+    )?;
+    for (layer, copy) in copies.iter().enumerate() {
+        encoder.copy_texture_to_texture(
+            wgpu::TexelCopyTextureInfo {
+                texture: &layered,
+                mip_level: 0,
+                origin: wgpu::Origin3d {
+                    x: 0,
+                    y: 0,
+                    z: layer as u32,
+                },
+                aspect: wgpu::TextureAspect::All,
+            },
+            copy.as_image_copy(),
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+    }
+    ctx.queue().submit([encoder.finish()]);
+    let [left, right] = copies.each_ref().map(|copy| read_texture(ctx, copy));
+    Ok((report, [left?, right?]))
+}
+
+/// Draws `scene` with `options` into two views (per eye) and into the
+/// layers of one texture, checks that each layer is its view's image,
+/// byte for byte, and that both frames drew the same plans; returns the
+/// layered frame's report, or `None` where the technique refuses the plan
+/// (both frames must then refuse it).
+fn layers_equal_views(
+    ctx: &GpuContext,
+    renderer: &mut Renderer,
+    test: &str,
+    scene: &Scene,
+    options: &RenderOptions,
+) -> Option<StereoReport> {
+    let ipd = 0.2;
+    let views = render_scene_stereo(renderer, scene, ipd, options, &CurvedOptions::default());
+    let layers = draw_layers(ctx, renderer, scene, ipd, options);
+    let (views, (report, images)) = match (views, layers) {
+        (Ok(views), Ok(layers)) => (views, layers),
+        (
+            Err(GpuError::TechniqueNotApplicable { reason, .. }),
+            Err(GpuError::TechniqueNotApplicable { .. }),
+        ) => {
+            eprintln!("{test}: both refused: {reason}");
+            return None;
+        }
+        (views, layers) => panic!(
+            "{test}: views {:?}, layers {:?}",
+            views.map(|v| v.report.mode),
+            layers.map(|l| l.0.mode)
+        ),
+    };
+    assert_eq!(views.report.mode, StereoMode::PerEye, "{test}: two views");
+    assert_eq!(report.plan, views.report.plan, "{test}");
+    for eye in Eye::BOTH {
+        assert_eq!(
+            report.eyes[eye].plan, views.report.eyes[eye].plan,
+            "{test} {eye:?}"
+        );
+        let (width, height) = (scene.camera.width, scene.camera.height);
+        let half = views
+            .image
+            .crop(eye as u32 * width, 0, width, height)
+            .unwrap();
+        if images[eye] != half {
+            let name = format!("stereo-layers-{}-{eye:?}", test.replace(' ', "-"));
+            common::save_actual(&name, &images[eye]);
+            common::save_actual(&format!("{name}-views"), &half);
+            panic!(
+                "{test}: the {eye:?} layer ({:?}) differs from its view (PerEye)",
+                report.mode
+            );
+        }
+    }
+    Some(report)
+}
+
+/// Whether the eyes' plans of `report` have the same passes, by path and
+/// parent (what multiview needs of a plan, besides the technique's walk).
+fn same_paths(report: &StereoReport) -> bool {
+    let [l, r] = [0, 1].map(|eye| report.eyes[eye].plan.passes());
+    l.len() == r.len()
+        && l.iter()
+            .zip(r)
+            .all(|(a, b)| (&a.path, a.parent, &a.children) == (&b.path, b.parent, &b.children))
+}
+
+/// A Vulkan context that requests multiview even on lavapipe
+/// ([`MultiviewRequest::Always`]), which must have it under
+/// `SPECULUM_REQUIRE_GPU=1` (CI's lavapipe offers it); `None` (a loud
+/// skip) elsewhere.
+fn multiview_context(test: &str) -> Option<GpuContext> {
+    let options = ContextOptions {
+        backend: Backend::Vulkan,
+        multiview: MultiviewRequest::Always,
+        ..ContextOptions::default()
+    };
+    match GpuContext::new(&options) {
+        Ok(ctx) if ctx.capabilities().multiview => Some(ctx),
+        found => {
+            let why = match found {
+                Ok(ctx) => format!("{} has no MULTIVIEW", ctx.describe()),
+                Err(e) => e.to_string(),
+            };
+            assert!(!gpu_required(), "{test}: {why}");
+            eprintln!("SKIPPED: {test}: {why}");
+            None
+        }
+    }
+}
+
+/// A room-free scene whose every triangle lies inside both eyes' view
+/// volumes, of every pass (eyes 0.2 apart at the origin looking down -z,
+/// 60 degrees, 160 x 120): a mirror 1.2 x 0.8 at z = -3 (x in [-0.6, 0.6]
+/// from 3 away: within the +-1.15 x +-0.87 each eye sees at depth 3, less
+/// 0.1 for the eye's offset), a box in front of it, and one behind the
+/// eyes seen in it (from the virtual eye at z = -6 it lies 7.5 away, well
+/// inside the mirror's window). lavapipe's second view loses the
+/// triangles its clipper cuts (see `MultiviewRequest::Auto`): here none
+/// is cut but the full-screen triangle of a depth reset or region fill.
+fn unclipped_scene() -> Scene {
+    Scene::from_json_str(
+        r#"{
+      "camera": {"eye": [0, 0, 0], "target": [0, 0, -1], "up": [0, 1, 0],
+                 "fov_y_deg": 60, "near": 0.1, "far": 100, "width": 160, "height": 120},
+      "background": [0.1, 0.2, 0.3], "max_bounces": 2, "shading": "lambert",
+      "light": {"direction_to_light": [0.3, 1, 0.5], "ambient": 0.3},
+      "objects": [{"kind": "box", "center": [0.3, 0.1, -2.2], "half_extents": [0.1, 0.1, 0.1],
+                   "color": [0.9, 0.6, 0.2]},
+                  {"kind": "box", "center": [-0.1, -0.1, 1.5], "half_extents": [0.15, 0.15, 0.15],
+                   "color": [0.2, 0.6, 0.9]}],
+      "mirrors": [{"center": [0, 0, -3], "normal": [0, 0, 1], "up": [0, 1, 0],
+                   "half_size": [0.6, 0.4], "reflectance": [0.8, 0.8, 0.8]}] }"#,
+        "unclipped.json",
+    )
+    .unwrap()
+}
+
+/// With multiview (lavapipe, asked for it), a layered stereo frame of the
+/// stencil, clip-plane and stencil-first techniques is drawn in one render
+/// pass ([`StereoMode::Multiview`]), and each layer is, byte for byte, what
+/// the frame drawn per eye into two views holds. The background-fill
+/// technique is drawn with multiview too, and its right layer is not
+/// compared: its region fill is a full-screen triangle, which lavapipe's
+/// clipper cuts (see [`unclipped_scene`]).
+#[test]
+fn multiview_layers_hold_what_per_eye_views_hold() {
+    let Some(ctx) = multiview_context("multiview layers") else {
+        return;
+    };
+    let mut renderer = Renderer::new(&ctx).unwrap();
+    let scene = unclipped_scene();
+    for technique in techniques(&ctx, "multiview layers") {
+        let test = format!("unclipped {}", technique.name());
+        let options = RenderOptions {
+            technique,
+            ..RenderOptions::default()
+        };
+        match technique {
+            Technique::Texture => continue,
+            Technique::Background => {
+                let (report, _) = draw_layers(&ctx, &mut renderer, &scene, 0.2, &options)
+                    .unwrap_or_else(|e| panic!("{test}: {e}"));
+                assert_eq!(report.mode, StereoMode::Multiview, "{test}");
+                continue;
+            }
+            _ => {}
+        }
+        let report = layers_equal_views(&ctx, &mut renderer, &test, &scene, &options)
+            .unwrap_or_else(|| panic!("{test}: refused"));
+        assert!(same_paths(&report), "{test}");
+        assert_eq!(report.plan.passes().len(), 2, "{test}: the mirror's pass");
+        assert_eq!(report.mode, StereoMode::Multiview, "{test}");
+        assert!(report.multiview_offered, "{test}");
+        eprintln!("{test}: Multiview, both layers equal the views");
+    }
+}
+
+/// Without multiview (GL: llvmpipe has none; Vulkan: lavapipe's default
+/// context does not ask for it) a layered frame of every technique is
+/// drawn per eye, in the test scenes without spheres, and holds what two
+/// views hold.
+#[test]
+fn layers_without_multiview_are_drawn_per_eye() {
+    for (backend, ctx) in backends("per eye") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
+        for name in ["mirror-room", "portal-in-mirror", "tori"] {
+            let mut scene = load_scene(name, WIDTH, HEIGHT);
+            scene
+                .objects
+                .retain(|o| !matches!(o.shape, speculum_scene::Shape::Sphere { .. }));
+            for technique in techniques(&ctx, name) {
+                let test = format!("{name} {backend} {}", technique.name());
+                let options = RenderOptions {
+                    technique,
+                    ..RenderOptions::default()
+                };
+                let Some(report) = layers_equal_views(&ctx, &mut renderer, &test, &scene, &options)
+                else {
+                    continue;
+                };
+                let expected = if ctx.capabilities().multiview && same_paths(&report) {
+                    StereoMode::Multiview
+                } else {
+                    StereoMode::PerEye
+                };
+                assert_eq!(report.mode, expected, "{test}");
+                assert_eq!(
+                    report.multiview_offered,
+                    ctx.capabilities().multiview,
+                    "{test}"
+                );
+            }
+        }
+    }
+}
+
+/// What multiview cannot draw is drawn per eye into the layers even where
+/// the device has it: the texture technique (a render pass per
+/// reflection), 4x multisampling, and a glossy mirror (its reflection
+/// rendered into a texture first); each such frame holds what two views
+/// hold (but with 4x multisampling, see below).
+#[test]
+fn layers_fall_back_to_per_eye_where_multiview_cannot_draw() {
+    let Some(ctx) = multiview_context("per eye fallbacks") else {
+        return;
+    };
+    let mut renderer = Renderer::new(&ctx).unwrap();
+    let scene = unclipped_scene();
+    let mut glossy = scene.clone();
+    glossy.mirrors[0].roughness = 0.2;
+    let texture = RenderOptions {
+        technique: Technique::Texture,
+        ..RenderOptions::default()
+    };
+    for (what, scene, options) in [
+        ("texture technique", &scene, texture),
+        ("glossy", &glossy, RenderOptions::default()),
+    ] {
+        let report = layers_equal_views(&ctx, &mut renderer, what, scene, &options);
+        assert_eq!(report.map(|r| r.mode), Some(StereoMode::PerEye), "{what}");
+    }
+    // 4x: drawn per eye. Not compared with the views: on lavapipe each
+    // eye's resolve into a layer of the texture lands in layer 0 (seen
+    // with Mesa 22.3.6, drawn per eye as before multiview).
+    if require_or_skip(&ctx, Capability::Msaa4, "per eye msaa 4") {
+        let msaa = RenderOptions {
+            msaa: 4,
+            ..RenderOptions::default()
+        };
+        let (report, _) = draw_layers(&ctx, &mut renderer, &scene, 0.2, &msaa).unwrap();
+        assert_eq!(report.mode, StereoMode::PerEye, "msaa 4");
+    }
+    // The same scene in one sample, opaque, with the stencil technique:
+    // the fallbacks above are the options' and the mirror's.
+    let report = layers_equal_views(
+        &ctx,
+        &mut renderer,
+        "stencil",
+        &scene,
+        &RenderOptions::default(),
+    );
+    assert_eq!(report.map(|r| r.mode), Some(StereoMode::Multiview));
 }

@@ -28,9 +28,7 @@ use std::num::NonZeroU32;
 
 use crate::draw::blocks::{ObjectUniforms, PassUniforms};
 use crate::draw::mesh::Vertex;
-use crate::draw::shaders::{
-    multiview_shader_source, sampled_shader_source, scene_shader_source,
-};
+use crate::draw::shaders::{multiview_shader_source, sampled_shader_source, scene_shader_source};
 use crate::draw::state::{CullMode, PipelineKey, ShaderKind};
 use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
@@ -427,14 +425,12 @@ impl PipelineCache {
         }
         let clip = self.clipped_module(key);
         let module = match (clip, &self.clipped) {
-            _ if key.multiview => {
-                self.multiview[usize::from(clip)]
-                    .as_ref()
-                    .ok_or_else(|| GpuError::InvalidInput {
-                        what: "pipeline".into(),
-                        reason: "the multiview shader was not compiled".into(),
-                    })?
-            }
+            _ if key.multiview => self.multiview[usize::from(clip)].as_ref().ok_or_else(|| {
+                GpuError::InvalidInput {
+                    what: "pipeline".into(),
+                    reason: "the multiview shader was not compiled".into(),
+                }
+            })?,
             _ if self.per_sample(key) => {
                 self.sampled[usize::from(clip)]
                     .as_ref()

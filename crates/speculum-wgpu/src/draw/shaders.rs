@@ -127,8 +127,12 @@ mod tests {
             assert!(!source.contains("//!PASS"), "unreplaced marker");
             assert!(!source.contains("//!VIEW"), "unreplaced marker");
             assert_eq!(source.contains("@builtin(view_index)"), multiview);
-            let module = wgpu::naga::front::wgsl::parse_str(&source)
-                .unwrap_or_else(|e| panic!("clip={clip} multiview={multiview}: {}", e.emit_to_string(&source)));
+            let module = wgpu::naga::front::wgsl::parse_str(&source).unwrap_or_else(|e| {
+                panic!(
+                    "clip={clip} multiview={multiview}: {}",
+                    e.emit_to_string(&source)
+                )
+            });
             let mut caps = if clip {
                 Capabilities::CLIP_DISTANCES
             } else {

@@ -138,7 +138,9 @@ fn record_eye(
     } = eye;
     let drawing = drawing(prepared, checked, &planned, &inputs, &glossy, options);
     let into = RecordInto::View { target, view };
-    record(&mut parts, prepared, &drawing, &inputs, &blocks, into, options)?;
+    record(
+        &mut parts, prepared, &drawing, &inputs, &blocks, into, options,
+    )?;
     let Parts {
         encoder, resources, ..
     } = parts;
@@ -178,7 +180,15 @@ fn record_multiview(
         target,
         right_eye_blocks,
     };
-    record(&mut parts, prepared, &drawing, &left.inputs, &blocks, into, options)?;
+    record(
+        &mut parts,
+        prepared,
+        &drawing,
+        &left.inputs,
+        &blocks,
+        into,
+        options,
+    )?;
     let Parts {
         encoder, resources, ..
     } = parts;

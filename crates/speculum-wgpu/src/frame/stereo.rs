@@ -267,7 +267,10 @@ fn same_inputs(left: &TechniqueInputs, right: &TechniqueInputs) -> bool {
         (TechniqueInputs::ClipPlanes(l), TechniqueInputs::ClipPlanes(r)) => {
             l.orders == r.orders
                 && l.sets.len() == r.sets.len()
-                && l.sets.iter().zip(&r.sets).all(|(a, b)| a.is_some() == b.is_some())
+                && l.sets
+                    .iter()
+                    .zip(&r.sets)
+                    .all(|(a, b)| a.is_some() == b.is_some())
         }
         (
             TechniqueInputs::StencilFirst { bases: l },

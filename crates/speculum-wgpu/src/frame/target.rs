@@ -88,7 +88,9 @@ pub enum StereoMode {
     /// - the target is [`StereoTarget::Layers`] (two views are two
     ///   attachments, and a multiview pass draws the layers of one);
     /// - the device has `MULTIVIEW` ([`crate::Capabilities::multiview`]:
-    ///   Vulkan, Metal, DX12; not wgpu's native GL);
+    ///   Vulkan, Metal, DX12; not wgpu's native GL; on lavapipe only when
+    ///   asked for with [`crate::MultiviewRequest::Always`], see
+    ///   [`crate::MultiviewRequest::Auto`]);
     /// - one sample ([`crate::RenderOptions::msaa`] 1: the multisampled
     ///   attachment and its resolve are single-layer);
     /// - a technique of one render pass: not [`crate::Technique::Texture`],

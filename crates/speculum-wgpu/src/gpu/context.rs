@@ -5,7 +5,8 @@
 //! backend choice      Backend::Vulkan | Backend::Gl | Backend::Auto (primary native API, then GL)
 //!                     WGPU_BACKEND=vulkan|vk|gl|gles|opengl|auto overrides the default
 //! optional features   CLIP_DISTANCES, TIMESTAMP_QUERY, DEPTH32FLOAT_STENCIL8, MULTIVIEW: requested
-//!                     when the adapter has them
+//!                     when the adapter has them (MULTIVIEW by MultiviewRequest: not on lavapipe
+//!                     by default)
 //! errors              no adapter / no device / wgpu validation errors are GpuError values;
 //!                     nothing panics
 //! ```
@@ -100,6 +101,29 @@ pub struct ContextOptions {
     pub clip_distances: bool,
     /// Request `Features::TIMESTAMP_QUERY` when the adapter has it.
     pub timestamps: bool,
+    /// When to request `Features::MULTIVIEW` (see [`MultiviewRequest`]).
+    pub multiview: MultiviewRequest,
+}
+
+/// When a context requests `Features::MULTIVIEW`, with which stereo frames
+/// into a layered target are drawn in one render pass
+/// ([`crate::StereoMode::Multiview`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum MultiviewRequest {
+    /// Where the adapter has it and its driver draws it as two render
+    /// passes would: not on lavapipe (Mesa's Vulkan software driver; seen
+    /// with Mesa 22.3.6), whose second view loses every triangle its
+    /// clipper cuts (they are drawn into the first layer), so a multiview
+    /// frame there differs from the per-eye frame wherever a triangle
+    /// crosses the edge of the view volume.
+    #[default]
+    Auto,
+    /// Wherever the adapter has it, lavapipe included: for tests of
+    /// multiview on lavapipe, with scenes whose triangles need no
+    /// clipping.
+    Always,
+    /// Never: stereo frames are drawn per eye.
+    Never,
 }
 
 impl Default for ContextOptions {
@@ -108,6 +132,7 @@ impl Default for ContextOptions {
             backend: Backend::Auto,
             clip_distances: true,
             timestamps: true,
+            multiview: MultiviewRequest::Auto,
         }
     }
 }
@@ -143,9 +168,10 @@ pub struct Capabilities {
     /// fragment shader per sample, so their outlines are anti-aliased.
     /// Known only with an adapter; `false` without one.
     pub sample_shading: bool,
-    /// `Features::MULTIVIEW` is enabled (requested wherever the adapter
-    /// offers it): one render pass draws both layers of a stereo frame's
-    /// layered target ([`crate::StereoMode::Multiview`]).
+    /// `Features::MULTIVIEW` is enabled (requested where the adapter
+    /// offers it, as [`ContextOptions::multiview`] says): one render pass
+    /// draws both layers of a stereo frame's layered target
+    /// ([`crate::StereoMode::Multiview`]).
     pub multiview: bool,
     /// Largest 2D texture side.
     pub max_texture_side: u32,
@@ -189,6 +215,18 @@ impl Capabilities {
             max_texture_side: limits.max_texture_dimension_2d,
             uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         }
+    }
+}
+
+/// Whether a context asked for with `request` requests
+/// `Features::MULTIVIEW` of the adapter described by `info` (see
+/// [`MultiviewRequest::Auto`]).
+fn wants_multiview(request: MultiviewRequest, info: &wgpu::AdapterInfo) -> bool {
+    let lavapipe = info.backend == wgpu::Backend::Vulkan && info.driver.contains("llvmpipe");
+    match request {
+        MultiviewRequest::Auto => !lavapipe,
+        MultiviewRequest::Always => true,
+        MultiviewRequest::Never => false,
     }
 }
 
@@ -341,7 +379,10 @@ impl GpuContext {
         if options.timestamps {
             wanted |= wgpu::Features::TIMESTAMP_QUERY;
         }
-        wanted |= wgpu::Features::DEPTH32FLOAT_STENCIL8 | wgpu::Features::MULTIVIEW;
+        wanted |= wgpu::Features::DEPTH32FLOAT_STENCIL8;
+        if wants_multiview(options.multiview, &adapter.get_info()) {
+            wanted |= wgpu::Features::MULTIVIEW;
+        }
         let required_features = wanted & available;
         let device_desc = wgpu::DeviceDescriptor {
             label: Some("speculum device"),
@@ -652,6 +693,24 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn multiview_is_requested_on_lavapipe_only_when_always() {
+        let info = |backend, driver: &str| wgpu::AdapterInfo {
+            backend,
+            driver: driver.into(),
+            ..wgpu::AdapterInfo::new(wgpu::DeviceType::Cpu, backend)
+        };
+        let lavapipe = info(wgpu::Backend::Vulkan, "llvmpipe");
+        let gpu = info(wgpu::Backend::Vulkan, "NVIDIA");
+        use MultiviewRequest::{Always, Auto, Never};
+        assert!(!wants_multiview(Auto, &lavapipe));
+        assert!(wants_multiview(Always, &lavapipe));
+        assert!(!wants_multiview(Never, &lavapipe));
+        assert!(wants_multiview(Auto, &gpu));
+        assert!(wants_multiview(Always, &gpu));
+        assert!(!wants_multiview(Never, &gpu));
     }
 
     #[test]

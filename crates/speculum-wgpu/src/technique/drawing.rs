@@ -238,7 +238,10 @@ impl Drawing<'_> {
     /// `Inside` only where inside both.
     pub(crate) fn seen(&self, bounds: &Bounds, pass: &Pass) -> Containment {
         let left = bounds.test(&pass.frustum);
-        match self.right_pass(pass).map(|right| bounds.test(&right.frustum)) {
+        match self
+            .right_pass(pass)
+            .map(|right| bounds.test(&right.frustum))
+        {
             None => left,
             Some(right) if right == left => left,
             Some(_) => Containment::Intersecting,
