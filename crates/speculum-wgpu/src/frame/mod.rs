@@ -16,10 +16,13 @@
 //!             queries
 //! 4 record    the blocks written into the renderer's uniform buffer (grown, with its bind
 //!             group, only when too small); the renderer's depth-stencil (and 4x colour)
-//!             textures, made again only when the target's size or format or the sample
-//!             count changes (resources.rs); the technique's render passes into the
-//!             caller's encoder; then the occlusion queries and timings resolved
+//!             textures, made again only when the target's size or format, the sample
+//!             count or the layers change (resources.rs); the technique's render passes
+//!             into the caller's encoder; then the occlusion queries and timings resolved
 //! ```
+//!
+//! A stereo frame (stereo.rs) runs steps 3 and 4 per eye, or step 4 once
+//! for both eyes into a layered target with multiview ([`RecordInto`]).
 //!
 //! Colour: the renderer computes linear RGB. An `Rgba8Unorm` (`Bgra8Unorm`)
 //! target stores `round(clamp(c) * 255)` of it, the bytes `render_scene`
@@ -147,61 +150,6 @@ fn record_eye(
     Ok(finish(
         encoder, prepared, resources, options, inputs, planned,
     ))
-}
-
-/// Step 4 of a stereo frame drawn with multiview: both eyes' plans (the
-/// same passes, `stereo::multiview_applies`) recorded at once into
-/// `target`, a two-layer view of the stereo target, the left eye's plan
-/// walked with the right eye's beside it ([`Drawing::right_eye`]) and the
-/// right eye's pass blocks after the left eye's; each eye's report.
-fn record_multiview(
-    parts: Parts<'_>,
-    prepared: &mut PreparedScene,
-    target: &FrameTarget<'_>,
-    options: &RenderOptions,
-    checked: Checked,
-    [left, right]: [EyeInputs; 2],
-) -> Result<[FrameReport; 2], GpuError> {
-    let mut parts = parts;
-    let right_eye_blocks = left.blocks.len();
-    let blocks = [left.blocks.as_slice(), right.blocks.as_slice()].concat();
-    let drawing = Drawing {
-        right_eye: Some(&right.planned.plan),
-        ..drawing(
-            prepared,
-            checked,
-            &left.planned,
-            &left.inputs,
-            &left.glossy,
-            options,
-        )
-    };
-    let into = RecordInto::Multiview {
-        target,
-        right_eye_blocks,
-    };
-    record(
-        &mut parts,
-        prepared,
-        &drawing,
-        &left.inputs,
-        &blocks,
-        into,
-        options,
-    )?;
-    let Parts {
-        encoder, resources, ..
-    } = parts;
-    Ok([left, right].map(|eye| {
-        finish(
-            encoder,
-            prepared,
-            resources,
-            options,
-            eye.inputs,
-            eye.planned,
-        )
-    }))
 }
 
 /// Where step 4 records.

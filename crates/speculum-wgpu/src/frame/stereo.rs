@@ -40,15 +40,16 @@ use speculum::plan::{self, Budgets, Eye, Plan, StereoPlan};
 
 use crate::camera::FrameCamera;
 use crate::error::GpuError;
-use crate::frame::check::check;
-use crate::frame::target::{FrameTarget, StereoMode, StereoReport, StereoTarget};
+use crate::frame::check::{Checked, check};
+use crate::frame::target::{FrameReport, FrameTarget, StereoMode, StereoReport, StereoTarget};
 use crate::frame::{
-    EyeInputs, Parts, Planned, TechniqueInputs, eye_inputs, fit, plan_camera, plan_error,
-    record_eye, record_multiview, world,
+    EyeInputs, Parts, Planned, RecordInto, TechniqueInputs, drawing, eye_inputs, finish, fit,
+    plan_camera, plan_error, record, record_eye, world,
 };
 use crate::gpu::context::GpuContext;
 use crate::options::{Overlay, RenderOptions};
 use crate::prepared::PreparedScene;
+use crate::technique::drawing::Drawing;
 
 /// Records one stereo frame (see the module docs).
 pub(crate) fn draw_stereo(
@@ -204,6 +205,61 @@ pub(crate) fn draw_stereo(
         mode: StereoMode::PerEye,
         multiview_offered: ctx.capabilities().multiview,
     })
+}
+
+/// Step 4 of a stereo frame drawn with multiview: both eyes' plans (the
+/// same passes, [`multiview_fits`]) recorded at once into
+/// `target`, a two-layer view of the stereo target, the left eye's plan
+/// walked with the right eye's beside it ([`Drawing::right_eye`]) and the
+/// right eye's pass blocks after the left eye's; each eye's report.
+fn record_multiview(
+    parts: Parts<'_>,
+    prepared: &mut PreparedScene,
+    target: &FrameTarget<'_>,
+    options: &RenderOptions,
+    checked: Checked,
+    [left, right]: [EyeInputs; 2],
+) -> Result<[FrameReport; 2], GpuError> {
+    let mut parts = parts;
+    let right_eye_blocks = left.blocks.len();
+    let blocks = [left.blocks.as_slice(), right.blocks.as_slice()].concat();
+    let drawing = Drawing {
+        right_eye: Some(&right.planned.plan),
+        ..drawing(
+            prepared,
+            checked,
+            &left.planned,
+            &left.inputs,
+            &left.glossy,
+            options,
+        )
+    };
+    let into = RecordInto::Multiview {
+        target,
+        right_eye_blocks,
+    };
+    record(
+        &mut parts,
+        prepared,
+        &drawing,
+        &left.inputs,
+        &blocks,
+        into,
+        options,
+    )?;
+    let Parts {
+        encoder, resources, ..
+    } = parts;
+    Ok([left, right].map(|eye| {
+        finish(
+            encoder,
+            prepared,
+            resources,
+            options,
+            eye.inputs,
+            eye.planned,
+        )
+    }))
 }
 
 /// Whether the stereo frame whose eyes' `inputs` are made draws with
