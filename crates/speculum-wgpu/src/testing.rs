@@ -88,14 +88,17 @@ pub enum Capability {
     SampleShading,
     /// Hardware clip distances ([`crate::Capabilities::clip_distances`]).
     ClipDistances,
+    /// Multiview render passes ([`crate::Capabilities::multiview`]).
+    Multiview,
 }
 
 impl Capability {
     /// Every capability here.
-    pub const ALL: [Capability; 3] = [
+    pub const ALL: [Capability; 4] = [
         Capability::Msaa4,
         Capability::SampleShading,
         Capability::ClipDistances,
+        Capability::Multiview,
     ];
 
     /// Whether `ctx` has it.
@@ -105,6 +108,7 @@ impl Capability {
             Capability::Msaa4 => caps.msaa4,
             Capability::SampleShading => caps.sample_shading,
             Capability::ClipDistances => caps.clip_distances,
+            Capability::Multiview => caps.multiview,
         }
     }
 
@@ -118,11 +122,20 @@ impl Capability {
     /// 4x MSAA                yes                yes
     /// sample-rate shading    yes                yes
     /// clip distances         yes                yes
+    /// multiview              no (*)             no
     /// ```
+    ///
+    /// (*) lavapipe offers it, and a context requests it there only with
+    /// [`crate::MultiviewRequest::Always`] (see
+    /// [`crate::MultiviewRequest::Auto`]): the tests that draw multiview
+    /// on lavapipe ask for it so and require it themselves.
     ///
     /// Other backends (Metal, DX12, a caller's device) require nothing.
     pub fn in_ci(self, backend: wgpu::Backend) -> bool {
-        matches!(backend, wgpu::Backend::Vulkan | wgpu::Backend::Gl)
+        match self {
+            Capability::Multiview => false,
+            _ => matches!(backend, wgpu::Backend::Vulkan | wgpu::Backend::Gl),
+        }
     }
 }
 
@@ -132,6 +145,7 @@ impl fmt::Display for Capability {
             Capability::Msaa4 => "4x MSAA",
             Capability::SampleShading => "sample-rate shading (MULTISAMPLED_SHADING)",
             Capability::ClipDistances => "CLIP_DISTANCES",
+            Capability::Multiview => "MULTIVIEW",
         })
     }
 }
@@ -232,6 +246,11 @@ mod tests {
             assert_eq!(decide(false, capability, metal, true), Skip);
             assert_eq!(decide(false, capability, None, true), Skip);
         }
+        // Multiview: no default context of CI's adapters has it.
+        for backend in [vulkan, gl] {
+            assert_eq!(decide(false, Capability::Multiview, backend, true), Skip);
+            assert_eq!(decide(true, Capability::Multiview, backend, true), Run);
+        }
     }
 
     #[test]
@@ -243,6 +262,7 @@ mod tests {
                 .contains("sample-rate")
         );
         assert_eq!(Capability::ClipDistances.to_string(), "CLIP_DISTANCES");
+        assert_eq!(Capability::Multiview.to_string(), "MULTIVIEW");
         assert_eq!(backend_name(Some(wgpu::Backend::Vulkan)), "vulkan");
         assert_eq!(backend_name(Some(wgpu::Backend::Gl)), "gl");
     }

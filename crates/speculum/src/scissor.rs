@@ -139,6 +139,49 @@ impl ScissorRect {
         })
     }
 
+    /// The smallest rectangle holding both (what one scissor must be to
+    /// let either draw, as for two eyes drawn by one render pass); an
+    /// empty rectangle holds nothing, so the other is the answer.
+    ///
+    /// ```text
+    /// x0 = min(a.x, b.x), x1 = max(a.x + a.width, b.x + b.width)   (the same for y)
+    /// (x0, y0, x1 - x0, y1 - y0), the sides saturated at u32::MAX
+    /// ```
+    ///
+    /// ```
+    /// use speculum::ScissorRect;
+    /// // Columns 2..6 and 4..10 give 2..10; rows 0..3 and 1..9 give 0..9.
+    /// let a = ScissorRect { x: 2, y: 0, width: 4, height: 3 };
+    /// let b = ScissorRect { x: 4, y: 1, width: 6, height: 8 };
+    /// assert_eq!(a.union(&b), ScissorRect { x: 2, y: 0, width: 8, height: 9 });
+    /// let empty = ScissorRect { x: 50, y: 50, width: 0, height: 0 };
+    /// assert_eq!(a.union(&empty), a);
+    /// assert_eq!(empty.union(&a), a);
+    /// ```
+    pub fn union(&self, other: &ScissorRect) -> ScissorRect {
+        if self.is_empty() {
+            return *other;
+        }
+        if other.is_empty() {
+            return *self;
+        }
+        // In u64: `x + width` of two u32 cannot overflow there.
+        let span = |start: u32, len: u32, other_start: u32, other_len: u32| {
+            let lo = start.min(other_start);
+            let hi = (u64::from(start) + u64::from(len))
+                .max(u64::from(other_start) + u64::from(other_len));
+            (lo, u32::try_from(hi - u64::from(lo)).unwrap_or(u32::MAX))
+        };
+        let (x, width) = span(self.x, self.width, other.x, other.width);
+        let (y, height) = span(self.y, self.height, other.y, other.height);
+        ScissorRect {
+            x,
+            y,
+            width,
+            height,
+        }
+    }
+
     /// Whether the rectangles share at least one pixel: their
     /// [`intersection`](Self::intersection) is not empty. Rectangles that
     /// only touch along an edge do not overlap; an empty one overlaps nothing.

@@ -16,10 +16,13 @@
 //!             queries
 //! 4 record    the blocks written into the renderer's uniform buffer (grown, with its bind
 //!             group, only when too small); the renderer's depth-stencil (and 4x colour)
-//!             textures, made again only when the target's size or format or the sample
-//!             count changes (resources.rs); the technique's render passes into the
-//!             caller's encoder; then the occlusion queries and timings resolved
+//!             textures, made again only when the target's size or format, the sample
+//!             count or the layers change (resources.rs); the technique's render passes
+//!             into the caller's encoder; then the occlusion queries and timings resolved
 //! ```
+//!
+//! A stereo frame (stereo.rs) runs steps 3 and 4 per eye, or step 4 once
+//! for both eyes into a layered target with multiview ([`RecordInto`]).
 //!
 //! Colour: the renderer computes linear RGB. An `Rgba8Unorm` (`Bgra8Unorm`)
 //! target stores `round(clamp(c) * 255)` of it, the bytes `render_scene`
@@ -137,14 +140,9 @@ fn record_eye(
         glossy,
     } = eye;
     let drawing = drawing(prepared, checked, &planned, &inputs, &glossy, options);
+    let into = RecordInto::View { target, view };
     record(
-        &mut parts,
-        prepared,
-        &drawing,
-        &inputs,
-        &blocks,
-        (target, view),
-        options,
+        &mut parts, prepared, &drawing, &inputs, &blocks, into, options,
     )?;
     let Parts {
         encoder, resources, ..
@@ -152,6 +150,24 @@ fn record_eye(
     Ok(finish(
         encoder, prepared, resources, options, inputs, planned,
     ))
+}
+
+/// Where step 4 records.
+#[derive(Clone, Copy)]
+enum RecordInto<'t> {
+    /// `target`, with the renderer's `view`-th uniforms and textures (0
+    /// for a mono frame and a stereo frame's left eye, 1 for its right).
+    View {
+        target: &'t FrameTarget<'t>,
+        view: usize,
+    },
+    /// `target`, both layers of a stereo frame's layered target, in
+    /// multiview render passes: the blocks are the left eye's
+    /// `right_eye_blocks` blocks, then the right eye's.
+    Multiview {
+        target: &'t FrameTarget<'t>,
+        right_eye_blocks: usize,
+    },
 }
 
 /// What step 2 made: the plan, the depth order it was made for, its
@@ -422,20 +438,41 @@ fn drawing<'a>(
         glossy: prepared.glossy_filter,
         in_glossy: glossy,
         glossy_reflections: None,
+        right_eye: None,
     }
 }
 
-/// Step 4: writes `blocks`, fits the attachments to `target`, and records
-/// the technique's render passes.
+/// Step 4: writes `blocks`, fits the attachments to the target, and
+/// records the technique's render passes (see [`RecordInto`]).
 fn record(
     parts: &mut Parts<'_>,
     prepared: &PreparedScene,
     drawing: &Drawing<'_>,
     inputs: &TechniqueInputs,
     blocks: &[PassUniforms],
-    (target, view): (&FrameTarget<'_>, usize),
+    into: RecordInto<'_>,
     options: &RenderOptions,
 ) -> Result<(), GpuError> {
+    let (target, view, right_eye_blocks) = match into {
+        RecordInto::View { target, view } => (target, view, None),
+        RecordInto::Multiview {
+            target,
+            right_eye_blocks,
+        } => (target, 0, Some(right_eye_blocks)),
+    };
+    let multiview = right_eye_blocks.is_some();
+    if multiview
+        && (options.msaa != 1
+            || matches!(inputs, TechniqueInputs::Texture)
+            || drawing.in_glossy.iter().any(|&g| g))
+    {
+        return Err(GpuError::InvalidInput {
+            what: "multiview frame".into(),
+            reason: "multiview draws one render pass of one sample, without the texture \
+                     technique and glossy mirrors"
+                .into(),
+        });
+    }
     let Parts {
         ctx,
         pipelines,
@@ -448,14 +485,21 @@ fn record(
     }
     let FrameResources {
         views,
+        multiview: multiview_uniforms,
         attachments,
         profiler,
+        ..
     } = resources;
     let ViewResources { uniforms, textures } = &mut views[view];
-    let (uniforms, bind_group) = write_uniforms(uniforms, ctx, pipelines, blocks)?;
-    let (width, height) = (drawing.width, drawing.height);
-    let attachments =
-        fit_attachments(attachments, ctx, width, height, target.format, options.msaa)?;
+    let uniforms = if multiview {
+        multiview_uniforms
+    } else {
+        uniforms
+    };
+    let (uniforms, bind_group) = write_uniforms(uniforms, ctx, pipelines, blocks, multiview)?;
+    let size = (drawing.width, drawing.height);
+    let layers = if multiview { 2 } else { 1 };
+    let attachments = fit_attachments(attachments, ctx, size, target.format, options.msaa, layers)?;
     let mut profiler = if options.profile {
         profiler.as_mut()
     } else {
@@ -478,6 +522,7 @@ fn record(
         scene: &prepared.gpu,
         uniforms,
         bind_group,
+        right_eye_blocks,
         samples: options.msaa,
         profiler,
     };

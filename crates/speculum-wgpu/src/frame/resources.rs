@@ -1,7 +1,8 @@
 //! What a renderer keeps between frames besides its pipelines: the pass
 //! uniforms, the depth-stencil (and multisampled colour) attachments, the
 //! texture technique's pool and the profiler; each made again only when it
-//! no longer fits.
+//! no longer fits. A multiview frame has its own pass uniforms (both eyes'
+//! blocks, bound twice) and a depth-stencil of two layers.
 
 use crate::draw::blocks::PassUniforms;
 use crate::draw::pipeline::PipelineCache;
@@ -18,11 +19,12 @@ use crate::technique::texture::TexturePool;
 pub(crate) const PROFILED_PASSES: u32 = 256;
 
 /// The renderer's own textures of a frame: depth-stencil and, with MSAA,
-/// the multisampled colour that resolves into the caller's target.
+/// the multisampled colour that resolves into the caller's target; of two
+/// layers (viewed as a 2D array) for a multiview frame.
 #[derive(Debug)]
 pub(super) struct Attachments {
-    /// Width, height, colour format and samples.
-    key: (u32, u32, wgpu::TextureFormat, u32),
+    /// Width, height, colour format, samples and layers.
+    key: (u32, u32, wgpu::TextureFormat, u32, u32),
     depth_stencil: wgpu::TextureView,
     multisampled: Option<wgpu::TextureView>,
 }
@@ -62,7 +64,7 @@ impl Attachments {
                 ops: keep(wgpu::LoadOp::Clear(clear)),
             },
         };
-        let (width, height, format, samples) = self.key;
+        let (width, height, format, samples, _) = self.key;
         PassTarget {
             color,
             depth_stencil: wgpu::RenderPassDepthStencilAttachment {
@@ -86,8 +88,70 @@ pub(crate) struct FrameResources {
     /// stereo frame). An eye has its own, as the two eyes are recorded into
     /// one encoder and each writes its uniforms before the submission.
     pub(super) views: [ViewResources; 2],
+    /// The pass uniforms of a multiview frame (made at the first one):
+    /// both eyes' blocks, bound to group 0 of
+    /// [`crate::draw::pipeline::Layouts::pass_multiview`].
+    pub(super) multiview: Option<(UniformArray, wgpu::BindGroup)>,
     pub(super) attachments: Option<Attachments>,
+    /// What a multisampled stereo eye drawn per eye into one layer of a
+    /// layered target resolves into (made at the first such frame), then
+    /// copied into its layer ([`FrameResources::layer_resolve`]).
+    pub(super) layer_resolve: Option<LayerResolve>,
     pub(crate) profiler: Option<GpuProfiler>,
+}
+
+/// A single-sample colour texture of one size and format, and its view.
+#[derive(Debug)]
+pub(super) struct LayerResolve {
+    key: (u32, u32, wgpu::TextureFormat),
+    texture: wgpu::Texture,
+    view: wgpu::TextureView,
+}
+
+impl FrameResources {
+    /// The texture (and its view) a multisampled eye of a `size` stereo
+    /// frame of `format`, drawn per eye into one layer of a layered target,
+    /// resolves into before it is copied into its layer: resolving into a
+    /// view of layer 1 left layer 1 empty and overwrote layer 0 on lavapipe
+    /// (Mesa 22.3.6; `tests/stereo.rs`, `layers_hold_what_two_views_hold`).
+    /// Made again only when the size or format changes.
+    pub(super) fn layer_resolve(
+        &mut self,
+        ctx: &GpuContext,
+        (width, height): (u32, u32),
+        format: wgpu::TextureFormat,
+    ) -> Result<(wgpu::Texture, wgpu::TextureView), GpuError> {
+        let key = (width, height, format);
+        if self.layer_resolve.as_ref().is_none_or(|r| r.key != key) {
+            let made = ctx.scoped("create the stereo eye's resolve texture", |_| {
+                let texture = ctx.create_texture(&wgpu::TextureDescriptor {
+                    label: Some("speculum stereo eye resolve"),
+                    size: wgpu::Extent3d {
+                        width,
+                        height,
+                        depth_or_array_layers: 1,
+                    },
+                    mip_level_count: 1,
+                    sample_count: 1,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+                    view_formats: &[],
+                });
+                let view = ctx.create_texture_view(&texture, &Default::default());
+                LayerResolve { key, texture, view }
+            })?;
+            self.layer_resolve = Some(made);
+        }
+        let made = self
+            .layer_resolve
+            .as_ref()
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: "stereo eye resolve texture".into(),
+                reason: "not made".into(),
+            })?;
+        Ok((made.texture.clone(), made.view.clone()))
+    }
 }
 
 /// The pass uniforms and the texture technique's pool of one view.
@@ -106,17 +170,32 @@ fn keep<T>(load: wgpu::LoadOp<T>) -> wgpu::Operations<T> {
 }
 
 /// Writes `blocks` into the renderer's uniform buffer, made or grown (with
-/// its bind group) only when it is missing or too small.
+/// its bind group) only when it is missing or too small. With `multiview`
+/// the bind group is of [`crate::draw::pipeline::Layouts::pass_multiview`]
+/// (the buffer at both bindings), else of `Layouts::pass`.
 pub(super) fn write_uniforms<'u>(
     uniforms: &'u mut Option<(UniformArray, wgpu::BindGroup)>,
     ctx: &GpuContext,
     pipelines: &PipelineCache,
     blocks: &[PassUniforms],
+    multiview: bool,
 ) -> Result<(&'u UniformArray, &'u wgpu::BindGroup), GpuError> {
-    let layout = &pipelines.layouts().pass;
+    let layouts = pipelines.layouts();
+    let (layout, bindings, label) = if multiview {
+        let layout = layouts
+            .pass_multiview
+            .as_ref()
+            .ok_or_else(|| GpuError::InvalidInput {
+                what: "multiview frame".into(),
+                reason: "the device was created without Features::MULTIVIEW".into(),
+            })?;
+        (layout, 2, "speculum multiview pass bind group")
+    } else {
+        (&layouts.pass, 1, "speculum pass bind group")
+    };
     let bind = |array: &UniformArray| {
         ctx.scoped("bind pass uniforms", |_| {
-            array.bind_group(ctx, layout, "speculum pass bind group")
+            array.bind_group_of(ctx, layout, label, bindings)
         })
     };
     match uniforms {
@@ -139,17 +218,17 @@ pub(super) fn write_uniforms<'u>(
 }
 
 /// The depth-stencil (and multisampled colour) textures for a `width` x
-/// `height` target of `format` at `samples`, made again only when one of
-/// those changes.
+/// `height` target of `format` at `samples`, of `layers` layers (1, or 2
+/// for a multiview frame), made again only when one of those changes.
 pub(super) fn fit_attachments<'a>(
     attachments: &'a mut Option<Attachments>,
     ctx: &GpuContext,
-    width: u32,
-    height: u32,
+    (width, height): (u32, u32),
     format: wgpu::TextureFormat,
     samples: u32,
+    layers: u32,
 ) -> Result<&'a Attachments, GpuError> {
-    let key = (width, height, format, samples);
+    let key = (width, height, format, samples, layers);
     if attachments.as_ref().is_none_or(|a| a.key != key) {
         let made = ctx.scoped("create frame attachments", |_| {
             let texture = |label, format, usage| {
@@ -158,7 +237,7 @@ pub(super) fn fit_attachments<'a>(
                     size: wgpu::Extent3d {
                         width,
                         height,
-                        depth_or_array_layers: 1,
+                        depth_or_array_layers: layers,
                     },
                     mip_level_count: 1,
                     sample_count: samples,
@@ -167,7 +246,18 @@ pub(super) fn fit_attachments<'a>(
                     usage,
                     view_formats: &[],
                 });
-                ctx.create_texture_view(&t, &wgpu::TextureViewDescriptor::default())
+                let dimension = if layers > 1 {
+                    wgpu::TextureViewDimension::D2Array
+                } else {
+                    wgpu::TextureViewDimension::D2
+                };
+                ctx.create_texture_view(
+                    &t,
+                    &wgpu::TextureViewDescriptor {
+                        dimension: Some(dimension),
+                        ..Default::default()
+                    },
+                )
             };
             Attachments {
                 key,

@@ -4,7 +4,9 @@
 //! ```text
 //! backend choice      Backend::Vulkan | Backend::Gl | Backend::Auto (primary native API, then GL)
 //!                     WGPU_BACKEND=vulkan|vk|gl|gles|opengl|auto overrides the default
-//! optional features   CLIP_DISTANCES, TIMESTAMP_QUERY: requested when the adapter has them
+//! optional features   CLIP_DISTANCES, TIMESTAMP_QUERY, DEPTH32FLOAT_STENCIL8, MULTIVIEW: requested
+//!                     when the adapter has them (MULTIVIEW by MultiviewRequest: not on lavapipe
+//!                     by default)
 //! errors              no adapter / no device / wgpu validation errors are GpuError values;
 //!                     nothing panics
 //! ```
@@ -99,6 +101,29 @@ pub struct ContextOptions {
     pub clip_distances: bool,
     /// Request `Features::TIMESTAMP_QUERY` when the adapter has it.
     pub timestamps: bool,
+    /// When to request `Features::MULTIVIEW` (see [`MultiviewRequest`]).
+    pub multiview: MultiviewRequest,
+}
+
+/// When a context requests `Features::MULTIVIEW`, with which stereo frames
+/// into a layered target are drawn in one render pass
+/// ([`crate::StereoMode::Multiview`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum MultiviewRequest {
+    /// Where the adapter has it and its driver draws it as two render
+    /// passes would: not on lavapipe (Mesa's Vulkan software driver; seen
+    /// with Mesa 22.3.6), whose second view loses every triangle its
+    /// clipper cuts (they are drawn into the first layer), so a multiview
+    /// frame there differs from the per-eye frame wherever a triangle
+    /// crosses the edge of the view volume.
+    #[default]
+    Auto,
+    /// Wherever the adapter has it, lavapipe included: for tests of
+    /// multiview on lavapipe, with scenes whose triangles need no
+    /// clipping.
+    Always,
+    /// Never: stereo frames are drawn per eye.
+    Never,
 }
 
 impl Default for ContextOptions {
@@ -107,6 +132,7 @@ impl Default for ContextOptions {
             backend: Backend::Auto,
             clip_distances: true,
             timestamps: true,
+            multiview: MultiviewRequest::Auto,
         }
     }
 }
@@ -142,10 +168,10 @@ pub struct Capabilities {
     /// fragment shader per sample, so their outlines are anti-aliased.
     /// Known only with an adapter; `false` without one.
     pub sample_shading: bool,
-    /// The adapter offers `Features::MULTIVIEW` (one render pass drawing
-    /// several array layers, as a stereo frame could; not requested, and
-    /// not used: [`crate::StereoMode`]). Known only with an adapter; `false`
-    /// without one.
+    /// `Features::MULTIVIEW` is enabled (requested where the adapter
+    /// offers it, as [`ContextOptions::multiview`] says): one render pass
+    /// draws both layers of a stereo frame's layered target
+    /// ([`crate::StereoMode::Multiview`]).
     pub multiview: bool,
     /// Largest 2D texture side.
     pub max_texture_side: u32,
@@ -185,11 +211,22 @@ impl Capabilities {
                     .flags
                     .contains(wgpu::DownlevelFlags::MULTISAMPLED_SHADING)
             }),
-            multiview: features.contains(wgpu::Features::MULTIVIEW)
-                || adapter.is_some_and(|a| a.features().contains(wgpu::Features::MULTIVIEW)),
+            multiview: features.contains(wgpu::Features::MULTIVIEW),
             max_texture_side: limits.max_texture_dimension_2d,
             uniform_offset_alignment: limits.min_uniform_buffer_offset_alignment,
         }
+    }
+}
+
+/// Whether a context asked for with `request` requests
+/// `Features::MULTIVIEW` of the adapter described by `info` (see
+/// [`MultiviewRequest::Auto`]).
+fn wants_multiview(request: MultiviewRequest, info: &wgpu::AdapterInfo) -> bool {
+    let lavapipe = info.backend == wgpu::Backend::Vulkan && info.driver.contains("llvmpipe");
+    match request {
+        MultiviewRequest::Auto => !lavapipe,
+        MultiviewRequest::Always => true,
+        MultiviewRequest::Never => false,
     }
 }
 
@@ -343,6 +380,9 @@ impl GpuContext {
             wanted |= wgpu::Features::TIMESTAMP_QUERY;
         }
         wanted |= wgpu::Features::DEPTH32FLOAT_STENCIL8;
+        if wants_multiview(options.multiview, &adapter.get_info()) {
+            wanted |= wgpu::Features::MULTIVIEW;
+        }
         let required_features = wanted & available;
         let device_desc = wgpu::DeviceDescriptor {
             label: Some("speculum device"),
@@ -382,8 +422,8 @@ impl GpuContext {
 
     /// Wraps a device the caller already has.
     ///
-    /// The crate uses whatever of `CLIP_DISTANCES`, `TIMESTAMP_QUERY` and
-    /// `DEPTH32FLOAT_STENCIL8` the device was created with. With `adapter`, 4x multisampling is checked
+    /// The crate uses whatever of `CLIP_DISTANCES`, `TIMESTAMP_QUERY`,
+    /// `DEPTH32FLOAT_STENCIL8` and `MULTIVIEW` the device was created with. With `adapter`, 4x multisampling is checked
     /// against the adapter's format features; without, it is assumed, as
     /// WebGPU guarantees 4x for `rgba8unorm` and `depth24plus-stencil8`.
     /// The device's uncaptured-error handler is left alone; errors of this
@@ -653,6 +693,24 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn multiview_is_requested_on_lavapipe_only_when_always() {
+        let info = |backend, driver: &str| wgpu::AdapterInfo {
+            backend,
+            driver: driver.into(),
+            ..wgpu::AdapterInfo::new(wgpu::DeviceType::Cpu, backend)
+        };
+        let lavapipe = info(wgpu::Backend::Vulkan, "llvmpipe");
+        let gpu = info(wgpu::Backend::Vulkan, "NVIDIA");
+        use MultiviewRequest::{Always, Auto, Never};
+        assert!(!wants_multiview(Auto, &lavapipe));
+        assert!(wants_multiview(Always, &lavapipe));
+        assert!(!wants_multiview(Never, &lavapipe));
+        assert!(wants_multiview(Auto, &gpu));
+        assert!(wants_multiview(Always, &gpu));
+        assert!(!wants_multiview(Never, &gpu));
     }
 
     #[test]
