@@ -579,7 +579,9 @@ fn draw_layers(
         sample_count: 1,
         dimension: wgpu::TextureDimension::D2,
         format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::COPY_SRC
+            | wgpu::TextureUsages::COPY_DST,
         view_formats: &[],
     });
     let copies = [0, 1].map(|_| {
@@ -822,7 +824,7 @@ fn layers_without_multiview_are_drawn_per_eye() {
 /// the device has it: the texture technique (a render pass per
 /// reflection), 4x multisampling, and a glossy mirror (its reflection
 /// rendered into a texture first); each such frame holds what two views
-/// hold (but with 4x multisampling, see below).
+/// hold.
 #[test]
 fn layers_fall_back_to_per_eye_where_multiview_cannot_draw() {
     let Some(ctx) = multiview_context("per eye fallbacks") else {
@@ -843,16 +845,15 @@ fn layers_fall_back_to_per_eye_where_multiview_cannot_draw() {
         let report = layers_equal_views(&ctx, &mut renderer, what, scene, &options);
         assert_eq!(report.map(|r| r.mode), Some(StereoMode::PerEye), "{what}");
     }
-    // 4x: drawn per eye. Not compared with the views: on lavapipe each
-    // eye's resolve into a layer of the texture lands in layer 0 (seen
-    // with Mesa 22.3.6, drawn per eye as before multiview).
+    // 4x: drawn per eye, each eye resolved into the renderer's texture and
+    // copied into its layer.
     if require_or_skip(&ctx, Capability::Msaa4, "per eye msaa 4") {
         let msaa = RenderOptions {
             msaa: 4,
             ..RenderOptions::default()
         };
-        let (report, _) = draw_layers(&ctx, &mut renderer, &scene, 0.2, &msaa).unwrap();
-        assert_eq!(report.mode, StereoMode::PerEye, "msaa 4");
+        let report = layers_equal_views(&ctx, &mut renderer, "msaa 4", &scene, &msaa);
+        assert_eq!(report.map(|r| r.mode), Some(StereoMode::PerEye), "msaa 4");
     }
     // The same scene in one sample, opaque, with the stencil technique:
     // the fallbacks above are the options' and the mirror's.
