@@ -262,114 +262,54 @@ fn a_pass_without_pixels_in_one_eye_draws_nothing_there() {
 }
 
 /// The frame drawn into the two layers of one texture holds, layer by
-/// layer, what the frame drawn into two textures holds.
+/// layer, what the frame drawn into two textures holds, with one sample
+/// and with four (each eye then resolved into the renderer's texture and
+/// copied into its layer: resolved into a layer's view, both eyes landed
+/// in layer 0 on lavapipe, and this test failed on "vulkan msaa 4"); a
+/// layered target that takes no copies is refused at msaa 4.
 #[test]
 fn layers_hold_what_two_views_hold() {
     let scene = load_scene("mirror-room", WIDTH, HEIGHT);
     for (backend, ctx) in backends("layers") {
+        let mut renderer = Renderer::new(&ctx).unwrap();
         for msaa in [1, 4] {
             let options = RenderOptions {
                 msaa,
                 ..RenderOptions::default()
             };
-            let mut renderer = Renderer::new(&ctx).unwrap();
-            let views = render_scene_stereo(
-                &mut renderer,
-                &scene,
-                0.3,
-                &options,
-                &CurvedOptions::default(),
-            )
-            .unwrap();
-            let pair = scene.camera.stereo_pair(0.3).unwrap();
-            let cameras = pair.map(|c| FrameCamera::of_scene(&c).unwrap());
-            let mut prepared = renderer.prepare(&scene).unwrap();
-            let device = ctx.device();
-            let layers = |usage| {
-                device.create_texture(&wgpu::TextureDescriptor {
-                    label: Some("eyes"),
-                    size: wgpu::Extent3d {
-                        width: WIDTH,
-                        height: HEIGHT,
-                        depth_or_array_layers: 2,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: wgpu::TextureFormat::Rgba8Unorm,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT
-                        | wgpu::TextureUsages::COPY_SRC
-                        | usage,
-                    view_formats: &[],
-                })
-            };
-            if msaa > 1 {
-                // Each multisampled eye is resolved into a texture of its own
-                // and copied into its layer: the target must take copies.
-                let mut encoder = device.create_command_encoder(&Default::default());
-                let no_copies = layers(wgpu::TextureUsages::empty());
-                let target = StereoTarget::Layers(&no_copies);
-                match renderer.draw_stereo(&mut encoder, &mut prepared, &target, &cameras, &options)
-                {
-                    Err(GpuError::InvalidTarget { reason }) => {
-                        assert!(reason.contains("COPY_DST"), "{backend}: {reason}")
-                    }
-                    other => panic!("{backend}: {:?}", other.map(|r| r.mode)),
-                }
+            let test = format!("{backend} msaa {msaa}");
+            let report = layers_equal_views(&ctx, &mut renderer, &test, &scene, &options);
+            assert!(report.is_some(), "{test}");
+            eprintln!("{test}: both layers equal the two views' images");
+        }
+        let mut prepared = renderer.prepare(&scene).unwrap();
+        let pair = scene.camera.stereo_pair(0.2).unwrap();
+        let cameras = pair.map(|c| FrameCamera::of_scene(&c).unwrap());
+        let no_copies = ctx.device().create_texture(&wgpu::TextureDescriptor {
+            label: Some("eyes without copies"),
+            size: wgpu::Extent3d {
+                width: WIDTH,
+                height: HEIGHT,
+                depth_or_array_layers: 2,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let msaa = RenderOptions {
+            msaa: 4,
+            ..RenderOptions::default()
+        };
+        let mut encoder = ctx.device().create_command_encoder(&Default::default());
+        let target = StereoTarget::Layers(&no_copies);
+        match renderer.draw_stereo(&mut encoder, &mut prepared, &target, &cameras, &msaa) {
+            Err(GpuError::InvalidTarget { reason }) => {
+                assert!(reason.contains("COPY_DST"), "{backend}: {reason}")
             }
-            let layered = layers(wgpu::TextureUsages::COPY_DST);
-            let copies = [0, 1].map(|_| {
-                common::target_texture(
-                    &ctx,
-                    (WIDTH, HEIGHT),
-                    wgpu::TextureFormat::Rgba8Unorm,
-                    wgpu::TextureUsages::COPY_DST | wgpu::TextureUsages::COPY_SRC,
-                )
-            });
-            let mut encoder = device.create_command_encoder(&Default::default());
-            let report = renderer
-                .draw_stereo(
-                    &mut encoder,
-                    &mut prepared,
-                    &StereoTarget::Layers(&layered),
-                    &cameras,
-                    &options,
-                )
-                .unwrap();
-            assert_eq!(report.plan, views.report.plan, "{backend}");
-            for (layer, copy) in copies.iter().enumerate() {
-                encoder.copy_texture_to_texture(
-                    wgpu::TexelCopyTextureInfo {
-                        texture: &layered,
-                        mip_level: 0,
-                        origin: wgpu::Origin3d {
-                            x: 0,
-                            y: 0,
-                            z: layer as u32,
-                        },
-                        aspect: wgpu::TextureAspect::All,
-                    },
-                    copy.as_image_copy(),
-                    wgpu::Extent3d {
-                        width: WIDTH,
-                        height: HEIGHT,
-                        depth_or_array_layers: 1,
-                    },
-                );
-            }
-            ctx.queue().submit([encoder.finish()]);
-            for (layer, copy) in copies.iter().enumerate() {
-                let image = read_texture(&ctx, copy).unwrap();
-                let half = views
-                    .image
-                    .crop(layer as u32 * WIDTH, 0, WIDTH, views.image.height())
-                    .unwrap();
-                assert!(
-                    image == half,
-                    "{backend} msaa {msaa}: layer {layer} differs from its view"
-                );
-            }
-            eprintln!("{backend} msaa {msaa}: both layers equal the two views' images");
+            other => panic!("{backend}: {:?}", other.map(|r| r.mode)),
         }
     }
 }
