@@ -17,7 +17,7 @@ use crate::frame::target::{FrameTarget, StereoReport, StereoTarget};
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::profiler::PassTiming;
-use crate::gpu::target::read_texture;
+use crate::gpu::target::{copyable_texture, read_texture};
 use crate::options::{CurvedOptions, RenderOptions};
 use crate::prepared::PreparedScene;
 use crate::renderer::Renderer;
@@ -280,20 +280,7 @@ fn check_size(ctx: &GpuContext, width: u32, height: u32) -> Result<(), GpuError>
 /// The texture an image is drawn into and read back from.
 fn image_texture(ctx: &GpuContext, width: u32, height: u32) -> Result<wgpu::Texture, GpuError> {
     ctx.scoped("create image texture", |_| {
-        ctx.create_texture(&wgpu::TextureDescriptor {
-            label: Some("speculum image"),
-            size: wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
-            mip_level_count: 1,
-            sample_count: 1,
-            dimension: wgpu::TextureDimension::D2,
-            format: COLOR_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-            view_formats: &[],
-        })
+        copyable_texture(ctx, "speculum image", (width, height), COLOR_FORMAT)
     })
 }
 

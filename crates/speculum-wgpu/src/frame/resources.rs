@@ -12,6 +12,7 @@ use crate::frame::target::FrameTarget;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::DepthOrder;
 use crate::gpu::profiler::GpuProfiler;
+use crate::gpu::target::copyable_texture;
 use crate::gpu::uniform_array::UniformArray;
 use crate::technique::texture::TexturePool;
 
@@ -124,20 +125,8 @@ impl FrameResources {
         let key = (width, height, format);
         if self.layer_resolve.as_ref().is_none_or(|r| r.key != key) {
             let made = ctx.scoped("create the stereo eye's resolve texture", |_| {
-                let texture = ctx.create_texture(&wgpu::TextureDescriptor {
-                    label: Some("speculum stereo eye resolve"),
-                    size: wgpu::Extent3d {
-                        width,
-                        height,
-                        depth_or_array_layers: 1,
-                    },
-                    mip_level_count: 1,
-                    sample_count: 1,
-                    dimension: wgpu::TextureDimension::D2,
-                    format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                    view_formats: &[],
-                });
+                let label = "speculum stereo eye resolve";
+                let texture = copyable_texture(ctx, label, (width, height), format);
                 let view = ctx.create_texture_view(&texture, &Default::default());
                 LayerResolve { key, texture, view }
             })?;

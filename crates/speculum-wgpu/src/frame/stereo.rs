@@ -50,7 +50,7 @@ use crate::frame::{
 use crate::gpu::context::GpuContext;
 use crate::options::{Overlay, RenderOptions};
 use crate::prepared::PreparedScene;
-use crate::technique::drawing::Drawing;
+use crate::technique::drawing::{Drawing, plan_focal_px};
 
 /// Records one stereo frame (see the module docs).
 pub(crate) fn draw_stereo(
@@ -387,13 +387,9 @@ fn same_inputs(left: &TechniqueInputs, right: &TechniqueInputs) -> bool {
 /// `SceneDrawables::lod_for`): a multiview drawing draws one mesh for both.
 fn same_levels_of_detail(prepared: &PreparedScene, left: &Plan, right: &Plan) -> bool {
     let d = &prepared.drawables;
-    // The focal length a Drawing chooses with (`Drawing::focal_px`): both
-    // eyes share the projection's y scale and the height.
-    let height = left.camera().viewport.y as f32;
-    let focal = left
-        .passes()
-        .first()
-        .map_or(0.0, |camera| camera.projection.y_axis.y * 0.5 * height);
+    // The focal length a Drawing chooses with: both eyes share the
+    // projection's y scale and the height.
+    let focal = plan_focal_px(left, left.camera().viewport.y);
     left.passes().iter().zip(right.passes()).all(|(a, b)| {
         (0..d.object_bounds.len()).all(|k| d.lod_for(k, a.eye, focal) == d.lod_for(k, b.eye, focal))
     })

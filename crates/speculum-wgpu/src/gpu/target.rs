@@ -20,6 +20,31 @@ use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::uniform_array::align_up;
 
+/// A single-sample `width` x `height` colour texture of `format` that is
+/// drawn into and copied from (`RENDER_ATTACHMENT | COPY_SRC`): an image
+/// to read back, or a stereo eye to copy into its layer.
+pub(crate) fn copyable_texture(
+    ctx: &GpuContext,
+    label: &str,
+    (width, height): (u32, u32),
+    format: wgpu::TextureFormat,
+) -> wgpu::Texture {
+    ctx.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
 /// Bytes per row in a readback buffer: `width * 4` rounded up to 256.
 pub fn padded_bytes_per_row(width: u32) -> u32 {
     align_up(

@@ -122,6 +122,15 @@ pub(crate) fn pass_rect(pass: &Pass, scissor: bool, viewport: UVec2) -> ScissorR
     }
 }
 
+/// The focal length in pixels of `plan` drawn `height` pixels high:
+/// `height / 2` times its camera projection's `y` scale
+/// ([`Drawing::focal_px`]).
+pub(crate) fn plan_focal_px(plan: &Plan, height: u32) -> f32 {
+    plan.passes().first().map_or(0.0, |camera| {
+        camera.projection.y_axis.y * 0.5 * height as f32
+    })
+}
+
 /// `pass`'s path in messages: its surfaces by the command line's names
 /// (`m0 p1`: mirror 0, then portal 1), `camera` for pass 0.
 pub(crate) fn path_name(pass: &Pass) -> String {
@@ -175,9 +184,7 @@ impl Drawing<'_> {
     /// projection's `y` scale (`1 / tan(fov_y / 2)`; every pass's projection
     /// keeps it, the oblique near plane changes only the depth row).
     pub(crate) fn focal_px(&self) -> f32 {
-        self.plan.passes().first().map_or(0.0, |camera| {
-            camera.projection.y_axis.y * 0.5 * self.height as f32
-        })
+        plan_focal_px(self.plan, self.height)
     }
 
     /// The background colour pass `pass` starts from (cleared to, where a
