@@ -13,10 +13,12 @@
 //! compare   an Rgba8Image against the tracer (speculum_scene::compare): the verdict
 //!           Agreement::check, the figures printed, actual / expected / difference PNGs
 //!           written on failure
+//! bench     alternating(): two frames' time ratio measured frame against frame
 //! ```
 //!
 //! Not published: the published crates name it only as a dev-dependency.
 
+pub mod bench;
 pub mod compare;
 pub mod paths;
 pub mod require;

@@ -4,7 +4,9 @@
 //! ```text
 //! glossy   prepared texture-technique frames (Renderer::draw, submit, wait; no readback) of
 //!          scenes/floor-mirror.json at 1280x720 with its mirror sharp and at roughness 0.05,
-//!          0.2 and 0.5 (8, 16 and 64 GGX taps per mirror pixel: speculum::glossy_tap_count)
+//!          0.2, 0.3 and 0.5 (8 and 16 point taps, then 8 prefiltered ones per mirror pixel:
+//!          speculum::glossy_taps); then each glossy frame against the sharp one, frame
+//!          against frame (the median of 31 alternating pairs, printed)
 //! ```
 //!
 //! `cargo bench -p speculum-wgpu --bench glossy`. The backend comes from
@@ -14,7 +16,9 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use speculum_scene::Scene;
-use speculum_wgpu::{FrameCamera, FrameTarget, GpuContext, RenderOptions, Renderer, Technique};
+use speculum_wgpu::{
+    FrameCamera, FrameTarget, GpuContext, PreparedScene, RenderOptions, Renderer, Technique,
+};
 
 fn bench(c: &mut Criterion) {
     let mut renderer = match GpuContext::from_env().and_then(|ctx| Renderer::new(&ctx)) {
@@ -52,7 +56,8 @@ fn bench(c: &mut Criterion) {
     );
     let floor = Scene::load(&path).unwrap_or_else(|e| panic!("{e}"));
     let mut g = c.benchmark_group("glossy");
-    for roughness in [0.0, 0.05, 0.2, 0.5] {
+    let mut frames = Vec::new();
+    for roughness in [0.0, 0.05, 0.2, 0.3, 0.5] {
         let mut scene = floor.clone();
         scene.camera.width = width;
         scene.camera.height = height;
@@ -61,25 +66,55 @@ fn bench(c: &mut Criterion) {
         let mut prepared = renderer.prepare(&scene).expect("scene prepares");
         let label = format!("floor-mirror 1280x720 texture, roughness {roughness}");
         g.bench_function(label, |b| {
-            b.iter(|| {
-                let mut encoder = ctx
-                    .device()
-                    .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
-                renderer
-                    .draw(
-                        &mut encoder,
-                        &mut prepared,
-                        &FrameTarget::new(&view),
-                        &camera,
-                        &options,
-                    )
-                    .expect("frame draws");
-                ctx.queue().submit([encoder.finish()]);
-                ctx.wait_idle().expect("device finishes");
-            })
+            b.iter(|| frame(&mut renderer, &mut prepared, &view, &camera, &options))
         });
+        frames.push((roughness, prepared, camera));
     }
     g.finish();
+    let Some(((_, sharp, camera), rough)) = frames.split_first_mut() else {
+        return;
+    };
+    for (roughness, prepared, _) in rough {
+        let ratio = speculum_test_kit::bench::alternating(
+            &mut renderer,
+            PAIRS,
+            |r| frame(r, prepared, &view, camera, &options),
+            |r| frame(r, sharp, &view, camera, &options),
+        );
+        eprintln!(
+            "glossy/roughness {roughness} against sharp: {ratio:.2} x (median of {PAIRS} alternating pairs)"
+        );
+    }
+}
+
+/// Frame pairs of the alternating measurement.
+const PAIRS: usize = 31;
+
+/// One prepared frame (draw, submit, wait): its seconds.
+fn frame(
+    renderer: &mut Renderer,
+    prepared: &mut PreparedScene,
+    view: &wgpu::TextureView,
+    camera: &FrameCamera,
+    options: &RenderOptions,
+) -> f64 {
+    let t = std::time::Instant::now();
+    let ctx = renderer.context().clone();
+    let mut encoder = ctx
+        .device()
+        .create_command_encoder(&wgpu::CommandEncoderDescriptor::default());
+    renderer
+        .draw(
+            &mut encoder,
+            prepared,
+            &FrameTarget::new(view),
+            camera,
+            options,
+        )
+        .expect("frame draws");
+    ctx.queue().submit([encoder.finish()]);
+    ctx.wait_idle().expect("device finishes");
+    t.elapsed().as_secs_f64()
 }
 
 fn short() -> Criterion {

@@ -261,26 +261,13 @@ fn alternating_ratio(
 }
 
 /// The median over [`PAIRS`] pairs of `a()` over `b()` (each a frame's
-/// seconds), every other pair in the other order, so that neither frame is
-/// always the one drawn right after the other.
+/// seconds): [`speculum_test_kit::bench::alternating`].
 fn alternating(
     renderer: &mut Renderer,
-    mut a: impl FnMut(&mut Renderer) -> f64,
-    mut b: impl FnMut(&mut Renderer) -> f64,
+    a: impl FnMut(&mut Renderer) -> f64,
+    b: impl FnMut(&mut Renderer) -> f64,
 ) -> f64 {
-    let mut ratios: Vec<f64> = (0..PAIRS)
-        .map(|i| {
-            if i % 2 == 0 {
-                let ta = a(renderer);
-                ta / b(renderer)
-            } else {
-                let tb = b(renderer);
-                a(renderer) / tb
-            }
-        })
-        .collect();
-    ratios.sort_by(f64::total_cmp);
-    ratios[ratios.len() / 2]
+    speculum_test_kit::bench::alternating(renderer, PAIRS, a, b)
 }
 
 /// The `stereo` group (see the module docs): a stereo frame of two

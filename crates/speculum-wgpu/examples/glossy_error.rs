@@ -17,11 +17,11 @@
 //! mirror pixels   those whose primary ray meets a mirror first (the tracer's mirror_path)
 //! reference       the tracer, one ray per pixel centre, N paths per glossy pixel (1024), seed 0
 //! lobe            the texture technique (GlossyFilter::Lobe, the default)
-//! width           the lobe's width at each mirror pixel: the weighted mean distance of its taps
-//!                 from the pixel, in pixels (GlossyFilter::Width), averaged over the mirror
+//! width           the lobe's width at each mirror pixel: the weighted mean distance of 16 point
+//!                 taps from the pixel, in pixels (GlossyFilter::Width), averaged over the mirror
 //!                 pixels: w
-//! fixed           a disc of radius 3 w / 2 pixels (whose mean distance from its centre is w),
-//!                 unweighted (GlossyFilter::FixedRadius): the usual approach
+//! fixed           a disc of 64 points, radius 3 w / 2 pixels (whose mean distance from its
+//!                 centre is w), unweighted (GlossyFilter::FixedRadius): the usual approach
 //! best fixed      the disc radius of the best PSNR among 0.5, 1, 2, 4, ... 64 pixels and 3 w / 2
 //!                 (an oracle no renderer has: the fixed blur at its best)
 //! MAE             mean |gpu - reference| over the mirror pixels' channels, in 8-bit levels

@@ -171,11 +171,14 @@
 //!
 //! Glossy mirrors (a mirror's `roughness > 0`) are drawn by every
 //! technique, at every sample count: the mirror reads its reflection's
-//! texture and depth and averages 8 to 64 GGX directions (visible normals,
-//! weight `G1`; [`speculum::glossy_tap_count`]), each read where the
+//! texture and depth and averages 8 or 16 GGX directions (visible normals,
+//! weight `G1`; [`speculum::glossy_taps`]), each read where the
 //! reflected ray meets what the pass drew, so the blur widens with the
 //! distance to the reflected surface and stretches at grazing angles
-//! ([`speculum::glossy_tap`]; error against the tracer in
+//! ([`speculum::glossy_tap`]); beyond roughness 0.25 its 8 taps are read
+//! from a pyramid of the reflection, each blurred over its share of the
+//! lobe, so a rough mirror costs what a barely rough one does (error
+//! against the tracer in
 //! docs/techniques.md, "Glossy mirrors"). The texture technique has that
 //! texture already; the others render a glossy mirror's reflection (with
 //! its own reflections) into one as the texture technique does, before

@@ -297,15 +297,17 @@ impl Overlay {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub enum GlossyFilter {
     /// The GGX lobe, widened by the reflected distance and the angle of
-    /// view (`glossy.wgsl`, [`speculum::glossy_tap`]).
+    /// view (`glossy.wgsl`, [`speculum::glossy_tap`]), its taps read at
+    /// points or prefiltered as [`speculum::glossy_taps`] says.
     #[default]
     Lobe,
-    /// The usual approach: a disc of this radius in pixels, the same at
-    /// every pixel, unweighted.
+    /// The usual approach: a disc of this radius in pixels (64 points),
+    /// the same at every pixel, unweighted.
     FixedRadius(f32),
     /// Not an image: each glossy mirror pixel's red is the lobe's width,
-    /// the weighted mean distance of its taps from the pixel in pixels,
-    /// divided by 64 (clamped to 1): what a fixed blur is matched to.
+    /// the weighted mean distance of 16 point taps from the pixel in
+    /// pixels, divided by 64 (clamped to 1): what a fixed blur is matched
+    /// to.
     Width,
 }
 

@@ -32,30 +32,56 @@
 //! the microfacet across that plane turns `l` by about `2 d cos(theta_v)`,
 //! in it by `2 d`). The mean of `w_i` is the directional albedo
 //! `∫ f cos dω`, so the filter darkens as the tracer does.
+//!
+//! How many taps, and whether each is read at a point or blurred over the
+//! solid angle `1 / (N pdf(l_i))` it stands for ([`GlossyTap::pdf`]):
+//! [`glossy_taps`]. Blurred taps let a wide lobe take as few taps as a
+//! narrow one.
 
 use crate::ggx::{Ggx, ggx_reflect};
 use crate::math::{D3, abs64, sqrt64};
 
-/// How many taps (Hammersley points) a renderer takes per pixel for a
-/// mirror of `roughness`: `N = 8 ceil(32 alpha)` clamped to `[8, 64]`,
-/// `alpha = roughness^2`: 8 up to roughness 0.177, 16 at 0.2, 24 at 0.3, 64
-/// from 0.5. The lobe's footprint grows as `alpha`, and so does the
-/// number of distinct texels its taps must cover; measured against the
-/// tracer in docs/techniques.md ("Glossy mirrors"). A roughness outside
-/// `(0, 1]` (or NaN) takes 8.
+/// The most taps [`glossy_taps`] asks for.
+pub const MAX_GLOSSY_TAPS: u32 = 16;
+
+/// How a renderer samples the lobe of a mirror of some roughness
+/// ([`glossy_taps`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct GlossyTaps {
+    /// How many taps (Hammersley points) per pixel.
+    pub count: u32,
+    /// Whether each tap reads the reflected image blurred over its share
+    /// of the lobe's solid angle, `1 / (count pdf)` ([`GlossyTap::pdf`]),
+    /// rather than at a point.
+    pub prefiltered: bool,
+}
+
+/// How many taps a renderer takes per pixel for a mirror of `roughness`,
+/// and whether it blurs them: `N = 8 ceil(32 alpha)`, `alpha =
+/// roughness^2`, read at points up to [`MAX_GLOSSY_TAPS`] (8 taps up to
+/// roughness 0.177, 16 up to 0.25); beyond that, where the lobe would need
+/// 24 to 64 points, 8 taps each blurred over its share of the lobe, so a
+/// rough mirror costs what a barely rough one does. The lobe's footprint
+/// grows as `alpha`, and so does the number of distinct texels its taps
+/// must cover; measured against the tracer in docs/techniques.md ("Glossy
+/// mirrors"). A roughness outside `(0, 1]` (or NaN) takes 8 point taps.
 ///
 /// ```
-/// # use speculum::glossy_tap_count;
-/// assert_eq!(glossy_tap_count(0.05), 8);
-/// assert_eq!(glossy_tap_count(0.2), 16);
-/// assert_eq!(glossy_tap_count(0.3), 24);
-/// assert_eq!(glossy_tap_count(0.5), 64);
-/// assert_eq!(glossy_tap_count(1.0), 64);
-/// assert_eq!(glossy_tap_count(f64::NAN), 8);
+/// # use speculum::{GlossyTaps, glossy_taps};
+/// let points = |count| GlossyTaps { count, prefiltered: false };
+/// assert_eq!(glossy_taps(0.05), points(8));
+/// assert_eq!(glossy_taps(0.2), points(16));
+/// assert_eq!(glossy_taps(0.25), points(16));
+/// assert_eq!(glossy_taps(0.3), GlossyTaps { count: 8, prefiltered: true });
+/// assert_eq!(glossy_taps(1.0), GlossyTaps { count: 8, prefiltered: true });
+/// assert_eq!(glossy_taps(f64::NAN), points(8));
 /// ```
-pub fn glossy_tap_count(roughness: f64) -> u32 {
+pub fn glossy_taps(roughness: f64) -> GlossyTaps {
     if !(roughness > 0.0 && roughness <= 1.0) {
-        return 8;
+        return GlossyTaps {
+            count: 8,
+            prefiltered: false,
+        };
     }
     let alpha = roughness * roughness;
     // ceil without std: 32 alpha is in (0, 32].
@@ -64,7 +90,18 @@ pub fn glossy_tap_count(roughness: f64) -> u32 {
     if (k as f64) < steps {
         k += 1;
     }
-    (8 * k).clamp(8, 64)
+    let points = (8 * k).max(8);
+    if points <= MAX_GLOSSY_TAPS {
+        GlossyTaps {
+            count: points,
+            prefiltered: false,
+        }
+    } else {
+        GlossyTaps {
+            count: 8,
+            prefiltered: true,
+        }
+    }
 }
 
 /// One read of the reflected image ([`glossy_tap`]).
@@ -77,6 +114,13 @@ pub struct GlossyTap {
     pub direction: [f64; 3],
     /// Its estimator weight `G1(l)` (0 where `l` points below the mirror).
     pub weight: f64,
+    /// The density, per steradian, of the reflected directions the taps
+    /// are drawn from, at `l`: `D_v(m) / (4 v.m) = G1(v) D(m) / (4 v.n)`.
+    /// Each of `N` taps so stands for a share `1 / (N pdf)` of the solid
+    /// angle around it, which a renderer reading a prefiltered image can
+    /// blur each tap by (`glossy.wgsl`: the level of the reflection's
+    /// pyramid whose kernel covers that share).
+    pub pdf: f64,
 }
 
 /// The `i`-th of the `n` points of the Hammersley set in the unit square:
@@ -163,6 +207,12 @@ pub fn glossy_tap(
     let m = ggx.sample_vndf(local, u)?;
     let l_local = ggx_reflect(local, m);
     let weight = ggx.g1(l_local);
+    let vm = local[0] * m[0] + local[1] * m[1] + local[2] * m[2];
+    let pdf = if vm > 0.0 {
+        ggx.vndf_pdf(local, m) / (4.0 * vm)
+    } else {
+        0.0
+    };
     let l = t * l_local[0] + b * l_local[1] + nn * l_local[2];
     let len = sqrt64(l.dot(l));
     let l = l * (1.0 / len);
@@ -171,5 +221,6 @@ pub fn glossy_tap(
         point: [p.x, p.y, p.z, inv_distance],
         direction: l.to_array(),
         weight,
+        pdf,
     })
 }

@@ -246,7 +246,9 @@ pub use camera::{
     stereo_views,
 };
 pub use ggx::{Ggx, GgxSample, ggx_reflect};
-pub use glossy_filter::{GlossyTap, glossy_tap, glossy_tap_count, hammersley, tangent_frame};
+pub use glossy_filter::{
+    GlossyTap, GlossyTaps, MAX_GLOSSY_TAPS, glossy_tap, glossy_taps, hammersley, tangent_frame,
+};
 pub use magnify::{
     magnification_plane, magnified_reflected_eye, magnified_reflected_view, magnified_window_point,
     max_magnify,

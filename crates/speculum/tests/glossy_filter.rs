@@ -84,6 +84,38 @@ fn the_mean_weight_is_the_directional_albedo() {
 }
 
 #[test]
+fn each_tap_stands_for_its_share_of_the_solid_angle() {
+    // The taps' shares 1 / (N pdf) are an importance-sampled estimate of
+    // solid angle: over the directions above the mirror they sum to the
+    // hemisphere's 2 pi, and weighted by l.n to its projected pi (worked
+    // by hand), if `pdf` is the density the taps are drawn from.
+    let n = 1 << 16;
+    for (roughness, theta_v) in [(0.6, 0.0), (0.7, 0.6), (0.9, 1.0)] {
+        let ggx = Ggx::from_roughness(roughness).unwrap();
+        let (mut omega, mut projected) = (0.0, 0.0);
+        for i in 0..n {
+            let u = hammersley(i, n).unwrap();
+            let t = glossy_tap(&ggx, [0.0; 3], [0.0, 1.0, 0.0], view(theta_v), 0.5, u).unwrap();
+            if t.direction[1] > 0.0 {
+                assert!(t.pdf > 0.0 && t.pdf.is_finite(), "{t:?}");
+                omega += 1.0 / (f64::from(n) * t.pdf);
+                projected += t.direction[1] / (f64::from(n) * t.pdf);
+            }
+        }
+        let pi = core::f64::consts::PI;
+        for (got, want, what) in [
+            (omega, 2.0 * pi, "solid angle"),
+            (projected, pi, "projected"),
+        ] {
+            assert!(
+                (got - want).abs() < 0.02 * want,
+                "roughness {roughness}, theta_v {theta_v}: {what} {got}, want {want}"
+            );
+        }
+    }
+}
+
+#[test]
 fn a_narrow_lobe_reads_the_perfect_reflection() {
     // Roughness 0.01 (alpha 1e-4) seen at 40 degrees: every tap is near
     // the point 2 along the mirror direction. GGX has long tails: the

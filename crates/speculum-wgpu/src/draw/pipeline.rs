@@ -49,7 +49,8 @@ pub struct Layouts {
     pub texture: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::GlossyMirror`]: the reflection texture (0),
     /// the mirror's surface texture (2), the filter's uniforms (4,
-    /// `GlossyUniforms` in `glossy.wgsl`) and the reflection's depth (5).
+    /// `GlossyUniforms` in `glossy.wgsl`), the reflection's depth (5) and
+    /// its pyramid (6).
     pub glossy: wgpu::BindGroupLayout,
     /// Group 2 of [`ShaderKind::Surface`]: the surface texture at binding 2.
     pub surface: wgpu::BindGroupLayout,
@@ -191,13 +192,15 @@ impl Layouts {
                     ty: wgpu::BindingType::Buffer {
                         ty: wgpu::BufferBindingType::Uniform,
                         has_dynamic_offset: false,
-                        min_binding_size: wgpu::BufferSize::new(160),
+                        min_binding_size: wgpu::BufferSize::new(304),
                     },
                     count: None,
                 },
                 // The depth aspect as an unfilterable float texture (WebGPU
                 // allows it): naga's GLSL backend loads from no depth texture.
                 texture_entry(5),
+                // The reflection's pyramid, every level (technique/pyramid.rs).
+                texture_entry(6),
             ],
         });
         let surface = ctx.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
@@ -450,6 +453,7 @@ impl PipelineCache {
             ShaderKind::MirrorAtFar(_) => ("vs_far", "fs_far_fill"),
             ShaderKind::TexturedMirror => ("vs_textured", "fs_textured"),
             ShaderKind::GlossyMirror => ("vs_glossy", "fs_glossy"),
+            ShaderKind::GlossyPrefiltered => ("vs_glossy", "fs_glossy_prefiltered"),
             ShaderKind::Surface => ("vs_surface", "fs_surface"),
             ShaderKind::SphereReflected => ("vs_sphere_reflected", "fs_scene"),
             ShaderKind::WaterRefracted => ("vs_water_refracted", "fs_scene"),
@@ -466,7 +470,7 @@ impl PipelineCache {
         };
         let layout = match key.shader {
             ShaderKind::TexturedMirror => &layouts.textured,
-            ShaderKind::GlossyMirror => &layouts.glossy,
+            ShaderKind::GlossyMirror | ShaderKind::GlossyPrefiltered => &layouts.glossy,
             ShaderKind::Surface => &layouts.surface,
             ShaderKind::RayCast => layouts
                 .world

@@ -293,18 +293,25 @@ impl Recorder<'_> {
     }
 
     /// Draws mirror polygon `index` as a glossy mirror
-    /// ([`ShaderKind::GlossyMirror`]) with `texture` as group 2 (the
-    /// reflection's colour and depth, the mirror's surface, the filter's
-    /// uniforms: `Layouts::glossy`).
+    /// ([`ShaderKind::GlossyMirror`], or [`ShaderKind::GlossyPrefiltered`]
+    /// where `prefiltered`: [`speculum::glossy_taps`]) with `texture` as
+    /// group 2 (the reflection's colour, depth and pyramid, the mirror's
+    /// surface, the filter's uniforms: `Layouts::glossy`).
     pub fn draw_glossy_mirror(
         &mut self,
         index: usize,
         state: &DrawState,
         texture: &wgpu::BindGroup,
+        prefiltered: bool,
     ) -> Result<(), GpuError> {
         let drawable = self.mirror_drawable(index)?;
         self.pass.set_bind_group(2, texture, &[]);
-        self.draw_drawable(drawable, ShaderKind::GlossyMirror, state)
+        let kind = if prefiltered {
+            ShaderKind::GlossyPrefiltered
+        } else {
+            ShaderKind::GlossyMirror
+        };
+        self.draw_drawable(drawable, kind, state)
     }
 
     /// Draws mirror polygon `index` with the Surface shader: in front

@@ -5,7 +5,8 @@
 //! ```text
 //! shader      Scene (lit objects) | Mirror (flat polygon colour) | DepthReset (full screen, far depth)
 //!             | TexturedMirror (reflection texture + surface) | GlossyMirror (the same, filtered by
-//!             the GGX lobe) | Surface (a shiny mirror's own surface)
+//!             the GGX lobe) | GlossyPrefiltered (its taps blurred) | Surface (a shiny mirror's own
+//!             surface)
 //!             | SphereReflected | WaterRefracted | WaterMask (virtual vertices) | RayCast
 //! raster      cull none/back; front face Ccw, or Cw when the pass's view mirrors the world
 //!             (odd number of reflections: det(view) < 0)
@@ -46,6 +47,11 @@ pub enum ShaderKind {
     /// the distance read from the reflection's depth (`glossy.wgsl`,
     /// [`speculum::glossy_tap`]). Group 2 is `Layouts::glossy`.
     GlossyMirror,
+    /// A rough glossy mirror ([`speculum::glossy_taps`] prefiltered): as
+    /// [`ShaderKind::GlossyMirror`] with each tap read from the
+    /// reflection's pyramid, blurred over its share of the lobe. Group 2 is
+    /// `Layouts::glossy`.
+    GlossyPrefiltered,
     /// A shiny mirror's own surface: `(1 - mix) * S` in front (`S` its base
     /// colour or bilinear texture sample, shaded like an object with the
     /// mirror's normal), `back_color` behind. The texture is group 2,

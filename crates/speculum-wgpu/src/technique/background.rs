@@ -132,7 +132,12 @@ pub(crate) fn record(drawing: &Drawing<'_>, rec: &mut Recorder<'_>) -> Result<()
         if let (Some(m), Some(reflection)) =
             (drawing.surface(&passes[c]), drawing.glossy_reflection(c))
         {
-            rec.draw_glossy_mirror(drawing.layout.mirror(m), &camera_state, reflection)?;
+            rec.draw_glossy_mirror(
+                drawing.layout.mirror(m),
+                &camera_state,
+                &reflection.binding,
+                reflection.prefiltered,
+            )?;
         }
     }
     Ok(())

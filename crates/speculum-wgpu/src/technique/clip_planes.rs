@@ -322,7 +322,12 @@ fn compose(
         if let (Some(m), Some(reflection)) =
             (drawing.surface(&passes[c]), drawing.glossy_reflection(c))
         {
-            rec.draw_glossy_mirror(drawing.layout.mirror(m), &opaque, reflection)?;
+            rec.draw_glossy_mirror(
+                drawing.layout.mirror(m),
+                &opaque,
+                &reflection.binding,
+                reflection.prefiltered,
+            )?;
         }
     }
     Ok(())

@@ -94,7 +94,17 @@ pub(crate) struct Drawing<'a> {
 /// subtree.
 #[derive(Debug, Default)]
 pub(crate) struct GlossyReflections {
-    pub(crate) by_pass: Vec<Option<wgpu::BindGroup>>,
+    pub(crate) by_pass: Vec<Option<GlossyReflection>>,
+}
+
+/// A glossy mirror's reflection as its parent draws it: the bind group of
+/// [`crate::low_level::ShaderKind::GlossyMirror`] and whether its taps are
+/// prefiltered (read from the reflection's pyramid:
+/// [`crate::low_level::ShaderKind::GlossyPrefiltered`]).
+#[derive(Debug, Clone)]
+pub(crate) struct GlossyReflection {
+    pub(crate) binding: wgpu::BindGroup,
+    pub(crate) prefiltered: bool,
 }
 
 /// A frame's occlusion queries ([`crate::RenderOptions::occlusion_queries`]),
@@ -249,7 +259,7 @@ impl Drawing<'_> {
     /// The bind group that draws pass `pass`'s glossy mirror from its
     /// reflection's texture ([`GlossyReflections`]), when the technique
     /// draws it that way.
-    pub(crate) fn glossy_reflection(&self, pass: usize) -> Option<&wgpu::BindGroup> {
+    pub(crate) fn glossy_reflection(&self, pass: usize) -> Option<&GlossyReflection> {
         self.glossy_reflections?.by_pass.get(pass)?.as_ref()
     }
 

@@ -4,12 +4,14 @@
 //! [`speculum::glossy_tap`], with its formulas).
 //!
 //! ```text
-//! per mirror fragment x (N = speculum::glossy_tap_count(roughness) taps, u_i the Hammersley set):
+//! per mirror fragment x (N = speculum::glossy_taps(roughness).count taps, u_i the Hammersley set):
 //!   s   = 1 / |p - x|, p = unproject(the reflection's depth at x's texel); 0 at the far depth
 //!   l_i = reflect(v, m_i), m_i ~ VNDF(v, u_i), alpha = roughness^2;  w_i = G1(l_i)
 //!   c   = reflectance * sum_i w_i bilinear(T (s x + l_i, s)) / N + (1 - mix) * S
 //! T         = projective_texture_matrix_rect(C.projection * C.view, viewport, C.scissor)
 //! unproject = (crop(C.scissor) * C's block projection * C.view)^-1    NDC -> world
+//! prefiltered (roughness > 0.25): each tap read from the reflection's pyramid
+//!             (crate::technique::pyramid) blurred over its share of the lobe
 //! ```
 //!
 //! What this module adds to [`crate::technique::texture`]: the check of
@@ -20,8 +22,8 @@
 //! mirror's surface, the uniforms and the reflection's depth aspect).
 
 use speculum::glam::{DMat4, Mat4};
-use speculum::glossy_tap_count;
 use speculum::plan::Plan;
+use speculum::{MAX_GLOSSY_TAPS, glossy_taps, hammersley};
 use speculum_scene::Scene;
 
 use crate::error::GpuError;
@@ -30,6 +32,7 @@ use crate::gpu::target::RenderTarget;
 use crate::options::GlossyFilter;
 use crate::prepare::drawables::SceneDrawables;
 use crate::prepare::layout::DrawableLayout;
+use crate::technique::pyramid::Pyramid;
 use crate::technique::recording::Recording;
 
 /// `GlossyUniforms` in `glossy.wgsl`.
@@ -40,14 +43,23 @@ pub(crate) struct GlossyUniforms {
     unproject: [f32; 16],
     params: [f32; 4],
     size: [u32; 4],
+    atlas: [u32; 4],
+    disc: [[f32; 4]; 8],
 }
+
+/// How many taps the fixed-radius blur takes (a measurement switch,
+/// [`GlossyFilter::FixedRadius`]): enough for a disc of 64 pixels.
+const FIXED_TAPS: u32 = 64;
 
 impl GlossyUniforms {
     /// The uniforms of a mirror of `roughness` showing a `width` x `height`
     /// reflection: `matrix` takes world points to its texture coordinates,
     /// `clip` (the projection and view it was drawn with) world points to its
-    /// clip space, `far` is its cleared depth. `None` when `clip` has no
-    /// inverse.
+    /// clip space, `far` is its cleared depth, `filter` the filter; `pyramid`
+    /// the levels and rounded base size of its pyramid where its taps are
+    /// prefiltered ([`prefilters`]), `None` for point taps (16 of them where
+    /// the roughness asked for prefiltered ones and the pyramid did not fit).
+    /// `None` when `clip` has no inverse.
     pub(crate) fn new(
         matrix: Mat4,
         clip: Mat4,
@@ -55,6 +67,7 @@ impl GlossyUniforms {
         roughness: f32,
         filter: GlossyFilter,
         (width, height): (u32, u32),
+        pyramid: Option<(u32, (u32, u32))>,
     ) -> Option<GlossyUniforms> {
         let clip = DMat4::from_cols_array(&clip.to_cols_array().map(f64::from));
         let det = clip.determinant();
@@ -65,6 +78,17 @@ impl GlossyUniforms {
         if !unproject.is_finite() {
             return None;
         }
+        let taps = glossy_taps(f64::from(roughness));
+        // The lobe's width is measured with the most point taps.
+        let count = match (filter, pyramid) {
+            (GlossyFilter::FixedRadius(_), _) => FIXED_TAPS,
+            (GlossyFilter::Width, _) => MAX_GLOSSY_TAPS,
+            (_, Some(_)) => taps.count,
+            (_, None) if taps.prefiltered => MAX_GLOSSY_TAPS,
+            (_, None) => taps.count,
+        };
+        // No levels: the taps are read at points.
+        let (levels, atlas) = pyramid.unwrap_or((0, (0, 0)));
         let (mode, radius) = match filter {
             GlossyFilter::Lobe => (0.0, 0.0),
             GlossyFilter::FixedRadius(r) => (1.0, r),
@@ -74,9 +98,34 @@ impl GlossyUniforms {
             matrix: matrix.to_cols_array(),
             unproject: unproject.to_cols_array(),
             params: [roughness * roughness, radius, far, mode],
-            size: [width, height, glossy_tap_count(f64::from(roughness)), 0],
+            size: [width, height, count, levels],
+            atlas: [atlas.0, atlas.1, 0, 0],
+            disc: glossy_disc(count.min(MAX_GLOSSY_TAPS)),
         })
     }
+}
+
+/// The lobe's `n` taps as points of the unit disc, two per row:
+/// `sqrt(u.x) (cos, sin)(2 pi u.y)` of the Hammersley points `u` (the
+/// shader's visible-normal sampling starts there,
+/// [`speculum::Ggx::sample_vndf`]); rows past `n` are zero.
+fn glossy_disc(n: u32) -> [[f32; 4]; 8] {
+    let point = |i| {
+        let [u, w] = hammersley(i, n).unwrap_or([0.0, 0.0]);
+        let (sin, cos) = (2.0 * core::f64::consts::PI * w).sin_cos();
+        [(u.sqrt() * cos) as f32, (u.sqrt() * sin) as f32]
+    };
+    core::array::from_fn(|row| {
+        let ([a, b], [c, d]) = (point(2 * row as u32), point(2 * row as u32 + 1));
+        [a, b, c, d]
+    })
+}
+
+/// Whether a mirror of `roughness` drawn with `filter` reads its taps
+/// prefiltered ([`speculum::glossy_taps`]; the measurement filters read
+/// points).
+pub(crate) fn prefilters(roughness: f32, filter: GlossyFilter) -> bool {
+    filter == GlossyFilter::Lobe && glossy_taps(f64::from(roughness)).prefiltered
 }
 
 /// Refuses the glossy mirrors the renderer does not draw: magnifying ones
@@ -141,10 +190,13 @@ pub(crate) fn uniform_buffer(ctx: &GpuContext) -> Result<wgpu::Buffer, GpuError>
 }
 
 /// The group-2 bind group of [`crate::low_level::ShaderKind::GlossyMirror`]:
-/// `target`'s colour and depth, `uniforms`, and mirror `m`'s surface.
+/// `target`'s colour and depth, `uniforms`, mirror `m`'s surface and the
+/// reflection's `pyramid` (for point taps, which never read it, the colour
+/// again fills its binding).
 pub(crate) fn bind_group(
     rec: &Recording<'_>,
     target: &RenderTarget,
+    pyramid: Option<&Pyramid>,
     uniforms: &wgpu::Buffer,
     m: usize,
 ) -> Result<wgpu::BindGroup, GpuError> {
@@ -175,6 +227,12 @@ pub(crate) fn bind_group(
                     binding: 5,
                     resource: wgpu::BindingResource::TextureView(depth),
                 },
+                wgpu::BindGroupEntry {
+                    binding: 6,
+                    resource: wgpu::BindingResource::TextureView(
+                        pyramid.map_or(target.resolved_view(), Pyramid::view),
+                    ),
+                },
             ],
         })
     })
@@ -186,8 +244,12 @@ mod tests {
 
     #[test]
     fn the_uniforms_match_the_shader_layout() {
-        // 2 mat4 + 2 vec4 = 160 bytes (the layout's min_binding_size).
-        assert_eq!(core::mem::size_of::<GlossyUniforms>(), 160);
+        // 2 mat4 + 3 vec4 + 8 vec4 = 304 bytes (the layout's min_binding_size).
+        assert_eq!(core::mem::size_of::<GlossyUniforms>(), 304);
+        assert_eq!(
+            MAX_GLOSSY_TAPS, 16,
+            "the disc holds two taps per vec4, eight vec4s"
+        );
     }
 
     #[test]
@@ -196,12 +258,47 @@ mod tests {
         use speculum::{DepthRange, look_at, perspective};
         let view = look_at(Vec3::new(0.0, 2.0, 5.0), Vec3::ZERO, Vec3::Y).unwrap();
         let clip = perspective(1.0, 1.5, 0.1, 100.0, DepthRange::ZeroToOne).unwrap() * view;
-        let u = GlossyUniforms::new(Mat4::IDENTITY, clip, 1.0, 0.5, GlossyFilter::Lobe, (8, 4))
-            .unwrap();
+        let u = GlossyUniforms::new(
+            Mat4::IDENTITY,
+            clip,
+            1.0,
+            0.5,
+            GlossyFilter::Lobe,
+            (8, 4),
+            Some((3, (8, 8))),
+        )
+        .unwrap();
         let back = Mat4::from_cols_array(&u.unproject) * clip;
         assert!(back.abs_diff_eq(Mat4::IDENTITY, 1e-4), "{back}");
         assert_eq!(u.params, [0.25, 0.0, 1.0, 0.0]);
-        assert_eq!(u.size, [8, 4, 64, 0]);
+        // Roughness 0.5: 8 taps, blurred by the pyramid's 3 levels.
+        assert_eq!(u.size, [8, 4, 8, 3]);
+        let taps = |roughness, filter, pyramid| {
+            GlossyUniforms::new(
+                Mat4::IDENTITY,
+                clip,
+                1.0,
+                roughness,
+                filter,
+                (8, 4),
+                pyramid,
+            )
+            .unwrap()
+            .size
+        };
+        // Roughness 0.2: 16 point taps, no levels.
+        assert_eq!(taps(0.2, GlossyFilter::Lobe, None), [8, 4, 16, 0]);
+        // Roughness 0.5 whose pyramid did not fit: 16 point taps.
+        assert_eq!(taps(0.5, GlossyFilter::Lobe, None), [8, 4, 16, 0]);
+        // The measurement filters: 64 points for the fixed blur, 16 for the width.
+        assert_eq!(
+            taps(0.5, GlossyFilter::FixedRadius(2.0), None),
+            [8, 4, 64, 0]
+        );
+        assert_eq!(taps(0.5, GlossyFilter::Width, None), [8, 4, 16, 0]);
+        assert!(prefilters(0.5, GlossyFilter::Lobe));
+        assert!(!prefilters(0.25, GlossyFilter::Lobe));
+        assert!(!prefilters(0.5, GlossyFilter::Width));
         assert!(
             GlossyUniforms::new(
                 Mat4::IDENTITY,
@@ -209,7 +306,8 @@ mod tests {
                 1.0,
                 0.5,
                 GlossyFilter::Lobe,
-                (8, 4)
+                (8, 4),
+                None
             )
             .is_none()
         );

@@ -10,6 +10,7 @@ pub mod clip_planes;
 pub mod drawing;
 pub mod draws;
 pub mod glossy;
+pub mod pyramid;
 pub mod recording;
 pub mod stencil;
 pub mod stencil_first;

@@ -132,7 +132,12 @@ pub(crate) fn draw_pass(
         if let Some(reflection) = drawing.glossy_reflection(c) {
             // Its reflection is in a texture: drawn as the parent's opaque
             // content is, the stencil kept.
-            rec.draw_glossy_mirror(drawing.layout.mirror(m), &opaque, reflection)?;
+            rec.draw_glossy_mirror(
+                drawing.layout.mirror(m),
+                &opaque,
+                &reflection.binding,
+                reflection.prefiltered,
+            )?;
             continue;
         }
         let query = drawing

@@ -100,7 +100,12 @@ pub(crate) fn record_first(
         if let (Some(m), Some(reflection)) =
             (drawing.surface(&passes[c]), drawing.glossy_reflection(c))
         {
-            rec.draw_glossy_mirror(drawing.layout.mirror(m), &free, reflection)?;
+            rec.draw_glossy_mirror(
+                drawing.layout.mirror(m),
+                &free,
+                &reflection.binding,
+                reflection.prefiltered,
+            )?;
         }
     }
     for (&c, &base) in camera.children.iter().zip(bases) {

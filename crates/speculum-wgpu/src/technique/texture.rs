@@ -48,9 +48,10 @@ use crate::error::GpuError;
 use crate::gpu::context::GpuContext;
 use crate::gpu::formats::COLOR_FORMAT;
 use crate::gpu::target::RenderTarget;
-use crate::technique::drawing::{Drawing, GlossyReflections, pass_rect};
+use crate::technique::drawing::{Drawing, GlossyReflection, GlossyReflections, pass_rect};
 use crate::technique::draws::{draw_opaque, opaque_state};
 use crate::technique::glossy::{self, GlossyUniforms};
+use crate::technique::pyramid::{Downsample, Pyramid};
 use crate::technique::recording::Recording;
 
 /// The group-2 uniforms of [`crate::low_level::ShaderKind::TexturedMirror`], as
@@ -70,9 +71,11 @@ struct Slot {
     /// Group 2 bind groups of this texture, by (scene, mirror).
     bindings: Vec<(u64, usize, wgpu::BindGroup)>,
     /// The glossy filter's uniforms, made when a glossy mirror first shows
-    /// this texture, and its bind groups by (scene, mirror).
+    /// this texture; the texture's pyramid, made when a mirror first reads
+    /// it prefiltered; the bind groups by (scene, mirror, prefiltered).
     glossy: Option<wgpu::Buffer>,
-    glossy_bindings: Vec<(u64, usize, wgpu::BindGroup)>,
+    pyramid: Option<Pyramid>,
+    glossy_bindings: Vec<(u64, usize, bool, wgpu::BindGroup)>,
 }
 
 /// A child's mirror as its parent draws it: with its texture's group 2,
@@ -80,7 +83,9 @@ struct Slot {
 struct ChildMirror {
     mirror: usize,
     binding: wgpu::BindGroup,
-    glossy: bool,
+    /// `None` for a sharp mirror; for a glossy one whether its taps are
+    /// prefiltered.
+    glossy: Option<bool>,
 }
 
 /// The technique's textures, one per plan pass (by pass id), reused by the
@@ -89,28 +94,31 @@ struct ChildMirror {
 #[derive(Debug, Default)]
 pub struct TexturePool {
     slots: Vec<Option<Slot>>,
+    /// The glossy pyramids' pipeline, made when one is first needed.
+    downsample: Option<Downsample>,
 }
 
 impl TexturePool {
-    /// The slot of pass `id`, at least `width` x `height` with `samples`.
-    fn slot(
-        &mut self,
+    /// The slot of pass `id` in `slots`, at least `width` x `height` with
+    /// `samples`.
+    fn slot<'p>(
+        slots: &'p mut Vec<Option<Slot>>,
         ctx: &GpuContext,
         id: usize,
         width: u32,
         height: u32,
         samples: u32,
-    ) -> Result<&mut Slot, GpuError> {
-        if self.slots.len() <= id {
-            self.slots.resize_with(id + 1, || None);
+    ) -> Result<&'p mut Slot, GpuError> {
+        if slots.len() <= id {
+            slots.resize_with(id + 1, || None);
         }
-        let fits = self.slots[id].as_ref().is_some_and(|s| {
+        let fits = slots[id].as_ref().is_some_and(|s| {
             s.target.width() >= width
                 && s.target.height() >= height
                 && s.target.samples() == samples
         });
         if !fits {
-            let (w, h) = self.slots[id].as_ref().map_or((width, height), |s| {
+            let (w, h) = slots[id].as_ref().map_or((width, height), |s| {
                 (s.target.width().max(width), s.target.height().max(height))
             });
             // Its depth is read by glossy mirrors, which are drawn with one
@@ -129,20 +137,19 @@ impl TexturePool {
                     mapped_at_creation: false,
                 })
             })?;
-            self.slots[id] = Some(Slot {
+            slots[id] = Some(Slot {
                 target,
                 uniforms,
                 bindings: Vec::new(),
                 glossy: None,
+                pyramid: None,
                 glossy_bindings: Vec::new(),
             });
         }
-        self.slots[id]
-            .as_mut()
-            .ok_or_else(|| GpuError::InvalidInput {
-                what: "texture pool".into(),
-                reason: format!("no slot {id}"),
-            })
+        slots[id].as_mut().ok_or_else(|| GpuError::InvalidInput {
+            what: "texture pool".into(),
+            reason: format!("no slot {id}"),
+        })
     }
 }
 
@@ -230,7 +237,12 @@ pub(crate) fn record_glossy(
         if !inside[c] || inside[parent] || skipped.as_ref().is_some_and(|s| s[parent]) {
             continue;
         }
-        by_pass[c] = render_child(drawing, rec, pool, blocks, parent, c)?.map(|m| m.binding);
+        by_pass[c] = render_child(drawing, rec, pool, blocks, parent, c)?.and_then(|m| {
+            m.glossy.map(|prefiltered| GlossyReflection {
+                binding: m.binding,
+                prefiltered,
+            })
+        });
     }
     Ok(GlossyReflections { by_pass })
 }
@@ -264,7 +276,8 @@ fn render_child(
     } else {
         rec.samples
     };
-    let slot = pool.slot(rec.ctx, c, rect.width, rect.height, samples)?;
+    let TexturePool { slots, downsample } = pool;
+    let slot = TexturePool::slot(slots, rec.ctx, c, rect.width, rect.height, samples)?;
     let pass_target = PassTarget {
         color: slot
             .target
@@ -315,17 +328,34 @@ fn render_child(
         .get(m)
         .map_or(0.0, |d| d.roughness);
     let child_mirror = if roughness > 0.0 {
-        let uniforms = glossy_uniforms(drawing, blocks, c, matrix, rect, roughness)?;
+        // Prefiltered where the filter and the roughness ask for it and the
+        // pyramid fits the device; point taps otherwise.
+        let mut pyramid = None;
+        if glossy::prefilters(roughness, drawing.glossy) && Pyramid::fits(rec.ctx, &slot.target) {
+            let downsample = match downsample {
+                Some(d) => d,
+                None => downsample.insert(Downsample::new(rec.ctx)?),
+            };
+            if slot.pyramid.is_none() {
+                slot.pyramid = Some(Pyramid::new(rec.ctx, downsample, &slot.target)?);
+            }
+            if let Some(p) = slot.pyramid.as_ref() {
+                let rect_size = (rect.width, rect.height);
+                p.record(rec.ctx, rec.encoder, downsample, &slot.target, rect_size);
+                pyramid = Some((p.levels(), p.base()));
+            }
+        }
+        let uniforms = glossy_uniforms(drawing, blocks, c, matrix, rect, roughness, pyramid)?;
         ChildMirror {
             mirror: m,
-            binding: glossy_binding(rec, slot, m, &uniforms)?,
-            glossy: true,
+            binding: glossy_binding(rec, slot, m, &uniforms, pyramid.is_some())?,
+            glossy: Some(pyramid.is_some()),
         }
     } else {
         ChildMirror {
             mirror: m,
             binding: binding(rec, slot, m)?,
-            glossy: false,
+            glossy: None,
         }
     };
     Ok(Some(child_mirror))
@@ -341,6 +371,7 @@ fn glossy_uniforms(
     matrix: Mat4,
     rect: ScissorRect,
     roughness: f32,
+    pyramid: Option<(u32, (u32, u32))>,
 ) -> Result<GlossyUniforms, GpuError> {
     let block = blocks.get(c).ok_or_else(|| GpuError::InvalidInput {
         what: format!("pass {c}"),
@@ -355,6 +386,7 @@ fn glossy_uniforms(
         roughness,
         drawing.glossy,
         size,
+        pyramid,
     )
     .ok_or_else(|| GpuError::InvalidInput {
         what: format!("pass {c} projection"),
@@ -364,12 +396,14 @@ fn glossy_uniforms(
 
 /// [`binding`] for a glossy mirror: writes `uniforms` to the slot's glossy
 /// buffer (made on first use), the group of
-/// [`crate::low_level::ShaderKind::GlossyMirror`].
+/// [`crate::low_level::ShaderKind::GlossyMirror`], with the slot's pyramid
+/// where `prefiltered`.
 fn glossy_binding(
     rec: &Recording<'_>,
     slot: &mut Slot,
     m: usize,
     uniforms: &GlossyUniforms,
+    prefiltered: bool,
 ) -> Result<wgpu::BindGroup, GpuError> {
     if slot.glossy.is_none() {
         slot.glossy = Some(glossy::uniform_buffer(rec.ctx)?);
@@ -384,18 +418,24 @@ fn glossy_binding(
         .queue()
         .write_buffer(buffer, 0, bytemuck::bytes_of(uniforms));
     let scene_id = rec.scene.id();
-    if let Some((_, _, group)) = slot
+    if let Some((_, _, _, group)) = slot
         .glossy_bindings
         .iter()
-        .find(|(s, mirror, _)| *s == scene_id && *mirror == m)
+        .find(|(s, mirror, p, _)| *s == scene_id && *mirror == m && *p == prefiltered)
     {
         return Ok(group.clone());
     }
-    let group = glossy::bind_group(rec, &slot.target, buffer, m)?;
+    let pyramid = if prefiltered {
+        slot.pyramid.as_ref()
+    } else {
+        None
+    };
+    let group = glossy::bind_group(rec, &slot.target, pyramid, buffer, m)?;
     if slot.glossy_bindings.len() >= 64 {
         slot.glossy_bindings.remove(0);
     }
-    slot.glossy_bindings.push((scene_id, m, group.clone()));
+    slot.glossy_bindings
+        .push((scene_id, m, prefiltered, group.clone()));
     Ok(group)
 }
 
@@ -472,8 +512,8 @@ fn draw_pass(
         draw_opaque(drawing, recorder, pass, &opaque)?;
         for child in children {
             let index = drawing.layout.mirror(child.mirror);
-            if child.glossy {
-                recorder.draw_glossy_mirror(index, &opaque, &child.binding)?;
+            if let Some(prefiltered) = child.glossy {
+                recorder.draw_glossy_mirror(index, &opaque, &child.binding, prefiltered)?;
             } else {
                 recorder.draw_textured_mirror(index, &opaque, &child.binding)?;
             }
