@@ -206,7 +206,8 @@ fn glossy_inv_distance(x: vec3<f32>, texel: vec2<i32>) -> f32 {
     return min(abs(h.w) / max(d, 1e-30), 1e6);
 }
 
-// Tap `i` of the lobe at the mirror point `x` (local view `vl`, tangent
+// Tap `i` of the lobe, its disc point turned by the unit `turn` (cos, sin),
+// at the mirror point `x` (local view `vl`, tangent
 // frame (t, b, n), texture coordinates c0 of x, s = 1 / the reflected
 // distance at x's texel): its weight G1(l) (0 below the mirror), the
 // homogeneous texture coordinates h where it reads (one depth step from
@@ -222,6 +223,7 @@ struct LobeTap {
 
 fn glossy_lobe_tap(
     i: u32,
+    turn: vec2<f32>,
     vl: vec3<f32>,
     alpha: f32,
     t: vec3<f32>,
@@ -233,7 +235,8 @@ fn glossy_lobe_tap(
 ) -> LobeTap {
     var out: LobeTap;
     let pair = glossy_u.disc[i / 2u];
-    let m = glossy_vndf(vl, alpha, select(pair.xy, pair.zw, (i & 1u) == 1u));
+    let p = select(pair.xy, pair.zw, (i & 1u) == 1u);
+    let m = glossy_vndf(vl, alpha, vec2<f32>(turn.x * p.x - turn.y * p.y, turn.y * p.x + turn.x * p.y));
     out.mz = m.z;
     let ll = 2.0 * dot(vl, m) * m - vl;
     if ll.z <= 0.0 {
@@ -333,7 +336,7 @@ fn fs_glossy(
     var width = 0.0;
     var weights = 0.0;
     for (var i = 0u; i < count; i++) {
-        let tap = glossy_lobe_tap(i, f.vl, alpha, f.t, f.b, f.n, f.c0, f.s, world);
+        let tap = glossy_lobe_tap(i, vec2<f32>(1.0, 0.0), f.vl, alpha, f.t, f.b, f.n, f.c0, f.s, world);
         if tap.ok {
             sum += tap.w * glossy_bilinear(tap.xy);
             let size = vec2<f32>(glossy_u.size.xy);
@@ -354,11 +357,16 @@ fn fs_glossy(
 // The prefiltered taps (speculum::glossy_taps beyond roughness 0.25): each
 // tap's share of solid angle taken to texels^2 where it lands (the lobe's
 // two axes projected at the tap's point), read from the pyramid with the
-// variance of a square of that area. Its own entry point, not a branch:
-// a software rasteriser pays for both sides of a branch.
+// variance of a square of that area. The taps' disc is turned about the
+// normal by an angle from the pixel (interleaved gradient noise, Jimenez
+// 2014): the same 8 directions at every pixel drew 8 faint copies of the
+// reflection in a star, a turn per pixel draws a fine grain instead. Its
+// own entry point, not a branch: a software rasteriser pays for both sides
+// of a branch.
 @fragment
 fn fs_glossy_prefiltered(
     //!VIEW_INDEX
+    @builtin(position) clip: vec4<f32>,
     @location(0) world: vec3<f32>,
     @location(1) normal: vec3<f32>,
 ) -> @location(0) vec4<f32> {
@@ -380,9 +388,11 @@ fn fs_glossy_prefiltered(
     e1 = normalize(e1);
     let d1 = glossy_u.matrix * vec4<f32>(e1, 0.0);
     let d2 = glossy_u.matrix * vec4<f32>(cross(l0, e1), 0.0);
+    let g = fract(52.9829189 * fract(dot(floor(clip.xy), vec2<f32>(0.06711056, 0.00583715))));
+    let turn = vec2<f32>(cos(6.2831853 * g), sin(6.2831853 * g));
     var sum = vec3<f32>(0.0);
     for (var i = 0u; i < count; i++) {
-        let tap = glossy_lobe_tap(i, f.vl, alpha, f.t, f.b, f.n, f.c0, f.s, world);
+        let tap = glossy_lobe_tap(i, turn, f.vl, alpha, f.t, f.b, f.n, f.c0, f.s, world);
         if tap.ok {
             let omega = share / glossy_ndf(tap.mz, alpha);
             let j1 = length(glossy_texel_derivative(tap.h, d1));
