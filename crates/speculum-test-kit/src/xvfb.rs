@@ -3,8 +3,9 @@
 //!
 //! ```text
 //! display()   ":N" of the server started on the first free N in 90..110 (a 1600x1000x24
-//!             screen, no TCP), or why not (no Xvfb installed, no free number, no socket
-//!             within 10 s); the same answer to every later call of the process
+//!             screen, no TCP), once its socket accepts a connection, or why not (no Xvfb
+//!             installed, no free number, no connection within 10 s); the same answer to
+//!             every later call of the process
 //! ```
 //!
 //! The server goes with the test process: a shell beside it stops it
@@ -78,14 +79,18 @@ fn start() -> Result<String, String> {
             .map_err(|e| format!("cannot start Xvfb: {e}"))?;
         // The watch outlives this handle (see the module docs).
         std::mem::forget(child);
+        // Ready once a client can connect: the socket's file appears when
+        // the server binds it, a moment before it listens, and a window
+        // opened in that moment fails ("Failed to open connection to X
+        // server").
         let started = Instant::now();
         while started.elapsed() < Duration::from_secs(10) {
-            if socket.exists() {
+            if std::os::unix::net::UnixStream::connect(&socket).is_ok() {
                 return Ok(format!(":{n}"));
             }
             std::thread::sleep(Duration::from_millis(50));
         }
-        return Err("Xvfb did not start within 10 s".into());
+        return Err("Xvfb did not accept a connection within 10 s".into());
     }
     Err("no free X display number in :90..:110".into())
 }
