@@ -190,10 +190,7 @@ impl Ggx {
             D3::new(1.0, 0.0, 0.0)
         };
         let t2 = vh.cross(t1);
-        let r = sqrt64(u[0].clamp(0.0, 1.0));
-        let phi = 2.0 * PI * u[1];
-        let p1 = r * cos64(phi);
-        let mut p2 = r * sin64(phi);
+        let [p1, mut p2] = vndf_disc_point(u);
         let s = 0.5 * (1.0 + vh.z);
         p2 = (1.0 - s) * sqrt64((1.0 - p1 * p1).max(0.0)) + s * p2;
         let pz = sqrt64((1.0 - p1 * p1 - p2 * p2).max(0.0));
@@ -223,6 +220,22 @@ impl Ggx {
             weight: self.g1(direction),
         })
     }
+}
+
+/// The point of the unit disc that [`Ggx::sample_vndf`] starts from for
+/// the point `u` of the unit square: `sqrt(u0) (cos, sin)(2 pi u1)`
+/// (`u0` clamped to `[0, 1]`). A renderer that draws the same points for
+/// every pixel can make these once (`speculum-wgpu`'s glossy filter).
+///
+/// ```
+/// # use speculum::vndf_disc_point;
+/// let [x, y] = vndf_disc_point([0.25, 0.25]);
+/// assert!(x.abs() < 1e-12 && (y - 0.5).abs() < 1e-12);
+/// ```
+pub fn vndf_disc_point(u: [f64; 2]) -> [f64; 2] {
+    let r = sqrt64(u[0].clamp(0.0, 1.0));
+    let phi = 2.0 * PI * u[1];
+    [r * cos64(phi), r * sin64(phi)]
 }
 
 /// `2 (v.m) m - v`: `v` reflected about the unit normal `m` (both pointing

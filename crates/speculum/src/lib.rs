@@ -245,7 +245,7 @@ pub use camera::{
     DepthRange, infinite_far, look_at, perspective, perspective_infinite, perspective_near_far,
     stereo_views,
 };
-pub use ggx::{Ggx, GgxSample, ggx_reflect};
+pub use ggx::{Ggx, GgxSample, ggx_reflect, vndf_disc_point};
 pub use glossy_filter::{
     GlossyTap, GlossyTaps, MAX_GLOSSY_TAPS, glossy_tap, glossy_taps, hammersley, tangent_frame,
 };

@@ -23,7 +23,7 @@
 
 use speculum::glam::{DMat4, Mat4};
 use speculum::plan::Plan;
-use speculum::{MAX_GLOSSY_TAPS, glossy_taps, hammersley};
+use speculum::{MAX_GLOSSY_TAPS, glossy_taps, hammersley, vndf_disc_point};
 use speculum_scene::Scene;
 
 use crate::error::GpuError;
@@ -106,14 +106,13 @@ impl GlossyUniforms {
 }
 
 /// The lobe's `n` taps as points of the unit disc, two per row:
-/// `sqrt(u.x) (cos, sin)(2 pi u.y)` of the Hammersley points `u` (the
-/// shader's visible-normal sampling starts there,
-/// [`speculum::Ggx::sample_vndf`]); rows past `n` are zero.
+/// [`speculum::vndf_disc_point`] of the Hammersley points (the shader's
+/// visible-normal sampling starts there, as [`speculum::Ggx::sample_vndf`]
+/// does); rows past `n` are zero.
 fn glossy_disc(n: u32) -> [[f32; 4]; 8] {
     let point = |i| {
-        let [u, w] = hammersley(i, n).unwrap_or([0.0, 0.0]);
-        let (sin, cos) = (2.0 * core::f64::consts::PI * w).sin_cos();
-        [(u.sqrt() * cos) as f32, (u.sqrt() * sin) as f32]
+        let [x, y] = vndf_disc_point(hammersley(i, n).unwrap_or([0.0, 0.0]));
+        [x as f32, y as f32]
     };
     core::array::from_fn(|row| {
         let ([a, b], [c, d]) = (point(2 * row as u32), point(2 * row as u32 + 1));
